@@ -1,0 +1,32 @@
+# The model library: everything but main(). Tests link against it.
+add_library(prsls_core
+  scenario/input_error.cpp
+  scenario/units.cpp
+  scenario/scenario.cpp
+  scenario/scenario_loader.cpp
+  physics/gas_law.cpp
+  physics/parachute.cpp
+  physics/three_mass_system.cpp
+  analytic/linear_acceleration_scheme.cpp
+  results/run_result.cpp
+  results/summary.cpp
+  output/number_format.cpp
+  output/atomic_file.cpp
+  output/report_units.cpp
+  output/run_files.cpp
+  cli/commands.cpp
+)
+target_include_directories(prsls_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(prsls_core SYSTEM PRIVATE ${UDUNITS2_INCLUDE_DIR})
+target_compile_options(prsls_core PRIVATE ${PRSLS_WARNINGS})
+target_compile_definitions(prsls_core PRIVATE
+  PRSLS_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  PRSLS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(prsls_core
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11 ${UDUNITS2_LIBRARY})
+
+add_executable(prsls cli/main.cpp)
+target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})
+target_link_libraries(prsls PRIVATE prsls_core)
+set_target_properties(prsls PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

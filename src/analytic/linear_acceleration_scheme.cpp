@@ -1,0 +1,179 @@
+#include "analytic/linear_acceleration_scheme.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace prsls {
+
+/// One trial time step's solution for the canopy and the piston it implies.
+struct LinearAccelerationScheme::Trial {
+  double confluenceVelocity, confluenceDisplacement, confluenceAcceleration;
+  double pistonAcceleration, pistonDisplacement;
+};
+
+LinearAccelerationScheme::LinearAccelerationScheme(const ThreeMassSystem& system, Formulation formulation,
+                                                   SchemeSettings settings)
+    : system_(system), dynamics_(system, formulation), settings_(settings), initialKineticEnergy_(0) {
+  initialKineticEnergy_ = initialStation().kineticEnergy;
+}
+
+Station LinearAccelerationScheme::initialStation() const {
+  ThreeMassMotion motion;
+  motion.confluenceVelocity = system_.terminalVelocity();
+  motion.payloadVelocity = -system_.terminalVelocity();
+  Trial trial{};
+  trial.confluenceVelocity = motion.confluenceVelocity;
+  trial.confluenceAcceleration = dynamics_.confluenceAcceleration(system_.gas().force(0), motion.confluenceVelocity);
+  trial.pistonAcceleration = dynamics_.pistonAcceleration(system_.gas().force(0), motion.confluenceVelocity,
+                                                          trial.confluenceAcceleration);
+  // A zero-length step from a state with no history: velocities and displacements stay put.
+  Station rest;
+  rest.motion = motion;
+  rest.motion.pistonAcceleration = trial.pistonAcceleration;
+  rest.motion.confluenceAcceleration = trial.confluenceAcceleration;
+  rest.motion.payloadAcceleration =
+      dynamics_.payloadAcceleration(system_.gas().force(0), motion.confluenceVelocity, trial.confluenceAcceleration);
+  Station station = completeStation(rest, 0.0, system_.gas().force(0), 0.0, trial);
+  station.kineticEnergy = system_.kineticEnergy(station.motion);
+  station.energyResidual = 0;
+  return station;
+}
+
+std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::solveCanopy(const Station& previous,
+                                                                                       double gasForce,
+                                                                                       double dt) const {
+  const ThreeMassMotion& m = previous.motion;
+  // Linear acceleration over the step: v = A + a·Δt/2, x = B + v·Δt/3 with a the end value.
+  const double a = m.confluenceVelocity + m.confluenceAcceleration * dt / 2.0;
+  const double b = m.confluenceDisplacement + 2.0 * m.confluenceVelocity * dt / 3.0 +
+                   m.confluenceAcceleration * dt * dt / 6.0;
+  Trial trial{};
+  // Predictor: constant acceleration over the step.
+  trial.confluenceVelocity = m.confluenceVelocity + m.confluenceAcceleration * dt;
+  trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
+  trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
+  double previousDisplacement = trial.confluenceDisplacement;
+  bool converged = false;
+  for (int iteration = 0; iteration < settings_.maxFixedPointIterations; ++iteration) {
+    trial.confluenceVelocity = a + trial.confluenceAcceleration * dt / 2.0;
+    trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
+    trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
+    if (!std::isfinite(trial.confluenceDisplacement)) break;
+    if (std::abs(trial.confluenceDisplacement - previousDisplacement) < settings_.displacementTolerance) {
+      converged = true;
+      break;
+    }
+    previousDisplacement = trial.confluenceDisplacement;
+  }
+  if (!converged || !std::isfinite(trial.confluenceAcceleration)) return std::nullopt;
+  trial.pistonAcceleration =
+      dynamics_.pistonAcceleration(gasForce, trial.confluenceVelocity, trial.confluenceAcceleration);
+  trial.pistonDisplacement = m.pistonDisplacement + m.pistonVelocity * dt +
+                             (2.0 * m.pistonAcceleration + trial.pistonAcceleration) * dt * dt / 6.0;
+  if (!std::isfinite(trial.pistonDisplacement)) return std::nullopt;
+  return trial;
+}
+
+std::optional<Station> LinearAccelerationScheme::advance(const Station& previous, double target, double increment,
+                                                         int* trials) const {
+  const double gasForce = system_.gas().force(target);
+  double dt = settings_.initialTimeStep;
+  int trial = 0;
+  for (; trial < settings_.maxTimeStepTrials && dt >= settings_.minTimeStep && std::isfinite(dt); ++trial) {
+    const auto solved = solveCanopy(previous, gasForce, dt);
+    if (!solved) {  // the fixed point diverges at this step size (the listing would hang)
+      dt /= 2.0;
+      continue;
+    }
+    const double miss = solved->pistonDisplacement - target;
+    if (miss >= increment) {
+      dt /= 2.0;
+    } else if (std::abs(miss) > settings_.displacementTolerance) {
+      // Rescale the step by the miss: a Newton step for 1/Δt when the piston moves steadily.
+      dt -= dt * miss / increment;
+    } else {
+      if (trials) *trials = trial + 1;
+      return completeStation(previous, target, gasForce, dt, *solved);
+    }
+  }
+  if (trials) *trials = trial;
+  return std::nullopt;
+}
+
+Station LinearAccelerationScheme::completeStation(const Station& previous, double target, double gasForce,
+                                                  double dt, const Trial& trial) const {
+  const ThreeMassMotion& p = previous.motion;
+  Station s;
+  s.step = previous.step + (dt > 0 ? 1 : 0);
+  s.time = previous.time + dt;
+  s.timeStep = dt;
+  s.gasForce = gasForce;
+  s.pistonWork = system_.gas().work(target);
+  s.gasPressure = system_.gas().absolutePressure(target);
+  s.gasTemperatureRatio = system_.gas().temperatureRatio(target);
+
+  ThreeMassMotion& m = s.motion;
+  m.confluenceVelocity = trial.confluenceVelocity;
+  m.confluenceDisplacement = dt > 0 ? trial.confluenceDisplacement : p.confluenceDisplacement;
+  m.confluenceAcceleration = trial.confluenceAcceleration;
+  m.pistonAcceleration = trial.pistonAcceleration;
+  m.pistonDisplacement = dt > 0 ? trial.pistonDisplacement : p.pistonDisplacement;
+  m.pistonVelocity = p.pistonVelocity + dt * (p.pistonAcceleration + m.pistonAcceleration) / 2.0;
+  m.payloadAcceleration = dynamics_.payloadAcceleration(gasForce, m.confluenceVelocity, m.confluenceAcceleration);
+  m.payloadVelocity = p.payloadVelocity + (p.payloadAcceleration + m.payloadAcceleration) * dt / 2.0;
+  m.payloadDisplacement =
+      p.payloadDisplacement + p.payloadVelocity * dt + (2.0 * p.payloadAcceleration + m.payloadAcceleration) * dt * dt / 6.0;
+
+  s.lineTension = dynamics_.lineTension(m.confluenceVelocity, m.confluenceAcceleration);
+  s.parachuteForce = system_.parachute().drag(m.confluenceVelocity);
+  s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
+  s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
+  s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
+
+  s.gasWork = system_.gas().work(m.pistonDisplacement);
+  // Trapezoidal quadrature of the drag power: second order, like the scheme itself.
+  const Parachute& parachute = system_.parachute();
+  s.dragWork = previous.dragWork +
+               dt / 2.0 * (parachute.dragPower(p.confluenceVelocity) + parachute.dragPower(m.confluenceVelocity));
+  closeEnergyLedger(system_, initialKineticEnergy_, s);
+  return s;
+}
+
+RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {
+  const ThreeMassSystem system(scenario);
+  const LinearAccelerationScheme scheme(system, scenario.simulation.formulation, settings);
+  RunResult run;
+  run.scenarioName = scenario.name;
+  run.engine = "analytic";
+  run.formulation = scenario.simulation.formulation;
+  run.gasProcess = scenario.gas.process;
+  run.terminalVelocity = system.terminalVelocity();
+  run.history.push_back(scheme.initialStation());
+
+  const double step = scenario.simulation.pistonStep;
+  const double stroke = scenario.retractor.stroke;
+  // The last station sits on the stroke itself (the listing writes one beyond it).
+  const long stations = static_cast<long>(std::ceil(stroke / step - 1e-9));
+  double previousTarget = 0;
+  for (long i = 1; i <= stations; ++i) {
+    const double target = std::min(static_cast<double>(i) * step, stroke);
+    int trials = 0;
+    auto next = scheme.advance(run.history.back(), target, target - previousTarget, &trials);
+    if (!next) {
+      const Station& last = run.history.back();
+      run.endReason = EndReason::Stalled;
+      run.stall = RunResult::Stall{last.time, last.motion.pistonDisplacement, target, trials};
+      return run;
+    }
+    if (next->time > scenario.simulation.maxTime) {
+      run.endReason = EndReason::MaxTime;
+      return run;
+    }
+    run.history.push_back(*next);
+    previousTarget = target;
+  }
+  run.endReason = EndReason::FullStroke;
+  return run;
+}
+
+}  // namespace prsls

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// The report's integration scheme (shared/docs/model.md §6), ported from its FORTRAN
+/// listing: the linear-acceleration method stepped in piston displacement. Station i sits at
+/// a prescribed piston displacement; the time step that brings the piston there is found by
+/// iteration, and within each trial the canopy's implicit equation of motion is solved by
+/// fixed-point iteration. Both iterations are bounded here (the listing's are not).
+
+#include <optional>
+
+#include "physics/three_mass_system.hpp"
+#include "results/run_result.hpp"
+
+namespace prsls {
+
+struct SchemeSettings {
+  double initialTimeStep = 0.1;             ///< s; the listing's first guess at every station
+  double displacementTolerance = 2.54e-7;   ///< m (1e-5 in), for both iterations, as the listing
+  int maxTimeStepTrials = 1000;             ///< per station; beyond it the piston has stalled
+  int maxFixedPointIterations = 1000;       ///< per trial; beyond it the trial step is halved
+  double minTimeStep = 1e-12;               ///< s; a smaller trial means the station is out of reach
+};
+
+class LinearAccelerationScheme {
+public:
+  LinearAccelerationScheme(const ThreeMassSystem& system, Formulation formulation, SchemeSettings settings = {});
+
+  /// The state at valve opening: at rest relative to each other, descending at terminal velocity.
+  Station initialStation() const;
+
+  /// Either the station at piston displacement `target`, or nullopt when no time step brings
+  /// the piston there within the trial budget (`*trials` says how many were spent).
+  /// `increment` is the station spacing Δy that the step search scales by.
+  std::optional<Station> advance(const Station& previous, double target, double increment, int* trials) const;
+
+private:
+  struct Trial;
+  std::optional<Trial> solveCanopy(const Station& previous, double gasForce, double timeStep) const;
+  Station completeStation(const Station& previous, double target, double gasForce, double timeStep,
+                          const Trial& trial) const;
+
+  const ThreeMassSystem& system_;
+  ThreeMassDynamics dynamics_;
+  SchemeSettings settings_;
+  double initialKineticEnergy_;
+};
+
+/// Runs the analytic engine on a scenario with its own formulation and piston step:
+/// stations from valve opening to full stroke, max_time or a stall.
+RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings = {});
+
+}  // namespace prsls

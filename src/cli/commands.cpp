@@ -1,0 +1,109 @@
+#include "cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "output/number_format.hpp"
+#include "output/run_files.hpp"
+#include "results/summary.hpp"
+#include "scenario/input_error.hpp"
+#include "scenario/scenario_loader.hpp"
+
+namespace prsls::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Options shared by the commands that simulate one scenario.
+struct ScenarioOptions {
+  std::string scenarioPath;
+  std::string formulation;
+  std::string pistonStep;
+  std::string outDirectory;
+
+  void addTo(CLI::App& command) {
+    command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
+    command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
+        ->check(CLI::IsMember({"seed", "consistent"}));
+    command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in'");
+    command.add_option("--out", outDirectory, "Output folder (default results/<scenario file stem>/)");
+  }
+
+  Scenario load() const {
+    Scenario scenario = loadScenarioFile(scenarioPath);
+    if (!formulation.empty())
+      scenario.simulation.formulation = formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+    if (!pistonStep.empty()) {
+      const double step = parseLength(pistonStep, "--piston-step");
+      if (step > scenario.retractor.stroke || scenario.retractor.stroke / step > 1e6)
+        throw InputError("", 0, "--piston-step", "expected a length between stroke/1e6 and the stroke");
+      scenario.simulation.pistonStep = step;
+    }
+    return scenario;
+  }
+
+  std::string outputDirectory() const {
+    if (!outDirectory.empty()) return outDirectory;
+    return (fs::path("results") / fs::path(scenarioPath).stem()).string();
+  }
+};
+
+int runOne(const ScenarioOptions& options, const std::string& engine, std::ostream& out) {
+  const Scenario scenario = options.load();
+  (void)engine;
+  const RunResult run = runAnalytic(scenario);
+  const Summary summary = summarize(run);
+  const std::string directory = options.outputDirectory();
+  writeRunFiles(directory, run, summary);
+  out << summaryTable(summary);
+  out << "  wrote " << directory << "/history.csv and summary.json\n";
+  return kSuccess;
+}
+
+}  // namespace
+
+int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"prsls: parachute retraction soft landing simulator", "prsls"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("prsls ") + PRSLS_VERSION);
+
+  ScenarioOptions runOptions;
+  std::string engine = "analytic";
+  CLI::App* run = app.add_subcommand("run", "Simulate one scenario; write history.csv and summary.json");
+  runOptions.addTo(*run);
+  run->add_option("--engine", engine, "analytic")->check(CLI::IsMember({"analytic"}));
+
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();
+    return kSuccess;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return kSuccess;
+  } catch (const CLI::CallForVersion&) {
+    out << "prsls " << PRSLS_VERSION << '\n';
+    return kSuccess;
+  } catch (const CLI::ParseError& error) {
+    err << "prsls: " << error.what() << " (see prsls --help)\n";
+    return kBadInput;
+  }
+
+  try {
+    if (run->parsed()) return runOne(runOptions, engine, out);
+  } catch (const InputError& error) {
+    err << "prsls: " << error.what() << '\n';
+    return kBadInput;
+  } catch (const std::exception& error) {
+    err << "prsls: " << error.what() << '\n';
+    return kRunFailure;
+  }
+  return kSuccess;
+}
+
+}  // namespace prsls::cli

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Numbers in output files: the shortest decimal that reads back to the same double
+/// (std::to_chars), so files are byte-identical for identical results and lose nothing.
+
+#include <stdexcept>
+#include <string>
+
+namespace prsls {
+
+/// Thrown when a value to be written is NaN or infinite: no such value reaches a file.
+class NonFiniteOutput : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Shortest round-trip text of `value`; throws NonFiniteOutput naming `what` if not finite.
+std::string formatRoundTrip(double value, const char* what);
+
+/// `value` with `decimals` digits after the point, for tables people read.
+std::string formatFixed(double value, int decimals);
+
+}  // namespace prsls

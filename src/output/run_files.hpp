@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// The files of one run: history.csv (one row per station or sample) and summary.json, in
+/// inch/pound-force/second units and the seed's sign conventions (see README, "Outputs").
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "results/run_result.hpp"
+#include "results/summary.hpp"
+
+namespace prsls {
+
+/// The history.csv column names, in order.
+const std::vector<std::string>& historyColumns();
+/// One history column of a station in output units, by its index in historyColumns().
+double historyValue(const Station& station, std::size_t column);
+
+/// history.csv text: a header, then one row per station.
+std::string historyCsv(const RunResult& run);
+/// summary.json content, keys in a fixed order.
+nlohmann::ordered_json summaryJson(const Summary& summary);
+/// A short table for people (stdout).
+std::string summaryTable(const Summary& summary);
+/// The stall, if any, in words.
+std::string stallDescription(const Summary& summary);
+
+/// Writes history.csv and summary.json into `directory`, each atomically.
+void writeRunFiles(const std::string& directory, const RunResult& run, const Summary& summary);
+
+}  // namespace prsls

@@ -1,0 +1,39 @@
+#include "physics/gas_law.hpp"
+
+#include <cmath>
+
+namespace prsls {
+
+GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure)
+    : process_(gas.process),
+      exponent_(gas.process == GasProcess::Adiabatic ? gas.specificHeatRatio : 1.0),
+      pistonArea_(M_PI * retractor.pistonRadius * retractor.pistonRadius),
+      tankVolume_(retractor.tankVolume),
+      initialPressure_(retractor.initialGaugePressure + ambientPressure),
+      ambientPressure_(ambientPressure) {}
+
+double GasLaw::absolutePressure(double pistonDisplacement) const {
+  const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
+  return initialPressure_ * (process_ == GasProcess::Adiabatic ? std::pow(volumeRatio, exponent_) : volumeRatio);
+}
+
+double GasLaw::force(double pistonDisplacement) const {
+  return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
+}
+
+double GasLaw::work(double pistonDisplacement) const {
+  const double v = volume(pistonDisplacement);
+  const double gasWork =
+      process_ == GasProcess::Adiabatic
+          ? initialPressure_ * std::pow(tankVolume_, exponent_) *
+                (std::pow(v, 1.0 - exponent_) - std::pow(tankVolume_, 1.0 - exponent_)) / (1.0 - exponent_)
+          : initialPressure_ * tankVolume_ * std::log(v / tankVolume_);
+  return gasWork - ambientPressure_ * pistonArea_ * pistonDisplacement;
+}
+
+double GasLaw::temperatureRatio(double pistonDisplacement) const {
+  if (process_ == GasProcess::Isothermal) return 1.0;
+  return std::pow(tankVolume_ / volume(pistonDisplacement), exponent_ - 1.0);
+}
+
+}  // namespace prsls

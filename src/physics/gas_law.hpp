@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// The retractor's gas spring: an ideal gas expanding from the tank into the cylinder behind
+/// the piston (shared/docs/model.md §4). SI units. `pistonDisplacement` is the piston's travel
+/// from its start, relative to the cylinder; the force pushes the piston in retraction.
+
+#include "scenario/scenario.hpp"
+
+namespace prsls {
+
+class GasLaw {
+public:
+  GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure);
+
+  /// Net force on the piston (gas minus ambient), positive in retraction.
+  double force(double pistonDisplacement) const;
+  /// Work done on the piston by that net force from 0 to `pistonDisplacement` (closed form).
+  double work(double pistonDisplacement) const;
+  /// Absolute gas pressure.
+  double absolutePressure(double pistonDisplacement) const;
+  /// Gas temperature over its temperature at valve opening, T/T0.
+  double temperatureRatio(double pistonDisplacement) const;
+
+  double pistonArea() const { return pistonArea_; }
+  double initialAbsolutePressure() const { return initialPressure_; }
+  double tankVolume() const { return tankVolume_; }
+  double ambientPressure() const { return ambientPressure_; }
+  GasProcess process() const { return process_; }
+  /// The polytropic exponent: k for adiabatic, 1 for isothermal.
+  double exponent() const { return exponent_; }
+
+private:
+  double volume(double pistonDisplacement) const { return tankVolume_ + pistonArea_ * pistonDisplacement; }
+
+  GasProcess process_;
+  double exponent_;
+  double pistonArea_;
+  double tankVolume_;
+  double initialPressure_;
+  double ambientPressure_;
+};
+
+}  // namespace prsls

@@ -1,0 +1,73 @@
+#include "physics/three_mass_system.hpp"
+
+namespace prsls {
+
+ThreeMassSystem::ThreeMassSystem(const Scenario& scenario)
+    : gas_(scenario.retractor, scenario.gas, scenario.environment.ambientPressure),
+      parachute_(scenario.parachute, scenario.environment.airDensity),
+      mechanicalAdvantage_(scenario.retractor.mechanicalAdvantage),
+      gravity_(scenario.environment.gravity),
+      stroke_(scenario.retractor.stroke),
+      pistonMass_(scenario.retractor.pistonWeight / scenario.environment.gravity),
+      pistonWeight_(scenario.retractor.pistonWeight),
+      payloadMass_((scenario.payload.suspendedWeight - scenario.retractor.pistonWeight) / scenario.environment.gravity),
+      payloadWeight_(scenario.payload.suspendedWeight - scenario.retractor.pistonWeight) {}
+
+double ThreeMassSystem::kineticEnergy(const ThreeMassMotion& m) const {
+  const double pistonAbsoluteVelocity = m.payloadVelocity + m.pistonVelocity;
+  return 0.5 * (pistonMass_ * pistonAbsoluteVelocity * pistonAbsoluteVelocity +
+                payloadMass_ * m.payloadVelocity * m.payloadVelocity +
+                parachute_.apparentMass() * m.confluenceVelocity * m.confluenceVelocity);
+}
+
+double ThreeMassSystem::gravityWork(const ThreeMassMotion& m) const {
+  return -payloadWeight_ * m.payloadDisplacement - pistonWeight_ * (m.payloadDisplacement + m.pistonDisplacement);
+}
+
+ThreeMassDynamics::ThreeMassDynamics(const ThreeMassSystem& system, Formulation formulation)
+    : system_(system), formulation_(formulation) {
+  const double n = system.mechanicalAdvantage();
+  const double c1 = system.parachute().dragConstant();
+  const double mc = system.parachute().apparentMass();
+  const double mp = system.payloadMass();
+  const double mpist = system.pistonMass();
+  const double g = system.gravity();
+  if (formulation == Formulation::Seed) {
+    c2_ = n * n * c1 * mp + (n + 1) * c1 * mpist;
+    c3_ = (n + 1) * mc * mpist + mp * mpist + n * n * mc * mp;
+    c4_ = -(n - 1) * g * mpist * mp;
+    c5_ = n * mp + mpist;
+  } else {
+    c2_ = c1 * (n * n * mp + (n + 1) * (n + 1) * mpist);
+    c3_ = (n + 1) * (n + 1) * mc * mpist + mp * mpist + n * n * mc * mp;
+    c4_ = mp * mpist * g;
+    c5_ = n * mp + (n + 1) * mpist;
+  }
+}
+
+double ThreeMassDynamics::confluenceAcceleration(double gasForce, double confluenceVelocity) const {
+  return (c5_ * gasForce - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
+}
+
+double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
+  return system_.parachute().drag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
+}
+
+double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,
+                                              double confluenceAcceleration) const {
+  const double n = system_.mechanicalAdvantage();
+  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - gasForce - system_.payloadWeight()) /
+         system_.payloadMass();
+}
+
+double ThreeMassDynamics::pistonAcceleration(double gasForce, double confluenceVelocity,
+                                             double confluenceAcceleration) const {
+  const double n = system_.mechanicalAdvantage();
+  const double netPistonForce =
+      gasForce - n * lineTension(confluenceVelocity, confluenceAcceleration) - system_.pistonWeight();
+  const double absoluteAcceleration = netPistonForce / system_.pistonMass();
+  if (formulation_ == Formulation::Seed) return absoluteAcceleration;
+  return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);
+}
+
+}  // namespace prsls

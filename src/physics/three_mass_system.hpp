@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// The report's three masses (piston, payload, confluence point) and their equations of
+/// motion, derived once from a scenario; immutable. SI units, the seed's sign conventions
+/// (scenario.hpp): y relative to the cylinder and positive in retraction, yp positive up,
+/// yc positive down, N·y = yc + yp.
+
+#include "physics/gas_law.hpp"
+#include "physics/parachute.hpp"
+#include "scenario/scenario.hpp"
+
+namespace prsls {
+
+/// Positions, velocities and accelerations of the three coordinates at one instant.
+struct ThreeMassMotion {
+  double pistonDisplacement = 0, pistonVelocity = 0, pistonAcceleration = 0;
+  double payloadDisplacement = 0, payloadVelocity = 0, payloadAcceleration = 0;
+  double confluenceDisplacement = 0, confluenceVelocity = 0, confluenceAcceleration = 0;
+};
+
+class ThreeMassSystem {
+public:
+  explicit ThreeMassSystem(const Scenario& scenario);
+
+  const GasLaw& gas() const { return gas_; }
+  const Parachute& parachute() const { return parachute_; }
+  int mechanicalAdvantage() const { return mechanicalAdvantage_; }
+  double gravity() const { return gravity_; }
+  double stroke() const { return stroke_; }
+  /// Piston, cross member and top pulleys.
+  double pistonMass() const { return pistonMass_; }
+  double pistonWeight() const { return pistonWeight_; }
+  /// Everything suspended except the piston: payload, cylinder, tank, lower pulleys.
+  double payloadMass() const { return payloadMass_; }
+  double payloadWeight() const { return payloadWeight_; }
+  double suspendedWeight() const { return pistonWeight_ + payloadWeight_; }
+  /// Steady descent speed of the whole system before valve opening.
+  double terminalVelocity() const { return parachute_.terminalVelocity(suspendedWeight()); }
+
+  /// Kinetic energy with the piston's absolute velocity ẏp + ẏ and the canopy's apparent mass.
+  double kineticEnergy(const ThreeMassMotion& motion) const;
+  /// Work of gravity since valve opening on payload and piston (the canopy is air).
+  double gravityWork(const ThreeMassMotion& motion) const;
+
+private:
+  GasLaw gas_;
+  Parachute parachute_;
+  int mechanicalAdvantage_;
+  double gravity_;
+  double stroke_;
+  double pistonMass_, pistonWeight_;
+  double payloadMass_, payloadWeight_;
+};
+
+/// The accelerations of the three masses for a gas force and a canopy velocity, by the
+/// closed forms of the report (eqs. 19, 14a, 14b) or of the consistent formulation
+/// (model.md §7.1). Drag keeps its sign: C1·ẏc·|ẏc|.
+class ThreeMassDynamics {
+public:
+  ThreeMassDynamics(const ThreeMassSystem& system, Formulation formulation);
+
+  /// ÿc (positive down) from eq. (19) or its consistent counterpart.
+  double confluenceAcceleration(double gasForce, double confluenceVelocity) const;
+  /// Line tension at the confluence point, Tc = C1·ẏc·|ẏc| + Mc·ÿc.
+  double lineTension(double confluenceVelocity, double confluenceAcceleration) const;
+  /// ÿp (positive up), eq. (14b), the same in both formulations.
+  double payloadAcceleration(double gasForce, double confluenceVelocity, double confluenceAcceleration) const;
+  /// ÿ relative to the cylinder: eq. (14a), or (F − N·Tc − Wpist)/Mpist − ÿp when consistent.
+  double pistonAcceleration(double gasForce, double confluenceVelocity, double confluenceAcceleration) const;
+
+  Formulation formulation() const { return formulation_; }
+  const ThreeMassSystem& system() const { return system_; }
+
+private:
+  const ThreeMassSystem& system_;
+  Formulation formulation_;
+  // Coefficients of ÿc = (c5·F − c2·ẏc|ẏc| + c4)/c3 (the seed's C4 enters with its sign flipped).
+  double c2_, c3_, c4_, c5_;
+};
+
+}  // namespace prsls

@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// What an engine produces: a time history of stations and how the run ended. Engine-neutral,
+/// SI units, the seed's sign conventions (scenario.hpp).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "physics/three_mass_system.hpp"
+#include "scenario/scenario.hpp"
+
+namespace prsls {
+
+/// One output row: the state at an instant (a piston station for the analytic engine, a
+/// sample for the multibody engine).
+struct Station {
+  int step = 0;
+  double time = 0;
+  double timeStep = 0;  ///< time since the previous row (0 on the first)
+  double gasForce = 0;  ///< net gas force on the piston (the listing's "piston force")
+  ThreeMassMotion motion;
+  double pistonWork = 0;  ///< work of the net gas force (closed form)
+  double lineTension = 0;
+  double parachuteForce = 0;  ///< drag, positive upward on a descending canopy
+  double retraction = 0, retractionRate = 0, retractionAcceleration = 0;  ///< L = yc + yp and derivatives
+  double gasPressure = 0;          ///< absolute
+  double gasTemperatureRatio = 1;  ///< T/T0
+  // Energy ledger since valve opening: kinetic-energy change = gas + gravity + drag work + residual.
+  double kineticEnergy = 0;
+  double gasWork = 0;
+  double gravityWork = 0;
+  double dragWork = 0;
+  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag work)
+};
+
+enum class EndReason { FullStroke, MaxTime, Stalled };
+const char* toString(EndReason reason);
+
+struct RunResult {
+  std::string scenarioName;
+  std::string engine;  ///< "analytic" or "simbody"
+  Formulation formulation = Formulation::Seed;
+  GasProcess gasProcess = GasProcess::Adiabatic;
+  double terminalVelocity = 0;
+  std::vector<Station> history;
+  EndReason endReason = EndReason::FullStroke;
+  /// Set when the piston could not reach its next station (analytic engine) or stopped short
+  /// of the stroke: where and when it stalled, and the station it was aiming for.
+  struct Stall {
+    double time = 0;
+    double pistonDisplacement = 0;
+    double targetDisplacement = 0;
+    int iterations = 0;  ///< time-step trials spent before giving up
+  };
+  std::optional<Stall> stall;
+};
+
+/// Fills the ledger columns of `station` from its motion: kinetic energy and gravity work
+/// from the system, the residual from those and the gas and drag work already set.
+void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
+
+}  // namespace prsls

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// The headline numbers of a run, computed the same way for every engine from its history.
+/// SI units; speeds and drops are positive magnitudes.
+
+#include <optional>
+#include <string>
+
+#include "results/run_result.hpp"
+
+namespace prsls {
+
+struct Summary {
+  std::string scenario, engine, formulation, gasProcess;
+  double terminalVelocity = 0;
+  double initialLineTension = 0, peakLineTension = 0, finalLineTension = 0;
+  double minPayloadSpeed = 0, timeOfMinPayloadSpeed = 0, payloadDropAtMinSpeed = 0;
+  std::optional<double> strokeTime;  ///< set when the piston reached full stroke
+  bool fullStroke = false;
+  EndReason endReason = EndReason::FullStroke;
+  std::optional<RunResult::Stall> stall;
+  double payloadSpeedAtEnd = 0;
+  double endTime = 0;
+  double finalPistonDisplacement = 0;
+  bool payloadThrownUpward = false;  ///< the payload moved upward at some point
+  double maxEnergyResidual = 0;      ///< largest |residual| over the run
+  double finalGasWork = 0;
+  int steps = 0;
+};
+
+Summary summarize(const RunResult& run);
+
+}  // namespace prsls

@@ -1,0 +1,27 @@
+#include "scenario/scenario.hpp"
+
+#include "scenario/units.hpp"
+
+namespace prsls {
+
+const char* toString(GasProcess process) {
+  return process == GasProcess::Adiabatic ? "adiabatic" : "isothermal";
+}
+
+const char* toString(Formulation formulation) {
+  return formulation == Formulation::Seed ? "seed" : "consistent";
+}
+
+Scenario::Environment reportEnvironment() {
+  using units::Dimension;
+  Scenario::Environment environment;
+  environment.ambientPressure = units::toSI(14.7, "psi", Dimension::Pressure);
+  // The listing takes 0.07648 as the specific weight of air and divides by its g, 32.174
+  // ft/s², to get slug/ft³; that differs from 0.07648 lbm/ft³ by 1.5e-6 (the standard g is
+  // 32.17405 ft/s²). The default keeps the listing's value so that defaults reproduce it.
+  environment.airDensity = units::toSI(0.07648 / 32.174, "slug/ft^3", Dimension::Density);
+  environment.gravity = units::toSI(32.174, "ft/s^2", Dimension::Acceleration);
+  return environment;
+}
+
+}  // namespace prsls

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// A validated scenario: the retractor, payload, parachute, gas and environment of one drop,
+/// and how to simulate it. SI units throughout (m, kg, s, N, Pa); see units.hpp.
+///
+/// Sign conventions (the seed's, used by every engine and every output):
+///   pistonDisplacement  y   relative to the cylinder, positive in retraction (upward);
+///   payloadDisplacement yp  absolute, positive **up**;
+///   confluenceDisplacement yc absolute, positive **down**;
+///   retraction L = N·y = yc + yp (line shortening). All displacements are zero at valve opening.
+
+#include <optional>
+#include <string>
+
+namespace prsls {
+
+enum class GasProcess { Adiabatic, Isothermal };
+/// Seed: the report's equations (7a) with the piston's relative acceleration as if absolute.
+/// Consistent: the piston's absolute acceleration ÿp + ÿ (shared/docs/model.md §7.1).
+enum class Formulation { Seed, Consistent };
+
+const char* toString(GasProcess process);
+const char* toString(Formulation formulation);
+
+struct Scenario {
+  std::string name;
+  std::string sourceFile;  ///< where it was read from, "" if built in code
+  std::string modelFile;   ///< URDF model of the multibody engine, resolved path
+
+  struct Retractor {
+    double initialGaugePressure = 0;  ///< tank pressure above ambient at valve opening
+    double tankVolume = 0;
+    double pistonRadius = 0;
+    double stroke = 0;
+    int mechanicalAdvantage = 0;  ///< N: line shortening per unit piston travel, even
+    double pistonWeight = 0;      ///< piston, cross member and top pulleys
+  } retractor;
+
+  struct Payload {
+    double suspendedWeight = 0;  ///< payload and retractor, piston included
+  } payload;
+
+  struct Parachute {
+    double diameter = 0;  ///< nominal
+    double dragCoefficient = 0;
+  } parachute;
+
+  struct Gas {
+    GasProcess process = GasProcess::Adiabatic;
+    double specificHeatRatio = 1.4;  ///< k = cp/cv, used by the adiabatic process only
+  } gas;
+
+  struct Environment {
+    double ambientPressure = 0;  ///< absolute
+    double airDensity = 0;
+    double gravity = 0;
+  } environment;
+
+  struct Simulation {
+    double pistonStep = 0;  ///< Δy between stations of the analytic scheme
+    double maxTime = 0;     ///< from valve opening
+    Formulation formulation = Formulation::Seed;
+  } simulation;
+};
+
+/// The report's environment (shared/docs/model.md §2): 14.7 psi, 0.07648 lbf/ft³ of air
+/// divided by 32.174 ft/s² (the listing's density, slug/ft³), 32.174 ft/s².
+Scenario::Environment reportEnvironment();
+
+}  // namespace prsls

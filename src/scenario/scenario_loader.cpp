@@ -1,0 +1,331 @@
+#include "scenario/scenario_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "scenario/input_error.hpp"
+#include "scenario/units.hpp"
+
+#ifndef PRSLS_MODELS_DIR
+#define PRSLS_MODELS_DIR "models"
+#endif
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+using units::Dimension;
+
+/// Limits on the number of analytic stations: the run's cost and memory are proportional.
+constexpr double kMaxStations = 1.0e6;
+
+int lineOf(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? 0 : mark.line + 1;
+}
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    default: return "an undefined value";
+  }
+}
+
+std::string joinKeys(const std::vector<std::string>& keys) {
+  std::string joined;
+  for (const auto& key : keys) joined += (joined.empty() ? "" : ", ") + key;
+  return joined;
+}
+
+/// One YAML mapping of the scenario: checks its keys on construction, hands out values.
+class Mapping {
+public:
+  Mapping(const YAML::Node& node, std::string path, std::string file,
+          std::vector<std::string> allowed)
+      : node_(node), path_(std::move(path)), file_(std::move(file)) {
+    if (!node_.IsMap())
+      throw InputError(file_, lineOf(node_), path_.empty() ? "" : path_,
+                       "expected a mapping of keys (" + joinKeys(allowed) + "), got " +
+                           describe(node_));
+    std::set<std::string> seen;
+    for (const auto& entry : node_) {
+      const YAML::Node& keyNode = entry.first;
+      const std::string key = keyNode.IsScalar() ? keyNode.Scalar() : describe(keyNode);
+      if (!seen.insert(key).second)
+        throw InputError(file_, lineOf(keyNode), dotted(key), "duplicate key");
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        throw InputError(file_, lineOf(keyNode), dotted(key),
+                         "unknown key; expected one of: " + joinKeys(allowed));
+    }
+  }
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+  YAML::Node required(const std::string& key) const {
+    YAML::Node value = node_[key];
+    if (!value)
+      throw InputError(file_, lineOf(node_), dotted(key), "missing required key");
+    return value;
+  }
+
+  std::string dotted(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& file() const { return file_; }
+
+  /// A sub-mapping; an absent optional one reads as an empty mapping.
+  Mapping child(const std::string& key, std::vector<std::string> allowed, bool isRequired = true) const {
+    if (!isRequired && !has(key)) return Mapping(YAML::Node(YAML::NodeType::Map), dotted(key), file_, allowed);
+    return Mapping(required(key), dotted(key), file_, std::move(allowed));
+  }
+
+private:
+  YAML::Node node_;
+  std::string path_;
+  std::string file_;
+};
+
+/// How one quantity is read: its dimension, its default unit and its allowed range
+/// (lower bound exclusive, upper inclusive, both in the default unit).
+struct QuantitySpec {
+  Dimension dimension;
+  const char* defaultUnit;
+  double lowerExclusive;
+  double upperInclusive;
+};
+
+struct NumberAndUnit {
+  double number;
+  std::string unit;
+};
+
+/// Splits "<number> <unit>" (unit optional); nullopt if the text does not start with a
+/// decimal number.
+std::optional<NumberAndUnit> splitQuantity(const std::string& text) {
+  static const std::regex pattern(
+      R"(^\s*([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\s*(.*?)\s*$)");
+  std::smatch match;
+  if (!std::regex_match(text, match, pattern)) return std::nullopt;
+  return NumberAndUnit{std::strtod(match[1].str().c_str(), nullptr), match[2].str()};
+}
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+/// Converts text to SI for `spec`; `where` locates errors.
+double quantityFromText(const std::string& text, const QuantitySpec& spec, const std::string& file,
+                        int line, const std::string& key) {
+  const std::string expected = std::string("a ") + units::dimensionName(spec.dimension) +
+                               " such as '1 " + spec.defaultUnit + "' (a bare number is in " +
+                               spec.defaultUnit + ")";
+  const auto parts = splitQuantity(text);
+  if (!parts) throw InputError(file, line, key, "expected " + expected + ", got '" + text + "'");
+  const std::string unit = parts->unit.empty() ? std::string(spec.defaultUnit) : parts->unit;
+  double perUnit = 0;
+  try {
+    perUnit = units::siPerUnit(unit, spec.dimension);
+  } catch (const units::UnitError& error) {
+    throw InputError(file, line, key, std::string(error.what()) + "; expected " + expected);
+  }
+  const double si = parts->number * perUnit;
+  const double inDefault = si / units::siPerUnit(spec.defaultUnit, spec.dimension);
+  if (!std::isfinite(si) || !(inDefault > spec.lowerExclusive) || !(inDefault <= spec.upperInclusive))
+    throw InputError(file, line, key,
+                     "expected a value above " + formatNumber(spec.lowerExclusive) + " and at most " +
+                         formatNumber(spec.upperInclusive) + " " + spec.defaultUnit + ", got '" +
+                         text + "'");
+  return si;
+}
+
+double readQuantity(const Mapping& mapping, const std::string& key, const QuantitySpec& spec) {
+  const YAML::Node node = mapping.required(key);
+  if (!node.IsScalar())
+    throw InputError(mapping.file(), lineOf(node), mapping.dotted(key),
+                     std::string("expected a ") + units::dimensionName(spec.dimension) + " such as '1 " +
+                         spec.defaultUnit + "', got " + describe(node));
+  return quantityFromText(node.Scalar(), spec, mapping.file(), lineOf(node), mapping.dotted(key));
+}
+
+double readOptionalQuantity(const Mapping& mapping, const std::string& key, const QuantitySpec& spec,
+                            double fallback) {
+  return mapping.has(key) ? readQuantity(mapping, key, spec) : fallback;
+}
+
+/// A plain number (no unit) in (lower, upper].
+double readNumber(const Mapping& mapping, const std::string& key, double lowerExclusive,
+                  double upperInclusive) {
+  const YAML::Node node = mapping.required(key);
+  const std::string where = mapping.dotted(key);
+  const std::string range =
+      "a number above " + formatNumber(lowerExclusive) + " and at most " + formatNumber(upperInclusive);
+  if (!node.IsScalar())
+    throw InputError(mapping.file(), lineOf(node), where, "expected " + range + ", got " + describe(node));
+  const auto parts = splitQuantity(node.Scalar());
+  if (!parts || !parts->unit.empty())
+    throw InputError(mapping.file(), lineOf(node), where,
+                     "expected " + range + " (no unit), got '" + node.Scalar() + "'");
+  if (!std::isfinite(parts->number) || !(parts->number > lowerExclusive) ||
+      !(parts->number <= upperInclusive))
+    throw InputError(mapping.file(), lineOf(node), where, "expected " + range + ", got '" + node.Scalar() + "'");
+  return parts->number;
+}
+
+std::string readString(const Mapping& mapping, const std::string& key) {
+  const YAML::Node node = mapping.required(key);
+  if (!node.IsScalar() || node.Scalar().empty())
+    throw InputError(mapping.file(), lineOf(node), mapping.dotted(key),
+                     "expected a non-empty string, got " + describe(node));
+  return node.Scalar();
+}
+
+template <typename Enum>
+Enum readChoice(const Mapping& mapping, const std::string& key,
+                const std::vector<std::pair<std::string, Enum>>& choices) {
+  const std::string text = readString(mapping, key);
+  std::vector<std::string> names;
+  for (const auto& [name, value] : choices) {
+    if (name == text) return value;
+    names.push_back(name);
+  }
+  throw InputError(mapping.file(), lineOf(mapping.required(key)), mapping.dotted(key),
+                   "expected one of " + joinKeys(names) + ", got '" + text + "'");
+}
+
+std::string resolveModelPath(const std::string& requested, const std::string& baseDirectory) {
+  const fs::path path(requested);
+  if (path.is_absolute()) return path.string();
+  for (const fs::path& base : {fs::path(baseDirectory), fs::current_path(),
+                               fs::path(builtInModelDirectory()).parent_path()}) {
+    const fs::path candidate = base / path;
+    if (fs::exists(candidate)) return candidate.lexically_normal().string();
+  }
+  return (fs::path(baseDirectory) / path).lexically_normal().string();
+}
+
+// Ranges are sanity bounds, wide enough for any airdrop system; a value beyond one is a typo.
+const QuantitySpec kPressure{Dimension::Pressure, "psi", 0.0, 1.0e4};
+const QuantitySpec kTankVolume{Dimension::Volume, "in^3", 0.0, 1.0e7};
+const QuantitySpec kPistonRadius{Dimension::Length, "in", 0.0, 120.0};
+const QuantitySpec kStroke{Dimension::Length, "in", 0.0, 1.0e4};
+const QuantitySpec kWeight{Dimension::Force, "lbf", 0.0, 1.0e7};
+const QuantitySpec kDiameter{Dimension::Length, "ft", 0.0, 1000.0};
+const QuantitySpec kAmbientPressure{Dimension::Pressure, "psi", 0.0, 1.0e3};
+const QuantitySpec kAirDensity{Dimension::Density, "lb/ft^3", 0.0, 10.0};
+const QuantitySpec kGravity{Dimension::Acceleration, "ft/s^2", 0.0, 1.0e3};
+const QuantitySpec kPistonStep{Dimension::Length, "in", 0.0, 1.0e4};
+const QuantitySpec kMaxTime{Dimension::Time, "s", 0.0, 3600.0};
+
+}  // namespace
+
+std::string builtInModelDirectory() { return PRSLS_MODELS_DIR; }
+
+Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const std::string& baseDirectory) {
+  if (!root || root.IsNull())
+    throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
+  const Mapping top(root, "", file,
+                    {"name", "model", "retractor", "payload", "parachute", "gas", "environment", "simulation"});
+  Scenario scenario;
+  scenario.sourceFile = file;
+  scenario.name = readString(top, "name");
+  scenario.modelFile = resolveModelPath(
+      top.has("model") ? readString(top, "model") : builtInModelDirectory() + "/prsls.urdf", baseDirectory);
+
+  const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
+                                                    "stroke", "mechanical_advantage", "piston_weight"});
+  auto& r = scenario.retractor;
+  r.initialGaugePressure = readQuantity(retractor, "initial_pressure", kPressure);
+  r.tankVolume = readQuantity(retractor, "tank_volume", kTankVolume);
+  r.pistonRadius = readQuantity(retractor, "piston_radius", kPistonRadius);
+  r.stroke = readQuantity(retractor, "stroke", kStroke);
+  const double advantage = readNumber(retractor, "mechanical_advantage", 0.0, 1000.0);
+  if (advantage != std::floor(advantage) || static_cast<long>(advantage) % 2 != 0)
+    throw InputError(file, lineOf(retractor.required("mechanical_advantage")),
+                     "retractor.mechanical_advantage",
+                     "expected an even integer (two symmetric pulley banks), got '" +
+                         retractor.required("mechanical_advantage").Scalar() + "'");
+  r.mechanicalAdvantage = static_cast<int>(advantage);
+  r.pistonWeight = readQuantity(retractor, "piston_weight", kWeight);
+
+  const Mapping payload = top.child("payload", {"weight"});
+  scenario.payload.suspendedWeight = readQuantity(payload, "weight", kWeight);
+  if (!(r.pistonWeight < scenario.payload.suspendedWeight))
+    throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
+                     "expected less than payload.weight (the suspended weight includes the piston)");
+
+  const Mapping parachute = top.child("parachute", {"diameter", "drag_coefficient"});
+  scenario.parachute.diameter = readQuantity(parachute, "diameter", kDiameter);
+  scenario.parachute.dragCoefficient = readNumber(parachute, "drag_coefficient", 0.0, 5.0);
+
+  const Mapping gas = top.child("gas", {"process", "specific_heat_ratio"});
+  scenario.gas.process = readChoice<GasProcess>(
+      gas, "process", {{"adiabatic", GasProcess::Adiabatic}, {"isothermal", GasProcess::Isothermal}});
+  if (scenario.gas.process == GasProcess::Adiabatic || gas.has("specific_heat_ratio"))
+    scenario.gas.specificHeatRatio = readNumber(gas, "specific_heat_ratio", 1.0, 3.0);
+
+  const Mapping environment =
+      top.child("environment", {"ambient_pressure", "air_density", "gravity"}, /*isRequired=*/false);
+  scenario.environment = reportEnvironment();
+  auto& e = scenario.environment;
+  e.ambientPressure = readOptionalQuantity(environment, "ambient_pressure", kAmbientPressure, e.ambientPressure);
+  e.airDensity = readOptionalQuantity(environment, "air_density", kAirDensity, e.airDensity);
+  e.gravity = readOptionalQuantity(environment, "gravity", kGravity, e.gravity);
+
+  const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation"});
+  scenario.simulation.pistonStep = readQuantity(simulation, "piston_step", kPistonStep);
+  scenario.simulation.maxTime = readQuantity(simulation, "max_time", kMaxTime);
+  if (simulation.has("formulation"))
+    scenario.simulation.formulation = readChoice<Formulation>(
+        simulation, "formulation", {{"seed", Formulation::Seed}, {"consistent", Formulation::Consistent}});
+  if (!(scenario.simulation.pistonStep <= r.stroke))
+    throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
+                     "expected at most retractor.stroke");
+  if (r.stroke / scenario.simulation.pistonStep > kMaxStations)
+    throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
+                     "expected at least stroke / 1e6 (at most a million stations)");
+  return scenario;
+}
+
+Scenario loadScenarioText(const std::string& text, const std::string& displayName,
+                          const std::string& baseDirectory) {
+  if (text.find('\0') != std::string::npos)
+    throw InputError(displayName, 0, "", "not a text file; expected a YAML scenario");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw InputError(displayName, error.mark.is_null() ? 0 : error.mark.line + 1, "",
+                     "not valid YAML: " + error.msg);
+  }
+  return scenarioFromYaml(root, displayName, baseDirectory);
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  std::error_code ignored;
+  if (!fs::is_regular_file(path, ignored))
+    throw InputError(path, 0, "", "no such scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const fs::path parent = fs::path(path).parent_path();
+  return loadScenarioText(text.str(), path, parent.empty() ? "." : parent.string());
+}
+
+double parseLength(const std::string& text, const std::string& key) {
+  return quantityFromText(text, kPistonStep, "", 0, key);
+}
+
+}  // namespace prsls

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// Reading scenario files (YAML). Every value is a number in the key's default unit or a
+/// string "<number> <unit>"; unknown, duplicate and missing keys, wrong units and values out
+/// of range are InputErrors naming the file, the line and the key.
+
+#include <string>
+
+#include "scenario/scenario.hpp"
+
+namespace YAML {
+class Node;
+}
+
+namespace prsls {
+
+/// Reads and validates a scenario file. Throws InputError.
+Scenario loadScenarioFile(const std::string& path);
+
+/// Reads and validates scenario text; `displayName` names it in errors, and relative model
+/// paths are resolved against `baseDirectory`. Throws InputError.
+Scenario loadScenarioText(const std::string& text, const std::string& displayName,
+                          const std::string& baseDirectory = ".");
+
+/// Validates an already parsed YAML document (sweeps edit the tree before this). Throws InputError.
+Scenario scenarioFromYaml(const YAML::Node& root, const std::string& displayName,
+                          const std::string& baseDirectory);
+
+/// Parses "<number> <unit>" (or a bare number, in `defaultUnit`) as a quantity and converts it
+/// to SI; for command-line values such as `--piston-step "0.01 in"`. Throws InputError naming
+/// `key` (the option) on a bad number or unit.
+double parseLength(const std::string& text, const std::string& key);
+
+/// The directory of built-in models (`models/` of the source tree).
+std::string builtInModelDirectory();
+
+}  // namespace prsls
