@@ -1,1 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(prsls_tests
+  test_units.cpp
+  test_scenario_loader.cpp
+  test_gas_law.cpp
+  test_three_mass_dynamics.cpp
+  test_analytic_engine.cpp
+  test_cli.cpp
+)
+target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
+target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen)
+gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60)

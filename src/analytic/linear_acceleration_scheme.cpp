@@ -74,10 +74,58 @@ std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::solveCa
   return trial;
 }
 
+SchemeSettings SchemeSettings::forScenario(const Scenario& scenario, const ThreeMassSystem& system) {
+  SchemeSettings settings;
+  if (scenario.simulation.scheme == Scheme::Listing) return settings;
+  const double stroke = scenario.retractor.stroke;
+  settings.displacementTolerance = 1e-10 * stroke;
+  settings.bracketTimeStep = true;
+  // Nominal time per station: the stroke's duration under the opening acceleration over the
+  // number of stations. Starting from rest, the first stations would otherwise take time steps
+  // that scale with the square root of the piston step, and cost the scheme its second order.
+  const ThreeMassDynamics dynamics(system, scenario.simulation.formulation);
+  const double force = system.gas().force(0);
+  const double opening =
+      dynamics.pistonAcceleration(force, system.terminalVelocity(),
+                                  dynamics.confluenceAcceleration(force, system.terminalVelocity()));
+  const double duration = opening > 0 ? std::sqrt(2 * stroke / opening) : scenario.simulation.maxTime;
+  settings.maxTimeStep = 2 * duration * scenario.simulation.pistonStep / stroke;
+  return settings;
+}
+
 std::optional<Station> LinearAccelerationScheme::advance(const Station& previous, double target, double increment,
                                                          int* trials) const {
+  int spent = 0;
+  auto station = advanceSplitting(previous, target, increment, 0, &spent);
+  if (trials) *trials = spent;
+  if (!station) return std::nullopt;
+  station->step = previous.step + 1;
+  station->timeStep = station->time - previous.time;
+  return station;
+}
+
+std::optional<Station> LinearAccelerationScheme::advanceSplitting(const Station& previous, double target,
+                                                                  double increment, int depth, int* trials) const {
+  auto station = advanceOnce(previous, target, increment, trials);
+  if (!station || settings_.maxTimeStep <= 0 || station->timeStep <= settings_.maxTimeStep ||
+      depth >= settings_.maxSplitDepth)
+    return station;
+  const double middle = target - increment / 2;
+  auto half = advanceSplitting(previous, middle, increment / 2, depth + 1, trials);
+  if (!half) return std::nullopt;
+  return advanceSplitting(*half, target, increment / 2, depth + 1, trials);
+}
+
+std::optional<Station> LinearAccelerationScheme::advanceOnce(const Station& previous, double target,
+                                                             double increment, int* trials) const {
   const double gasForce = system_.gas().force(target);
   double dt = settings_.initialTimeStep;
+  // Once a step overshoots, [short, long] brackets the answer (a zero step misses by about
+  // −increment). The listing has no bracket; the refined scheme closes it by regula falsi,
+  // because the listing's update converges only slowly when the piston starts from rest.
+  double shortStep = 0, shortMiss = -increment;
+  double longStep = 0, longMiss = 0;
+  int sameEndInARow = 0;
   int trial = 0;
   for (; trial < settings_.maxTimeStepTrials && dt >= settings_.minTimeStep && std::isfinite(dt); ++trial) {
     const auto solved = solveCanopy(previous, gasForce, dt);
@@ -86,17 +134,35 @@ std::optional<Station> LinearAccelerationScheme::advance(const Station& previous
       continue;
     }
     const double miss = solved->pistonDisplacement - target;
-    if (miss >= increment) {
-      dt /= 2.0;
-    } else if (std::abs(miss) > settings_.displacementTolerance) {
-      // Rescale the step by the miss: a Newton step for 1/Δt when the piston moves steadily.
-      dt -= dt * miss / increment;
-    } else {
-      if (trials) *trials = trial + 1;
+    if (std::abs(miss) <= settings_.displacementTolerance && miss < increment) {
+      *trials += trial + 1;
       return completeStation(previous, target, gasForce, dt, *solved);
     }
+    if (!settings_.bracketTimeStep) {
+      // The listing: halve on a large overshoot, else rescale the step by the miss (a Newton
+      // step for 1/Δt when the piston moves steadily).
+      dt = miss >= increment ? dt / 2.0 : dt - dt * miss / increment;
+      continue;
+    }
+    if (miss > 0) {
+      sameEndInARow = longStep > 0 && longMiss > 0 ? sameEndInARow + 1 : 0;
+      longStep = dt;
+      longMiss = miss;
+      if (sameEndInARow > 0) shortMiss /= 2;  // Illinois: keep regula falsi from stalling on one end
+    } else {
+      sameEndInARow = 0;
+      shortStep = dt;
+      shortMiss = miss;
+      if (longStep > 0) longMiss /= 2;
+    }
+    if (longStep > 0) {
+      dt = shortStep - shortMiss * (longStep - shortStep) / (longMiss - shortMiss);
+      if (!(dt > shortStep && dt < longStep)) dt = (shortStep + longStep) / 2;
+    } else {
+      dt -= dt * miss / increment;
+    }
   }
-  if (trials) *trials = trial;
+  *trials += trial;
   return std::nullopt;
 }
 
@@ -137,6 +203,10 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
                dt / 2.0 * (parachute.dragPower(p.confluenceVelocity) + parachute.dragPower(m.confluenceVelocity));
   closeEnergyLedger(system_, initialKineticEnergy_, s);
   return s;
+}
+
+RunResult runAnalytic(const Scenario& scenario) {
+  return runAnalytic(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)));
 }
 
 RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {

@@ -19,6 +19,16 @@ struct SchemeSettings {
   int maxTimeStepTrials = 1000;             ///< per station; beyond it the piston has stalled
   int maxFixedPointIterations = 1000;       ///< per trial; beyond it the trial step is halved
   double minTimeStep = 1e-12;               ///< s; a smaller trial means the station is out of reach
+  /// s; a station whose time step exceeds this is split into two half-stations (not written
+  /// out), recursively. Zero (the listing) never splits.
+  double maxTimeStep = 0;
+  int maxSplitDepth = 24;
+  /// Find each station's time step by regula falsi once bracketed (refined), not by the
+  /// listing's rescaling alone.
+  bool bracketTimeStep = false;
+
+  /// The settings of a scenario's `simulation.scheme` for `system`.
+  static SchemeSettings forScenario(const Scenario& scenario, const ThreeMassSystem& system);
 };
 
 class LinearAccelerationScheme {
@@ -35,6 +45,9 @@ public:
 
 private:
   struct Trial;
+  std::optional<Station> advanceSplitting(const Station& previous, double target, double increment, int depth,
+                                          int* trials) const;
+  std::optional<Station> advanceOnce(const Station& previous, double target, double increment, int* trials) const;
   std::optional<Trial> solveCanopy(const Station& previous, double gasForce, double timeStep) const;
   Station completeStation(const Station& previous, double target, double gasForce, double timeStep,
                           const Trial& trial) const;
@@ -47,6 +60,8 @@ private:
 
 /// Runs the analytic engine on a scenario with its own formulation and piston step:
 /// stations from valve opening to full stroke, max_time or a stall.
-RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings = {});
+/// `settings` default to SchemeSettings::forScenario.
+RunResult runAnalytic(const Scenario& scenario);
+RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings);
 
 }  // namespace prsls

@@ -23,12 +23,15 @@ struct ScenarioOptions {
   std::string scenarioPath;
   std::string formulation;
   std::string pistonStep;
+  std::string scheme;
   std::string outDirectory;
 
   void addTo(CLI::App& command) {
     command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
     command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
         ->check(CLI::IsMember({"seed", "consistent"}));
+    command.add_option("--scheme", scheme, "Override simulation.scheme: listing or refined")
+        ->check(CLI::IsMember({"listing", "refined"}));
     command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in'");
     command.add_option("--out", outDirectory, "Output folder (default results/<scenario file stem>/)");
   }
@@ -37,6 +40,7 @@ struct ScenarioOptions {
     Scenario scenario = loadScenarioFile(scenarioPath);
     if (!formulation.empty())
       scenario.simulation.formulation = formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+    if (!scheme.empty()) scenario.simulation.scheme = scheme == "listing" ? Scheme::Listing : Scheme::Refined;
     if (!pistonStep.empty()) {
       const double step = parseLength(pistonStep, "--piston-step");
       if (step > scenario.retractor.stroke || scenario.retractor.stroke / step > 1e6)

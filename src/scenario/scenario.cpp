@@ -12,6 +12,8 @@ const char* toString(Formulation formulation) {
   return formulation == Formulation::Seed ? "seed" : "consistent";
 }
 
+const char* toString(Scheme scheme) { return scheme == Scheme::Listing ? "listing" : "refined"; }
+
 Scenario::Environment reportEnvironment() {
   using units::Dimension;
   Scenario::Environment environment;

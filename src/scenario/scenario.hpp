@@ -18,9 +18,15 @@ enum class GasProcess { Adiabatic, Isothermal };
 /// Seed: the report's equations (7a) with the piston's relative acceleration as if absolute.
 /// Consistent: the piston's absolute acceleration ÿp + ÿ (shared/docs/model.md §7.1).
 enum class Formulation { Seed, Consistent };
+/// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
+/// about 1.5 in the piston step, because the first station starts from rest). Refined: the
+/// same method with sub-stations wherever a station's time step would exceed the run's
+/// nominal one and tolerances relative to the stroke, second order.
+enum class Scheme { Listing, Refined };
 
 const char* toString(GasProcess process);
 const char* toString(Formulation formulation);
+const char* toString(Scheme scheme);
 
 struct Scenario {
   std::string name;
@@ -60,6 +66,7 @@ struct Scenario {
     double pistonStep = 0;  ///< Δy between stations of the analytic scheme
     double maxTime = 0;     ///< from valve opening
     Formulation formulation = Formulation::Seed;
+    Scheme scheme = Scheme::Listing;
   } simulation;
 };
 

@@ -283,12 +283,15 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   e.airDensity = readOptionalQuantity(environment, "air_density", kAirDensity, e.airDensity);
   e.gravity = readOptionalQuantity(environment, "gravity", kGravity, e.gravity);
 
-  const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation"});
+  const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme"});
   scenario.simulation.pistonStep = readQuantity(simulation, "piston_step", kPistonStep);
   scenario.simulation.maxTime = readQuantity(simulation, "max_time", kMaxTime);
   if (simulation.has("formulation"))
     scenario.simulation.formulation = readChoice<Formulation>(
         simulation, "formulation", {{"seed", Formulation::Seed}, {"consistent", Formulation::Consistent}});
+  if (simulation.has("scheme"))
+    scenario.simulation.scheme =
+        readChoice<Scheme>(simulation, "scheme", {{"listing", Scheme::Listing}, {"refined", Scheme::Refined}});
   if (!(scenario.simulation.pistonStep <= r.stroke))
     throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
                      "expected at most retractor.stroke");

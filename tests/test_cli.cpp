@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+Outcome prsls(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = cli::runCommandLine(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("prsls-cli-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string writeScenario(const std::string& text) {
+    fs::create_directories(dir_);
+    const fs::path path = dir_ / "scenario.yaml";
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  fs::path dir_;
+  const std::string tustin_ = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+};
+
+TEST_F(Cli, RunWritesHistoryAndSummaryAndPrintsTheReportNumbers) {
+  const Outcome o = prsls({"run", tustin_, "--out", (dir_ / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("256.1 in/s"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("107.9 lbf"), std::string::npos);
+  EXPECT_NE(o.out.find("81.3 in/s"), std::string::npos);
+  EXPECT_NE(o.out.find("54.7 lbf"), std::string::npos);
+  EXPECT_NE(o.out.find("1.468 s"), std::string::npos);
+  const auto summary = nlohmann::json::parse(slurp(dir_ / "out/summary.json"));
+  EXPECT_EQ(summary["end_reason"], "full_stroke");
+  EXPECT_EQ(summary["full_stroke"], true);
+  EXPECT_EQ(summary["steps"], 240);
+  const std::string history = slurp(dir_ / "out/history.csv");
+  EXPECT_EQ(history.rfind("step,time_s,dt_s,piston_force_lbf,piston_disp_in,confluence_disp_in,", 0), 0u);
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 242);
+  for (const auto& entry : fs::directory_iterator(dir_ / "out"))  // no temporaries left behind
+    EXPECT_NE(entry.path().filename().string().front(), '.') << entry.path();
+}
+
+TEST_F(Cli, SameInputGivesTheSameBytes) {
+  ASSERT_EQ(prsls({"run", tustin_, "--out", (dir_ / "a").string()}).code, 0);
+  ASSERT_EQ(prsls({"run", tustin_, "--out", (dir_ / "b").string()}).code, 0);
+  EXPECT_EQ(slurp(dir_ / "a/history.csv"), slurp(dir_ / "b/history.csv"));
+  EXPECT_EQ(slurp(dir_ / "a/summary.json"), slurp(dir_ / "b/summary.json"));
+}
+
+TEST_F(Cli, FormulationAndPistonStepOverrideTheScenario) {
+  const Outcome o = prsls({"run", tustin_, "--formulation", "consistent", "--piston-step", "0.2 in", "--out",
+                           (dir_ / "c").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto summary = nlohmann::json::parse(slurp(dir_ / "c/summary.json"));
+  EXPECT_EQ(summary["formulation"], "consistent");
+  EXPECT_EQ(summary["steps"], 120);
+}
+
+TEST_F(Cli, BadScenarioExitsTwoWithOneLineAndWritesNothing) {
+  std::string text = slurp(tustin_);
+  text.replace(text.find("stroke: 24 in"), 13, "stroke: 24 psi");
+  const std::string path = writeScenario(text);
+  const Outcome o = prsls({"run", path, "--out", (dir_ / "out").string()});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_NE(o.err.find(path + ":8: retractor.stroke: "), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  EXPECT_TRUE(o.out.empty());
+}
+
+TEST_F(Cli, MissingScenarioFileExitsTwo) {
+  const Outcome o = prsls({"run", (dir_ / "nope.yaml").string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("nope.yaml"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Cli, BadPistonStepNamesTheOption) {
+  const Outcome o = prsls({"run", tustin_, "--piston-step", "0.1 psi", "--out", (dir_ / "out").string()});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--piston-step"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Cli, UnknownOptionOrCommandExitsTwo) {
+  EXPECT_EQ(prsls({"run", tustin_, "--frobnicate"}).code, 2);
+  EXPECT_EQ(prsls({"fly", tustin_}).code, 2);
+  EXPECT_EQ(prsls({"run", tustin_, "--formulation", "best"}).code, 2);
+  EXPECT_EQ(prsls({}).code, 2);
+}
+
+TEST_F(Cli, StalledRunIsACompletedRun) {
+  std::string text = slurp(tustin_);
+  text.replace(text.find("220 psi"), 7, "20 psi");
+  const Outcome o = prsls({"run", writeScenario(text), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("stalled"), std::string::npos);
+  const auto summary = nlohmann::json::parse(slurp(dir_ / "out/summary.json"));
+  EXPECT_EQ(summary["end_reason"], "stalled");
+  EXPECT_EQ(summary["full_stroke"], false);
+}
+
+TEST_F(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(prsls({"--help"}).code, 0);
+  const Outcome v = prsls({"--version"});
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("prsls"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace prsls

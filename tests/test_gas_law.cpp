@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "physics/gas_law.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+/// ∫ f over [a, b] by composite 5-point Gauss–Legendre, independent of the closed form.
+template <typename F>
+double integrate(F f, double a, double b, int panels = 200) {
+  static const double x[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+  static const double w[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
+                              0.2369268850561891};
+  const double h = (b - a) / panels;
+  double sum = 0;
+  for (int p = 0; p < panels; ++p) {
+    const double mid = a + (p + 0.5) * h;
+    for (int i = 0; i < 5; ++i) sum += w[i] * f(mid + x[i] * h / 2) * h / 2;
+  }
+  return sum;
+}
+
+class GasLawBothProcesses : public ::testing::TestWithParam<GasProcess> {
+protected:
+  GasLaw gas() const {
+    Scenario s = test::tustin();
+    s.gas.process = GetParam();
+    return GasLaw(s.retractor, s.gas, s.environment.ambientPressure);
+  }
+};
+
+TEST_P(GasLawBothProcesses, WorkIsTheIntegralOfTheForce) {
+  const GasLaw g = gas();
+  const double stroke = test::tustin().retractor.stroke;
+  for (double y : {0.1 * stroke, 0.5 * stroke, stroke}) {
+    const double quadrature = integrate([&](double x) { return g.force(x); }, 0.0, y);
+    EXPECT_NEAR(g.work(y), quadrature, 1e-10 * std::abs(quadrature)) << y;
+  }
+}
+
+TEST_P(GasLawBothProcesses, ForceIsNetOfAmbientOverThePistonArea) {
+  const GasLaw g = gas();
+  EXPECT_DOUBLE_EQ(g.force(0), g.pistonArea() * (g.initialAbsolutePressure() - g.ambientPressure()));
+}
+
+TEST_P(GasLawBothProcesses, IdealGasLawHoldsForTheFixedCharge) {
+  // P·V/T is constant for a closed charge of ideal gas.
+  const GasLaw g = gas();
+  const double v0 = g.tankVolume();
+  for (double y : {0.0, 0.2, 0.6}) {
+    const double v = v0 + g.pistonArea() * y;
+    EXPECT_NEAR(g.absolutePressure(y) * v / g.temperatureRatio(y), g.initialAbsolutePressure() * v0,
+                1e-12 * g.initialAbsolutePressure() * v0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Processes, GasLawBothProcesses,
+                         ::testing::Values(GasProcess::Adiabatic, GasProcess::Isothermal),
+                         [](const auto& testInfo) { return std::string(toString(testInfo.param)); });
+
+TEST(GasLaw, AdiabaticExpansionCoolsAndFollowsPVk) {
+  const Scenario s = test::tustin();
+  const GasLaw g(s.retractor, s.gas, s.environment.ambientPressure);
+  const double y = s.retractor.stroke;
+  const double v = g.tankVolume() + g.pistonArea() * y;
+  EXPECT_LT(g.temperatureRatio(y), 1.0);
+  EXPECT_NEAR(g.absolutePressure(y) * std::pow(v, 1.4), g.initialAbsolutePressure() * std::pow(g.tankVolume(), 1.4),
+              1e-12 * g.initialAbsolutePressure() * std::pow(g.tankVolume(), 1.4));
+}
+
+TEST(GasLaw, IsothermalDoesMoreWorkThanAdiabatic) {
+  const Scenario s = test::tustin();
+  const GasLaw adiabatic(s.retractor, s.gas, s.environment.ambientPressure);
+  Scenario::Gas iso = s.gas;
+  iso.process = GasProcess::Isothermal;
+  const GasLaw isothermal(s.retractor, iso, s.environment.ambientPressure);
+  EXPECT_GT(isothermal.work(s.retractor.stroke), adiabatic.work(s.retractor.stroke));
+}
+
+}  // namespace
+}  // namespace prsls

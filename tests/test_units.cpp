@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include "scenario/units.hpp"
+
+namespace prsls::units {
+namespace {
+
+TEST(Units, ExactImperialDefinitions) {
+  EXPECT_DOUBLE_EQ(siPerUnit("in", Dimension::Length), 0.0254);
+  EXPECT_DOUBLE_EQ(siPerUnit("ft", Dimension::Length), 0.3048);
+  EXPECT_DOUBLE_EQ(siPerUnit("lbf", Dimension::Force), 4.4482216152605);
+  EXPECT_DOUBLE_EQ(siPerUnit("psi", Dimension::Pressure), 4.4482216152605 / (0.0254 * 0.0254));
+  EXPECT_DOUBLE_EQ(siPerUnit("in^3", Dimension::Volume), 0.0254 * 0.0254 * 0.0254);
+  EXPECT_DOUBLE_EQ(siPerUnit("lb/ft^3", Dimension::Density), 0.45359237 / (0.3048 * 0.3048 * 0.3048));
+}
+
+TEST(Units, SlugIsOnePoundForceSecondSquaredPerFoot) {
+  // udunits' own table rounds it to 14.59390 kg.
+  EXPECT_DOUBLE_EQ(siPerUnit("slug/ft^3", Dimension::Density),
+                   4.4482216152605 / 0.3048 / (0.3048 * 0.3048 * 0.3048));
+}
+
+TEST(Units, MetricPrefixesAndLitres) {
+  EXPECT_DOUBLE_EQ(siPerUnit("L", Dimension::Volume), 1e-3);
+  EXPECT_DOUBLE_EQ(siPerUnit("cm^3", Dimension::Volume), 1e-6);
+  EXPECT_DOUBLE_EQ(siPerUnit("MPa", Dimension::Pressure), 1e6);
+  EXPECT_DOUBLE_EQ(siPerUnit("bar", Dimension::Pressure), 1e5);
+  EXPECT_DOUBLE_EQ(siPerUnit("ms", Dimension::Time), 1e-3);
+  EXPECT_DOUBLE_EQ(siPerUnit("mm", Dimension::Length), 1e-3);
+}
+
+TEST(Units, WrongDimensionIsRejected) {
+  EXPECT_THROW(siPerUnit("psi", Dimension::Length), UnitError);
+  EXPECT_THROW(siPerUnit("kg", Dimension::Force), UnitError);
+}
+
+TEST(Units, UnknownOrMalformedUnitIsRejected) {
+  EXPECT_THROW(siPerUnit("parsec_per_fortnight", Dimension::Length), UnitError);
+  EXPECT_THROW(siPerUnit("2 in", Dimension::Length), UnitError);
+  EXPECT_THROW(siPerUnit("in in", Dimension::Length), UnitError);
+  EXPECT_THROW(siPerUnit("", Dimension::Length), UnitError);
+}
+
+TEST(Units, OffsetUnitsAreRejected) { EXPECT_THROW(siPerUnit("degC", Dimension::Length), UnitError); }
+
+}  // namespace
+}  // namespace prsls::units
