@@ -8,6 +8,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# Debian builds Simbody without NDEBUG, and some of its inline header code differs with it
+# (its State's cache bookkeeping): objects of ours compiled with NDEBUG crashed inside
+# realizeTopology. So Release here is optimised but keeps asserts.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG, see above)" FORCE)
 
 option(PRSLS_WERROR "Treat warnings as errors" ON)
 option(PRSLS_BUILD_TESTS "Build the unit tests" ON)

@@ -14,6 +14,10 @@ add_library(prsls_core
   output/atomic_file.cpp
   output/report_units.cpp
   output/run_files.cpp
+  multibody/model_description.cpp
+  multibody/force_elements.cpp
+  multibody/dense_output.cpp
+  multibody/simbody_engine.cpp
   cli/commands.cpp
 )
 target_include_directories(prsls_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -24,7 +28,8 @@ target_compile_definitions(prsls_core PRIVATE
   PRSLS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(prsls_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11 ${UDUNITS2_LIBRARY})
+  PRIVATE yaml-cpp CLI11::CLI11 ${UDUNITS2_LIBRARY}
+          SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
 
 add_executable(prsls cli/main.cpp)
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})

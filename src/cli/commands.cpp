@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "analytic/linear_acceleration_scheme.hpp"
+#include "multibody/simbody_engine.hpp"
 #include "output/number_format.hpp"
 #include "output/run_files.hpp"
 #include "results/summary.hpp"
@@ -58,8 +59,7 @@ struct ScenarioOptions {
 
 int runOne(const ScenarioOptions& options, const std::string& engine, std::ostream& out) {
   const Scenario scenario = options.load();
-  (void)engine;
-  const RunResult run = runAnalytic(scenario);
+  const RunResult run = engine == "simbody" ? runSimbody(scenario) : runAnalytic(scenario);
   const Summary summary = summarize(run);
   const std::string directory = options.outputDirectory();
   writeRunFiles(directory, run, summary);
@@ -79,7 +79,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   std::string engine = "analytic";
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario; write history.csv and summary.json");
   runOptions.addTo(*run);
-  run->add_option("--engine", engine, "analytic")->check(CLI::IsMember({"analytic"}));
+  run->add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// Simbody force elements of the retractor, one physical idea each. Each reports the power
+/// it delivers to the system, which the WorkMeter integrates into the energy ledger.
+/// SI units; Simbody's Ground frame is URDF's (z up).
+
+#include <Simbody.h>
+
+#include <memory>
+#include <vector>
+
+#include "physics/gas_law.hpp"
+#include "physics/parachute.hpp"
+
+namespace prsls::multibody {
+
+/// Anything that can say how much power it puts into the system in a state.
+class PowerSource {
+public:
+  virtual ~PowerSource() = default;
+  /// W; the state is realized to Velocity.
+  virtual double calcPower(const SimTK::State& state) const = 0;
+};
+
+/// Gas pressure on a piston: a mobility force on its slider, F(q) net of ambient, from the
+/// gas law. Conservative: its potential energy is −W(q).
+class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+public:
+  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas) : piston_(piston), gas_(std::move(gas)) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
+  bool dependsOnlyOnPositions() const override { return true; }
+  double calcPower(const SimTK::State& state) const override;
+
+private:
+  SimTK::MobilizedBody piston_;
+  GasLaw gas_;
+};
+
+/// Quadratic aerodynamic drag on a body's origin, −C1·|v|·v (v in Ground), from the
+/// parachute's drag area. Dissipative: its power is never positive.
+class QuadraticDragForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+public:
+  QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant) : body_(body), dragConstant_(dragConstant) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  double calcPower(const SimTK::State& state) const override;
+  /// Drag force in Ground, N.
+  SimTK::Vec3 calcDrag(const SimTK::State& state) const;
+
+private:
+  SimTK::MobilizedBody body_;
+  double dragConstant_;
+};
+
+/// The power of uniform gravity on the bodies that weigh (those Force::Gravity includes).
+class GravityPower : public PowerSource {
+public:
+  GravityPower(const SimTK::Force::Gravity& gravity, std::vector<SimTK::MobilizedBody> weighedBodies)
+      : gravity_(gravity), bodies_(std::move(weighedBodies)) {}
+  double calcPower(const SimTK::State& state) const override;
+
+private:
+  SimTK::Force::Gravity gravity_;
+  std::vector<SimTK::MobilizedBody> bodies_;
+};
+
+/// Integrates the power of each source into an auxiliary state variable z_i (the work done
+/// since the start), at the integrator's accuracy. Applies no force.
+class WorkMeter : public SimTK::Force::Custom::Implementation {
+public:
+  WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources)
+      : forces_(forces), sources_(std::move(sources)) {}
+
+  void realizeTopology(SimTK::State& state) const override;
+  void realizeAcceleration(const SimTK::State& state) const override;
+  void calcForce(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector&) const override {}
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+  /// Work done by source i since the start, J.
+  double work(const SimTK::State& state, std::size_t source) const;
+  /// Its power now, W (the state realized through Acceleration).
+  double power(const SimTK::State& state, std::size_t source) const;
+
+private:
+  SimTK::SubsystemIndex forces_;
+  std::vector<const PowerSource*> sources_;
+  mutable SimTK::ZIndex firstZ_;  // set once, at topology
+};
+
+/// Terminates the simulation when a slider reaches a coordinate value moving in +q.
+class SliderReachesEvent : public SimTK::TriggeredEventHandler {
+public:
+  SliderReachesEvent(SimTK::MobilizedBody slider, double coordinate)
+      : SimTK::TriggeredEventHandler(SimTK::Stage::Position), slider_(slider), coordinate_(coordinate) {
+    getTriggerInfo().setTriggerOnFallingSignTransition(false);
+  }
+  SimTK::Real getValue(const SimTK::State& state) const override {
+    return slider_.getOneQ(state, SimTK::MobilizerQIndex(0)) - coordinate_;
+  }
+  void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = true; }
+
+private:
+  SimTK::MobilizedBody slider_;
+  double coordinate_;
+};
+
+}  // namespace prsls::multibody
+
+namespace prsls::multibody {
+
+/// The pulleys as a holonomic constraint on slider coordinates: Σ cᵢ·qᵢ = 0 (for the
+/// retractor, N·y − yp − yc = 0: inextensible cables). Equivalent to Simbody's
+/// CoordinateCoupler with a linear function, without its general function machinery,
+/// which dominated the cost of every realization.
+class LinearCoordinateCoupling : public SimTK::Constraint::Custom::Implementation {
+public:
+  LinearCoordinateCoupling(SimTK::SimbodyMatterSubsystem& matter, const std::vector<SimTK::MobilizedBody>& sliders,
+                           std::vector<double> coefficients);
+  Implementation* clone() const override { return new LinearCoordinateCoupling(*this); }
+
+  void calcPositionErrors(const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
+                          const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQ,
+                          SimTK::Array_<SimTK::Real>& perr) const override;
+  void calcPositionDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                             const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDot,
+                             SimTK::Array_<SimTK::Real>& pverr) const override;
+  void calcPositionDotDotErrors(const SimTK::State& state,
+                                const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDotDot,
+                                SimTK::Array_<SimTK::Real>& paerr) const override;
+  void addInPositionConstraintForces(const SimTK::State& state, const SimTK::Array_<SimTK::Real>& multipliers,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                     SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override;
+
+private:
+  std::vector<double> coefficients_;
+};
+
+}  // namespace prsls::multibody

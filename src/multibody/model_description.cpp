@@ -1,0 +1,216 @@
+#include "multibody/model_description.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "scenario/input_error.hpp"
+
+namespace prsls {
+namespace {
+
+/// Collects what urdfdom reports through console_bridge, so that its reason for refusing a
+/// file becomes our one-line error instead of text on stderr.
+class CapturedLog : public console_bridge::OutputHandler {
+public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_.empty()) first_ = text;
+  }
+  const std::string& firstError() const { return first_; }
+
+private:
+  std::string first_;
+};
+
+std::mutex& parserMutex() {  // console_bridge's handler is process-wide
+  static std::mutex mutex;
+  return mutex;
+}
+
+std::string attribute(const TiXmlElement& element, const char* name) {
+  const char* value = element.Attribute(name);
+  return value ? value : "";
+}
+
+/// The line of the first <tag name="name"> in the document, 0 if none.
+int lineOf(const TiXmlElement* robot, const char* tag, const std::string& name) {
+  for (const TiXmlElement* e = robot->FirstChildElement(tag); e; e = e->NextSiblingElement(tag))
+    if (attribute(*e, "name") == name) return e->Row();
+  return 0;
+}
+
+double parseCoefficient(const std::string& text, bool* timesAdvantage) {
+  std::string body = text;
+  double sign = 1;
+  if (!body.empty() && (body[0] == '-' || body[0] == '+')) {
+    sign = body[0] == '-' ? -1 : 1;
+    body.erase(0, 1);
+  }
+  if (body == "mechanical_advantage") {
+    *timesAdvantage = true;
+    return sign;
+  }
+  *timesAdvantage = false;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value)) throw std::invalid_argument(text);
+  return value;
+}
+
+void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
+  const std::string& file = model.file;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const std::string tag = e->ValueStr();
+    if (tag == "prsls:coupling") {
+      CouplingDescription coupling{attribute(*e, "name"), {}, e->Row()};
+      const std::string where = "prsls:coupling '" + coupling.name + "'";
+      for (const TiXmlElement* t = e->FirstChildElement("prsls:term"); t; t = t->NextSiblingElement("prsls:term")) {
+        CouplingTerm term;
+        term.joint = attribute(*t, "joint");
+        if (!model.findJoint(term.joint))
+          throw InputError(file, t->Row(), where, "term names joint '" + term.joint + "', which the model lacks");
+        try {
+          term.coefficient = parseCoefficient(attribute(*t, "coefficient"), &term.timesMechanicalAdvantage);
+        } catch (const std::invalid_argument&) {
+          throw InputError(file, t->Row(), where,
+                           "coefficient '" + attribute(*t, "coefficient") +
+                               "': expected a number or [-]mechanical_advantage");
+        }
+        coupling.terms.push_back(term);
+      }
+      if (coupling.terms.size() < 2)
+        throw InputError(file, e->Row(), where, "expected at least two <prsls:term joint=… coefficient=…/>");
+      model.couplings.push_back(coupling);
+    } else if (tag == "prsls:force") {
+      ForceDescription force;
+      force.line = e->Row();
+      for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) force.attributes[a->Name()] = a->Value();
+      force.type = attribute(*e, "type");
+      force.joint = attribute(*e, "joint");
+      force.link = attribute(*e, "link");
+      if (force.type.empty()) throw InputError(file, e->Row(), "prsls:force", "missing attribute type");
+      if (!force.joint.empty() && !model.findJoint(force.joint))
+        throw InputError(file, e->Row(), "prsls:force '" + force.type + "'", "unknown joint '" + force.joint + "'");
+      if (!force.link.empty() && !model.findLink(force.link))
+        throw InputError(file, e->Row(), "prsls:force '" + force.type + "'", "unknown link '" + force.link + "'");
+      model.forces.push_back(force);
+    } else if (tag == "prsls:apparent_mass") {
+      ApparentMassDescription added{attribute(*e, "link"), attribute(*e, "model"), e->Row()};
+      if (added.model.empty()) added.model = "hemisphere";
+      if (!model.findLink(added.link))
+        throw InputError(file, e->Row(), "prsls:apparent_mass", "unknown link '" + added.link + "'");
+      if (added.model != "hemisphere")
+        throw InputError(file, e->Row(), "prsls:apparent_mass", "model '" + added.model + "': expected hemisphere");
+      model.apparentMasses.push_back(added);
+    } else if (tag.rfind("prsls:", 0) == 0) {
+      throw InputError(file, e->Row(), tag, "unknown extension element");
+    }
+  }
+}
+
+}  // namespace
+
+const LinkDescription* ModelDescription::findLink(const std::string& linkName) const {
+  for (const auto& link : links)
+    if (link.name == linkName) return &link;
+  return nullptr;
+}
+
+const JointDescription* ModelDescription::findJoint(const std::string& jointName) const {
+  for (const auto& joint : joints)
+    if (joint.name == jointName) return &joint;
+  return nullptr;
+}
+
+const JointDescription* ModelDescription::jointCarrying(const std::string& link) const {
+  for (const auto& joint : joints)
+    if (joint.child == link) return &joint;
+  return nullptr;
+}
+
+ModelDescription loadModelDescription(const std::string& path) {
+  std::error_code ignored;
+  if (!std::filesystem::is_regular_file(path, ignored)) throw InputError(path, 0, "", "no such model file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string xml = buffer.str();
+
+  TiXmlDocument document;
+  document.Parse(xml.c_str());
+  if (document.Error())
+    throw InputError(path, document.ErrorRow(), "", std::string("not valid XML: ") + document.ErrorDesc());
+  const TiXmlElement* robot = document.RootElement();
+  if (!robot || robot->ValueStr() != "robot") throw InputError(path, 0, "", "not a URDF file: expected a <robot> root");
+
+  urdf::ModelInterfaceSharedPtr urdfModel;
+  {
+    std::lock_guard<std::mutex> lock(parserMutex());
+    CapturedLog captured;
+    console_bridge::useOutputHandler(&captured);
+    urdfModel = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+    if (!urdfModel) throw InputError(path, 0, "", "not a valid URDF model: " + captured.firstError());
+  }
+
+  ModelDescription model;
+  model.file = path;
+  model.name = urdfModel->getName();
+  const urdf::LinkConstSharedPtr root = urdfModel->getRoot();
+  model.rootLink = root->name;
+  // Breadth-first from the root: every parent comes before its children.
+  std::deque<urdf::LinkConstSharedPtr> pending(root->child_links.begin(), root->child_links.end());
+  while (!pending.empty()) {
+    const urdf::LinkConstSharedPtr link = pending.front();
+    pending.pop_front();
+    LinkDescription linkDescription{link->name, std::nullopt, lineOf(robot, "link", link->name)};
+    if (link->inertial) linkDescription.mass = link->inertial->mass;
+    const urdf::JointConstSharedPtr joint = link->parent_joint;
+    JointDescription jointDescription;
+    jointDescription.name = joint->name;
+    jointDescription.line = lineOf(robot, "joint", joint->name);
+    jointDescription.parent = joint->parent_link_name;
+    jointDescription.child = joint->child_link_name;
+    switch (joint->type) {
+      case urdf::Joint::PRISMATIC: jointDescription.type = "prismatic"; break;
+      case urdf::Joint::REVOLUTE: jointDescription.type = "revolute"; break;
+      case urdf::Joint::CONTINUOUS: jointDescription.type = "continuous"; break;
+      case urdf::Joint::FIXED: jointDescription.type = "fixed"; break;
+      case urdf::Joint::FLOATING: jointDescription.type = "floating"; break;
+      case urdf::Joint::PLANAR: jointDescription.type = "planar"; break;
+      default: jointDescription.type = "unknown"; break;
+    }
+    if (jointDescription.type != "prismatic")
+      throw InputError(path, jointDescription.line, "joint '" + joint->name + "'",
+                       "type " + jointDescription.type + "; expected prismatic (every body slides vertically)");
+    const urdf::Vector3& axis = joint->axis;
+    const double norm = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z);
+    if (!(norm > 0)) throw InputError(path, jointDescription.line, "joint '" + joint->name + "'", "zero axis");
+    jointDescription.axis = {axis.x / norm, axis.y / norm, axis.z / norm};
+    const urdf::Rotation& rotation = joint->parent_to_joint_origin_transform.rotation;
+    if (std::abs(rotation.x) + std::abs(rotation.y) + std::abs(rotation.z) > 1e-12)
+      throw InputError(path, jointDescription.line, "joint '" + joint->name + "'",
+                       "origin rpy must be zero; give the axis in the parent link's frame");
+    const urdf::Vector3& origin = joint->parent_to_joint_origin_transform.position;
+    jointDescription.origin = {origin.x, origin.y, origin.z};
+    if (joint->limits) {
+      jointDescription.lower = joint->limits->lower;
+      jointDescription.upper = joint->limits->upper;
+    }
+    model.links.push_back(linkDescription);
+    model.joints.push_back(jointDescription);
+    pending.insert(pending.end(), link->child_links.begin(), link->child_links.end());
+  }
+  readExtensions(robot, model);
+  return model;
+}
+
+}  // namespace prsls

@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// A multibody model as written in a URDF file: links, prismatic joints, linear couplings
+/// between joint coordinates (the pulleys), force elements and apparent masses. Read once,
+/// immutable, engine-neutral (Pinocchio's model/data split): an engine builds its system
+/// from this description and a scenario, and keeps per-run data elsewhere.
+///
+/// Frames: URDF's, z up. A prismatic joint's coordinate is the child's travel along the
+/// joint axis, expressed in the parent link's frame (the joint axis sets the sign: the
+/// shipped model uses +z for the payload and the piston, −z for the parachute, which are the
+/// seed's conventions). SI units, as URDF.
+///
+/// Extension elements (urdfdom drops unknown elements; they are read from the same file with
+/// TinyXML, which urdfdom parses with):
+///   <prsls:coupling name="…"> <prsls:term joint="…" coefficient="C"/> … </prsls:coupling>
+///       keeps Σ C·q = 0; C is a number, or `mechanical_advantage` / `-mechanical_advantage`
+///       (the scenario's N).
+///   <prsls:force type="…" joint="…" link="…" …/>   a force element, by registered type name.
+///   <prsls:apparent_mass link="…" model="hemisphere"/>   air carried along by a link.
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace prsls {
+
+struct LinkDescription {
+  std::string name;
+  std::optional<double> mass;  ///< kg; absent when the scenario supplies it
+  int line = 0;                ///< in the model file, for errors
+};
+
+struct JointDescription {
+  std::string name;
+  std::string type;  ///< URDF joint type; the engines accept "prismatic"
+  std::string parent, child;
+  std::array<double, 3> axis{0, 0, 1};    ///< unit, in the parent frame
+  std::array<double, 3> origin{0, 0, 0};  ///< joint frame origin in the parent frame, m
+  double lower = 0, upper = 0;            ///< travel limits, m
+  int line = 0;
+};
+
+struct CouplingTerm {
+  std::string joint;
+  double coefficient = 0;                 ///< multiplies N when `timesMechanicalAdvantage`
+  bool timesMechanicalAdvantage = false;
+};
+
+struct CouplingDescription {
+  std::string name;
+  std::vector<CouplingTerm> terms;
+  int line = 0;
+};
+
+struct ForceDescription {
+  std::string type;
+  std::string joint;  ///< "" when the force acts on a link
+  std::string link;   ///< "" when the force acts on a joint
+  std::map<std::string, std::string> attributes;
+  int line = 0;
+};
+
+struct ApparentMassDescription {
+  std::string link;
+  std::string model;  ///< "hemisphere"
+  int line = 0;
+};
+
+struct ModelDescription {
+  std::string file;
+  std::string name;
+  std::string rootLink;                   ///< the fixed world link
+  std::vector<LinkDescription> links;     ///< moving links, parents before children
+  std::vector<JointDescription> joints;   ///< joints[i] carries links[i]
+  std::vector<CouplingDescription> couplings;
+  std::vector<ForceDescription> forces;
+  std::vector<ApparentMassDescription> apparentMasses;
+
+  const LinkDescription* findLink(const std::string& name) const;
+  const JointDescription* findJoint(const std::string& name) const;
+  /// The joint whose child is `link`, or null for the root.
+  const JointDescription* jointCarrying(const std::string& link) const;
+};
+
+/// Reads a URDF model. Throws InputError naming the file, line and element when the file is
+/// missing, not URDF, or uses anything the engines cannot build (a non-prismatic joint, a
+/// coupling naming an unknown joint, ...).
+ModelDescription loadModelDescription(const std::string& path);
+
+}  // namespace prsls

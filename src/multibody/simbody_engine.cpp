@@ -1,0 +1,382 @@
+#include "multibody/simbody_engine.hpp"
+
+#include <Simbody.h>
+
+#include <cmath>
+
+#include "multibody/dense_output.hpp"
+#include "multibody/force_elements.hpp"
+#include "physics/three_mass_system.hpp"
+#include "scenario/input_error.hpp"
+
+namespace prsls {
+
+using namespace SimTK;
+using multibody::GasPressureForce;
+using multibody::GravityPower;
+using multibody::PowerSource;
+using multibody::QuadraticDragForce;
+using multibody::SliderReachesEvent;
+using multibody::WorkMeter;
+
+namespace {
+
+/// The links the history's columns speak of, by the names the model must use.
+constexpr const char* kPayload = "payload";
+constexpr const char* kPiston = "piston";
+constexpr const char* kParachute = "parachute";
+
+/// Masses agree when equal to this relative tolerance (the model may repeat the scenario).
+constexpr double kAgreement = 1e-9;
+
+enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kChannels };
+
+/// What the history needs of one instant, read off a realized state (or interpolated between
+/// two): per body, its slider coordinate with rate and acceleration; per ledger channel, the
+/// work done and its power; the line tension.
+struct Snapshot {
+  double time = 0;
+  std::vector<multibody::Kinematic> coordinates;  // model.links order
+  double work[kChannels] = {0, 0, 0};
+  double power[kChannels] = {0, 0, 0};
+  double lineTension = 0;
+};
+
+}  // namespace
+
+struct SimbodyEngine::System {
+  Scenario scenario;
+  SimbodySettings settings;
+  ThreeMassSystem physics;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  Force::Gravity gravity;
+  std::vector<MobilizedBody> bodies;  // model.links order
+  MobilizedBody payload, piston, parachute;
+  Constraint::Custom pulleys;
+  int parachuteTermInPulleys = -1;
+  const WorkMeter* workMeter = nullptr;
+  std::vector<std::unique_ptr<PowerSource>> ownedSources;
+  // Per body (model.links order): parent's index (−1 for the world), axis in Ground, mass.
+  std::vector<int> parentOf;
+  std::vector<Vec3> axisOf;
+  std::vector<double> massOf_;
+  double parachuteMass = 0;
+
+  System(const Scenario& s, const ModelDescription& model, SimbodySettings st)
+      : scenario(s), settings(st), physics(s) {
+    build(model);
+  }
+
+  [[noreturn]] void refuse(const ModelDescription& model, int line, const std::string& element,
+                           const std::string& what) const {
+    throw InputError(model.file, line, element, what);
+  }
+
+  double massOf(const ModelDescription& model, const LinkDescription& link, bool apparent) const {
+    std::optional<double> scenarioMass;
+    std::string source;
+    if (link.name == kPayload) {
+      scenarioMass = physics.payloadMass();
+      source = "payload.weight − retractor.piston_weight";
+    } else if (link.name == kPiston) {
+      scenarioMass = physics.pistonMass();
+      source = "retractor.piston_weight";
+    }
+    double own = 0;
+    if (scenarioMass) {
+      if (link.mass && std::abs(*link.mass - *scenarioMass) > kAgreement * *scenarioMass)
+        refuse(model, link.line, "link '" + link.name + "'",
+               "mass " + std::to_string(*link.mass) + " kg contradicts the scenario's " + source + " (" +
+                   std::to_string(*scenarioMass) + " kg); remove the <inertial> or make them agree");
+      own = *scenarioMass;
+    } else if (link.mass) {
+      own = *link.mass;
+    } else if (!apparent) {
+      refuse(model, link.line, "link '" + link.name + "'", "needs an <inertial> mass (the scenario gives none)");
+    }
+    return own;
+  }
+
+  void build(const ModelDescription& model) {
+    for (const char* required : {kPayload, kPiston, kParachute})
+      if (!model.findLink(required))
+        refuse(model, 0, std::string("link '") + required + "'", "required link missing from the model");
+    if (model.jointCarrying(kPiston)->parent != kPayload)
+      refuse(model, model.jointCarrying(kPiston)->line, "joint '" + model.jointCarrying(kPiston)->name + "'",
+             "the piston must slide on the payload (parent link 'payload')");
+    const JointDescription& pistonJoint = *model.jointCarrying(kPiston);
+    if (pistonJoint.lower > 0 || pistonJoint.upper < scenario.retractor.stroke)
+      refuse(model, pistonJoint.line, "joint '" + pistonJoint.name + "'",
+             "limit [" + std::to_string(pistonJoint.lower) + ", " + std::to_string(pistonJoint.upper) +
+                 "] m must contain the scenario's stroke [0, " + std::to_string(scenario.retractor.stroke) + "] m");
+    if (model.couplings.empty())
+      refuse(model, 0, "prsls:coupling", "the model has no coupling; the pulleys need one (N·y = yc + yp)");
+
+    // One walk of the tree: a slider per link, parents first.
+    std::map<std::string, MobilizedBody> byLink;
+    byLink.emplace(model.rootLink, matter.Ground());
+    std::vector<MobilizedBody> weighed;
+    for (std::size_t i = 0; i < model.links.size(); ++i) {
+      const LinkDescription& link = model.links[i];
+      const JointDescription& joint = model.joints[i];
+      bool apparent = false;
+      for (const auto& added : model.apparentMasses) apparent = apparent || added.link == link.name;
+      const double own = massOf(model, link, apparent);
+      const double mass = own + (apparent ? physics.parachute().apparentMass() : 0.0);
+      if (!(mass > 0)) refuse(model, link.line, "link '" + link.name + "'", "has no mass");
+      // A slider moves along the common x axis of its F and M frames; turn x onto the joint axis.
+      const Rotation toAxis(UnitVec3(Vec3(joint.axis[0], joint.axis[1], joint.axis[2])), XAxis);
+      const Vec3 origin(joint.origin[0], joint.origin[1], joint.origin[2]);
+      const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia(1)));
+      MobilizedBody::Slider slider(byLink.at(joint.parent), Transform(toAxis, origin), body, Transform(toAxis, Vec3(0)));
+      byLink.emplace(link.name, slider);
+      bodies.push_back(slider);
+      int parentIndex = -1;
+      for (std::size_t j = 0; j < i; ++j)
+        if (model.links[j].name == joint.parent) parentIndex = static_cast<int>(j);
+      parentOf.push_back(parentIndex);
+      axisOf.push_back(Vec3(joint.axis[0], joint.axis[1], joint.axis[2]));
+      massOf_.push_back(mass);
+      if (link.name == kParachute) parachuteMass = mass;
+      if (own > 0) weighed.push_back(slider);
+      if (own > 0 && apparent)
+        refuse(model, link.line, "link '" + link.name + "'",
+               "a link with both its own mass and apparent mass is not supported yet");
+    }
+    payload = byLink.at(kPayload);
+    piston = byLink.at(kPiston);
+    parachute = byLink.at(kParachute);
+
+    const CouplingDescription& coupling = model.couplings.front();
+    if (model.couplings.size() > 1)
+      refuse(model, model.couplings[1].line, "prsls:coupling '" + model.couplings[1].name + "'",
+             "only one coupling is supported");
+    std::vector<double> coefficients;
+    std::vector<MobilizedBody> coupled;
+    for (std::size_t i = 0; i < coupling.terms.size(); ++i) {
+      const CouplingTerm& term = coupling.terms[i];
+      coefficients.push_back(term.coefficient *
+                             (term.timesMechanicalAdvantage ? scenario.retractor.mechanicalAdvantage : 1));
+      const JointDescription* joint = model.findJoint(term.joint);
+      coupled.push_back(byLink.at(joint->child));
+      if (joint->child == kParachute) parachuteTermInPulleys = static_cast<int>(i);
+    }
+    if (parachuteTermInPulleys < 0)
+      refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
+             "must include the parachute's joint (the line tension is its force)");
+    pulleys = Constraint::Custom(new multibody::LinearCoordinateCoupling(matter, coupled, coefficients));
+
+    gravity = Force::Gravity(forces, matter, -ZAxis, scenario.environment.gravity);
+    for (const auto& body : bodies)
+      if (std::find_if(weighed.begin(), weighed.end(), [&](const MobilizedBody& w) {
+            return w.getMobilizedBodyIndex() == body.getMobilizedBodyIndex();
+          }) == weighed.end())
+        gravity.setDefaultBodyIsExcluded(body, true);
+
+    // Force elements by registered type.
+    std::vector<const PowerSource*> sources(kChannels, nullptr);
+    std::vector<const PowerSource*> gasSources, dragSources;
+    for (const ForceDescription& force : model.forces) {
+      if (force.type == "gas_pressure") {
+        if (force.joint.empty())
+          refuse(model, force.line, "prsls:force 'gas_pressure'", "needs joint=\"…\" (the piston's slider)");
+        auto* impl = new GasPressureForce(byLink.at(model.findJoint(force.joint)->child), physics.gas());
+        Force::Custom(forces, impl);
+        gasSources.push_back(impl);
+      } else if (force.type == "parachute_drag") {
+        if (force.link.empty()) refuse(model, force.line, "prsls:force 'parachute_drag'", "needs link=\"…\"");
+        auto* impl = new QuadraticDragForce(byLink.at(force.link), physics.parachute().dragConstant());
+        Force::Custom(forces, impl);
+        dragSources.push_back(impl);
+      } else {
+        refuse(model, force.line, "prsls:force '" + force.type + "'",
+               "unknown force type; expected gas_pressure or parachute_drag");
+      }
+    }
+    if (gasSources.size() != 1)
+      refuse(model, 0, "prsls:force 'gas_pressure'", "expected exactly one gas_pressure force on the piston");
+    if (dragSources.empty()) refuse(model, 0, "prsls:force 'parachute_drag'", "expected a parachute_drag force");
+    ownedSources.push_back(std::make_unique<GravityPower>(gravity, weighed));
+    sources[kGasWork] = gasSources.front();
+    sources[kGravityWork] = ownedSources.back().get();
+    sources[kDragWork] = dragSources.front();
+    if (dragSources.size() > 1) refuse(model, 0, "prsls:force 'parachute_drag'", "only one drag force is supported");
+    auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources);
+    Force::Custom(forces, meter);
+    workMeter = meter;
+
+    system.addEventHandler(new SliderReachesEvent(piston, scenario.retractor.stroke));
+    system.realizeTopology();
+  }
+
+  State initialState() const {
+    State state = system.getDefaultState();
+    // Everything descends at terminal velocity: a body on the world moves at −VT·ẑ, so its
+    // slider speed is −VT·(axis·ẑ); a body on a moving body has no relative speed.
+    const double vt = physics.terminalVelocity();
+    for (const auto& body : bodies) {
+      if (body.getParentMobilizedBody().getMobilizedBodyIndex() != GroundIndex) continue;
+      const Vec3 axis = body.getDefaultInboardFrame().x();
+      body.setOneU(state, MobilizerUIndex(0), -vt * axis[2]);
+    }
+    system.realize(state, Stage::Velocity);
+    return state;
+  }
+
+  std::size_t indexOf(const MobilizedBody& body) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) return i;
+    return 0;
+  }
+
+  /// Reads a snapshot off a state, realizing it through Acceleration if needed.
+  Snapshot capture(const State& state) const {
+    system.realize(state, Stage::Acceleration);
+    Snapshot snap;
+    snap.time = state.getTime();
+    for (const auto& body : bodies)
+      snap.coordinates.push_back({body.getOneQ(state, MobilizerQIndex(0)), body.getOneU(state, MobilizerUIndex(0)),
+                                  body.getOneUDot(state, MobilizerUIndex(0))});
+    for (std::size_t c = 0; c < kChannels; ++c) {
+      snap.work[c] = workMeter->work(state, c);
+      snap.power[c] = workMeter->power(state, c);
+    }
+    // The pulleys' generalized force on the parachute's coordinate (applied sense) is the
+    // line tension pulling the confluence point down.
+    snap.lineTension = -pulleys.getConstrainedMobilityForcesAsVector(state)[parachuteTermInPulleys];
+    return snap;
+  }
+
+  /// The snapshot at t between two captured ones; the tension, which no interpolant carries,
+  /// comes from the parachute's own equation of motion (tension − drag = mass · ÿc, positive
+  /// down), which the multiplier satisfies at every captured state (tested).
+  Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t) const {
+    Snapshot snap;
+    snap.time = t;
+    for (std::size_t i = 0; i < a.coordinates.size(); ++i)
+      snap.coordinates.push_back(multibody::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t));
+    for (std::size_t c = 0; c < kChannels; ++c)
+      snap.work[c] = multibody::interpolateCubic(a.time, a.work[c], a.power[c], b.time, b.work[c], b.power[c], t);
+    const multibody::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
+    snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
+    return snap;
+  }
+
+  /// Kinetic energy from the sliders' speeds: each body moves at its parent's velocity plus
+  /// its own slider speed along the joint axis (no body rotates).
+  double kineticEnergy(const Snapshot& snap) const {
+    std::vector<Vec3> velocity(bodies.size());
+    double energy = 0;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      velocity[i] = (parentOf[i] < 0 ? Vec3(0) : velocity[static_cast<std::size_t>(parentOf[i])]) +
+                    snap.coordinates[i].rate * axisOf[i];
+      energy += 0.5 * massOf_[i] * velocity[i].normSqr();
+    }
+    return energy;
+  }
+
+  Station toStation(const Snapshot& snap, int step, double previousTime, double initialKineticEnergy) const {
+    const multibody::Kinematic& y = snap.coordinates[indexOf(piston)];
+    const multibody::Kinematic& yp = snap.coordinates[indexOf(payload)];
+    const multibody::Kinematic& yc = snap.coordinates[indexOf(parachute)];
+    Station s;
+    s.step = step;
+    s.time = snap.time;
+    s.timeStep = s.time - previousTime;
+    s.motion = {y.value, y.rate, y.secondRate, yp.value, yp.rate, yp.secondRate, yc.value, yc.rate, yc.secondRate};
+    const GasLaw& gas = physics.gas();
+    s.gasForce = gas.force(y.value);
+    s.pistonWork = gas.work(y.value);
+    s.gasPressure = gas.absolutePressure(y.value);
+    s.gasTemperatureRatio = gas.temperatureRatio(y.value);
+    s.lineTension = snap.lineTension;
+    s.parachuteForce = physics.parachute().drag(yc.rate);
+    s.retraction = yc.value + yp.value;
+    s.retractionRate = yc.rate + yp.rate;
+    s.retractionAcceleration = yc.secondRate + yp.secondRate;
+    s.kineticEnergy = kineticEnergy(snap);
+    s.gasWork = snap.work[kGasWork];
+    s.gravityWork = snap.work[kGravityWork];
+    s.dragWork = snap.work[kDragWork];
+    s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - (s.gasWork + s.gravityWork + s.dragWork);
+    return s;
+  }
+};
+
+SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& model, SimbodySettings settings)
+    : system_(std::make_unique<System>(scenario, model, settings)) {}
+
+SimbodyEngine::~SimbodyEngine() = default;
+
+RunResult SimbodyEngine::run() const {
+  const System& sys = *system_;
+  RunResult run;
+  run.scenarioName = sys.scenario.name;
+  run.engine = "simbody";
+  run.formulation = Formulation::Consistent;
+  run.gasProcess = sys.scenario.gas.process;
+  run.terminalVelocity = sys.physics.terminalVelocity();
+
+  const double maxTime = sys.scenario.simulation.maxTime;
+  // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
+  // realizations are what a run costs.
+  RungeKuttaFeldbergIntegrator integrator(sys.system);
+  integrator.setAccuracy(sys.settings.accuracy);
+  integrator.setConstraintTolerance(sys.settings.accuracy);
+  integrator.setFinalTime(maxTime);
+  // Sampled rows are interpolated within steps; capping the step keeps that interpolation
+  // error below the integration error (energy ledger within 4e-7 of the gas work at Tustin).
+  if (sys.settings.outputInterval > 0) integrator.setMaximumStepSize(sys.settings.maxStepWhenSampling);
+  // Control comes back after every internal step; output samples in between come from the
+  // dense output (a TimeStepper would cut every step at every sample time, and the
+  // integrator's own interpolation copies a whole State per sample).
+  integrator.setReturnEveryInternalStep(true);
+  integrator.initialize(sys.initialState());
+
+  Snapshot previous = sys.capture(integrator.getState());
+  const double initialKineticEnergy = sys.kineticEnergy(previous);
+  run.history.push_back(sys.toStation(previous, 0, 0.0, initialKineticEnergy));
+  const double interval = sys.settings.outputInterval;
+  long nextSample = 1;
+  int step = 0;
+  const auto add = [&](const Snapshot& snap) {
+    run.history.push_back(sys.toStation(snap, ++step, run.history.back().time, initialKineticEnergy));
+  };
+  const auto sampleUpTo = [&](const Snapshot& next, double until) {
+    if (interval <= 0) return;
+    for (double t = static_cast<double>(nextSample) * interval; t < until - 1e-12 && t <= maxTime;
+         t = static_cast<double>(++nextSample) * interval)
+      add(sys.interpolate(previous, next, t));
+  };
+
+  run.endReason = EndReason::MaxTime;
+  // Each pass is one internal step; the bound guards against an integrator that stalls.
+  for (int pass = 0; pass < 10000000; ++pass) {
+    const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
+    if (status == Integrator::StartOfContinuousInterval) continue;
+    const Snapshot advanced = sys.capture(integrator.getAdvancedState());
+    if (status == Integrator::ReachedEventTrigger) {
+      // The full-stroke trigger, located to the integrator's accuracy: getState() is the
+      // state at it, interpolated within the step that straddles it.
+      const Snapshot atStroke = sys.capture(integrator.getState());
+      sampleUpTo(advanced, atStroke.time);
+      add(atStroke);
+      run.endReason = EndReason::FullStroke;
+      break;
+    }
+    sampleUpTo(advanced, advanced.time);
+    const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;
+    if ((interval <= 0 || last) && advanced.time > run.history.back().time) add(advanced);
+    if (last) break;
+    previous = advanced;
+  }
+  return run;
+}
+
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings) {
+  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run();
+}
+
+}  // namespace prsls

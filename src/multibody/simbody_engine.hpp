@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// The multibody engine: the scenario's system built on Simbody from a URDF model
+/// description — sliders for the bodies, a coordinate coupler for the pulleys, custom force
+/// elements for gas and drag, the parachute's apparent mass as its inertia. It computes the
+/// consistent formulation (the piston slides on the cylinder).
+///
+/// Build once, run many times: the constructor builds and realizes the Simbody system;
+/// run() integrates a fresh state and shares nothing mutable between calls.
+
+#include <memory>
+
+#include "multibody/model_description.hpp"
+#include "results/run_result.hpp"
+#include "scenario/scenario.hpp"
+
+namespace prsls {
+
+struct SimbodySettings {
+  double accuracy = 1e-6;             ///< relative accuracy of the integrator (Runge–Kutta–Fehlberg)
+  double outputInterval = 1e-3;       ///< s between history rows; 0: one row per integrator step
+  double maxStepWhenSampling = 0.05;  ///< s; rows between steps are interpolated (see dense_output.hpp)
+};
+
+class SimbodyEngine {
+public:
+  /// Binds `model` to `scenario` (masses, N, gas, parachute). Throws InputError naming the
+  /// model element when the model lacks what the scenario needs or contradicts it.
+  SimbodyEngine(const Scenario& scenario, const ModelDescription& model, SimbodySettings settings = {});
+  ~SimbodyEngine();
+  SimbodyEngine(const SimbodyEngine&) = delete;
+  SimbodyEngine& operator=(const SimbodyEngine&) = delete;
+
+  /// From valve opening to full stroke or max_time, sampled every outputInterval and at the end.
+  RunResult run() const;
+
+private:
+  struct System;
+  std::unique_ptr<System> system_;
+};
+
+/// Loads the scenario's model file and runs it once.
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {});
+
+}  // namespace prsls
