@@ -14,6 +14,8 @@ add_library(prsls_core
   output/atomic_file.cpp
   output/report_units.cpp
   output/run_files.cpp
+  output/comparison_files.cpp
+  compare/comparison.cpp
   multibody/model_description.cpp
   multibody/force_elements.cpp
   multibody/dense_output.cpp

@@ -8,6 +8,9 @@ add_executable(prsls_tests
   test_three_mass_dynamics.cpp
   test_analytic_engine.cpp
   test_cli.cpp
+  test_dense_output.cpp
+  test_model_loader.cpp
+  test_simbody_engine.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,7 +7,9 @@
 #include <ostream>
 
 #include "analytic/linear_acceleration_scheme.hpp"
+#include "compare/comparison.hpp"
 #include "multibody/simbody_engine.hpp"
+#include "output/comparison_files.hpp"
 #include "output/number_format.hpp"
 #include "output/run_files.hpp"
 #include "results/summary.hpp"
@@ -68,6 +70,22 @@ int runOne(const ScenarioOptions& options, const std::string& engine, std::ostre
   return kSuccess;
 }
 
+int compareEngines(const ScenarioOptions& options, std::ostream& out) {
+  Scenario scenario = options.load();
+  std::vector<EngineRun> runs;
+  scenario.simulation.formulation = Formulation::Seed;
+  runs.push_back({"analytic-seed", runAnalytic(scenario)});
+  scenario.simulation.formulation = Formulation::Consistent;
+  runs.push_back({"analytic-consistent", runAnalytic(scenario)});
+  runs.push_back({"simbody", runSimbody(scenario)});
+  const Comparison comparison = compareRuns(std::move(runs));
+  const std::string directory = options.outputDirectory();
+  writeComparisonFiles(directory, comparison);
+  out << comparisonTable(comparison);
+  out << "  wrote " << directory << "/comparison.json and a folder per engine\n";
+  return kSuccess;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -80,6 +98,11 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario; write history.csv and summary.json");
   runOptions.addTo(*run);
   run->add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
+
+  ScenarioOptions compareOptions;
+  CLI::App* compare =
+      app.add_subcommand("compare", "Run both analytic formulations and the Simbody engine; say where they differ");
+  compareOptions.addTo(*compare);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
@@ -100,6 +123,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
 
   try {
     if (run->parsed()) return runOne(runOptions, engine, out);
+    if (compare->parsed()) return compareEngines(compareOptions, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

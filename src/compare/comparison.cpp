@@ -1,0 +1,76 @@
+#include "compare/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "output/run_files.hpp"
+#include "results/summary.hpp"
+
+namespace prsls {
+namespace {
+
+constexpr std::size_t kSeed = 0, kConsistent = 1, kSimbody = 2;
+
+std::size_t columnIndex(const std::string& name) {
+  const auto& names = historyColumns();
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+/// Columns that do not describe the physics at a station: row counters and spacing.
+bool comparable(const std::string& column) { return column != "step" && column != "dt_s"; }
+
+}  // namespace
+
+double relativeDifference(double a, double b) { return a == 0 ? b - a : (b - a) / std::abs(a); }
+
+std::vector<double> resampleAtPistonDisplacement(const RunResult& run, double y) {
+  const std::size_t pistonColumn = columnIndex("piston_disp_in");
+  const auto& h = run.history;
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const double y0 = historyValue(h[i - 1], pistonColumn), y1 = historyValue(h[i], pistonColumn);
+    if (!(y >= std::min(y0, y1) && y <= std::max(y0, y1)) || y0 == y1) continue;
+    const double w = (y - y0) / (y1 - y0);
+    std::vector<double> values(historyColumns().size());
+    for (std::size_t c = 0; c < values.size(); ++c)
+      values[c] = (1 - w) * historyValue(h[i - 1], c) + w * historyValue(h[i], c);
+    return values;
+  }
+  return {};
+}
+
+Comparison compareRuns(std::vector<EngineRun> runs) {
+  Comparison result;
+  result.runs = std::move(runs);
+  std::vector<nlohmann::ordered_json> summaries;
+  for (const auto& r : result.runs) summaries.push_back(summaryJson(summarize(r.run)));
+  for (const auto& [key, value] : summaries.front().items()) {
+    if (!value.is_number() || key == "steps") continue;
+    MetricComparison metric{key, {}};
+    for (const auto& summary : summaries)
+      metric.values.push_back(summary[key].is_number() ? summary[key].get<double>() : std::nan(""));
+    result.metrics.push_back(metric);
+  }
+
+  // Common stations: the consistent run's own, inside every run's travel.
+  const auto& names = historyColumns();
+  for (const auto& name : names)
+    if (comparable(name)) result.columns.push_back({name, 0, 0, 0});
+  const std::size_t pistonColumn = columnIndex("piston_disp_in");
+  for (const Station& station : result.runs[kConsistent].run.history) {
+    const double y = historyValue(station, pistonColumn);
+    const auto seed = resampleAtPistonDisplacement(result.runs[kSeed].run, y);
+    const auto simbody = resampleAtPistonDisplacement(result.runs[kSimbody].run, y);
+    if (seed.empty() || simbody.empty()) continue;
+    ++result.commonStations;
+    for (auto& deviation : result.columns) {
+      const std::size_t c = columnIndex(deviation.column);
+      const double reference = historyValue(station, c);
+      deviation.scale = std::max(deviation.scale, std::abs(reference));
+      deviation.numerical = std::max(deviation.numerical, std::abs(simbody[c] - reference));
+      deviation.formulation = std::max(deviation.formulation, std::abs(seed[c] - reference));
+    }
+  }
+  return result;
+}
+
+}  // namespace prsls

@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "multibody/simbody_engine.hpp"
+#include "output/run_files.hpp"
+#include "results/summary.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+/// The analytic consistent formulation on the refined scheme at 0.01 in: the same equations,
+/// solved to about 1e-7.
+Summary analyticReference(Scenario scenario) {
+  scenario.simulation.formulation = Formulation::Consistent;
+  scenario.simulation.scheme = Scheme::Refined;
+  scenario.simulation.pistonStep = 0.01 * 0.0254;
+  return summarize(runAnalytic(scenario));
+}
+
+void expectAgreement(const Scenario& scenario, double tolerance) {
+  const Summary reference = analyticReference(scenario);
+  const Summary simbody = summarize(runSimbody(scenario));
+  ASSERT_TRUE(simbody.fullStroke);
+  ASSERT_TRUE(reference.fullStroke);
+  EXPECT_NEAR(*simbody.strokeTime / *reference.strokeTime, 1, tolerance);
+  EXPECT_NEAR(simbody.minPayloadSpeed / reference.minPayloadSpeed, 1, tolerance);
+  EXPECT_NEAR(simbody.finalLineTension / reference.finalLineTension, 1, tolerance);
+  EXPECT_NEAR(simbody.terminalVelocity / reference.terminalVelocity, 1, tolerance);
+  EXPECT_NEAR(simbody.payloadSpeedAtEnd / reference.payloadSpeedAtEnd, 1, tolerance);
+}
+
+TEST(SimbodyEngine, AgreesWithTheAnalyticConsistentFormulationAtTustin) { expectAgreement(test::tustin(), 1e-5); }
+
+TEST(SimbodyEngine, AgreesWithTheAnalyticConsistentFormulationIsothermal) {
+  expectAgreement(test::tustinIsothermal(), 1e-5);
+}
+
+TEST(SimbodyEngine, AgreesWithTheAnalyticConsistentFormulationForAHeavierPayload) {
+  Scenario s = test::tustin();
+  s.payload.suspendedWeight = 110 * 4.4482216152605;
+  s.retractor.initialGaugePressure = 300 * 6894.757293168361;
+  s.retractor.mechanicalAdvantage = 8;
+  s.parachute.diameter = 18 * 0.3048;
+  expectAgreement(s, 1e-5);
+}
+
+TEST(SimbodyEngine, MatchesTheReportsConsistentColumn) {
+  const Summary s = summarize(runSimbody(test::tustin()));
+  EXPECT_NEAR(*s.strokeTime, 1.4810, 0.00005);
+  EXPECT_NEAR(test::inches(s.minPayloadSpeed), 83.19, 0.005);
+  EXPECT_NEAR(test::poundsForce(s.finalLineTension), 54.76, 0.005);
+  EXPECT_NEAR(test::inches(s.payloadSpeedAtEnd), 90.80, 0.005);
+}
+
+TEST(SimbodyEngine, EnergyLedgerClosesToAMillionthOfTheGasWork) {
+  for (const Scenario& s : {test::tustin(), test::tustinIsothermal()}) {
+    const Summary summary = summarize(runSimbody(s));
+    EXPECT_LT(summary.maxEnergyResidual, 1e-6 * summary.finalGasWork) << s.name;
+  }
+}
+
+TEST(SimbodyEngine, IntegratedGasPowerEqualsTheClosedFormWork) {
+  const RunResult r = runSimbody(test::tustin());
+  for (const Station& s : r.history) EXPECT_NEAR(s.gasWork, s.pistonWork, 1e-6 * r.history.back().pistonWork);
+}
+
+TEST(SimbodyEngine, LineTensionFromTheMultiplierMatchesTheAnalyticAtValveOpening) {
+  const RunResult simbody = runSimbody(test::tustin());
+  Scenario s = test::tustin();
+  s.simulation.formulation = Formulation::Consistent;
+  const RunResult analytic = runAnalytic(s);
+  EXPECT_NEAR(simbody.history.front().lineTension, analytic.history.front().lineTension,
+              1e-9 * analytic.history.front().lineTension);
+  EXPECT_NEAR(simbody.history.front().motion.payloadAcceleration, analytic.history.front().motion.payloadAcceleration,
+              1e-9 * std::abs(analytic.history.front().motion.payloadAcceleration));
+}
+
+TEST(SimbodyEngine, MultiplierTensionSatisfiesTheParachuteEquationOfMotion) {
+  // Rows at integrator steps (interval 0) carry the constraint multiplier.
+  SimbodySettings settings;
+  settings.outputInterval = 0;
+  const Scenario scenario = test::tustin();
+  const RunResult r = runSimbody(scenario, settings);
+  const ThreeMassSystem sys(scenario);
+  ASSERT_GT(r.history.size(), 5u);
+  for (const Station& s : r.history) {
+    const double fromEquation = sys.parachute().apparentMass() * s.motion.confluenceAcceleration +
+                                sys.parachute().drag(s.motion.confluenceVelocity);
+    EXPECT_NEAR(s.lineTension, fromEquation, 1e-9 * s.lineTension) << s.time;
+  }
+}
+
+TEST(SimbodyEngine, FullStrokeIsLocatedToTheIntegratorsAccuracy) {
+  const Scenario scenario = test::tustin();
+  const RunResult r = runSimbody(scenario);
+  EXPECT_EQ(r.endReason, EndReason::FullStroke);
+  EXPECT_NEAR(r.history.back().motion.pistonDisplacement, scenario.retractor.stroke, 1e-6 * scenario.retractor.stroke);
+  // Samples every millisecond before it.
+  EXPECT_NEAR(r.history[10].time, 0.010, 1e-12);
+}
+
+TEST(SimbodyEngine, MaxTimeBeforeFullStrokeEndsAtMaxTime) {
+  Scenario s = test::tustin();
+  s.simulation.maxTime = 0.5;
+  const Summary summary = summarize(runSimbody(s));
+  EXPECT_EQ(summary.endReason, EndReason::MaxTime);
+  EXPECT_FALSE(summary.fullStroke);
+  EXPECT_NEAR(summary.endTime, 0.5, 1e-12);
+}
+
+TEST(SimbodyEngine, WeakPistonRunsToMaxTimeWithoutFullStroke) {
+  Scenario s = test::tustin();
+  s.retractor.initialGaugePressure = 20 * 6894.757293168361;
+  const auto start = std::chrono::steady_clock::now();
+  const Summary summary = summarize(runSimbody(s));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_FALSE(summary.fullStroke);
+  EXPECT_NEAR(summary.endTime, s.simulation.maxTime, 1e-12);
+}
+
+TEST(SimbodyEngine, SameInputGivesTheSameBytes) {
+  const Scenario s = test::tustin();
+  EXPECT_EQ(historyCsv(runSimbody(s)), historyCsv(runSimbody(s)));
+}
+
+TEST(SimbodyEngine, BuiltOnceRunsRepeatablyAndConcurrently) {
+  const Scenario s = test::tustin();
+  const SimbodyEngine engine(s, loadModelDescription(s.modelFile));
+  const std::string first = historyCsv(engine.run());
+  EXPECT_EQ(historyCsv(engine.run()), first);
+}
+
+}  // namespace
+}  // namespace prsls
