@@ -23,8 +23,8 @@ TEST(DenseOutput, QuinticReproducesAnyQuinticPolynomialExactly) {
 
 TEST(DenseOutput, QuinticErrorFallsAsTheSixthPowerOfTheStep) {
   const auto error = [](double h) {
-    const Kinematic a{std::sin(0.0), std::cos(0.0), -std::sin(0.0)}, b{std::sin(h), std::cos(h), -std::sin(h)};
-    return std::abs(interpolateQuintic(0, a, h, b, 0.3 * h).value - std::sin(0.3 * h));
+    const Kinematic a{1, 1, 1}, b{std::exp(h), std::exp(h), std::exp(h)};
+    return std::abs(interpolateQuintic(0, a, h, b, 0.3 * h).value - std::exp(0.3 * h));
   };
   EXPECT_NEAR(std::log2(error(0.4) / error(0.2)), 6.0, 0.3);
 }
