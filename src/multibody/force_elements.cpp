@@ -19,6 +19,12 @@ double GasPressureForce::calcPower(const SimTK::State& state) const {
   return gas_.force(piston_.getOneQ(state, MobilizerQIndex(0))) * piston_.getOneU(state, MobilizerUIndex(0));
 }
 
+double GasPressureForce::calcPowerRate(const SimTK::State& state) const {
+  const double q = piston_.getOneQ(state, MobilizerQIndex(0));
+  const double u = piston_.getOneU(state, MobilizerUIndex(0));
+  return gas_.stiffness(q) * u * u + gas_.force(q) * piston_.getOneUDot(state, MobilizerUIndex(0));
+}
+
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
   const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
   return -dragConstant_ * velocity.norm() * velocity;
@@ -31,6 +37,19 @@ void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
 
 double QuadraticDragForce::calcPower(const SimTK::State& state) const {
   return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state));
+}
+
+double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
+  // P = −C1·|v|³, so dP/dt = −3·C1·|v|·(v·a).
+  const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
+  return -3 * dragConstant_ * velocity.norm() * SimTK::dot(velocity, body_.getBodyOriginAcceleration(state));
+}
+
+double GravityPower::calcPowerRate(const SimTK::State& state) const {
+  const SimTK::Vec3 g = gravity_.getGravityVector(state);
+  double rate = 0;
+  for (const auto& body : bodies_) rate += body.getBodyMass(state) * SimTK::dot(g, body.getBodyOriginAcceleration(state));
+  return rate;
 }
 
 double GravityPower::calcPower(const SimTK::State& state) const {

@@ -20,6 +20,9 @@ public:
   virtual ~PowerSource() = default;
   /// W; the state is realized to Velocity.
   virtual double calcPower(const SimTK::State& state) const = 0;
+  /// dP/dt, W/s; the state is realized to Acceleration. Lets the dense output interpolate the
+  /// work to fifth order between integrator steps.
+  virtual double calcPowerRate(const SimTK::State& state) const = 0;
 };
 
 /// Gas pressure on a piston: a mobility force on its slider, F(q) net of ambient, from the
@@ -33,6 +36,7 @@ public:
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
   bool dependsOnlyOnPositions() const override { return true; }
   double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
 
 private:
   SimTK::MobilizedBody piston_;
@@ -49,6 +53,7 @@ public:
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
   double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
   /// Drag force in Ground, N.
   SimTK::Vec3 calcDrag(const SimTK::State& state) const;
 
@@ -63,6 +68,7 @@ public:
   GravityPower(const SimTK::Force::Gravity& gravity, std::vector<SimTK::MobilizedBody> weighedBodies)
       : gravity_(gravity), bodies_(std::move(weighedBodies)) {}
   double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
 
 private:
   SimTK::Force::Gravity gravity_;
@@ -86,6 +92,8 @@ public:
   double work(const SimTK::State& state, std::size_t source) const;
   /// Its power now, W (the state realized through Acceleration).
   double power(const SimTK::State& state, std::size_t source) const;
+  /// The rate of that power, W/s.
+  double powerRate(const SimTK::State& state, std::size_t source) const { return sources_[source]->calcPowerRate(state); }
 
 private:
   SimTK::SubsystemIndex forces_;

@@ -37,8 +37,7 @@ enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kChannels };
 struct Snapshot {
   double time = 0;
   std::vector<multibody::Kinematic> coordinates;  // model.links order
-  double work[kChannels] = {0, 0, 0};
-  double power[kChannels] = {0, 0, 0};
+  multibody::Kinematic work[kChannels];  // work done, its power and the power's rate
   double lineTension = 0;
 };
 
@@ -239,10 +238,8 @@ struct SimbodyEngine::System {
     for (const auto& body : bodies)
       snap.coordinates.push_back({body.getOneQ(state, MobilizerQIndex(0)), body.getOneU(state, MobilizerUIndex(0)),
                                   body.getOneUDot(state, MobilizerUIndex(0))});
-    for (std::size_t c = 0; c < kChannels; ++c) {
-      snap.work[c] = workMeter->work(state, c);
-      snap.power[c] = workMeter->power(state, c);
-    }
+    for (std::size_t c = 0; c < kChannels; ++c)
+      snap.work[c] = {workMeter->work(state, c), workMeter->power(state, c), workMeter->powerRate(state, c)};
     // The pulleys' generalized force on the parachute's coordinate (applied sense) is the
     // line tension pulling the confluence point down.
     snap.lineTension = -pulleys.getConstrainedMobilityForcesAsVector(state)[parachuteTermInPulleys];
@@ -258,7 +255,7 @@ struct SimbodyEngine::System {
     for (std::size_t i = 0; i < a.coordinates.size(); ++i)
       snap.coordinates.push_back(multibody::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t));
     for (std::size_t c = 0; c < kChannels; ++c)
-      snap.work[c] = multibody::interpolateCubic(a.time, a.work[c], a.power[c], b.time, b.work[c], b.power[c], t);
+      snap.work[c] = multibody::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
     const multibody::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
     snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
     return snap;
@@ -297,9 +294,9 @@ struct SimbodyEngine::System {
     s.retractionRate = yc.rate + yp.rate;
     s.retractionAcceleration = yc.secondRate + yp.secondRate;
     s.kineticEnergy = kineticEnergy(snap);
-    s.gasWork = snap.work[kGasWork];
-    s.gravityWork = snap.work[kGravityWork];
-    s.dragWork = snap.work[kDragWork];
+    s.gasWork = snap.work[kGasWork].value;
+    s.gravityWork = snap.work[kGravityWork].value;
+    s.dragWork = snap.work[kDragWork].value;
     s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - (s.gasWork + s.gravityWork + s.dragWork);
     return s;
   }
@@ -326,9 +323,11 @@ RunResult SimbodyEngine::run() const {
   integrator.setAccuracy(sys.settings.accuracy);
   integrator.setConstraintTolerance(sys.settings.accuracy);
   integrator.setFinalTime(maxTime);
-  // Sampled rows are interpolated within steps; capping the step keeps that interpolation
-  // error below the integration error (energy ledger within 4e-7 of the gas work at Tustin).
-  if (sys.settings.outputInterval > 0) integrator.setMaximumStepSize(sys.settings.maxStepWhenSampling);
+  // Sampled rows are interpolated within steps (dense_output.hpp); the velocities' quintic
+  // error grows as the fifth power of the step, so capping it keeps the rows' energy ledger
+  // within 4e-7 of the gas work at Tustin (uncapped: 2e-6). Unsampled runs need no cap.
+  if (sys.settings.outputInterval > 0 && sys.settings.maxStepWhenSampling > 0)
+    integrator.setMaximumStepSize(sys.settings.maxStepWhenSampling);
   // Control comes back after every internal step; output samples in between come from the
   // dense output (a TimeStepper would cut every step at every sample time, and the
   // integrator's own interpolation copies a whole State per sample).

@@ -19,7 +19,7 @@ namespace prsls {
 struct SimbodySettings {
   double accuracy = 1e-6;             ///< relative accuracy of the integrator (Runge–Kutta–Fehlberg)
   double outputInterval = 1e-3;       ///< s between history rows; 0: one row per integrator step
-  double maxStepWhenSampling = 0.05;  ///< s; rows between steps are interpolated (see dense_output.hpp)
+  double maxStepWhenSampling = 0.05;  ///< s; integrator step cap when rows are interpolated
 };
 
 class SimbodyEngine {

@@ -21,6 +21,10 @@ double GasLaw::force(double pistonDisplacement) const {
   return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
 }
 
+double GasLaw::stiffness(double pistonDisplacement) const {
+  return -exponent_ * pistonArea_ * pistonArea_ * absolutePressure(pistonDisplacement) / volume(pistonDisplacement);
+}
+
 double GasLaw::work(double pistonDisplacement) const {
   const double v = volume(pistonDisplacement);
   const double gasWork =

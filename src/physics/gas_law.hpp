@@ -14,6 +14,8 @@ public:
 
   /// Net force on the piston (gas minus ambient), positive in retraction.
   double force(double pistonDisplacement) const;
+  /// dF/dy, N/m (negative: the force falls as the gas expands).
+  double stiffness(double pistonDisplacement) const;
   /// Work done on the piston by that net force from 0 to `pistonDisplacement` (closed form).
   double work(double pistonDisplacement) const;
   /// Absolute gas pressure.

@@ -1,7 +1,6 @@
 // Speed of one Tustin run for each engine and scheme. Quote these in closing notes.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 
 #include "analytic/linear_acceleration_scheme.hpp"
 #include "multibody/simbody_engine.hpp"
@@ -29,15 +28,16 @@ void AnalyticRefined(benchmark::State& state) {
 }
 BENCHMARK(AnalyticRefined)->Unit(benchmark::kMicrosecond);
 
-/// The system built once and reused, as in a sweep; argument: −log10 of the accuracy.
+/// The system built once and reused, as in a sweep. Argument: history rows every millisecond
+/// (1) or one per integrator step (0, what a sweep needs).
 void SimbodyRun(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
   prsls::SimbodySettings settings;
-  settings.accuracy = std::pow(10.0, -static_cast<double>(state.range(0)));
+  settings.outputInterval = state.range(0) ? 1e-3 : 0.0;
   const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
   for (auto _ : state) benchmark::DoNotOptimize(engine.run());
 }
-BENCHMARK(SimbodyRun)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
+BENCHMARK(SimbodyRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void SimbodyBuild(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
