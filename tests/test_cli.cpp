@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -126,6 +127,39 @@ TEST_F(Cli, StalledRunIsACompletedRun) {
   const auto summary = nlohmann::json::parse(slurp(dir_ / "out/summary.json"));
   EXPECT_EQ(summary["end_reason"], "stalled");
   EXPECT_EQ(summary["full_stroke"], false);
+}
+
+TEST_F(Cli, SimbodyRunWritesTheSameColumnsAndKeys) {
+  ASSERT_EQ(prsls({"run", tustin_, "--out", (dir_ / "a").string()}).code, 0);
+  const Outcome o = prsls({"run", tustin_, "--engine", "simbody", "--out", (dir_ / "s").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string analytic = slurp(dir_ / "a/history.csv"), simbody = slurp(dir_ / "s/history.csv");
+  EXPECT_EQ(analytic.substr(0, analytic.find('\n')), simbody.substr(0, simbody.find('\n')));
+  const auto a = nlohmann::json::parse(slurp(dir_ / "a/summary.json"));
+  const auto b = nlohmann::json::parse(slurp(dir_ / "s/summary.json"));
+  for (const auto& [key, value] : a.items()) EXPECT_TRUE(b.contains(key)) << key;
+  EXPECT_EQ(b["engine"], "simbody");
+  EXPECT_EQ(b["formulation"], "consistent");
+  EXPECT_EQ(b["end_reason"], "full_stroke");
+}
+
+TEST_F(Cli, CompareSeparatesNumericalDifferencesFromTheSeedDefect) {
+  const Outcome o = prsls({"compare", tustin_, "--piston-step", "0.02 in", "--out", (dir_ / "c").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("numerical"), std::string::npos);
+  EXPECT_NE(o.out.find("seed defect"), std::string::npos);
+  for (const char* engine : {"analytic-seed", "analytic-consistent", "simbody"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "c" / engine / "history.csv")) << engine;
+    EXPECT_TRUE(fs::exists(dir_ / "c" / engine / "summary.json")) << engine;
+  }
+  const auto j = nlohmann::json::parse(slurp(dir_ / "c/comparison.json"));
+  const auto& stroke = j["metrics"]["stroke_time_s"];
+  EXPECT_LT(std::abs(stroke["numerical_relative_difference"].get<double>()), 1e-4);
+  EXPECT_NEAR(j["metrics"]["min_payload_speed_in_s"]["seed_relative_difference"].get<double>(), -0.0223, 0.002);
+  EXPECT_EQ(j["verdict"]["largest_seed_metric"], "min_payload_speed_in_s");
+  EXPECT_GT(j["history"]["common_piston_stations"].get<int>(), 1000);
+  EXPECT_LT(j["history"]["columns"]["payload_vel_in_s"]["numerical_relative"].get<double>(), 1e-4);
+  EXPECT_GT(j["history"]["columns"]["payload_vel_in_s"]["seed_relative"].get<double>(), 1e-3);
 }
 
 TEST_F(Cli, HelpAndVersionExitZero) {

@@ -59,9 +59,30 @@ struct ScenarioOptions {
   }
 };
 
-int runOne(const ScenarioOptions& options, const std::string& engine, std::ostream& out) {
+/// Options of the multibody engine.
+struct SimbodyOptions {
+  std::string outputInterval;
+  double accuracy = SimbodySettings{}.accuracy;
+
+  void addTo(CLI::App& command) {
+    command.add_option("--output-interval", outputInterval,
+                       "Simbody engine: time between history rows, e.g. '1 ms' (default); 0 = one per step");
+    command.add_option("--accuracy", accuracy, "Simbody engine: integrator's relative accuracy (default 1e-6)")
+        ->check(CLI::Range(1e-12, 1e-2));
+  }
+
+  SimbodySettings settings() const {
+    SimbodySettings s;
+    s.accuracy = accuracy;
+    if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
+    return s;
+  }
+};
+
+int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine,
+           std::ostream& out) {
   const Scenario scenario = options.load();
-  const RunResult run = engine == "simbody" ? runSimbody(scenario) : runAnalytic(scenario);
+  const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
   const Summary summary = summarize(run);
   const std::string directory = options.outputDirectory();
   writeRunFiles(directory, run, summary);
@@ -70,14 +91,14 @@ int runOne(const ScenarioOptions& options, const std::string& engine, std::ostre
   return kSuccess;
 }
 
-int compareEngines(const ScenarioOptions& options, std::ostream& out) {
+int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody, std::ostream& out) {
   Scenario scenario = options.load();
   std::vector<EngineRun> runs;
   scenario.simulation.formulation = Formulation::Seed;
   runs.push_back({"analytic-seed", runAnalytic(scenario)});
   scenario.simulation.formulation = Formulation::Consistent;
   runs.push_back({"analytic-consistent", runAnalytic(scenario)});
-  runs.push_back({"simbody", runSimbody(scenario)});
+  runs.push_back({"simbody", runSimbody(scenario, simbody.settings())});
   const Comparison comparison = compareRuns(std::move(runs));
   const std::string directory = options.outputDirectory();
   writeComparisonFiles(directory, comparison);
@@ -97,12 +118,16 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   std::string engine = "analytic";
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario; write history.csv and summary.json");
   runOptions.addTo(*run);
+  SimbodyOptions runSimbodyOptions;
+  runSimbodyOptions.addTo(*run);
   run->add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
 
   ScenarioOptions compareOptions;
   CLI::App* compare =
       app.add_subcommand("compare", "Run both analytic formulations and the Simbody engine; say where they differ");
   compareOptions.addTo(*compare);
+  SimbodyOptions compareSimbodyOptions;
+  compareSimbodyOptions.addTo(*compare);
 
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
@@ -122,8 +147,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   }
 
   try {
-    if (run->parsed()) return runOne(runOptions, engine, out);
-    if (compare->parsed()) return compareEngines(compareOptions, out);
+    if (run->parsed()) return runOne(runOptions, runSimbodyOptions, engine, out);
+    if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

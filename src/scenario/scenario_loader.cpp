@@ -331,4 +331,9 @@ double parseLength(const std::string& text, const std::string& key) {
   return quantityFromText(text, kPistonStep, "", 0, key);
 }
 
+double parseDuration(const std::string& text, const std::string& key) {
+  static const QuantitySpec kDuration{Dimension::Time, "s", -1e-300, 3600.0};
+  return quantityFromText(text, kDuration, "", 0, key);
+}
+
 }  // namespace prsls

@@ -30,6 +30,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& displayName
 /// to SI; for command-line values such as `--piston-step "0.01 in"`. Throws InputError naming
 /// `key` (the option) on a bad number or unit.
 double parseLength(const std::string& text, const std::string& key);
+/// The same for a duration such as "1 ms" (a bare number is in seconds; zero allowed).
+double parseDuration(const std::string& text, const std::string& key);
 
 /// The directory of built-in models (`models/` of the source tree).
 std::string builtInModelDirectory();
