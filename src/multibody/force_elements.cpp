@@ -94,32 +94,22 @@ LinearCoordinateCoupling::LinearCoordinateCoupling(SimTK::SimbodyMatterSubsystem
 void LinearCoordinateCoupling::calcPositionErrors(
     const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
     const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQ, SimTK::Array_<SimTK::Real>& perr) const {
-  double error = 0;
-  for (std::size_t i = 0; i < coefficients_.size(); ++i)
-    error += coefficients_[i] * getOneQ(state, constrainedQ, ConstrainedMobilizerIndex(static_cast<int>(i)),
-                                        MobilizerQIndex(0));
-  perr[0] = error;
+  perr[0] = combine([&](ConstrainedMobilizerIndex m) { return getOneQ(state, constrainedQ, m, MobilizerQIndex(0)); });
 }
 
 void LinearCoordinateCoupling::calcPositionDotErrors(
     const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
     const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDot, SimTK::Array_<SimTK::Real>& pverr) const {
-  double error = 0;
-  for (std::size_t i = 0; i < coefficients_.size(); ++i)
-    error += coefficients_[i] * getOneQDot(state, constrainedQDot, ConstrainedMobilizerIndex(static_cast<int>(i)),
-                                           MobilizerQIndex(0));
-  pverr[0] = error;
+  pverr[0] =
+      combine([&](ConstrainedMobilizerIndex m) { return getOneQDot(state, constrainedQDot, m, MobilizerQIndex(0)); });
 }
 
 void LinearCoordinateCoupling::calcPositionDotDotErrors(
     const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
     const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDotDot,
     SimTK::Array_<SimTK::Real>& paerr) const {
-  double error = 0;
-  for (std::size_t i = 0; i < coefficients_.size(); ++i)
-    error += coefficients_[i] * getOneQDotDot(state, constrainedQDotDot,
-                                              ConstrainedMobilizerIndex(static_cast<int>(i)), MobilizerQIndex(0));
-  paerr[0] = error;
+  paerr[0] = combine(
+      [&](ConstrainedMobilizerIndex m) { return getOneQDotDot(state, constrainedQDotDot, m, MobilizerQIndex(0)); });
 }
 
 void LinearCoordinateCoupling::addInPositionConstraintForces(

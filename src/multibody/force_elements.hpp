@@ -147,6 +147,15 @@ public:
                                      SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override;
 
 private:
+  /// Σ cᵢ·value(i) over the constrained sliders.
+  template <typename Value>
+  double combine(Value value) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < coefficients_.size(); ++i)
+      sum += coefficients_[i] * value(SimTK::ConstrainedMobilizerIndex(static_cast<int>(i)));
+    return sum;
+  }
+
   std::vector<double> coefficients_;
 };
 
