@@ -25,9 +25,15 @@ std::string edited(const std::string& from, const std::string& to) {
   return text.replace(at, from.size(), to);
 }
 
+/// A temporary model path of this test's own (ctest runs tests in parallel).
+fs::path temporaryModel() {
+  return fs::temp_directory_path() /
+         ("prsls-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".urdf");
+}
+
 /// Writes `urdf` to a temporary file, loads it and builds the engine; returns the error.
 std::string errorFor(const std::string& urdf) {
-  const fs::path path = fs::temp_directory_path() / "prsls-test-model.urdf";
+  const fs::path path = temporaryModel();
   std::ofstream(path) << urdf;
   try {
     SimbodyEngine engine(test::tustin(), loadModelDescription(path.string()));
@@ -104,7 +110,7 @@ TEST(ModelLoader, RejectsAMassThatContradictsTheScenario) {
 TEST(ModelLoader, AcceptsAMassThatAgreesWithTheScenario) {
   const Scenario s = test::tustin();
   const double mass = (s.payload.suspendedWeight - s.retractor.pistonWeight) / s.environment.gravity;
-  const fs::path path = fs::temp_directory_path() / "prsls-test-agree.urdf";
+  const fs::path path = temporaryModel();
   std::ofstream(path) << edited(R"(<link name="payload"/>)",
                                 "<link name=\"payload\"><inertial><mass value=\"" + std::to_string(mass) +
                                     "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"
