@@ -8,6 +8,8 @@ add_library(prsls_core
   physics/parachute.cpp
   physics/three_mass_system.cpp
   analytic/linear_acceleration_scheme.cpp
+  analytic/descent.cpp
+  physics/locked_descent.cpp
   results/run_result.cpp
   results/summary.cpp
   output/number_format.cpp
@@ -31,7 +33,7 @@ target_compile_definitions(prsls_core PRIVATE
 target_link_libraries(prsls_core
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 ${UDUNITS2_LIBRARY}
-          SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
+          SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model Eigen3::Eigen)
 
 add_executable(prsls cli/main.cpp)
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})

@@ -3,7 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analytic/descent.hpp"
+
 namespace prsls {
+namespace {
+/// s; rows of the locked descent, which has no stations (the piston no longer moves).
+constexpr double kLockedOutputInterval = 1e-3;
+}  // namespace
 
 /// One trial time step's solution for the canopy and the piston it implies.
 struct LinearAccelerationScheme::Trial {
@@ -222,6 +228,7 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
 
   const double step = scenario.simulation.pistonStep;
   const double stroke = scenario.retractor.stroke;
+  const std::optional<double>& activationHeight = scenario.simulation.activationHeight;
   // The last station sits on the stroke itself (the listing writes one beyond it).
   const long stations = static_cast<long>(std::ceil(stroke / step - 1e-9));
   double previousTarget = 0;
@@ -235,6 +242,15 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
       run.stall = RunResult::Stall{last.time, last.motion.pistonDisplacement, target, trials};
       return run;
     }
+    if (activationHeight) {
+      if (auto contact = groundContactWithinStep(system, run.history.back(), *next, *activationHeight);
+          contact && contact->time <= scenario.simulation.maxTime) {
+        run.history.push_back(*contact);
+        run.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting};
+        run.endReason = EndReason::Touchdown;
+        return run;
+      }
+    }
     if (next->time > scenario.simulation.maxTime) {
       run.endReason = EndReason::MaxTime;
       return run;
@@ -243,6 +259,8 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
     previousTarget = target;
   }
   run.endReason = EndReason::FullStroke;
+  if (activationHeight)
+    lockAndDescend(system, *activationHeight, scenario.simulation.maxTime, kLockedOutputInterval, run);
   return run;
 }
 

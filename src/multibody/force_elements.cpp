@@ -74,6 +74,10 @@ double WorkMeter::power(const SimTK::State& state, std::size_t source) const {
   return state.getZDot(forces_)[firstZ_ + static_cast<int>(source)];
 }
 
+void WorkMeter::setWork(SimTK::State& state, std::size_t source, double work) const {
+  state.updZ(forces_)[firstZ_ + static_cast<int>(source)] = work;
+}
+
 double WorkMeter::work(const SimTK::State& state, std::size_t source) const {
   return state.getZ(forces_)[firstZ_ + static_cast<int>(source)];
 }

@@ -90,6 +90,7 @@ public:
 
   /// Work done by source i since the start, J.
   double work(const SimTK::State& state, std::size_t source) const;
+  void setWork(SimTK::State& state, std::size_t source, double work) const;
   /// Its power now, W (the state realized through Acceleration).
   double power(const SimTK::State& state, std::size_t source) const;
   /// The rate of that power, W/s.
@@ -101,14 +102,24 @@ private:
   mutable SimTK::ZIndex firstZ_;  // set once, at topology
 };
 
-/// Terminates the simulation when a slider reaches a coordinate value moving in +q.
-class SliderReachesEvent : public SimTK::TriggeredEventHandler {
+/// Fires when a slider's coordinate crosses a value in the given direction (+1 rising, −1
+/// falling): the piston reaching full stroke, the payload reaching the ground. The engine acts
+/// on it (lock or end); a locked slider never fires again.
+class SliderCrossesEvent : public SimTK::TriggeredEventHandler {
 public:
-  SliderReachesEvent(SimTK::MobilizedBody slider, double coordinate)
+  SliderCrossesEvent(SimTK::MobilizedBody slider, double coordinate, int direction)
       : SimTK::TriggeredEventHandler(SimTK::Stage::Position), slider_(slider), coordinate_(coordinate) {
-    getTriggerInfo().setTriggerOnFallingSignTransition(false);
+    if (direction > 0)
+      getTriggerInfo().setTriggerOnFallingSignTransition(false);
+    else
+      getTriggerInfo().setTriggerOnRisingSignTransition(false);
+    // Simbody would localize by bisection on its cubic interpolant, replacing the step's end
+    // by an interpolated state; the engine instead localizes on the step's quintic dense
+    // output, so Simbody is asked only to say which step holds the crossing.
+    getTriggerInfo().setRequiredLocalizationTimeWindow(1e9);
   }
   SimTK::Real getValue(const SimTK::State& state) const override {
+    if (slider_.isLocked(state)) return -1;
     return slider_.getOneQ(state, SimTK::MobilizerQIndex(0)) - coordinate_;
   }
   void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = true; }

@@ -2,6 +2,7 @@
 
 #include <Simbody.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "multibody/dense_output.hpp"
@@ -16,7 +17,7 @@ using multibody::GasPressureForce;
 using multibody::GravityPower;
 using multibody::PowerSource;
 using multibody::QuadraticDragForce;
-using multibody::SliderReachesEvent;
+using multibody::SliderCrossesEvent;
 using multibody::WorkMeter;
 
 namespace {
@@ -39,6 +40,8 @@ struct Snapshot {
   std::vector<multibody::Kinematic> coordinates;  // model.links order
   multibody::Kinematic work[kChannels];  // work done, its power and the power's rate
   double lineTension = 0;
+  double impactWork = 0;  // kinetic energy taken by the piston's lock (≤ 0)
+  bool pistonLocked = false;
 };
 
 }  // namespace
@@ -62,6 +65,8 @@ struct SimbodyEngine::System {
   std::vector<Vec3> axisOf;
   std::vector<double> massOf_;
   double parachuteMass = 0;
+  std::vector<MobilizedBody> coupledBodies;
+  std::vector<double> couplingCoefficients;
 
   System(const Scenario& s, const ModelDescription& model, SimbodySettings st)
       : scenario(s), settings(st), physics(s) {
@@ -162,6 +167,8 @@ struct SimbodyEngine::System {
       coupled.push_back(byLink.at(joint->child));
       if (joint->child == kParachute) parachuteTermInPulleys = static_cast<int>(i);
     }
+    coupledBodies = coupled;
+    couplingCoefficients = coefficients;
     if (parachuteTermInPulleys < 0)
       refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
              "must include the parachute's joint (the line tension is its force)");
@@ -206,7 +213,10 @@ struct SimbodyEngine::System {
     Force::Custom(forces, meter);
     workMeter = meter;
 
-    system.addEventHandler(new SliderReachesEvent(piston, scenario.retractor.stroke));
+    system.addEventHandler(new SliderCrossesEvent(piston, scenario.retractor.stroke, +1));
+    // Ground: the payload's height above it is activation height + yp.
+    if (scenario.simulation.activationHeight)
+      system.addEventHandler(new SliderCrossesEvent(payload, -*scenario.simulation.activationHeight, -1));
     system.realizeTopology();
   }
 
@@ -220,6 +230,52 @@ struct SimbodyEngine::System {
       const Vec3 axis = body.getDefaultInboardFrame().x();
       body.setOneU(state, MobilizerUIndex(0), -vt * axis[2]);
     }
+    system.realize(state, Stage::Velocity);
+    return state;
+  }
+
+  /// The piston hits its top stop and stays: lock its slider at the stroke and apply the
+  /// inelastic impulse that stops it relative to the cylinder. The impulse is internal, so
+  /// the new speeds are the mass-matrix projection of the old onto the constraints (pulleys
+  /// and lock): u⁺ = u⁻ − M⁻¹Gᵀ(GM⁻¹Gᵀ)⁻¹G·u⁻, which keeps the momentum and loses the
+  /// least kinetic energy any inelastic lock can.
+  State lockPiston(const State& atStroke) const {
+    State state = atStroke;
+    system.realize(state, Stage::Position);
+    Matrix massMatrix;
+    matter.calcM(state, massMatrix);
+    const int n = massMatrix.nrow();
+    Eigen::MatrixXd m(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) m(i, j) = massMatrix(i, j);
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, n);
+    for (std::size_t i = 0; i < coupledBodies.size(); ++i)
+      g(0, static_cast<int>(coupledBodies[i].getFirstUIndex(state))) = couplingCoefficients[i];
+    g(1, static_cast<int>(piston.getFirstUIndex(state))) = 1;
+    Eigen::VectorXd u(n);
+    for (int i = 0; i < n; ++i) u(i) = state.getU()[i];
+    const Eigen::MatrixXd mInvGt = m.ldlt().solve(g.transpose());
+    const Eigen::VectorXd impulse = (g * mInvGt).ldlt().solve(g * u);
+    const Eigen::VectorXd after = u - mInvGt * impulse;
+    piston.lockAt(state, scenario.retractor.stroke, Motion::Position);
+    system.realize(state, Stage::Instance);
+    for (int i = 0; i < n; ++i) state.updU()[i] = after(i);
+    piston.setOneU(state, MobilizerUIndex(0), 0);
+    system.realize(state, Stage::Velocity);
+    return state;
+  }
+
+  /// A state at the instant of `snap` (interpolated between steps), on the pattern of
+  /// `model`: the event rows and the lock start from the dense output's fifth-order state,
+  /// not from the integrator's third-order one.
+  State stateFrom(const Snapshot& snap, const State& model) const {
+    State state = model;
+    state.setTime(snap.time);
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      if (!bodies[i].isLocked(state)) bodies[i].setOneQ(state, MobilizerQIndex(0), snap.coordinates[i].value);
+      bodies[i].setOneU(state, MobilizerUIndex(0), snap.coordinates[i].rate);
+    }
+    for (std::size_t c = 0; c < kChannels; ++c) workMeter->setWork(state, c, snap.work[c].value);
     system.realize(state, Stage::Velocity);
     return state;
   }
@@ -243,6 +299,7 @@ struct SimbodyEngine::System {
     // The pulleys' generalized force on the parachute's coordinate (applied sense) is the
     // line tension pulling the confluence point down.
     snap.lineTension = -pulleys.getConstrainedMobilityForcesAsVector(state)[parachuteTermInPulleys];
+    snap.pistonLocked = piston.isLocked(state);
     return snap;
   }
 
@@ -258,6 +315,8 @@ struct SimbodyEngine::System {
       snap.work[c] = multibody::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
     const multibody::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
     snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
+    snap.impactWork = b.impactWork;
+    snap.pistonLocked = b.pistonLocked;
     return snap;
   }
 
@@ -297,7 +356,10 @@ struct SimbodyEngine::System {
     s.gasWork = snap.work[kGasWork].value;
     s.gravityWork = snap.work[kGravityWork].value;
     s.dragWork = snap.work[kDragWork].value;
-    s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - (s.gasWork + s.gravityWork + s.dragWork);
+    s.impactWork = snap.impactWork;
+    s.pistonLocked = snap.pistonLocked;
+    s.energyResidual =
+        (s.kineticEnergy - initialKineticEnergy) - (s.gasWork + s.gravityWork + s.dragWork + s.impactWork);
     return s;
   }
 };
@@ -334,6 +396,9 @@ RunResult SimbodyEngine::run() const {
   integrator.setReturnEveryInternalStep(true);
   integrator.initialize(sys.initialState());
 
+  const double stroke = sys.scenario.retractor.stroke;
+  const std::optional<double>& activationHeight = sys.scenario.simulation.activationHeight;
+  double impactWork = 0;
   Snapshot previous = sys.capture(integrator.getState());
   const double initialKineticEnergy = sys.kineticEnergy(previous);
   run.history.push_back(sys.toStation(previous, 0, 0.0, initialKineticEnergy));
@@ -355,14 +420,47 @@ RunResult SimbodyEngine::run() const {
   for (int pass = 0; pass < 10000000; ++pass) {
     const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
-    const Snapshot advanced = sys.capture(integrator.getAdvancedState());
+    Snapshot advanced = sys.capture(integrator.getAdvancedState());
+    advanced.impactWork = impactWork;
     if (status == Integrator::ReachedEventTrigger) {
-      // The full-stroke trigger, located to the integrator's accuracy: getState() is the
-      // state at it, interpolated within the step that straddles it.
-      const Snapshot atStroke = sys.capture(integrator.getState());
-      sampleUpTo(advanced, atStroke.time);
-      add(atStroke);
-      run.endReason = EndReason::FullStroke;
+      // The step from `previous` to `advanced` holds the crossing; locate it on the dense
+      // output to double precision in time.
+      const bool atStroke = !sys.piston.isLocked(integrator.getAdvancedState()) &&
+                            advanced.coordinates[sys.indexOf(sys.piston)].value >= stroke;
+      const std::size_t which = atStroke ? sys.indexOf(sys.piston) : sys.indexOf(sys.payload);
+      const double level = atStroke ? stroke : -activationHeight.value_or(0.0);
+      const double sign = atStroke ? 1.0 : -1.0;  // rising piston, falling payload
+      double lo = previous.time, hi = advanced.time;
+      for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
+        const double mid = (lo + hi) / 2;
+        const double q = multibody::interpolateQuintic(previous.time, previous.coordinates[which], advanced.time,
+                                                       advanced.coordinates[which], mid).value;
+        (sign * (q - level) < 0 ? lo : hi) = mid;
+      }
+      const Snapshot event = sys.interpolate(previous, advanced, hi);
+      const State atEvent = sys.stateFrom(event, integrator.getAdvancedState());
+      sampleUpTo(advanced, event.time);
+      add(event);
+      if (atStroke && activationHeight) {
+        const double speedBefore = -sys.payload.getOneU(atEvent, MobilizerUIndex(0));
+        const double energyBefore = sys.system.calcKineticEnergy(atEvent);
+        const State locked = sys.lockPiston(atEvent);
+        const double energyLoss = energyBefore - sys.system.calcKineticEnergy(locked);
+        impactWork -= energyLoss;
+        run.lock = RunResult::Lock{event.time, speedBefore, -sys.payload.getOneU(locked, MobilizerUIndex(0)), energyLoss};
+        integrator.initialize(locked);
+        previous = sys.capture(locked);
+        previous.impactWork = impactWork;
+        add(previous);
+        continue;
+      }
+      if (atStroke) {
+        run.endReason = EndReason::FullStroke;
+      } else {
+        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[sys.indexOf(sys.payload)].rate),
+                                       run.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
+        run.endReason = EndReason::Touchdown;
+      }
       break;
     }
     sampleUpTo(advanced, advanced.time);

@@ -47,7 +47,9 @@ const std::vector<Column>& columns() {
       {"gas_work_inlbf", [](const Station& s) { return inchPounds(s.gasWork); }},
       {"gravity_work_inlbf", [](const Station& s) { return inchPounds(s.gravityWork); }},
       {"drag_work_inlbf", [](const Station& s) { return inchPounds(s.dragWork); }},
+      {"impact_work_inlbf", [](const Station& s) { return inchPounds(s.impactWork); }},
       {"energy_residual_inlbf", [](const Station& s) { return inchPounds(s.energyResidual); }},
+      {"piston_locked", [](const Station& s) { return s.pistonLocked ? 1.0 : 0.0; }},
   };
   return table;
 }
@@ -110,6 +112,15 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
   j["payload_thrown_upward"] = s.payloadThrownUpward;
   j["gas_work_at_end_inlbf"] = checked(inchPounds(s.finalGasWork), "gas_work_at_end_inlbf");
   j["max_abs_energy_residual_inlbf"] = checked(inchPounds(s.maxEnergyResidual), "max_abs_energy_residual_inlbf");
+  j["impact_speed_in_s"] = s.impact ? nlohmann::ordered_json(checked(inches(s.impact->speed), "impact_speed")) : nullptr;
+  j["impact_time_s"] = s.impact ? nlohmann::ordered_json(checked(s.impact->time, "impact_time")) : nullptr;
+  j["impact_phase"] = s.impact ? nlohmann::ordered_json(toString(s.impact->phase)) : nullptr;
+  j["speed_after_lock_in_s"] =
+      s.lock ? nlohmann::ordered_json(checked(inches(s.lock->payloadSpeedAfter), "speed_after_lock")) : nullptr;
+  j["speed_before_lock_in_s"] =
+      s.lock ? nlohmann::ordered_json(checked(inches(s.lock->payloadSpeedBefore), "speed_before_lock")) : nullptr;
+  j["lock_energy_loss_inlbf"] =
+      s.lock ? nlohmann::ordered_json(checked(inchPounds(s.lock->energyLoss), "lock_energy_loss")) : nullptr;
   if (s.stall) {
     j["stall"] = {{"time_s", checked(s.stall->time, "stall.time_s")},
                   {"piston_disp_in", checked(inches(s.stall->pistonDisplacement), "stall.piston_disp_in")},
@@ -150,11 +161,20 @@ std::string summaryTable(const Summary& s) {
   else
     row("piston travel", formatFixed(inches(s.finalPistonDisplacement), 2) + " in at " + formatFixed(s.endTime, 3) +
                              " s (no full stroke)");
+  if (s.lock)
+    row("piston locks at full stroke", "payload " + formatFixed(inches(s.lock->payloadSpeedBefore), 1) + " -> " +
+                                           formatFixed(inches(s.lock->payloadSpeedAfter), 1) + " in/s");
+  if (s.impact)
+    row("ground impact", formatFixed(inches(s.impact->speed), 1) + " in/s (" +
+                             formatFixed(inches(s.impact->speed) / 12.0, 2) + " ft/s) at " +
+                             formatFixed(s.impact->time, 3) + " s, " + toString(s.impact->phase));
   row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
   row("energy residual (max)", formatFixed(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
                                    formatFixed(inchPounds(s.finalGasWork), 1) + " in-lbf gas work");
   if (s.payloadThrownUpward) out << "  warning: the payload is thrown upward (over-pressure)\n";
   if (s.stall) out << "  warning: " << stallDescription(s) << '\n';
+  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
+    out << "  warning: landed after the piston locked at full stroke; fire lower to land during the retraction\n";
   return out.str();
 }
 

@@ -31,10 +31,14 @@ struct Station {
   double gasWork = 0;
   double gravityWork = 0;
   double dragWork = 0;
-  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag work)
+  double impactWork = 0;      ///< kinetic energy lost in the piston's lock at full stroke (≤ 0)
+  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + impact work)
+  bool pistonLocked = false;  ///< the piston is on its top stop, the line a fixed length
 };
 
-enum class EndReason { FullStroke, MaxTime, Stalled };
+enum class EndReason { FullStroke, MaxTime, Stalled, Touchdown };
+enum class ImpactPhase { Retracting, AfterStroke };
+const char* toString(ImpactPhase phase);
 const char* toString(EndReason reason);
 
 struct RunResult {
@@ -54,6 +58,23 @@ struct RunResult {
     int iterations = 0;  ///< time-step trials spent before giving up
   };
   std::optional<Stall> stall;
+
+  /// The piston's inelastic lock at full stroke: payload speeds (positive down) just before
+  /// and after, and the kinetic energy it took.
+  struct Lock {
+    double time = 0;
+    double payloadSpeedBefore = 0, payloadSpeedAfter = 0;
+    double energyLoss = 0;
+  };
+  std::optional<Lock> lock;
+
+  /// Ground contact, located within the step that crosses it.
+  struct Impact {
+    double time = 0;
+    double speed = 0;  ///< payload speed, positive
+    ImpactPhase phase = ImpactPhase::Retracting;
+  };
+  std::optional<Impact> impact;
 };
 
 /// Fills the ledger columns of `station` from its motion: kinetic energy and gravity work

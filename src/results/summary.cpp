@@ -14,7 +14,9 @@ Summary summarize(const RunResult& run) {
   s.terminalVelocity = run.terminalVelocity;
   s.endReason = run.endReason;
   s.stall = run.stall;
-  s.fullStroke = run.endReason == EndReason::FullStroke;
+  s.fullStroke = run.endReason == EndReason::FullStroke || run.lock.has_value();
+  s.lock = run.lock;
+  s.impact = run.impact;
   if (run.history.empty()) return s;
 
   const Station& first = run.history.front();
@@ -26,7 +28,10 @@ Summary summarize(const RunResult& run) {
   s.finalPistonDisplacement = last.motion.pistonDisplacement;
   s.finalGasWork = last.gasWork;
   s.steps = last.step;
-  if (s.fullStroke) s.strokeTime = last.time;
+  if (run.lock)
+    s.strokeTime = run.lock->time;
+  else if (s.fullStroke)
+    s.strokeTime = last.time;
 
   s.peakLineTension = first.lineTension;
   s.minPayloadSpeed = std::abs(first.motion.payloadVelocity);

@@ -26,6 +26,8 @@ struct Summary {
   double maxEnergyResidual = 0;      ///< largest |residual| over the run
   double finalGasWork = 0;
   int steps = 0;
+  std::optional<RunResult::Lock> lock;
+  std::optional<RunResult::Impact> impact;
 };
 
 Summary summarize(const RunResult& run);

@@ -67,6 +67,10 @@ struct Scenario {
     double maxTime = 0;     ///< from valve opening
     Formulation formulation = Formulation::Seed;
     Scheme scheme = Scheme::Listing;
+    /// Payload height above ground at valve opening. When set, the run follows the drop to
+    /// the ground: through the rest of the retraction, or the piston's lock at full stroke
+    /// and the locked descent after it.
+    std::optional<double> activationHeight;
   } simulation;
 };
 

@@ -227,6 +227,7 @@ const QuantitySpec kAirDensity{Dimension::Density, "lb/ft^3", 0.0, 10.0};
 const QuantitySpec kGravity{Dimension::Acceleration, "ft/s^2", 0.0, 1.0e3};
 const QuantitySpec kPistonStep{Dimension::Length, "in", 0.0, 1.0e4};
 const QuantitySpec kMaxTime{Dimension::Time, "s", 0.0, 3600.0};
+const QuantitySpec kActivationHeight{Dimension::Length, "ft", 0.0, 1.0e4};
 
 }  // namespace
 
@@ -283,12 +284,14 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   e.airDensity = readOptionalQuantity(environment, "air_density", kAirDensity, e.airDensity);
   e.gravity = readOptionalQuantity(environment, "gravity", kGravity, e.gravity);
 
-  const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme"});
+  const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height"});
   scenario.simulation.pistonStep = readQuantity(simulation, "piston_step", kPistonStep);
   scenario.simulation.maxTime = readQuantity(simulation, "max_time", kMaxTime);
   if (simulation.has("formulation"))
     scenario.simulation.formulation = readChoice<Formulation>(
         simulation, "formulation", {{"seed", Formulation::Seed}, {"consistent", Formulation::Consistent}});
+  if (simulation.has("activation_height"))
+    scenario.simulation.activationHeight = readQuantity(simulation, "activation_height", kActivationHeight);
   if (simulation.has("scheme"))
     scenario.simulation.scheme =
         readChoice<Scheme>(simulation, "scheme", {{"listing", Scheme::Listing}, {"refined", Scheme::Refined}});
@@ -329,6 +332,16 @@ Scenario loadScenarioFile(const std::string& path) {
 
 double parseLength(const std::string& text, const std::string& key) {
   return quantityFromText(text, kPistonStep, "", 0, key);
+}
+
+double parseHeight(const std::string& text, const std::string& key) {
+  static const QuantitySpec kHeight{Dimension::Length, "ft", -1e-300, 1.0e4};
+  return quantityFromText(text, kHeight, "", 0, key);
+}
+
+double parseSpeed(const std::string& text, const std::string& key) {
+  static const QuantitySpec kSpeed{Dimension::Velocity, "ft/s", 0.0, 1.0e4};
+  return quantityFromText(text, kSpeed, "", 0, key);
 }
 
 double parseDuration(const std::string& text, const std::string& key) {

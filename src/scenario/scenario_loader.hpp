@@ -32,6 +32,10 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& displayName
 double parseLength(const std::string& text, const std::string& key);
 /// The same for a duration such as "1 ms" (a bare number is in seconds; zero allowed).
 double parseDuration(const std::string& text, const std::string& key);
+/// A height such as "12 ft" (bare numbers in ft; zero allowed).
+double parseHeight(const std::string& text, const std::string& key);
+/// A speed such as "10 ft/s" (bare numbers in ft/s).
+double parseSpeed(const std::string& text, const std::string& key);
 
 /// The directory of built-in models (`models/` of the source tree).
 std::string builtInModelDirectory();

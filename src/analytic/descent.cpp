@@ -1,0 +1,158 @@
+#include "analytic/descent.hpp"
+
+#include <cmath>
+
+#include "physics/locked_descent.hpp"
+
+namespace prsls {
+namespace {
+
+/// One coordinate over a step with linearly varying acceleration.
+struct LinearAccelerationPath {
+  double x0, v0, a0, a1, dt;
+  double position(double t) const {
+    return x0 + v0 * t + a0 * t * t / 2 + (dt > 0 ? (a1 - a0) * t * t * t / (6 * dt) : 0);
+  }
+  double velocity(double t) const { return v0 + a0 * t + (dt > 0 ? (a1 - a0) * t * t / (2 * dt) : 0); }
+  double acceleration(double t) const { return a0 + (dt > 0 ? (a1 - a0) * t / dt : 0); }
+};
+
+/// Fills the columns that follow from the motion (forces, line, gas state, ledger but drag).
+void completeFromMotion(const ThreeMassSystem& system, double initialKineticEnergy, Station& s) {
+  const ThreeMassMotion& m = s.motion;
+  const GasLaw& gas = system.gas();
+  s.gasForce = gas.force(m.pistonDisplacement);
+  s.pistonWork = gas.work(m.pistonDisplacement);
+  s.gasPressure = gas.absolutePressure(m.pistonDisplacement);
+  s.gasTemperatureRatio = gas.temperatureRatio(m.pistonDisplacement);
+  s.gasWork = s.pistonWork;
+  // The canopy's own equation of motion: tension − drag = Mc·ÿc (positive down).
+  s.parachuteForce = system.parachute().drag(m.confluenceVelocity);
+  s.lineTension = s.parachuteForce + system.parachute().apparentMass() * m.confluenceAcceleration;
+  s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
+  s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
+  s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
+  closeEnergyLedger(system, initialKineticEnergy, s);
+}
+
+double initialKineticEnergyOf(const ThreeMassSystem& system, const RunResult& run) {
+  return system.kineticEnergy(run.history.front().motion);
+}
+
+}  // namespace
+
+Station interpolateWithinStep(const ThreeMassSystem& system, const Station& p, const Station& n, double tau) {
+  const double dt = n.time - p.time;
+  const auto path = [dt](double x0, double v0, double a0, double a1) { return LinearAccelerationPath{x0, v0, a0, a1, dt}; };
+  const ThreeMassMotion& a = p.motion;
+  const ThreeMassMotion& b = n.motion;
+  const auto piston = path(a.pistonDisplacement, a.pistonVelocity, a.pistonAcceleration, b.pistonAcceleration);
+  const auto payload = path(a.payloadDisplacement, a.payloadVelocity, a.payloadAcceleration, b.payloadAcceleration);
+  const auto canopy =
+      path(a.confluenceDisplacement, a.confluenceVelocity, a.confluenceAcceleration, b.confluenceAcceleration);
+  Station s = n;
+  s.time = p.time + tau;
+  s.timeStep = tau;
+  s.motion = {piston.position(tau),  piston.velocity(tau),  piston.acceleration(tau),
+              payload.position(tau), payload.velocity(tau), payload.acceleration(tau),
+              canopy.position(tau),  canopy.velocity(tau),  canopy.acceleration(tau)};
+  const Parachute& parachute = system.parachute();
+  s.dragWork = p.dragWork + tau / 2 * (parachute.dragPower(a.confluenceVelocity) +
+                                       parachute.dragPower(s.motion.confluenceVelocity));
+  s.impactWork = p.impactWork;
+  const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - (p.gasWork + p.gravityWork + p.dragWork + p.impactWork);
+  completeFromMotion(system, initialKineticEnergy, s);
+  return s;
+}
+
+std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, const Station& previous,
+                                               const Station& next, double activationHeight) {
+  // Height above ground: activationHeight + yp (yp up).
+  const auto height = [&](const Station& s) { return activationHeight + s.motion.payloadDisplacement; };
+  if (height(next) > 0 || height(previous) <= 0) return std::nullopt;
+  const double dt = next.time - previous.time;
+  // The crossing by bisection on the step's cubic: the height is continuous, positive at the
+  // start, non-positive at the end; 60 halvings reach double precision in time.
+  double lo = 0, hi = dt;
+  for (int i = 0; i < 60 && hi - lo > 1e-15 * (1 + next.time); ++i) {
+    const double mid = (lo + hi) / 2;
+    (height(interpolateWithinStep(system, previous, next, mid)) > 0 ? lo : hi) = mid;
+  }
+  return interpolateWithinStep(system, previous, next, hi);
+}
+
+void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
+                    RunResult& run) {
+  const Station atStroke = run.history.back();
+  const ThreeMassMotion& m = atStroke.motion;
+  const double mc = system.parachute().apparentMass();
+  const double totalMass = system.payloadMass() + system.pistonMass() + mc;
+  // Momentum up: payload, piston at its absolute speed, canopy (its velocity is down-positive).
+  const double momentum = system.payloadMass() * m.payloadVelocity +
+                          system.pistonMass() * (m.payloadVelocity + m.pistonVelocity) - mc * m.confluenceVelocity;
+  const double commonVelocityUp = momentum / totalMass;
+  const double initialKineticEnergy = initialKineticEnergyOf(system, run);
+
+  Station locked = atStroke;
+  locked.pistonLocked = true;
+  locked.motion.pistonVelocity = 0;
+  locked.motion.payloadVelocity = commonVelocityUp;
+  locked.motion.confluenceVelocity = -commonVelocityUp;
+  const double lossOfKineticEnergy = atStroke.kineticEnergy - system.kineticEnergy(locked.motion);
+  run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
+
+  const LockedDescent descent(totalMass, system.suspendedWeight(), system.parachute().dragConstant(),
+                              -commonVelocityUp);
+  const double remaining = activationHeight + m.payloadDisplacement;  // height left at the lock
+  const double touchdown = atStroke.time + descent.timeToDrop(remaining);
+  const auto stateAt = [&](double t) {
+    const double since = t - atStroke.time;
+    Station s = locked;
+    s.step = run.history.back().step + 1;
+    s.time = t;
+    s.timeStep = t - run.history.back().time;
+    const double x = descent.drop(since), v = descent.speed(since), a = descent.acceleration(since);
+    s.motion.pistonAcceleration = 0;
+    s.motion.payloadDisplacement = m.payloadDisplacement - x;
+    s.motion.payloadVelocity = -v;
+    s.motion.payloadAcceleration = -a;
+    s.motion.confluenceDisplacement = m.confluenceDisplacement + x;
+    s.motion.confluenceVelocity = v;
+    s.motion.confluenceAcceleration = a;
+    // Energy of the locked body: its drag work is what the weight's work does not account for.
+    s.dragWork = atStroke.dragWork +
+                 0.5 * totalMass * (v * v - commonVelocityUp * commonVelocityUp) - system.suspendedWeight() * x;
+    s.impactWork = atStroke.impactWork - lossOfKineticEnergy;
+    completeFromMotion(system, initialKineticEnergy, s);
+    return s;
+  };
+  // The lock itself: same instant, velocities after the impulse.
+  Station first = stateAt(atStroke.time);
+  first.step = atStroke.step;
+  run.history.back() = first;
+  run.history.back().pistonLocked = true;
+  // Keep the pre-lock row too, so the jump in speed shows: it precedes the locked one.
+  run.history.insert(run.history.end() - 1, atStroke);
+  run.history.back().step = atStroke.step + 1;
+  run.history.back().timeStep = 0;
+
+  const long maxRows = static_cast<long>(std::ceil((maxTime - atStroke.time) / outputInterval)) + 2;
+  for (long k = 1; k <= maxRows; ++k) {
+    const double t = atStroke.time + static_cast<double>(k) * outputInterval;
+    if (t >= touchdown && touchdown <= maxTime) {
+      run.history.push_back(stateAt(touchdown));
+      run.impact = RunResult::Impact{touchdown, descent.speed(touchdown - atStroke.time), ImpactPhase::AfterStroke};
+      run.endReason = EndReason::Touchdown;
+      return;
+    }
+    if (t >= maxTime) {
+      run.history.push_back(stateAt(maxTime));
+      run.endReason = EndReason::MaxTime;
+      return;
+    }
+    run.history.push_back(stateAt(t));
+  }
+  run.endReason = EndReason::MaxTime;
+}
+
+}  // namespace prsls

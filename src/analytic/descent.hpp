@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// The analytic engine's drop to the ground: ground contact within a station (on the scheme's
+/// own interpolant, acceleration linear in time), and after full stroke the piston's lock and
+/// the locked descent in closed form (physics/locked_descent.hpp).
+///
+/// Lock rule, both formulations: the piston stops on its top stop without rebound, an
+/// inelastic impulse internal to the system, so the physical momentum
+/// Mp·ẏp + Mpist·(ẏp + ẏ) − Mc·ẏc (up positive, the canopy's apparent mass included) is kept
+/// while the line becomes a fixed length and everything moves with one velocity. The seed
+/// formulation's ẏ is read, as everywhere in the ledger, as the piston's speed relative to
+/// the cylinder.
+
+#include <optional>
+
+#include "physics/three_mass_system.hpp"
+#include "results/run_result.hpp"
+
+namespace prsls {
+
+/// The state at time `tau` into the step from `previous` to `next` (0 ≤ tau ≤ next − previous),
+/// with each coordinate's acceleration linear in time over the step, as the scheme assumes.
+Station interpolateWithinStep(const ThreeMassSystem& system, const Station& previous, const Station& next,
+                              double tau);
+
+/// The first state in the step from `previous` to `next` at which the payload has dropped
+/// `activationHeight`, or nullopt if it does not get there within the step.
+std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, const Station& previous,
+                                               const Station& next, double activationHeight);
+
+/// Locks the piston at the run's last station (full stroke) and follows the locked descent,
+/// a row every `outputInterval`, to ground contact at `activationHeight` or to `maxTime`.
+/// Sets run.lock, and run.impact / run.endReason.
+void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
+                    RunResult& run);
+
+}  // namespace prsls

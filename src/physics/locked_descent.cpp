@@ -1,0 +1,82 @@
+#include "physics/locked_descent.hpp"
+
+#include <cmath>
+
+namespace prsls {
+namespace {
+
+/// ln cosh z and ln sinh z without overflow for large z (z > 0 for sinh).
+double logCosh(double z) {
+  z = std::abs(z);
+  return z + std::log1p(std::exp(-2 * z)) - std::log(2.0);
+}
+double logSinh(double z) { return z + std::log1p(-std::exp(-2 * z)) - std::log(2.0); }
+/// acosh(e^y) for y ≥ 0, without forming e^y.
+double acoshOfExp(double y) { return y + std::log1p(std::sqrt(-std::expm1(-2 * y))); }
+
+}  // namespace
+
+LockedDescent::LockedDescent(double mass, double weight, double dragConstant, double initialDescentSpeed)
+    : mass_(mass),
+      weight_(weight),
+      drag_(dragConstant),
+      terminal_(std::sqrt(weight / dragConstant)),
+      rate_(weight / (mass * std::sqrt(weight / dragConstant))),
+      length_(mass / dragConstant),
+      initial_(initialDescentSpeed) {
+  if (initial_ < 0) {
+    // Rising: gravity and drag both slow it, w = VT·tan(θ0 − κt) until it stops.
+    apexAngle_ = std::atan(-initial_ / terminal_);
+    apexTime_ = apexAngle_ / rate_;
+    apexDrop_ = length_ * std::log(std::cos(apexAngle_));
+  } else if (initial_ < terminal_) {
+    phase_ = std::atanh(initial_ / terminal_);
+  } else if (initial_ > terminal_) {
+    phase_ = std::atanh(terminal_ / initial_);
+  }
+}
+
+double LockedDescent::speed(double t) const {
+  if (initial_ < 0) {
+    if (t < apexTime_) return -terminal_ * std::tan(apexAngle_ - rate_ * t);
+    return terminal_ * std::tanh(rate_ * (t - apexTime_));
+  }
+  if (initial_ < terminal_) return terminal_ * std::tanh(rate_ * t + phase_);
+  if (initial_ > terminal_) return terminal_ / std::tanh(rate_ * t + phase_);
+  return terminal_;
+}
+
+double LockedDescent::acceleration(double t) const {
+  const double s = speed(t);
+  return (weight_ - drag_ * s * std::abs(s)) / mass_;
+}
+
+double LockedDescent::drop(double t) const {
+  if (initial_ < 0) {
+    if (t < apexTime_) return -length_ * std::log(std::cos(apexAngle_ - rate_ * t) / std::cos(apexAngle_));
+    return apexDrop_ + length_ * logCosh(rate_ * (t - apexTime_));
+  }
+  if (initial_ < terminal_) return length_ * (logCosh(rate_ * t + phase_) - logCosh(phase_));
+  if (initial_ > terminal_) return length_ * (logSinh(rate_ * t + phase_) - logSinh(phase_));
+  return terminal_ * t;
+}
+
+double LockedDescent::timeToDrop(double distance) const {
+  if (initial_ < 0) {
+    if (distance <= apexDrop_) return apexTime_;
+    // Falling from rest at the apex: cosh(κτ) = exp((x − x_apex)/L).
+    return apexTime_ + acoshOfExp((distance - apexDrop_) / length_) / rate_;
+  }
+  if (distance <= 0) return 0;
+  if (initial_ < terminal_)
+    return (acoshOfExp(distance / length_ + logCosh(phase_)) - phase_) / rate_;
+  if (initial_ > terminal_) {
+    // sinh(κt + φ) = sinh φ · exp(x/L), in logs: asinh of a possibly huge number.
+    const double logTarget = logSinh(phase_) + distance / length_;
+    const double z = logTarget > 30 ? logTarget + std::log(2.0) : std::asinh(std::exp(logTarget));
+    return (z - phase_) / rate_;
+  }
+  return distance / terminal_;
+}
+
+}  // namespace prsls

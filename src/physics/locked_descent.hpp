@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// The system after the piston locks at full stroke: the line has a fixed length, so payload,
+/// piston and canopy move as one body of mass M (the canopy's apparent mass included) under
+/// its weight W and the canopy's drag: M·ds/dt = W − C1·s·|s|, s the descent speed (positive
+/// down). Solved in closed form (tanh / coth / tan branches), so the analytic engine's
+/// touchdown after the stroke needs no integration. SI units; t from the lock.
+
+namespace prsls {
+
+class LockedDescent {
+public:
+  LockedDescent(double mass, double weight, double dragConstant, double initialDescentSpeed);
+
+  double speed(double t) const;
+  /// ds/dt.
+  double acceleration(double t) const;
+  /// Distance fallen since the lock (negative while the system still rises).
+  double drop(double t) const;
+  /// The first time the drop reaches `distance` (≥ the highest point's drop, which is ≤ 0).
+  double timeToDrop(double distance) const;
+
+  double terminalVelocity() const { return terminal_; }
+
+private:
+  double mass_, weight_, drag_;
+  double terminal_;  ///< √(W/C1)
+  double rate_;      ///< κ = W/(M·VT), 1/s
+  double length_;    ///< M/C1, m
+  double initial_;
+  // Rising start (initial speed < 0): the time and drop of the highest point.
+  double apexTime_ = 0, apexDrop_ = 0, apexAngle_ = 0;
+  double phase_ = 0;  ///< atanh(s0/VT) or atanh(VT/s0), the falling branch's offset
+};
+
+}  // namespace prsls
