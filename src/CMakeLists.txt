@@ -17,10 +17,13 @@ add_library(prsls_core
   output/report_units.cpp
   output/run_files.cpp
   output/comparison_files.cpp
+  output/activation_files.cpp
   compare/comparison.cpp
   multibody/model_description.cpp
   multibody/force_elements.cpp
-  multibody/dense_output.cpp
+  numerics/dense_output.cpp
+  touchdown/impact_curve.cpp
+  touchdown/activation_study.cpp
   multibody/simbody_engine.cpp
   cli/commands.cpp
 )

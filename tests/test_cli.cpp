@@ -162,6 +162,36 @@ TEST_F(Cli, CompareSeparatesNumericalDifferencesFromTheSeedDefect) {
   EXPECT_GT(j["history"]["columns"]["payload_vel_in_s"]["seed_relative"].get<double>(), 1e-3);
 }
 
+TEST_F(Cli, RunWithActivationHeightFollowsTheDropToTheGround) {
+  std::string text = slurp(tustin_);
+  const std::string seed = "  formulation: seed";
+  text.replace(text.find(seed), seed.size(), "  formulation: consistent\n  activation_height: 200 in");
+  const Outcome o = prsls({"run", writeScenario(text), "--out", (dir_ / "t").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("after_stroke"), std::string::npos) << o.out;
+  const auto j = nlohmann::json::parse(slurp(dir_ / "t/summary.json"));
+  EXPECT_EQ(j["end_reason"], "touchdown");
+  EXPECT_EQ(j["impact_phase"], "after_stroke");
+  EXPECT_NEAR(j["impact_speed_in_s"].get<double>(), 174.7, 0.1);
+  EXPECT_NEAR(j["speed_after_lock_in_s"].get<double>(), 168.0, 0.1);
+}
+
+TEST_F(Cli, ActivationWritesTheCurveAndTheHeights) {
+  const Outcome o = prsls({"activation", tustin_, "--formulation", "consistent", "--from", "100 in", "--to", "220 in",
+                           "--step", "2 in", "--out", (dir_ / "a").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("optimum"), std::string::npos);
+  EXPECT_NE(o.out.find("robust"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "a/activation.json"));
+  EXPECT_NEAR(j["optimal_activation_height_in"].get<double>(), 163.9, 0.2);
+  EXPECT_EQ(j["window_in"].size(), 1u);
+  const std::string csv = slurp(dir_ / "a/activation.csv");
+  EXPECT_EQ(csv.rfind("activation_height_in,impact_speed_in_s,impact_phase", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 62);
+  EXPECT_EQ(prsls({"activation", tustin_, "--step", "-1 in", "--out", (dir_ / "b").string()}).code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
 TEST_F(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(prsls({"--help"}).code, 0);
   const Outcome v = prsls({"--version"});

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "multibody/dense_output.hpp"
+#include "numerics/dense_output.hpp"
 
-namespace prsls::multibody {
+namespace prsls::numerics {
 namespace {
 
 TEST(DenseOutput, QuinticReproducesAnyQuinticPolynomialExactly) {
@@ -36,4 +36,4 @@ TEST(DenseOutput, CubicReproducesACubic) {
 }
 
 }  // namespace
-}  // namespace prsls::multibody
+}  // namespace prsls::numerics

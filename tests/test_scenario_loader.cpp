@@ -132,6 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unknown_process", replaced("process: adiabatic", "process: polytropical"), "gas.process", 15},
         BadCase{"unknown_formulation", replaced("max_time: 4 s", "max_time: 4 s\n  formulation: best"),
                 "simulation.formulation", 20},
+        BadCase{"negative_activation_height",
+                replaced("max_time: 4 s", "max_time: 4 s\n  activation_height: -3 ft"), "simulation.activation_height", 20},
         BadCase{"section_not_mapping", replaced("payload:\n  weight: 62.5 lbf", "payload: 62.5 lbf"), "payload", 9},
         BadCase{"unknown_section", std::string(kValid) + "extras:\n  a: 1\n", "extras", 20},
         BadCase{"top_not_mapping", "- 1\n- 2\n", "", 1},

@@ -9,7 +9,9 @@
 #include "analytic/linear_acceleration_scheme.hpp"
 #include "compare/comparison.hpp"
 #include "multibody/simbody_engine.hpp"
+#include "output/activation_files.hpp"
 #include "output/comparison_files.hpp"
+#include "touchdown/activation_study.hpp"
 #include "output/number_format.hpp"
 #include "output/run_files.hpp"
 #include "results/summary.hpp"
@@ -107,6 +109,54 @@ int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody
   return kSuccess;
 }
 
+/// Options of `prsls activation`.
+struct ActivationOptions {
+  std::string from, to, step, altimeterError, targetSpeed;
+  std::string engine = "analytic";
+
+  void addTo(CLI::App& command) {
+    command.add_option("--from", from, "Lowest activation height, e.g. '1 ft' (default 1 ft)");
+    command.add_option("--to", to, "Highest activation height (default: drop at full stroke + 5 ft)");
+    command.add_option("--step", step, "Grid step (default 1 in)");
+    command.add_option("--altimeter-error", altimeterError, "± error of the height reading (default 1 ft)");
+    command.add_option("--target-speed", targetSpeed, "Soft-landing goal (default 10 ft/s)");
+    command.add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
+  }
+};
+
+int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions& simbody,
+                           const ActivationOptions& activation, std::ostream& out) {
+  Scenario scenario = options.load();
+  // One run that never meets the ground serves every height (touchdown/impact_curve.hpp).
+  scenario.simulation.activationHeight = 1e9;
+  const RunResult run = activation.engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
+  const ImpactCurve curve(run);
+  const double inch = 0.0254, foot = 0.3048;
+  ActivationRequest request;
+  request.from = activation.from.empty() ? foot : parseHeight(activation.from, "--from");
+  request.to = activation.to.empty() ? curve.dropAtFullStroke().value_or(curve.reach()) + 5 * foot
+                                     : parseHeight(activation.to, "--to");
+  request.step = activation.step.empty() ? inch : parseHeight(activation.step, "--step");
+  request.altimeterError = activation.altimeterError.empty() ? foot : parseHeight(activation.altimeterError, "--altimeter-error");
+  request.targetSpeed = activation.targetSpeed.empty() ? 10 * foot : parseSpeed(activation.targetSpeed, "--target-speed");
+  if (!(request.step > 0)) throw InputError("", 0, "--step", "expected a positive length");
+  if (!(request.to > request.from)) throw InputError("", 0, "--to", "expected a height above --from");
+  if ((request.to - request.from) / request.step > 1e6)
+    throw InputError("", 0, "--step", "expected at most a million heights between --from and --to");
+  ActivationStudy study;
+  try {
+    study = studyActivation(curve, request);
+  } catch (const std::invalid_argument& error) {
+    throw InputError("", 0, "--from", error.what());
+  }
+  const std::string directory = options.outputDirectory();
+  const std::string formulation = activation.engine == "simbody" ? "consistent" : toString(scenario.simulation.formulation);
+  writeActivationFiles(directory, study, scenario.name, activation.engine, formulation);
+  out << activationTable(study, scenario.name);
+  out << "  wrote " << directory << "/activation.csv and activation.json\n";
+  return kSuccess;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -129,6 +179,15 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   SimbodyOptions compareSimbodyOptions;
   compareSimbodyOptions.addTo(*compare);
 
+  ScenarioOptions activationScenario;
+  SimbodyOptions activationSimbody;
+  ActivationOptions activationOptions;
+  CLI::App* activation = app.add_subcommand(
+      "activation", "Impact speed against activation height: the optimum, the soft-landing window, the robust height");
+  activationScenario.addTo(*activation);
+  activationSimbody.addTo(*activation);
+  activationOptions.addTo(*activation);
+
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
@@ -149,6 +208,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   try {
     if (run->parsed()) return runOne(runOptions, runSimbodyOptions, engine, out);
     if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, out);
+    if (activation->parsed())
+      return studyActivationHeights(activationScenario, activationSimbody, activationOptions, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "multibody/dense_output.hpp"
+#include "numerics/dense_output.hpp"
 #include "multibody/force_elements.hpp"
 #include "physics/three_mass_system.hpp"
 #include "scenario/input_error.hpp"
@@ -37,8 +37,8 @@ enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kChannels };
 /// work done and its power; the line tension.
 struct Snapshot {
   double time = 0;
-  std::vector<multibody::Kinematic> coordinates;  // model.links order
-  multibody::Kinematic work[kChannels];  // work done, its power and the power's rate
+  std::vector<numerics::Kinematic> coordinates;  // model.links order
+  numerics::Kinematic work[kChannels];  // work done, its power and the power's rate
   double lineTension = 0;
   double impactWork = 0;  // kinetic energy taken by the piston's lock (≤ 0)
   bool pistonLocked = false;
@@ -310,10 +310,10 @@ struct SimbodyEngine::System {
     Snapshot snap;
     snap.time = t;
     for (std::size_t i = 0; i < a.coordinates.size(); ++i)
-      snap.coordinates.push_back(multibody::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t));
+      snap.coordinates.push_back(numerics::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t));
     for (std::size_t c = 0; c < kChannels; ++c)
-      snap.work[c] = multibody::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
-    const multibody::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
+      snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
+    const numerics::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
     snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
     snap.impactWork = b.impactWork;
     snap.pistonLocked = b.pistonLocked;
@@ -334,9 +334,9 @@ struct SimbodyEngine::System {
   }
 
   Station toStation(const Snapshot& snap, int step, double previousTime, double initialKineticEnergy) const {
-    const multibody::Kinematic& y = snap.coordinates[indexOf(piston)];
-    const multibody::Kinematic& yp = snap.coordinates[indexOf(payload)];
-    const multibody::Kinematic& yc = snap.coordinates[indexOf(parachute)];
+    const numerics::Kinematic& y = snap.coordinates[indexOf(piston)];
+    const numerics::Kinematic& yp = snap.coordinates[indexOf(payload)];
+    const numerics::Kinematic& yc = snap.coordinates[indexOf(parachute)];
     Station s;
     s.step = step;
     s.time = snap.time;
@@ -385,7 +385,7 @@ RunResult SimbodyEngine::run() const {
   integrator.setAccuracy(sys.settings.accuracy);
   integrator.setConstraintTolerance(sys.settings.accuracy);
   integrator.setFinalTime(maxTime);
-  // Sampled rows are interpolated within steps (dense_output.hpp); the velocities' quintic
+  // Sampled rows are interpolated within steps (numerics/dense_output.hpp); the velocities' quintic
   // error grows as the fifth power of the step, so capping it keeps the rows' energy ledger
   // within 4e-7 of the gas work at Tustin (uncapped: 2e-6). Unsampled runs need no cap.
   if (sys.settings.outputInterval > 0 && sys.settings.maxStepWhenSampling > 0)
@@ -433,7 +433,7 @@ RunResult SimbodyEngine::run() const {
       double lo = previous.time, hi = advanced.time;
       for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
         const double mid = (lo + hi) / 2;
-        const double q = multibody::interpolateQuintic(previous.time, previous.coordinates[which], advanced.time,
+        const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[which], advanced.time,
                                                        advanced.coordinates[which], mid).value;
         (sign * (q - level) < 0 ? lo : hi) = mid;
       }

@@ -1,6 +1,6 @@
-#include "multibody/dense_output.hpp"
+#include "numerics/dense_output.hpp"
 
-namespace prsls::multibody {
+namespace prsls::numerics {
 
 Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kinematic& b, double t) {
   const double h = t1 - t0;
@@ -33,4 +33,4 @@ double interpolateCubic(double t0, double value0, double rate0, double t1, doubl
          s * s * (s - 1) * h * rate1;
 }
 
-}  // namespace prsls::multibody
+}  // namespace prsls::numerics

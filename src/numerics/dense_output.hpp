@@ -7,7 +7,7 @@
 /// arithmetic only, where a Simbody realization per sample would cost far more than the
 /// integration itself.
 
-namespace prsls::multibody {
+namespace prsls::numerics {
 
 /// A coordinate and its first two time derivatives.
 struct Kinematic {
@@ -20,4 +20,4 @@ Kinematic interpolateQuintic(double t0, const Kinematic& start, double t1, const
 /// The cubic through (value, rate) at t0 and t1, evaluated at t.
 double interpolateCubic(double t0, double value0, double rate0, double t1, double value1, double rate1, double t);
 
-}  // namespace prsls::multibody
+}  // namespace prsls::numerics

@@ -1,0 +1,105 @@
+#include "output/activation_files.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "output/atomic_file.hpp"
+#include "output/number_format.hpp"
+#include "output/report_units.hpp"
+
+namespace prsls {
+namespace {
+
+using report_units::inches;
+
+std::string number(double value, const char* what) { return formatRoundTrip(value, what); }
+
+}  // namespace
+
+std::string activationCsv(const ActivationStudy& study) {
+  std::string text = "activation_height_in,impact_speed_in_s,impact_phase,impact_time_s\n";
+  for (const ImpactPoint& p : study.grid)
+    text += number(inches(p.activationHeight), "activation height") + "," + number(inches(p.speed), "impact speed") +
+            "," + toString(p.phase) + "," + number(p.time, "impact time") + "\n";
+  return text;
+}
+
+nlohmann::ordered_json activationJson(const ActivationStudy& s, const std::string& scenario, const std::string& engine,
+                                      const std::string& formulation) {
+  const auto finite = [](double value, const char* what) {
+    if (!std::isfinite(value)) throw NonFiniteOutput(std::string("non-finite value for ") + what);
+    return value;
+  };
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario;
+  j["engine"] = engine;
+  j["formulation"] = formulation;
+  j["from_in"] = inches(s.request.from);
+  j["to_in"] = inches(s.request.to);
+  j["step_in"] = inches(s.request.step);
+  j["target_speed_in_s"] = inches(s.request.targetSpeed);
+  j["altimeter_error_in"] = inches(s.request.altimeterError);
+  j["optimal_activation_height_in"] = finite(inches(s.optimal.activationHeight), "optimal height");
+  j["min_impact_speed_in_s"] = finite(inches(s.optimal.speed), "minimum impact speed");
+  j["optimal_impact_phase"] = toString(s.optimal.phase);
+  j["window_in"] = nlohmann::ordered_json::array();
+  for (const auto& [lo, hi] : s.window) j["window_in"].push_back({inches(lo), inches(hi)});
+  j["robust_activation_height_in"] = finite(inches(s.robust.activationHeight), "robust height");
+  j["robust_worst_impact_speed_in_s"] = finite(inches(s.robust.speed), "robust worst speed");
+  j["robust_worst_at_height_in"] = inches(s.robustWorstHeight);
+  j["drop_at_full_stroke_in"] =
+      s.dropAtFullStroke ? nlohmann::ordered_json(inches(*s.dropAtFullStroke)) : nlohmann::ordered_json(nullptr);
+  j["reach_in"] = inches(s.reach);
+  return j;
+}
+
+std::string activationTable(const ActivationStudy& s, const std::string& scenario) {
+  std::ostringstream out;
+  char line[200];
+  out << scenario << ": impact speed against activation height\n";
+  out << "  height (in)   impact (in/s)   (ft/s)   phase\n";
+  const std::size_t every = std::max<std::size_t>(1, s.grid.size() / 24);
+  for (std::size_t i = 0; i < s.grid.size(); i += every) {
+    const ImpactPoint& p = s.grid[i];
+    std::snprintf(line, sizeof line, "  %11.1f   %13.1f   %6.2f   %s\n", inches(p.activationHeight), inches(p.speed),
+                  inches(p.speed) / 12, toString(p.phase));
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "  optimum: fire at %.1f in (%.2f ft): lands at %.2f in/s (%.2f ft/s), %s\n",
+                inches(s.optimal.activationHeight), inches(s.optimal.activationHeight) / 12, inches(s.optimal.speed),
+                inches(s.optimal.speed) / 12, toString(s.optimal.phase));
+  out << line;
+  if (s.dropAtFullStroke) {
+    std::snprintf(line, sizeof line,
+                  "  cliff: above %.1f in the piston locks before touchdown and the payload speeds up\n",
+                  inches(*s.dropAtFullStroke));
+    out << line;
+  }
+  if (s.window.empty()) {
+    std::snprintf(line, sizeof line, "  no height lands at or under %.1f in/s (%.1f ft/s)\n",
+                  inches(s.request.targetSpeed), inches(s.request.targetSpeed) / 12);
+    out << line;
+  }
+  for (const auto& [lo, hi] : s.window) {
+    std::snprintf(line, sizeof line, "  window (impact <= %.1f in/s): %.1f to %.1f in\n", inches(s.request.targetSpeed),
+                  inches(lo), inches(hi));
+    out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "  robust with +/-%.1f in of altimeter error: fire at %.1f in; worst impact %.2f in/s (at %.1f in)\n",
+                inches(s.request.altimeterError), inches(s.robust.activationHeight), inches(s.robust.speed),
+                inches(s.robustWorstHeight));
+  out << line;
+  return out.str();
+}
+
+void writeActivationFiles(const std::string& directory, const ActivationStudy& study, const std::string& scenario,
+                          const std::string& engine, const std::string& formulation) {
+  const std::string csv = activationCsv(study);
+  const std::string json = activationJson(study, scenario, engine, formulation).dump(2) + "\n";
+  writeFileAtomically(directory + "/activation.csv", csv);
+  writeFileAtomically(directory + "/activation.json", json);
+}
+
+}  // namespace prsls

@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// Files and table of `prsls activation`: activation.csv (the grid) and activation.json.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "touchdown/activation_study.hpp"
+
+namespace prsls {
+
+std::string activationCsv(const ActivationStudy& study);
+nlohmann::ordered_json activationJson(const ActivationStudy& study, const std::string& scenario,
+                                      const std::string& engine, const std::string& formulation);
+std::string activationTable(const ActivationStudy& study, const std::string& scenario);
+void writeActivationFiles(const std::string& directory, const ActivationStudy& study, const std::string& scenario,
+                          const std::string& engine, const std::string& formulation);
+
+}  // namespace prsls

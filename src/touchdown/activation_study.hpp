@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The rigger's question: at what height to fire the retractor, and how hard will it land.
+/// From one ImpactCurve: impact speed over a range of activation heights, the height that
+/// minimises it (refined beyond the grid), the window of heights that land at or under a
+/// target speed, and the robust height, which minimises the worst impact over ±E of altimeter
+/// error (the curve has a cliff at full stroke, so this is not the optimum). SI units.
+
+#include <vector>
+
+#include "touchdown/impact_curve.hpp"
+
+namespace prsls {
+
+struct ActivationRequest {
+  double from = 0, to = 0, step = 0;  ///< heights of the grid
+  double altimeterError = 0;          ///< E, ± about the chosen height
+  double targetSpeed = 0;             ///< V
+};
+
+struct ActivationStudy {
+  ActivationRequest request;
+  std::vector<ImpactPoint> grid;
+  ImpactPoint optimal;                                 ///< minimum impact speed, to 1e-4 in
+  std::vector<std::pair<double, double>> window;       ///< heights with impact ≤ V, [lo, hi] each
+  ImpactPoint robust;                                  ///< its speed: the worst over ±E
+  double robustWorstHeight = 0;                        ///< where in ±E that worst impact is
+  std::optional<double> dropAtFullStroke;
+  double reach = 0;
+};
+
+/// Throws std::invalid_argument when the range is empty or outside what the run reaches.
+ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationRequest& request);
+
+}  // namespace prsls

@@ -1,0 +1,199 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "multibody/simbody_engine.hpp"
+#include "physics/locked_descent.hpp"
+#include "results/summary.hpp"
+#include "test_support.hpp"
+#include "touchdown/activation_study.hpp"
+
+namespace prsls {
+namespace {
+
+using test::inches;
+
+/// RK4 on M·ds/dt = W − C1·s|s|, dx/dt = s: an independent check of the closed forms.
+struct Numerical {
+  double speed, drop;
+};
+Numerical integrate(double mass, double weight, double c1, double s0, double t) {
+  const int n = 20000;
+  const double h = t / n;
+  double s = s0, x = 0;
+  const auto f = [&](double v) { return (weight - c1 * v * std::abs(v)) / mass; };
+  for (int i = 0; i < n; ++i) {
+    const double k1 = f(s), k2 = f(s + h / 2 * k1), k3 = f(s + h / 2 * k2), k4 = f(s + h * k3);
+    const double l1 = s, l2 = s + h / 2 * k1, l3 = s + h / 2 * k2, l4 = s + h * k3;
+    s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    x += h / 6 * (l1 + 2 * l2 + 2 * l3 + l4);
+  }
+  return {s, x};
+}
+
+class LockedDescentBranches : public ::testing::TestWithParam<double> {};
+
+TEST_P(LockedDescentBranches, ClosedFormMatchesNumericalIntegration) {
+  const double mass = 53.0, weight = 278.0, c1 = 6.5;  // about Tustin, SI
+  const double s0 = GetParam() * std::sqrt(weight / c1);
+  const LockedDescent descent(mass, weight, c1, s0);
+  for (double t : {0.1, 0.7, 2.5}) {
+    const Numerical reference = integrate(mass, weight, c1, s0, t);
+    EXPECT_NEAR(descent.speed(t), reference.speed, 1e-9 * std::abs(s0) + 1e-9);
+    EXPECT_NEAR(descent.drop(t), reference.drop, 1e-9 * (1 + std::abs(reference.drop)));
+    if (reference.drop > 0) {
+      EXPECT_NEAR(descent.timeToDrop(descent.drop(t)), t, 1e-9 * t);
+    }
+  }
+}
+
+// Slower than terminal, faster, exactly terminal, and thrown upward.
+INSTANTIATE_TEST_SUITE_P(InitialSpeeds, LockedDescentBranches, ::testing::Values(0.65, 1.8, 1.0, -0.4));
+
+Scenario tustinConsistent(Scheme scheme = Scheme::Refined) {
+  Scenario s = test::tustin();
+  s.simulation.formulation = Formulation::Consistent;
+  s.simulation.scheme = scheme;
+  s.simulation.pistonStep = 0.01 * 0.0254;
+  return s;
+}
+
+double momentumUp(const ThreeMassSystem& sys, const Station& s) {
+  const ThreeMassMotion& m = s.motion;
+  return sys.payloadMass() * m.payloadVelocity + sys.pistonMass() * (m.payloadVelocity + m.pistonVelocity) -
+         sys.parachute().apparentMass() * m.confluenceVelocity;
+}
+
+/// The last row before the lock and the first after it.
+std::pair<Station, Station> aroundTheLock(const RunResult& r) {
+  for (std::size_t i = 1; i < r.history.size(); ++i)
+    if (r.history[i].pistonLocked && !r.history[i - 1].pistonLocked) return {r.history[i - 1], r.history[i]};
+  ADD_FAILURE() << "no lock";
+  return {};
+}
+
+TEST(Touchdown, LockConservesMomentumInBothEngines) {
+  Scenario s = tustinConsistent();
+  s.simulation.activationHeight = 200 * 0.0254;
+  const ThreeMassSystem sys(s);
+  for (const RunResult& r : {runAnalytic(s), runSimbody(s)}) {
+    const auto [before, after] = aroundTheLock(r);
+    EXPECT_NEAR(before.time, after.time, 1e-12) << r.engine;
+    EXPECT_NEAR(momentumUp(sys, after), momentumUp(sys, before), 1e-9 * std::abs(momentumUp(sys, before))) << r.engine;
+    EXPECT_LT(after.kineticEnergy, before.kineticEnergy) << r.engine;  // inelastic
+    EXPECT_NEAR(after.motion.pistonVelocity, 0, 1e-12) << r.engine;
+    EXPECT_NEAR(after.motion.confluenceVelocity, -after.motion.payloadVelocity, 1e-9) << r.engine;
+  }
+}
+
+TEST(Touchdown, PayloadSpeedsUpSharplyAtTheLock) {
+  Scenario s = tustinConsistent();
+  s.simulation.activationHeight = 200 * 0.0254;
+  const Summary summary = summarize(runAnalytic(s));
+  ASSERT_TRUE(summary.lock.has_value());
+  EXPECT_NEAR(inches(summary.lock->payloadSpeedBefore), 90.80, 0.01);
+  EXPECT_NEAR(inches(summary.lock->payloadSpeedAfter), 168.0, 0.05);
+}
+
+struct ReportedImpact {
+  double heightInches, speedInS;
+  ImpactPhase phase;
+};
+
+class ReportedImpacts : public ::testing::TestWithParam<ReportedImpact> {};
+
+TEST_P(ReportedImpacts, BothEnginesLandAsTheIssueSays) {
+  Scenario s = tustinConsistent();
+  s.simulation.activationHeight = GetParam().heightInches * 0.0254;
+  const Summary analytic = summarize(runAnalytic(s));
+  const Summary simbody = summarize(runSimbody(s));
+  for (const Summary& summary : {analytic, simbody}) {
+    ASSERT_TRUE(summary.impact.has_value());
+    EXPECT_EQ(summary.endReason, EndReason::Touchdown);
+    EXPECT_EQ(summary.impact->phase, GetParam().phase);
+    EXPECT_NEAR(inches(summary.impact->speed), GetParam().speedInS, 0.05);
+  }
+  EXPECT_NEAR(simbody.impact->speed / analytic.impact->speed, 1, 1e-5);
+  EXPECT_NEAR(simbody.impact->time / analytic.impact->time, 1, 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tustin, ReportedImpacts,
+                         ::testing::Values(ReportedImpact{120, 108.6, ImpactPhase::Retracting},
+                                           ReportedImpact{163.9, 83.19, ImpactPhase::Retracting},
+                                           ReportedImpact{200, 174.7, ImpactPhase::AfterStroke}));
+
+TEST(Touchdown, EnergyLedgerClosesThroughTheLock) {
+  Scenario s = tustinConsistent();
+  s.simulation.activationHeight = 230 * 0.0254;
+  const Summary analytic = summarize(runAnalytic(s));
+  const Summary simbody = summarize(runSimbody(s));
+  EXPECT_LT(analytic.maxEnergyResidual, 1e-4 * analytic.finalGasWork);
+  EXPECT_LT(simbody.maxEnergyResidual, 1e-6 * simbody.finalGasWork);
+  EXPECT_GT(simbody.lock->energyLoss, 0);
+}
+
+/// One run that never meets the ground, for the curve.
+RunResult unlimitedDescent(Scenario s, bool simbody) {
+  s.simulation.activationHeight = 1e9;
+  return simbody ? runSimbody(s) : runAnalytic(s);
+}
+
+TEST(ImpactCurve, MatchesTheTouchdownOfADedicatedRun) {
+  const Scenario s = tustinConsistent();
+  const RunResult once = unlimitedDescent(s, false);
+  const ImpactCurve curve(once);
+  for (double inchesHigh : {50.0, 150.0, 188.0, 195.0, 300.0}) {
+    Scenario own = s;
+    own.simulation.activationHeight = inchesHigh * 0.0254;
+    const Summary dedicated = summarize(runAnalytic(own));
+    const auto point = curve.at(inchesHigh * 0.0254);
+    ASSERT_TRUE(point.has_value());
+    EXPECT_NEAR(point->speed / dedicated.impact->speed, 1, 1e-6) << inchesHigh;
+    EXPECT_EQ(point->phase, dedicated.impact->phase) << inchesHigh;
+  }
+}
+
+TEST(ImpactCurve, JumpsAtFullStrokeFromTheStrokeSpeedToTheLockSpeed) {
+  const Scenario s = tustinConsistent();
+  const RunResult run = unlimitedDescent(s, false);
+  const ImpactCurve curve(run);
+  ASSERT_TRUE(curve.dropAtFullStroke().has_value());
+  const double cliff = *curve.dropAtFullStroke();
+  const auto below = curve.at(cliff - 1e-6), above = curve.at(cliff + 1e-6);
+  EXPECT_EQ(below->phase, ImpactPhase::Retracting);
+  EXPECT_EQ(above->phase, ImpactPhase::AfterStroke);
+  EXPECT_NEAR(below->speed, run.lock->payloadSpeedBefore, 1e-6 * below->speed);
+  EXPECT_NEAR(above->speed, run.lock->payloadSpeedAfter, 1e-5 * above->speed);
+}
+
+TEST(ImpactCurve, WithoutRetractionTheCanopyLandsAtTerminalVelocity) {
+  const RunResult run = unlimitedDescent(tustinConsistent(), false);
+  const ImpactCurve curve(run);
+  EXPECT_NEAR(curve.at(1e-9)->speed, run.terminalVelocity, 1e-6 * run.terminalVelocity);
+  // And a locked system already at terminal velocity stays there.
+  const ThreeMassSystem sys(test::tustin());
+  const LockedDescent steady(sys.payloadMass() + sys.pistonMass() + sys.parachute().apparentMass(),
+                             sys.suspendedWeight(), sys.parachute().dragConstant(), sys.terminalVelocity());
+  EXPECT_NEAR(steady.speed(3.0), sys.terminalVelocity(), 1e-12 * sys.terminalVelocity());
+}
+
+TEST(ActivationStudy, FindsTheOptimumWindowAndRobustHeight) {
+  for (bool simbody : {false, true}) {
+    const RunResult run = unlimitedDescent(tustinConsistent(), simbody);
+    const ImpactCurve curve(run);
+    ActivationRequest request{12 * 0.0254, 250 * 0.0254, 0.0254, 12 * 0.0254, 10 * 0.3048};
+    const ActivationStudy study = studyActivation(curve, request);
+    EXPECT_NEAR(inches(study.optimal.activationHeight), 163.9, 0.1) << simbody;
+    EXPECT_NEAR(inches(study.optimal.speed), 83.19, 0.01) << simbody;
+    ASSERT_EQ(study.window.size(), 1u);
+    EXPECT_NEAR(study.window[0].second, *curve.dropAtFullStroke(), 1e-6);
+    EXPECT_NEAR(curve.at(study.window[0].first)->speed, 10 * 0.3048, 1e-6);
+    // The robust height keeps the worst of ±E below the cliff, so its worst is retracting.
+    EXPECT_LT(study.robust.activationHeight + request.altimeterError, *curve.dropAtFullStroke());
+    EXPECT_GE(study.robust.speed, study.optimal.speed);
+  }
+}
+
+}  // namespace
+}  // namespace prsls
