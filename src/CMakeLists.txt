@@ -18,6 +18,9 @@ add_library(prsls_core
   output/run_files.cpp
   output/comparison_files.cpp
   output/activation_files.cpp
+  output/run_table.cpp
+  output/plots.cpp
+  output/report.cpp
   compare/comparison.cpp
   multibody/model_description.cpp
   multibody/force_elements.cpp

@@ -12,6 +12,7 @@ add_executable(prsls_tests
   test_model_loader.cpp
   test_simbody_engine.cpp
   test_touchdown.cpp
+  test_plots_and_report.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

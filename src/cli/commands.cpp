@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <ostream>
@@ -11,6 +13,9 @@
 #include "multibody/simbody_engine.hpp"
 #include "output/activation_files.hpp"
 #include "output/comparison_files.hpp"
+#include "output/plots.hpp"
+#include "output/report.hpp"
+#include "output/run_table.hpp"
 #include "touchdown/activation_study.hpp"
 #include "output/number_format.hpp"
 #include "output/run_files.hpp"
@@ -22,6 +27,51 @@ namespace prsls::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The command as typed, for reports.
+std::string commandText(const std::vector<std::string>& args) {
+  std::string text = "prsls";
+  for (const auto& arg : args) text += " " + (arg.find(' ') == std::string::npos ? arg : "'" + arg + "'");
+  return text;
+}
+
+/// What people should not miss in a run, in words.
+std::vector<std::string> warningsOf(const Summary& s) {
+  std::vector<std::string> warnings;
+  const std::string who = s.engine + " " + s.formulation + ": ";
+  if (s.stall) warnings.push_back(who + stallDescription(s));
+  if (s.payloadThrownUpward) warnings.push_back(who + "the payload is thrown upward (over-pressure)");
+  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
+    warnings.push_back(who + "landed after the piston locked at full stroke");
+  if (s.endReason == EndReason::MaxTime && !s.fullStroke)
+    warnings.push_back(who + "max_time came before full stroke");
+  return warnings;
+}
+
+/// Draws `plots` into DIR/plots; the PNGs to embed, or a note on why there are none.
+std::vector<std::string> drawPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
+                                   ReportContent& report, std::ostream& out) {
+  std::string problem;
+  const std::string folder = directory + "/plots";
+  const auto stems = renderPlots(plots, folder, &problem);
+  std::vector<std::string> images;
+  if (!stems) {
+    out << "  " << problem << '\n';
+    report.notes.push_back(problem);
+    return images;
+  }
+  for (const auto& stem : *stems) images.push_back(folder + "/" + stem + ".png");
+  out << "  drew " << stems->size() << " plots (PNG and SVG) in " << folder << '\n';
+  return images;
+}
+
+ReportTable summaryTableOf(const Summary& summary) {
+  ReportTable table{"Summary", {"metric", "value"}, {}};
+  const nlohmann::ordered_json json = summaryJson(summary);
+  for (const auto& [key, value] : json.items())
+    if (!value.is_object()) table.rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
+  return table;
+}
 
 /// Options shared by the commands that simulate one scenario.
 struct ScenarioOptions {
@@ -81,8 +131,8 @@ struct SimbodyOptions {
   }
 };
 
-int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine,
-           std::ostream& out) {
+int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine, bool plots,
+           const std::string& command, std::ostream& out) {
   const Scenario scenario = options.load();
   const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
   const Summary summary = summarize(run);
@@ -90,10 +140,30 @@ int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const 
   writeRunFiles(directory, run, summary);
   out << summaryTable(summary);
   out << "  wrote " << directory << "/history.csv and summary.json\n";
+  ReportContent report{"PRSLS run: " + scenario.name, command, {inputsTable(scenario), summaryTableOf(summary)},
+                       warningsOf(summary), {}, {}};
+  if (plots) report.images = drawPlots(runPlots({tableFromRun(run, summary)}), directory, report, out);
+  writeReport(directory, report);
   return kSuccess;
 }
 
-int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody, std::ostream& out) {
+int plotResults(const std::vector<std::string>& directories, const std::string& outDirectory,
+                const std::string& command, std::ostream& out) {
+  std::vector<RunTable> tables;
+  for (const auto& directory : directories) tables.push_back(readRunTable(directory));
+  std::string problem;
+  const auto stems = renderPlots(runPlots(tables), outDirectory, &problem);
+  if (!stems) {
+    out << "  " << problem << '\n';
+    return kSuccess;
+  }
+  out << "  drew " << stems->size() << " plots of " << tables.size() << " runs (PNG and SVG) in " << outDirectory << '\n';
+  (void)command;
+  return kSuccess;
+}
+
+int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& command,
+                   std::ostream& out) {
   Scenario scenario = options.load();
   std::vector<EngineRun> runs;
   scenario.simulation.formulation = Formulation::Seed;
@@ -106,6 +176,32 @@ int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody
   writeComparisonFiles(directory, comparison);
   out << comparisonTable(comparison);
   out << "  wrote " << directory << "/comparison.json and a folder per engine\n";
+  ReportContent report{"PRSLS comparison: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
+  ReportTable metrics{"Engines side by side",
+                      {"metric", "analytic seed", "analytic consistent", "simbody", "numerical (rel.)", "seed defect (rel.)"},
+                      {}};
+  for (const auto& m : comparison.metrics) {
+    if (!std::isfinite(m.values[0]) || !std::isfinite(m.values[1]) || !std::isfinite(m.values[2])) continue;
+    char numerical[32], defect[32];
+    std::snprintf(numerical, sizeof numerical, "%+.2e", relativeDifference(m.values[1], m.values[2]));
+    std::snprintf(defect, sizeof defect, "%+.2e", relativeDifference(m.values[1], m.values[0]));
+    const auto shown = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.7g", v);
+      return std::string(text);
+    };
+    metrics.rows.push_back({m.name, shown(m.values[0]), shown(m.values[1]), shown(m.values[2]), numerical, defect});
+  }
+  report.tables.push_back(metrics);
+  report.notes.push_back(comparisonTable(comparison));
+  std::vector<RunTable> tables;
+  for (const auto& r : comparison.runs) {
+    const Summary summary = summarize(r.run);
+    tables.push_back(tableFromRun(r.run, summary));
+    for (const auto& warning : warningsOf(summary)) report.warnings.push_back(warning);
+  }
+  report.images = drawPlots(runPlots(tables), directory, report, out);
+  writeReport(directory, report);
   return kSuccess;
 }
 
@@ -125,7 +221,7 @@ struct ActivationOptions {
 };
 
 int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions& simbody,
-                           const ActivationOptions& activation, std::ostream& out) {
+                           const ActivationOptions& activation, const std::string& command, std::ostream& out) {
   Scenario scenario = options.load();
   // One run that never meets the ground serves every height (touchdown/impact_curve.hpp).
   scenario.simulation.activationHeight = 1e9;
@@ -154,6 +250,19 @@ int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions&
   writeActivationFiles(directory, study, scenario.name, activation.engine, formulation);
   out << activationTable(study, scenario.name);
   out << "  wrote " << directory << "/activation.csv and activation.json\n";
+  ReportContent report{"PRSLS activation height: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
+  ReportTable results{"Activation study", {"result", "value"}, {}};
+  const nlohmann::ordered_json json = activationJson(study, scenario.name, activation.engine, formulation);
+  for (const auto& [key, value] : json.items())
+    results.rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
+  report.tables.push_back(results);
+  if (study.optimal.phase == ImpactPhase::AfterStroke)
+    report.warnings.push_back("the best height lands after the piston locks at full stroke");
+  const Summary summary = summarize(run);
+  report.images = drawPlots({activationPlot(study)}, directory, report, out);
+  const auto runImages = drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", report, out);
+  report.images.insert(report.images.end(), runImages.begin(), runImages.end());
+  writeReport(directory, report);
   return kSuccess;
 }
 
@@ -170,6 +279,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   runOptions.addTo(*run);
   SimbodyOptions runSimbodyOptions;
   runSimbodyOptions.addTo(*run);
+  bool runPlotsWanted = false;
+  run->add_flag("--plots", runPlotsWanted, "Draw the plots into DIR/plots (and the report)");
   run->add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
 
   ScenarioOptions compareOptions;
@@ -178,6 +289,12 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   compareOptions.addTo(*compare);
   SimbodyOptions compareSimbodyOptions;
   compareSimbodyOptions.addTo(*compare);
+
+  std::vector<std::string> plotDirectories;
+  std::string plotOut = "results/plots";
+  CLI::App* plot = app.add_subcommand("plot", "Overlay the runs in result folders (e.g. adiabatic vs isothermal)");
+  plot->add_option("dirs", plotDirectories, "Result folders of prsls run")->required()->check(CLI::ExistingDirectory);
+  plot->add_option("--out", plotOut, "Where to draw (default results/plots)");
 
   ScenarioOptions activationScenario;
   SimbodyOptions activationSimbody;
@@ -206,10 +323,12 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   }
 
   try {
-    if (run->parsed()) return runOne(runOptions, runSimbodyOptions, engine, out);
-    if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, out);
+    const std::string command = commandText(args);
+    if (run->parsed()) return runOne(runOptions, runSimbodyOptions, engine, runPlotsWanted, command, out);
+    if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, command, out);
     if (activation->parsed())
-      return studyActivationHeights(activationScenario, activationSimbody, activationOptions, out);
+      return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
+    if (plot->parsed()) return plotResults(plotDirectories, plotOut, command, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

@@ -1,0 +1,215 @@
+#include "output/plots.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "output/number_format.hpp"
+#include "output/report_units.hpp"
+
+extern char** environ;
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Axis {
+  const char* column;
+  const char* name;  ///< in titles
+  const char* label; ///< with units
+};
+
+const Axis kTime{"time_s", "time", "time (s)"};
+
+/// The report's Appendix B menu, in its order, with the issue's names.
+struct Catalogue {
+  Axis x, y;
+};
+
+std::vector<Catalogue> appendixB() {
+  const Axis pistonDisp{"piston_disp_in", "piston displacement", "piston displacement (in)"};
+  return {
+      {kTime, {"piston_acc_in_s2", "piston acceleration", "acceleration (in/s^2)"}},
+      {kTime, {"confluence_acc_in_s2", "confluence acceleration", "acceleration (in/s^2)"}},
+      {kTime, {"payload_acc_in_s2", "payload acceleration", "acceleration (in/s^2)"}},
+      {kTime, {"piston_vel_in_s", "piston velocity", "velocity (in/s)"}},
+      {kTime, {"confluence_vel_in_s", "confluence velocity", "velocity (in/s)"}},
+      {kTime, {"payload_vel_in_s", "payload velocity", "velocity (in/s)"}},
+      {kTime, {"piston_disp_in", "piston displacement", "displacement (in)"}},
+      {kTime, {"confluence_disp_in", "confluence displacement", "displacement (in)"}},
+      {kTime, {"payload_disp_in", "payload displacement", "displacement (in)"}},
+      {{"retraction_in", "retraction", "retraction (in)"}, {"piston_work_inlbf", "piston work", "work (in-lbf)"}},
+      {{"piston_disp_in", "displacement", "piston displacement (in)"}, {"piston_force_lbf", "piston force", "force (lbf)"}},
+      {{"piston_disp_in", "displacement", "piston displacement (in)"}, {"piston_work_inlbf", "piston work", "work (in-lbf)"}},
+      {kTime, {"piston_force_lbf", "piston force", "force (lbf)"}},
+      {kTime, {"piston_work_inlbf", "piston work", "work (in-lbf)"}},
+      {kTime, {"line_tension_lbf", "line tension", "tension (lbf)"}},
+      {kTime, {"parachute_force_lbf", "parachute force", "force (lbf)"}},
+      {kTime, {"retraction_in", "retraction", "retraction (in)"}},
+      {kTime, {"retraction_vel_in_s", "retraction rate", "rate (in/s)"}},
+      {kTime, {"retraction_acc_in_s2", "retraction acceleration", "acceleration (in/s^2)"}},
+      {{"payload_disp_in", "payload displacement", "payload displacement (in, up)"},
+       {"payload_vel_in_s", "payload velocity", "payload velocity (in/s, up)"}},
+      // Beyond the report.
+      {pistonDisp, {"gas_pressure_psia", "gas pressure", "pressure (psia)"}},
+      {pistonDisp, {"gas_temperature_ratio", "gas temperature", "temperature (T/T0)"}},
+  };
+}
+
+std::string capitalised(std::string text) {
+  if (!text.empty()) text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
+  return text;
+}
+
+/// A gnuplot string literal.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+int runGnuplot(const std::string& script) {
+  const char* argv[] = {"gnuplot", script.c_str(), nullptr};
+  pid_t pid = 0;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, const_cast<char**>(argv), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void writeDataBlock(std::ostream& out, const std::string& name, const Series& series) {
+  out << "$" << name << " << EOD\n";
+  for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i)
+    out << formatRoundTrip(series.x[i], "plot x") << ' ' << formatRoundTrip(series.y[i], "plot y") << '\n';
+  out << "EOD\n";
+}
+
+}  // namespace
+
+std::string kebabCase(const std::string& title) {
+  std::string out;
+  for (char c : title) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
+std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
+  std::vector<PlotSpec> plots;
+  for (const Catalogue& entry : appendixB()) {
+    PlotSpec plot{capitalised(entry.y.name) + " vs " + entry.x.name, entry.x.label, entry.y.label, {}};
+    for (const RunTable& run : runs) plot.series.push_back({run.label, run.column(entry.x.column), run.column(entry.y.column)});
+    plots.push_back(plot);
+  }
+  // The energy ledger of each run: every term since valve opening and what does not close.
+  PlotSpec ledger{"Energy ledger vs time", kTime.label, "energy since valve opening (in-lbf)", {}};
+  for (const RunTable& run : runs) {
+    const std::string prefix = runs.size() > 1 ? run.label + ": " : "";
+    const auto& time = run.column("time_s");
+    std::vector<double> kinetic = run.column("kinetic_energy_inlbf");
+    for (double& k : kinetic) k -= run.column("kinetic_energy_inlbf").front();
+    ledger.series.push_back({prefix + "kinetic energy change", time, kinetic});
+    for (const auto& [column, name] : std::vector<std::pair<const char*, const char*>>{
+             {"gas_work_inlbf", "gas work"}, {"gravity_work_inlbf", "gravity work"},
+             {"drag_work_inlbf", "drag work"}, {"impact_work_inlbf", "lock impact"},
+             {"energy_residual_inlbf", "residual"}})
+      ledger.series.push_back({prefix + name, time, run.column(column)});
+  }
+  plots.push_back(ledger);
+  return plots;
+}
+
+PlotSpec activationPlot(const ActivationStudy& study) {
+  using report_units::inches;
+  PlotSpec plot{"Impact speed vs activation height", "activation height (in)", "impact speed (in/s)", {}};
+  Series retracting{"lands during the retraction", {}, {}}, after{"lands after the stroke (piston locked)", {}, {}};
+  for (const ImpactPoint& p : study.grid) {
+    Series& s = p.phase == ImpactPhase::Retracting ? retracting : after;
+    s.x.push_back(inches(p.activationHeight));
+    s.y.push_back(inches(p.speed));
+  }
+  if (!retracting.x.empty()) plot.series.push_back(retracting);
+  if (!after.x.empty()) plot.series.push_back(after);
+  const double lo = inches(study.request.from), hi = inches(study.request.to), v = inches(study.request.targetSpeed);
+  plot.series.push_back({"target " + formatFixed(v, 0) + " in/s", {lo, hi}, {v, v}});
+  for (const auto& [a, b] : study.window)
+    plot.series.push_back({"window " + formatFixed(inches(a), 1) + "-" + formatFixed(inches(b), 1) + " in",
+                           {inches(a), inches(b)}, {v, v}, true});
+  plot.series.push_back({"optimum " + formatFixed(inches(study.optimal.activationHeight), 1) + " in",
+                         {inches(study.optimal.activationHeight)}, {inches(study.optimal.speed)}, true});
+  plot.series.push_back({"robust " + formatFixed(inches(study.robust.activationHeight), 1) + " in (worst " +
+                             formatFixed(inches(study.robust.speed), 1) + " in/s)",
+                         {inches(study.robust.activationHeight)}, {inches(study.robust.speed)}, true});
+  return plot;
+}
+
+std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
+                                                    std::string* problem) {
+  fs::create_directories(directory);
+  const std::string suffix = ".tmp." + std::to_string(::getpid());
+  const fs::path script = fs::path(directory) / (".plots" + suffix + ".gp");
+  std::vector<std::string> stems;
+  {
+    std::ofstream out(script);
+    out << "set grid\nset key below box\nset bmargin 7\nset encoding utf8\n";
+    for (std::size_t p = 0; p < plots.size(); ++p) {
+      const PlotSpec& plot = plots[p];
+      const std::string stem = kebabCase(plot.title);
+      stems.push_back(stem);
+      for (std::size_t s = 0; s < plot.series.size(); ++s)
+        writeDataBlock(out, "D" + std::to_string(p) + "_" + std::to_string(s), plot.series[s]);
+      std::string command = "plot ";
+      for (std::size_t s = 0; s < plot.series.size(); ++s)
+        command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
+                   (plot.series[s].points ? "points pt 7 ps 1.5" : "lines lw 2") + " title " +
+                   quoted(plot.series[s].label);
+      out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
+          << quoted(plot.yLabel) << "\n";
+      for (const auto& [terminal, extension] :
+           {std::pair<std::string, std::string>{"pngcairo size " + std::to_string(kPlotWidth) + "," +
+                                                    std::to_string(kPlotHeight) + " font \"DejaVu Sans,11\"",
+                                                ".png"},
+            {"svg size " + std::to_string(kPlotWidth) + "," + std::to_string(kPlotHeight) + " dynamic", ".svg"}}) {
+        out << "set terminal " << terminal << "\nset output " << quoted((fs::path(directory) / ("." + stem + extension + suffix)).string())
+            << "\n" << command << "\nunset output\n";
+      }
+    }
+  }
+  const int status = runGnuplot(script.string());
+  fs::remove(script);
+  if (status != 0) {
+    for (const auto& stem : stems)
+      for (const char* extension : {".png", ".svg"}) fs::remove(fs::path(directory) / ("." + stem + extension + suffix));
+    if (problem)
+      *problem = status < 0 ? "gnuplot not found (apt-get install gnuplot-nox); plots skipped, numbers written"
+                            : "gnuplot failed (exit " + std::to_string(status) + "); plots skipped, numbers written";
+    return std::nullopt;
+  }
+  for (const auto& stem : stems)
+    for (const char* extension : {".png", ".svg"})
+      fs::rename(fs::path(directory) / ("." + stem + extension + suffix), fs::path(directory) / (stem + extension));
+  return stems;
+}
+
+}  // namespace prsls
