@@ -14,6 +14,7 @@ add_library(prsls_core
   results/summary.cpp
   output/number_format.cpp
   output/atomic_file.cpp
+  output/output_folder.cpp
   output/report_units.cpp
   output/run_files.cpp
   output/comparison_files.cpp

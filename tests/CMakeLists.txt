@@ -13,9 +13,11 @@ add_executable(prsls_tests
   test_simbody_engine.cpp
   test_touchdown.cpp
   test_plots_and_report.cpp
+  test_reliability.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
-target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")
+add_dependencies(prsls_tests prsls)
 target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen)
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60)
 

@@ -13,6 +13,7 @@
 #include "multibody/simbody_engine.hpp"
 #include "output/activation_files.hpp"
 #include "output/comparison_files.hpp"
+#include "output/output_folder.hpp"
 #include "output/plots.hpp"
 #include "output/report.hpp"
 #include "output/run_table.hpp"
@@ -50,7 +51,7 @@ std::vector<std::string> warningsOf(const Summary& s) {
 
 /// Draws `plots` into DIR/plots; the PNGs to embed, or a note on why there are none.
 std::vector<std::string> drawPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
-                                   ReportContent& report, std::ostream& out) {
+                                   const std::string& shown, ReportContent& report, std::ostream& out) {
   std::string problem;
   const std::string folder = directory + "/plots";
   const auto stems = renderPlots(plots, folder, &problem);
@@ -61,7 +62,7 @@ std::vector<std::string> drawPlots(const std::vector<PlotSpec>& plots, const std
     return images;
   }
   for (const auto& stem : *stems) images.push_back(folder + "/" + stem + ".png");
-  out << "  drew " << stems->size() << " plots (PNG and SVG) in " << folder << '\n';
+  out << "  drew " << stems->size() << " plots (PNG and SVG) in " << shown << "/plots\n";
   return images;
 }
 
@@ -80,8 +81,10 @@ struct ScenarioOptions {
   std::string pistonStep;
   std::string scheme;
   std::string outDirectory;
+  bool force = false;
 
   void addTo(CLI::App& command) {
+    command.add_flag("--force", force, "Replace --out even if it holds files that are not prsls results");
     command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
     command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
         ->check(CLI::IsMember({"seed", "consistent"}));
@@ -136,29 +139,29 @@ int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const 
   const Scenario scenario = options.load();
   const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
   const Summary summary = summarize(run);
-  const std::string directory = options.outputDirectory();
+  OutputFolder folder(options.outputDirectory(), options.force);
+  const std::string& directory = folder.staging();
   writeRunFiles(directory, run, summary);
   out << summaryTable(summary);
-  out << "  wrote " << directory << "/history.csv and summary.json\n";
+  out << "  wrote " << folder.path() << "/history.csv, summary.json, report.html\n";
   ReportContent report{"PRSLS run: " + scenario.name, command, {inputsTable(scenario), summaryTableOf(summary)},
                        warningsOf(summary), {}, {}};
-  if (plots) report.images = drawPlots(runPlots({tableFromRun(run, summary)}), directory, report, out);
+  if (plots) report.images = drawPlots(runPlots({tableFromRun(run, summary)}), directory, folder.path(), report, out);
   writeReport(directory, report);
+  folder.commit();
   return kSuccess;
 }
 
-int plotResults(const std::vector<std::string>& directories, const std::string& outDirectory,
+int plotResults(const std::vector<std::string>& directories, const std::string& outDirectory, bool force,
                 const std::string& command, std::ostream& out) {
   std::vector<RunTable> tables;
   for (const auto& directory : directories) tables.push_back(readRunTable(directory));
-  std::string problem;
-  const auto stems = renderPlots(runPlots(tables), outDirectory, &problem);
-  if (!stems) {
-    out << "  " << problem << '\n';
-    return kSuccess;
-  }
-  out << "  drew " << stems->size() << " plots of " << tables.size() << " runs (PNG and SVG) in " << outDirectory << '\n';
-  (void)command;
+  OutputFolder folder(outDirectory, force);
+  ReportContent report{"PRSLS overlay of " + std::to_string(tables.size()) + " runs", command, {}, {}, {}, {}};
+  for (const auto& table : tables) report.notes.push_back(table.label);
+  report.images = drawPlots(runPlots(tables), folder.staging(), folder.path(), report, out);
+  writeReport(folder.staging(), report);
+  folder.commit();
   return kSuccess;
 }
 
@@ -172,10 +175,11 @@ int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody
   runs.push_back({"analytic-consistent", runAnalytic(scenario)});
   runs.push_back({"simbody", runSimbody(scenario, simbody.settings())});
   const Comparison comparison = compareRuns(std::move(runs));
-  const std::string directory = options.outputDirectory();
+  OutputFolder folder(options.outputDirectory(), options.force);
+  const std::string& directory = folder.staging();
   writeComparisonFiles(directory, comparison);
   out << comparisonTable(comparison);
-  out << "  wrote " << directory << "/comparison.json and a folder per engine\n";
+  out << "  wrote " << folder.path() << "/comparison.json, report.html and a folder per engine\n";
   ReportContent report{"PRSLS comparison: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
   ReportTable metrics{"Engines side by side",
                       {"metric", "analytic seed", "analytic consistent", "simbody", "numerical (rel.)", "seed defect (rel.)"},
@@ -200,8 +204,9 @@ int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody
     tables.push_back(tableFromRun(r.run, summary));
     for (const auto& warning : warningsOf(summary)) report.warnings.push_back(warning);
   }
-  report.images = drawPlots(runPlots(tables), directory, report, out);
+  report.images = drawPlots(runPlots(tables), directory, folder.path(), report, out);
   writeReport(directory, report);
+  folder.commit();
   return kSuccess;
 }
 
@@ -245,11 +250,12 @@ int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions&
   } catch (const std::invalid_argument& error) {
     throw InputError("", 0, "--from", error.what());
   }
-  const std::string directory = options.outputDirectory();
+  OutputFolder folder(options.outputDirectory(), options.force);
+  const std::string& directory = folder.staging();
   const std::string formulation = activation.engine == "simbody" ? "consistent" : toString(scenario.simulation.formulation);
   writeActivationFiles(directory, study, scenario.name, activation.engine, formulation);
   out << activationTable(study, scenario.name);
-  out << "  wrote " << directory << "/activation.csv and activation.json\n";
+  out << "  wrote " << folder.path() << "/activation.csv, activation.json, report.html\n";
   ReportContent report{"PRSLS activation height: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
   ReportTable results{"Activation study", {"result", "value"}, {}};
   const nlohmann::ordered_json json = activationJson(study, scenario.name, activation.engine, formulation);
@@ -259,10 +265,12 @@ int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions&
   if (study.optimal.phase == ImpactPhase::AfterStroke)
     report.warnings.push_back("the best height lands after the piston locks at full stroke");
   const Summary summary = summarize(run);
-  report.images = drawPlots({activationPlot(study)}, directory, report, out);
-  const auto runImages = drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", report, out);
+  report.images = drawPlots({activationPlot(study)}, directory, folder.path(), report, out);
+  const auto runImages =
+      drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", folder.path() + "/descent", report, out);
   report.images.insert(report.images.end(), runImages.begin(), runImages.end());
   writeReport(directory, report);
+  folder.commit();
   return kSuccess;
 }
 
@@ -295,6 +303,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   CLI::App* plot = app.add_subcommand("plot", "Overlay the runs in result folders (e.g. adiabatic vs isothermal)");
   plot->add_option("dirs", plotDirectories, "Result folders of prsls run")->required()->check(CLI::ExistingDirectory);
   plot->add_option("--out", plotOut, "Where to draw (default results/plots)");
+  bool plotForce = false;
+  plot->add_flag("--force", plotForce, "Replace --out even if it holds files that are not prsls results");
 
   ScenarioOptions activationScenario;
   SimbodyOptions activationSimbody;
@@ -328,7 +338,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, command, out);
     if (activation->parsed())
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
-    if (plot->parsed()) return plotResults(plotDirectories, plotOut, command, out);
+    if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

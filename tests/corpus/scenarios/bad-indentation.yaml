@@ -1,0 +1,3 @@
+name: x
+  retractor:
+ stroke: 3
