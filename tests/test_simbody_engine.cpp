@@ -136,3 +136,63 @@ TEST(SimbodyEngine, BuiltOnceRunsRepeatablyAndConcurrently) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+Scenario tustinAt(double psi) {
+  Scenario s = test::tustin();
+  s.retractor.initialGaugePressure = psi * 6894.757293168361;
+  return s;
+}
+
+TEST(SimbodyHardPhysics, WeakGasLeavesThePistonOnItsBottomStop) {
+  const RunResult r = runSimbody(tustinAt(20));
+  for (const Station& s : r.history) {
+    EXPECT_EQ(s.motion.pistonDisplacement, 0.0);
+    EXPECT_TRUE(s.pistonLocked);
+  }
+  // Nothing retracts: the system goes on at terminal velocity.
+  EXPECT_NEAR(-r.history.back().motion.payloadVelocity, r.terminalVelocity, 1e-6 * r.terminalVelocity);
+  EXPECT_EQ(r.endReason, EndReason::MaxTime);
+}
+
+TEST(SimbodyHardPhysics, PistonNeverLeavesItsTravel) {
+  for (double psi : {120.0, 140.0, 180.0}) {
+    const Scenario s = tustinAt(psi);
+    const RunResult r = runSimbody(s);
+    const Summary summary = summarize(r);
+    for (const Station& st : r.history) {
+      EXPECT_GE(st.motion.pistonDisplacement, -1e-9) << psi << " psi at " << st.time;
+      EXPECT_LE(st.motion.pistonDisplacement, s.retractor.stroke * (1 + 1e-9)) << psi << " psi";
+    }
+    EXPECT_LT(summary.maxEnergyResidual, 1e-5 * std::max(summary.finalGasWork, 1.0)) << psi;
+    EXPECT_FALSE(historyCsv(r).empty());  // every value finite
+  }
+}
+
+TEST(SimbodyHardPhysics, PartWayStallRunsToMaxTimeAndSaysHowFarThePistonGot) {
+  const Summary summary = summarize(runSimbody(tustinAt(140)));
+  EXPECT_FALSE(summary.fullStroke);
+  EXPECT_EQ(summary.endReason, EndReason::MaxTime);
+  EXPECT_GT(test::inches(summary.maxPistonDisplacement), 3.0);
+  EXPECT_LT(test::inches(summary.maxPistonDisplacement), 24.0);
+}
+
+TEST(SimbodyHardPhysics, OverPressureThrowsThePayloadUpInBothEngines) {
+  const Scenario s = tustinAt(2000);
+  EXPECT_TRUE(summarize(runSimbody(s)).payloadThrownUpward);
+  EXPECT_TRUE(summarize(runAnalytic(s)).payloadThrownUpward);
+}
+
+TEST(SimbodyHardPhysics, AnAfterStrokeRunOfAThrownPayloadStaysFinite) {
+  Scenario s = tustinAt(2000);
+  s.simulation.activationHeight = 30 * 0.3048;
+  for (const RunResult& r : {runSimbody(s), runAnalytic(s)}) {
+    EXPECT_NO_THROW(historyCsv(r)) << r.engine;
+    EXPECT_TRUE(r.lock.has_value()) << r.engine;
+  }
+}
+
+}  // namespace
+}  // namespace prsls

@@ -214,6 +214,8 @@ struct SimbodyEngine::System {
     workMeter = meter;
 
     system.addEventHandler(new SliderCrossesEvent(piston, scenario.retractor.stroke, +1));
+    // The piston's bottom stop: it cannot go back into the cylinder.
+    system.addEventHandler(new SliderCrossesEvent(piston, 0.0, -1));
     // Ground: the payload's height above it is activation height + yp.
     if (scenario.simulation.activationHeight)
       system.addEventHandler(new SliderCrossesEvent(payload, -*scenario.simulation.activationHeight, -1));
@@ -239,8 +241,8 @@ struct SimbodyEngine::System {
   /// the new speeds are the mass-matrix projection of the old onto the constraints (pulleys
   /// and lock): u⁺ = u⁻ − M⁻¹Gᵀ(GM⁻¹Gᵀ)⁻¹G·u⁻, which keeps the momentum and loses the
   /// least kinetic energy any inelastic lock can.
-  State lockPiston(const State& atStroke) const {
-    State state = atStroke;
+  State lockPiston(const State& atStop, double stop) const {
+    State state = atStop;
     system.realize(state, Stage::Position);
     Matrix massMatrix;
     matter.calcM(state, massMatrix);
@@ -257,7 +259,7 @@ struct SimbodyEngine::System {
     const Eigen::MatrixXd mInvGt = m.ldlt().solve(g.transpose());
     const Eigen::VectorXd impulse = (g * mInvGt).ldlt().solve(g * u);
     const Eigen::VectorXd after = u - mInvGt * impulse;
-    piston.lockAt(state, scenario.retractor.stroke, Motion::Position);
+    piston.lockAt(state, stop, Motion::Position);
     system.realize(state, Stage::Instance);
     for (int i = 0; i < n; ++i) state.updU()[i] = after(i);
     piston.setOneU(state, MobilizerUIndex(0), 0);
@@ -278,6 +280,16 @@ struct SimbodyEngine::System {
     for (std::size_t c = 0; c < kChannels; ++c) workMeter->setWork(state, c, snap.work[c].value);
     system.realize(state, Stage::Velocity);
     return state;
+  }
+
+  /// The force the piston's stop exerts on it along its travel (positive: pushing it toward
+  /// retraction), from the lock's prescribed-motion multiplier; the state realized through
+  /// Acceleration. Simbody keeps motion forces on the left of its equations, hence the sign.
+  double stopReaction(const State& state) const {
+    system.realize(state, Stage::Acceleration);
+    Vector motionForces;
+    matter.findMotionForces(state, motionForces);
+    return -motionForces[static_cast<int>(piston.getFirstUIndex(state))];
   }
 
   std::size_t indexOf(const MobilizedBody& body) const {
@@ -394,11 +406,21 @@ RunResult SimbodyEngine::run() const {
   // dense output (a TimeStepper would cut every step at every sample time, and the
   // integrator's own interpolation copies a whole State per sample).
   integrator.setReturnEveryInternalStep(true);
-  integrator.initialize(sys.initialState());
+  State start = sys.initialState();
+  sys.system.realize(start, Stage::Acceleration);
+  // A gas too weak to lift the piston leaves it on its bottom stop from the start.
+  const bool startsOnStop = sys.piston.getOneUDot(start, MobilizerUIndex(0)) < 0;
+  if (startsOnStop) {
+    sys.piston.lockAt(start, 0.0, Motion::Position);
+    sys.system.realize(start, Stage::Velocity);
+  }
+  integrator.initialize(start);
 
   const double stroke = sys.scenario.retractor.stroke;
   const std::optional<double>& activationHeight = sys.scenario.simulation.activationHeight;
   double impactWork = 0;
+  bool onBottomStop = startsOnStop;
+  double previousReaction = startsOnStop ? sys.stopReaction(integrator.getState()) : 0;
   Snapshot previous = sys.capture(integrator.getState());
   const double initialKineticEnergy = sys.kineticEnergy(previous);
   run.history.push_back(sys.toStation(previous, 0, 0.0, initialKineticEnergy));
@@ -423,38 +445,65 @@ RunResult SimbodyEngine::run() const {
     Snapshot advanced = sys.capture(integrator.getAdvancedState());
     advanced.impactWork = impactWork;
     if (status == Integrator::ReachedEventTrigger) {
-      // The step from `previous` to `advanced` holds the crossing; locate it on the dense
-      // output to double precision in time.
-      const bool atStroke = !sys.piston.isLocked(integrator.getAdvancedState()) &&
-                            advanced.coordinates[sys.indexOf(sys.piston)].value >= stroke;
-      const std::size_t which = atStroke ? sys.indexOf(sys.piston) : sys.indexOf(sys.payload);
-      const double level = atStroke ? stroke : -activationHeight.value_or(0.0);
-      const double sign = atStroke ? 1.0 : -1.0;  // rising piston, falling payload
-      double lo = previous.time, hi = advanced.time;
-      for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
-        const double mid = (lo + hi) / 2;
-        const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[which], advanced.time,
-                                                       advanced.coordinates[which], mid).value;
-        (sign * (q - level) < 0 ? lo : hi) = mid;
+      // The step from `previous` to `advanced` holds a crossing; find which, and locate it on
+      // the dense output to double precision in time.
+      enum class Crossing { FullStroke, BottomStop, Ground };
+      struct Candidate {
+        Crossing kind;
+        std::size_t coordinate;
+        double level, sign;
+      };
+      std::vector<Candidate> candidates;
+      const bool pistonFree = !sys.piston.isLocked(integrator.getAdvancedState());
+      const double pistonAtEnd = advanced.coordinates[sys.indexOf(sys.piston)].value;
+      if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, sys.indexOf(sys.piston), stroke, 1});
+      if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, sys.indexOf(sys.piston), 0, -1});
+      if (activationHeight && advanced.coordinates[sys.indexOf(sys.payload)].value <= -*activationHeight)
+        candidates.push_back({Crossing::Ground, sys.indexOf(sys.payload), -*activationHeight, -1});
+      if (candidates.empty()) {  // a witness changed sign and back within the step: nothing to do
+        sampleUpTo(advanced, advanced.time);
+        previous = advanced;
+        continue;
       }
-      const Snapshot event = sys.interpolate(previous, advanced, hi);
+      Crossing first = candidates.front().kind;
+      double firstTime = advanced.time;
+      for (const Candidate& c : candidates) {
+        double lo = previous.time, hi = advanced.time;
+        for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
+          const double mid = (lo + hi) / 2;
+          const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[c.coordinate],
+                                                         advanced.time, advanced.coordinates[c.coordinate], mid)
+                               .value;
+          (c.sign * (q - c.level) < 0 ? lo : hi) = mid;
+        }
+        if (hi <= firstTime) {
+          firstTime = hi;
+          first = c.kind;
+        }
+      }
+      const Snapshot event = sys.interpolate(previous, advanced, firstTime);
       const State atEvent = sys.stateFrom(event, integrator.getAdvancedState());
       sampleUpTo(advanced, event.time);
       add(event);
-      if (atStroke && activationHeight) {
+      const bool lockAtStroke = first == Crossing::FullStroke && activationHeight;
+      if (lockAtStroke || first == Crossing::BottomStop) {
         const double speedBefore = -sys.payload.getOneU(atEvent, MobilizerUIndex(0));
         const double energyBefore = sys.system.calcKineticEnergy(atEvent);
-        const State locked = sys.lockPiston(atEvent);
+        const State locked = sys.lockPiston(atEvent, lockAtStroke ? stroke : 0.0);
         const double energyLoss = energyBefore - sys.system.calcKineticEnergy(locked);
         impactWork -= energyLoss;
-        run.lock = RunResult::Lock{event.time, speedBefore, -sys.payload.getOneU(locked, MobilizerUIndex(0)), energyLoss};
+        if (lockAtStroke)
+          run.lock = RunResult::Lock{event.time, speedBefore, -sys.payload.getOneU(locked, MobilizerUIndex(0)), energyLoss};
+        else
+          onBottomStop = true;
         integrator.initialize(locked);
         previous = sys.capture(locked);
         previous.impactWork = impactWork;
+        previousReaction = onBottomStop ? sys.stopReaction(locked) : 0;
         add(previous);
         continue;
       }
-      if (atStroke) {
+      if (first == Crossing::FullStroke) {
         run.endReason = EndReason::FullStroke;
       } else {
         run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[sys.indexOf(sys.payload)].rate),
@@ -462,6 +511,25 @@ RunResult SimbodyEngine::run() const {
         run.endReason = EndReason::Touchdown;
       }
       break;
+    }
+    if (onBottomStop) {
+      // On its bottom stop the piston stays while the stop pushes; once the gas would lift it
+      // (the stop would have to pull), it is released, at the reaction's zero between steps.
+      const double reaction = sys.stopReaction(integrator.getAdvancedState());
+      if (reaction < 0) {
+        const double release = previous.time + (advanced.time - previous.time) * previousReaction / (previousReaction - reaction);
+        const Snapshot atRelease = sys.interpolate(previous, advanced, release);
+        sampleUpTo(advanced, release);
+        State freed = sys.stateFrom(atRelease, integrator.getAdvancedState());
+        sys.piston.unlock(freed);
+        sys.system.realize(freed, Stage::Velocity);
+        integrator.initialize(freed);
+        onBottomStop = false;
+        previous = sys.capture(freed);
+        previous.impactWork = impactWork;
+        continue;
+      }
+      previousReaction = reaction;
     }
     sampleUpTo(advanced, advanced.time);
     const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;

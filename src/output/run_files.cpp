@@ -109,6 +109,7 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
   j["steps"] = s.steps;
   j["end_time_s"] = checked(s.endTime, "end_time_s");
   j["final_piston_disp_in"] = checked(inches(s.finalPistonDisplacement), "final_piston_disp_in");
+  j["max_piston_disp_in"] = checked(inches(s.maxPistonDisplacement), "max_piston_disp_in");
   j["payload_thrown_upward"] = s.payloadThrownUpward;
   j["gas_work_at_end_inlbf"] = checked(inchPounds(s.finalGasWork), "gas_work_at_end_inlbf");
   j["max_abs_energy_residual_inlbf"] = checked(inchPounds(s.maxEnergyResidual), "max_abs_energy_residual_inlbf");
@@ -159,7 +160,8 @@ std::string summaryTable(const Summary& s) {
   if (s.fullStroke)
     row("full stroke at", formatFixed(*s.strokeTime, 3) + " s");
   else
-    row("piston travel", formatFixed(inches(s.finalPistonDisplacement), 2) + " in at " + formatFixed(s.endTime, 3) +
+    row("piston travel", "at most " + formatFixed(inches(s.maxPistonDisplacement), 2) + " in; " +
+                             formatFixed(inches(s.finalPistonDisplacement), 2) + " in at " + formatFixed(s.endTime, 3) +
                              " s (no full stroke)");
   if (s.lock)
     row("piston locks at full stroke", "payload " + formatFixed(inches(s.lock->payloadSpeedBefore), 1) + " -> " +

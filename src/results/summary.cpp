@@ -37,6 +37,7 @@ Summary summarize(const RunResult& run) {
   s.minPayloadSpeed = std::abs(first.motion.payloadVelocity);
   for (const Station& station : run.history) {
     s.peakLineTension = std::max(s.peakLineTension, station.lineTension);
+    s.maxPistonDisplacement = std::max(s.maxPistonDisplacement, station.motion.pistonDisplacement);
     const double speed = std::abs(station.motion.payloadVelocity);
     if (speed < s.minPayloadSpeed) {
       s.minPayloadSpeed = speed;

@@ -22,6 +22,7 @@ struct Summary {
   double payloadSpeedAtEnd = 0;
   double endTime = 0;
   double finalPistonDisplacement = 0;
+  double maxPistonDisplacement = 0;  ///< how far the piston got
   bool payloadThrownUpward = false;  ///< the payload moved upward at some point
   double maxEnergyResidual = 0;      ///< largest |residual| over the run
   double finalGasWork = 0;
