@@ -17,6 +17,7 @@ option(PRSLS_WERROR "Treat warnings as errors" ON)
 option(PRSLS_BUILD_TESTS "Build the unit tests" ON)
 option(PRSLS_BUILD_BENCHMARKS "Build the Google Benchmarks" ON)
 option(PRSLS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PRSLS_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 set(PRSLS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(PRSLS_WERROR)
@@ -25,6 +26,9 @@ endif()
 if(PRSLS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PRSLS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # All dependencies come from Debian packages (see README, "Dependencies").

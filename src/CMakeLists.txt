@@ -2,6 +2,7 @@
 add_library(prsls_core
   scenario/input_error.cpp
   scenario/units.cpp
+  scenario/text.cpp
   scenario/scenario.cpp
   scenario/scenario_loader.cpp
   physics/gas_law.cpp

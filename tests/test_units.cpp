@@ -45,3 +45,20 @@ TEST(Units, OffsetUnitsAreRejected) { EXPECT_THROW(siPerUnit("degC", Dimension::
 
 }  // namespace
 }  // namespace prsls::units
+
+#include "scenario/text.hpp"
+
+namespace prsls {
+namespace {
+
+TEST(Utf8, AcceptsWellFormedTextAndFindsTheFirstBadByte) {
+  EXPECT_FALSE(firstInvalidUtf8("plain ascii, and µ, ÿ, € and 𝄞").has_value());
+  EXPECT_EQ(firstInvalidUtf8(std::string("ab\xef\xef", 4)), 2u);     // truncated at the end
+  EXPECT_EQ(firstInvalidUtf8(std::string("a\xc0\xaf", 3)), 1u);      // overlong
+  EXPECT_EQ(firstInvalidUtf8(std::string("a\xed\xa0\x80", 4)), 1u);  // surrogate
+  EXPECT_EQ(firstInvalidUtf8(std::string("ab\0c", 4)), 2u);          // NUL
+  EXPECT_EQ(lineAt("a\nb\nc", 4), 3);
+}
+
+}  // namespace
+}  // namespace prsls

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "scenario/input_error.hpp"
+#include "scenario/text.hpp"
 
 namespace prsls {
 namespace {
@@ -142,8 +143,12 @@ ModelDescription loadModelDescription(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  const std::string xml = buffer.str();
+  return loadModelDescriptionText(buffer.str(), path);
+}
 
+ModelDescription loadModelDescriptionText(const std::string& xml, const std::string& path) {
+  if (const auto bad = firstInvalidUtf8(xml))
+    throw InputError(path, lineAt(xml, *bad), "", "not UTF-8 text (byte " + std::to_string(*bad) + "); expected URDF");
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error())

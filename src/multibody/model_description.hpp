@@ -88,5 +88,7 @@ struct ModelDescription {
 /// missing, not URDF, or uses anything the engines cannot build (a non-prismatic joint, a
 /// coupling naming an unknown joint, ...).
 ModelDescription loadModelDescription(const std::string& path);
+/// The same from URDF text; `displayName` names it in errors.
+ModelDescription loadModelDescriptionText(const std::string& xml, const std::string& displayName);
 
 }  // namespace prsls

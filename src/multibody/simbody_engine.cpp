@@ -247,18 +247,18 @@ struct SimbodyEngine::System {
     Matrix massMatrix;
     matter.calcM(state, massMatrix);
     const int n = massMatrix.nrow();
-    Eigen::MatrixXd m(n, n);
+    ::Eigen::MatrixXd m(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) m(i, j) = massMatrix(i, j);
-    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, n);
+    ::Eigen::MatrixXd g = ::Eigen::MatrixXd::Zero(2, n);
     for (std::size_t i = 0; i < coupledBodies.size(); ++i)
       g(0, static_cast<int>(coupledBodies[i].getFirstUIndex(state))) = couplingCoefficients[i];
     g(1, static_cast<int>(piston.getFirstUIndex(state))) = 1;
-    Eigen::VectorXd u(n);
+    ::Eigen::VectorXd u(n);
     for (int i = 0; i < n; ++i) u(i) = state.getU()[i];
-    const Eigen::MatrixXd mInvGt = m.ldlt().solve(g.transpose());
-    const Eigen::VectorXd impulse = (g * mInvGt).ldlt().solve(g * u);
-    const Eigen::VectorXd after = u - mInvGt * impulse;
+    const ::Eigen::MatrixXd mInvGt = m.ldlt().solve(g.transpose());
+    const ::Eigen::VectorXd impulse = (g * mInvGt).ldlt().solve(g * u);
+    const ::Eigen::VectorXd after = u - mInvGt * impulse;
     piston.lockAt(state, stop, Motion::Position);
     system.realize(state, Stage::Instance);
     for (int i = 0; i < n; ++i) state.updU()[i] = after(i);

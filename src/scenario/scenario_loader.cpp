@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenario/input_error.hpp"
+#include "scenario/text.hpp"
 #include "scenario/units.hpp"
 
 #ifndef PRSLS_MODELS_DIR
@@ -306,8 +307,9 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
 
 Scenario loadScenarioText(const std::string& text, const std::string& displayName,
                           const std::string& baseDirectory) {
-  if (text.find('\0') != std::string::npos)
-    throw InputError(displayName, 0, "", "not a text file; expected a YAML scenario");
+  if (const auto bad = firstInvalidUtf8(text))
+    throw InputError(displayName, lineAt(text, *bad), "",
+                     "not UTF-8 text (byte " + std::to_string(*bad) + "); expected a YAML scenario");
   YAML::Node root;
   try {
     root = YAML::Load(text);
