@@ -13,24 +13,10 @@ namespace prsls {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Outcome;
+using test::slurp;
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-Outcome prsls(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = cli::runCommandLine(args, out, err);
-  return {code, out.str(), err.str()};
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+Outcome prsls(const std::vector<std::string>& args) { return test::runPrsls(args); }
 
 class Cli : public ::testing::Test {
 protected:

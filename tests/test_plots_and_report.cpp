@@ -18,21 +18,9 @@ namespace prsls {
 namespace {
 
 namespace fs = std::filesystem;
+using test::slurp;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("prsls-plots-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch() { return test::scratchFolder("prsls-plots-"); }
 
 /// PNG width and height from the IHDR chunk.
 std::pair<int, int> pngSize(const std::string& bytes) {

@@ -22,32 +22,11 @@ namespace prsls {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Outcome;
+using test::slurp;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("prsls-rel-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-Outcome prsls(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int code = cli::runCommandLine(args, out, err);
-  return {code, out.str(), err.str()};
-}
+Outcome prsls(const std::vector<std::string>& args) { return test::runPrsls(args); }
+fs::path scratch() { return test::scratchFolder("prsls-rel-"); }
 
 /// EXPECTED: "file: text" per line.
 std::map<std::string, std::string> expectations(const fs::path& folder) {

@@ -1,8 +1,16 @@
 #pragma once
 // Paths to the repository's own files and small helpers shared by the tests.
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
 
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -24,6 +32,35 @@ inline Scenario tustinIsothermal() {
 }
 
 inline double inches(double meters) { return meters / 0.0254; }
+
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// An empty folder of this test's own under the temporary directory (tests run in parallel).
+inline std::filesystem::path scratchFolder(const std::string& prefix) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// What `prsls ARGS...` printed and returned.
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+inline Outcome runPrsls(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = cli::runCommandLine(args, out, err);
+  return {code, out.str(), err.str()};
+}
 inline double poundsForce(double newtons) { return newtons / 4.4482216152605; }
 
 }  // namespace prsls::test

@@ -19,19 +19,10 @@ struct LinearAccelerationPath {
 
 /// Fills the columns that follow from the motion (forces, line, gas state, ledger but drag).
 void completeFromMotion(const ThreeMassSystem& system, double initialKineticEnergy, Station& s) {
-  const ThreeMassMotion& m = s.motion;
-  const GasLaw& gas = system.gas();
-  s.gasForce = gas.force(m.pistonDisplacement);
-  s.pistonWork = gas.work(m.pistonDisplacement);
-  s.gasPressure = gas.absolutePressure(m.pistonDisplacement);
-  s.gasTemperatureRatio = gas.temperatureRatio(m.pistonDisplacement);
+  fillMotionColumns(system, s.motion.pistonDisplacement, s);
   s.gasWork = s.pistonWork;
   // The canopy's own equation of motion: tension − drag = Mc·ÿc (positive down).
-  s.parachuteForce = system.parachute().drag(m.confluenceVelocity);
-  s.lineTension = s.parachuteForce + system.parachute().apparentMass() * m.confluenceAcceleration;
-  s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
-  s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
-  s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
+  s.lineTension = s.parachuteForce + system.parachute().apparentMass() * s.motion.confluenceAcceleration;
   closeEnergyLedger(system, initialKineticEnergy, s);
 }
 

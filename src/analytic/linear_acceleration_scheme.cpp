@@ -179,10 +179,6 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
   s.step = previous.step + (dt > 0 ? 1 : 0);
   s.time = previous.time + dt;
   s.timeStep = dt;
-  s.gasForce = gasForce;
-  s.pistonWork = system_.gas().work(target);
-  s.gasPressure = system_.gas().absolutePressure(target);
-  s.gasTemperatureRatio = system_.gas().temperatureRatio(target);
 
   ThreeMassMotion& m = s.motion;
   m.confluenceVelocity = trial.confluenceVelocity;
@@ -196,11 +192,10 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
   m.payloadDisplacement =
       p.payloadDisplacement + p.payloadVelocity * dt + (2.0 * p.payloadAcceleration + m.payloadAcceleration) * dt * dt / 6.0;
 
+  // The listing evaluates the gas at the station, not at the displacement the step reached.
+  fillMotionColumns(system_, target, s);
+  s.gasForce = gasForce;
   s.lineTension = dynamics_.lineTension(m.confluenceVelocity, m.confluenceAcceleration);
-  s.parachuteForce = system_.parachute().drag(m.confluenceVelocity);
-  s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
-  s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
-  s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
 
   s.gasWork = system_.gas().work(m.pistonDisplacement);
   // Trapezoidal quadrature of the drag power: second order, like the scheme itself.

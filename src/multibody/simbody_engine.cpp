@@ -354,16 +354,8 @@ struct SimbodyEngine::System {
     s.time = snap.time;
     s.timeStep = s.time - previousTime;
     s.motion = {y.value, y.rate, y.secondRate, yp.value, yp.rate, yp.secondRate, yc.value, yc.rate, yc.secondRate};
-    const GasLaw& gas = physics.gas();
-    s.gasForce = gas.force(y.value);
-    s.pistonWork = gas.work(y.value);
-    s.gasPressure = gas.absolutePressure(y.value);
-    s.gasTemperatureRatio = gas.temperatureRatio(y.value);
+    fillMotionColumns(physics, y.value, s);
     s.lineTension = snap.lineTension;
-    s.parachuteForce = physics.parachute().drag(yc.rate);
-    s.retraction = yc.value + yp.value;
-    s.retractionRate = yc.rate + yp.rate;
-    s.retractionAcceleration = yc.secondRate + yp.secondRate;
     s.kineticEnergy = kineticEnergy(snap);
     s.gasWork = snap.work[kGasWork].value;
     s.gravityWork = snap.work[kGravityWork].value;

@@ -14,6 +14,19 @@ const char* toString(EndReason reason) {
 
 const char* toString(ImpactPhase phase) { return phase == ImpactPhase::Retracting ? "retracting" : "after_stroke"; }
 
+void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) {
+  const GasLaw& gas = system.gas();
+  const ThreeMassMotion& m = s.motion;
+  s.gasForce = gas.force(gasAt);
+  s.pistonWork = gas.work(gasAt);
+  s.gasPressure = gas.absolutePressure(gasAt);
+  s.gasTemperatureRatio = gas.temperatureRatio(gasAt);
+  s.parachuteForce = system.parachute().drag(m.confluenceVelocity);
+  s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
+  s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
+  s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
+}
+
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station) {
   station.kineticEnergy = system.kineticEnergy(station.motion);
   station.gravityWork = system.gravityWork(station.motion);

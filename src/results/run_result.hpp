@@ -77,6 +77,11 @@ struct RunResult {
   std::optional<Impact> impact;
 };
 
+/// Fills the columns that follow from the motion alone: the gas state at piston displacement
+/// `gasAt` (the analytic scheme evaluates it at its station, the others at the motion's own),
+/// the parachute's drag and the retraction with its rates.
+void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& station);
+
 /// Fills the ledger columns of `station` from its motion: kinetic energy and gravity work
 /// from the system, the residual from those and the gas and drag work already set.
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
