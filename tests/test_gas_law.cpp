@@ -82,3 +82,24 @@ TEST(GasLaw, IsothermalDoesMoreWorkThanAdiabatic) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+TEST(GasLaw, StateAtAgreesWithTheSeparateFormulas) {
+  for (GasProcess process : {GasProcess::Adiabatic, GasProcess::Isothermal}) {
+    Scenario s = test::tustin();
+    s.gas.process = process;
+    const GasLaw g(s.retractor, s.gas, s.environment.ambientPressure);
+    for (double y : {0.0, 0.1, 0.6}) {
+      const GasState state = g.stateAt(y);
+      EXPECT_NEAR(state.force, g.force(y), 1e-12 * std::abs(g.force(0)));
+      EXPECT_NEAR(state.work, g.work(y), 1e-9 * (1 + std::abs(g.work(0.6))));
+      EXPECT_NEAR(state.absolutePressure, g.absolutePressure(y), 1e-12 * g.initialAbsolutePressure());
+      EXPECT_NEAR(state.temperatureRatio, g.temperatureRatio(y), 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace prsls

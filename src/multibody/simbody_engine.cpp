@@ -65,6 +65,7 @@ struct SimbodyEngine::System {
   std::vector<Vec3> axisOf;
   std::vector<double> massOf_;
   double parachuteMass = 0;
+  std::size_t payloadIndex = 0, pistonIndex = 0, parachuteIndex = 0;  // in `bodies`
   std::vector<MobilizedBody> coupledBodies;
   std::vector<double> couplingCoefficients;
 
@@ -152,6 +153,9 @@ struct SimbodyEngine::System {
     payload = byLink.at(kPayload);
     piston = byLink.at(kPiston);
     parachute = byLink.at(kParachute);
+    payloadIndex = indexOf(payload);
+    pistonIndex = indexOf(piston);
+    parachuteIndex = indexOf(parachute);
 
     const CouplingDescription& coupling = model.couplings.front();
     if (model.couplings.size() > 1)
@@ -330,22 +334,31 @@ struct SimbodyEngine::System {
   /// down), which the multiplier satisfies at every captured state (tested).
   Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t) const {
     Snapshot snap;
+    interpolateInto(a, b, t, snap);
+    return snap;
+  }
+
+  /// The same into `snap`, reusing its storage (samples are the engine's hot loop).
+  void interpolateInto(const Snapshot& a, const Snapshot& b, double t, Snapshot& snap) const {
     snap.time = t;
+    snap.coordinates.resize(a.coordinates.size());
     for (std::size_t i = 0; i < a.coordinates.size(); ++i)
-      snap.coordinates.push_back(numerics::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t));
+      snap.coordinates[i] = numerics::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t);
     for (std::size_t c = 0; c < kChannels; ++c)
       snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
-    const numerics::Kinematic& canopy = snap.coordinates[indexOf(parachute)];
+    const numerics::Kinematic& canopy = snap.coordinates[parachuteIndex];
     snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
     snap.impactWork = b.impactWork;
     snap.pistonLocked = b.pistonLocked;
-    return snap;
   }
 
   /// Kinetic energy from the sliders' speeds: each body moves at its parent's velocity plus
   /// its own slider speed along the joint axis (no body rotates).
   double kineticEnergy(const Snapshot& snap) const {
-    std::vector<Vec3> velocity(bodies.size());
+    constexpr std::size_t kOnStack = 32;
+    Vec3 local[kOnStack];
+    std::vector<Vec3> heap(bodies.size() > kOnStack ? bodies.size() : 0);
+    Vec3* velocity = bodies.size() > kOnStack ? heap.data() : local;
     double energy = 0;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       velocity[i] = (parentOf[i] < 0 ? Vec3(0) : velocity[static_cast<std::size_t>(parentOf[i])]) +
@@ -356,9 +369,9 @@ struct SimbodyEngine::System {
   }
 
   Station toStation(const Snapshot& snap, int step, double previousTime, double initialKineticEnergy) const {
-    const numerics::Kinematic& y = snap.coordinates[indexOf(piston)];
-    const numerics::Kinematic& yp = snap.coordinates[indexOf(payload)];
-    const numerics::Kinematic& yc = snap.coordinates[indexOf(parachute)];
+    const numerics::Kinematic& y = snap.coordinates[pistonIndex];
+    const numerics::Kinematic& yp = snap.coordinates[payloadIndex];
+    const numerics::Kinematic& yc = snap.coordinates[parachuteIndex];
     Station s;
     s.step = step;
     s.time = snap.time;
@@ -432,11 +445,14 @@ RunResult SimbodyEngine::run() const {
   const auto add = [&](const Snapshot& snap) {
     run.history.push_back(sys.toStation(snap, ++step, run.history.back().time, initialKineticEnergy));
   };
+  Snapshot sample;
   const auto sampleUpTo = [&](const Snapshot& next, double until) {
     if (interval <= 0) return;
     for (double t = static_cast<double>(nextSample) * interval; t < until - 1e-12 && t <= maxTime;
-         t = static_cast<double>(++nextSample) * interval)
-      add(sys.interpolate(previous, next, t));
+         t = static_cast<double>(++nextSample) * interval) {
+      sys.interpolateInto(previous, next, t, sample);
+      add(sample);
+    }
   };
 
   run.endReason = EndReason::MaxTime;

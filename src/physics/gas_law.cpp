@@ -21,6 +21,26 @@ double GasLaw::force(double pistonDisplacement) const {
   return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
 }
 
+GasState GasLaw::stateAt(double pistonDisplacement) const {
+  const double v = volume(pistonDisplacement);
+  const double volumeRatio = tankVolume_ / v;
+  GasState state;
+  if (process_ == GasProcess::Adiabatic) {
+    const double pressureRatio = std::pow(volumeRatio, exponent_);
+    state.absolutePressure = initialPressure_ * pressureRatio;
+    // T/T0 = (P/Pi)·(V/Vi), and the work Pi·Vi·(T/T0 − 1)/(1 − k): no further powers.
+    state.temperatureRatio = pressureRatio / volumeRatio;
+    state.work = initialPressure_ * tankVolume_ * (state.temperatureRatio - 1) / (1 - exponent_);
+  } else {
+    state.absolutePressure = initialPressure_ * volumeRatio;
+    state.temperatureRatio = 1;
+    state.work = initialPressure_ * tankVolume_ * std::log(v / tankVolume_);
+  }
+  state.work -= ambientPressure_ * pistonArea_ * pistonDisplacement;
+  state.force = pistonArea_ * (state.absolutePressure - ambientPressure_);
+  return state;
+}
+
 double GasLaw::stiffness(double pistonDisplacement) const {
   return -exponent_ * pistonArea_ * pistonArea_ * absolutePressure(pistonDisplacement) / volume(pistonDisplacement);
 }

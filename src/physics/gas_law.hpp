@@ -8,10 +8,20 @@
 
 namespace prsls {
 
+/// Everything the gas law says at one piston displacement.
+struct GasState {
+  double absolutePressure = 0;
+  double force = 0;             ///< net of ambient, on the piston
+  double work = 0;              ///< of that force since valve opening
+  double temperatureRatio = 1;  ///< T/T0
+};
+
 class GasLaw {
 public:
   GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure);
 
+  /// The whole state, from a single power of the volume ratio.
+  GasState stateAt(double pistonDisplacement) const;
   /// Net force on the piston (gas minus ambient), positive in retraction.
   double force(double pistonDisplacement) const;
   /// dF/dy, N/m (negative: the force falls as the gas expands).

@@ -15,12 +15,12 @@ const char* toString(EndReason reason) {
 const char* toString(ImpactPhase phase) { return phase == ImpactPhase::Retracting ? "retracting" : "after_stroke"; }
 
 void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) {
-  const GasLaw& gas = system.gas();
   const ThreeMassMotion& m = s.motion;
-  s.gasForce = gas.force(gasAt);
-  s.pistonWork = gas.work(gasAt);
-  s.gasPressure = gas.absolutePressure(gasAt);
-  s.gasTemperatureRatio = gas.temperatureRatio(gasAt);
+  const GasState gas = system.gas().stateAt(gasAt);
+  s.gasForce = gas.force;
+  s.pistonWork = gas.work;
+  s.gasPressure = gas.absolutePressure;
+  s.gasTemperatureRatio = gas.temperatureRatio;
   s.parachuteForce = system.parachute().drag(m.confluenceVelocity);
   s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
   s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
