@@ -196,3 +196,24 @@ TEST(SimbodyHardPhysics, AnAfterStrokeRunOfAThrownPayloadStaysFinite) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+TEST(SimbodyEngine, OurCouplingAndSimbodysCoordinateCouplerGiveTheSameRun) {
+  Scenario s = test::tustin();
+  s.simulation.activationHeight = 200 * 0.0254;
+  SimbodySettings ours, simbodys;
+  simbodys.coupling = SimbodySettings::Coupling::SimbodyCoordinateCoupler;
+  const RunResult a = SimbodyEngine(s, loadModelDescription(s.modelFile), ours).run();
+  const RunResult b = SimbodyEngine(s, loadModelDescription(s.modelFile), simbodys).run();
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); i += 50) {
+    EXPECT_NEAR(a.history[i].motion.payloadVelocity, b.history[i].motion.payloadVelocity, 1e-9);
+    EXPECT_NEAR(a.history[i].lineTension, b.history[i].lineTension, 1e-8);
+  }
+  EXPECT_NEAR(a.impact->speed, b.impact->speed, 1e-9);
+}
+
+}  // namespace
+}  // namespace prsls

@@ -82,4 +82,43 @@ double WorkMeter::work(const SimTK::State& state, std::size_t source) const {
   return state.getZ(forces_)[firstZ_ + static_cast<int>(source)];
 }
 
+using SimTK::ConstrainedMobilizerIndex;
+
+LinearCoordinateCoupling::LinearCoordinateCoupling(SimTK::SimbodyMatterSubsystem& matter,
+                                                   const std::vector<SimTK::MobilizedBody>& sliders,
+                                                   std::vector<double> coefficients)
+    : Implementation(matter, 1, 0, 0), coefficients_(std::move(coefficients)) {
+  for (const auto& slider : sliders) addConstrainedMobilizer(slider);
+}
+
+void LinearCoordinateCoupling::calcPositionErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQ, SimTK::Array_<SimTK::Real>& perr) const {
+  perr[0] = combine([&](ConstrainedMobilizerIndex m) { return getOneQ(state, constrainedQ, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::calcPositionDotErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDot, SimTK::Array_<SimTK::Real>& pverr) const {
+  pverr[0] =
+      combine([&](ConstrainedMobilizerIndex m) { return getOneQDot(state, constrainedQDot, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::calcPositionDotDotErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDotDot,
+    SimTK::Array_<SimTK::Real>& paerr) const {
+  paerr[0] = combine(
+      [&](ConstrainedMobilizerIndex m) { return getOneQDotDot(state, constrainedQDotDot, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::addInPositionConstraintForces(
+    const SimTK::State& state, const SimTK::Array_<SimTK::Real>& multipliers,
+    SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const {
+  for (std::size_t i = 0; i < coefficients_.size(); ++i)
+    addInOneQForce(state, ConstrainedMobilizerIndex(static_cast<int>(i)), MobilizerQIndex(0),
+                   coefficients_[i] * multipliers[0], qForces);
+}
+
 }  // namespace prsls::multibody

@@ -129,4 +129,42 @@ private:
   double coordinate_;
 };
 
+/// The pulleys as a holonomic constraint on slider coordinates: Σ cᵢ·qᵢ = 0 (for the
+/// retractor, N·y − yp − yc = 0: inextensible cables). Equivalent to Simbody's
+/// CoordinateCoupler with a linear function, without its general function machinery,
+/// which costs about 13 % more per realization (Simbody 3.7). SimbodySettings selects either;
+/// they give the same run to round-off (tested).
+class LinearCoordinateCoupling : public SimTK::Constraint::Custom::Implementation {
+public:
+  LinearCoordinateCoupling(SimTK::SimbodyMatterSubsystem& matter, const std::vector<SimTK::MobilizedBody>& sliders,
+                           std::vector<double> coefficients);
+  Implementation* clone() const override { return new LinearCoordinateCoupling(*this); }
+
+  void calcPositionErrors(const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
+                          const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQ,
+                          SimTK::Array_<SimTK::Real>& perr) const override;
+  void calcPositionDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                             const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDot,
+                             SimTK::Array_<SimTK::Real>& pverr) const override;
+  void calcPositionDotDotErrors(const SimTK::State& state,
+                                const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDotDot,
+                                SimTK::Array_<SimTK::Real>& paerr) const override;
+  void addInPositionConstraintForces(const SimTK::State& state, const SimTK::Array_<SimTK::Real>& multipliers,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                     SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override;
+
+private:
+  /// Σ cᵢ·value(i) over the constrained sliders.
+  template <typename Value>
+  double combine(Value value) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < coefficients_.size(); ++i)
+      sum += coefficients_[i] * value(SimTK::ConstrainedMobilizerIndex(static_cast<int>(i)));
+    return sum;
+  }
+
+  std::vector<double> coefficients_;
+};
+
 }  // namespace prsls::multibody

@@ -56,7 +56,7 @@ struct SimbodyEngine::System {
   Force::Gravity gravity;
   std::vector<MobilizedBody> bodies;  // model.links order
   MobilizedBody payload, piston, parachute;
-  Constraint::CoordinateCoupler pulleys;
+  Constraint pulleys;
   int parachuteTermInPulleys = -1;
   const WorkMeter* workMeter = nullptr;
   std::vector<std::unique_ptr<PowerSource>> ownedSources;
@@ -176,17 +176,21 @@ struct SimbodyEngine::System {
     if (parachuteTermInPulleys < 0)
       refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
              "must include the parachute's joint (the line tension is its force)");
-    // Simbody's CoordinateCoupler keeps f(q) = 0; Function::Linear's last coefficient is the
-    // constant term (zero: all coordinates start at zero).
-    Vector linear(static_cast<int>(coefficients.size()) + 1, 0.0);
-    Array_<MobilizedBodyIndex> coupledIndices;
-    Array_<MobilizerQIndex> coordinates;
-    for (std::size_t i = 0; i < coefficients.size(); ++i) {
-      linear[static_cast<int>(i)] = coefficients[i];
-      coupledIndices.push_back(coupled[i].getMobilizedBodyIndex());
-      coordinates.push_back(MobilizerQIndex(0));
+    if (settings.coupling == SimbodySettings::Coupling::SimbodyCoordinateCoupler) {
+      // Simbody's CoordinateCoupler keeps f(q) = 0; Function::Linear's last coefficient is
+      // the constant term (zero: all coordinates start at zero).
+      Vector linear(static_cast<int>(coefficients.size()) + 1, 0.0);
+      Array_<MobilizedBodyIndex> coupledIndices;
+      Array_<MobilizerQIndex> coordinates;
+      for (std::size_t i = 0; i < coefficients.size(); ++i) {
+        linear[static_cast<int>(i)] = coefficients[i];
+        coupledIndices.push_back(coupled[i].getMobilizedBodyIndex());
+        coordinates.push_back(MobilizerQIndex(0));
+      }
+      pulleys = Constraint::CoordinateCoupler(matter, new Function::Linear(linear), coupledIndices, coordinates);
+    } else {
+      pulleys = Constraint::Custom(new multibody::LinearCoordinateCoupling(matter, coupled, coefficients));
     }
-    pulleys = Constraint::CoordinateCoupler(matter, new Function::Linear(linear), coupledIndices, coordinates);
 
     gravity = Force::Gravity(forces, matter, -ZAxis, scenario.environment.gravity);
     for (const auto& body : bodies)

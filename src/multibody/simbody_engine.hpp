@@ -20,6 +20,9 @@ struct SimbodySettings {
   double accuracy = 1e-6;             ///< relative accuracy of the integrator (Runge–Kutta–Fehlberg)
   double outputInterval = 1e-3;       ///< s between history rows; 0: one row per integrator step
   double maxStepWhenSampling = 0.05;  ///< s; integrator step cap when rows are interpolated
+  /// The pulleys' constraint: the same equation either way (tested); ours is faster.
+  enum class Coupling { LinearCoupling, SimbodyCoordinateCoupler };
+  Coupling coupling = Coupling::LinearCoupling;
 };
 
 class SimbodyEngine {

@@ -28,16 +28,19 @@ void AnalyticRefined(benchmark::State& state) {
 }
 BENCHMARK(AnalyticRefined)->Unit(benchmark::kMicrosecond);
 
-/// The system built once and reused, as in a sweep. Argument: history rows every millisecond
-/// (1) or one per integrator step (0, what a sweep needs).
+/// The system built once and reused, as in a sweep. First argument: history rows every
+/// millisecond (1) or one per integrator step (0, what a sweep needs); second: the pulleys as
+/// our linear coupling (0) or Simbody's CoordinateCoupler (1).
 void SimbodyRun(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
   prsls::SimbodySettings settings;
   settings.outputInterval = state.range(0) ? 1e-3 : 0.0;
+  settings.coupling = state.range(1) ? prsls::SimbodySettings::Coupling::SimbodyCoordinateCoupler
+                                     : prsls::SimbodySettings::Coupling::LinearCoupling;
   const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
   for (auto _ : state) benchmark::DoNotOptimize(engine.run());
 }
-BENCHMARK(SimbodyRun)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(SimbodyRun)->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMillisecond);
 
 void SimbodyBuild(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
