@@ -30,6 +30,8 @@ add_library(prsls_core
   touchdown/impact_curve.cpp
   touchdown/activation_study.cpp
   multibody/simbody_engine.cpp
+  sweep/sweep_plan.cpp
+  sweep/sweep_runner.cpp
   cli/commands.cpp
 )
 target_include_directories(prsls_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

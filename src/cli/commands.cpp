@@ -2,6 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +20,8 @@
 #include "output/plots.hpp"
 #include "output/report.hpp"
 #include "output/run_table.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_runner.hpp"
 #include "touchdown/activation_study.hpp"
 #include "output/number_format.hpp"
 #include "output/run_files.hpp"
@@ -274,6 +279,31 @@ int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions&
   return kSuccess;
 }
 
+int sweepCases(const std::string& sweepFile, std::string directory, int threads, bool resume, std::ostream& out,
+               std::ostream& err) {
+  const SweepPlan plan = loadSweepPlan(sweepFile);
+  if (directory.empty()) directory = (fs::path("results") / fs::path(sweepFile).stem()).string();
+  SweepOptions options;
+  options.directory = directory;
+  options.threads = threads;
+  options.resume = resume;
+  const auto started = std::chrono::steady_clock::now();
+  if (::isatty(STDERR_FILENO))
+    options.progress = [&err, started](long done, long total) {
+      if (done % 10 != 0 && done != total) return;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0;
+      err << "\r  " << done << "/" << total << " cases, about " << static_cast<long>(eta) << " s left   "
+          << (done == total ? "\n" : "") << std::flush;
+    };
+  const SweepOutcome outcome = runSweep(plan, options);
+  out << "  " << outcome.cases << " cases (" << plan.engine << " engine, " << threads << " threads)";
+  if (outcome.resumedFrom > 0) out << ", " << outcome.resumedFrom << " kept from the interrupted run";
+  if (outcome.failed > 0) out << ", " << outcome.failed << " failed (see their verdicts)";
+  out << "\n  wrote " << directory << "/sweep.csv\n";
+  return kSuccess;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -305,6 +335,15 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   plot->add_option("--out", plotOut, "Where to draw (default results/plots)");
   bool plotForce = false;
   plot->add_flag("--force", plotForce, "Replace --out even if it holds files that are not prsls results");
+
+  std::string sweepFile, sweepOut;
+  int sweepThreads = 1;
+  bool sweepResume = false;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run every case of a sweep file (grid, Monte Carlo) into one CSV");
+  sweep->add_option("sweep", sweepFile, "Sweep file (YAML)")->required();
+  sweep->add_option("--out", sweepOut, "Output folder (default results/<sweep file stem>/)");
+  sweep->add_option("--threads", sweepThreads, "Worker threads (default 1)")->check(CLI::Range(1, 256));
+  sweep->add_flag("--resume", sweepResume, "Continue an interrupted sweep without recomputing its rows");
 
   ScenarioOptions activationScenario;
   SimbodyOptions activationSimbody;
@@ -339,6 +378,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     if (activation->parsed())
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
     if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
+    if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, out, err);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

@@ -234,6 +234,12 @@ const QuantitySpec kActivationHeight{Dimension::Length, "ft", 0.0, 1.0e4};
 
 std::string builtInModelDirectory() { return PRSLS_MODELS_DIR; }
 
+std::optional<std::pair<double, std::string>> splitNumberAndUnit(const std::string& text) {
+  const auto parts = splitQuantity(text);
+  if (!parts) return std::nullopt;
+  return std::make_pair(parts->number, parts->unit);
+}
+
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const std::string& baseDirectory) {
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");

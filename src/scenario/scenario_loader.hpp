@@ -4,7 +4,9 @@
 /// string "<number> <unit>"; unknown, duplicate and missing keys, wrong units and values out
 /// of range are InputErrors naming the file, the line and the key.
 
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "scenario/scenario.hpp"
 
@@ -36,6 +38,10 @@ double parseDuration(const std::string& text, const std::string& key);
 double parseHeight(const std::string& text, const std::string& key);
 /// A speed such as "10 ft/s" (bare numbers in ft/s).
 double parseSpeed(const std::string& text, const std::string& key);
+
+/// Splits "<number> <unit>" (the unit may be empty); nullopt if the text does not start with a
+/// decimal number. For sweeps, which write values back as text for the loader to check.
+std::optional<std::pair<double, std::string>> splitNumberAndUnit(const std::string& text);
 
 /// The directory of built-in models (`models/` of the source tree).
 std::string builtInModelDirectory();

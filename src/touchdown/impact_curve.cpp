@@ -17,7 +17,10 @@ numerics::Kinematic payloadOf(const Station& s) {
 }  // namespace
 
 ImpactCurve::ImpactCurve(const RunResult& run) : run_(run) {
-  for (const Station& s : run.history) reach_ = std::max(reach_, drop(s));
+  for (const Station& s : run.history) {
+    reach_ = std::max(reach_, drop(s));
+    highestDrop_.push_back(reach_);
+  }
   for (std::size_t i = 1; i < run.history.size(); ++i)
     if (run.history[i].pistonLocked && !run.history[i - 1].pistonLocked) dropAtLock_ = drop(run.history[i - 1]);
   if (!dropAtLock_ && run.endReason == EndReason::FullStroke) dropAtLock_ = drop(run.history.back());
@@ -27,7 +30,10 @@ std::optional<ImpactPoint> ImpactCurve::at(double height) const {
   const auto& h = run_.history;
   if (h.empty() || !(height >= 0)) return std::nullopt;
   if (height == 0) return ImpactPoint{0, std::abs(h.front().motion.payloadVelocity), 0, ImpactPhase::Retracting};
-  for (std::size_t i = 1; i < h.size(); ++i) {
+  // The first row to reach the height: the running maximum is sorted, so bisect it.
+  const auto first = std::lower_bound(highestDrop_.begin(), highestDrop_.end(), height);
+  if (first == highestDrop_.end()) return std::nullopt;
+  for (std::size_t i = std::max<std::size_t>(1, static_cast<std::size_t>(first - highestDrop_.begin())); i < h.size(); ++i) {
     const Station& a = h[i - 1];
     const Station& b = h[i];
     // The first row at or beyond the height; the lock row (same instant) is skipped, so a

@@ -36,6 +36,7 @@ public:
 
 private:
   const RunResult& run_;
+  std::vector<double> highestDrop_;  ///< running maximum of the drop, row by row (for bisection)
   double reach_ = 0;
   std::optional<double> dropAtLock_;
 };

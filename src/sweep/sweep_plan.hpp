@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// A sweep file: a base scenario and the scalar keys to vary, over a grid, as Monte Carlo
+/// draws, or both (every grid point gets the draws). Each case is the base scenario's YAML with
+/// the varied keys replaced by "<number> <unit>" text, so the scenario loader checks every
+/// case's values exactly as it checks a file. Draws are a pure function of (seed, case), so
+/// any case can be computed alone: results do not depend on threads, ranks or resuming.
+///
+///   base: ../scenarios/tustin-1994-04-20.yaml      # relative to the sweep file
+///   engine: analytic                               # or simbody (optional)
+///   grid:
+///     retractor.initial_pressure: [180 psi, 220 psi, 260 psi]
+///     payload.weight: {from: 40 lbf, to: 80 lbf, steps: 5}
+///   monte_carlo:
+///     samples: 1000
+///     seed: 1
+///     vary:
+///       parachute.drag_coefficient: {normal: [0.75, 0.0375]}
+///       simulation.activation_height: {uniform: [13 ft, 15 ft]}
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace prsls {
+
+struct GridAxis {
+  std::string key;   ///< dotted scenario key
+  std::string unit;  ///< "" for a plain number
+  std::vector<double> values;
+};
+
+struct RandomAxis {
+  enum class Law { Normal, Uniform } law = Law::Normal;
+  std::string key, unit;
+  double a = 0, b = 0;  ///< mean and standard deviation, or lower and upper bound
+};
+
+struct SweepPlan {
+  std::string file;
+  std::string engine = "analytic";
+  YAML::Node base;  ///< the base scenario's document
+  std::string baseFile, baseDirectory;
+  std::vector<GridAxis> grid;
+  std::vector<RandomAxis> random;
+  long samples = 1;  ///< draws per grid point (1 without monte_carlo)
+  std::uint64_t seed = 0;
+
+  long caseCount() const;
+  /// The varied keys' values of case `index` (grid axes first, then random), in their units.
+  std::vector<double> valuesOf(long index) const;
+  /// Column names: "<dotted key> [<unit>]".
+  std::vector<std::string> columns() const;
+  /// The case's scenario document (a deep copy of the base with the values set).
+  YAML::Node documentOf(long index) const;
+};
+
+/// Reads and checks a sweep file; throws InputError naming file, line and key.
+SweepPlan loadSweepPlan(const std::string& path);
+
+}  // namespace prsls

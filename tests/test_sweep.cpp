@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "scenario/input_error.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_runner.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+using test::slurp;
+
+fs::path scratch() { return test::scratchFolder("prsls-sweep-"); }
+
+/// Writes a sweep file next to a copy-free reference to the Tustin scenario.
+std::string writeSweep(const fs::path& dir, const std::string& body) {
+  const fs::path path = dir / "sweep.yaml";
+  std::ofstream(path) << "base: " << test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml") << "\n" << body;
+  return path.string();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> result;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) result.push_back(line);
+  return result;
+}
+
+TEST(SweepPlan, GridIsTheProductOfItsAxesLastFastest) {
+  const fs::path dir = scratch();
+  const SweepPlan plan = loadSweepPlan(writeSweep(dir, "grid:\n  retractor.initial_pressure: [180 psi, 220 psi]\n"
+                                                       "  payload.weight: {from: 40 lbf, to: 80 lbf, steps: 5}\n"));
+  EXPECT_EQ(plan.caseCount(), 10);
+  EXPECT_EQ(plan.columns(), (std::vector<std::string>{"retractor.initial_pressure [psi]", "payload.weight [lbf]"}));
+  EXPECT_EQ(plan.valuesOf(0), (std::vector<double>{180, 40}));
+  EXPECT_EQ(plan.valuesOf(1), (std::vector<double>{180, 50}));
+  EXPECT_EQ(plan.valuesOf(9), (std::vector<double>{220, 80}));
+}
+
+TEST(SweepPlan, MonteCarloDrawsAreReproducibleAndFollowTheirLaws) {
+  const fs::path dir = scratch();
+  const SweepPlan plan = loadSweepPlan(writeSweep(
+      dir, "monte_carlo:\n  samples: 4000\n  seed: 7\n  vary:\n    parachute.drag_coefficient: {normal: [0.75, 0.0375]}\n"
+           "    simulation.activation_height: {uniform: [13 ft, 15 ft]}\n"));
+  double sum = 0, sumSquares = 0;
+  for (long i = 0; i < plan.caseCount(); ++i) {
+    const auto values = plan.valuesOf(i);
+    EXPECT_EQ(values, plan.valuesOf(i));  // a pure function of the case
+    EXPECT_GE(values[1], 13.0);
+    EXPECT_LE(values[1], 15.0);
+    sum += values[0];
+    sumSquares += values[0] * values[0];
+  }
+  const double n = static_cast<double>(plan.caseCount());
+  const double mean = sum / n, sd = std::sqrt(sumSquares / n - mean * mean);
+  EXPECT_NEAR(mean, 0.75, 4 * 0.0375 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.0375, 0.003);
+  EXPECT_EQ(plan.columns()[1], "simulation.activation_height [ft]");
+}
+
+TEST(SweepPlan, AnUnknownScenarioKeyIsAnInputErrorNamingIt) {
+  const fs::path dir = scratch();
+  try {
+    loadSweepPlan(writeSweep(dir, "grid:\n  retractor.bogus: [1 in]\n"));
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("retractor.bogus"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grids:\n  a: [1]\n")), InputError);
+  EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [40 lbf, 50 N]\n")), InputError);
+}
+
+TEST(Sweep, RowsAreTheSameBytesForAnyThreadCount) {
+  const fs::path dir = scratch();
+  const SweepPlan plan = loadSweepPlan(writeSweep(dir, "grid:\n  retractor.initial_pressure: [150 psi, 220 psi, 280 psi]\n"
+                                                       "  payload.weight: [50 lbf, 70 lbf]\n"));
+  runSweep(plan, {(dir / "one").string(), 1, false, {}});
+  runSweep(plan, {(dir / "two").string(), 2, false, {}});
+  const std::string one = slurp(dir / "one/sweep.csv");
+  EXPECT_EQ(one, slurp(dir / "two/sweep.csv"));
+  const auto rows = lines(one);
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0], sweepHeader(plan));
+  EXPECT_EQ(rows[3].rfind("2,220,50,", 0), 0u) << rows[3];
+}
+
+TEST(Sweep, AFailedCaseIsARowWithItsVerdict) {
+  const fs::path dir = scratch();
+  const SweepPlan plan = loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [62.5 lbf, 0.5 lbf]\n"));
+  const SweepOutcome outcome = runSweep(plan, {(dir / "out").string(), 1, false, {}});
+  EXPECT_EQ(outcome.failed, 1);
+  const auto rows = lines(slurp(dir / "out/sweep.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NE(rows[1].find(",full_stroke"), std::string::npos);
+  EXPECT_NE(rows[2].find(",invalid: "), std::string::npos) << rows[2];
+}
+
+TEST(Sweep, ResumeKeepsTheFinishedRowsAndEndsWithTheSameFile) {
+  const fs::path dir = scratch();
+  const SweepPlan plan = loadSweepPlan(writeSweep(dir, "grid:\n  retractor.initial_pressure: {from: 180 psi, to: 260 psi, steps: 6}\n"));
+  runSweep(plan, {(dir / "whole").string(), 1, false, {}});
+  const std::string whole = slurp(dir / "whole/sweep.csv");
+  // An interrupted run: four rows and half of the fifth on disk.
+  fs::create_directories(dir / "cut");
+  const auto cut = whole.find('\n', whole.find('\n', whole.find('\n', whole.find('\n', whole.find('\n') + 1) + 1) + 1) + 1);
+  std::ofstream(dir / "cut/sweep.csv.partial", std::ios::binary) << whole.substr(0, cut + 1) << whole.substr(cut + 1, 20);
+  long reported = 0;
+  const SweepOutcome outcome = runSweep(plan, {(dir / "cut").string(), 1, true, [&](long done, long) { reported = done; }});
+  EXPECT_EQ(outcome.resumedFrom, 4);
+  EXPECT_EQ(reported, 6);
+  EXPECT_EQ(slurp(dir / "cut/sweep.csv"), whole);
+  EXPECT_FALSE(fs::exists(dir / "cut/sweep.csv.partial"));
+}
+
+TEST(Sweep, MonteCarloOfTheShippedSweepLandsEveryCase) {
+  const fs::path dir = scratch();
+  SweepPlan plan = loadSweepPlan(test::sourcePath("assets/sweeps/tustin-monte-carlo.yaml"));
+  plan.samples = 20;  // the shipped 1000 take seconds; the rows do not depend on the count
+  runSweep(plan, {dir.string(), 2, false, {}});
+  const auto rows = lines(slurp(dir / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 21u);
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",touchdown"), std::string::npos) << rows[i];
+}
+
+}  // namespace
+}  // namespace prsls
