@@ -38,6 +38,7 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(urdfdom REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # header-only: Odeint
 find_path(UDUNITS2_INCLUDE_DIR udunits2.h REQUIRED)
 find_library(UDUNITS2_LIBRARY udunits2 REQUIRED)
 

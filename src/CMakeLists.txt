@@ -10,6 +10,7 @@ add_library(prsls_core
   physics/three_mass_system.cpp
   analytic/linear_acceleration_scheme.cpp
   analytic/descent.cpp
+  analytic/adaptive_scheme.cpp
   physics/locked_descent.cpp
   results/run_result.cpp
   results/summary.cpp
@@ -42,7 +43,7 @@ target_compile_definitions(prsls_core PRIVATE
   PRSLS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(prsls_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11 ${UDUNITS2_LIBRARY}
+  PRIVATE yaml-cpp CLI11::CLI11 Boost::boost ${UDUNITS2_LIBRARY}
           SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model Eigen3::Eigen)
 
 add_executable(prsls cli/main.cpp)

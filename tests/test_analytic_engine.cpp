@@ -209,3 +209,46 @@ TEST(AnalyticEngine, StartsFromTerminalDescentWithLineTensionAboveWeight) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+Summary adaptive(Formulation formulation, Scenario s = test::tustin()) {
+  s.simulation.formulation = formulation;
+  s.simulation.scheme = Scheme::Adaptive;
+  return summarize(runAnalytic(s));
+}
+
+TEST(AdaptiveScheme, AgreesWithTheStationSchemeAtAFineStepToAMillionth) {
+  for (Formulation formulation : {Formulation::Seed, Formulation::Consistent}) {
+    const Summary fast = adaptive(formulation);
+    const Summary fine = run(test::tustin(), formulation, 0.002, Scheme::Refined);
+    EXPECT_NEAR(*fast.strokeTime / *fine.strokeTime, 1, 1e-6) << toString(formulation);
+    EXPECT_NEAR(fast.minPayloadSpeed / fine.minPayloadSpeed, 1, 1e-6);
+    EXPECT_NEAR(fast.finalLineTension / fine.finalLineTension, 1, 1e-6);
+    EXPECT_NEAR(fast.payloadSpeedAtEnd / fine.payloadSpeedAtEnd, 1, 1e-6);
+    EXPECT_NEAR(fast.initialLineTension / fine.initialLineTension, 1, 1e-12);
+  }
+}
+
+TEST(AdaptiveScheme, LocatesTheMinimumSpeedAndClosesTheLedger) {
+  const Summary s = adaptive(Formulation::Consistent);
+  EXPECT_NEAR(inches(s.minPayloadSpeed), 83.19, 0.005);
+  EXPECT_LT(s.maxEnergyResidual, 1e-6 * s.finalGasWork);
+}
+
+TEST(AdaptiveScheme, LandsAndStallsLikeTheOtherSchemes) {
+  Scenario s = test::tustin();
+  s.simulation.activationHeight = 200 * 0.0254;
+  const Summary landing = adaptive(Formulation::Consistent, s);
+  ASSERT_TRUE(landing.impact.has_value());
+  EXPECT_NEAR(inches(landing.impact->speed), 174.7, 0.05);
+  s.simulation.activationHeight = 120 * 0.0254;
+  EXPECT_NEAR(inches(adaptive(Formulation::Consistent, s).impact->speed), 108.6, 0.05);
+  Scenario weak = test::tustin();
+  weak.retractor.initialGaugePressure = 140 * 6894.757293168361;
+  EXPECT_EQ(adaptive(Formulation::Seed, weak).endReason, EndReason::Stalled);
+}
+
+}  // namespace
+}  // namespace prsls

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analytic/adaptive_scheme.hpp"
 #include "analytic/descent.hpp"
 
 namespace prsls {
@@ -207,6 +208,7 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
 }
 
 RunResult runAnalytic(const Scenario& scenario) {
+  if (scenario.simulation.scheme == Scheme::Adaptive) return runAdaptive(scenario);
   return runAnalytic(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)));
 }
 

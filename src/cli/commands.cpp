@@ -93,8 +93,8 @@ struct ScenarioOptions {
     command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
     command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
         ->check(CLI::IsMember({"seed", "consistent"}));
-    command.add_option("--scheme", scheme, "Override simulation.scheme: listing or refined")
-        ->check(CLI::IsMember({"listing", "refined"}));
+    command.add_option("--scheme", scheme, "Override simulation.scheme: listing, refined or adaptive")
+        ->check(CLI::IsMember({"listing", "refined", "adaptive"}));
     command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in'");
     command.add_option("--out", outDirectory, "Output folder (default results/<scenario file stem>/)");
   }
@@ -103,7 +103,9 @@ struct ScenarioOptions {
     Scenario scenario = loadScenarioFile(scenarioPath);
     if (!formulation.empty())
       scenario.simulation.formulation = formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
-    if (!scheme.empty()) scenario.simulation.scheme = scheme == "listing" ? Scheme::Listing : Scheme::Refined;
+    if (!scheme.empty())
+      scenario.simulation.scheme =
+          scheme == "listing" ? Scheme::Listing : scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
     if (!pistonStep.empty()) {
       const double step = parseLength(pistonStep, "--piston-step");
       if (step > scenario.retractor.stroke || scenario.retractor.stroke / step > 1e6)

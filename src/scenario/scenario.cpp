@@ -12,7 +12,14 @@ const char* toString(Formulation formulation) {
   return formulation == Formulation::Seed ? "seed" : "consistent";
 }
 
-const char* toString(Scheme scheme) { return scheme == Scheme::Listing ? "listing" : "refined"; }
+const char* toString(Scheme scheme) {
+  switch (scheme) {
+    case Scheme::Listing: return "listing";
+    case Scheme::Refined: return "refined";
+    case Scheme::Adaptive: return "adaptive";
+  }
+  return "";
+}
 
 Scenario::Environment reportEnvironment() {
   using units::Dimension;

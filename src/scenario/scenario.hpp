@@ -22,7 +22,8 @@ enum class Formulation { Seed, Consistent };
 /// about 1.5 in the piston step, because the first station starts from rest). Refined: the
 /// same method with sub-stations wherever a station's time step would exceed the run's
 /// nominal one and tolerances relative to the stroke, second order.
-enum class Scheme { Listing, Refined };
+/// Adaptive: the same equations in time by Dormand–Prince with dense output (fast; for sweeps).
+enum class Scheme { Listing, Refined, Adaptive };
 
 const char* toString(GasProcess process);
 const char* toString(Formulation formulation);

@@ -301,7 +301,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     scenario.simulation.activationHeight = readQuantity(simulation, "activation_height", kActivationHeight);
   if (simulation.has("scheme"))
     scenario.simulation.scheme =
-        readChoice<Scheme>(simulation, "scheme", {{"listing", Scheme::Listing}, {"refined", Scheme::Refined}});
+        readChoice<Scheme>(simulation, "scheme",
+                          {{"listing", Scheme::Listing}, {"refined", Scheme::Refined}, {"adaptive", Scheme::Adaptive}});
   if (!(scenario.simulation.pistonStep <= r.stroke))
     throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
                      "expected at most retractor.stroke");

@@ -5,6 +5,8 @@
 #include "analytic/linear_acceleration_scheme.hpp"
 #include "multibody/simbody_engine.hpp"
 #include "scenario/scenario_loader.hpp"
+#include "sweep/sweep_plan.hpp"
+#include "sweep/sweep_runner.hpp"
 
 namespace {
 
@@ -27,6 +29,25 @@ void AnalyticRefined(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(prsls::runAnalytic(scenario));
 }
 BENCHMARK(AnalyticRefined)->Unit(benchmark::kMicrosecond);
+
+void AnalyticAdaptive(benchmark::State& state, prsls::Formulation formulation) {
+  prsls::Scenario scenario = tustin();
+  scenario.simulation.formulation = formulation;
+  scenario.simulation.scheme = prsls::Scheme::Adaptive;
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::runAnalytic(scenario));
+}
+BENCHMARK_CAPTURE(AnalyticAdaptive, seed, prsls::Formulation::Seed)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(AnalyticAdaptive, consistent, prsls::Formulation::Consistent)->Unit(benchmark::kMicrosecond);
+
+/// Sweep throughput: the shipped pressure × weight grid (48 cases), by thread count.
+void SweepGrid(benchmark::State& state) {
+  const prsls::SweepPlan plan =
+      prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/tustin-pressure-weight-grid.yaml");
+  const std::string directory = "/tmp/prsls-bench-sweep-" + std::to_string(state.range(0));
+  for (auto _ : state) prsls::runSweep(plan, {directory, static_cast<int>(state.range(0)), false, {}});
+  state.SetItemsProcessed(state.iterations() * plan.caseCount());
+}
+BENCHMARK(SweepGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// The system built once and reused, as in a sweep. First argument: history rows every
 /// millisecond (1) or one per integrator step (0, what a sweep needs); second: the pulleys as

@@ -1,0 +1,141 @@
+#include "analytic/adaptive_scheme.hpp"
+
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+
+#include "analytic/descent.hpp"
+#include "physics/three_mass_system.hpp"
+
+namespace prsls {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+
+/// y, ẏ, yp, ẏp, yc, ẏc and the drag's work (the ledger's one path-dependent term).
+using StateVector = std::array<double, 7>;
+enum : std::size_t { kY, kV, kYp, kVp, kYc, kVc, kDragWork };
+
+/// s; rows of the locked descent after full stroke.
+constexpr double kLockedOutputInterval = 1e-3;
+
+struct Equations {
+  const ThreeMassSystem& system;
+  const ThreeMassDynamics& dynamics;
+
+  void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) const {
+    const double force = system.gas().force(x[kY]);
+    const double ac = dynamics.confluenceAcceleration(force, x[kVc]);
+    dxdt[kY] = x[kV];
+    dxdt[kV] = dynamics.pistonAcceleration(force, x[kVc], ac);
+    dxdt[kYp] = x[kVp];
+    dxdt[kVp] = dynamics.payloadAcceleration(force, x[kVc], ac);
+    dxdt[kYc] = x[kVc];
+    dxdt[kVc] = ac;
+    dxdt[kDragWork] = system.parachute().dragPower(x[kVc]);
+  }
+};
+
+}  // namespace
+
+RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings) {
+  const ThreeMassSystem system(scenario);
+  const ThreeMassDynamics dynamics(system, scenario.simulation.formulation);
+  const Equations equations{system, dynamics};
+  RunResult run;
+  run.scenarioName = scenario.name;
+  run.engine = "analytic";
+  run.formulation = scenario.simulation.formulation;
+  run.gasProcess = scenario.gas.process;
+  run.terminalVelocity = system.terminalVelocity();
+
+  const double vt = system.terminalVelocity();
+  StateVector x{0, 0, 0, -vt, 0, vt, 0};
+  double initialKineticEnergy = 0;
+  const auto stationAt = [&](const StateVector& state, double t) {
+    StateVector rate;
+    equations(state, rate, t);
+    Station s;
+    s.step = run.history.empty() ? 0 : run.history.back().step + 1;
+    s.time = t;
+    s.timeStep = run.history.empty() ? 0 : t - run.history.back().time;
+    s.motion = {state[kY], state[kV], rate[kV], state[kYp], state[kVp], rate[kVp], state[kYc], state[kVc], rate[kVc]};
+    fillMotionColumns(system, state[kY], s);
+    s.lineTension = dynamics.lineTension(state[kVc], rate[kVc]);
+    s.gasWork = s.pistonWork;
+    s.dragWork = state[kDragWork];
+    closeEnergyLedger(system, initialKineticEnergy, s);
+    return s;
+  };
+  initialKineticEnergy = system.kineticEnergy(stationAt(x, 0).motion);
+  run.history.push_back(stationAt(x, 0));
+
+  auto stepper = odeint::make_dense_output(settings.absoluteTolerance, settings.relativeTolerance,
+                                           odeint::runge_kutta_dopri5<StateVector>());
+  const double maxTime = scenario.simulation.maxTime, stroke = scenario.retractor.stroke;
+  const std::optional<double>& ground = scenario.simulation.activationHeight;
+  stepper.initialize(x, 0.0, std::min(1e-3, maxTime));
+  StateVector at;
+  const auto stateAt = [&](double t) {
+    stepper.calc_state(t, at);
+    return at;
+  };
+  /// The time in [lo, hi] where `value` (of the dense state) crosses zero going from ≤ 0 to > 0.
+  const auto locate = [&](double lo, double hi, auto value) {
+    for (int i = 0; i < 100 && hi - lo > 1e-15 * (1 + hi); ++i) {
+      const double mid = (lo + hi) / 2;
+      (value(stateAt(mid), mid) > 0 ? hi : lo) = mid;
+    }
+    return hi;
+  };
+  run.endReason = EndReason::MaxTime;
+  // Each pass is one accepted step; the bound guards against a step size collapsing.
+  for (long pass = 0; pass < 10000000; ++pass) {
+    const auto [t0, t1] = stepper.do_step(equations);
+    const StateVector x0 = stateAt(t0), x1 = stepper.current_state();
+    StateVector rate0, rate1;
+    equations(x0, rate0, t0);
+    equations(x1, rate1, t1);
+    // The payload's minimum speed: its acceleration (up positive) changes sign while it descends.
+    if (rate0[kVp] > 0 && rate1[kVp] <= 0 && x1[kVp] < 0) {
+      const double tMin = locate(t0, t1, [&](const StateVector& s, double t) {
+        StateVector r;
+        equations(s, r, t);
+        return -r[kVp];
+      });
+      if (tMin < maxTime) run.history.push_back(stationAt(stateAt(tMin), tMin));
+    }
+    double tEnd = std::min(t1, maxTime);
+    EndReason reason = t1 >= maxTime ? EndReason::MaxTime : EndReason::FullStroke;
+    bool ends = t1 >= maxTime;
+    if (x1[kY] >= stroke) {
+      const double t = locate(t0, t1, [&](const StateVector& s, double) { return s[kY] - stroke; });
+      if (t <= tEnd) tEnd = t, reason = EndReason::FullStroke, ends = true;
+    }
+    if (x1[kV] < 0 && x0[kV] >= 0) {  // the piston turns back: it cannot reach full stroke
+      const double t = locate(t0, t1, [&](const StateVector& s, double) { return -s[kV]; });
+      if (t < tEnd) tEnd = t, reason = EndReason::Stalled, ends = true;
+    }
+    if (ground && -x1[kYp] >= *ground) {
+      const double t = locate(t0, t1, [&](const StateVector& s, double) { return -s[kYp] - *ground; });
+      if (t <= tEnd) tEnd = t, reason = EndReason::Touchdown, ends = true;
+    }
+    if (!ends) {
+      run.history.push_back(stationAt(x1, t1));
+      continue;
+    }
+    const Station last = stationAt(tEnd == t1 ? x1 : stateAt(tEnd), tEnd);
+    run.history.push_back(last);
+    run.endReason = reason;
+    if (reason == EndReason::Stalled)
+      run.stall = RunResult::Stall{last.time, last.motion.pistonDisplacement, stroke, static_cast<int>(pass)};
+    if (reason == EndReason::Touchdown)
+      run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting};
+    if (reason == EndReason::FullStroke && ground)
+      lockAndDescend(system, *ground, maxTime, kLockedOutputInterval, run);
+    break;
+  }
+  return run;
+}
+
+}  // namespace prsls
