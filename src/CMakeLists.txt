@@ -32,6 +32,8 @@ add_library(prsls_core
   touchdown/activation_study.cpp
   multibody/simbody_engine.cpp
   sweep/sweep_plan.cpp
+  sweep/case_study.cpp
+  sweep/design.cpp
   sweep/sweep_runner.cpp
   cli/commands.cpp
 )

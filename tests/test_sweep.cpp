@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "scenario/input_error.hpp"
 #include "sweep/sweep_plan.hpp"
@@ -125,6 +126,57 @@ TEST(Sweep, MonteCarloOfTheShippedSweepLandsEveryCase) {
   const auto rows = lines(slurp(dir / "sweep.csv"));
   ASSERT_EQ(rows.size(), 21u);
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",touchdown"), std::string::npos) << rows[i];
+}
+
+}  // namespace
+}  // namespace prsls
+
+#include "sweep/case_study.hpp"
+#include "sweep/design.hpp"
+
+namespace prsls {
+namespace {
+
+double bestImpactAt(double psi) {
+  Scenario s = test::tustin();
+  s.retractor.initialGaugePressure = psi * 6894.757293168361;
+  return activationStudyOf("analytic", s)->optimal.speed;
+}
+
+TEST(Design, FindsTheSmallestPressureThatSoftLands) {
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  DesignRequest request;
+  request.targetSpeed = 10 * 0.3048;
+  const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
+  ASSERT_TRUE(answer.value.has_value());
+  EXPECT_EQ(answer.unit, "psi");
+  EXPECT_LE(bestImpactAt(*answer.value), request.targetSpeed);
+  EXPECT_GT(bestImpactAt(*answer.value * (1 - 1e-4)), request.targetSpeed);
+  EXPECT_LT(*answer.value, 220.0);  // Tustin itself lands at 6.9 ft/s
+  ASSERT_TRUE(answer.study.has_value());
+  EXPECT_NEAR(answer.study->optimal.speed, request.targetSpeed, 1e-3 * request.targetSpeed);
+}
+
+TEST(Design, SaysSoWhenNoValueInTheRangeWorks) {
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  DesignRequest request;
+  request.targetSpeed = 1 * 0.3048;
+  request.range = std::make_pair(100.0, 160.0);  // too weak: higher ones can stop the payload dead
+  const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
+  EXPECT_FALSE(answer.value.has_value());
+  EXPECT_EQ(answer.tried.size(), 17u);
+}
+
+TEST(Design, CommandWritesDesignJson) {
+  const fs::path dir = scratch();
+  const test::Outcome o = test::runPrsls({"design", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"),
+                                          "--target-speed", "10 ft/s", "--out", (dir / "d").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "d/design.json"));
+  for (const char* key : {"key", "value", "unit", "min_impact_speed_in_s", "optimal_activation_height_in",
+                          "robust_activation_height_in"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["found"], true);
 }
 
 }  // namespace

@@ -17,9 +17,12 @@
 #include "output/activation_files.hpp"
 #include "output/comparison_files.hpp"
 #include "output/output_folder.hpp"
+#include "output/atomic_file.hpp"
 #include "output/plots.hpp"
+#include "output/report_units.hpp"
 #include "output/report.hpp"
 #include "output/run_table.hpp"
+#include "sweep/design.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "touchdown/activation_study.hpp"
@@ -306,6 +309,59 @@ int sweepCases(const std::string& sweepFile, std::string directory, int threads,
   return kSuccess;
 }
 
+int designRetractor(const std::string& scenarioPath, const std::string& targetSpeed, const std::string& key,
+                    const std::vector<std::string>& range, const std::string& engine, const std::string& outDirectory,
+                    bool force, std::ostream& out) {
+  loadScenarioFile(scenarioPath);  // a bad scenario is refused before any search
+  YAML::Node base = YAML::LoadFile(scenarioPath);
+  DesignRequest request;
+  request.key = key;
+  request.engine = engine;
+  request.targetSpeed = parseSpeed(targetSpeed, "--target-speed");
+  if (!range.empty()) {
+    const auto lo = splitNumberAndUnit(range[0]), hi = splitNumberAndUnit(range[1]);
+    if (!lo || !hi || !(hi->first > lo->first))
+      throw InputError("", 0, "--range", "expected two numbers LO < HI in the key's unit, e.g. --range 100 400");
+    request.range = std::make_pair(lo->first, hi->first);
+  }
+  const fs::path parent = fs::path(scenarioPath).parent_path();
+  const DesignAnswer answer = designFor(base, scenarioPath, parent.empty() ? "." : parent.string(), request);
+  OutputFolder folder(outDirectory.empty() ? (fs::path("results") / (fs::path(scenarioPath).stem().string() + "-design")).string()
+                                           : outDirectory,
+                      force);
+  using report_units::inches;
+  nlohmann::ordered_json j;
+  j["key"] = answer.key;
+  j["value"] = answer.value ? nlohmann::ordered_json(*answer.value) : nullptr;
+  j["unit"] = answer.unit;
+  j["found"] = answer.value.has_value();
+  j["range"] = {answer.low, answer.high};
+  j["target_speed_in_s"] = inches(request.targetSpeed);
+  const auto& study = answer.study;
+  j["min_impact_speed_in_s"] = study ? nlohmann::ordered_json(inches(study->optimal.speed)) : nullptr;
+  j["optimal_activation_height_in"] = study ? nlohmann::ordered_json(inches(study->optimal.activationHeight)) : nullptr;
+  j["robust_activation_height_in"] = study ? nlohmann::ordered_json(inches(study->robust.activationHeight)) : nullptr;
+  j["robust_worst_impact_speed_in_s"] = study ? nlohmann::ordered_json(inches(study->robust.speed)) : nullptr;
+  j["evaluations"] = answer.tried.size();
+  writeFileAtomically(folder.staging() + "/design.json", j.dump(2) + "\n");
+  folder.commit();
+  char line[300];
+  if (answer.value && study) {
+    std::snprintf(line, sizeof line,
+                  "  %s = %.4g %s is the smallest that lands at or under %.1f in/s (%.1f ft/s):\n"
+                  "  fire at %.1f in (%.2f ft) for %.2f in/s; with altimeter error, fire at %.1f in (worst %.2f in/s)\n",
+                  answer.key.c_str(), *answer.value, answer.unit.c_str(), inches(request.targetSpeed),
+                  inches(request.targetSpeed) / 12, inches(study->optimal.activationHeight),
+                  inches(study->optimal.activationHeight) / 12, inches(study->optimal.speed),
+                  inches(study->robust.activationHeight), inches(study->robust.speed));
+  } else {
+    std::snprintf(line, sizeof line, "  no %s in [%.4g, %.4g] %s lands at or under %.1f in/s\n", answer.key.c_str(),
+                  answer.low, answer.high, answer.unit.c_str(), inches(request.targetSpeed));
+  }
+  out << line << "  wrote " << folder.path() << "/design.json (" << answer.tried.size() << " evaluations)\n";
+  return kSuccess;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -347,6 +403,20 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   sweep->add_option("--threads", sweepThreads, "Worker threads (default 1)")->check(CLI::Range(1, 256));
   sweep->add_flag("--resume", sweepResume, "Continue an interrupted sweep without recomputing its rows");
 
+  std::string designScenario, designTarget, designKey = "retractor.initial_pressure", designEngine = "analytic",
+                                            designOut;
+  std::vector<std::string> designRange;
+  bool designForce = false;
+  CLI::App* design = app.add_subcommand("design", "Smallest value of a key (default the tank pressure) that soft-lands");
+  design->add_option("scenario", designScenario, "Scenario file (YAML)")->required();
+  design->add_option("--target-speed", designTarget, "Impact speed to land at or under, e.g. '10 ft/s'")->required();
+  design->add_option("--vary", designKey, "Dotted scenario key (default retractor.initial_pressure)");
+  design->add_option("--range", designRange, "LO HI in the key's unit (default a quarter to four times the scenario's)")
+      ->expected(2);
+  design->add_option("--engine", designEngine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
+  design->add_option("--out", designOut, "Output folder (default results/<scenario stem>-design/)");
+  design->add_flag("--force", designForce, "Replace --out even if it holds files that are not prsls results");
+
   ScenarioOptions activationScenario;
   SimbodyOptions activationSimbody;
   ActivationOptions activationOptions;
@@ -381,6 +451,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
     if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
     if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, out, err);
+    if (design->parsed())
+      return designRetractor(designScenario, designTarget, designKey, designRange, designEngine, designOut, designForce, out);
   } catch (const InputError& error) {
     err << "prsls: " << error.what() << '\n';
     return kBadInput;

@@ -9,6 +9,7 @@
 #include "output/number_format.hpp"
 #include "scenario/input_error.hpp"
 #include "scenario/scenario_loader.hpp"
+#include "sweep/case_study.hpp"
 
 namespace prsls {
 namespace {
@@ -54,18 +55,6 @@ double unitDraw(std::uint64_t seed, long index, std::size_t axis, int which) {
   return (static_cast<double>(bits >> 11) + 0.5) / 9007199254740992.0;
 }
 
-void setDotted(YAML::Node root, const std::string& dotted, const std::string& text) {
-  std::stringstream path(dotted);
-  std::vector<std::string> parts;
-  for (std::string part; std::getline(path, part, '.');) parts.push_back(part);
-  YAML::Node node = root;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = node[parts[i]];
-    node.reset(next);
-  }
-  node[parts.back()] = text;
-}
-
 }  // namespace
 
 long SweepPlan::caseCount() const {
@@ -109,11 +98,11 @@ YAML::Node SweepPlan::documentOf(long index) const {
   std::size_t i = 0;
   for (const auto& axis : grid) {
     const std::string number = formatRoundTrip(values[i++], axis.key.c_str());
-    setDotted(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
+    setDottedKey(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
   }
   for (const auto& axis : random) {
     const std::string number = formatRoundTrip(values[i++], axis.key.c_str());
-    setDotted(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
+    setDottedKey(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
   }
   return document;
 }

@@ -18,6 +18,7 @@
 #include "results/summary.hpp"
 #include "scenario/input_error.hpp"
 #include "scenario/scenario_loader.hpp"
+#include "sweep/case_study.hpp"
 #include "touchdown/activation_study.hpp"
 
 namespace prsls {
@@ -56,15 +57,6 @@ std::string clean(std::string text) {
   return text;
 }
 
-RunResult runWith(const std::string& engine, const Scenario& scenario) {
-  if (engine == "simbody") {
-    SimbodySettings settings;
-    settings.outputInterval = 0;  // a row per step: what the summary and the curve need
-    return runSimbody(scenario, settings);
-  }
-  return runAnalytic(scenario);
-}
-
 }  // namespace
 
 std::string sweepHeader(const SweepPlan& plan) {
@@ -81,29 +73,18 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
   try {
     const Scenario scenario = scenarioFromYaml(plan.documentOf(index), plan.baseFile, plan.baseDirectory);
-    const RunResult run = runWith(plan.engine, scenario);
+    const RunResult run = runEngine(plan.engine, scenario);
     const Summary summary = summarize(run);
     const nlohmann::ordered_json json = summaryJson(summary);
     for (const auto& key : summaryColumns()) row += "," + cell(json[key]);
-    // The activation study from one run that goes on past full stroke.
-    Scenario unlimited = scenario;
-    unlimited.simulation.activationHeight = 1e9;
-    const RunResult descent = runWith(plan.engine, unlimited);
-    const ImpactCurve curve(descent);
     std::string study(std::size(kStudyColumns), ',');
-    if (curve.dropAtFullStroke()) {
-      const double foot = 0.3048;
-      const ActivationRequest request{foot, *curve.dropAtFullStroke() + 5 * foot, 0.0254, foot, 10 * foot};
-      try {
-        const ActivationStudy s = studyActivation(curve, request);
-        using report_units::inches;
-        study = "," + formatRoundTrip(inches(s.optimal.activationHeight), "optimal") + "," +
-                formatRoundTrip(inches(s.optimal.speed), "min impact") + "," +
-                formatRoundTrip(inches(s.robust.activationHeight), "robust") + "," +
-                formatRoundTrip(inches(s.robust.speed), "robust worst") + "," +
-                formatRoundTrip(inches(*curve.dropAtFullStroke()), "cliff");
-      } catch (const std::invalid_argument&) {
-      }
+    if (const auto s = activationStudyOf(plan.engine, scenario)) {
+      using report_units::inches;
+      study = "," + formatRoundTrip(inches(s->optimal.activationHeight), "optimal") + "," +
+              formatRoundTrip(inches(s->optimal.speed), "min impact") + "," +
+              formatRoundTrip(inches(s->robust.activationHeight), "robust") + "," +
+              formatRoundTrip(inches(s->robust.speed), "robust worst") + "," +
+              formatRoundTrip(inches(*s->dropAtFullStroke), "cliff");
     }
     return row + study + "," + toString(summary.endReason);
   } catch (const InputError& error) {

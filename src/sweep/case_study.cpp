@@ -1,0 +1,53 @@
+#include "sweep/case_study.hpp"
+
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "multibody/simbody_engine.hpp"
+
+namespace prsls {
+
+RunResult runEngine(const std::string& engine, const Scenario& scenario) {
+  if (engine == "simbody") {
+    SimbodySettings settings;
+    settings.outputInterval = 0;  // a row per step: what the summary and the curve need
+    return runSimbody(scenario, settings);
+  }
+  return runAnalytic(scenario);
+}
+
+std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve) {
+  if (!curve.dropAtFullStroke()) return std::nullopt;
+  const double foot = 0.3048;
+  return ActivationRequest{foot, *curve.dropAtFullStroke() + 5 * foot, 0.0254, foot, 10 * foot};
+}
+
+std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario) {
+  Scenario unlimited = scenario;
+  unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
+  const RunResult descent = runEngine(engine, unlimited);
+  const ImpactCurve curve(descent);
+  const auto request = defaultActivationRequest(curve);
+  if (!request) return std::nullopt;
+  try {
+    return studyActivation(curve, *request);
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+}
+
+void setDottedKey(YAML::Node root, const std::string& dotted, const std::string& text) {
+  std::stringstream path(dotted);
+  std::vector<std::string> parts;
+  for (std::string part; std::getline(path, part, '.');) parts.push_back(part);
+  YAML::Node node = root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = node[parts[i]];
+    node.reset(next);
+  }
+  node[parts.back()] = text;
+}
+
+}  // namespace prsls

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// One case of a trade study: the scenario's own run (its summary) and, from one run that goes
+/// on past full stroke, its activation study with the default request (1 ft to 5 ft above the
+/// cliff, 1 in steps, ±1 ft altimeter error, 10 ft/s). Shared by `sweep` and `design`.
+
+#include <optional>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "results/summary.hpp"
+#include "touchdown/activation_study.hpp"
+
+namespace prsls {
+
+/// Runs `scenario` on "analytic" or "simbody" (the latter with one row per step).
+RunResult runEngine(const std::string& engine, const Scenario& scenario);
+
+/// The default activation request for a curve (see above); nullopt if the run never reaches
+/// full stroke (no cliff to place the range by).
+std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve);
+
+/// The activation study of `scenario`, or nullopt when there is none to make.
+std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario);
+
+/// Sets a dotted key of a scenario document to `text` (creating mappings on the way).
+void setDottedKey(YAML::Node document, const std::string& dotted, const std::string& text);
+
+}  // namespace prsls
