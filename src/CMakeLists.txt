@@ -34,6 +34,7 @@ add_library(prsls_core
   sweep/sweep_plan.cpp
   sweep/case_study.cpp
   sweep/design.cpp
+  sweep/distributed.cpp
   sweep/sweep_runner.cpp
   cli/commands.cpp
 )
@@ -47,6 +48,16 @@ target_link_libraries(prsls_core
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 Boost::boost ${UDUNITS2_LIBRARY}
           SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model Eigen3::Eigen)
+
+# MPI (Debian's OpenMPI) only where found: `mpirun -np N prsls sweep ...`.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(prsls_core PRIVATE PRSLS_WITH_MPI)
+  target_link_libraries(prsls_core PRIVATE MPI::MPI_CXX)
+  message(STATUS "prsls: building with MPI (${MPI_CXX_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "prsls: MPI not found; sweeps run on one machine")
+endif()
 
 add_executable(prsls cli/main.cpp)
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})

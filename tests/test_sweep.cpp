@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -177,6 +178,31 @@ TEST(Design, CommandWritesDesignJson) {
                           "robust_activation_height_in"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["found"], true);
+}
+
+}  // namespace
+}  // namespace prsls
+
+#include "sweep/distributed.hpp"
+
+namespace prsls {
+namespace {
+
+TEST(DistributedSweep, TwoMpiRanksWriteTheSameFileAsOneProcess) {
+  if (!builtWithMpi()) GTEST_SKIP() << "built without MPI";
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    if (std::getenv("CI")) FAIL() << "mpirun is not installed (.ci/setup installs openmpi-bin)";
+    GTEST_SKIP() << "no mpirun";
+  }
+  const fs::path dir = scratch();
+  const std::string file = test::sourcePath("assets/sweeps/tustin-pressure-weight-grid.yaml");
+  runSweep(loadSweepPlan(file), {(dir / "one").string(), 1, false, {}});
+  const std::string command = std::string("mpirun --allow-run-as-root --oversubscribe -np 2 ") + PRSLS_BINARY +
+                              " sweep " + file + " --out " + (dir / "two").string() + " > " +
+                              (dir / "mpirun.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir / "mpirun.log");
+  EXPECT_EQ(slurp(dir / "two/sweep.csv"), slurp(dir / "one/sweep.csv"));
+  EXPECT_NE(slurp(dir / "mpirun.log").find("MPI ranks"), std::string::npos);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "output/report.hpp"
 #include "output/run_table.hpp"
 #include "sweep/design.hpp"
+#include "sweep/distributed.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "touchdown/activation_study.hpp"
@@ -301,8 +302,12 @@ int sweepCases(const std::string& sweepFile, std::string directory, int threads,
       err << "\r  " << done << "/" << total << " cases, about " << static_cast<long>(eta) << " s left   "
           << (done == total ? "\n" : "") << std::flush;
     };
-  const SweepOutcome outcome = runSweep(plan, options);
-  out << "  " << outcome.cases << " cases (" << plan.engine << " engine, " << threads << " threads)";
+  bool writer = true;
+  const bool distributed = launchedByMpi();
+  const SweepOutcome outcome = distributed ? runDistributedSweep(plan, options, &writer) : runSweep(plan, options);
+  if (!writer) return kSuccess;  // another MPI rank reports
+  out << "  " << outcome.cases << " cases (" << plan.engine << " engine, "
+      << (distributed ? std::string("MPI ranks") : std::to_string(threads) + " threads") << ")";
   if (outcome.resumedFrom > 0) out << ", " << outcome.resumedFrom << " kept from the interrupted run";
   if (outcome.failed > 0) out << ", " << outcome.failed << " failed (see their verdicts)";
   out << "\n  wrote " << directory << "/sweep.csv\n";

@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// A sweep across machines with MPI: `mpirun -np N prsls sweep FILE` gives rank r the cases
+/// r, r + N, r + 2N, …; rank 0 writes every row in case order, so sweep.csv is byte for byte
+/// the single-process file. MPI is started only when the process was launched by mpirun (its
+/// environment says so), so prsls runs as usual without it; without MPI at build time the
+/// distributed path reports that it is missing.
+
+#include "sweep/sweep_runner.hpp"
+
+namespace prsls {
+
+/// Whether this process was started by an MPI launcher (OpenMPI's or a PMI one).
+bool launchedByMpi();
+/// Whether this build has MPI.
+bool builtWithMpi();
+
+/// Runs the sweep over the launcher's ranks (initializes and finalizes MPI). On ranks other
+/// than 0, `*isWriter` is set false and nothing is written.
+SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& options, bool* isWriter);
+
+}  // namespace prsls
