@@ -1,5 +1,10 @@
 // Speed of one Tustin run for each engine and scheme. Quote these in closing notes.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 
 #include "analytic/linear_acceleration_scheme.hpp"
@@ -48,6 +53,26 @@ void SweepGrid(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * plan.caseCount());
 }
 BENCHMARK(SweepGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Memory as the number of cases grows: a Monte Carlo sweep of N cases in a child process,
+/// whose peak resident set is reported (counter max_rss_kB). Flat means rows are streamed.
+void SweepMemory(benchmark::State& state) {
+  prsls::SweepPlan plan =
+      prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/tustin-monte-carlo.yaml");
+  plan.samples = state.range(0);
+  for (auto _ : state) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      prsls::runSweep(plan, {"/tmp/prsls-bench-memory", 2, false, {}});
+      std::_Exit(0);
+    }
+    int status = 0;
+    struct rusage usage {};
+    ::wait4(child, &status, 0, &usage);
+    state.counters["max_rss_kB"] = static_cast<double>(usage.ru_maxrss);
+  }
+}
+BENCHMARK(SweepMemory)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 /// The system built once and reused, as in a sweep. First argument: history rows every
 /// millisecond (1) or one per integrator step (0, what a sweep needs); second: the pulleys as
