@@ -42,12 +42,7 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
   const ThreeMassSystem system(scenario);
   const ThreeMassDynamics dynamics(system, scenario.simulation.formulation);
   const Equations equations{system, dynamics};
-  RunResult run;
-  run.scenarioName = scenario.name;
-  run.engine = "analytic";
-  run.formulation = scenario.simulation.formulation;
-  run.gasProcess = scenario.gas.process;
-  run.terminalVelocity = system.terminalVelocity();
+  RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
 
   const double vt = system.terminalVelocity();
   StateVector x{0, 0, 0, -vt, 0, vt, 0};

@@ -215,12 +215,7 @@ RunResult runAnalytic(const Scenario& scenario) {
 RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {
   const ThreeMassSystem system(scenario);
   const LinearAccelerationScheme scheme(system, scenario.simulation.formulation, settings);
-  RunResult run;
-  run.scenarioName = scenario.name;
-  run.engine = "analytic";
-  run.formulation = scenario.simulation.formulation;
-  run.gasProcess = scenario.gas.process;
-  run.terminalVelocity = system.terminalVelocity();
+  RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
   run.history.push_back(scheme.initialStation());
 
   const double step = scenario.simulation.pistonStep;

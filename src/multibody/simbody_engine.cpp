@@ -402,12 +402,7 @@ SimbodyEngine::~SimbodyEngine() = default;
 
 RunResult SimbodyEngine::run() const {
   const System& sys = *system_;
-  RunResult run;
-  run.scenarioName = sys.scenario.name;
-  run.engine = "simbody";
-  run.formulation = Formulation::Consistent;
-  run.gasProcess = sys.scenario.gas.process;
-  run.terminalVelocity = sys.physics.terminalVelocity();
+  RunResult run = beginRun(sys.scenario, sys.physics, "simbody", Formulation::Consistent);
 
   const double maxTime = sys.scenario.simulation.maxTime;
   // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and

@@ -14,6 +14,17 @@ const char* toString(EndReason reason) {
 
 const char* toString(ImpactPhase phase) { return phase == ImpactPhase::Retracting ? "retracting" : "after_stroke"; }
 
+RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, const std::string& engine,
+                   Formulation formulation) {
+  RunResult run;
+  run.scenarioName = scenario.name;
+  run.engine = engine;
+  run.formulation = formulation;
+  run.gasProcess = scenario.gas.process;
+  run.terminalVelocity = system.terminalVelocity();
+  return run;
+}
+
 void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) {
   const ThreeMassMotion& m = s.motion;
   const GasState gas = system.gas().stateAt(gasAt);

@@ -77,6 +77,10 @@ struct RunResult {
   std::optional<Impact> impact;
 };
 
+/// An empty run of `scenario` on `engine` in `formulation`: the header every engine fills.
+RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, const std::string& engine,
+                   Formulation formulation);
+
 /// Fills the columns that follow from the motion alone: the gas state at piston displacement
 /// `gasAt` (the analytic scheme evaluates it at its station, the others at the motion's own),
 /// the parachute's drag and the retraction with its rates.

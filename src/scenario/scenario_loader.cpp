@@ -343,19 +343,17 @@ double parseLength(const std::string& text, const std::string& key) {
   return quantityFromText(text, kPistonStep, "", 0, key);
 }
 
+// Command-line quantities: a bare number is in the unit named; zero allowed where it means "none".
 double parseHeight(const std::string& text, const std::string& key) {
-  static const QuantitySpec kHeight{Dimension::Length, "ft", -1e-300, 1.0e4};
-  return quantityFromText(text, kHeight, "", 0, key);
+  return quantityFromText(text, {Dimension::Length, "ft", -1e-300, 1.0e4}, "", 0, key);
 }
 
 double parseSpeed(const std::string& text, const std::string& key) {
-  static const QuantitySpec kSpeed{Dimension::Velocity, "ft/s", 0.0, 1.0e4};
-  return quantityFromText(text, kSpeed, "", 0, key);
+  return quantityFromText(text, {Dimension::Velocity, "ft/s", 0.0, 1.0e4}, "", 0, key);
 }
 
 double parseDuration(const std::string& text, const std::string& key) {
-  static const QuantitySpec kDuration{Dimension::Time, "s", -1e-300, 3600.0};
-  return quantityFromText(text, kDuration, "", 0, key);
+  return quantityFromText(text, {Dimension::Time, "s", -1e-300, 3600.0}, "", 0, key);
 }
 
 }  // namespace prsls
