@@ -36,6 +36,7 @@ add_library(prsls_core
   sweep/design.cpp
   sweep/distributed.cpp
   sweep/sweep_runner.cpp
+  validation/validation.cpp
   cli/commands.cpp
 )
 target_include_directories(prsls_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

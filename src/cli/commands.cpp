@@ -23,6 +23,7 @@
 #include "output/report.hpp"
 #include "output/run_table.hpp"
 #include "sweep/design.hpp"
+#include "validation/validation.hpp"
 #include "sweep/distributed.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_runner.hpp"
@@ -367,6 +368,53 @@ int designRetractor(const std::string& scenarioPath, const std::string& targetSp
   return kSuccess;
 }
 
+int validateModel(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine,
+                  const std::string& referencePath, const std::string& command, std::ostream& out) {
+  const Scenario scenario = options.load();
+  const Reference reference = loadReference(referencePath);
+  const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
+  const Summary summary = summarize(run);
+  const auto points = comparePoints(reference, summaryJson(summary));
+  OutputFolder folder(options.outputDirectory(), options.force);
+  writeRunFiles(folder.staging(), run, summary);
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario.name;
+  j["reference"] = reference.name;
+  j["engine"] = summary.engine;
+  j["formulation"] = summary.formulation;
+  j["points"] = nlohmann::ordered_json::array();
+  ReportTable table{"Model against measurement", {"quantity", "measured", "±", "model", "deviation", "within", "source"}, {}};
+  int within = 0;
+  char line[400];
+  out << scenario.name << " against " << reference.name << " (" << summary.engine << ", " << summary.formulation << ")\n";
+  for (const auto& p : points) {
+    j["points"].push_back({{"quantity", p.measured.quantity},
+                           {"measured", p.measured.value},
+                           {"uncertainty", p.measured.uncertainty},
+                           {"model", p.model},
+                           {"deviation", p.deviation},
+                           {"within_uncertainty", p.withinUncertainty},
+                           {"source", p.measured.source}});
+    within += p.withinUncertainty ? 1 : 0;
+    std::snprintf(line, sizeof line, "  %-28s measured %9.3f +/- %-7.3g model %9.3f  deviation %+9.3f  %s\n",
+                  p.measured.quantity.c_str(), p.measured.value, p.measured.uncertainty, p.model, p.deviation,
+                  p.withinUncertainty ? "within" : "OUTSIDE");
+    out << line;
+    table.rows.push_back({p.measured.quantity, formatFixed(p.measured.value, 3), formatFixed(p.measured.uncertainty, 3),
+                          formatFixed(p.model, 3), formatFixed(p.deviation, 3), p.withinUncertainty ? "yes" : "no",
+                          p.measured.source});
+  }
+  j["within_uncertainty"] = within;
+  writeFileAtomically(folder.staging() + "/validation.json", j.dump(2) + "\n");
+  ReportContent report{"PRSLS validation: " + scenario.name, command, {inputsTable(scenario), table, summaryTableOf(summary)},
+                       warningsOf(summary), {}, {}};
+  writeReport(folder.staging(), report);
+  folder.commit();
+  out << "  " << within << " of " << points.size() << " points within their uncertainty\n  wrote " << folder.path()
+      << "/validation.json, report.html\n";
+  return kSuccess;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -422,6 +470,15 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   design->add_option("--out", designOut, "Output folder (default results/<scenario stem>-design/)");
   design->add_flag("--force", designForce, "Replace --out even if it holds files that are not prsls results");
 
+  ScenarioOptions validateScenario;
+  SimbodyOptions validateSimbody;
+  std::string validateReference, validateEngine = "analytic";
+  CLI::App* validate = app.add_subcommand("validate", "Compare a run with measured points of a drop");
+  validateScenario.addTo(*validate);
+  validateSimbody.addTo(*validate);
+  validate->add_option("reference", validateReference, "Reference file of measured points (YAML)")->required();
+  validate->add_option("--engine", validateEngine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
+
   ScenarioOptions activationScenario;
   SimbodyOptions activationSimbody;
   ActivationOptions activationOptions;
@@ -456,6 +513,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
     if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
     if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, out, err);
+    if (validate->parsed())
+      return validateModel(validateScenario, validateSimbody, validateEngine, validateReference, command, out);
     if (design->parsed())
       return designRetractor(designScenario, designTarget, designKey, designRange, designEngine, designOut, designForce, out);
   } catch (const InputError& error) {

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 /// What prsls writes at the top of a result folder.
 bool looksLikeResults(const fs::path& folder) {
-  for (const char* name : {"summary.json", "comparison.json", "activation.json", "report.html", "sweep.csv", "design.json"})
+  for (const char* name : {"summary.json", "comparison.json", "activation.json", "report.html", "sweep.csv", "design.json", "validation.json"})
     if (fs::exists(folder / name)) return true;
   return false;
 }

@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "output/run_files.hpp"
+#include "results/summary.hpp"
+#include "scenario/input_error.hpp"
+#include "test_support.hpp"
+#include "validation/validation.hpp"
+
+namespace prsls {
+namespace {
+
+TEST(Validation, TustinMatchesTheDropButForThePeakTensionOfItsInstantaneousStart) {
+  const Reference reference = loadReference(test::sourcePath("assets/reference/tustin-1994-04-20-measured.yaml"));
+  ASSERT_GE(reference.points.size(), 5u);
+  const auto points = comparePoints(reference, summaryJson(summarize(runAnalytic(test::tustin()))));
+  for (const auto& p : points) {
+    EXPECT_FALSE(p.measured.source.empty());
+    // The report: "this overprediction of the peak tension ... is undoubtedly due to the
+    // instantaneous start assumed in the development of the model".
+    EXPECT_EQ(p.withinUncertainty, p.measured.quantity != "peak_line_tension_lbf") << p.measured.quantity;
+    if (p.measured.quantity == "peak_line_tension_lbf") {
+      EXPECT_NEAR(p.deviation, 7.9, 0.1);
+    }
+  }
+}
+
+TEST(Validation, AReferenceNamingAnUnknownQuantityIsRefused) {
+  const auto dir = test::scratchFolder("prsls-validation-");
+  std::ofstream(dir / "ref.yaml") << "name: x\npoints:\n  - {quantity: peak_tension, value: 1, uncertainty: 1, source: s}\n";
+  const Reference reference = loadReference((dir / "ref.yaml").string());
+  EXPECT_THROW(comparePoints(reference, summaryJson(summarize(runAnalytic(test::tustin())))), InputError);
+  std::ofstream(dir / "bad.yaml") << "name: x\npoints:\n  - {quantity: stroke_time_s, value: 1, uncertainty: 0, source: s}\n";
+  EXPECT_THROW(loadReference((dir / "bad.yaml").string()), InputError);
+}
+
+TEST(Validation, CommandWritesValidationJson) {
+  const auto dir = test::scratchFolder("prsls-validation-");
+  const test::Outcome o = test::runPrsls({"validate", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"),
+                                          test::sourcePath("assets/reference/tustin-1994-04-20-measured.yaml"), "--out",
+                                          (dir / "v").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(test::slurp(dir / "v/validation.json"));
+  EXPECT_EQ(j["within_uncertainty"], 4);
+  EXPECT_NE(o.out.find("OUTSIDE"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace prsls
