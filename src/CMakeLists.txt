@@ -27,6 +27,7 @@ add_library(prsls_core
   compare/comparison.cpp
   multibody/model_description.cpp
   multibody/force_elements.cpp
+  multibody/force_registry.cpp
   numerics/dense_output.cpp
   touchdown/impact_curve.cpp
   touchdown/activation_study.cpp

@@ -75,8 +75,21 @@ TEST(ModelLoader, RejectsAMissingRequiredLink) {
 
 TEST(ModelLoader, RejectsARenamedRequiredLink) {
   std::string urdf = shippedModel();
+  for (std::size_t at; (at = urdf.find("\"payload\"")) != std::string::npos;) urdf.replace(at, 9, "\"load\"");
+  EXPECT_NE(errorFor(urdf).find("link 'payload'"), std::string::npos);
+}
+
+TEST(ModelLoader, NamesTheConfluenceAndCanopyLinksFreely) {
+  // Only payload and piston are named by the engine; the confluence point is the pulleys'
+  // third body and the canopy the drag's.
+  std::string urdf = shippedModel();
   for (std::size_t at; (at = urdf.find("\"parachute\"")) != std::string::npos;) urdf.replace(at, 11, "\"canopy\"");
-  EXPECT_NE(errorFor(urdf).find("link 'parachute'"), std::string::npos);
+  const fs::path path = temporaryModel();
+  std::ofstream(path) << urdf;
+  const RunResult renamed = SimbodyEngine(test::tustin(), loadModelDescription(path.string())).run();
+  const RunResult shipped = runSimbody(test::tustin());
+  EXPECT_EQ(renamed.history.back().time, shipped.history.back().time);
+  EXPECT_EQ(renamed.history.back().lineTension, shipped.history.back().lineTension);
 }
 
 TEST(ModelLoader, RejectsANonPrismaticJoint) {

@@ -79,18 +79,24 @@ TEST(SimbodyEngine, LineTensionFromTheMultiplierMatchesTheAnalyticAtValveOpening
               1e-9 * std::abs(analytic.history.front().motion.payloadAcceleration));
 }
 
-TEST(SimbodyEngine, MultiplierTensionSatisfiesTheParachuteEquationOfMotion) {
-  // Rows at integrator steps (interval 0) carry the constraint multiplier.
+TEST(SimbodyEngine, MultiplierTensionSatisfiesTheParachuteAndPayloadEquationsOfMotion) {
+  // Rows at integrator steps (interval 0) carry the constraint multiplier; the last row (full
+  // stroke) is located between steps and takes the tension from the payload's equation.
   SimbodySettings settings;
   settings.outputInterval = 0;
   const Scenario scenario = test::tustin();
   const RunResult r = runSimbody(scenario, settings);
   const ThreeMassSystem sys(scenario);
   ASSERT_GT(r.history.size(), 5u);
-  for (const Station& s : r.history) {
-    const double fromEquation = sys.parachute().apparentMass() * s.motion.confluenceAcceleration +
-                                sys.parachute().drag(s.motion.confluenceVelocity);
-    EXPECT_NEAR(s.lineTension, fromEquation, 1e-9 * s.lineTension) << s.time;
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    const Station& s = r.history[i];
+    const double tolerance = (i + 1 < r.history.size() ? 1e-9 : 1e-5) * s.lineTension;
+    const double parachute = sys.parachute().apparentMass() * s.motion.confluenceAcceleration +
+                             sys.parachute().drag(s.motion.confluenceVelocity);
+    const double payload = sys.suspendedWeight() + sys.payloadMass() * s.motion.payloadAcceleration +
+                           sys.pistonMass() * (s.motion.payloadAcceleration + s.motion.pistonAcceleration);
+    EXPECT_NEAR(s.lineTension, parachute, tolerance) << s.time;
+    EXPECT_NEAR(s.lineTension, payload, tolerance) << s.time;
   }
 }
 

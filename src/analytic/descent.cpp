@@ -51,7 +51,7 @@ Station interpolateWithinStep(const ThreeMassSystem& system, const Station& p, c
   s.dragWork = p.dragWork + tau / 2 * (parachute.dragPower(a.confluenceVelocity) +
                                        parachute.dragPower(s.motion.confluenceVelocity));
   s.impactWork = p.impactWork;
-  const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - (p.gasWork + p.gravityWork + p.dragWork + p.impactWork);
+  const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - totalWork(p);
   completeFromMotion(system, initialKineticEnergy, s);
   return s;
 }

@@ -1,5 +1,7 @@
 #include "analytic/linear_acceleration_scheme.hpp"
 
+#include "scenario/input_error.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -207,7 +209,18 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
   return s;
 }
 
+void requireThreeMassScenario(const Scenario& scenario) {
+  const auto refuse = [&](const char* key, const char* what) {
+    throw InputError(scenario.sourceFile, 0, key,
+                     std::string(what) + " is not in the report's three-mass model the analytic engines solve; "
+                                         "expected it absent, or run the multibody engine (--engine simbody)");
+  };
+  if (scenario.retractor.valveOpeningTime > 0) refuse("retractor.valve_opening_time", "a finite valve opening time");
+  if (scenario.parachute.canopyWeight > 0) refuse("parachute.canopy_weight", "the canopy's own weight");
+}
+
 RunResult runAnalytic(const Scenario& scenario) {
+  requireThreeMassScenario(scenario);
   if (scenario.simulation.scheme == Scheme::Adaptive) return runAdaptive(scenario);
   return runAnalytic(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)));
 }

@@ -61,6 +61,11 @@ private:
 /// Runs the analytic engine on a scenario with its own formulation and piston step:
 /// stations from valve opening to full stroke, max_time or a stall.
 /// `settings` default to SchemeSettings::forScenario.
+/// Throws InputError naming the scenario key when the scenario asks for physics beyond the
+/// report's three-mass model (a valve opening time, a canopy weight): only the multibody
+/// engine has those. Elastic suspension lines belong to the multibody model and are ignored here.
+void requireThreeMassScenario(const Scenario& scenario);
+/// Runs the scenario's scheme; refuses what requireThreeMassScenario refuses.
 RunResult runAnalytic(const Scenario& scenario);
 RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings);
 

@@ -1,28 +1,40 @@
 #include "multibody/force_elements.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
 namespace prsls::multibody {
 
 using SimTK::MobilizerQIndex;
 using SimTK::MobilizerUIndex;
 
+double GasPressureForce::calcGasForce(const SimTK::State& state) const {
+  return valve_.fraction(state.getTime()) * gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
+}
+
 void GasPressureForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), gas_.force(piston_.getOneQ(state, MobilizerQIndex(0))),
-                                mobilityForces);
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcGasForce(state), mobilityForces);
 }
 
 SimTK::Real GasPressureForce::calcPotentialEnergy(const SimTK::State& state) const {
-  return -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0)));
+  // With a finite opening the force depends on time and has no potential.
+  return valve_.instantaneous() ? -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0))) : 0.0;
 }
 
 double GasPressureForce::calcPower(const SimTK::State& state) const {
-  return gas_.force(piston_.getOneQ(state, MobilizerQIndex(0))) * piston_.getOneU(state, MobilizerUIndex(0));
+  return calcGasForce(state) * piston_.getOneU(state, MobilizerUIndex(0));
 }
 
 double GasPressureForce::calcPowerRate(const SimTK::State& state) const {
+  // P = r(t)·F(y)·ẏ, so dP/dt = ṙ·F·ẏ + r·(F'·ẏ² + F·ÿ).
+  const double t = state.getTime();
   const double q = piston_.getOneQ(state, MobilizerQIndex(0));
   const double u = piston_.getOneU(state, MobilizerUIndex(0));
-  return gas_.stiffness(q) * u * u + gas_.force(q) * piston_.getOneUDot(state, MobilizerUIndex(0));
+  const double force = gas_.force(q);
+  return valve_.fractionRate(t) * force * u +
+         valve_.fraction(t) * (gas_.stiffness(q) * u * u + force * piston_.getOneUDot(state, MobilizerUIndex(0)));
 }
 
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
@@ -45,20 +57,109 @@ double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
   return -3 * dragConstant_ * velocity.norm() * SimTK::dot(velocity, body_.getBodyOriginAcceleration(state));
 }
 
-double GravityPower::calcPowerRate(const SimTK::State& state) const {
-  const SimTK::Vec3 g = gravity_.getGravityVector(state);
+void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                               SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  for (const Weighed& w : bodies_)
+    w.body.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, -w.ownMass * gravity_), bodyForces);
+}
+
+SimTK::Real WeightOfMatter::calcPotentialEnergy(const SimTK::State& state) const {
+  double energy = 0;
+  for (const Weighed& w : bodies_) energy += w.ownMass * gravity_ * w.body.getBodyOriginLocation(state)[2];
+  return energy;
+}
+
+double WeightOfMatter::calcPower(const SimTK::State& state) const {
+  double power = 0;
+  // Each body's mass centre is its origin (the engine builds them so).
+  for (const Weighed& w : bodies_) power -= w.ownMass * gravity_ * w.body.getBodyOriginVelocity(state)[2];
+  return power;
+}
+
+double WeightOfMatter::calcPowerRate(const SimTK::State& state) const {
   double rate = 0;
-  for (const auto& body : bodies_) rate += body.getBodyMass(state) * SimTK::dot(g, body.getBodyOriginAcceleration(state));
+  for (const Weighed& w : bodies_) rate -= w.ownMass * gravity_ * w.body.getBodyOriginAcceleration(state)[2];
   return rate;
 }
 
-double GravityPower::calcPower(const SimTK::State& state) const {
-  const SimTK::Vec3 g = gravity_.getGravityVector(state);
+double SumOfPowers::calcPower(const SimTK::State& state) const {
   double power = 0;
-  for (const auto& body : bodies_)
-    // Each body's mass centre is its origin (MassProperties built so).
-    power += body.getBodyMass(state) * SimTK::dot(g, body.getBodyOriginVelocity(state));
+  for (const PowerSource* source : sources_) power += source->calcPower(state);
   return power;
+}
+
+double SumOfPowers::calcPowerRate(const SimTK::State& state) const {
+  double rate = 0;
+  for (const PowerSource* source : sources_) rate += source->calcPowerRate(state);
+  return rate;
+}
+
+double VerticalSpan::length(const SimTK::State& state) const {
+  return upper.getBodyOriginLocation(state)[2] - lower.getBodyOriginLocation(state)[2];
+}
+
+double VerticalSpan::rate(const SimTK::State& state) const {
+  return upper.getBodyOriginVelocity(state)[2] - lower.getBodyOriginVelocity(state)[2];
+}
+
+double VerticalSpan::acceleration(const SimTK::State& state) const {
+  return upper.getBodyOriginAcceleration(state)[2] - lower.getBodyOriginAcceleration(state)[2];
+}
+
+TensionLine::TensionLine(VerticalSpan span, Properties properties, double initialLength)
+    : span_(span), properties_(properties), initialLength_(initialLength) {
+  if (!(properties.stiffness > 0) || !(properties.damping >= 0) || !std::isfinite(properties.initialStretch))
+    throw std::invalid_argument("TensionLine: stiffness must be positive, damping not negative");
+}
+
+double TensionLine::stretch(const SimTK::State& state) const {
+  return properties_.initialStretch + span_.length(state) - initialLength_;
+}
+
+double TensionLine::tension(const SimTK::State& state) const {
+  const double s = stretch(state);
+  if (!(s > 0)) return 0;
+  return std::max(0.0, properties_.stiffness * s + properties_.damping * span_.rate(state));
+}
+
+void TensionLine::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                            SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  const double t = tension(state);
+  if (t == 0) return;
+  span_.lower.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, t), bodyForces);
+  span_.upper.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, -t), bodyForces);
+}
+
+SimTK::Real TensionLine::calcPotentialEnergy(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return 0.5 * properties_.stiffness * s * s;
+}
+
+double TensionLine::Elastic::calcPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, line_.stretch(state));
+  return -line_.properties_.stiffness * s * line_.span_.rate(state);
+}
+
+double TensionLine::Elastic::calcPowerRate(const SimTK::State& state) const {
+  const double s = line_.stretch(state);
+  if (!(s > 0)) return 0;
+  const double rate = line_.span_.rate(state);
+  return -line_.properties_.stiffness * (rate * rate + s * line_.span_.acceleration(state));
+}
+
+double TensionLine::Damping::calcPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, line_.stretch(state));
+  return -(line_.tension(state) - line_.properties_.stiffness * s) * line_.span_.rate(state);
+}
+
+double TensionLine::Damping::calcPowerRate(const SimTK::State& state) const {
+  const double s = line_.stretch(state);
+  if (!(s > 0)) return 0;
+  const double rate = line_.span_.rate(state);
+  const double acceleration = line_.span_.acceleration(state);
+  const Properties& p = line_.properties_;
+  if (line_.tension(state) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
+  return p.stiffness * (rate * rate + s * acceleration);                      // +k·s·ṡ while it recoils slack
 }
 
 void WorkMeter::realizeTopology(SimTK::State& state) const {

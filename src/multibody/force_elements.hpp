@@ -11,6 +11,7 @@
 
 #include "physics/gas_law.hpp"
 #include "physics/parachute.hpp"
+#include "physics/valve_opening.hpp"
 
 namespace prsls::multibody {
 
@@ -25,22 +26,28 @@ public:
   virtual double calcPowerRate(const SimTK::State& state) const = 0;
 };
 
-/// Gas pressure on a piston: a mobility force on its slider, F(q) net of ambient, from the
-/// gas law. Conservative: its potential energy is −W(q).
+/// Gas pressure on a piston: a mobility force on its slider, r(t)·F(y) net of ambient, from
+/// the gas law and the valve's opening fraction r (physics/valve_opening.hpp). Conservative
+/// when the valve opens instantaneously (its potential energy is then −W(y)); otherwise the
+/// ledger's gas work is the integral of its power, which the WorkMeter keeps.
 class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource {
 public:
-  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas) : piston_(piston), gas_(std::move(gas)) {}
+  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve)
+      : piston_(piston), gas_(std::move(gas)), valve_(valve) {}
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
-  bool dependsOnlyOnPositions() const override { return true; }
+  bool dependsOnlyOnPositions() const override { return valve_.instantaneous(); }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
+  /// The force on the piston now, N, positive in retraction.
+  double calcGasForce(const SimTK::State& state) const;
 
 private:
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
+  ValveOpening valve_;
 };
 
 /// Quadratic aerodynamic drag on a body's origin, −C1·|v|·v (v in Ground), from the
@@ -62,17 +69,106 @@ private:
   double dragConstant_;
 };
 
-/// The power of uniform gravity on the bodies that weigh (those Force::Gravity includes).
-class GravityPower : public PowerSource {
+/// Uniform gravity on the matter of each body: its own mass, not the air a canopy carries
+/// along (apparent mass has inertia but no weight). Replaces Force::Gravity, which weighs a
+/// body's whole mass. g along −z of Ground.
+class WeightOfMatter : public SimTK::Force::Custom::Implementation, public PowerSource {
 public:
-  GravityPower(const SimTK::Force::Gravity& gravity, std::vector<SimTK::MobilizedBody> weighedBodies)
-      : gravity_(gravity), bodies_(std::move(weighedBodies)) {}
+  struct Weighed {
+    SimTK::MobilizedBody body;
+    double ownMass;  ///< kg
+  };
+  WeightOfMatter(std::vector<Weighed> bodies, double gravity) : bodies_(std::move(bodies)), gravity_(gravity) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  /// m·g·z of each body's origin (its mass centre).
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
+  bool dependsOnlyOnPositions() const override { return true; }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
 
 private:
-  SimTK::Force::Gravity gravity_;
-  std::vector<SimTK::MobilizedBody> bodies_;
+  std::vector<Weighed> bodies_;
+  double gravity_;  ///< m/s²
+};
+
+/// The sum of several sources' power: one ledger channel for many elements.
+class SumOfPowers : public PowerSource {
+public:
+  void add(const PowerSource* source) { sources_.push_back(source); }
+  bool empty() const { return sources_.empty(); }
+  double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
+
+private:
+  std::vector<const PowerSource*> sources_;
+};
+
+/// Vertical separation of two bodies' origins and its rates, for elements between them.
+/// Sign: positive when `upper` is above `lower`; the elements' stretch grows with it.
+struct VerticalSpan {
+  SimTK::MobilizedBody lower, upper;
+  double length(const SimTK::State& state) const;       ///< m
+  double rate(const SimTK::State& state) const;         ///< m/s, state at Velocity
+  double acceleration(const SimTK::State& state) const; ///< m/s², state at Acceleration
+};
+
+/// A suspension line (or a bundle of them, or one segment of a lumped line): a tension-only
+/// Kelvin–Voigt element along the vertical between two bodies. Stretch s = s0 + Δlength,
+/// where s0 is its stretch at valve opening; tension T = k·s + c·ṡ when s > 0 and that is
+/// positive, else 0: a slack line carries nothing, and a taut one never pushes. Its power
+/// −T·ṡ splits into the spring's (−k·s₊·ṡ, the change of its elastic energy ½k·s₊²) and the
+/// damper's (the rest, never positive), which the ledger keeps apart.
+class TensionLine : public SimTK::Force::Custom::Implementation {
+public:
+  struct Properties {
+    double stiffness = 0;        ///< k, N/m
+    double damping = 0;          ///< c, N·s/m
+    double initialStretch = 0;   ///< s0, m
+  };
+  TensionLine(VerticalSpan span, Properties properties, double initialLength);
+  TensionLine(const TensionLine&) = delete;  // its power views refer to it
+  TensionLine& operator=(const TensionLine&) = delete;
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
+
+  double stretch(const SimTK::State& state) const;
+  /// T ≥ 0, N; the state at Velocity.
+  double tension(const SimTK::State& state) const;
+  const Properties& properties() const { return properties_; }
+
+  /// The spring's part of the power (conservative) and the damper's (dissipative).
+  const PowerSource& elasticPower() const { return elastic_; }
+  const PowerSource& dampingPower() const { return damping_; }
+
+private:
+  class Elastic : public PowerSource {
+  public:
+    explicit Elastic(const TensionLine& line) : line_(line) {}
+    double calcPower(const SimTK::State& state) const override;
+    double calcPowerRate(const SimTK::State& state) const override;
+
+  private:
+    const TensionLine& line_;
+  };
+  class Damping : public PowerSource {
+  public:
+    explicit Damping(const TensionLine& line) : line_(line) {}
+    double calcPower(const SimTK::State& state) const override;
+    double calcPowerRate(const SimTK::State& state) const override;
+
+  private:
+    const TensionLine& line_;
+  };
+
+  VerticalSpan span_;
+  Properties properties_;
+  double initialLength_;  ///< the span at valve opening, m
+  Elastic elastic_{*this};
+  Damping damping_{*this};
 };
 
 /// Integrates the power of each source into an auxiliary state variable z_i (the work done

@@ -105,11 +105,11 @@ void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
       model.forces.push_back(force);
     } else if (tag == "prsls:apparent_mass") {
       ApparentMassDescription added{attribute(*e, "link"), attribute(*e, "model"), e->Row()};
-      if (added.model.empty()) added.model = "hemisphere";
       if (!model.findLink(added.link))
         throw InputError(file, e->Row(), "prsls:apparent_mass", "unknown link '" + added.link + "'");
-      if (added.model != "hemisphere")
-        throw InputError(file, e->Row(), "prsls:apparent_mass", "model '" + added.model + "': expected hemisphere");
+      if (!added.model.empty() && added.model != "hemisphere" && added.model != "porosity_corrected")
+        throw InputError(file, e->Row(), "prsls:apparent_mass",
+                         "model '" + added.model + "': expected hemisphere or porosity_corrected");
       model.apparentMasses.push_back(added);
     } else if (tag.rfind("prsls:", 0) == 0) {
       throw InputError(file, e->Row(), tag, "unknown extension element");

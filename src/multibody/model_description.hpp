@@ -16,7 +16,11 @@
 ///       keeps Σ C·q = 0; C is a number, or `mechanical_advantage` / `-mechanical_advantage`
 ///       (the scenario's N).
 ///   <prsls:force type="…" joint="…" link="…" …/>   a force element, by registered type name.
-///   <prsls:apparent_mass link="…" model="hemisphere"/>   air carried along by a link.
+///   <prsls:apparent_mass link="…" [model="hemisphere"]/>   air carried along by a link (the
+///       canopy); how much is the scenario's parachute.apparent_mass, which `model`, if
+///       given, must repeat.
+///   <prsls:force type="tension_line" link="LOWER" to="UPPER"/>   elements joining two links
+///       name the second with `to`.
 
 #include <array>
 #include <map>
@@ -64,7 +68,7 @@ struct ForceDescription {
 
 struct ApparentMassDescription {
   std::string link;
-  std::string model;  ///< "hemisphere"
+  std::string model;  ///< "hemisphere", "porosity_corrected", or "" (the scenario's)
   int line = 0;
 };
 

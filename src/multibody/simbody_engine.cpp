@@ -7,41 +7,53 @@
 
 #include "numerics/dense_output.hpp"
 #include "multibody/force_elements.hpp"
+#include "multibody/force_registry.hpp"
 #include "physics/three_mass_system.hpp"
 #include "scenario/input_error.hpp"
 
 namespace prsls {
 
 using namespace SimTK;
-using multibody::GasPressureForce;
-using multibody::GravityPower;
+using multibody::ForceBuild;
+using multibody::LedgerChannels;
 using multibody::PowerSource;
-using multibody::QuadraticDragForce;
 using multibody::SliderCrossesEvent;
+using multibody::WeightOfMatter;
 using multibody::WorkMeter;
 
 namespace {
 
-/// The links the history's columns speak of, by the names the model must use.
+/// The links the history's columns speak of, by the names the model must use. The confluence
+/// point is the pulleys' third body; the canopy is the body that carries the drag.
 constexpr const char* kPayload = "payload";
 constexpr const char* kPiston = "piston";
-constexpr const char* kParachute = "parachute";
 
 /// Masses agree when equal to this relative tolerance (the model may repeat the scenario).
 constexpr double kAgreement = 1e-9;
 
-enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kChannels };
+enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kElasticWork, kDampingWork, kChannels };
 
 /// What the history needs of one instant, read off a realized state (or interpolated between
 /// two): per body, its slider coordinate with rate and acceleration; per ledger channel, the
 /// work done and its power; the line tension.
 struct Snapshot {
   double time = 0;
-  std::vector<numerics::Kinematic> coordinates;  // model.links order
+  std::vector<numerics::Kinematic> coordinates;  // System::bodies order
   numerics::Kinematic work[kChannels];  // work done, its power and the power's rate
   double lineTension = 0;
   double impactWork = 0;  // kinetic energy taken by the piston's lock (≤ 0)
   bool pistonLocked = false;
+};
+
+/// One body of the system: a link of the model, or a node the engine added (a lumped line).
+struct BodyRecord {
+  std::string name;
+  MobilizedBody mobilizedBody;
+  int parent = -1;        // index in System::bodies; −1 for the world
+  Vec3 axis;              // the slider's axis in Ground (no body rotates)
+  double mass = 0;        // kg, own and apparent
+  double ownMass = 0;     // kg, what weighs
+  double startHeight = 0; // m, of its origin at valve opening
 };
 
 }  // namespace
@@ -53,24 +65,29 @@ struct SimbodyEngine::System {
   MultibodySystem system;
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
-  Force::Gravity gravity;
-  std::vector<MobilizedBody> bodies;  // model.links order
-  MobilizedBody payload, piston, parachute;
+  std::vector<BodyRecord> bodies;
+  MobilizedBody payload, piston;
   Constraint pulleys;
-  int parachuteTermInPulleys = -1;
-  const WorkMeter* workMeter = nullptr;
-  std::vector<std::unique_ptr<PowerSource>> ownedSources;
-  // Per body (model.links order): parent's index (−1 for the world), axis in Ground, mass.
-  std::vector<int> parentOf;
-  std::vector<Vec3> axisOf;
-  std::vector<double> massOf_;
-  double parachuteMass = 0;
-  std::size_t payloadIndex = 0, pistonIndex = 0, parachuteIndex = 0;  // in `bodies`
+  int confluenceTermInPulleys = -1;
+  double confluenceCoefficient = -1;
+  double payloadCoefficient = -1;
+  std::size_t payloadIndex = 0, pistonIndex = 0, confluenceIndex = 0, canopyIndex = 0;
   std::vector<MobilizedBody> coupledBodies;
   std::vector<double> couplingCoefficients;
+  LedgerChannels ledger;
+  std::unique_ptr<PowerSource> gravityPower;
+  const WorkMeter* workMeter = nullptr;
+  const multibody::GasPressureForce* gas = nullptr;
+  ValveOpening valve{0};
+  double terminalVelocity = 0;
+  /// The payload's side (payload, piston and their children) carries no force but gravity,
+  /// the gas and the stops: the line tension then follows from the payload's equation of
+  /// motion at interpolated instants, without realizing a state.
+  bool payloadSideClosed = true;
+  std::vector<bool> onPayloadSide;  // per body
 
   System(const Scenario& s, const ModelDescription& model, SimbodySettings st)
-      : scenario(s), settings(st), physics(s) {
+      : scenario(s), settings(st), physics(s), valve(s.retractor.valveOpeningTime) {
     build(model);
   }
 
@@ -79,7 +96,9 @@ struct SimbodyEngine::System {
     throw InputError(model.file, line, element, what);
   }
 
-  double massOf(const ModelDescription& model, const LinkDescription& link, bool apparent) const {
+  /// A link's own mass: the scenario's where it says (payload, piston, the canopy), else the
+  /// model's <inertial>; the model may repeat the scenario's only if equal.
+  double ownMassOf(const ModelDescription& model, const LinkDescription& link, bool apparent) const {
     std::optional<double> scenarioMass;
     std::string source;
     if (link.name == kPayload) {
@@ -88,24 +107,110 @@ struct SimbodyEngine::System {
     } else if (link.name == kPiston) {
       scenarioMass = physics.pistonMass();
       source = "retractor.piston_weight";
+    } else if (apparent) {
+      scenarioMass = scenario.parachute.canopyWeight / scenario.environment.gravity;
+      source = "parachute.canopy_weight";
     }
-    double own = 0;
     if (scenarioMass) {
       if (link.mass && std::abs(*link.mass - *scenarioMass) > kAgreement * *scenarioMass)
         refuse(model, link.line, "link '" + link.name + "'",
                "mass " + std::to_string(*link.mass) + " kg contradicts the scenario's " + source + " (" +
                    std::to_string(*scenarioMass) + " kg); remove the <inertial> or make them agree");
-      own = *scenarioMass;
-    } else if (link.mass) {
-      own = *link.mass;
-    } else if (!apparent) {
-      refuse(model, link.line, "link '" + link.name + "'", "needs an <inertial> mass (the scenario gives none)");
+      return *scenarioMass;
     }
-    return own;
+    return link.mass.value_or(0.0);
+  }
+
+  std::size_t indexOfLink(const std::string& name) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].name == name) return i;
+    return bodies.size();
+  }
+
+  MobilizedBody addSlider(MobilizedBody& parent, int parentIndex, const std::string& name, const Vec3& axis,
+                          const Vec3& origin, double ownMass, double mass, double startHeight) {
+    // A slider moves along the common x axis of its F and M frames; turn x onto the joint axis.
+    const Rotation toAxis(UnitVec3(axis), XAxis);
+    const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia(1)));
+    MobilizedBody::Slider slider(parent, Transform(toAxis, origin), body, Transform(toAxis, Vec3(0)));
+    bodies.push_back({name, slider, parentIndex, axis, mass, ownMass, startHeight});
+    return slider;
+  }
+
+  /// What the force builders see of the system being built.
+  class Build : public ForceBuild {
+  public:
+    Build(System& system, const ModelDescription& description, const ForceDescription& force)
+        : ForceBuild(force, description, system.scenario, system.physics, system.forces, system.ledger),
+          system_(system) {}
+    MobilizedBody body(const std::string& link) const override { return system_.bodies[find(link)].mobilizedBody; }
+    double mass(const std::string& link) const override { return system_.bodies[find(link)].mass; }
+    double heightAtStart(const std::string& link) const override { return system_.bodies[find(link)].startHeight; }
+    double weightHangingBelow(const std::string& lower, const std::string& upper) const override {
+      return system_.weightHangingBelow(model, element, find(lower), find(upper));
+    }
+    MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
+      MobilizedBody ground = system_.matter.Ground();
+      return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass,
+                               height);
+    }
+
+  private:
+    std::size_t find(const std::string& link) const {
+      const std::size_t index = system_.indexOfLink(link);
+      if (index == system_.bodies.size()) refuse("unknown link '" + link + "'");
+      return index;
+    }
+    System& system_;
+  };
+
+  /// The static load of an element from `lower` to `upper`: the weight of every body still
+  /// connected to `lower` (by joints, the pulleys and the other elements) once it is cut.
+  double weightHangingBelow(const ModelDescription& model, const ForceDescription& element, std::size_t lower,
+                            std::size_t upper) const {
+    const std::size_t n = bodies.size();
+    std::vector<std::vector<std::size_t>> adjacent(n);
+    const auto join = [&](std::size_t a, std::size_t b) {
+      if (a < n && b < n) {
+        adjacent[a].push_back(b);
+        adjacent[b].push_back(a);
+      }
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      if (bodies[i].parent >= 0) join(i, static_cast<std::size_t>(bodies[i].parent));
+    for (std::size_t i = 1; i < coupledBodies.size(); ++i)
+      join(indexOfBody(coupledBodies[0]), indexOfBody(coupledBodies[i]));
+    for (const ForceDescription& other : model.forces) {
+      if (&other == &element) continue;
+      const auto links = multibody::linksActedOn(other);
+      if (links.size() == 2) join(indexOfLink(links[0]), indexOfLink(links[1]));
+    }
+    std::vector<bool> reached(n, false);
+    std::vector<std::size_t> pending{lower};
+    reached[lower] = true;
+    double weight = 0;
+    while (!pending.empty()) {
+      const std::size_t i = pending.back();
+      pending.pop_back();
+      weight += bodies[i].ownMass * scenario.environment.gravity;
+      for (std::size_t j : adjacent[i])
+        if (!reached[j]) reached[j] = reached[j] || (pending.push_back(j), true);
+    }
+    if (reached[upper] || reached[canopyIndex])
+      refuse(model, element.line, "prsls:force '" + element.type + "'",
+             "must be the only path from link '" + bodies[lower].name + "' up to the canopy (its static load is "
+             "what hangs below it)");
+    return weight;
+  }
+
+  std::size_t indexOfBody(const MobilizedBody& body) const {
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      if (bodies[i].mobilizedBody.getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) return i;
+    return bodies.size();
   }
 
   void build(const ModelDescription& model) {
-    for (const char* required : {kPayload, kPiston, kParachute})
+    for (const char* required : {kPayload, kPiston})
       if (!model.findLink(required))
         refuse(model, 0, std::string("link '") + required + "'", "required link missing from the model");
     if (model.jointCarrying(kPiston)->parent != kPayload)
@@ -118,45 +223,100 @@ struct SimbodyEngine::System {
                  "] m must contain the scenario's stroke [0, " + std::to_string(scenario.retractor.stroke) + "] m");
     if (model.couplings.empty())
       refuse(model, 0, "prsls:coupling", "the model has no coupling; the pulleys need one (N·y = yc + yp)");
+    if (model.apparentMasses.size() > 1)
+      refuse(model, model.apparentMasses[1].line, "prsls:apparent_mass", "only one link (the canopy) carries air");
+    for (const auto& added : model.apparentMasses)
+      if (!added.model.empty() && added.model != toString(scenario.parachute.apparentMass))
+        refuse(model, added.line, "prsls:apparent_mass",
+               "model '" + added.model + "' contradicts the scenario's parachute.apparent_mass (" +
+                   toString(scenario.parachute.apparentMass) + "); remove it or make them agree");
+
+    // A lumped line puts half a segment's mass on each of its ends.
+    std::map<std::string, double> lineEnds;
+    for (const ForceDescription& force : model.forces)
+      if (force.type == "tension_line")
+        for (const auto& link : multibody::linksActedOn(force)) lineEnds[link] += multibody::lineEndMass(scenario);
 
     // One walk of the tree: a slider per link, parents first.
-    std::map<std::string, MobilizedBody> byLink;
-    byLink.emplace(model.rootLink, matter.Ground());
-    std::vector<MobilizedBody> weighed;
     for (std::size_t i = 0; i < model.links.size(); ++i) {
       const LinkDescription& link = model.links[i];
       const JointDescription& joint = model.joints[i];
-      bool apparent = false;
-      for (const auto& added : model.apparentMasses) apparent = apparent || added.link == link.name;
-      const double own = massOf(model, link, apparent);
+      const bool apparent = !model.apparentMasses.empty() && model.apparentMasses.front().link == link.name;
+      const double own = ownMassOf(model, link, apparent) + (lineEnds.count(link.name) ? lineEnds[link.name] : 0.0);
       const double mass = own + (apparent ? physics.parachute().apparentMass() : 0.0);
-      if (!(mass > 0)) refuse(model, link.line, "link '" + link.name + "'", "has no mass");
-      // A slider moves along the common x axis of its F and M frames; turn x onto the joint axis.
-      const Rotation toAxis(UnitVec3(Vec3(joint.axis[0], joint.axis[1], joint.axis[2])), XAxis);
-      const Vec3 origin(joint.origin[0], joint.origin[1], joint.origin[2]);
-      const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia(1)));
-      MobilizedBody::Slider slider(byLink.at(joint.parent), Transform(toAxis, origin), body, Transform(toAxis, Vec3(0)));
-      byLink.emplace(link.name, slider);
-      bodies.push_back(slider);
-      int parentIndex = -1;
-      for (std::size_t j = 0; j < i; ++j)
-        if (model.links[j].name == joint.parent) parentIndex = static_cast<int>(j);
-      parentOf.push_back(parentIndex);
-      axisOf.push_back(Vec3(joint.axis[0], joint.axis[1], joint.axis[2]));
-      massOf_.push_back(mass);
-      if (link.name == kParachute) parachuteMass = mass;
-      if (own > 0) weighed.push_back(slider);
-      if (own > 0 && apparent)
+      if (!(mass > 0))
         refuse(model, link.line, "link '" + link.name + "'",
-               "a link with both its own mass and apparent mass is not supported yet");
+               "has no mass (give it an <inertial>, or the scenario's weight it stands for)");
+      const int parentIndex = joint.parent == model.rootLink ? -1 : static_cast<int>(indexOfLink(joint.parent));
+      MobilizedBody parent =
+          parentIndex < 0 ? matter.Ground() : bodies[static_cast<std::size_t>(parentIndex)].mobilizedBody;
+      const double parentHeight = parentIndex < 0 ? 0.0 : bodies[static_cast<std::size_t>(parentIndex)].startHeight;
+      addSlider(parent, parentIndex, link.name, Vec3(joint.axis[0], joint.axis[1], joint.axis[2]),
+                Vec3(joint.origin[0], joint.origin[1], joint.origin[2]), own, mass, parentHeight + joint.origin[2]);
     }
-    payload = byLink.at(kPayload);
-    piston = byLink.at(kPiston);
-    parachute = byLink.at(kParachute);
-    payloadIndex = indexOf(payload);
-    pistonIndex = indexOf(piston);
-    parachuteIndex = indexOf(parachute);
+    payloadIndex = indexOfLink(kPayload);
+    pistonIndex = indexOfLink(kPiston);
+    payload = bodies[payloadIndex].mobilizedBody;
+    piston = bodies[pistonIndex].mobilizedBody;
 
+    buildPulleys(model);
+    canopyIndex = confluenceIndex;
+    for (const ForceDescription& force : model.forces)
+      if (force.type == "parachute_drag" && !force.link.empty()) canopyIndex = indexOfLink(force.link);
+
+    // Force elements by registered type.
+    for (const ForceDescription& force : model.forces) {
+      const auto builder = multibody::forceBuilders().find(force.type);
+      if (builder == multibody::forceBuilders().end()) {
+        std::string known;
+        for (const auto& entry : multibody::forceBuilders()) known += (known.empty() ? "" : ", ") + entry.first;
+        refuse(model, force.line, "prsls:force '" + force.type + "'", "unknown force type; expected one of " + known);
+      }
+      Build context(*this, model, force);
+      builder->second(context);
+    }
+    const auto count = [&](const char* type) {
+      return std::count_if(model.forces.begin(), model.forces.end(), [&](const ForceDescription& f) { return f.type == type; });
+    };
+    if (count("gas_pressure") != 1)
+      refuse(model, 0, "prsls:force 'gas_pressure'", "expected exactly one gas_pressure force on the piston");
+    if (count("parachute_drag") != 1) refuse(model, 0, "prsls:force 'parachute_drag'", "expected exactly one parachute_drag force");
+
+    // Which bodies are the payload's side: the payload and what rides on it.
+    onPayloadSide.assign(bodies.size(), false);
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      onPayloadSide[i] = i == payloadIndex || (bodies[i].parent >= 0 && onPayloadSide[static_cast<std::size_t>(bodies[i].parent)]);
+    for (const ForceDescription& force : model.forces)
+      for (const auto& link : multibody::linksActedOn(force))
+        if (onPayloadSide[indexOfLink(link)]) payloadSideClosed = false;
+
+    std::vector<WeightOfMatter::Weighed> weighed;
+    double totalWeight = 0;
+    for (const BodyRecord& body : bodies)
+      if (body.ownMass > 0) {
+        weighed.push_back({body.mobilizedBody, body.ownMass});
+        totalWeight += body.ownMass * scenario.environment.gravity;
+      }
+    auto* weight = new WeightOfMatter(weighed, scenario.environment.gravity);
+    Force::Custom(forces, weight);
+    // Steady descent before valve opening: the canopy's drag carries everything that weighs.
+    terminalVelocity = physics.parachute().terminalVelocity(totalWeight);
+
+    const std::vector<const PowerSource*> sources{&ledger.gas, weight, &ledger.drag, &ledger.elastic, &ledger.damping};
+    auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources);
+    Force::Custom(forces, meter);
+    workMeter = meter;
+
+    system.addEventHandler(new SliderCrossesEvent(piston, scenario.retractor.stroke, +1));
+    // The piston's bottom stop: it cannot go back into the cylinder.
+    system.addEventHandler(new SliderCrossesEvent(piston, 0.0, -1));
+    // Ground: the payload's height above it is activation height + yp.
+    if (scenario.simulation.activationHeight)
+      system.addEventHandler(new SliderCrossesEvent(payload, -*scenario.simulation.activationHeight, -1));
+    system.realizeTopology();
+  }
+
+  void buildPulleys(const ModelDescription& model) {
     const CouplingDescription& coupling = model.couplings.front();
     if (model.couplings.size() > 1)
       refuse(model, model.couplings[1].line, "prsls:coupling '" + model.couplings[1].name + "'",
@@ -167,15 +327,24 @@ struct SimbodyEngine::System {
       const CouplingTerm& term = coupling.terms[i];
       coefficients.push_back(term.coefficient *
                              (term.timesMechanicalAdvantage ? scenario.retractor.mechanicalAdvantage : 1));
-      const JointDescription* joint = model.findJoint(term.joint);
-      coupled.push_back(byLink.at(joint->child));
-      if (joint->child == kParachute) parachuteTermInPulleys = static_cast<int>(i);
+      const std::string& child = model.findJoint(term.joint)->child;
+      const std::size_t index = indexOfLink(child);
+      coupled.push_back(bodies[index].mobilizedBody);
+      if (child == kPayload) payloadCoefficient = coefficients.back();
+      if (child != kPayload && child != kPiston) {
+        if (confluenceTermInPulleys >= 0)
+          refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
+                 "couples two bodies besides payload and piston; expected one (the confluence point)");
+        confluenceTermInPulleys = static_cast<int>(i);
+        confluenceCoefficient = coefficients.back();
+        confluenceIndex = index;
+      }
     }
     coupledBodies = coupled;
     couplingCoefficients = coefficients;
-    if (parachuteTermInPulleys < 0)
+    if (confluenceTermInPulleys < 0 || !(confluenceCoefficient != 0) || !(payloadCoefficient != 0))
       refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
-             "must include the parachute's joint (the line tension is its force)");
+             "must couple the payload's and the confluence point's joints (the line tension is their force)");
     if (settings.coupling == SimbodySettings::Coupling::SimbodyCoordinateCoupler) {
       // Simbody's CoordinateCoupler keeps f(q) = 0; Function::Linear's last coefficient is
       // the constant term (zero: all coordinates start at zero).
@@ -191,69 +360,17 @@ struct SimbodyEngine::System {
     } else {
       pulleys = Constraint::Custom(new multibody::LinearCoordinateCoupling(matter, coupled, coefficients));
     }
-
-    gravity = Force::Gravity(forces, matter, -ZAxis, scenario.environment.gravity);
-    for (const auto& body : bodies)
-      if (std::find_if(weighed.begin(), weighed.end(), [&](const MobilizedBody& w) {
-            return w.getMobilizedBodyIndex() == body.getMobilizedBodyIndex();
-          }) == weighed.end())
-        gravity.setDefaultBodyIsExcluded(body, true);
-
-    // Force elements by registered type.
-    std::vector<const PowerSource*> sources(kChannels, nullptr);
-    std::vector<const PowerSource*> gasSources, dragSources;
-    for (const ForceDescription& force : model.forces) {
-      if (force.type == "gas_pressure") {
-        if (force.joint.empty())
-          refuse(model, force.line, "prsls:force 'gas_pressure'", "needs joint=\"…\" (the piston's slider)");
-        auto* impl = new GasPressureForce(byLink.at(model.findJoint(force.joint)->child), physics.gas());
-        Force::Custom(forces, impl);
-        gasSources.push_back(impl);
-      } else if (force.type == "parachute_drag") {
-        if (force.link.empty()) refuse(model, force.line, "prsls:force 'parachute_drag'", "needs link=\"…\"");
-        auto* impl = new QuadraticDragForce(byLink.at(force.link), physics.parachute().dragConstant());
-        Force::Custom(forces, impl);
-        dragSources.push_back(impl);
-      } else {
-        refuse(model, force.line, "prsls:force '" + force.type + "'",
-               "unknown force type; expected gas_pressure or parachute_drag");
-      }
-    }
-    if (gasSources.size() != 1)
-      refuse(model, 0, "prsls:force 'gas_pressure'", "expected exactly one gas_pressure force on the piston");
-    if (dragSources.empty()) refuse(model, 0, "prsls:force 'parachute_drag'", "expected a parachute_drag force");
-    ownedSources.push_back(std::make_unique<GravityPower>(gravity, weighed));
-    sources[kGasWork] = gasSources.front();
-    sources[kGravityWork] = ownedSources.back().get();
-    sources[kDragWork] = dragSources.front();
-    if (dragSources.size() > 1) refuse(model, 0, "prsls:force 'parachute_drag'", "only one drag force is supported");
-    auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources);
-    Force::Custom(forces, meter);
-    workMeter = meter;
-
-    system.addEventHandler(new SliderCrossesEvent(piston, scenario.retractor.stroke, +1));
-    // The piston's bottom stop: it cannot go back into the cylinder.
-    system.addEventHandler(new SliderCrossesEvent(piston, 0.0, -1));
-    // Ground: the payload's height above it is activation height + yp.
-    if (scenario.simulation.activationHeight)
-      system.addEventHandler(new SliderCrossesEvent(payload, -*scenario.simulation.activationHeight, -1));
-    system.realizeTopology();
   }
 
   State initialState() const {
     State state = system.getDefaultState();
     // Everything descends at terminal velocity: a body on the world moves at −VT·ẑ, so its
     // slider speed is −VT·(axis·ẑ); a body on a moving body has no relative speed.
-    const double vt = physics.terminalVelocity();
-    for (const auto& body : bodies) {
-      if (body.getParentMobilizedBody().getMobilizedBodyIndex() != GroundIndex) continue;
-      const Vec3 axis = body.getDefaultInboardFrame().x();
-      body.setOneU(state, MobilizerUIndex(0), -vt * axis[2]);
-    }
+    for (const BodyRecord& body : bodies)
+      if (body.parent < 0) body.mobilizedBody.setOneU(state, MobilizerUIndex(0), -terminalVelocity * body.axis[2]);
     system.realize(state, Stage::Velocity);
     return state;
   }
-
   /// The piston hits its top stop and stays: lock its slider at the stroke and apply the
   /// inelastic impulse that stops it relative to the cylinder. The impulse is internal, so
   /// the new speeds are the mass-matrix projection of the old onto the constraints (pulleys
@@ -292,8 +409,9 @@ struct SimbodyEngine::System {
     State state = model;
     state.setTime(snap.time);
     for (std::size_t i = 0; i < bodies.size(); ++i) {
-      if (!bodies[i].isLocked(state)) bodies[i].setOneQ(state, MobilizerQIndex(0), snap.coordinates[i].value);
-      bodies[i].setOneU(state, MobilizerUIndex(0), snap.coordinates[i].rate);
+      const MobilizedBody& body = bodies[i].mobilizedBody;
+      if (!body.isLocked(state)) body.setOneQ(state, MobilizerQIndex(0), snap.coordinates[i].value);
+      body.setOneU(state, MobilizerUIndex(0), snap.coordinates[i].rate);
     }
     for (std::size_t c = 0; c < kChannels; ++c) workMeter->setWork(state, c, snap.work[c].value);
     system.realize(state, Stage::Velocity);
@@ -310,10 +428,13 @@ struct SimbodyEngine::System {
     return -motionForces[static_cast<int>(piston.getFirstUIndex(state))];
   }
 
-  std::size_t indexOf(const MobilizedBody& body) const {
-    for (std::size_t i = 0; i < bodies.size(); ++i)
-      if (bodies[i].getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) return i;
-    return 0;
+  std::size_t indexOf(const MobilizedBody& body) const { return indexOfBody(body); }
+
+  /// The line tension from the pulleys' multiplier: their generalized force on the confluence
+  /// point's coordinate is −c·T (applied sense), c its coefficient; Simbody reports constraint
+  /// forces with the opposite sign.
+  double tensionFromMultiplier(const State& state) const {
+    return pulleys.getConstrainedMobilityForcesAsVector(state)[confluenceTermInPulleys] / confluenceCoefficient;
   }
 
   /// Reads a snapshot off a state, realizing it through Acceleration if needed.
@@ -321,76 +442,110 @@ struct SimbodyEngine::System {
     system.realize(state, Stage::Acceleration);
     Snapshot snap;
     snap.time = state.getTime();
-    for (const auto& body : bodies)
-      snap.coordinates.push_back({body.getOneQ(state, MobilizerQIndex(0)), body.getOneU(state, MobilizerUIndex(0)),
-                                  body.getOneUDot(state, MobilizerUIndex(0))});
+    for (const BodyRecord& body : bodies)
+      snap.coordinates.push_back({body.mobilizedBody.getOneQ(state, MobilizerQIndex(0)),
+                                  body.mobilizedBody.getOneU(state, MobilizerUIndex(0)),
+                                  body.mobilizedBody.getOneUDot(state, MobilizerUIndex(0))});
     for (std::size_t c = 0; c < kChannels; ++c)
       snap.work[c] = {workMeter->work(state, c), workMeter->power(state, c), workMeter->powerRate(state, c)};
-    // The pulleys' generalized force on the parachute's coordinate (applied sense) is the
-    // line tension pulling the confluence point down.
-    snap.lineTension = -pulleys.getConstrainedMobilityForcesAsVector(state)[parachuteTermInPulleys];
+    snap.lineTension = tensionFromMultiplier(state);
     snap.pistonLocked = piston.isLocked(state);
     return snap;
   }
 
-  /// The snapshot at t between two captured ones; the tension, which no interpolant carries,
-  /// comes from the parachute's own equation of motion (tension − drag = mass · ÿc, positive
-  /// down), which the multiplier satisfies at every captured state (tested).
-  Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t) const {
+  /// The snapshot at t between two captured ones.
+  Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t, const State& pattern) const {
     Snapshot snap;
-    interpolateInto(a, b, t, snap);
+    interpolateInto(a, b, t, pattern, snap);
     return snap;
   }
 
-  /// The same into `snap`, reusing its storage (samples are the engine's hot loop).
-  void interpolateInto(const Snapshot& a, const Snapshot& b, double t, Snapshot& snap) const {
+  /// The same into `snap`, reusing its storage (samples are the engine's hot loop). The
+  /// tension, which no interpolant carries, comes from the payload side's equation of motion
+  /// along the payload's slider (the multiplier satisfies it at every captured state, tested):
+  ///   −c_p·T = Σ m_i·(a_i·e_p) + g·Σ m_own,i·(ẑ·e_p)  over the payload side,
+  /// exact while that side carries only gravity, the gas and the stops (internal to it).
+  /// Otherwise the sample's state is realized and the multiplier read.
+  void interpolateInto(const Snapshot& a, const Snapshot& b, double t, const State& pattern, Snapshot& snap) const {
     snap.time = t;
     snap.coordinates.resize(a.coordinates.size());
     for (std::size_t i = 0; i < a.coordinates.size(); ++i)
       snap.coordinates[i] = numerics::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t);
     for (std::size_t c = 0; c < kChannels; ++c)
       snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
-    const numerics::Kinematic& canopy = snap.coordinates[parachuteIndex];
-    snap.lineTension = parachuteMass * canopy.secondRate + physics.parachute().drag(canopy.rate);
     snap.impactWork = b.impactWork;
     snap.pistonLocked = b.pistonLocked;
+    if (!payloadSideClosed) {
+      const State state = stateFrom(snap, pattern);
+      system.realize(state, Stage::Acceleration);
+      snap.lineTension = tensionFromMultiplier(state);
+      return;
+    }
+    const Vec3& along = bodies[payloadIndex].axis;
+    double force = 0;
+    forEachGroundMotion(snap, [&](std::size_t i, const Vec3&, const Vec3& acceleration) {
+      if (!onPayloadSide[i]) return;
+      force += bodies[i].mass * dot(acceleration, along) +
+               bodies[i].ownMass * scenario.environment.gravity * along[2];
+    });
+    snap.lineTension = force / -payloadCoefficient;
   }
 
-  /// Kinetic energy from the sliders' speeds: each body moves at its parent's velocity plus
-  /// its own slider speed along the joint axis (no body rotates).
-  double kineticEnergy(const Snapshot& snap) const {
+  /// Calls visit(i, velocity, acceleration) with each body's motion in Ground, composed from
+  /// the sliders' rates (a body moves with its parent plus its own slide; none rotates).
+  template <typename Visit>
+  void forEachGroundMotion(const Snapshot& snap, Visit visit) const {
     constexpr std::size_t kOnStack = 32;
-    Vec3 local[kOnStack];
-    std::vector<Vec3> heap(bodies.size() > kOnStack ? bodies.size() : 0);
-    Vec3* velocity = bodies.size() > kOnStack ? heap.data() : local;
-    double energy = 0;
+    Vec3 localV[kOnStack], localA[kOnStack];
+    std::vector<Vec3> heapV(bodies.size() > kOnStack ? bodies.size() : 0), heapA(heapV.size());
+    Vec3* velocity = heapV.empty() ? localV : heapV.data();
+    Vec3* acceleration = heapA.empty() ? localA : heapA.data();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
-      velocity[i] = (parentOf[i] < 0 ? Vec3(0) : velocity[static_cast<std::size_t>(parentOf[i])]) +
-                    snap.coordinates[i].rate * axisOf[i];
-      energy += 0.5 * massOf_[i] * velocity[i].normSqr();
+      const int parent = bodies[i].parent;
+      velocity[i] = (parent < 0 ? Vec3(0) : velocity[parent]) + snap.coordinates[i].rate * bodies[i].axis;
+      acceleration[i] = (parent < 0 ? Vec3(0) : acceleration[parent]) + snap.coordinates[i].secondRate * bodies[i].axis;
+      visit(i, velocity[i], acceleration[i]);
     }
+  }
+
+  double kineticEnergy(const Snapshot& snap) const {
+    double energy = 0;
+    forEachGroundMotion(snap, [&](std::size_t i, const Vec3& velocity, const Vec3&) {
+      energy += 0.5 * bodies[i].mass * velocity.normSqr();
+    });
     return energy;
   }
 
   Station toStation(const Snapshot& snap, int step, double previousTime, double initialKineticEnergy) const {
     const numerics::Kinematic& y = snap.coordinates[pistonIndex];
     const numerics::Kinematic& yp = snap.coordinates[payloadIndex];
-    const numerics::Kinematic& yc = snap.coordinates[parachuteIndex];
+    const numerics::Kinematic& yc = snap.coordinates[confluenceIndex];
     Station s;
     s.step = step;
     s.time = snap.time;
     s.timeStep = s.time - previousTime;
     s.motion = {y.value, y.rate, y.secondRate, yp.value, yp.rate, yp.secondRate, yc.value, yc.rate, yc.secondRate};
     fillMotionColumns(physics, y.value, s);
+    if (!valve.instantaneous()) {
+      // The cylinder's pressure and force while the valve opens; the work is the integral.
+      const double fraction = valve.fraction(s.time);
+      s.gasForce *= fraction;
+      s.gasPressure = physics.gas().ambientPressure() + fraction * (s.gasPressure - physics.gas().ambientPressure());
+      s.pistonWork = snap.work[kGasWork].value;
+    }
+    // The drag on the canopy, which moves apart from the confluence point in elastic models.
+    const numerics::Kinematic& canopy = snap.coordinates[canopyIndex];
+    s.parachuteForce = physics.parachute().drag(-canopy.rate * bodies[canopyIndex].axis[2]);
     s.lineTension = snap.lineTension;
     s.kineticEnergy = kineticEnergy(snap);
     s.gasWork = snap.work[kGasWork].value;
     s.gravityWork = snap.work[kGravityWork].value;
     s.dragWork = snap.work[kDragWork].value;
+    s.elasticWork = snap.work[kElasticWork].value;
+    s.dampingWork = snap.work[kDampingWork].value;
     s.impactWork = snap.impactWork;
     s.pistonLocked = snap.pistonLocked;
-    s.energyResidual =
-        (s.kineticEnergy - initialKineticEnergy) - (s.gasWork + s.gravityWork + s.dragWork + s.impactWork);
+    s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - totalWork(s);
     return s;
   }
 };
@@ -403,6 +558,7 @@ SimbodyEngine::~SimbodyEngine() = default;
 RunResult SimbodyEngine::run() const {
   const System& sys = *system_;
   RunResult run = beginRun(sys.scenario, sys.physics, "simbody", Formulation::Consistent);
+  run.terminalVelocity = sys.terminalVelocity;
 
   const double maxTime = sys.scenario.simulation.maxTime;
   // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
@@ -449,7 +605,7 @@ RunResult SimbodyEngine::run() const {
     if (interval <= 0) return;
     for (double t = static_cast<double>(nextSample) * interval; t < until - 1e-12 && t <= maxTime;
          t = static_cast<double>(++nextSample) * interval) {
-      sys.interpolateInto(previous, next, t, sample);
+      sys.interpolateInto(previous, next, t, integrator.getAdvancedState(), sample);
       add(sample);
     }
   };
@@ -498,7 +654,7 @@ RunResult SimbodyEngine::run() const {
           first = c.kind;
         }
       }
-      const Snapshot event = sys.interpolate(previous, advanced, firstTime);
+      const Snapshot event = sys.interpolate(previous, advanced, firstTime, integrator.getAdvancedState());
       const State atEvent = sys.stateFrom(event, integrator.getAdvancedState());
       sampleUpTo(advanced, event.time);
       add(event);
@@ -535,7 +691,7 @@ RunResult SimbodyEngine::run() const {
       const double reaction = sys.stopReaction(integrator.getAdvancedState());
       if (reaction < 0) {
         const double release = previous.time + (advanced.time - previous.time) * previousReaction / (previousReaction - reaction);
-        const Snapshot atRelease = sys.interpolate(previous, advanced, release);
+        const Snapshot atRelease = sys.interpolate(previous, advanced, release, integrator.getAdvancedState());
         sampleUpTo(advanced, release);
         State freed = sys.stateFrom(atRelease, integrator.getAdvancedState());
         sys.piston.unlock(freed);

@@ -1,5 +1,7 @@
 #include "output/plots.hpp"
 
+#include <algorithm>
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -132,9 +134,15 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
     ledger.series.push_back({prefix + "kinetic energy change", time, kinetic});
     for (const auto& [column, name] : std::vector<std::pair<const char*, const char*>>{
              {"gas_work_inlbf", "gas work"}, {"gravity_work_inlbf", "gravity work"},
-             {"drag_work_inlbf", "drag work"}, {"impact_work_inlbf", "lock impact"},
-             {"energy_residual_inlbf", "residual"}})
-      ledger.series.push_back({prefix + name, time, run.column(column)});
+             {"drag_work_inlbf", "drag work"}, {"line_elastic_work_inlbf", "line spring work"},
+             {"line_damping_work_inlbf", "line damping work"}, {"impact_work_inlbf", "lock impact"},
+             {"energy_residual_inlbf", "residual"}}) {
+      const std::vector<double>& values = run.column(column);
+      // Rigid models have no lines: their columns are zero and would only crowd the key.
+      const bool lineTerm = std::string(column).rfind("line_", 0) == 0;
+      if (lineTerm && std::all_of(values.begin(), values.end(), [](double v) { return v == 0; })) continue;
+      ledger.series.push_back({prefix + name, time, values});
+    }
   }
   plots.push_back(ledger);
   return plots;

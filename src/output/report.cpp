@@ -78,11 +78,27 @@ ReportTable inputsTable(const Scenario& s) {
   add("retractor.stroke", quantity(s.retractor.stroke, "in", Dimension::Length, 3));
   add("retractor.mechanical_advantage", std::to_string(s.retractor.mechanicalAdvantage));
   add("retractor.piston_weight", quantity(s.retractor.pistonWeight, "lbf", Dimension::Force));
+  if (s.retractor.valveOpeningTime > 0)
+    add("retractor.valve_opening_time", quantity(s.retractor.valveOpeningTime, "s", Dimension::Time, 4));
   add("payload.weight", quantity(s.payload.suspendedWeight, "lbf", Dimension::Force, 3));
   add("parachute.diameter", quantity(s.parachute.diameter, "ft", Dimension::Length, 3));
   add("parachute.drag_coefficient", formatFixed(s.parachute.dragCoefficient, 4));
+  add("parachute.apparent_mass", toString(s.parachute.apparentMass));
+  if (s.parachute.apparentMass == ApparentMassModel::PorosityCorrected)
+    add("parachute.porosity", formatFixed(s.parachute.porosity, 4));
+  if (s.parachute.canopyWeight > 0)
+    add("parachute.canopy_weight", quantity(s.parachute.canopyWeight, "lbf", Dimension::Force, 3));
+  if (const auto& l = s.suspensionLines) {
+    add("suspension_lines.length", quantity(l->length, "ft", Dimension::Length, 3));
+    add("suspension_lines.rated_load", quantity(l->ratedLoad, "lbf", Dimension::Force, 1));
+    add("suspension_lines.elongation_at_rated_load", formatFixed(l->elongationAtRatedLoad, 4));
+    add("suspension_lines.damping_ratio", formatFixed(l->dampingRatio, 4));
+    add("suspension_lines.weight", quantity(l->weight, "lbf", Dimension::Force, 3));
+    add("suspension_lines.segments", std::to_string(l->segments));
+  }
   add("gas.process", toString(s.gas.process));
   if (s.gas.process == GasProcess::Adiabatic) add("gas.specific_heat_ratio", formatFixed(s.gas.specificHeatRatio, 4));
+  if (s.gas.process == GasProcess::Polytropic) add("gas.polytropic_exponent", formatFixed(s.gas.polytropicExponent, 4));
   add("environment.ambient_pressure", quantity(s.environment.ambientPressure, "psi", Dimension::Pressure, 3));
   add("environment.air_density", quantity(s.environment.airDensity, "slug/ft^3", Dimension::Density, 7));
   add("environment.gravity", quantity(s.environment.gravity, "ft/s^2", Dimension::Acceleration, 3));

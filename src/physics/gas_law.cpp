@@ -6,7 +6,9 @@ namespace prsls {
 
 GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure)
     : process_(gas.process),
-      exponent_(gas.process == GasProcess::Adiabatic ? gas.specificHeatRatio : 1.0),
+      exponent_(gas.process == GasProcess::Adiabatic    ? gas.specificHeatRatio
+                : gas.process == GasProcess::Polytropic ? gas.polytropicExponent
+                                                        : 1.0),
       pistonArea_(M_PI * retractor.pistonRadius * retractor.pistonRadius),
       tankVolume_(retractor.tankVolume),
       initialPressure_(retractor.initialGaugePressure + ambientPressure),
@@ -14,7 +16,7 @@ GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, d
 
 double GasLaw::absolutePressure(double pistonDisplacement) const {
   const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
-  return initialPressure_ * (process_ == GasProcess::Adiabatic ? std::pow(volumeRatio, exponent_) : volumeRatio);
+  return initialPressure_ * (process_ == GasProcess::Isothermal ? volumeRatio : std::pow(volumeRatio, exponent_));
 }
 
 double GasLaw::force(double pistonDisplacement) const {
@@ -25,10 +27,10 @@ GasState GasLaw::stateAt(double pistonDisplacement) const {
   const double v = volume(pistonDisplacement);
   const double volumeRatio = tankVolume_ / v;
   GasState state;
-  if (process_ == GasProcess::Adiabatic) {
+  if (process_ != GasProcess::Isothermal) {
     const double pressureRatio = std::pow(volumeRatio, exponent_);
     state.absolutePressure = initialPressure_ * pressureRatio;
-    // T/T0 = (P/Pi)·(V/Vi), and the work Pi·Vi·(T/T0 − 1)/(1 − k): no further powers.
+    // T/T0 = (P/Pi)·(V/Vi), and the work Pi·Vi·(T/T0 − 1)/(1 − n): no further powers.
     state.temperatureRatio = pressureRatio / volumeRatio;
     state.work = initialPressure_ * tankVolume_ * (state.temperatureRatio - 1) / (1 - exponent_);
   } else {
@@ -48,7 +50,7 @@ double GasLaw::stiffness(double pistonDisplacement) const {
 double GasLaw::work(double pistonDisplacement) const {
   const double v = volume(pistonDisplacement);
   const double gasWork =
-      process_ == GasProcess::Adiabatic
+      process_ != GasProcess::Isothermal
           ? initialPressure_ * std::pow(tankVolume_, exponent_) *
                 (std::pow(v, 1.0 - exponent_) - std::pow(tankVolume_, 1.0 - exponent_)) / (1.0 - exponent_)
           : initialPressure_ * tankVolume_ * std::log(v / tankVolume_);

@@ -1,8 +1,19 @@
 #pragma once
 /// @file
 /// The parachute lumped at the confluence point: quadratic drag with a constant drag
-/// coefficient and the apparent mass of the air in a hemisphere of the nominal diameter
-/// (shared/docs/model.md §4). SI units; velocities positive downward (the seed's yc).
+/// coefficient and the apparent mass of the air it carries along (shared/docs/model.md §4).
+/// SI units; velocities positive downward (the seed's yc).
+///
+/// Apparent mass models:
+///  - hemisphere (the report's): the air in a hemisphere of the nominal diameter,
+///    Mc = (2/3)·π·ρ·rp³;
+///  - porosity_corrected: that times the porosity factor of the added-mass correlation for
+///    circular canopies ka(p) = 1.068·(1 − 1.465·p − 0.25975·p² + 1.2626·p³), normalized to
+///    1 at p = 0, i.e. f(p) = ka(p)/ka(0). The correlation is the one quoted in the parachute
+///    literature after Ibrahim's added-mass measurements on porous cup-shaped bodies (see
+///    Cockrell, "The Aerodynamics of Parachutes", AGARDograph 295, 1987, on added mass).
+///    Its primary source could not be checked here; the factor only scales the report's
+///    hemisphere (a 30 % porous canopy carries 57 % of its air), it does not replace it.
 
 #include <cmath>
 
@@ -23,8 +34,10 @@ public:
 
   /// C1 = ρ·π·rp²·CD/2, N per (m/s)².
   double dragConstant() const { return dragConstant_; }
-  /// Mc = (2/3)·π·ρ·rp³, kg.
+  /// Mc, kg: (2/3)·π·ρ·rp³ times the porosity factor when porosity-corrected.
   double apparentMass() const { return apparentMass_; }
+  /// The factor f(p) = ka(p)/ka(0) above; 1 at zero porosity.
+  static double porosityFactor(double porosity);
 
 private:
   double dragConstant_;

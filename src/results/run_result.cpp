@@ -41,9 +41,11 @@ void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) 
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station) {
   station.kineticEnergy = system.kineticEnergy(station.motion);
   station.gravityWork = system.gravityWork(station.motion);
-  station.energyResidual =
-      (station.kineticEnergy - initialKineticEnergy) -
-      (station.gasWork + station.gravityWork + station.dragWork + station.impactWork);
+  station.energyResidual = (station.kineticEnergy - initialKineticEnergy) - totalWork(station);
+}
+
+double totalWork(const Station& s) {
+  return s.gasWork + s.gravityWork + s.dragWork + s.elasticWork + s.dampingWork + s.impactWork;
 }
 
 }  // namespace prsls

@@ -26,13 +26,15 @@ struct Station {
   double retraction = 0, retractionRate = 0, retractionAcceleration = 0;  ///< L = yc + yp and derivatives
   double gasPressure = 0;          ///< absolute
   double gasTemperatureRatio = 1;  ///< T/T0
-  // Energy ledger since valve opening: kinetic-energy change = gas + gravity + drag work + residual.
+  // Energy ledger since valve opening: kinetic-energy change = the works below + residual.
   double kineticEnergy = 0;
   double gasWork = 0;
   double gravityWork = 0;
   double dragWork = 0;
+  double elasticWork = 0;     ///< of elastic lines' springs: minus the change of their elastic energy
+  double dampingWork = 0;     ///< of elastic lines' dampers (≤ 0)
   double impactWork = 0;      ///< kinetic energy lost in the piston's lock at full stroke (≤ 0)
-  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + impact work)
+  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + elastic + damping + impact work)
   bool pistonLocked = false;  ///< the piston is on its top stop, the line a fixed length
 };
 
@@ -89,5 +91,8 @@ void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& sta
 /// Fills the ledger columns of `station` from its motion: kinetic energy and gravity work
 /// from the system, the residual from those and the gas and drag work already set.
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
+
+/// Sum of the ledger's works in `station`: gas, gravity, drag, elastic, damping and impact.
+double totalWork(const Station& station);
 
 }  // namespace prsls

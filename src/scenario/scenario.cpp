@@ -5,7 +5,16 @@
 namespace prsls {
 
 const char* toString(GasProcess process) {
-  return process == GasProcess::Adiabatic ? "adiabatic" : "isothermal";
+  switch (process) {
+    case GasProcess::Adiabatic: return "adiabatic";
+    case GasProcess::Isothermal: return "isothermal";
+    case GasProcess::Polytropic: return "polytropic";
+  }
+  return "";
+}
+
+const char* toString(ApparentMassModel model) {
+  return model == ApparentMassModel::Hemisphere ? "hemisphere" : "porosity_corrected";
 }
 
 const char* toString(Formulation formulation) {

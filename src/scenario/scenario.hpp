@@ -14,7 +14,12 @@
 
 namespace prsls {
 
-enum class GasProcess { Adiabatic, Isothermal };
+/// Adiabatic: p·V^k constant; isothermal: p·V constant; polytropic: p·V^n constant with
+/// 1 < n ≤ k (heat flows into the expanding gas, between the other two).
+enum class GasProcess { Adiabatic, Isothermal, Polytropic };
+/// The canopy's apparent mass: the report's hemisphere of air, or that scaled by a porosity
+/// factor (physics/parachute.hpp names its source).
+enum class ApparentMassModel { Hemisphere, PorosityCorrected };
 /// Seed: the report's equations (7a) with the piston's relative acceleration as if absolute.
 /// Consistent: the piston's absolute acceleration ÿp + ÿ (shared/docs/model.md §7.1).
 enum class Formulation { Seed, Consistent };
@@ -26,6 +31,7 @@ enum class Formulation { Seed, Consistent };
 enum class Scheme { Listing, Refined, Adaptive };
 
 const char* toString(GasProcess process);
+const char* toString(ApparentMassModel model);
 const char* toString(Formulation formulation);
 const char* toString(Scheme scheme);
 
@@ -41,6 +47,9 @@ struct Scenario {
     double stroke = 0;
     int mechanicalAdvantage = 0;  ///< N: line shortening per unit piston travel, even
     double pistonWeight = 0;      ///< piston, cross member and top pulleys
+    /// Time for the valve to open fully; 0 is the report's instantaneous opening. The
+    /// cylinder's pressure rises over it as physics/valve_opening.hpp says.
+    double valveOpeningTime = 0;
   } retractor;
 
   struct Payload {
@@ -50,11 +59,30 @@ struct Scenario {
   struct Parachute {
     double diameter = 0;  ///< nominal
     double dragCoefficient = 0;
+    ApparentMassModel apparentMass = ApparentMassModel::Hemisphere;
+    double porosity = 0;      ///< effective porosity (fraction), for PorosityCorrected
+    double canopyWeight = 0;  ///< the canopy's own weight (fabric); 0 in the report's model
   } parachute;
+
+  /// Elastic suspension lines between the confluence point and the canopy, for models that
+  /// have a `tension_line` force element. The bundle is one tension-only spring-damper, or M
+  /// in series with the lines' mass lumped at the nodes between them.
+  struct SuspensionLines {
+    double length = 0;                 ///< unstretched, confluence to canopy skirt
+    double ratedLoad = 0;              ///< of all lines together
+    double elongationAtRatedLoad = 0;  ///< strain at the rated load (fraction)
+    double dampingRatio = 0;           ///< of the canopy-on-lines mode
+    double weight = 0;                 ///< of all lines together
+    int segments = 1;                  ///< M
+    /// Axial stiffness of the whole bundle, N/m.
+    double stiffness() const { return ratedLoad / (elongationAtRatedLoad * length); }
+  };
+  std::optional<SuspensionLines> suspensionLines;
 
   struct Gas {
     GasProcess process = GasProcess::Adiabatic;
     double specificHeatRatio = 1.4;  ///< k = cp/cv, used by the adiabatic process only
+    double polytropicExponent = 1.4; ///< n, used by the polytropic process only
   } gas;
 
   struct Environment {

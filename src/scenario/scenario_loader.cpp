@@ -229,6 +229,9 @@ const QuantitySpec kGravity{Dimension::Acceleration, "ft/s^2", 0.0, 1.0e3};
 const QuantitySpec kPistonStep{Dimension::Length, "in", 0.0, 1.0e4};
 const QuantitySpec kMaxTime{Dimension::Time, "s", 0.0, 3600.0};
 const QuantitySpec kActivationHeight{Dimension::Length, "ft", 0.0, 1.0e4};
+const QuantitySpec kOpeningTime{Dimension::Time, "s", -1e-300, 10.0};
+const QuantitySpec kOptionalWeight{Dimension::Force, "lbf", -1e-300, 1.0e7};
+const QuantitySpec kLineLength{Dimension::Length, "ft", 0.0, 1000.0};
 
 }  // namespace
 
@@ -244,7 +247,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
   const Mapping top(root, "", file,
-                    {"name", "model", "retractor", "payload", "parachute", "gas", "environment", "simulation"});
+                    {"name", "model", "retractor", "payload", "parachute", "suspension_lines", "gas", "environment",
+                     "simulation"});
   Scenario scenario;
   scenario.sourceFile = file;
   scenario.name = readString(top, "name");
@@ -252,7 +256,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
       top.has("model") ? readString(top, "model") : builtInModelDirectory() + "/prsls.urdf", baseDirectory);
 
   const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
-                                                    "stroke", "mechanical_advantage", "piston_weight"});
+                                                    "stroke", "mechanical_advantage", "piston_weight",
+                                                    "valve_opening_time"});
   auto& r = scenario.retractor;
   r.initialGaugePressure = readQuantity(retractor, "initial_pressure", kPressure);
   r.tankVolume = readQuantity(retractor, "tank_volume", kTankVolume);
@@ -266,6 +271,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                          retractor.required("mechanical_advantage").Scalar() + "'");
   r.mechanicalAdvantage = static_cast<int>(advantage);
   r.pistonWeight = readQuantity(retractor, "piston_weight", kWeight);
+  r.valveOpeningTime = readOptionalQuantity(retractor, "valve_opening_time", kOpeningTime, 0.0);
 
   const Mapping payload = top.child("payload", {"weight"});
   scenario.payload.suspendedWeight = readQuantity(payload, "weight", kWeight);
@@ -273,15 +279,57 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
                      "expected less than payload.weight (the suspended weight includes the piston)");
 
-  const Mapping parachute = top.child("parachute", {"diameter", "drag_coefficient"});
-  scenario.parachute.diameter = readQuantity(parachute, "diameter", kDiameter);
-  scenario.parachute.dragCoefficient = readNumber(parachute, "drag_coefficient", 0.0, 5.0);
+  const Mapping parachute =
+      top.child("parachute", {"diameter", "drag_coefficient", "apparent_mass", "porosity", "canopy_weight"});
+  auto& p = scenario.parachute;
+  p.diameter = readQuantity(parachute, "diameter", kDiameter);
+  p.dragCoefficient = readNumber(parachute, "drag_coefficient", 0.0, 5.0);
+  if (parachute.has("apparent_mass"))
+    p.apparentMass = readChoice<ApparentMassModel>(
+        parachute, "apparent_mass",
+        {{"hemisphere", ApparentMassModel::Hemisphere}, {"porosity_corrected", ApparentMassModel::PorosityCorrected}});
+  if (p.apparentMass == ApparentMassModel::PorosityCorrected || parachute.has("porosity"))
+    p.porosity = readNumber(parachute, "porosity", -1e-300, 0.5);
+  p.canopyWeight = readOptionalQuantity(parachute, "canopy_weight", kOptionalWeight, 0.0);
 
-  const Mapping gas = top.child("gas", {"process", "specific_heat_ratio"});
-  scenario.gas.process = readChoice<GasProcess>(
-      gas, "process", {{"adiabatic", GasProcess::Adiabatic}, {"isothermal", GasProcess::Isothermal}});
+  if (top.has("suspension_lines")) {
+    const Mapping lines = top.child("suspension_lines", {"length", "rated_load", "elongation_at_rated_load",
+                                                         "damping_ratio", "weight", "segments"});
+    Scenario::SuspensionLines l;
+    l.length = readQuantity(lines, "length", kLineLength);
+    l.ratedLoad = readQuantity(lines, "rated_load", kWeight);
+    l.elongationAtRatedLoad = readNumber(lines, "elongation_at_rated_load", 0.0, 1.0);
+    l.dampingRatio = lines.has("damping_ratio") ? readNumber(lines, "damping_ratio", -1e-300, 10.0) : 0.0;
+    l.weight = readOptionalQuantity(lines, "weight", kOptionalWeight, 0.0);
+    if (lines.has("segments")) {
+      const double segments = readNumber(lines, "segments", 0.0, 200.0);
+      if (segments != std::floor(segments))
+        throw InputError(file, lineOf(lines.required("segments")), "suspension_lines.segments",
+                         "expected a whole number of segments from 1 to 200, got '" +
+                             lines.required("segments").Scalar() + "'");
+      l.segments = static_cast<int>(segments);
+    }
+    if (l.segments > 1 && !(l.weight > 0))
+      throw InputError(file, lineOf(lines.required("segments")), "suspension_lines.segments",
+                       "more than one segment needs suspension_lines.weight (the nodes between segments carry it)");
+    scenario.suspensionLines = l;
+  }
+
+  const Mapping gas = top.child("gas", {"process", "specific_heat_ratio", "polytropic_exponent"});
+  scenario.gas.process = readChoice<GasProcess>(gas, "process",
+                                                {{"adiabatic", GasProcess::Adiabatic},
+                                                 {"isothermal", GasProcess::Isothermal},
+                                                 {"polytropic", GasProcess::Polytropic}});
   if (scenario.gas.process == GasProcess::Adiabatic || gas.has("specific_heat_ratio"))
     scenario.gas.specificHeatRatio = readNumber(gas, "specific_heat_ratio", 1.0, 3.0);
+  if (scenario.gas.process == GasProcess::Polytropic) {
+    const double k = scenario.gas.specificHeatRatio;
+    scenario.gas.polytropicExponent = readNumber(gas, "polytropic_exponent", 1.0, k);
+  } else if (gas.has("polytropic_exponent")) {
+    throw InputError(file, lineOf(gas.required("polytropic_exponent")), "gas.polytropic_exponent",
+                     "applies to process polytropic only; expected no such key for process " +
+                         std::string(toString(scenario.gas.process)));
+  }
 
   const Mapping environment =
       top.child("environment", {"ambient_pressure", "air_density", "gravity"}, /*isRequired=*/false);

@@ -15,10 +15,10 @@
   <link name="world"/>
 
   <!-- Payload, cylinder, tank and lower pulleys. -->
-  <link name="payload"/>
+  <link name="load"/>
   <joint name="payload_slide" type="prismatic">
     <parent link="world"/>
-    <child link="payload"/>
+    <child link="load"/>
     <axis xyz="0 0 1"/>
     <limit lower="-10000" upper="10000" effort="0" velocity="0"/>
   </joint>
@@ -27,7 +27,7 @@
        travel the cylinder allows; the scenario's stroke must lie within it. -->
   <link name="piston"/>
   <joint name="piston_slide" type="prismatic">
-    <parent link="payload"/>
+    <parent link="load"/>
     <child link="piston"/>
     <origin xyz="0 0 0.5" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>

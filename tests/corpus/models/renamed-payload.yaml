@@ -1,7 +1,7 @@
 # The drop test at Tustin MCAS, 20 April 1994, as modelled in the Natick report
 # "Predictive Model of a Parachute Retraction Soft Landing System" (shared/docs/model.md §8).
-name: renamed-parachute
-model: renamed-parachute.urdf
+name: renamed-payload
+model: renamed-payload.urdf
 retractor:
   initial_pressure: 220 psi        # gauge
   tank_volume: 212 in^3

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Force elements by the name a model gives them: `<prsls:force type="NAME" …/>` in a URDF
+/// calls the builder registered under NAME, which adds the element to the Simbody system and
+/// its power to a ledger channel. Adding a force element to the project is one class (see
+/// force_elements.hpp) and one entry in forceBuilders() (force_registry.cpp); the README's
+/// "Adding a body" walks through it.
+
+#include <Simbody.h>
+
+#include <functional>
+#include <map>
+#include <string>
+
+#include "multibody/force_elements.hpp"
+#include "multibody/model_description.hpp"
+#include "physics/three_mass_system.hpp"
+#include "scenario/scenario.hpp"
+
+namespace prsls::multibody {
+
+/// The energy ledger's channels. Every element adds its power to one (or, when it is both
+/// elastic and dissipative, two); the WorkMeter integrates each into the work it reports.
+struct LedgerChannels {
+  SumOfPowers gas;      ///< gas pressure on the piston
+  SumOfPowers drag;     ///< aerodynamic drag
+  SumOfPowers elastic;  ///< springs: minus the change of their elastic energy
+  SumOfPowers damping;  ///< dampers (never positive)
+};
+
+/// What a builder may use while it adds its element. SI units, URDF frames (z up).
+class ForceBuild {
+public:
+  virtual ~ForceBuild() = default;
+  const ForceDescription& element;
+  const ModelDescription& model;
+  const Scenario& scenario;
+  const ThreeMassSystem& physics;
+  SimTK::GeneralForceSubsystem& forces;
+  LedgerChannels& ledger;
+
+  ForceBuild(const ForceDescription& forceElement, const ModelDescription& modelDescription, const Scenario& bound,
+             const ThreeMassSystem& derived, SimTK::GeneralForceSubsystem& subsystem, LedgerChannels& channels)
+      : element(forceElement), model(modelDescription), scenario(bound), physics(derived), forces(subsystem),
+        ledger(channels) {}
+
+  /// The body of a link; refuses (naming the element) when the model lacks it.
+  virtual SimTK::MobilizedBody body(const std::string& link) const = 0;
+  /// A link's mass (its own plus any apparent mass), kg.
+  virtual double mass(const std::string& link) const = 0;
+  /// Height of a link's origin above the world origin at valve opening, m.
+  virtual double heightAtStart(const std::string& link) const = 0;
+  /// The weight hanging from an element joining `lower` to `upper` before valve opening,
+  /// N: everything that would fall away with `lower` if the element were cut (the system
+  /// descends steadily, so that is the element's static load).
+  virtual double weightHangingBelow(const std::string& lower, const std::string& upper) const = 0;
+  /// Adds a point mass on a vertical slider from the world (positive down, like a canopy),
+  /// at `height` m, weighing `ownMass` kg: the nodes of a lumped line.
+  virtual SimTK::MobilizedBody addNode(const std::string& name, double height, double ownMass) = 0;
+  /// The element's attribute, or refuses naming it when absent.
+  std::string attribute(const std::string& name) const;
+  /// The element's attribute as a finite number, or refuses.
+  double number(const std::string& name) const;
+  [[noreturn]] void refuse(const std::string& what) const;
+  /// "prsls:force 'TYPE'", as errors name the element.
+  std::string where() const { return "prsls:force '" + element.type + "'"; }
+};
+
+using ForceBuilder = std::function<void(ForceBuild&)>;
+
+/// The registered builders, by type name.
+const std::map<std::string, ForceBuilder>& forceBuilders();
+
+/// The links an element acts on: `link`, and `to` when it joins two.
+std::vector<std::string> linksActedOn(const ForceDescription& element);
+
+/// Mass a lumped line adds at each of its two ends, kg: half a segment (`tension_line` only).
+double lineEndMass(const Scenario& scenario);
+
+}  // namespace prsls::multibody

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// A linear spring and dashpot between two bodies along the vertical (a coil-spring mount,
+/// a shock cord kept taut): tension T = k·s + c·ṡ, which may push. The worked example of
+/// the README's "Adding a body"; registered as `spring_damper` (force_registry.cpp).
+
+#include "multibody/force_elements.hpp"
+
+namespace prsls::multibody {
+
+class SpringDamper : public SimTK::Force::Custom::Implementation {
+public:
+  struct Properties {
+    double stiffness = 0;       ///< k, N/m
+    double damping = 0;         ///< c, N·s/m
+    double initialStretch = 0;  ///< s at valve opening, m (its static deflection)
+  };
+  SpringDamper(VerticalSpan span, Properties properties, double initialLength)
+      : span_(span), properties_(properties), initialLength_(initialLength) {}
+  SpringDamper(const SpringDamper&) = delete;  // its power views refer to it
+
+  double stretch(const SimTK::State& state) const {
+    return properties_.initialStretch + span_.length(state) - initialLength_;
+  }
+  /// N, positive pulling the bodies together.
+  double tension(const SimTK::State& state) const {
+    return properties_.stiffness * stretch(state) + properties_.damping * span_.rate(state);
+  }
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    const double t = tension(state);
+    span_.lower.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, t), bodyForces);
+    span_.upper.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, -t), bodyForces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
+    return 0.5 * properties_.stiffness * stretch(state) * stretch(state);
+  }
+
+  /// The spring's power −k·s·ṡ and the dashpot's −c·ṡ², with their rates.
+  const PowerSource& elasticPower() const { return elastic_; }
+  const PowerSource& dampingPower() const { return damping_; }
+
+private:
+  struct Elastic : PowerSource {
+    explicit Elastic(const SpringDamper& s) : spring(s) {}
+    double calcPower(const SimTK::State& state) const override {
+      return -spring.properties_.stiffness * spring.stretch(state) * spring.span_.rate(state);
+    }
+    double calcPowerRate(const SimTK::State& state) const override {
+      const double rate = spring.span_.rate(state);
+      return -spring.properties_.stiffness * (rate * rate + spring.stretch(state) * spring.span_.acceleration(state));
+    }
+    const SpringDamper& spring;
+  };
+  struct Damping : PowerSource {
+    explicit Damping(const SpringDamper& s) : spring(s) {}
+    double calcPower(const SimTK::State& state) const override {
+      const double rate = spring.span_.rate(state);
+      return -spring.properties_.damping * rate * rate;
+    }
+    double calcPowerRate(const SimTK::State& state) const override {
+      return -2 * spring.properties_.damping * spring.span_.rate(state) * spring.span_.acceleration(state);
+    }
+    const SpringDamper& spring;
+  };
+
+  VerticalSpan span_;
+  Properties properties_;
+  double initialLength_;  ///< the span at valve opening, m
+  Elastic elastic_{*this};
+  Damping damping_{*this};
+};
+
+}  // namespace prsls::multibody
