@@ -11,6 +11,7 @@ add_executable(prsls_tests
   test_dense_output.cpp
   test_model_loader.cpp
   test_simbody_engine.cpp
+  test_extension_bodies.cpp
   test_touchdown.cpp
   test_plots_and_report.cpp
   test_reliability.cpp
@@ -20,7 +21,8 @@ add_executable(prsls_tests
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")
 add_dependencies(prsls_tests prsls)
-target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen)
+# The force-element tests build small Simbody systems of their own.
+target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen SimTKsimbody SimTKmath SimTKcommon)
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60)
 
 if(PRSLS_BUILD_BENCHMARKS)

@@ -129,18 +129,26 @@ struct ScenarioOptions {
 /// Options of the multibody engine.
 struct SimbodyOptions {
   std::string outputInterval;
-  double accuracy = SimbodySettings{}.accuracy;
+  std::optional<double> accuracy;
+  std::string integrator = "auto";
 
   void addTo(CLI::App& command) {
+    command.add_option("--integrator", integrator,
+                       "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
+                       "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
+        ->check(CLI::IsMember({"auto", "rkf", "bdf"}));
     command.add_option("--output-interval", outputInterval,
                        "Simbody engine: time between history rows, e.g. '1 ms' (default); 0 = one per step");
-    command.add_option("--accuracy", accuracy, "Simbody engine: integrator's relative accuracy (default 1e-6)")
+    command.add_option("--accuracy", accuracy,
+                       "Simbody engine: integrator's relative accuracy (default 1e-6 for rkf, 1e-8 for bdf)")
         ->check(CLI::Range(1e-12, 1e-2));
   }
 
   SimbodySettings settings() const {
     SimbodySettings s;
-    s.accuracy = accuracy;
+    if (accuracy) s.accuracy = s.bdfAccuracy = *accuracy;
+    using Choice = SimbodySettings::Integrator;
+    s.integrator = integrator == "bdf" ? Choice::CPodesBdf : integrator == "rkf" ? Choice::RungeKuttaFehlberg : Choice::Automatic;
     if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
     return s;
   }

@@ -84,6 +84,7 @@ struct SimbodyEngine::System {
   /// the gas and the stops: the line tension then follows from the payload's equation of
   /// motion at interpolated instants, without realizing a state.
   bool payloadSideClosed = true;
+  bool hasElasticElements = false;  // springs or lines: stiff, for an explicit integrator
   std::vector<bool> onPayloadSide;  // per body
 
   System(const Scenario& s, const ModelDescription& model, SimbodySettings st)
@@ -275,6 +276,7 @@ struct SimbodyEngine::System {
       Build context(*this, model, force);
       builder->second(context);
     }
+    hasElasticElements = !ledger.elastic.empty();
     const auto count = [&](const char* type) {
       return std::count_if(model.forces.begin(), model.forces.end(), [&](const ForceDescription& f) { return f.type == type; });
     };
@@ -563,9 +565,18 @@ RunResult SimbodyEngine::run() const {
   const double maxTime = sys.scenario.simulation.maxTime;
   // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
   // realizations are what a run costs.
-  RungeKuttaFeldbergIntegrator integrator(sys.system);
-  integrator.setAccuracy(sys.settings.accuracy);
-  integrator.setConstraintTolerance(sys.settings.accuracy);
+  using Choice = SimbodySettings::Integrator;
+  const bool implicit = sys.settings.integrator == Choice::CPodesBdf ||
+                        (sys.settings.integrator == Choice::Automatic && sys.hasElasticElements);
+  std::unique_ptr<Integrator> chosen;
+  if (implicit)
+    chosen = std::make_unique<CPodesIntegrator>(sys.system, CPodes::BDF, CPodes::Newton);
+  else
+    chosen = std::make_unique<RungeKuttaFeldbergIntegrator>(sys.system);
+  Integrator& integrator = *chosen;
+  const double accuracy = implicit ? sys.settings.bdfAccuracy : sys.settings.accuracy;
+  integrator.setAccuracy(accuracy);
+  integrator.setConstraintTolerance(accuracy);
   integrator.setFinalTime(maxTime);
   // Sampled rows are interpolated within steps (numerics/dense_output.hpp); the velocities' quintic
   // error grows as the fifth power of the step, so capping it keeps the rows' energy ledger
@@ -590,7 +601,6 @@ RunResult SimbodyEngine::run() const {
   const std::optional<double>& activationHeight = sys.scenario.simulation.activationHeight;
   double impactWork = 0;
   bool onBottomStop = startsOnStop;
-  double previousReaction = startsOnStop ? sys.stopReaction(integrator.getState()) : 0;
   Snapshot previous = sys.capture(integrator.getState());
   const double initialKineticEnergy = sys.kineticEnergy(previous);
   run.history.push_back(sys.toStation(previous, 0, 0.0, initialKineticEnergy));
@@ -672,7 +682,6 @@ RunResult SimbodyEngine::run() const {
         integrator.initialize(locked);
         previous = sys.capture(locked);
         previous.impactWork = impactWork;
-        previousReaction = onBottomStop ? sys.stopReaction(locked) : 0;
         add(previous);
         continue;
       }
@@ -687,10 +696,19 @@ RunResult SimbodyEngine::run() const {
     }
     if (onBottomStop) {
       // On its bottom stop the piston stays while the stop pushes; once the gas would lift it
-      // (the stop would have to pull), it is released, at the reaction's zero between steps.
+      // (the stop would have to pull), it is released, at the reaction's zero between steps,
+      // found by bisection on states from the dense output (the reaction is not linear in
+      // time: a valve still opening makes it fall as a cubic).
       const double reaction = sys.stopReaction(integrator.getAdvancedState());
       if (reaction < 0) {
-        const double release = previous.time + (advanced.time - previous.time) * previousReaction / (previousReaction - reaction);
+        double lo = previous.time, hi = advanced.time;
+        for (int i = 0; i < 60 && hi - lo > 1e-14 * (1 + hi); ++i) {
+          const double mid = (lo + hi) / 2;
+          const State at = sys.stateFrom(sys.interpolate(previous, advanced, mid, integrator.getAdvancedState()),
+                                         integrator.getAdvancedState());
+          (sys.stopReaction(at) > 0 ? lo : hi) = mid;
+        }
+        const double release = hi;
         const Snapshot atRelease = sys.interpolate(previous, advanced, release, integrator.getAdvancedState());
         sampleUpTo(advanced, release);
         State freed = sys.stateFrom(atRelease, integrator.getAdvancedState());
@@ -702,7 +720,6 @@ RunResult SimbodyEngine::run() const {
         previous.impactWork = impactWork;
         continue;
       }
-      previousReaction = reaction;
     }
     sampleUpTo(advanced, advanced.time);
     const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;

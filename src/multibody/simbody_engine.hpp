@@ -17,12 +17,22 @@
 namespace prsls {
 
 struct SimbodySettings {
-  double accuracy = 1e-6;             ///< relative accuracy of the integrator (Runge–Kutta–Fehlberg)
+  double accuracy = 1e-6;             ///< relative accuracy of Runge–Kutta–Fehlberg
   double outputInterval = 1e-3;       ///< s between history rows; 0: one row per integrator step
   double maxStepWhenSampling = 0.05;  ///< s; integrator step cap when rows are interpolated
   /// The pulleys' constraint: the same equation either way (tested); ours is faster.
   enum class Coupling { LinearCoupling, SimbodyCoordinateCoupler };
   Coupling coupling = Coupling::LinearCoupling;
+  /// Runge–Kutta–Fehlberg (explicit, order 5): the fewest realizations on smooth, rigid
+  /// models. CPodes BDF (implicit, variable order): for stiff ones, such as elastic lines,
+  /// whose light nodes ring fast and would hold an explicit method to tiny steps (Tustin with
+  /// 4-segment nylon lines: 0.83 s by RKF, 0.12 s by BDF). Automatic: BDF when the model has
+  /// elastic elements, else RKF.
+  enum class Integrator { Automatic, RungeKuttaFehlberg, CPodesBdf };
+  Integrator integrator = Integrator::Automatic;
+  /// BDF's relative accuracy. Its error control is looser than RKF's at the same setting:
+  /// at 1e-6 the elastic Tustin ledger closes to 9e-6 of the gas work, at 1e-8 to 1e-7.
+  double bdfAccuracy = 1e-8;
 };
 
 class SimbodyEngine {

@@ -1,0 +1,181 @@
+// The extension bodies of issue 8: a canopy apart from the confluence point, elastic
+// suspension lines of M segments, a valve that takes time to open.
+#include <gtest/gtest.h>
+
+#include <Simbody.h>
+
+#include <cmath>
+
+#include "multibody/force_elements.hpp"
+#include "multibody/simbody_engine.hpp"
+#include "results/summary.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+constexpr double kPound = 4.4482216152605;  // N per lbf
+
+Scenario elastic() { return loadScenarioFile(test::sourcePath("assets/scenarios/tustin-1994-04-20-elastic.yaml")); }
+
+/// The elastic model with its extensions turned as far off as its parameters go: lines
+/// `factor` times stiffer than nylon, critically damped and all but weightless; no canopy
+/// fabric, an instantaneous valve.
+Scenario nearlyRigid(double factor) {
+  Scenario s = elastic();
+  s.retractor.valveOpeningTime = 0;
+  s.parachute.canopyWeight = 0;
+  s.suspensionLines->elongationAtRatedLoad /= factor;
+  s.suspensionLines->dampingRatio = 1;
+  s.suspensionLines->weight = 1e-3 * kPound;
+  s.suspensionLines->segments = 1;
+  return s;
+}
+
+double worstRelativeDifference(const Summary& a, const Summary& b) {
+  double worst = 0;
+  for (const auto& [x, y] : {std::pair{*a.strokeTime, *b.strokeTime}, std::pair{a.minPayloadSpeed, b.minPayloadSpeed},
+                             std::pair{a.finalLineTension, b.finalLineTension},
+                             std::pair{a.payloadSpeedAtEnd, b.payloadSpeedAtEnd},
+                             std::pair{a.peakLineTension, b.peakLineTension}})
+    worst = std::max(worst, std::abs(x / y - 1));
+  return worst;
+}
+
+TEST(ExtensionBodies, StiffLinesWithoutCanopyMassOrOpeningTimeReproduceTheThreeMassModel) {
+  const Summary threeMass = summarize(runSimbody(test::tustin()));
+  const Summary stiff = summarize(runSimbody(nearlyRigid(300)));
+  ASSERT_TRUE(stiff.fullStroke);
+  EXPECT_LT(worstRelativeDifference(stiff, threeMass), 1e-3);
+}
+
+TEST(ExtensionBodies, StifferLinesComeCloserToTheThreeMassModel) {
+  const Summary threeMass = summarize(runSimbody(test::tustin()));
+  double previous = 1;
+  // The difference falls as 1/stiffness (1.6e-3, 5.4e-4, 1.7e-4, 7.0e-5 at 1, 3, 10 and 30
+  // times nylon's) to a floor of about 2.5e-5 (the lines' residual weight, the integrators).
+  for (double factor : {1.0, 3.0, 10.0, 30.0}) {
+    const double difference = worstRelativeDifference(summarize(runSimbody(nearlyRigid(factor))), threeMass);
+    EXPECT_LT(difference, previous / 2) << factor;
+    previous = difference;
+  }
+}
+
+TEST(ExtensionBodies, EnergyLedgerClosesWithElasticLinesAndTheirDamping) {
+  for (int segments : {1, 4}) {
+    Scenario s = elastic();
+    s.suspensionLines->segments = segments;
+    s.suspensionLines->dampingRatio = 0.5;  // a damper that takes a visible share
+    const RunResult run = runSimbody(s);
+    const Summary summary = summarize(run);
+    EXPECT_LT(summary.maxEnergyResidual, 1e-6 * summary.finalGasWork) << segments;
+    EXPECT_LT(run.history.back().dampingWork, -1e-4 * summary.finalGasWork) << segments;
+    double largestElastic = 0;
+    for (const Station& station : run.history) largestElastic = std::max(largestElastic, std::abs(station.elasticWork));
+    EXPECT_GT(largestElastic, 1e-4 * summary.finalGasWork) << segments;
+  }
+}
+
+TEST(ExtensionBodies, LumpedLinesConvergeAsSegmentsAreAdded) {
+  std::vector<Summary> runs;
+  for (int segments : {1, 2, 4, 8}) {
+    Scenario s = elastic();
+    s.suspensionLines->segments = segments;
+    runs.push_back(summarize(runSimbody(s)));
+  }
+  double previous = 1;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    const double change = worstRelativeDifference(runs[i], runs[i - 1]);
+    EXPECT_LT(change, previous) << "segments doubled to " << (1 << i);
+    previous = change;
+  }
+  EXPECT_LT(previous, 1e-3);
+}
+
+TEST(ExtensionBodies, AFiniteValveOpeningLowersTheFirstTensionPeak) {
+  for (Scenario s : {test::tustin(), elastic()}) {
+    s.retractor.valveOpeningTime = 0;
+    const Summary instantaneous = summarize(runSimbody(s));
+    s.retractor.valveOpeningTime = 0.4;
+    const Summary opening = summarize(runSimbody(s));
+    EXPECT_LT(opening.peakLineTension, instantaneous.peakLineTension - 0.5 * kPound) << s.name;
+    EXPECT_GT(*opening.strokeTime, *instantaneous.strokeTime) << s.name;
+  }
+}
+
+TEST(ExtensionBodies, ThePayloadRestsOnItsStopUntilTheOpeningValveLiftsTheLoad) {
+  Scenario s = test::tustin();
+  s.retractor.valveOpeningTime = 0.1;
+  const RunResult run = runSimbody(s);
+  const ThreeMassSystem physics(s);
+  for (const Station& station : run.history) {
+    // The stop lets go once the gas carries the line's pull on the piston and its weight.
+    if (station.gasForce >= physics.mechanicalAdvantage() * physics.suspendedWeight() + physics.pistonWeight()) break;
+    EXPECT_EQ(station.motion.pistonDisplacement, 0) << station.time;
+    EXPECT_NEAR(station.lineTension, physics.suspendedWeight(), 1e-6 * physics.suspendedWeight()) << station.time;
+  }
+}
+
+/// Two free point masses on vertical sliders joined by a tension line, for the element alone.
+class OneLine : public ::testing::Test {
+protected:
+  OneLine() {
+    const SimTK::Body::Rigid body(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::UnitInertia(1)));
+    const SimTK::Rotation up(SimTK::UnitVec3(SimTK::ZAxis), SimTK::XAxis);
+    lower = SimTK::MobilizedBody::Slider(matter.Ground(), SimTK::Transform(up), body, SimTK::Transform(up));
+    upper = SimTK::MobilizedBody::Slider(matter.Ground(), SimTK::Transform(up, SimTK::Vec3(0, 0, 2)), body,
+                                         SimTK::Transform(up));
+    line = new multibody::TensionLine({lower, upper}, {1000.0, 50.0, 0.01}, 2.0);
+    SimTK::Force::Custom(forces, line);
+    system.realizeTopology();
+    state = system.getDefaultState();
+  }
+  /// Sets the upper body's height change and the bodies' speeds; returns the tension and the
+  /// force the line applies to the lower body (up).
+  std::pair<double, double> at(double lift, double upperSpeed) {
+    upper.setOneQ(state, SimTK::MobilizerQIndex(0), lift);
+    upper.setOneU(state, SimTK::MobilizerUIndex(0), upperSpeed);
+    system.realize(state, SimTK::Stage::Dynamics);
+    const auto& bodyForces = system.getRigidBodyForces(state, SimTK::Stage::Dynamics);
+    return {line->tension(state), bodyForces[lower.getMobilizedBodyIndex()][1][2]};
+  }
+
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::MobilizedBody lower, upper;
+  multibody::TensionLine* line = nullptr;
+  SimTK::State state;
+};
+
+TEST_F(OneLine, ATautLineIsASpringAndDamper) {
+  const auto [tension, force] = at(0.01, 0.1);  // stretch 0.02 m, opening at 0.1 m/s
+  EXPECT_NEAR(tension, 1000 * 0.02 + 50 * 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(force, tension);
+}
+
+TEST_F(OneLine, ASlackLineCarriesNoForce) {
+  const auto [tension, force] = at(-0.02, 1.0);  // 1 cm slack, closing no matter how fast it opens
+  EXPECT_EQ(tension, 0);
+  EXPECT_EQ(force, 0);
+}
+
+TEST_F(OneLine, ARecoilingLineNeverPushes) {
+  const auto [tension, force] = at(0.0, -1.0);  // taut (1 cm), but its damper would push
+  EXPECT_EQ(tension, 0);
+  EXPECT_EQ(force, 0);
+}
+
+TEST_F(OneLine, ItsDamperNeverGivesEnergyBack) {
+  for (double lift : {-0.02, 0.0, 0.005, 0.05})
+    for (double speed : {-2.0, -0.3, 0.0, 0.3, 2.0}) {
+      at(lift, speed);
+      EXPECT_LE(line->dampingPower().calcPower(state), 0) << lift << " " << speed;
+      // Spring and damper together are the line's whole power, −T·ṡ.
+      EXPECT_NEAR(line->elasticPower().calcPower(state) + line->dampingPower().calcPower(state),
+                  -line->tension(state) * speed, 1e-12);
+    }
+}
+
+}  // namespace
+}  // namespace prsls
