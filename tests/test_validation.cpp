@@ -44,8 +44,29 @@ TEST(Validation, CommandWritesValidationJson) {
                                           (dir / "v").string()});
   ASSERT_EQ(o.code, 0) << o.err;
   const auto j = nlohmann::json::parse(test::slurp(dir / "v/validation.json"));
-  EXPECT_EQ(j["within_uncertainty"], 4);
+  ASSERT_EQ(j["models"].size(), 1u);
+  EXPECT_EQ(j["models"][0]["within_uncertainty"], 4);
   EXPECT_NE(o.out.find("OUTSIDE"), std::string::npos);
+}
+
+TEST(Validation, SeveralModelsAreComparedAndPlottedTogether) {
+  const auto dir = test::scratchFolder("prsls-validation-");
+  const test::Outcome o = test::runPrsls({"validate", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"),
+                                          test::sourcePath("assets/reference/tustin-1994-04-20-measured.yaml"), "--also",
+                                          test::sourcePath("assets/scenarios/tustin-1994-04-20-elastic.yaml"), "--out",
+                                          (dir / "v").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(test::slurp(dir / "v/validation.json"));
+  ASSERT_EQ(j["models"].size(), 2u);
+  EXPECT_EQ(j["models"][0]["engine"], "analytic");  // the three-mass scenario: auto picks analytic
+  EXPECT_EQ(j["models"][1]["engine"], "simbody");   // its own model and a valve opening time
+  EXPECT_TRUE(std::filesystem::exists(dir / "v/model-2/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "v/plots/deviation-from-the-measured-points.svg"));
+  // The plot shows each model's deviations in units of the uncertainty: the three-mass
+  // model's peak tension is 1.58 uncertainties high (107.9 lbf against 100 +- 5).
+  const std::string report = test::slurp(dir / "v/report.html");
+  EXPECT_NE(report.find("deviation-from-the-measured-points"), std::string::npos);
+  EXPECT_NE(report.find("1.58"), std::string::npos);
 }
 
 }  // namespace

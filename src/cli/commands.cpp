@@ -126,22 +126,29 @@ struct ScenarioOptions {
   }
 };
 
-/// Options of the multibody engine.
-struct SimbodyOptions {
+/// Which engine runs, and the multibody engine's options. `--engine auto` (the default) runs
+/// the analytic engine on scenarios of the report's three-mass model and the multibody
+/// engine on any other: one with a model of its own, or with physics only it has (a valve
+/// opening time, a canopy weight).
+struct EngineOptions {
+  std::string engine = "auto";
   std::string outputInterval;
   std::optional<double> accuracy;
   std::string integrator = "auto";
 
-  void addTo(CLI::App& command) {
-    command.add_option("--integrator", integrator,
-                       "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
-                       "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
-        ->check(CLI::IsMember({"auto", "rkf", "bdf"}));
+  void addTo(CLI::App& command, bool choosesEngine = true) {
+    if (choosesEngine)
+      command.add_option("--engine", engine, "auto (default), analytic or simbody")
+          ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
     command.add_option("--output-interval", outputInterval,
                        "Simbody engine: time between history rows, e.g. '1 ms' (default); 0 = one per step");
     command.add_option("--accuracy", accuracy,
                        "Simbody engine: integrator's relative accuracy (default 1e-6 for rkf, 1e-8 for bdf)")
         ->check(CLI::Range(1e-12, 1e-2));
+    command.add_option("--integrator", integrator,
+                       "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
+                       "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
+        ->check(CLI::IsMember({"auto", "rkf", "bdf"}));
   }
 
   SimbodySettings settings() const {
@@ -152,12 +159,25 @@ struct SimbodyOptions {
     if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
     return s;
   }
+
+  /// "analytic" or "simbody" for this scenario.
+  std::string engineFor(const Scenario& scenario) const {
+    if (engine != "auto") return engine;
+    const bool builtInModel = fs::weakly_canonical(scenario.modelFile) ==
+                              fs::weakly_canonical(fs::path(builtInModelDirectory()) / "prsls.urdf");
+    const bool threeMass = scenario.retractor.valveOpeningTime == 0 && scenario.parachute.canopyWeight == 0;
+    return builtInModel && threeMass ? "analytic" : "simbody";
+  }
+
+  RunResult run(const Scenario& scenario) const {
+    return engineFor(scenario) == "simbody" ? runSimbody(scenario, settings()) : runAnalytic(scenario);
+  }
 };
 
-int runOne(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine, bool plots,
-           const std::string& command, std::ostream& out) {
+int runOne(const ScenarioOptions& options, const EngineOptions& engines, bool plots, const std::string& command,
+           std::ostream& out) {
   const Scenario scenario = options.load();
-  const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
+  const RunResult run = engines.run(scenario);
   const Summary summary = summarize(run);
   OutputFolder folder(options.outputDirectory(), options.force);
   const std::string& directory = folder.staging();
@@ -185,7 +205,7 @@ int plotResults(const std::vector<std::string>& directories, const std::string& 
   return kSuccess;
 }
 
-int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& command,
+int compareEngines(const ScenarioOptions& options, const EngineOptions& simbody, const std::string& command,
                    std::ostream& out) {
   Scenario scenario = options.load();
   std::vector<EngineRun> runs;
@@ -233,7 +253,6 @@ int compareEngines(const ScenarioOptions& options, const SimbodyOptions& simbody
 /// Options of `prsls activation`.
 struct ActivationOptions {
   std::string from, to, step, altimeterError, targetSpeed;
-  std::string engine = "analytic";
 
   void addTo(CLI::App& command) {
     command.add_option("--from", from, "Lowest activation height, e.g. '1 ft' (default 1 ft)");
@@ -241,16 +260,16 @@ struct ActivationOptions {
     command.add_option("--step", step, "Grid step (default 1 in)");
     command.add_option("--altimeter-error", altimeterError, "± error of the height reading (default 1 ft)");
     command.add_option("--target-speed", targetSpeed, "Soft-landing goal (default 10 ft/s)");
-    command.add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
   }
 };
 
-int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions& simbody,
+int studyActivationHeights(const ScenarioOptions& options, const EngineOptions& simbody,
                            const ActivationOptions& activation, const std::string& command, std::ostream& out) {
   Scenario scenario = options.load();
   // One run that never meets the ground serves every height (touchdown/impact_curve.hpp).
   scenario.simulation.activationHeight = 1e9;
-  const RunResult run = activation.engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
+  const std::string engine = simbody.engineFor(scenario);
+  const RunResult run = simbody.run(scenario);
   const ImpactCurve curve(run);
   const double inch = 0.0254, foot = 0.3048;
   ActivationRequest request;
@@ -272,13 +291,13 @@ int studyActivationHeights(const ScenarioOptions& options, const SimbodyOptions&
   }
   OutputFolder folder(options.outputDirectory(), options.force);
   const std::string& directory = folder.staging();
-  const std::string formulation = activation.engine == "simbody" ? "consistent" : toString(scenario.simulation.formulation);
-  writeActivationFiles(directory, study, scenario.name, activation.engine, formulation);
+  const std::string formulation = engine == "simbody" ? "consistent" : toString(scenario.simulation.formulation);
+  writeActivationFiles(directory, study, scenario.name, engine, formulation);
   out << activationTable(study, scenario.name);
   out << "  wrote " << folder.path() << "/activation.csv, activation.json, report.html\n";
   ReportContent report{"PRSLS activation height: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
   ReportTable results{"Activation study", {"result", "value"}, {}};
-  const nlohmann::ordered_json json = activationJson(study, scenario.name, activation.engine, formulation);
+  const nlohmann::ordered_json json = activationJson(study, scenario.name, engine, formulation);
   for (const auto& [key, value] : json.items())
     results.rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
   report.tables.push_back(results);
@@ -376,50 +395,72 @@ int designRetractor(const std::string& scenarioPath, const std::string& targetSp
   return kSuccess;
 }
 
-int validateModel(const ScenarioOptions& options, const SimbodyOptions& simbody, const std::string& engine,
-                  const std::string& referencePath, const std::string& command, std::ostream& out) {
-  const Scenario scenario = options.load();
+int validateModel(const ScenarioOptions& options, const std::vector<std::string>& also, const EngineOptions& engines,
+                  const std::string& referencePath, bool plots, const std::string& command, std::ostream& out) {
+  std::vector<Scenario> scenarios{options.load()};
+  for (const auto& path : also) scenarios.push_back(loadScenarioFile(path));
   const Reference reference = loadReference(referencePath);
-  const RunResult run = engine == "simbody" ? runSimbody(scenario, simbody.settings()) : runAnalytic(scenario);
-  const Summary summary = summarize(run);
-  const auto points = comparePoints(reference, summaryJson(summary));
   OutputFolder folder(options.outputDirectory(), options.force);
-  writeRunFiles(folder.staging(), run, summary);
   nlohmann::ordered_json j;
-  j["scenario"] = scenario.name;
   j["reference"] = reference.name;
-  j["engine"] = summary.engine;
-  j["formulation"] = summary.formulation;
-  j["points"] = nlohmann::ordered_json::array();
-  ReportTable table{"Model against measurement", {"quantity", "measured", "±", "model", "deviation", "within", "source"}, {}};
-  int within = 0;
+  j["models"] = nlohmann::ordered_json::array();
+  ReportContent report{"PRSLS validation against " + reference.name, command, {}, {}, {}, {}};
+  std::vector<RunTable> tables;
+  std::vector<std::vector<PointComparison>> compared;
   char line[400];
-  out << scenario.name << " against " << reference.name << " (" << summary.engine << ", " << summary.formulation << ")\n";
-  for (const auto& p : points) {
-    j["points"].push_back({{"quantity", p.measured.quantity},
-                           {"measured", p.measured.value},
-                           {"uncertainty", p.measured.uncertainty},
-                           {"model", p.model},
-                           {"deviation", p.deviation},
-                           {"within_uncertainty", p.withinUncertainty},
-                           {"source", p.measured.source}});
-    within += p.withinUncertainty ? 1 : 0;
-    std::snprintf(line, sizeof line, "  %-28s measured %9.3f +/- %-7.3g model %9.3f  deviation %+9.3f  %s\n",
-                  p.measured.quantity.c_str(), p.measured.value, p.measured.uncertainty, p.model, p.deviation,
-                  p.withinUncertainty ? "within" : "OUTSIDE");
-    out << line;
-    table.rows.push_back({p.measured.quantity, formatFixed(p.measured.value, 3), formatFixed(p.measured.uncertainty, 3),
-                          formatFixed(p.model, 3), formatFixed(p.deviation, 3), p.withinUncertainty ? "yes" : "no",
-                          p.measured.source});
+  for (std::size_t m = 0; m < scenarios.size(); ++m) {
+    const Scenario& scenario = scenarios[m];
+    const RunResult run = engines.run(scenario);
+    const Summary summary = summarize(run);
+    const auto points = comparePoints(reference, summaryJson(summary));
+    // One folder of run files per model; the first model's are also at the top, as before.
+    writeRunFiles(folder.staging() + (m == 0 ? "" : "/model-" + std::to_string(m + 1)), run, summary);
+    nlohmann::ordered_json model;
+    model["scenario"] = scenario.name;
+    model["scenario_file"] = scenario.sourceFile;
+    model["engine"] = summary.engine;
+    model["formulation"] = summary.formulation;
+    model["points"] = nlohmann::ordered_json::array();
+    ReportTable table{"Model against measurement: " + scenario.name + " (" + summary.engine + ")",
+                      {"quantity", "measured", "±", "model", "deviation", "in ±", "within", "source"}, {}};
+    int within = 0;
+    out << scenario.name << " against " << reference.name << " (" << summary.engine << ", " << summary.formulation << ")\n";
+    for (const auto& p : points) {
+      model["points"].push_back({{"quantity", p.measured.quantity},
+                                 {"measured", p.measured.value},
+                                 {"uncertainty", p.measured.uncertainty},
+                                 {"model", p.model},
+                                 {"deviation", p.deviation},
+                                 {"within_uncertainty", p.withinUncertainty},
+                                 {"source", p.measured.source}});
+      within += p.withinUncertainty ? 1 : 0;
+      std::snprintf(line, sizeof line, "  %-28s measured %9.3f +/- %-7.3g model %9.3f  deviation %+9.3f  %s\n",
+                    p.measured.quantity.c_str(), p.measured.value, p.measured.uncertainty, p.model, p.deviation,
+                    p.withinUncertainty ? "within" : "OUTSIDE");
+      out << line;
+      table.rows.push_back({p.measured.quantity, formatFixed(p.measured.value, 3), formatFixed(p.measured.uncertainty, 3),
+                            formatFixed(p.model, 3), formatFixed(p.deviation, 3),
+                            formatFixed(p.deviation / p.measured.uncertainty, 2), p.withinUncertainty ? "yes" : "no",
+                            p.measured.source});
+    }
+    model["within_uncertainty"] = within;
+    j["models"].push_back(model);
+    out << "  " << within << " of " << points.size() << " points within their uncertainty\n";
+    report.tables.push_back(inputsTable(scenario));
+    report.tables.push_back(table);
+    for (const auto& warning : warningsOf(summary)) report.warnings.push_back(warning);
+    tables.push_back(tableFromRun(run, summary));
+    compared.push_back(points);
   }
-  j["within_uncertainty"] = within;
   writeFileAtomically(folder.staging() + "/validation.json", j.dump(2) + "\n");
-  ReportContent report{"PRSLS validation: " + scenario.name, command, {inputsTable(scenario), table, summaryTableOf(summary)},
-                       warningsOf(summary), {}, {}};
+  if (plots) {
+    std::vector<PlotSpec> drawn{validationPlot(compared, tables)};
+    for (PlotSpec& plot : runPlots(tables)) drawn.push_back(std::move(plot));
+    report.images = drawPlots(drawn, folder.staging(), folder.path(), report, out);
+  }
   writeReport(folder.staging(), report);
   folder.commit();
-  out << "  " << within << " of " << points.size() << " points within their uncertainty\n  wrote " << folder.path()
-      << "/validation.json, report.html\n";
+  out << "  wrote " << folder.path() << "/validation.json, report.html\n";
   return kSuccess;
 }
 
@@ -431,21 +472,19 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   app.set_version_flag("--version", std::string("prsls ") + PRSLS_VERSION);
 
   ScenarioOptions runOptions;
-  std::string engine = "analytic";
   CLI::App* run = app.add_subcommand("run", "Simulate one scenario; write history.csv and summary.json");
   runOptions.addTo(*run);
-  SimbodyOptions runSimbodyOptions;
-  runSimbodyOptions.addTo(*run);
+  EngineOptions runEngineOptions;
+  runEngineOptions.addTo(*run);
   bool runPlotsWanted = false;
   run->add_flag("--plots", runPlotsWanted, "Draw the plots into DIR/plots (and the report)");
-  run->add_option("--engine", engine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
 
   ScenarioOptions compareOptions;
   CLI::App* compare =
       app.add_subcommand("compare", "Run both analytic formulations and the Simbody engine; say where they differ");
   compareOptions.addTo(*compare);
-  SimbodyOptions compareSimbodyOptions;
-  compareSimbodyOptions.addTo(*compare);
+  EngineOptions compareEngineOptions;
+  compareEngineOptions.addTo(*compare, /*choosesEngine=*/false);
 
   std::vector<std::string> plotDirectories;
   std::string plotOut = "results/plots";
@@ -479,16 +518,19 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   design->add_flag("--force", designForce, "Replace --out even if it holds files that are not prsls results");
 
   ScenarioOptions validateScenario;
-  SimbodyOptions validateSimbody;
-  std::string validateReference, validateEngine = "analytic";
+  EngineOptions validateSimbody;
+  std::string validateReference;
+  std::vector<std::string> validateAlso;
+  bool validatePlots = true;
   CLI::App* validate = app.add_subcommand("validate", "Compare a run with measured points of a drop");
   validateScenario.addTo(*validate);
   validateSimbody.addTo(*validate);
   validate->add_option("reference", validateReference, "Reference file of measured points (YAML)")->required();
-  validate->add_option("--engine", validateEngine, "analytic (default) or simbody")->check(CLI::IsMember({"analytic", "simbody"}));
+  validate->add_option("--also", validateAlso, "Another scenario to validate alongside (repeatable), e.g. a richer model");
+  validate->add_flag("!--no-plots", validatePlots, "Skip the plots");
 
   ScenarioOptions activationScenario;
-  SimbodyOptions activationSimbody;
+  EngineOptions activationSimbody;
   ActivationOptions activationOptions;
   CLI::App* activation = app.add_subcommand(
       "activation", "Impact speed against activation height: the optimum, the soft-landing window, the robust height");
@@ -515,14 +557,14 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
 
   try {
     const std::string command = commandText(args);
-    if (run->parsed()) return runOne(runOptions, runSimbodyOptions, engine, runPlotsWanted, command, out);
-    if (compare->parsed()) return compareEngines(compareOptions, compareSimbodyOptions, command, out);
+    if (run->parsed()) return runOne(runOptions, runEngineOptions, runPlotsWanted, command, out);
+    if (compare->parsed()) return compareEngines(compareOptions, compareEngineOptions, command, out);
     if (activation->parsed())
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
     if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
     if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, out, err);
     if (validate->parsed())
-      return validateModel(validateScenario, validateSimbody, validateEngine, validateReference, command, out);
+      return validateModel(validateScenario, validateAlso, validateSimbody, validateReference, validatePlots, command, out);
     if (design->parsed())
       return designRetractor(designScenario, designTarget, designKey, designRange, designEngine, designOut, designForce, out);
   } catch (const InputError& error) {

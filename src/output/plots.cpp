@@ -148,6 +148,26 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
   return plots;
 }
 
+PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models, const std::vector<RunTable>& runs) {
+  PlotSpec plot{"Deviation from the measured points", "measured point (reference order)",
+                "(model - measured) / uncertainty", {}};
+  std::size_t count = 0;
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    Series series{m < runs.size() ? runs[m].label : "model", {}, {}, true};
+    for (std::size_t i = 0; i < models[m].size(); ++i) {
+      const PointComparison& p = models[m][i];
+      series.x.push_back(static_cast<double>(i + 1));
+      series.y.push_back(p.deviation / p.measured.uncertainty);
+    }
+    count = std::max(count, models[m].size());
+    plot.series.push_back(series);
+  }
+  const double right = static_cast<double>(count) + 0.5;
+  plot.series.push_back({"+1 uncertainty", {0.5, right}, {1, 1}});
+  plot.series.push_back({"-1 uncertainty", {0.5, right}, {-1, -1}});
+  return plot;
+}
+
 PlotSpec activationPlot(const ActivationStudy& study) {
   using report_units::inches;
   PlotSpec plot{"Impact speed vs activation height", "activation height (in)", "impact speed (in/s)", {}};
@@ -180,7 +200,7 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   std::vector<std::string> stems;
   {
     std::ofstream out(script);
-    out << "set grid\nset key below box\nset bmargin 7\nset encoding utf8\n";
+    out << "set grid\nset key below box\nset encoding utf8\n";
     for (std::size_t p = 0; p < plots.size(); ++p) {
       const PlotSpec& plot = plots[p];
       const std::string stem = kebabCase(plot.title);
@@ -192,6 +212,8 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
         command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
                    (plot.series[s].points ? "points pt 7 ps 1.5" : "lines lw 2") + " title " +
                    quoted(plot.series[s].label);
+      // Room below for the key: one line per series once they no longer fit side by side.
+      out << "set bmargin " << std::min<std::size_t>(7 + (plot.series.size() > 2 ? plot.series.size() - 2 : 0), 24) << "\n";
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";
       for (const auto& [terminal, extension] :

@@ -11,6 +11,7 @@
 
 #include "output/run_table.hpp"
 #include "touchdown/activation_study.hpp"
+#include "validation/validation.hpp"
 
 namespace prsls {
 
@@ -32,6 +33,11 @@ std::string kebabCase(const std::string& title);
 std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs);
 /// Impact speed against activation height, with the target, the optimum and the robust height.
 PlotSpec activationPlot(const ActivationStudy& study);
+
+/// Each model's deviation from each measured point in units of the point's uncertainty
+/// (points 1, 2, … in the reference's order), with the ±1 band: inside it, the model agrees
+/// with the measurement as well as the measurement can say. `runs` label the models.
+PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models, const std::vector<RunTable>& runs);
 
 /// The PNG width and height, px.
 constexpr int kPlotWidth = 1000, kPlotHeight = 650;
