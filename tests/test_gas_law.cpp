@@ -28,6 +28,7 @@ protected:
   GasLaw gas() const {
     Scenario s = test::tustin();
     s.gas.process = GetParam();
+    s.gas.polytropicExponent = 1.2;
     return GasLaw(s.retractor, s.gas, s.environment.ambientPressure);
   }
 };
@@ -58,8 +59,28 @@ TEST_P(GasLawBothProcesses, IdealGasLawHoldsForTheFixedCharge) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Processes, GasLawBothProcesses,
-                         ::testing::Values(GasProcess::Adiabatic, GasProcess::Isothermal),
+                         ::testing::Values(GasProcess::Adiabatic, GasProcess::Isothermal, GasProcess::Polytropic),
                          [](const auto& testInfo) { return std::string(toString(testInfo.param)); });
+
+TEST(GasLaw, PolytropicLiesBetweenIsothermalAndAdiabaticAndMeetsThemAtItsBounds) {
+  Scenario s = test::tustin();
+  const auto at = [&](GasProcess process, double exponent) {
+    s.gas.process = process;
+    s.gas.polytropicExponent = exponent;
+    return GasLaw(s.retractor, s.gas, s.environment.ambientPressure);
+  };
+  const double y = s.retractor.stroke;
+  const GasLaw adiabatic = at(GasProcess::Adiabatic, 0), isothermal = at(GasProcess::Isothermal, 0);
+  const GasLaw polytropic = at(GasProcess::Polytropic, 1.2);
+  EXPECT_GT(polytropic.force(y), adiabatic.force(y));
+  EXPECT_LT(polytropic.force(y), isothermal.force(y));
+  EXPECT_DOUBLE_EQ(at(GasProcess::Polytropic, s.gas.specificHeatRatio).work(y), adiabatic.work(y));
+  EXPECT_NEAR(at(GasProcess::Polytropic, 1 + 1e-6).work(y), isothermal.work(y), 1e-6 * isothermal.work(y));
+  // p·V^n is constant along the expansion.
+  const double v0 = polytropic.tankVolume(), v = v0 + polytropic.pistonArea() * y;
+  EXPECT_NEAR(polytropic.absolutePressure(y) * std::pow(v, 1.2), polytropic.initialAbsolutePressure() * std::pow(v0, 1.2),
+              1e-12 * polytropic.initialAbsolutePressure() * std::pow(v0, 1.2));
+}
 
 TEST(GasLaw, AdiabaticExpansionCoolsAndFollowsPVk) {
   const Scenario s = test::tustin();

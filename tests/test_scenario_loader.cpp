@@ -2,6 +2,7 @@
 
 #include <regex>
 
+#include "analytic/linear_acceleration_scheme.hpp"
 #include "scenario/input_error.hpp"
 #include "test_support.hpp"
 
@@ -45,6 +46,53 @@ InputError errorFor(const std::string& text) {
   }
   ADD_FAILURE() << "accepted:\n" << text;
   return InputError("", 0, "", "");
+}
+
+TEST(ScenarioLoader, ReadsTheExtensionKeysInSIUnits) {
+  const Scenario s = loadScenarioText(replaced("  piston_weight: 1 lbf\n", "  piston_weight: 1 lbf\n  valve_opening_time: 50 ms\n") +
+                                          "suspension_lines:\n  length: 14 ft\n  rated_load: 8800 lbf\n"
+                                          "  elongation_at_rated_load: 0.3\n  damping_ratio: 0.05\n  weight: 1.3 lbf\n"
+                                          "  segments: 4\n",
+                                      "ext.yaml");
+  EXPECT_DOUBLE_EQ(s.retractor.valveOpeningTime, 0.05);
+  ASSERT_TRUE(s.suspensionLines);
+  EXPECT_DOUBLE_EQ(s.suspensionLines->length, 14 * 0.3048);
+  EXPECT_EQ(s.suspensionLines->segments, 4);
+  EXPECT_NEAR(s.suspensionLines->stiffness(), 8800 * 4.4482216152605 / (0.3 * 14 * 0.3048), 1e-9);
+  EXPECT_EQ(s.parachute.apparentMass, ApparentMassModel::Hemisphere);
+}
+
+TEST(ScenarioLoader, RefusesAPolytropicExponentOutsideOneToK) {
+  const std::string polytropic = replaced("  process: adiabatic\n", "  process: polytropic\n  polytropic_exponent: 1.5\n");
+  const InputError error = errorFor(polytropic);
+  EXPECT_EQ(error.key(), "gas.polytropic_exponent");
+  EXPECT_NE(std::string(error.what()).find("at most 1.4"), std::string::npos) << error.what();
+  EXPECT_EQ(errorFor(replaced("  specific_heat_ratio: 1.4\n", "  specific_heat_ratio: 1.4\n  polytropic_exponent: 1.2\n")).key(),
+            "gas.polytropic_exponent");  // only with process polytropic
+}
+
+TEST(ScenarioLoader, RefusesAPorosityCorrectionWithoutAPorosity) {
+  const std::string text = replaced("  drag_coefficient: 0.75\n", "  drag_coefficient: 0.75\n  apparent_mass: porosity_corrected\n");
+  EXPECT_EQ(errorFor(text).key(), "parachute.porosity");
+}
+
+TEST(ScenarioLoader, RefusesLumpedLinesWithoutWeightAndFractionalSegments) {
+  const std::string lines = "suspension_lines:\n  length: 14 ft\n  rated_load: 8800 lbf\n  elongation_at_rated_load: 0.3\n";
+  EXPECT_EQ(errorFor(std::string(kValid) + lines + "  segments: 4\n").key(), "suspension_lines.segments");
+  EXPECT_EQ(errorFor(std::string(kValid) + lines + "  weight: 1 lbf\n  segments: 2.5\n").key(), "suspension_lines.segments");
+  EXPECT_EQ(errorFor(std::string(kValid) + "suspension_lines:\n  length: 14 ft\n").key(), "suspension_lines.rated_load");
+}
+
+TEST(ScenarioLoader, TheAnalyticEngineRefusesAValveOpeningTimeNamingTheKey) {
+  Scenario s = test::tustin();
+  s.retractor.valveOpeningTime = 0.1;
+  try {
+    runAnalytic(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.key(), "retractor.valve_opening_time");
+    EXPECT_NE(std::string(error.what()).find("--engine simbody"), std::string::npos);
+  }
 }
 
 TEST(ScenarioLoader, ReadsTustinInSIUnits) {

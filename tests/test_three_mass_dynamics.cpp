@@ -76,5 +76,23 @@ TEST(ThreeMassSystem, ApparentMassIsAirInAHemisphere) {
   EXPECT_DOUBLE_EQ(sys.parachute().apparentMass(), 2.0 / 3.0 * M_PI * r * r * r * s.environment.airDensity);
 }
 
+TEST(ThreeMassSystem, PorosityCorrectedApparentMassScalesTheHemisphereDown) {
+  Scenario s = test::tustin();
+  const double hemisphere = ThreeMassSystem(s).parachute().apparentMass();
+  s.parachute.apparentMass = ApparentMassModel::PorosityCorrected;
+  s.parachute.porosity = 0;
+  EXPECT_DOUBLE_EQ(ThreeMassSystem(s).parachute().apparentMass(), hemisphere);  // solid cloth: the report's
+  double previous = hemisphere;
+  for (double porosity : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+    s.parachute.porosity = porosity;
+    const double mass = ThreeMassSystem(s).parachute().apparentMass();
+    EXPECT_LT(mass, previous) << porosity;
+    EXPECT_GT(mass, 0) << porosity;
+    previous = mass;
+  }
+  // The correlation's value at 30 %: 1 − 0.4395 − 0.0233775 + 0.0340902.
+  EXPECT_NEAR(Parachute::porosityFactor(0.3), 0.5712127, 1e-7);
+}
+
 }  // namespace
 }  // namespace prsls
