@@ -26,6 +26,7 @@ add_library(prsls_core
   output/report.cpp
   compare/comparison.cpp
   multibody/model_description.cpp
+  physics/valve_flow.cpp
   multibody/force_elements.cpp
   multibody/force_registry.cpp
   numerics/dense_output.cpp

@@ -179,3 +179,75 @@ TEST_F(OneLine, ItsDamperNeverGivesEnergyBack) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+/// The Tustin retractor with its valve an orifice of `diameter` inches, fully open at once.
+Scenario orifice(double diameterInches, double deadVolumeCubicInches) {
+  Scenario s = test::tustin();
+  s.simulation.formulation = Formulation::Consistent;
+  s.retractor.valveModel = ValveModel::Orifice;
+  s.retractor.valveFlowDiameter = diameterInches * 0.0254;
+  s.retractor.valveDischargeCoefficient = 0.6;
+  s.retractor.cylinderDeadVolume = deadVolumeCubicInches * std::pow(0.0254, 3);
+  return s;
+}
+
+TEST(OrificeValve, ChokedFlowIsTheTextbookMassFlow) {
+  // Choked (p_c/p_t = 14.7/234.7): ṁ = Cd·A·p_t/√(R·T_t)·√k·(2/(k+1))^((k+1)/(2(k−1))),
+  // 0.6847·Cd·A·p_t/√(R·T_t) for k = 1.4.
+  const Scenario s = orifice(0.25, 2);
+  const ValveFlow valve(s);
+  const GasCharge start = valve.initialCharge();
+  const double area = M_PI * std::pow(0.25 * 0.0254, 2) / 4;
+  const double expected = 0.6 * area * valve.tankPressure(start) / std::sqrt(287.05 * 288.15) * 0.684731;
+  EXPECT_NEAR(valve.massFlow(start, 0.0, 0.0), expected, 2e-6 * expected);
+}
+
+TEST(OrificeValve, ACylinderHeldStillFillsToTheEnergyBalancesPressure) {
+  // No work is done on a fixed volume: the gas's internal energy (p_t·V_t + p_c·V_c)/(k − 1)
+  // stays, so both settle at (p_t0·V_t + p_a·V_d)/(V_t + V_d).
+  const Scenario s = orifice(0.25, 20);
+  const ValveFlow valve(s);
+  GasCharge charge = valve.initialCharge();
+  const double tank0 = valve.tankPressure(charge), ambient = valve.ambientPressure();
+  const double vt = s.retractor.tankVolume, vd = s.retractor.cylinderDeadVolume;
+  const auto add = [](GasCharge c, const GasCharge& rate, double h) {
+    c.tankMass += h * rate.tankMass;
+    c.cylinderMass += h * rate.cylinderMass;
+    c.cylinderPressure += h * rate.cylinderPressure;
+    return c;
+  };
+  const double h = 1e-6;
+  for (int step = 0; step < 200000; ++step) {  // RK4 over 0.2 s, the piston at y = 0
+    const GasCharge k1 = valve.rates(charge, 0, 0, 0), k2 = valve.rates(add(charge, k1, h / 2), 0, 0, 0);
+    const GasCharge k3 = valve.rates(add(charge, k2, h / 2), 0, 0, 0), k4 = valve.rates(add(charge, k3, h), 0, 0, 0);
+    charge = add(add(add(add(charge, k1, h / 6), k2, h / 3), k3, h / 3), k4, h / 6);
+  }
+  const double settled = (tank0 * vt + ambient * vd) / (vt + vd);
+  EXPECT_NEAR(charge.cylinderPressure, settled, 1e-6 * settled);
+  EXPECT_NEAR(valve.tankPressure(charge), settled, 1e-6 * settled);
+}
+
+TEST(OrificeValve, AWideValveWithoutDeadVolumeIsTheReportsGasLaw) {
+  const Summary gasLaw = summarize(runSimbody(test::tustin()));
+  const Summary wide = summarize(runSimbody(orifice(2.0, 1e-3)));
+  EXPECT_LT(worstRelativeDifference(wide, gasLaw), 1e-3);
+}
+
+TEST(OrificeValve, ANarrowerValveLowersThePeakAndSlowsTheStroke) {
+  double previousPeak = 1e9, previousStroke = 0;
+  for (double diameter : {0.5, 0.2, 0.12}) {
+    const Summary s = summarize(runSimbody(orifice(diameter, 2)));
+    ASSERT_TRUE(s.strokeTime) << diameter;
+    EXPECT_LT(s.peakLineTension, previousPeak) << diameter;
+    EXPECT_GT(*s.strokeTime, previousStroke) << diameter;
+    EXPECT_LT(s.maxEnergyResidual, 1e-6 * s.finalGasWork) << diameter;
+    previousPeak = s.peakLineTension;
+    previousStroke = *s.strokeTime;
+  }
+}
+
+}  // namespace
+}  // namespace prsls

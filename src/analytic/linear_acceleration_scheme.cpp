@@ -216,6 +216,7 @@ void requireThreeMassScenario(const Scenario& scenario) {
                                          "expected it absent, or run the multibody engine (--engine simbody)");
   };
   if (scenario.retractor.valveOpeningTime > 0) refuse("retractor.valve_opening_time", "a finite valve opening time");
+  if (scenario.retractor.valveModel == ValveModel::Orifice) refuse("retractor.valve_model", "an orifice valve");
   if (scenario.parachute.canopyWeight > 0) refuse("parachute.canopy_weight", "the canopy's own weight");
 }
 

@@ -62,7 +62,7 @@ private:
 /// stations from valve opening to full stroke, max_time or a stall.
 /// `settings` default to SchemeSettings::forScenario.
 /// Throws InputError naming the scenario key when the scenario asks for physics beyond the
-/// report's three-mass model (a valve opening time, a canopy weight): only the multibody
+/// report's three-mass model (a valve opening time, an orifice valve, a canopy weight): only the multibody
 /// engine has those. Elastic suspension lines belong to the multibody model and are ignored here.
 void requireThreeMassScenario(const Scenario& scenario);
 /// Runs the scenario's scheme; refuses what requireThreeMassScenario refuses.

@@ -165,7 +165,8 @@ struct EngineOptions {
     if (engine != "auto") return engine;
     const bool builtInModel = fs::weakly_canonical(scenario.modelFile) ==
                               fs::weakly_canonical(fs::path(builtInModelDirectory()) / "prsls.urdf");
-    const bool threeMass = scenario.retractor.valveOpeningTime == 0 && scenario.parachute.canopyWeight == 0;
+    const bool threeMass = scenario.retractor.valveOpeningTime == 0 && scenario.parachute.canopyWeight == 0 &&
+                           scenario.retractor.valveModel == ValveModel::PressureRamp;
     return builtInModel && threeMass ? "analytic" : "simbody";
   }
 

@@ -37,6 +37,56 @@ double GasPressureForce::calcPowerRate(const SimTK::State& state) const {
          valve_.fraction(t) * (gas_.stiffness(q) * u * u + force * piston_.getOneUDot(state, MobilizerUIndex(0)));
 }
 
+void ChargedCylinderForce::realizeTopology(SimTK::State& state) const {
+  const GasCharge initial = valve_.initialCharge();
+  SimTK::Vector z(3);
+  z[0] = initial.tankMass;
+  z[1] = initial.cylinderMass;
+  z[2] = initial.cylinderPressure;
+  firstZ_ = state.allocateZ(forces_, z);
+}
+
+GasCharge ChargedCylinderForce::charge(const SimTK::State& state) const {
+  const SimTK::Vector& z = state.getZ(forces_);
+  return {z[firstZ_], z[firstZ_ + 1], z[firstZ_ + 2]};
+}
+
+void ChargedCylinderForce::setCharge(SimTK::State& state, const GasCharge& charge) const {
+  SimTK::Vector& z = state.updZ(forces_);
+  z[firstZ_] = charge.tankMass;
+  z[firstZ_ + 1] = charge.cylinderMass;
+  z[firstZ_ + 2] = charge.cylinderPressure;
+}
+
+GasCharge ChargedCylinderForce::chargeRate(const SimTK::State& state) const {
+  return valve_.rates(charge(state), state.getTime(), piston_.getOneQ(state, MobilizerQIndex(0)),
+                      piston_.getOneU(state, MobilizerUIndex(0)));
+}
+
+void ChargedCylinderForce::realizeAcceleration(const SimTK::State& state) const {
+  const GasCharge rate = chargeRate(state);
+  SimTK::Vector& zdot = state.updZDot(forces_);
+  zdot[firstZ_] = rate.tankMass;
+  zdot[firstZ_ + 1] = rate.cylinderMass;
+  zdot[firstZ_ + 2] = rate.cylinderPressure;
+}
+
+void ChargedCylinderForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                                     SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), valve_.force(charge(state)), mobilityForces);
+}
+
+double ChargedCylinderForce::calcPower(const SimTK::State& state) const {
+  return valve_.force(charge(state)) * piston_.getOneU(state, MobilizerUIndex(0));
+}
+
+double ChargedCylinderForce::calcPowerRate(const SimTK::State& state) const {
+  // P = A·(p_c − p_a)·ẏ, so dP/dt = A·ṗ_c·ẏ + F·ÿ.
+  const double u = piston_.getOneU(state, MobilizerUIndex(0));
+  return valve_.pistonArea() * chargeRate(state).cylinderPressure * u +
+         valve_.force(charge(state)) * piston_.getOneUDot(state, MobilizerUIndex(0));
+}
+
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
   const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
   return -dragConstant_ * velocity.norm() * velocity;

@@ -11,6 +11,7 @@
 
 #include "physics/gas_law.hpp"
 #include "physics/parachute.hpp"
+#include "physics/valve_flow.hpp"
 #include "physics/valve_opening.hpp"
 
 namespace prsls::multibody {
@@ -48,6 +49,36 @@ private:
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
+};
+
+/// The gas on the piston when the valve is an orifice (physics/valve_flow.hpp): the charge
+/// (tank mass, cylinder mass, cylinder pressure) is three auxiliary state variables of its
+/// own, integrated with the motion; the force is the cylinder's pressure net of ambient.
+/// Not conservative: the ledger's gas work is the integral of its power.
+class ChargedCylinderForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+public:
+  ChargedCylinderForce(SimTK::MobilizedBody piston, ValveFlow valve, SimTK::SubsystemIndex forces)
+      : piston_(piston), valve_(std::move(valve)), forces_(forces) {}
+
+  void realizeTopology(SimTK::State& state) const override;
+  void realizeAcceleration(const SimTK::State& state) const override;
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
+
+  GasCharge charge(const SimTK::State& state) const;
+  /// Its rates; the state realized through Velocity.
+  GasCharge chargeRate(const SimTK::State& state) const;
+  void setCharge(SimTK::State& state, const GasCharge& charge) const;
+  const ValveFlow& valve() const { return valve_; }
+
+private:
+  SimTK::MobilizedBody piston_;
+  ValveFlow valve_;
+  SimTK::SubsystemIndex forces_;
+  mutable SimTK::ZIndex firstZ_;  // set once, at topology
 };
 
 /// Quadratic aerodynamic drag on a body's origin, −C1·|v|·v (v in Ground), from the

@@ -12,6 +12,14 @@ namespace {
 void buildGasPressure(ForceBuild& build) {
   if (build.element.joint.empty()) build.refuse("needs joint=\"…\" (the piston's slider)");
   const JointDescription& joint = *build.model.findJoint(build.element.joint);
+  if (build.scenario.retractor.valveModel == ValveModel::Orifice) {
+    auto* gas = new ChargedCylinderForce(build.body(joint.child), ValveFlow(build.scenario),
+                                         build.forces.getMySubsystemIndex());
+    SimTK::Force::Custom(build.forces, gas);
+    build.ledger.gas.add(gas);
+    build.useChargedCylinder(gas);
+    return;
+  }
   auto* gas = new GasPressureForce(build.body(joint.child), build.physics.gas(),
                                    ValveOpening(build.scenario.retractor.valveOpeningTime));
   SimTK::Force::Custom(build.forces, gas);

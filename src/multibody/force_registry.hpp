@@ -57,6 +57,9 @@ public:
   /// Adds a point mass on a vertical slider from the world (positive down, like a canopy),
   /// at `height` m, weighing `ownMass` kg: the nodes of a lumped line.
   virtual SimTK::MobilizedBody addNode(const std::string& name, double height, double ownMass) = 0;
+  /// The piston's gas is an orifice-fed cylinder with a charge of its own (state variables
+  /// the engine carries through interpolation, events and the history's gas columns).
+  virtual void useChargedCylinder(const ChargedCylinderForce* gas) = 0;
   /// The element's attribute, or refuses naming it when absent.
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.

@@ -43,6 +43,7 @@ struct Snapshot {
   double lineTension = 0;
   double impactWork = 0;  // kinetic energy taken by the piston's lock (≤ 0)
   bool pistonLocked = false;
+  GasCharge charge, chargeRate;  // an orifice-fed cylinder's gas, when the model has one
 };
 
 /// One body of the system: a link of the model, or a node the engine added (a lumped line).
@@ -77,14 +78,14 @@ struct SimbodyEngine::System {
   LedgerChannels ledger;
   std::unique_ptr<PowerSource> gravityPower;
   const WorkMeter* workMeter = nullptr;
-  const multibody::GasPressureForce* gas = nullptr;
+  const multibody::ChargedCylinderForce* chargedCylinder = nullptr;
   ValveOpening valve{0};
   double terminalVelocity = 0;
   /// The payload's side (payload, piston and their children) carries no force but gravity,
   /// the gas and the stops: the line tension then follows from the payload's equation of
   /// motion at interpolated instants, without realizing a state.
   bool payloadSideClosed = true;
-  bool hasElasticElements = false;  // springs or lines: stiff, for an explicit integrator
+  bool stiff = false;  // springs, lines or an orifice: stiff, for an explicit integrator
   std::vector<bool> onPayloadSide;  // per body
 
   System(const Scenario& s, const ModelDescription& model, SimbodySettings st)
@@ -150,6 +151,7 @@ struct SimbodyEngine::System {
     double weightHangingBelow(const std::string& lower, const std::string& upper) const override {
       return system_.weightHangingBelow(model, element, find(lower), find(upper));
     }
+    void useChargedCylinder(const multibody::ChargedCylinderForce* gas) override { system_.chargedCylinder = gas; }
     MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
       MobilizedBody ground = system_.matter.Ground();
       return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass,
@@ -276,7 +278,7 @@ struct SimbodyEngine::System {
       Build context(*this, model, force);
       builder->second(context);
     }
-    hasElasticElements = !ledger.elastic.empty();
+    stiff = !ledger.elastic.empty() || chargedCylinder != nullptr;
     const auto count = [&](const char* type) {
       return std::count_if(model.forces.begin(), model.forces.end(), [&](const ForceDescription& f) { return f.type == type; });
     };
@@ -416,6 +418,7 @@ struct SimbodyEngine::System {
       body.setOneU(state, MobilizerUIndex(0), snap.coordinates[i].rate);
     }
     for (std::size_t c = 0; c < kChannels; ++c) workMeter->setWork(state, c, snap.work[c].value);
+    if (chargedCylinder) chargedCylinder->setCharge(state, snap.charge);
     system.realize(state, Stage::Velocity);
     return state;
   }
@@ -452,6 +455,10 @@ struct SimbodyEngine::System {
       snap.work[c] = {workMeter->work(state, c), workMeter->power(state, c), workMeter->powerRate(state, c)};
     snap.lineTension = tensionFromMultiplier(state);
     snap.pistonLocked = piston.isLocked(state);
+    if (chargedCylinder) {
+      snap.charge = chargedCylinder->charge(state);
+      snap.chargeRate = chargedCylinder->chargeRate(state);
+    }
     return snap;
   }
 
@@ -477,6 +484,17 @@ struct SimbodyEngine::System {
       snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
     snap.impactWork = b.impactWork;
     snap.pistonLocked = b.pistonLocked;
+    if (chargedCylinder) {
+      // Known with their rates only: cubic, like the works were before they had power rates.
+      const auto cubic = [&](double GasCharge::*member) {
+        return numerics::interpolateCubic(a.time, a.charge.*member, a.chargeRate.*member, b.time, b.charge.*member,
+                                          b.chargeRate.*member, t);
+      };
+      for (double GasCharge::*member : {&GasCharge::tankMass, &GasCharge::cylinderMass, &GasCharge::cylinderPressure})
+        snap.charge.*member = cubic(member);
+      snap.chargeRate = chargedCylinder->valve().rates(snap.charge, t, snap.coordinates[pistonIndex].value,
+                                                       snap.coordinates[pistonIndex].rate);
+    }
     if (!payloadSideClosed) {
       const State state = stateFrom(snap, pattern);
       system.realize(state, Stage::Acceleration);
@@ -528,7 +546,14 @@ struct SimbodyEngine::System {
     s.timeStep = s.time - previousTime;
     s.motion = {y.value, y.rate, y.secondRate, yp.value, yp.rate, yp.secondRate, yc.value, yc.rate, yc.secondRate};
     fillMotionColumns(physics, y.value, s);
-    if (!valve.instantaneous()) {
+    if (chargedCylinder) {
+      // The cylinder's own gas, fed through the orifice; the work is the integral.
+      const ValveFlow& flow = chargedCylinder->valve();
+      s.gasForce = flow.force(snap.charge);
+      s.gasPressure = snap.charge.cylinderPressure;
+      s.gasTemperatureRatio = flow.cylinderTemperatureRatio(snap.charge, y.value);
+      s.pistonWork = snap.work[kGasWork].value;
+    } else if (!valve.instantaneous()) {
       // The cylinder's pressure and force while the valve opens; the work is the integral.
       const double fraction = valve.fraction(s.time);
       s.gasForce *= fraction;
@@ -567,7 +592,7 @@ RunResult SimbodyEngine::run() const {
   // realizations are what a run costs.
   using Choice = SimbodySettings::Integrator;
   const bool implicit = sys.settings.integrator == Choice::CPodesBdf ||
-                        (sys.settings.integrator == Choice::Automatic && sys.hasElasticElements);
+                        (sys.settings.integrator == Choice::Automatic && sys.stiff);
   std::unique_ptr<Integrator> chosen;
   if (implicit)
     chosen = std::make_unique<CPodesIntegrator>(sys.system, CPodes::BDF, CPodes::Newton);

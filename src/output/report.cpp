@@ -80,6 +80,14 @@ ReportTable inputsTable(const Scenario& s) {
   add("retractor.piston_weight", quantity(s.retractor.pistonWeight, "lbf", Dimension::Force));
   if (s.retractor.valveOpeningTime > 0)
     add("retractor.valve_opening_time", quantity(s.retractor.valveOpeningTime, "s", Dimension::Time, 4));
+  if (s.retractor.valveModel == ValveModel::Orifice) {
+    add("retractor.valve_model", toString(s.retractor.valveModel));
+    add("retractor.valve_flow_diameter", quantity(s.retractor.valveFlowDiameter, "in", Dimension::Length, 4));
+    add("retractor.valve_discharge_coefficient", formatFixed(s.retractor.valveDischargeCoefficient, 3));
+    add("retractor.cylinder_dead_volume", quantity(s.retractor.cylinderDeadVolume, "in^3", Dimension::Volume, 3));
+    add("gas.initial_temperature", quantity(s.gas.initialTemperature, "K", Dimension::Temperature, 2));
+    add("gas.gas_constant", quantity(s.gas.gasConstant, "J/kg/K", Dimension::GasConstant, 2));
+  }
   add("payload.weight", quantity(s.payload.suspendedWeight, "lbf", Dimension::Force, 3));
   add("parachute.diameter", quantity(s.parachute.diameter, "ft", Dimension::Length, 3));
   add("parachute.drag_coefficient", formatFixed(s.parachute.dragCoefficient, 4));

@@ -13,6 +13,8 @@ const char* toString(GasProcess process) {
   return "";
 }
 
+const char* toString(ValveModel model) { return model == ValveModel::PressureRamp ? "pressure_ramp" : "orifice"; }
+
 const char* toString(ApparentMassModel model) {
   return model == ApparentMassModel::Hemisphere ? "hemisphere" : "porosity_corrected";
 }

@@ -17,6 +17,9 @@ namespace prsls {
 /// Adiabatic: p·V^k constant; isothermal: p·V constant; polytropic: p·V^n constant with
 /// 1 < n ≤ k (heat flows into the expanding gas, between the other two).
 enum class GasProcess { Adiabatic, Isothermal, Polytropic };
+/// How the valve admits the gas: the cylinder's pressure ramped up over the opening time, or
+/// the gas's flow through the valve's orifice into the cylinder (physics/valve_flow.hpp).
+enum class ValveModel { PressureRamp, Orifice };
 /// The canopy's apparent mass: the report's hemisphere of air, or that scaled by a porosity
 /// factor (physics/parachute.hpp names its source).
 enum class ApparentMassModel { Hemisphere, PorosityCorrected };
@@ -32,6 +35,7 @@ enum class Scheme { Listing, Refined, Adaptive };
 
 const char* toString(GasProcess process);
 const char* toString(ApparentMassModel model);
+const char* toString(ValveModel model);
 const char* toString(Formulation formulation);
 const char* toString(Scheme scheme);
 
@@ -50,6 +54,10 @@ struct Scenario {
     /// Time for the valve to open fully; 0 is the report's instantaneous opening. The
     /// cylinder's pressure rises over it as physics/valve_opening.hpp says.
     double valveOpeningTime = 0;
+    ValveModel valveModel = ValveModel::PressureRamp;
+    double valveFlowDiameter = 0;          ///< orifice: equivalent diameter of the open valve's passage
+    double valveDischargeCoefficient = 0;  ///< orifice: Cd
+    double cylinderDeadVolume = 0;         ///< orifice: gas space behind the piston at y = 0
   } retractor;
 
   struct Payload {
@@ -83,6 +91,8 @@ struct Scenario {
     GasProcess process = GasProcess::Adiabatic;
     double specificHeatRatio = 1.4;  ///< k = cp/cv, used by the adiabatic process only
     double polytropicExponent = 1.4; ///< n, used by the polytropic process only
+    double initialTemperature = 288.15;  ///< K, of the charge at valve opening (orifice valve only)
+    double gasConstant = 287.05;         ///< J/(kg·K), specific (air; nitrogen 296.8) (orifice only)
   } gas;
 
   struct Environment {

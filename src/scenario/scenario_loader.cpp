@@ -126,10 +126,17 @@ std::string formatNumber(double value) {
   return out.str();
 }
 
+/// "above L", or "of at least 0" for the ranges that admit zero (their bound is −1e-300).
+std::string lowerBoundText(double lowerExclusive) {
+  return lowerExclusive < 0 && lowerExclusive > -1e-200 ? "of at least 0" : "above " + formatNumber(lowerExclusive);
+}
+
 /// Converts text to SI for `spec`; `where` locates errors.
 double quantityFromText(const std::string& text, const QuantitySpec& spec, const std::string& file,
                         int line, const std::string& key) {
-  const std::string expected = std::string("a ") + units::dimensionName(spec.dimension) +
+  const std::string dimension = units::dimensionName(spec.dimension);
+  const std::string expected = std::string(std::string("aeiou").find(dimension[0]) != std::string::npos ? "an " : "a ") +
+                               dimension +
                                " such as '1 " + spec.defaultUnit + "' (a bare number is in " +
                                spec.defaultUnit + ")";
   const auto parts = splitQuantity(text);
@@ -145,7 +152,7 @@ double quantityFromText(const std::string& text, const QuantitySpec& spec, const
   const double inDefault = si / units::siPerUnit(spec.defaultUnit, spec.dimension);
   if (!std::isfinite(si) || !(inDefault > spec.lowerExclusive) || !(inDefault <= spec.upperInclusive))
     throw InputError(file, line, key,
-                     "expected a value above " + formatNumber(spec.lowerExclusive) + " and at most " +
+                     "expected a value " + lowerBoundText(spec.lowerExclusive) + " and at most " +
                          formatNumber(spec.upperInclusive) + " " + spec.defaultUnit + ", got '" +
                          text + "'");
   return si;
@@ -170,8 +177,7 @@ double readNumber(const Mapping& mapping, const std::string& key, double lowerEx
                   double upperInclusive) {
   const YAML::Node node = mapping.required(key);
   const std::string where = mapping.dotted(key);
-  const std::string range =
-      "a number above " + formatNumber(lowerExclusive) + " and at most " + formatNumber(upperInclusive);
+  const std::string range = "a number " + lowerBoundText(lowerExclusive) + " and at most " + formatNumber(upperInclusive);
   if (!node.IsScalar())
     throw InputError(mapping.file(), lineOf(node), where, "expected " + range + ", got " + describe(node));
   const auto parts = splitQuantity(node.Scalar());
@@ -232,6 +238,8 @@ const QuantitySpec kActivationHeight{Dimension::Length, "ft", 0.0, 1.0e4};
 const QuantitySpec kOpeningTime{Dimension::Time, "s", -1e-300, 10.0};
 const QuantitySpec kOptionalWeight{Dimension::Force, "lbf", -1e-300, 1.0e7};
 const QuantitySpec kLineLength{Dimension::Length, "ft", 0.0, 1000.0};
+const QuantitySpec kTemperature{Dimension::Temperature, "K", 0.0, 2000.0};
+const QuantitySpec kGasConstant{Dimension::GasConstant, "J/kg/K", 0.0, 1.0e5};
 
 }  // namespace
 
@@ -257,7 +265,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
 
   const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
                                                     "stroke", "mechanical_advantage", "piston_weight",
-                                                    "valve_opening_time"});
+                                                    "valve_opening_time", "valve_model", "valve_flow_diameter",
+                                                    "valve_discharge_coefficient", "cylinder_dead_volume"});
   auto& r = scenario.retractor;
   r.initialGaugePressure = readQuantity(retractor, "initial_pressure", kPressure);
   r.tankVolume = readQuantity(retractor, "tank_volume", kTankVolume);
@@ -272,6 +281,19 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   r.mechanicalAdvantage = static_cast<int>(advantage);
   r.pistonWeight = readQuantity(retractor, "piston_weight", kWeight);
   r.valveOpeningTime = readOptionalQuantity(retractor, "valve_opening_time", kOpeningTime, 0.0);
+  if (retractor.has("valve_model"))
+    r.valveModel = readChoice<ValveModel>(retractor, "valve_model",
+                                          {{"pressure_ramp", ValveModel::PressureRamp}, {"orifice", ValveModel::Orifice}});
+  if (r.valveModel == ValveModel::Orifice) {
+    r.valveFlowDiameter = readQuantity(retractor, "valve_flow_diameter", kPistonRadius);
+    r.valveDischargeCoefficient = readNumber(retractor, "valve_discharge_coefficient", 0.0, 1.0);
+    r.cylinderDeadVolume = readQuantity(retractor, "cylinder_dead_volume", kTankVolume);
+  } else {
+    for (const char* key : {"valve_flow_diameter", "valve_discharge_coefficient", "cylinder_dead_volume"})
+      if (retractor.has(key))
+        throw InputError(file, lineOf(retractor.required(key)), retractor.dotted(key),
+                         "applies to valve_model orifice only; expected no such key for valve_model pressure_ramp");
+  }
 
   const Mapping payload = top.child("payload", {"weight"});
   scenario.payload.suspendedWeight = readQuantity(payload, "weight", kWeight);
@@ -315,7 +337,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     scenario.suspensionLines = l;
   }
 
-  const Mapping gas = top.child("gas", {"process", "specific_heat_ratio", "polytropic_exponent"});
+  const Mapping gas = top.child("gas", {"process", "specific_heat_ratio", "polytropic_exponent", "initial_temperature",
+                                       "gas_constant"});
   scenario.gas.process = readChoice<GasProcess>(gas, "process",
                                                 {{"adiabatic", GasProcess::Adiabatic},
                                                  {"isothermal", GasProcess::Isothermal},
@@ -325,7 +348,10 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   if (scenario.gas.process == GasProcess::Polytropic) {
     const double k = scenario.gas.specificHeatRatio;
     scenario.gas.polytropicExponent = readNumber(gas, "polytropic_exponent", 1.0, k);
-  } else if (gas.has("polytropic_exponent")) {
+  }
+  scenario.gas.initialTemperature = readOptionalQuantity(gas, "initial_temperature", kTemperature, 288.15);
+  scenario.gas.gasConstant = readOptionalQuantity(gas, "gas_constant", kGasConstant, 287.05);
+  if (scenario.gas.process != GasProcess::Polytropic && gas.has("polytropic_exponent")) {
     throw InputError(file, lineOf(gas.required("polytropic_exponent")), "gas.polytropic_exponent",
                      "applies to process polytropic only; expected no such key for process " +
                          std::string(toString(scenario.gas.process)));

@@ -98,6 +98,8 @@ const char* siUnit(Dimension dimension) {
     case Dimension::Density: return "kg/m^3";
     case Dimension::Acceleration: return "m/s^2";
     case Dimension::Velocity: return "m/s";
+    case Dimension::Temperature: return "K";
+    case Dimension::GasConstant: return "J/kg/K";
   }
   return "";
 }
@@ -112,6 +114,8 @@ const char* dimensionName(Dimension dimension) {
     case Dimension::Density: return "density";
     case Dimension::Acceleration: return "acceleration";
     case Dimension::Velocity: return "velocity";
+    case Dimension::Temperature: return "absolute temperature";
+    case Dimension::GasConstant: return "specific gas constant";
   }
   return "";
 }
