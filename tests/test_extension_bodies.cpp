@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "multibody/force_elements.hpp"
 #include "multibody/simbody_engine.hpp"
 #include "results/summary.hpp"
@@ -247,6 +249,29 @@ TEST(OrificeValve, ANarrowerValveLowersThePeakAndSlowsTheStroke) {
     previousPeak = s.peakLineTension;
     previousStroke = *s.strokeTime;
   }
+}
+
+}  // namespace
+}  // namespace prsls
+
+namespace prsls {
+namespace {
+
+TEST(ExtensionBodies, CompareSaysWhatTheMultibodyModelAddsToTheThreeMasses) {
+  const auto dir = test::scratchFolder("prsls-extension-");
+  const test::Outcome o = test::runPrsls({"compare", test::sourcePath("assets/scenarios/tustin-1994-04-20-elastic.yaml"),
+                                          "--out", (dir / "c").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(test::slurp(dir / "c/comparison.json"));
+  const auto& extensions = j["verdict"]["simbody_model_extensions"];
+  ASSERT_EQ(extensions.size(), 4u) << extensions.dump();
+  EXPECT_NE(extensions.dump().find("elastic suspension lines, 4 segment"), std::string::npos);
+  EXPECT_NE(extensions.dump().find("valve opening over 0.1 s"), std::string::npos);
+  // The shipped three-mass model adds nothing: its differences are numerical.
+  const test::Outcome plain = test::runPrsls(
+      {"compare", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--out", (dir / "p").string()});
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_TRUE(nlohmann::json::parse(test::slurp(dir / "p/comparison.json"))["verdict"]["simbody_model_extensions"].empty());
 }
 
 }  // namespace

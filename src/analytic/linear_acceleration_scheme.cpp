@@ -220,6 +220,13 @@ void requireThreeMassScenario(const Scenario& scenario) {
   if (scenario.parachute.canopyWeight > 0) refuse("parachute.canopy_weight", "the canopy's own weight");
 }
 
+Scenario threeMassReduction(Scenario scenario) {
+  scenario.retractor.valveOpeningTime = 0;
+  scenario.retractor.valveModel = ValveModel::PressureRamp;
+  scenario.parachute.canopyWeight = 0;
+  return scenario;
+}
+
 RunResult runAnalytic(const Scenario& scenario) {
   requireThreeMassScenario(scenario);
   if (scenario.simulation.scheme == Scheme::Adaptive) return runAdaptive(scenario);

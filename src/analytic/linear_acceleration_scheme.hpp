@@ -65,6 +65,9 @@ private:
 /// report's three-mass model (a valve opening time, an orifice valve, a canopy weight): only the multibody
 /// engine has those. Elastic suspension lines belong to the multibody model and are ignored here.
 void requireThreeMassScenario(const Scenario& scenario);
+/// The scenario as the report's three-mass model sees it: an instantaneous valve, no canopy
+/// weight (what requireThreeMassScenario would refuse, removed).
+Scenario threeMassReduction(Scenario scenario);
 /// Runs the scenario's scheme; refuses what requireThreeMassScenario refuses.
 RunResult runAnalytic(const Scenario& scenario);
 RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings);

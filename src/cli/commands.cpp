@@ -208,14 +208,19 @@ int plotResults(const std::vector<std::string>& directories, const std::string& 
 
 int compareEngines(const ScenarioOptions& options, const EngineOptions& simbody, const std::string& command,
                    std::ostream& out) {
-  Scenario scenario = options.load();
+  const Scenario scenario = options.load();
+  // The analytic engines solve the three-mass model: they run the scenario without what only
+  // the multibody model has, and the comparison says what that is.
+  Scenario threeMass = threeMassReduction(scenario);
   std::vector<EngineRun> runs;
-  scenario.simulation.formulation = Formulation::Seed;
-  runs.push_back({"analytic-seed", runAnalytic(scenario)});
-  scenario.simulation.formulation = Formulation::Consistent;
-  runs.push_back({"analytic-consistent", runAnalytic(scenario)});
-  runs.push_back({"simbody", runSimbody(scenario, simbody.settings())});
-  const Comparison comparison = compareRuns(std::move(runs));
+  threeMass.simulation.formulation = Formulation::Seed;
+  runs.push_back({"analytic-seed", runAnalytic(threeMass)});
+  threeMass.simulation.formulation = Formulation::Consistent;
+  runs.push_back({"analytic-consistent", runAnalytic(threeMass)});
+  const ModelDescription model = loadModelDescription(scenario.modelFile);
+  runs.push_back({"simbody", SimbodyEngine(scenario, model, simbody.settings()).run()});
+  Comparison comparison = compareRuns(std::move(runs));
+  comparison.modelExtensions = modelExtensions(scenario, model);
   OutputFolder folder(options.outputDirectory(), options.force);
   const std::string& directory = folder.staging();
   writeComparisonFiles(directory, comparison);
@@ -223,7 +228,9 @@ int compareEngines(const ScenarioOptions& options, const EngineOptions& simbody,
   out << "  wrote " << folder.path() << "/comparison.json, report.html and a folder per engine\n";
   ReportContent report{"PRSLS comparison: " + scenario.name, command, {inputsTable(scenario)}, {}, {}, {}};
   ReportTable metrics{"Engines side by side",
-                      {"metric", "analytic seed", "analytic consistent", "simbody", "numerical (rel.)", "seed defect (rel.)"},
+                      {"metric", "analytic seed", "analytic consistent", "simbody",
+                       comparison.modelExtensions.empty() ? "numerical (rel.)" : "model and numerical (rel.)",
+                       "seed defect (rel.)"},
                       {}};
   for (const auto& m : comparison.metrics) {
     if (!std::isfinite(m.values[0]) || !std::isfinite(m.values[1]) || !std::isfinite(m.values[2])) continue;

@@ -35,6 +35,10 @@ struct Comparison {
   std::vector<MetricComparison> metrics;
   std::vector<ColumnDeviation> columns;
   int commonStations = 0;
+  /// What the Simbody run's model has beyond the report's three masses (a separate canopy,
+  /// elastic lines, a valve that takes time to open, ...), which the analytic runs leave out:
+  /// when not empty, consistent vs Simbody differ by these as well as numerically.
+  std::vector<std::string> modelExtensions;
 };
 
 /// Relative difference (b − a)/|a|, or b − a when a is zero.

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <sstream>
 
 #include "numerics/dense_output.hpp"
 #include "multibody/force_elements.hpp"
@@ -753,6 +754,32 @@ RunResult SimbodyEngine::run() const {
     previous = advanced;
   }
   return run;
+}
+
+std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model) {
+  std::vector<std::string> extensions;
+  if (model.links.size() > 3) {
+    std::string names;
+    for (const auto& link : model.links)
+      if (link.name != kPayload && link.name != kPiston) names += (names.empty() ? "" : ", ") + link.name;
+    extensions.push_back(std::to_string(model.links.size()) + " bodies instead of three (" + names + ")");
+  }
+  for (const auto& force : model.forces)
+    if (force.type == "tension_line" && scenario.suspensionLines)
+      extensions.push_back("elastic suspension lines, " + std::to_string(scenario.suspensionLines->segments) +
+                           " segment(s)");
+    else if (force.type != "gas_pressure" && force.type != "parachute_drag")
+      extensions.push_back("a " + force.type + " force element");
+  if (scenario.parachute.canopyWeight > 0) extensions.push_back("the canopy's own weight");
+  if (scenario.retractor.valveModel == ValveModel::Orifice)
+    extensions.push_back("an orifice valve (the gas flows into the cylinder)");
+  else if (scenario.retractor.valveOpeningTime > 0)
+  {
+    std::ostringstream seconds;
+    seconds << scenario.retractor.valveOpeningTime;
+    extensions.push_back("a valve opening over " + seconds.str() + " s");
+  }
+  return extensions;
 }
 
 RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings) {

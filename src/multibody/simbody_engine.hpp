@@ -9,6 +9,8 @@
 /// run() integrates a fresh state and shares nothing mutable between calls.
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "multibody/model_description.hpp"
 #include "results/run_result.hpp"
@@ -51,6 +53,11 @@ private:
   struct System;
   std::unique_ptr<System> system_;
 };
+
+/// What `model` with `scenario` has beyond the report's three masses, in words (empty for the
+/// shipped prsls.urdf and a three-mass scenario): extra bodies, force elements other than gas
+/// and drag, a canopy weight, a valve opening time, an orifice valve.
+std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model);
 
 /// Loads the scenario's model file and runs it once.
 RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {});

@@ -103,8 +103,12 @@ nlohmann::ordered_json comparisonJson(const Comparison& c) {
                   {"largest_numerical_metric", numerical.name},
                   {"largest_seed_relative_difference", defect.relative},
                   {"largest_seed_metric", defect.name},
-                  {"numerical_means", "analytic consistent and Simbody solve the same equations by different "
-                                      "integrators: their difference is discretization and tolerance"},
+                  {"numerical_means", c.modelExtensions.empty()
+                                          ? "analytic consistent and Simbody solve the same equations by different "
+                                            "integrators: their difference is discretization and tolerance"
+                                          : "the Simbody model has what the analytic three-mass runs leave out (see "
+                                            "simbody_model_extensions): the difference is those, and the integrators'"},
+                  {"simbody_model_extensions", c.modelExtensions},
                   {"seed_means", oneLine(kDefectExplanation)}};
   return j;
 }
@@ -113,8 +117,9 @@ std::string comparisonTable(const Comparison& c) {
   std::ostringstream out;
   out << c.runs.front().run.scenarioName << ": three engines\n";
   char line[256];
+  const bool extended = !c.modelExtensions.empty();
   std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %11s %11s\n", "metric", "seed", "consistent", "simbody",
-                "numerical", "seed defect");
+                extended ? "model+num." : "numerical", "seed defect");
   out << line;
   for (const auto& m : c.metrics) {
     if (!std::isfinite(m.values[kSeed]) || !std::isfinite(m.values[kConsistent]) || !std::isfinite(m.values[kSimbody]))
@@ -127,8 +132,14 @@ std::string comparisonTable(const Comparison& c) {
   }
   const Largest numerical = largestDifference(c, kConsistent, kSimbody);
   const Largest defect = largestDifference(c, kConsistent, kSeed);
-  out << "  numerical (analytic consistent vs Simbody, same equations): largest " << scientific(numerical.relative)
-      << " (" << numerical.name << ")\n";
+  if (c.modelExtensions.empty()) {
+    out << "  numerical (analytic consistent vs Simbody, same equations): largest " << scientific(numerical.relative)
+        << " (" << numerical.name << ")\n";
+  } else {
+    out << "  model (analytic consistent vs Simbody): largest " << scientific(numerical.relative) << " ("
+        << numerical.name << "); the Simbody model adds what the three-mass runs leave out:\n";
+    for (const auto& extension : c.modelExtensions) out << "    - " << extension << "\n";
+  }
   out << "  seed defect (seed vs consistent): largest " << scientific(defect.relative) << " (" << defect.name
       << "):\n    " << kDefectExplanation << "\n";
   double worstColumn = 0;
@@ -138,7 +149,8 @@ std::string comparisonTable(const Comparison& c) {
       worstColumn = d.numerical / d.scale;
       worstName = d.column;
     }
-  out << "  history over " << c.commonStations << " common piston stations: largest numerical deviation "
+  out << "  history over " << c.commonStations << " common piston stations: largest " << (extended ? "" : "numerical ")
+      << "deviation "
       << scientific(worstColumn) << " of the column's range (" << worstName << ")\n";
   return out.str();
 }
