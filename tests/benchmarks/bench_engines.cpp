@@ -88,6 +88,33 @@ void SimbodyRun(benchmark::State& state) {
 }
 BENCHMARK(SimbodyRun)->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMillisecond);
 
+/// The elastic Tustin (canopy, 4-segment lines, valve opening) by M segments (range 0), on
+/// BDF (range 1 = 0) or RKF (1), 1 ms history.
+void SimbodyElastic(benchmark::State& state) {
+  prsls::Scenario scenario =
+      prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20-elastic.yaml");
+  scenario.suspensionLines->segments = static_cast<int>(state.range(0));
+  prsls::SimbodySettings settings;
+  settings.integrator = state.range(1) ? prsls::SimbodySettings::Integrator::RungeKuttaFehlberg
+                                       : prsls::SimbodySettings::Integrator::CPodesBdf;
+  const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
+  for (auto _ : state) benchmark::DoNotOptimize(engine.run());
+}
+BENCHMARK(SimbodyElastic)->Args({1, 0})->Args({4, 0})->Args({16, 0})->Args({4, 1})->Unit(benchmark::kMillisecond);
+
+/// The three-mass Tustin with an orifice valve (0.25 in, Cd 0.6, 2 in^3 dead volume, 50 ms).
+void SimbodyOrifice(benchmark::State& state) {
+  prsls::Scenario scenario = tustin();
+  scenario.retractor.valveModel = prsls::ValveModel::Orifice;
+  scenario.retractor.valveFlowDiameter = 0.25 * 0.0254;
+  scenario.retractor.valveDischargeCoefficient = 0.6;
+  scenario.retractor.cylinderDeadVolume = 2 * 0.0254 * 0.0254 * 0.0254;
+  scenario.retractor.valveOpeningTime = 0.05;
+  const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile));
+  for (auto _ : state) benchmark::DoNotOptimize(engine.run());
+}
+BENCHMARK(SimbodyOrifice)->Unit(benchmark::kMillisecond);
+
 void SimbodyBuild(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
   const auto model = prsls::loadModelDescription(scenario.modelFile);
