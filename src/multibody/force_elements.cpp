@@ -185,30 +185,30 @@ SimTK::Real TensionLine::calcPotentialEnergy(const SimTK::State& state) const {
   return 0.5 * properties_.stiffness * s * s;
 }
 
-double TensionLine::Elastic::calcPower(const SimTK::State& state) const {
-  const double s = std::max(0.0, line_.stretch(state));
-  return -line_.properties_.stiffness * s * line_.span_.rate(state);
+double TensionLine::springPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return -properties_.stiffness * s * span_.rate(state);
 }
 
-double TensionLine::Elastic::calcPowerRate(const SimTK::State& state) const {
-  const double s = line_.stretch(state);
+double TensionLine::springPowerRate(const SimTK::State& state) const {
+  const double s = stretch(state);
   if (!(s > 0)) return 0;
-  const double rate = line_.span_.rate(state);
-  return -line_.properties_.stiffness * (rate * rate + s * line_.span_.acceleration(state));
+  const double rate = span_.rate(state);
+  return -properties_.stiffness * (rate * rate + s * span_.acceleration(state));
 }
 
-double TensionLine::Damping::calcPower(const SimTK::State& state) const {
-  const double s = std::max(0.0, line_.stretch(state));
-  return -(line_.tension(state) - line_.properties_.stiffness * s) * line_.span_.rate(state);
+double TensionLine::damperPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return -(tension(state) - properties_.stiffness * s) * span_.rate(state);
 }
 
-double TensionLine::Damping::calcPowerRate(const SimTK::State& state) const {
-  const double s = line_.stretch(state);
+double TensionLine::damperPowerRate(const SimTK::State& state) const {
+  const double s = stretch(state);
   if (!(s > 0)) return 0;
-  const double rate = line_.span_.rate(state);
-  const double acceleration = line_.span_.acceleration(state);
-  const Properties& p = line_.properties_;
-  if (line_.tension(state) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
+  const double rate = span_.rate(state);
+  const double acceleration = span_.acceleration(state);
+  const Properties& p = properties_;
+  if (tension(state) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
   return p.stiffness * (rate * rate + s * acceleration);                      // +k·s·ṡ while it recoils slack
 }
 

@@ -27,6 +27,21 @@ public:
   virtual double calcPowerRate(const SimTK::State& state) const = 0;
 };
 
+/// One part of an element's power as a PowerSource of its own: an element that is both elastic
+/// and dissipative reports each part to its ledger channel through one of these.
+template <typename Element>
+class PowerOf : public PowerSource {
+public:
+  using Reading = double (Element::*)(const SimTK::State&) const;
+  PowerOf(const Element& element, Reading power, Reading rate) : element_(element), power_(power), rate_(rate) {}
+  double calcPower(const SimTK::State& state) const override { return (element_.*power_)(state); }
+  double calcPowerRate(const SimTK::State& state) const override { return (element_.*rate_)(state); }
+
+private:
+  const Element& element_;
+  Reading power_, rate_;
+};
+
 /// Gas pressure on a piston: a mobility force on its slider, r(t)·F(y) net of ambient, from
 /// the gas law and the valve's opening fraction r (physics/valve_opening.hpp). Conservative
 /// when the valve opens instantaneously (its potential energy is then −W(y)); otherwise the
@@ -175,31 +190,19 @@ public:
   const PowerSource& elasticPower() const { return elastic_; }
   const PowerSource& dampingPower() const { return damping_; }
 
+  /// The spring's power −k·s₊·ṡ and its rate.
+  double springPower(const SimTK::State& state) const;
+  double springPowerRate(const SimTK::State& state) const;
+  /// The damper's, −(T − k·s₊)·ṡ, and its rate.
+  double damperPower(const SimTK::State& state) const;
+  double damperPowerRate(const SimTK::State& state) const;
+
 private:
-  class Elastic : public PowerSource {
-  public:
-    explicit Elastic(const TensionLine& line) : line_(line) {}
-    double calcPower(const SimTK::State& state) const override;
-    double calcPowerRate(const SimTK::State& state) const override;
-
-  private:
-    const TensionLine& line_;
-  };
-  class Damping : public PowerSource {
-  public:
-    explicit Damping(const TensionLine& line) : line_(line) {}
-    double calcPower(const SimTK::State& state) const override;
-    double calcPowerRate(const SimTK::State& state) const override;
-
-  private:
-    const TensionLine& line_;
-  };
-
   VerticalSpan span_;
   Properties properties_;
   double initialLength_;  ///< the span at valve opening, m
-  Elastic elastic_{*this};
-  Damping damping_{*this};
+  PowerOf<TensionLine> elastic_{*this, &TensionLine::springPower, &TensionLine::springPowerRate};
+  PowerOf<TensionLine> damping_{*this, &TensionLine::damperPower, &TensionLine::damperPowerRate};
 };
 
 /// Integrates the power of each source into an auxiliary state variable z_i (the work done

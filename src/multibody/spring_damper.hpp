@@ -36,39 +36,29 @@ public:
     return 0.5 * properties_.stiffness * stretch(state) * stretch(state);
   }
 
-  /// The spring's power −k·s·ṡ and the dashpot's −c·ṡ², with their rates.
+  /// The spring's power −k·s·ṡ and the dashpot's −c·ṡ², each with its rate.
   const PowerSource& elasticPower() const { return elastic_; }
   const PowerSource& dampingPower() const { return damping_; }
+  double springPower(const SimTK::State& state) const {
+    return -properties_.stiffness * stretch(state) * span_.rate(state);
+  }
+  double springPowerRate(const SimTK::State& state) const {
+    const double rate = span_.rate(state);
+    return -properties_.stiffness * (rate * rate + stretch(state) * span_.acceleration(state));
+  }
+  double dashpotPower(const SimTK::State& state) const {
+    return -properties_.damping * span_.rate(state) * span_.rate(state);
+  }
+  double dashpotPowerRate(const SimTK::State& state) const {
+    return -2 * properties_.damping * span_.rate(state) * span_.acceleration(state);
+  }
 
 private:
-  struct Elastic : PowerSource {
-    explicit Elastic(const SpringDamper& s) : spring(s) {}
-    double calcPower(const SimTK::State& state) const override {
-      return -spring.properties_.stiffness * spring.stretch(state) * spring.span_.rate(state);
-    }
-    double calcPowerRate(const SimTK::State& state) const override {
-      const double rate = spring.span_.rate(state);
-      return -spring.properties_.stiffness * (rate * rate + spring.stretch(state) * spring.span_.acceleration(state));
-    }
-    const SpringDamper& spring;
-  };
-  struct Damping : PowerSource {
-    explicit Damping(const SpringDamper& s) : spring(s) {}
-    double calcPower(const SimTK::State& state) const override {
-      const double rate = spring.span_.rate(state);
-      return -spring.properties_.damping * rate * rate;
-    }
-    double calcPowerRate(const SimTK::State& state) const override {
-      return -2 * spring.properties_.damping * spring.span_.rate(state) * spring.span_.acceleration(state);
-    }
-    const SpringDamper& spring;
-  };
-
   VerticalSpan span_;
   Properties properties_;
   double initialLength_;  ///< the span at valve opening, m
-  Elastic elastic_{*this};
-  Damping damping_{*this};
+  PowerOf<SpringDamper> elastic_{*this, &SpringDamper::springPower, &SpringDamper::springPowerRate};
+  PowerOf<SpringDamper> damping_{*this, &SpringDamper::dashpotPower, &SpringDamper::dashpotPowerRate};
 };
 
 }  // namespace prsls::multibody
