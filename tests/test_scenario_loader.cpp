@@ -95,6 +95,14 @@ TEST(ScenarioLoader, TheAnalyticEngineRefusesAValveOpeningTimeNamingTheKey) {
   }
 }
 
+TEST(ScenarioLoader, AModelPathTheSystemRefusesIsNotACrash) {
+  // Found by fuzz_scenario: a path too long for the file system made std::filesystem throw
+  // while the model was looked for. It is a model that is not there, for the engine to say.
+  const std::string text = "model: " + std::string(5000, 'm') + "\n" + kValid;
+  const Scenario s = loadScenarioText(text, "long.yaml");
+  EXPECT_NE(s.modelFile.find(std::string(5000, 'm')), std::string::npos);
+}
+
 TEST(ScenarioLoader, ReadsTustinInSIUnits) {
   const Scenario s = test::tustin();
   EXPECT_EQ(s.name, "Tustin MCAS drop test, 20 April 1994");

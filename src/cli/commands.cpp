@@ -163,8 +163,9 @@ struct EngineOptions {
   /// "analytic" or "simbody" for this scenario.
   std::string engineFor(const Scenario& scenario) const {
     if (engine != "auto") return engine;
-    const bool builtInModel = fs::weakly_canonical(scenario.modelFile) ==
-                              fs::weakly_canonical(fs::path(builtInModelDirectory()) / "prsls.urdf");
+    std::error_code error;  // an unreadable path is not the built-in model
+    const bool builtInModel = fs::weakly_canonical(scenario.modelFile, error) ==
+                              fs::weakly_canonical(fs::path(builtInModelDirectory()) / "prsls.urdf", error);
     const bool threeMass = scenario.retractor.valveOpeningTime == 0 && scenario.parachute.canopyWeight == 0 &&
                            scenario.retractor.valveModel == ValveModel::PressureRamp;
     return builtInModel && threeMass ? "analytic" : "simbody";

@@ -217,7 +217,8 @@ std::string resolveModelPath(const std::string& requested, const std::string& ba
   for (const fs::path& base : {fs::path(baseDirectory), fs::current_path(),
                                fs::path(builtInModelDirectory()).parent_path()}) {
     const fs::path candidate = base / path;
-    if (fs::exists(candidate)) return candidate.lexically_normal().string();
+    std::error_code error;  // a path the system refuses (too long, say) is simply not found
+    if (fs::exists(candidate, error)) return candidate.lexically_normal().string();
   }
   return (fs::path(baseDirectory) / path).lexically_normal().string();
 }
