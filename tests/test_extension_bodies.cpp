@@ -276,3 +276,23 @@ TEST(ExtensionBodies, CompareSaysWhatTheMultibodyModelAddsToTheThreeMasses) {
 
 }  // namespace
 }  // namespace prsls
+
+namespace prsls {
+namespace {
+
+TEST(ExtensionBodies, TheSuspensionLinesCarryWhatHangsBelowThemAtValveOpening) {
+  const Scenario s = elastic();
+  const RunResult run = runSimbody(s);
+  ASSERT_TRUE(run.history.front().suspensionTension);
+  // Payload and retractor, and the half segment of line lumped at the confluence point.
+  const double below = s.payload.suspendedWeight + s.suspensionLines->weight / s.suspensionLines->segments / 2;
+  EXPECT_NEAR(*run.history.front().suspensionTension, below, 1e-9 * below);
+  // The three-mass model has no lines of its own: they carry the line tension.
+  for (const Station& station : runSimbody(test::tustin()).history) {
+    EXPECT_FALSE(station.suspensionTension);
+    EXPECT_EQ(station.suspensionLoad(), station.lineTension);
+  }
+}
+
+}  // namespace
+}  // namespace prsls

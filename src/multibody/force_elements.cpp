@@ -166,10 +166,12 @@ double TensionLine::stretch(const SimTK::State& state) const {
   return properties_.initialStretch + span_.length(state) - initialLength_;
 }
 
-double TensionLine::tension(const SimTK::State& state) const {
-  const double s = stretch(state);
+double TensionLine::tension(const SimTK::State& state) const { return tensionAt(span_.length(state), span_.rate(state)); }
+
+double TensionLine::tensionAt(double length, double lengthRate) const {
+  const double s = properties_.initialStretch + length - initialLength_;
   if (!(s > 0)) return 0;
-  return std::max(0.0, properties_.stiffness * s + properties_.damping * span_.rate(state));
+  return std::max(0.0, properties_.stiffness * s + properties_.damping * lengthRate);
 }
 
 void TensionLine::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,

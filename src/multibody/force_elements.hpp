@@ -184,6 +184,9 @@ public:
   double stretch(const SimTK::State& state) const;
   /// T ≥ 0, N; the state at Velocity.
   double tension(const SimTK::State& state) const;
+  /// The same for a span of `length` m opening at `lengthRate` m/s (for interpolated instants).
+  double tensionAt(double length, double lengthRate) const;
+  const VerticalSpan& span() const { return span_; }
   const Properties& properties() const { return properties_; }
 
   /// The spring's part of the power (conservative) and the damper's (dissipative).

@@ -66,6 +66,7 @@ void buildTensionLine(ForceBuild& build) {
     properties.initialStretch = staticTension / properties.stiffness;
     auto* line = new TensionLine({chain[segment], chain[segment + 1]}, properties, (top - bottom) / segments);
     SimTK::Force::Custom(build.forces, line);
+    if (segment == 0) build.reportSuspensionLine(line);
     build.ledger.elastic.add(&line->elasticPower());
     build.ledger.damping.add(&line->dampingPower());
     staticTension += nodeMass * build.scenario.environment.gravity;  // the node above this segment

@@ -60,6 +60,8 @@ public:
   /// The piston's gas is an orifice-fed cylinder with a charge of its own (state variables
   /// the engine carries through interpolation, events and the history's gas columns).
   virtual void useChargedCylinder(const ChargedCylinderForce* gas) = 0;
+  /// The suspension lines' segment at the confluence point, whose load the history reports.
+  virtual void reportSuspensionLine(const TensionLine* lowest) = 0;
   /// The element's attribute, or refuses naming it when absent.
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.

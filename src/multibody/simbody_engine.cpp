@@ -80,6 +80,8 @@ struct SimbodyEngine::System {
   std::unique_ptr<PowerSource> gravityPower;
   const WorkMeter* workMeter = nullptr;
   const multibody::ChargedCylinderForce* chargedCylinder = nullptr;
+  const multibody::TensionLine* suspensionLine = nullptr;
+  std::size_t suspensionLower = 0, suspensionUpper = 0;  // its bodies, in `bodies`
   ValveOpening valve{0};
   double terminalVelocity = 0;
   /// The payload's side (payload, piston and their children) carries no force but gravity,
@@ -153,6 +155,11 @@ struct SimbodyEngine::System {
       return system_.weightHangingBelow(model, element, find(lower), find(upper));
     }
     void useChargedCylinder(const multibody::ChargedCylinderForce* gas) override { system_.chargedCylinder = gas; }
+    void reportSuspensionLine(const multibody::TensionLine* lowest) override {
+      system_.suspensionLine = lowest;
+      system_.suspensionLower = system_.indexOfBody(lowest->span().lower);
+      system_.suspensionUpper = system_.indexOfBody(lowest->span().upper);
+    }
     MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
       MobilizedBody ground = system_.matter.Ground();
       return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass,
@@ -565,6 +572,19 @@ struct SimbodyEngine::System {
     const numerics::Kinematic& canopy = snap.coordinates[canopyIndex];
     s.parachuteForce = physics.parachute().drag(-canopy.rate * bodies[canopyIndex].axis[2]);
     s.lineTension = snap.lineTension;
+    if (suspensionLine) {
+      // Heights change with each body's slide and its parents' (no body rotates).
+      double lift[2] = {0, 0}, liftRate[2] = {0, 0};
+      forEachGroundMotion(snap, [&](std::size_t i, const Vec3& velocity, const Vec3&) {
+        for (int end = 0; end < 2; ++end)
+          if (i == (end == 0 ? suspensionLower : suspensionUpper)) liftRate[end] = velocity[2];
+      });
+      for (int end = 0; end < 2; ++end)
+        for (int i = static_cast<int>(end == 0 ? suspensionLower : suspensionUpper); i >= 0; i = bodies[i].parent)
+          lift[end] += snap.coordinates[i].value * bodies[i].axis[2];
+      const double length = bodies[suspensionUpper].startHeight - bodies[suspensionLower].startHeight;
+      s.suspensionTension = suspensionLine->tensionAt(length + lift[1] - lift[0], liftRate[1] - liftRate[0]);
+    }
     s.kineticEnergy = kineticEnergy(snap);
     s.gasWork = snap.work[kGasWork].value;
     s.gravityWork = snap.work[kGravityWork].value;

@@ -52,6 +52,7 @@ const std::vector<Column>& columns() {
       {"impact_work_inlbf", [](const Station& s) { return inchPounds(s.impactWork); }},
       {"energy_residual_inlbf", [](const Station& s) { return inchPounds(s.energyResidual); }},
       {"piston_locked", [](const Station& s) { return s.pistonLocked ? 1.0 : 0.0; }},
+      {"suspension_tension_lbf", [](const Station& s) { return poundsForce(s.suspensionLoad()); }},
   };
   return table;
 }
@@ -101,6 +102,7 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
   j["initial_line_tension_lbf"] = checked(poundsForce(s.initialLineTension), "initial_line_tension_lbf");
   j["peak_line_tension_lbf"] = checked(poundsForce(s.peakLineTension), "peak_line_tension_lbf");
   j["final_line_tension_lbf"] = checked(poundsForce(s.finalLineTension), "final_line_tension_lbf");
+  j["peak_suspension_tension_lbf"] = checked(poundsForce(s.peakSuspensionTension), "peak_suspension_tension_lbf");
   j["min_payload_speed_in_s"] = checked(inches(s.minPayloadSpeed), "min_payload_speed_in_s");
   j["time_of_min_payload_speed_s"] = checked(s.timeOfMinPayloadSpeed, "time_of_min_payload_speed_s");
   j["payload_drop_at_min_speed_in"] = checked(inches(s.payloadDropAtMinSpeed), "payload_drop_at_min_speed_in");
@@ -154,6 +156,8 @@ std::string summaryTable(const Summary& s) {
                                formatFixed(inches(s.terminalVelocity) / 12.0, 2) + " ft/s)");
   row("initial line tension", formatFixed(poundsForce(s.initialLineTension), 1) + " lbf");
   row("peak line tension", formatFixed(poundsForce(s.peakLineTension), 1) + " lbf");
+  if (std::abs(s.peakSuspensionTension - s.peakLineTension) > 1e-9 * s.peakLineTension)
+    row("peak suspension line load", formatFixed(poundsForce(s.peakSuspensionTension), 1) + " lbf");
   row("minimum payload speed", formatFixed(inches(s.minPayloadSpeed), 1) + " in/s at " +
                                    formatFixed(s.timeOfMinPayloadSpeed, 3) + " s, after a drop of " +
                                    formatFixed(inches(s.payloadDropAtMinSpeed), 1) + " in");

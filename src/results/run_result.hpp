@@ -22,6 +22,10 @@ struct Station {
   ThreeMassMotion motion;
   double pistonWork = 0;  ///< work of the net gas force (closed form)
   double lineTension = 0;
+  /// The suspension lines' load at the confluence point, where a model has them apart from the
+  /// retractor's line (elastic lines to a separate canopy); otherwise they carry lineTension.
+  std::optional<double> suspensionTension;
+  double suspensionLoad() const { return suspensionTension.value_or(lineTension); }
   double parachuteForce = 0;  ///< drag, positive upward on a descending canopy
   double retraction = 0, retractionRate = 0, retractionAcceleration = 0;  ///< L = yc + yp and derivatives
   double gasPressure = 0;          ///< absolute

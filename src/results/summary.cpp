@@ -34,9 +34,11 @@ Summary summarize(const RunResult& run) {
     s.strokeTime = last.time;
 
   s.peakLineTension = first.lineTension;
+  s.peakSuspensionTension = first.suspensionLoad();
   s.minPayloadSpeed = std::abs(first.motion.payloadVelocity);
   for (const Station& station : run.history) {
     s.peakLineTension = std::max(s.peakLineTension, station.lineTension);
+    s.peakSuspensionTension = std::max(s.peakSuspensionTension, station.suspensionLoad());
     s.maxPistonDisplacement = std::max(s.maxPistonDisplacement, station.motion.pistonDisplacement);
     const double speed = std::abs(station.motion.payloadVelocity);
     if (speed < s.minPayloadSpeed) {

@@ -14,6 +14,7 @@ struct Summary {
   std::string scenario, engine, formulation, gasProcess;
   double terminalVelocity = 0;
   double initialLineTension = 0, peakLineTension = 0, finalLineTension = 0;
+  double peakSuspensionTension = 0;  ///< the suspension lines' largest load (Station::suspensionLoad)
   double minPayloadSpeed = 0, timeOfMinPayloadSpeed = 0, payloadDropAtMinSpeed = 0;
   std::optional<double> strokeTime;  ///< set when the piston reached full stroke
   bool fullStroke = false;
