@@ -100,6 +100,20 @@ TEST(SimbodyEngine, MultiplierTensionSatisfiesTheParachuteAndPayloadEquationsOfM
   }
 }
 
+TEST(SimbodyEngine, ARunOverItsStepBudgetStopsWithADiagnosis) {
+  SimbodySettings settings;
+  settings.maxSteps = 5;  // Tustin takes about 20
+  try {
+    runSimbody(test::tustin(), settings);
+    ADD_FAILURE() << "ran to the end in 5 steps";
+  } catch (const std::runtime_error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("took 5 steps"), std::string::npos) << message;
+    EXPECT_NE(message.find("try --integrator bdf"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+}
+
 TEST(SimbodyEngine, FullStrokeIsLocatedToTheIntegratorsAccuracy) {
   const Scenario scenario = test::tustin();
   const RunResult r = runSimbody(scenario);

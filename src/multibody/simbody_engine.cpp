@@ -667,8 +667,10 @@ RunResult SimbodyEngine::run() const {
   };
 
   run.endReason = EndReason::MaxTime;
-  // Each pass is one internal step; the bound guards against an integrator that stalls.
-  for (int pass = 0; pass < 10000000; ++pass) {
+  // Each pass is one internal step; the budget guards against an integrator held to tiny
+  // steps (a model too stiff for it), which would otherwise run for hours.
+  bool finished = false;
+  for (long pass = 0; pass < sys.settings.maxSteps && !finished; ++pass) {
     const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
     Snapshot advanced = sys.capture(integrator.getAdvancedState());
@@ -738,6 +740,7 @@ RunResult SimbodyEngine::run() const {
                                        run.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
         run.endReason = EndReason::Touchdown;
       }
+      finished = true;
       break;
     }
     if (onBottomStop) {
@@ -770,8 +773,16 @@ RunResult SimbodyEngine::run() const {
     sampleUpTo(advanced, advanced.time);
     const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;
     if ((interval <= 0 || last) && advanced.time > run.history.back().time) add(advanced);
-    if (last) break;
+    if (last) finished = true;
     previous = advanced;
+  }
+  if (!finished) {
+    std::ostringstream why;
+    why << "the " << (implicit ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator took " << sys.settings.maxSteps
+        << " steps and reached only t = " << run.history.back().time << " s of max_time " << maxTime
+        << " s: the model is too stiff or too fast for it"
+        << (implicit ? "" : " (try --integrator bdf)");
+    throw std::runtime_error(why.str());
   }
   return run;
 }

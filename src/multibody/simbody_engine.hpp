@@ -35,6 +35,9 @@ struct SimbodySettings {
   /// BDF's relative accuracy. Its error control is looser than RKF's at the same setting:
   /// at 1e-6 the elastic Tustin ledger closes to 9e-6 of the gas work, at 1e-8 to 1e-7.
   double bdfAccuracy = 1e-8;
+  /// Integrator steps a run may take before it gives up with a diagnosis (a few minutes'
+  /// work; Tustin takes about 20 steps rigid, 400 with elastic lines).
+  long maxSteps = 2000000;
 };
 
 class SimbodyEngine {
