@@ -210,14 +210,12 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
 }
 
 void requireThreeMassScenario(const Scenario& scenario) {
-  const auto refuse = [&](const char* key, const char* what) {
-    throw InputError(scenario.sourceFile, 0, key,
-                     std::string(what) + " is not in the report's three-mass model the analytic engines solve; "
-                                         "expected it absent, or run the multibody engine (--engine simbody)");
-  };
-  if (scenario.retractor.valveOpeningTime > 0) refuse("retractor.valve_opening_time", "a finite valve opening time");
-  if (scenario.retractor.valveModel == ValveModel::Orifice) refuse("retractor.valve_model", "an orifice valve");
-  if (scenario.parachute.canopyWeight > 0) refuse("parachute.canopy_weight", "the canopy's own weight");
+  const auto extensions = beyondThreeMassModel(scenario);
+  if (!extensions.empty())
+    throw InputError(scenario.sourceFile, 0, extensions.front().key,
+                     extensions.front().description +
+                         " is not in the report's three-mass model the analytic engines solve; "
+                         "expected it absent, or run the multibody engine (--engine simbody)");
 }
 
 Scenario threeMassReduction(Scenario scenario) {

@@ -166,9 +166,7 @@ struct EngineOptions {
     std::error_code error;  // an unreadable path is not the built-in model
     const bool builtInModel = fs::weakly_canonical(scenario.modelFile, error) ==
                               fs::weakly_canonical(fs::path(builtInModelDirectory()) / "prsls.urdf", error);
-    const bool threeMass = scenario.retractor.valveOpeningTime == 0 && scenario.parachute.canopyWeight == 0 &&
-                           scenario.retractor.valveModel == ValveModel::PressureRamp;
-    return builtInModel && threeMass ? "analytic" : "simbody";
+    return builtInModel && beyondThreeMassModel(scenario).empty() ? "analytic" : "simbody";
   }
 
   RunResult run(const Scenario& scenario) const {

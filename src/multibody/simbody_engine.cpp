@@ -441,7 +441,6 @@ struct SimbodyEngine::System {
     return -motionForces[static_cast<int>(piston.getFirstUIndex(state))];
   }
 
-  std::size_t indexOf(const MobilizedBody& body) const { return indexOfBody(body); }
 
   /// The line tension from the pulleys' multiplier: their generalized force on the confluence
   /// point's coordinate is −c·T (applied sense), c its coefficient; Simbody reports constraint
@@ -686,11 +685,11 @@ RunResult SimbodyEngine::run() const {
       };
       std::vector<Candidate> candidates;
       const bool pistonFree = !sys.piston.isLocked(integrator.getAdvancedState());
-      const double pistonAtEnd = advanced.coordinates[sys.indexOf(sys.piston)].value;
-      if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, sys.indexOf(sys.piston), stroke, 1});
-      if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, sys.indexOf(sys.piston), 0, -1});
-      if (activationHeight && advanced.coordinates[sys.indexOf(sys.payload)].value <= -*activationHeight)
-        candidates.push_back({Crossing::Ground, sys.indexOf(sys.payload), -*activationHeight, -1});
+      const double pistonAtEnd = advanced.coordinates[sys.indexOfBody(sys.piston)].value;
+      if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, sys.indexOfBody(sys.piston), stroke, 1});
+      if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, sys.indexOfBody(sys.piston), 0, -1});
+      if (activationHeight && advanced.coordinates[sys.indexOfBody(sys.payload)].value <= -*activationHeight)
+        candidates.push_back({Crossing::Ground, sys.indexOfBody(sys.payload), -*activationHeight, -1});
       if (candidates.empty()) {  // a witness changed sign and back within the step: nothing to do
         sampleUpTo(advanced, advanced.time);
         previous = advanced;
@@ -736,7 +735,7 @@ RunResult SimbodyEngine::run() const {
       if (first == Crossing::FullStroke) {
         run.endReason = EndReason::FullStroke;
       } else {
-        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[sys.indexOf(sys.payload)].rate),
+        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[sys.indexOfBody(sys.payload)].rate),
                                        run.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
         run.endReason = EndReason::Touchdown;
       }
@@ -801,15 +800,7 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
                            " segment(s)");
     else if (force.type != "gas_pressure" && force.type != "parachute_drag")
       extensions.push_back("a " + force.type + " force element");
-  if (scenario.parachute.canopyWeight > 0) extensions.push_back("the canopy's own weight");
-  if (scenario.retractor.valveModel == ValveModel::Orifice)
-    extensions.push_back("an orifice valve (the gas flows into the cylinder)");
-  else if (scenario.retractor.valveOpeningTime > 0)
-  {
-    std::ostringstream seconds;
-    seconds << scenario.retractor.valveOpeningTime;
-    extensions.push_back("a valve opening over " + seconds.str() + " s");
-  }
+  for (const ScenarioExtension& extension : beyondThreeMassModel(scenario)) extensions.push_back(extension.description);
   return extensions;
 }
 

@@ -6,9 +6,7 @@ namespace prsls {
 
 GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure)
     : process_(gas.process),
-      exponent_(gas.process == GasProcess::Adiabatic    ? gas.specificHeatRatio
-                : gas.process == GasProcess::Polytropic ? gas.polytropicExponent
-                                                        : 1.0),
+      exponent_(gas.processExponent()),
       pistonArea_(M_PI * retractor.pistonRadius * retractor.pistonRadius),
       tankVolume_(retractor.tankVolume),
       initialPressure_(retractor.initialGaugePressure + ambientPressure),

@@ -13,9 +13,7 @@ ValveFlow::ValveFlow(const Scenario& s)
       initialTankPressure_(s.retractor.initialGaugePressure + s.environment.ambientPressure),
       initialTemperature_(s.gas.initialTemperature),
       gasConstant_(s.gas.gasConstant),
-      exponent_(s.gas.process == GasProcess::Adiabatic    ? s.gas.specificHeatRatio
-                : s.gas.process == GasProcess::Polytropic ? s.gas.polytropicExponent
-                                                          : 1.0),
+      exponent_(s.gas.processExponent()),
       specificHeatRatio_(s.gas.specificHeatRatio),
       fullArea_(s.retractor.valveDischargeCoefficient * M_PI * s.retractor.valveFlowDiameter *
                 s.retractor.valveFlowDiameter / 4),

@@ -1,5 +1,7 @@
 #include "scenario/scenario.hpp"
 
+#include <sstream>
+
 #include "scenario/units.hpp"
 
 namespace prsls {
@@ -11,6 +13,19 @@ const char* toString(GasProcess process) {
     case GasProcess::Polytropic: return "polytropic";
   }
   return "";
+}
+
+std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
+  std::vector<ScenarioExtension> extensions;
+  if (s.retractor.valveModel == ValveModel::Orifice) {
+    extensions.push_back({"retractor.valve_model", "an orifice valve (the gas flows into the cylinder)"});
+  } else if (s.retractor.valveOpeningTime > 0) {
+    std::ostringstream seconds;
+    seconds << s.retractor.valveOpeningTime;
+    extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
+  }
+  if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
+  return extensions;
 }
 
 const char* toString(ValveModel model) { return model == ValveModel::PressureRamp ? "pressure_ramp" : "orifice"; }

@@ -11,6 +11,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace prsls {
 
@@ -93,6 +94,10 @@ struct Scenario {
     double polytropicExponent = 1.4; ///< n, used by the polytropic process only
     double initialTemperature = 288.15;  ///< K, of the charge at valve opening (orifice valve only)
     double gasConstant = 287.05;         ///< J/(kg·K), specific (air; nitrogen 296.8) (orifice only)
+    /// The process's exponent n in p·V^n = const: k adiabatic, 1 isothermal, or the polytropic one.
+    double processExponent() const {
+      return process == GasProcess::Adiabatic ? specificHeatRatio : process == GasProcess::Polytropic ? polytropicExponent : 1.0;
+    }
   } gas;
 
   struct Environment {
@@ -112,6 +117,14 @@ struct Scenario {
     std::optional<double> activationHeight;
   } simulation;
 };
+
+/// Something a scenario asks for beyond the report's three-mass model: its key, in words.
+struct ScenarioExtension {
+  std::string key, description;
+};
+/// What of `scenario` only the multibody engine models (a valve opening time, an orifice
+/// valve, a canopy weight); empty for the report's model.
+std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& scenario);
 
 /// The report's environment (shared/docs/model.md §2): 14.7 psi, 0.07648 lbf/ft³ of air
 /// divided by 32.174 ft/s² (the listing's density, slug/ft³), 32.174 ft/s².
