@@ -24,7 +24,8 @@ target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURC
 add_dependencies(prsls_tests prsls)
 # The force-element tests build small Simbody systems of their own.
 target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen SimTKsimbody SimTKmath SimTKcommon)
-gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60)
+# A bound on every test, so that a run that never ends fails instead of holding CI.
+gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 if(PRSLS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

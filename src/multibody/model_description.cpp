@@ -9,7 +9,9 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "scenario/input_error.hpp"
@@ -46,6 +48,38 @@ int lineOf(const TiXmlElement* robot, const char* tag, const std::string& name) 
   for (const TiXmlElement* e = robot->FirstChildElement(tag); e; e = e->NextSiblingElement(tag))
     if (attribute(*e, "name") == name) return e->Row();
   return 0;
+}
+
+/// urdfdom accepts a link that is the child of two joints (it keeps the last) and joints that
+/// close a loop; walking such a "tree" from the root revisits links without end. The walk below
+/// relies on every link but the root hanging from exactly one joint, and on every link being
+/// reachable from the root, so both are checked here, before any walk.
+void requireTree(const urdf::ModelInterface& urdfModel, const TiXmlElement* robot, const std::string& path) {
+  std::map<std::string, std::string> jointCarrying;  // child link -> joint (by name)
+  // In the file's order, so that the error names the later of two joints.
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const std::string jointName = attribute(*e, "name");
+    const urdf::JointConstSharedPtr joint = urdfModel.getJoint(jointName);
+    if (!joint) continue;  // urdfdom keeps the first of two joints with the same name
+    const auto [earlier, inserted] = jointCarrying.emplace(joint->child_link_name, jointName);
+    if (!inserted && earlier->second != jointName)
+      throw InputError(path, e->Row(), "joint '" + jointName + "'",
+                       "link '" + joint->child_link_name + "' is already the child of joint '" + earlier->second +
+                           "'; expected a tree (each link hangs from one joint, no closed loops)");
+  }
+  std::set<std::string> reached{urdfModel.getRoot()->name};
+  std::deque<std::string> pending{urdfModel.getRoot()->name};
+  while (!pending.empty()) {  // at most one visit per link: children are unique by the check above
+    const urdf::LinkConstSharedPtr link = urdfModel.getLink(pending.front());
+    pending.pop_front();
+    for (const auto& child : link->child_links)
+      if (reached.insert(child->name).second) pending.push_back(child->name);
+  }
+  for (const auto& [linkName, link] : urdfModel.links_)
+    if (!reached.count(linkName))
+      throw InputError(path, lineOf(robot, "link", linkName), "link '" + linkName + "'",
+                       "not connected to the root link '" + urdfModel.getRoot()->name +
+                           "'; expected a tree (a closed loop of joints is not one)");
 }
 
 double parseCoefficient(const std::string& text, bool* timesAdvantage) {
@@ -166,10 +200,12 @@ ModelDescription loadModelDescriptionText(const std::string& xml, const std::str
     if (!urdfModel) throw InputError(path, 0, "", "not a valid URDF model: " + captured.firstError());
   }
 
+  const urdf::LinkConstSharedPtr root = urdfModel->getRoot();
+  requireTree(*urdfModel, robot, path);
+
   ModelDescription model;
   model.file = path;
   model.name = urdfModel->getName();
-  const urdf::LinkConstSharedPtr root = urdfModel->getRoot();
   model.rootLink = root->name;
   // Breadth-first from the root: every parent comes before its children.
   std::deque<urdf::LinkConstSharedPtr> pending(root->child_links.begin(), root->child_links.end());
