@@ -4,11 +4,14 @@
 
 #include <Simbody.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "multibody/force_elements.hpp"
+#include "scenario/input_error.hpp"
 #include "multibody/simbody_engine.hpp"
 #include "results/summary.hpp"
 #include "test_support.hpp"
@@ -20,17 +23,19 @@ constexpr double kPound = 4.4482216152605;  // N per lbf
 
 Scenario elastic() { return loadScenarioFile(test::sourcePath("assets/scenarios/tustin-1994-04-20-elastic.yaml")); }
 
-/// The elastic model with its extensions turned as far off as its parameters go: lines
-/// `factor` times stiffer than nylon, critically damped and all but weightless; no canopy
-/// fabric, an instantaneous valve.
+/// The elastic model with its extensions turned as far off as its parameters go: riser and
+/// lines `factor` times stiffer than nylon, critically damped and all but weightless; no
+/// canopy fabric, an instantaneous valve.
 Scenario nearlyRigid(double factor) {
   Scenario s = elastic();
   s.retractor.valveOpeningTime = 0;
   s.parachute.canopyWeight = 0;
-  s.suspensionLines->elongationAtRatedLoad /= factor;
-  s.suspensionLines->dampingRatio = 1;
-  s.suspensionLines->weight = 1e-3 * kPound;
-  s.suspensionLines->segments = 1;
+  for (Scenario::ElasticLine* line : {&*s.suspensionLines, &*s.risers}) {
+    line->elongationAtRatedLoad /= factor;
+    line->dampingRatio = 1;
+    line->weight = 1e-3 * kPound;
+    line->segments = 1;
+  }
   return s;
 }
 
@@ -66,8 +71,10 @@ TEST(ExtensionBodies, StifferLinesComeCloserToTheThreeMassModel) {
 TEST(ExtensionBodies, EnergyLedgerClosesWithElasticLinesAndTheirDamping) {
   for (int segments : {1, 4}) {
     Scenario s = elastic();
-    s.suspensionLines->segments = segments;
-    s.suspensionLines->dampingRatio = 0.5;  // a damper that takes a visible share
+    for (Scenario::ElasticLine* line : {&*s.suspensionLines, &*s.risers}) {
+      line->segments = segments;
+      line->dampingRatio = 0.5;  // a damper that takes a visible share
+    }
     const RunResult run = runSimbody(s);
     const Summary summary = summarize(run);
     EXPECT_LT(summary.maxEnergyResidual, 1e-6 * summary.finalGasWork) << segments;
@@ -78,11 +85,12 @@ TEST(ExtensionBodies, EnergyLedgerClosesWithElasticLinesAndTheirDamping) {
   }
 }
 
-TEST(ExtensionBodies, LumpedLinesConvergeAsSegmentsAreAdded) {
+/// Each doubling of a lumped line's segments (1, 2, 4, 8) changes the headline numbers less,
+/// and the last by under 1e-3.
+void expectConvergenceAsSegmentsAreAdded(Scenario s, std::optional<Scenario::ElasticLine> Scenario::*line) {
   std::vector<Summary> runs;
   for (int segments : {1, 2, 4, 8}) {
-    Scenario s = elastic();
-    s.suspensionLines->segments = segments;
+    (s.*line)->segments = segments;
     runs.push_back(summarize(runSimbody(s)));
   }
   double previous = 1;
@@ -92,6 +100,19 @@ TEST(ExtensionBodies, LumpedLinesConvergeAsSegmentsAreAdded) {
     previous = change;
   }
   EXPECT_LT(previous, 1e-3);
+}
+
+TEST(ExtensionBodies, LumpedSuspensionLinesConvergeAsSegmentsAreAdded) {
+  expectConvergenceAsSegmentsAreAdded(elastic(), &Scenario::suspensionLines);
+}
+
+TEST(ExtensionBodies, ALumpedRiserConvergesAsSegmentsAreAdded) {
+  // The shipped riser is short and light enough that its segments change nothing visible;
+  // a long heavy one (a 12 ft, 2 lbf riser) is what the lumping is for.
+  Scenario s = elastic();
+  s.risers->length *= 4;
+  s.risers->weight = 2 * kPound;
+  expectConvergenceAsSegmentsAreAdded(s, &Scenario::risers);
 }
 
 TEST(ExtensionBodies, AFiniteValveOpeningLowersTheFirstTensionPeak) {
@@ -264,8 +285,9 @@ TEST(ExtensionBodies, CompareSaysWhatTheMultibodyModelAddsToTheThreeMasses) {
   ASSERT_EQ(o.code, 0) << o.err;
   const auto j = nlohmann::json::parse(test::slurp(dir / "c/comparison.json"));
   const auto& extensions = j["verdict"]["simbody_model_extensions"];
-  ASSERT_EQ(extensions.size(), 4u) << extensions.dump();
+  ASSERT_EQ(extensions.size(), 5u) << extensions.dump();
   EXPECT_NE(extensions.dump().find("elastic suspension lines, 4 segment"), std::string::npos);
+  EXPECT_NE(extensions.dump().find("an elastic riser, 2 segment"), std::string::npos);
   EXPECT_NE(extensions.dump().find("valve opening over 0.1 s"), std::string::npos);
   // The shipped three-mass model adds nothing: its differences are numerical.
   const test::Outcome plain = test::runPrsls(
@@ -284,14 +306,86 @@ TEST(ExtensionBodies, TheSuspensionLinesCarryWhatHangsBelowThemAtValveOpening) {
   const Scenario s = elastic();
   const RunResult run = runSimbody(s);
   ASSERT_TRUE(run.history.front().suspensionTension);
-  // Payload and retractor, and the half segment of line lumped at the confluence point.
-  const double below = s.payload.suspendedWeight + s.suspensionLines->weight / s.suspensionLines->segments / 2;
+  // Payload and retractor, the whole riser, and the half segment of line lumped at the
+  // confluence point.
+  const double below =
+      s.payload.suspendedWeight + s.risers->weight + s.suspensionLines->weight / s.suspensionLines->segments / 2;
   EXPECT_NEAR(*run.history.front().suspensionTension, below, 1e-9 * below);
   // The three-mass model has no lines of its own: they carry the line tension.
   for (const Station& station : runSimbody(test::tustin()).history) {
     EXPECT_FALSE(station.suspensionTension);
     EXPECT_EQ(station.suspensionLoad(), station.lineTension);
   }
+}
+
+}  // namespace
+}  // namespace prsls
+
+namespace prsls {
+namespace {
+
+/// The shipped riser model with one line of it replaced.
+ModelDescription riserModelWith(const std::string& from, const std::string& to) {
+  std::string text = test::slurp(test::sourcePath("models/canopy-riser.urdf"));
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return loadModelDescriptionText(text, "riser-variant.urdf");
+}
+
+constexpr const char* kRiserElement = R"(section="risers" link="riser_foot")";
+
+/// The one-line error binding `model` to the elastic scenario gives, "" if none.
+std::string bindingError(const Scenario& s, const ModelDescription& model) {
+  try {
+    SimbodyEngine engine(s, model);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(TensionLineSections, AnUnknownSectionIsRefusedNamingTheElement) {
+  const std::string error = bindingError(elastic(), riserModelWith(kRiserElement, R"(section="riser" link="riser_foot")"));
+  EXPECT_NE(error.find("riser-variant.urdf"), std::string::npos) << error;
+  EXPECT_NE(error.find("prsls:force 'tension_line'"), std::string::npos) << error;
+  EXPECT_NE(error.find("expected suspension_lines or risers"), std::string::npos) << error;
+}
+
+TEST(TensionLineSections, ARiserWithoutTheScenariosRisersSectionIsRefused) {
+  Scenario s = elastic();
+  s.risers.reset();
+  const std::string error = bindingError(s, loadModelDescription(test::sourcePath("models/canopy-riser.urdf")));
+  EXPECT_NE(error.find("needs the scenario's risers"), std::string::npos) << error;
+}
+
+TEST(TensionLineSections, TheModelsSegmentCountOverridesTheScenarios) {
+  const ModelDescription model = riserModelWith(kRiserElement, std::string(kRiserElement) + R"( segments="5")");
+  const auto extensions = modelExtensions(elastic(), model);
+  EXPECT_NE(std::find(extensions.begin(), extensions.end(), "an elastic riser, 5 segment(s)"), extensions.end());
+  // Five segments make four nodes of the riser's own, all of which the run carries.
+  const Summary five = summarize(SimbodyEngine(elastic(), model).run());
+  EXPECT_LT(five.maxEnergyResidual, 1e-6 * five.finalGasWork);
+  for (const char* bad : {"0", "2.5", "x", "201"}) {
+    const std::string error = bindingError(elastic(), riserModelWith(kRiserElement, std::string(kRiserElement) +
+                                                                                        " segments=\"" + bad + "\""));
+    EXPECT_NE(error.find("expected a whole number from 1 to 200"), std::string::npos) << bad << ": " << error;
+  }
+}
+
+TEST(TensionLineSections, TheRiserCarriesThePayloadAndTheLinesCarryTheRiserToo) {
+  // At valve opening each line's lowest segment holds what hangs below it: the riser the
+  // payload and its own half segment at the foot; the lines that and the rest of the riser.
+  Scenario s = elastic();
+  const RunResult run = runSimbody(s);
+  const double riserBelow = s.payload.suspendedWeight + s.risers->weight / s.risers->segments / 2;
+  const double linesBelow =
+      s.payload.suspendedWeight + s.risers->weight + s.suspensionLines->weight / s.suspensionLines->segments / 2;
+  EXPECT_GT(linesBelow, riserBelow);
+  ASSERT_TRUE(run.history.front().suspensionTension);
+  EXPECT_NEAR(*run.history.front().suspensionTension, linesBelow, 1e-9 * linesBelow);
+  // Nothing rings before the valve acts: the first rows stay at rest on the stretched lines.
+  EXPECT_NEAR(run.history.front().lineTension, s.payload.suspendedWeight, 1e-9 * s.payload.suspendedWeight);
 }
 
 }  // namespace

@@ -83,6 +83,18 @@ TEST(ScenarioLoader, RefusesLumpedLinesWithoutWeightAndFractionalSegments) {
   EXPECT_EQ(errorFor(std::string(kValid) + "suspension_lines:\n  length: 14 ft\n").key(), "suspension_lines.rated_load");
 }
 
+TEST(ScenarioLoader, ReadsTheRiserWithTheLinesKeysAndNamesItsOwnInErrors) {
+  const std::string riser = "risers:\n  length: 3 ft\n  rated_load: 2500 lbf\n  elongation_at_rated_load: 0.25\n";
+  const Scenario s = loadScenarioText(std::string(kValid) + riser + "  weight: 0.15 lbf\n  segments: 2\n", "riser.yaml");
+  ASSERT_TRUE(s.risers);
+  EXPECT_FALSE(s.suspensionLines);
+  EXPECT_EQ(s.elasticLine("risers"), &*s.risers);
+  EXPECT_EQ(s.elasticLine("suspension_lines"), nullptr);
+  EXPECT_NEAR(s.risers->stiffness(), 2500 * 4.4482216152605 / (0.25 * 3 * 0.3048), 1e-9);
+  EXPECT_EQ(errorFor(std::string(kValid) + riser + "  segments: 3\n").key(), "risers.segments");
+  EXPECT_EQ(errorFor(std::string(kValid) + riser + "  stiffness: 3\n").key(), "risers.stiffness");
+}
+
 TEST(ScenarioLoader, TheAnalyticEngineRefusesAValveOpeningTimeNamingTheKey) {
   Scenario s = test::tustin();
   s.retractor.valveOpeningTime = 0.1;

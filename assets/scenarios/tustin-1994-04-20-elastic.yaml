@@ -1,8 +1,9 @@
 # The Tustin drop (tustin-1994-04-20.yaml) with the model's extension bodies: a canopy apart
-# from the confluence point, elastic suspension lines and a valve that takes time to open.
+# from the confluence point, elastic suspension lines, an elastic riser and a valve that takes
+# time to open.
 # The retractor, payload, parachute and gas are the report's; what the report does not give
 # is assumed, with the reasoning stated, and none of it is fitted to the drop's measurements.
-name: Tustin MCAS drop test, 20 April 1994 (canopy, elastic lines, valve opening)
+name: Tustin MCAS drop test, 20 April 1994 (canopy, elastic lines and riser, valve opening)
 model: models/canopy-riser.urdf
 retractor:
   initial_pressure: 220 psi
@@ -32,6 +33,17 @@ suspension_lines:
   damping_ratio: 0.05              # nylon's internal damping; the canopy's drag damps more
   weight: 1.3 lbf                  # 16 x 14 ft at about 0.006 lbf/ft
   segments: 4
+risers:
+  # Assumed: the report does not describe the riser between the retractor's line and the
+  # confluence point. Taken as 3 ft of nylon webbing rated 2500 lbf, 25 % elongation at that
+  # load and 0.05 lbf/ft: values typical of parachute nylon webbing, not any one
+  # specification's. Two segments, so the riser has a node of its own.
+  length: 3 ft
+  rated_load: 2500 lbf
+  elongation_at_rated_load: 0.25
+  damping_ratio: 0.05
+  weight: 0.15 lbf
+  segments: 2
 gas:
   process: adiabatic
   specific_heat_ratio: 1.4

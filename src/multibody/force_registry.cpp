@@ -33,22 +33,20 @@ void buildParachuteDrag(ForceBuild& build) {
   build.ledger.drag.add(drag);
 }
 
-/// The suspension lines from `link` (the confluence point, below) to `to` (the canopy), as
-/// the scenario's `suspension_lines` say: M tension-only segments in series, the lines'
-/// mass lumped at the M − 1 nodes between them and half a segment's at each end. Each
-/// segment is M times as stiff and as damped as the whole bundle, so the bundle's static
-/// stretch and its damping do not depend on M. Damping: c = 2ζ·√(k·m), m the canopy's mass
-/// (own and apparent), the ratio ζ of the canopy bouncing on rigidly held lines.
+/// A line from `link` (below) to `to` (above) as the scenario's section says: M tension-only
+/// segments in series, the line's mass lumped at the M − 1 nodes between them and half a
+/// segment's at each end. Each segment is M times as stiff and as damped as the whole bundle,
+/// so the bundle's static stretch and its damping do not depend on M. Damping: c = 2ζ·√(k·m),
+/// m the reduced mass of the two sides the line joins (massAcross), so that ζ is the damping
+/// ratio of those two bouncing against each other on the line.
 void buildTensionLine(ForceBuild& build) {
   const std::string lower = build.attribute("link");
   const std::string upper = build.attribute("to");
-  if (!build.scenario.suspensionLines)
-    build.refuse("needs the scenario's suspension_lines (length, rated_load, elongation_at_rated_load, ...)");
-  const Scenario::SuspensionLines& lines = *build.scenario.suspensionLines;
-  const int segments = lines.segments;
-  const double bundleStiffness = lines.stiffness();
-  const double bundleDamping = 2 * lines.dampingRatio * std::sqrt(bundleStiffness * build.mass(upper));
-  const double nodeMass = lines.weight / build.scenario.environment.gravity / segments;
+  const TensionLineSpec spec = tensionLineSpec(build.scenario, build.model, build.element);
+  const int segments = spec.segments;
+  const double bundleStiffness = spec.line->stiffness();
+  const double bundleDamping = 2 * spec.line->dampingRatio * std::sqrt(bundleStiffness * build.massAcross(lower, upper));
+  const double nodeMass = spec.segmentMass(build.scenario.environment.gravity);
   const double bottom = build.heightAtStart(lower), top = build.heightAtStart(upper);
   if (!(top > bottom)) build.refuse("link '" + upper + "' must start above link '" + lower + "'");
 
@@ -66,7 +64,7 @@ void buildTensionLine(ForceBuild& build) {
     properties.initialStretch = staticTension / properties.stiffness;
     auto* line = new TensionLine({chain[segment], chain[segment + 1]}, properties, (top - bottom) / segments);
     SimTK::Force::Custom(build.forces, line);
-    if (segment == 0) build.reportSuspensionLine(line);
+    if (segment == 0 && spec.section == "suspension_lines") build.reportSuspensionLine(line);
     build.ledger.elastic.add(&line->elasticPower());
     build.ledger.damping.add(&line->dampingPower());
     staticTension += nodeMass * build.scenario.environment.gravity;  // the node above this segment
@@ -109,10 +107,42 @@ std::vector<std::string> linksActedOn(const ForceDescription& element) {
   return links;
 }
 
-double lineEndMass(const Scenario& scenario) {
-  if (!scenario.suspensionLines) return 0;
-  const Scenario::SuspensionLines& lines = *scenario.suspensionLines;
-  return lines.weight / scenario.environment.gravity / lines.segments / 2;
+TensionLineSpec tensionLineSpec(const Scenario& scenario, const ModelDescription& model,
+                                const ForceDescription& element) {
+  const auto refuse = [&](const std::string& what) {
+    throw InputError(model.file, element.line, "prsls:force '" + element.type + "'", what);
+  };
+  TensionLineSpec spec;
+  const auto section = element.attributes.find("section");
+  spec.section = section == element.attributes.end() ? "suspension_lines" : section->second;
+  if (!Scenario::isElasticLineSection(spec.section))
+    refuse("section=\"" + spec.section + "\": expected suspension_lines or risers");
+  spec.line = scenario.elasticLine(spec.section);
+  if (!spec.line)
+    refuse("needs the scenario's " + spec.section + " (length, rated_load, elongation_at_rated_load, ...)");
+  spec.segments = spec.line->segments;
+  const auto segments = element.attributes.find("segments");
+  if (segments != element.attributes.end()) {
+    char* end = nullptr;
+    const long count = std::strtol(segments->second.c_str(), &end, 10);
+    if (segments->second.empty() || *end != '\0' || count < 1 || count > 200)
+      refuse("segments=\"" + segments->second + "\": expected a whole number from 1 to 200");
+    spec.segments = static_cast<int>(count);
+  }
+  if (spec.segments > 1 && !(spec.line->weight > 0))
+    refuse("more than one segment needs the scenario's " + spec.section + ".weight (the nodes between segments carry it)");
+  return spec;
+}
+
+double lineEndMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
+  if (element.type != "tension_line") return 0;
+  return tensionLineSpec(scenario, model, element).segmentMass(scenario.environment.gravity) / 2;
+}
+
+double interiorMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
+  if (element.type != "tension_line") return 0;
+  const TensionLineSpec spec = tensionLineSpec(scenario, model, element);
+  return spec.segmentMass(scenario.environment.gravity) * (spec.segments - 1);
 }
 
 std::string ForceBuild::attribute(const std::string& name) const {

@@ -54,6 +54,11 @@ public:
   /// N: everything that would fall away with `lower` if the element were cut (the system
   /// descends steadily, so that is the element's static load).
   virtual double weightHangingBelow(const std::string& lower, const std::string& upper) const = 0;
+  /// The reduced mass m₁·m₂/(m₁ + m₂) of the two sides an element from `lower` to `upper`
+  /// separates (each side: every body still joined to that end once the element is cut, apparent
+  /// mass included), kg: the mass of the mode in which the two sides bounce against each other
+  /// on the element, and so what a damping ratio refers to.
+  virtual double massAcross(const std::string& lower, const std::string& upper) const = 0;
   /// Adds a point mass on a vertical slider from the world (positive down, like a canopy),
   /// at `height` m, weighing `ownMass` kg: the nodes of a lumped line.
   virtual SimTK::MobilizedBody addNode(const std::string& name, double height, double ownMass) = 0;
@@ -79,7 +84,24 @@ const std::map<std::string, ForceBuilder>& forceBuilders();
 /// The links an element acts on: `link`, and `to` when it joins two.
 std::vector<std::string> linksActedOn(const ForceDescription& element);
 
-/// Mass a lumped line adds at each of its two ends, kg: half a segment (`tension_line` only).
-double lineEndMass(const Scenario& scenario);
+/// What a `tension_line` element draws from the scenario: the section its `section` attribute
+/// names (suspension_lines by default, or risers) and the number of segments, the model's
+/// `segments` attribute if it gives one, else the section's. Refuses, naming the element, a
+/// section that is unknown or absent from the scenario, or a bad count.
+struct TensionLineSpec {
+  std::string section;
+  const Scenario::ElasticLine* line = nullptr;
+  int segments = 1;
+  /// Mass of one segment's share of the line, kg.
+  double segmentMass(double gravity) const { return line->weight / gravity / segments; }
+};
+TensionLineSpec tensionLineSpec(const Scenario& scenario, const ModelDescription& model,
+                                const ForceDescription& element);
+
+/// Mass an element adds at each of its two ends, kg: half a segment for a `tension_line`, none
+/// for the others.
+double lineEndMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
+/// Mass an element carries between its ends, kg: a lumped line's M − 1 nodes.
+double interiorMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
 
 }  // namespace prsls::multibody

@@ -73,7 +73,11 @@ struct SimbodyEngine::System {
   int confluenceTermInPulleys = -1;
   double confluenceCoefficient = -1;
   double payloadCoefficient = -1;
-  std::size_t payloadIndex = 0, pistonIndex = 0, confluenceIndex = 0, canopyIndex = 0;
+  std::size_t payloadIndex = 0, pistonIndex = 0, canopyIndex = 0;
+  /// The pulleys' third body, whose coupling force is the line tension: the retractor line's
+  /// end. It is the confluence point itself unless an elastic riser joins the two, and then
+  /// the confluence point (the motion columns' yc) is the riser's upper end.
+  std::size_t lineEndIndex = 0, confluenceIndex = 0;
   std::vector<MobilizedBody> coupledBodies;
   std::vector<double> couplingCoefficients;
   LedgerChannels ledger;
@@ -152,7 +156,12 @@ struct SimbodyEngine::System {
     double mass(const std::string& link) const override { return system_.bodies[find(link)].mass; }
     double heightAtStart(const std::string& link) const override { return system_.bodies[find(link)].startHeight; }
     double weightHangingBelow(const std::string& lower, const std::string& upper) const override {
-      return system_.weightHangingBelow(model, element, find(lower), find(upper));
+      return system_.sideOf(model, element, find(lower), find(upper)).weight;
+    }
+    double massAcross(const std::string& lower, const std::string& upper) const override {
+      const Side below = system_.sideOf(model, element, find(lower), find(upper));
+      const Side above = system_.sideOf(model, element, find(upper), find(lower), false);
+      return below.mass * above.mass / (below.mass + above.mass);
     }
     void useChargedCylinder(const multibody::ChargedCylinderForce* gas) override { system_.chargedCylinder = gas; }
     void reportSuspensionLine(const multibody::TensionLine* lowest) override {
@@ -175,10 +184,19 @@ struct SimbodyEngine::System {
     System& system_;
   };
 
-  /// The static load of an element from `lower` to `upper`: the weight of every body still
-  /// connected to `lower` (by joints, the pulleys and the other elements) once it is cut.
-  double weightHangingBelow(const ModelDescription& model, const ForceDescription& element, std::size_t lower,
-                            std::size_t upper) const {
+  /// One side of an element, once it is cut: the weight of what it holds and its mass, kg
+  /// (apparent mass included).
+  struct Side {
+    double weight = 0, mass = 0;
+  };
+
+  /// The side of an element from `lower` to `upper` that holds `end` (one of the two): every
+  /// body still connected to `end` by joints, the pulleys and the other elements once the
+  /// element is cut, with the nodes of the other lumped lines among them. The side below is
+  /// the element's static load (the system descends steadily). When `isBelow`, the element must
+  /// be the only path from `end` up to the canopy.
+  Side sideOf(const ModelDescription& model, const ForceDescription& element, std::size_t end, std::size_t other,
+              bool isBelow = true) const {
     const std::size_t n = bodies.size();
     std::vector<std::vector<std::size_t>> adjacent(n);
     const auto join = [&](std::size_t a, std::size_t b) {
@@ -191,27 +209,40 @@ struct SimbodyEngine::System {
       if (bodies[i].parent >= 0) join(i, static_cast<std::size_t>(bodies[i].parent));
     for (std::size_t i = 1; i < coupledBodies.size(); ++i)
       join(indexOfBody(coupledBodies[0]), indexOfBody(coupledBodies[i]));
-    for (const ForceDescription& other : model.forces) {
-      if (&other == &element) continue;
-      const auto links = multibody::linksActedOn(other);
-      if (links.size() == 2) join(indexOfLink(links[0]), indexOfLink(links[1]));
+    std::vector<const ForceDescription*> joiningElements;
+    for (const ForceDescription& joining : model.forces) {
+      if (&joining == &element) continue;
+      const auto links = multibody::linksActedOn(joining);
+      if (links.size() == 2) {
+        join(indexOfLink(links[0]), indexOfLink(links[1]));
+        joiningElements.push_back(&joining);
+      }
     }
     std::vector<bool> reached(n, false);
-    std::vector<std::size_t> pending{lower};
-    reached[lower] = true;
-    double weight = 0;
+    std::vector<std::size_t> pending{end};
+    reached[end] = true;
+    Side side;
     while (!pending.empty()) {
       const std::size_t i = pending.back();
       pending.pop_back();
-      weight += bodies[i].ownMass * scenario.environment.gravity;
+      side.weight += bodies[i].ownMass * scenario.environment.gravity;
+      side.mass += bodies[i].mass;
       for (std::size_t j : adjacent[i])
         if (!reached[j]) reached[j] = reached[j] || (pending.push_back(j), true);
     }
-    if (reached[upper] || reached[canopyIndex])
+    // The nodes of other lumped lines are bodies of their own, joined to nothing in the graph
+    // above (and perhaps not yet added): count them with the element they belong to.
+    for (const ForceDescription* joining : joiningElements)
+      if (reached[indexOfLink(multibody::linksActedOn(*joining)[0])]) {
+        const double nodes = multibody::interiorMass(scenario, model, *joining);
+        side.weight += nodes * scenario.environment.gravity;
+        side.mass += nodes;
+      }
+    if (reached[other] || (isBelow && reached[canopyIndex]))
       refuse(model, element.line, "prsls:force '" + element.type + "'",
-             "must be the only path from link '" + bodies[lower].name + "' up to the canopy (its static load is "
+             "must be the only path from link '" + bodies[end].name + "' up to the canopy (its static load is "
              "what hangs below it)");
-    return weight;
+    return side;
   }
 
   std::size_t indexOfBody(const MobilizedBody& body) const {
@@ -245,8 +276,8 @@ struct SimbodyEngine::System {
     // A lumped line puts half a segment's mass on each of its ends.
     std::map<std::string, double> lineEnds;
     for (const ForceDescription& force : model.forces)
-      if (force.type == "tension_line")
-        for (const auto& link : multibody::linksActedOn(force)) lineEnds[link] += multibody::lineEndMass(scenario);
+      for (const auto& link : multibody::linksActedOn(force))
+        lineEnds[link] += multibody::lineEndMass(scenario, model, force);
 
     // One walk of the tree: a slider per link, parents first.
     for (std::size_t i = 0; i < model.links.size(); ++i) {
@@ -271,7 +302,7 @@ struct SimbodyEngine::System {
     piston = bodies[pistonIndex].mobilizedBody;
 
     buildPulleys(model);
-    canopyIndex = confluenceIndex;
+    canopyIndex = lineEndIndex;
     for (const ForceDescription& force : model.forces)
       if (force.type == "parachute_drag" && !force.link.empty()) canopyIndex = indexOfLink(force.link);
 
@@ -286,6 +317,10 @@ struct SimbodyEngine::System {
       Build context(*this, model, force);
       builder->second(context);
     }
+    confluenceIndex = lineEndIndex;
+    for (const ForceDescription& force : model.forces)
+      if (force.type == "tension_line" && multibody::tensionLineSpec(scenario, model, force).section == "risers")
+        confluenceIndex = indexOfLink(force.attributes.at("to"));
     stiff = !ledger.elastic.empty() || chargedCylinder != nullptr;
     const auto count = [&](const char* type) {
       return std::count_if(model.forces.begin(), model.forces.end(), [&](const ForceDescription& f) { return f.type == type; });
@@ -349,7 +384,7 @@ struct SimbodyEngine::System {
                  "couples two bodies besides payload and piston; expected one (the confluence point)");
         confluenceTermInPulleys = static_cast<int>(i);
         confluenceCoefficient = coefficients.back();
-        confluenceIndex = index;
+        lineEndIndex = index;
       }
     }
     coupledBodies = coupled;
@@ -795,11 +830,13 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
     extensions.push_back(std::to_string(model.links.size()) + " bodies instead of three (" + names + ")");
   }
   for (const auto& force : model.forces)
-    if (force.type == "tension_line" && scenario.suspensionLines)
-      extensions.push_back("elastic suspension lines, " + std::to_string(scenario.suspensionLines->segments) +
-                           " segment(s)");
-    else if (force.type != "gas_pressure" && force.type != "parachute_drag")
+    if (force.type == "tension_line") {
+      const multibody::TensionLineSpec spec = multibody::tensionLineSpec(scenario, model, force);
+      extensions.push_back(std::string(spec.section == "risers" ? "an elastic riser, " : "elastic suspension lines, ") +
+                           std::to_string(spec.segments) + " segment(s)");
+    } else if (force.type != "gas_pressure" && force.type != "parachute_drag") {
       extensions.push_back("a " + force.type + " force element");
+    }
   for (const ScenarioExtension& extension : beyondThreeMassModel(scenario)) extensions.push_back(extension.description);
   return extensions;
 }

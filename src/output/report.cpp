@@ -96,14 +96,16 @@ ReportTable inputsTable(const Scenario& s) {
     add("parachute.porosity", formatFixed(s.parachute.porosity, 4));
   if (s.parachute.canopyWeight > 0)
     add("parachute.canopy_weight", quantity(s.parachute.canopyWeight, "lbf", Dimension::Force, 3));
-  if (const auto& l = s.suspensionLines) {
-    add("suspension_lines.length", quantity(l->length, "ft", Dimension::Length, 3));
-    add("suspension_lines.rated_load", quantity(l->ratedLoad, "lbf", Dimension::Force, 1));
-    add("suspension_lines.elongation_at_rated_load", formatFixed(l->elongationAtRatedLoad, 4));
-    add("suspension_lines.damping_ratio", formatFixed(l->dampingRatio, 4));
-    add("suspension_lines.weight", quantity(l->weight, "lbf", Dimension::Force, 3));
-    add("suspension_lines.segments", std::to_string(l->segments));
-  }
+  for (const char* section : {"suspension_lines", "risers"})
+    if (const Scenario::ElasticLine* l = s.elasticLine(section)) {
+      const std::string key = std::string(section) + ".";
+      add(key + "length", quantity(l->length, "ft", Dimension::Length, 3));
+      add(key + "rated_load", quantity(l->ratedLoad, "lbf", Dimension::Force, 1));
+      add(key + "elongation_at_rated_load", formatFixed(l->elongationAtRatedLoad, 4));
+      add(key + "damping_ratio", formatFixed(l->dampingRatio, 4));
+      add(key + "weight", quantity(l->weight, "lbf", Dimension::Force, 3));
+      add(key + "segments", std::to_string(l->segments));
+    }
   add("gas.process", toString(s.gas.process));
   if (s.gas.process == GasProcess::Adiabatic) add("gas.specific_heat_ratio", formatFixed(s.gas.specificHeatRatio, 4));
   if (s.gas.process == GasProcess::Polytropic) add("gas.polytropic_exponent", formatFixed(s.gas.polytropicExponent, 4));

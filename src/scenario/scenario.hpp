@@ -73,20 +73,32 @@ struct Scenario {
     double canopyWeight = 0;  ///< the canopy's own weight (fabric); 0 in the report's model
   } parachute;
 
-  /// Elastic suspension lines between the confluence point and the canopy, for models that
-  /// have a `tension_line` force element. The bundle is one tension-only spring-damper, or M
-  /// in series with the lines' mass lumped at the nodes between them.
-  struct SuspensionLines {
-    double length = 0;                 ///< unstretched, confluence to canopy skirt
-    double ratedLoad = 0;              ///< of all lines together
+  /// An elastic line, for models that have a `tension_line` force element naming its section:
+  /// one tension-only spring-damper, or M in series with the line's mass lumped at the nodes
+  /// between them. The same keys describe the suspension lines and the riser.
+  struct ElasticLine {
+    double length = 0;                 ///< unstretched, end to end
+    double ratedLoad = 0;              ///< of all its lines together
     double elongationAtRatedLoad = 0;  ///< strain at the rated load (fraction)
-    double dampingRatio = 0;           ///< of the canopy-on-lines mode
-    double weight = 0;                 ///< of all lines together
+    double dampingRatio = 0;           ///< of the two sides bouncing against each other on it
+    double weight = 0;                 ///< of all its lines together
     int segments = 1;                  ///< M
     /// Axial stiffness of the whole bundle, N/m.
     double stiffness() const { return ratedLoad / (elongationAtRatedLoad * length); }
   };
-  std::optional<SuspensionLines> suspensionLines;
+  /// The suspension lines: confluence point up to the canopy (section `suspension_lines`).
+  std::optional<ElasticLine> suspensionLines;
+  /// The riser: from the retractor's line up to the confluence point (section `risers`).
+  std::optional<ElasticLine> risers;
+  /// The section's line ("suspension_lines" or "risers"), nullptr when the scenario has none.
+  const ElasticLine* elasticLine(const std::string& section) const {
+    const auto& line = section == "risers" ? risers : suspensionLines;
+    return line ? &*line : nullptr;
+  }
+  /// The sections a `tension_line` element may name.
+  static bool isElasticLineSection(const std::string& section) {
+    return section == "suspension_lines" || section == "risers";
+  }
 
   struct Gas {
     GasProcess process = GasProcess::Adiabatic;

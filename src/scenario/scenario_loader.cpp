@@ -242,6 +242,32 @@ const QuantitySpec kLineLength{Dimension::Length, "ft", 0.0, 1000.0};
 const QuantitySpec kTemperature{Dimension::Temperature, "K", 0.0, 2000.0};
 const QuantitySpec kGasConstant{Dimension::GasConstant, "J/kg/K", 0.0, 1.0e5};
 
+/// An elastic line's section (`suspension_lines` or `risers`), absent when the scenario has none.
+std::optional<Scenario::ElasticLine> readElasticLine(const std::string& file, const Mapping& top,
+                                                     const std::string& section) {
+  if (!top.has(section)) return std::nullopt;
+  const Mapping lines =
+      top.child(section, {"length", "rated_load", "elongation_at_rated_load", "damping_ratio", "weight", "segments"});
+  Scenario::ElasticLine l;
+  l.length = readQuantity(lines, "length", kLineLength);
+  l.ratedLoad = readQuantity(lines, "rated_load", kWeight);
+  l.elongationAtRatedLoad = readNumber(lines, "elongation_at_rated_load", 0.0, 1.0);
+  l.dampingRatio = lines.has("damping_ratio") ? readNumber(lines, "damping_ratio", -1e-300, 10.0) : 0.0;
+  l.weight = readOptionalQuantity(lines, "weight", kOptionalWeight, 0.0);
+  if (lines.has("segments")) {
+    const double segments = readNumber(lines, "segments", 0.0, 200.0);
+    if (segments != std::floor(segments))
+      throw InputError(file, lineOf(lines.required("segments")), lines.dotted("segments"),
+                       "expected a whole number of segments from 1 to 200, got '" +
+                           lines.required("segments").Scalar() + "'");
+    l.segments = static_cast<int>(segments);
+  }
+  if (l.segments > 1 && !(l.weight > 0))
+    throw InputError(file, lineOf(lines.required("segments")), lines.dotted("segments"),
+                     "more than one segment needs " + lines.dotted("weight") + " (the nodes between segments carry it)");
+  return l;
+}
+
 }  // namespace
 
 std::string builtInModelDirectory() { return PRSLS_MODELS_DIR; }
@@ -256,7 +282,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
   const Mapping top(root, "", file,
-                    {"name", "model", "retractor", "payload", "parachute", "suspension_lines", "gas", "environment",
+                    {"name", "model", "retractor", "payload", "parachute", "suspension_lines", "risers", "gas", "environment",
                      "simulation"});
   Scenario scenario;
   scenario.sourceFile = file;
@@ -315,28 +341,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     p.porosity = readNumber(parachute, "porosity", -1e-300, 0.5);
   p.canopyWeight = readOptionalQuantity(parachute, "canopy_weight", kOptionalWeight, 0.0);
 
-  if (top.has("suspension_lines")) {
-    const Mapping lines = top.child("suspension_lines", {"length", "rated_load", "elongation_at_rated_load",
-                                                         "damping_ratio", "weight", "segments"});
-    Scenario::SuspensionLines l;
-    l.length = readQuantity(lines, "length", kLineLength);
-    l.ratedLoad = readQuantity(lines, "rated_load", kWeight);
-    l.elongationAtRatedLoad = readNumber(lines, "elongation_at_rated_load", 0.0, 1.0);
-    l.dampingRatio = lines.has("damping_ratio") ? readNumber(lines, "damping_ratio", -1e-300, 10.0) : 0.0;
-    l.weight = readOptionalQuantity(lines, "weight", kOptionalWeight, 0.0);
-    if (lines.has("segments")) {
-      const double segments = readNumber(lines, "segments", 0.0, 200.0);
-      if (segments != std::floor(segments))
-        throw InputError(file, lineOf(lines.required("segments")), "suspension_lines.segments",
-                         "expected a whole number of segments from 1 to 200, got '" +
-                             lines.required("segments").Scalar() + "'");
-      l.segments = static_cast<int>(segments);
-    }
-    if (l.segments > 1 && !(l.weight > 0))
-      throw InputError(file, lineOf(lines.required("segments")), "suspension_lines.segments",
-                       "more than one segment needs suspension_lines.weight (the nodes between segments carry it)");
-    scenario.suspensionLines = l;
-  }
+  scenario.suspensionLines = readElasticLine(file, top, "suspension_lines");
+  scenario.risers = readElasticLine(file, top, "risers");
 
   const Mapping gas = top.child("gas", {"process", "specific_heat_ratio", "polytropic_exponent", "initial_temperature",
                                        "gas_constant"});
