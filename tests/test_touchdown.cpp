@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <iomanip>
+#include <sstream>
+
 #include <cmath>
 
 #include "analytic/linear_acceleration_scheme.hpp"
@@ -101,6 +104,10 @@ struct ReportedImpact {
   ImpactPhase phase;
 };
 
+void PrintTo(const ReportedImpact& impact, std::ostream* out) {
+  *out << impact.heightInches << " in, " << impact.speedInS << " in/s";
+}
+
 class ReportedImpacts : public ::testing::TestWithParam<ReportedImpact> {};
 
 TEST_P(ReportedImpacts, BothEnginesLandAsTheIssueSays) {
@@ -121,7 +128,17 @@ TEST_P(ReportedImpacts, BothEnginesLandAsTheIssueSays) {
 INSTANTIATE_TEST_SUITE_P(Tustin, ReportedImpacts,
                          ::testing::Values(ReportedImpact{120, 108.6, ImpactPhase::Retracting},
                                            ReportedImpact{163.9, 83.19, ImpactPhase::Retracting},
-                                           ReportedImpact{200, 174.7, ImpactPhase::AfterStroke}));
+                                           ReportedImpact{200, 174.7, ImpactPhase::AfterStroke}),
+                         // Named by the case: gtest's default prints the struct's bytes, padding
+                         // included, which differ from run to run and so break ctest's discovery.
+                         [](const ::testing::TestParamInfo<ReportedImpact>& instance) {
+                           std::ostringstream height;
+                           height << std::fixed << std::setprecision(1) << instance.param.heightInches;
+                           std::string name = "ActivatedAt" + height.str() + "in";
+                           for (char& c : name)
+                             if (c == '.') c = '_';
+                           return name;
+                         });
 
 TEST(Touchdown, EnergyLedgerClosesThroughTheLock) {
   Scenario s = tustinConsistent();
