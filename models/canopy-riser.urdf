@@ -81,6 +81,8 @@
   </prsls:coupling>
 
   <prsls:force type="gas_pressure" joint="piston_slide"/>
+  <!-- Seal and sheave friction, when the scenario gives any (the report assumes none). -->
+  <prsls:force type="retractor_friction" joint="piston_slide"/>
   <prsls:force type="parachute_drag" link="canopy"/>
   <prsls:force type="tension_line" section="risers" link="riser_foot" to="confluence"/>
   <prsls:force type="tension_line" section="suspension_lines" link="confluence" to="canopy"/>

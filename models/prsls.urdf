@@ -51,6 +51,8 @@
   </prsls:coupling>
 
   <prsls:force type="gas_pressure" joint="piston_slide"/>
+  <!-- Seal and sheave friction, when the scenario gives any (the report assumes none). -->
+  <prsls:force type="retractor_friction" joint="piston_slide"/>
   <prsls:force type="parachute_drag" link="parachute"/>
   <prsls:apparent_mass link="parachute" model="hemisphere"/>
 </robot>

@@ -12,6 +12,7 @@ add_executable(prsls_tests
   test_model_loader.cpp
   test_simbody_engine.cpp
   test_extension_bodies.cpp
+  test_retractor_friction.cpp
   test_walkthrough.cpp
   test_touchdown.cpp
   test_plots_and_report.cpp

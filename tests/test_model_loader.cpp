@@ -56,7 +56,7 @@ TEST(ModelLoader, ReadsTheShippedModelInTreeOrder) {
   ASSERT_EQ(model.couplings.size(), 1u);
   EXPECT_EQ(model.couplings[0].terms.size(), 3u);
   EXPECT_TRUE(model.couplings[0].terms[0].timesMechanicalAdvantage);
-  EXPECT_EQ(model.forces.size(), 2u);
+  EXPECT_EQ(model.forces.size(), 3u);  // gas, drag, and the friction the scenario may give
   EXPECT_EQ(model.apparentMasses.size(), 1u);
 }
 

@@ -129,6 +129,14 @@ TEST(Sweep, MonteCarloOfTheShippedSweepLandsEveryCase) {
   for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",touchdown"), std::string::npos) << rows[i];
 }
 
+TEST(Sweep, TheShippedFrictionGridRetractsFullyInEveryCase) {
+  const fs::path dir = scratch();
+  runSweep(loadSweepPlan(test::sourcePath("assets/sweeps/tustin-friction.yaml")), {dir.string(), 2, false, {}});
+  const auto rows = lines(slurp(dir / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 13u);  // 4 sheave efficiencies x 3 seal frictions
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i].find(",full_stroke"), std::string::npos) << rows[i];
+}
+
 }  // namespace
 }  // namespace prsls
 

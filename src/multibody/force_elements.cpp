@@ -9,6 +9,15 @@ namespace prsls::multibody {
 using SimTK::MobilizerQIndex;
 using SimTK::MobilizerUIndex;
 
+double GasForceSource::gasPower(const SimTK::MobilizedBody& piston, const SimTK::State& state) const {
+  return calcGasForce(state) * piston.getOneU(state, MobilizerUIndex(0));
+}
+
+double GasForceSource::gasPowerRate(const SimTK::MobilizedBody& piston, const SimTK::State& state) const {
+  return calcGasForceRate(state) * piston.getOneU(state, MobilizerUIndex(0)) +
+         calcGasForce(state) * piston.getOneUDot(state, MobilizerUIndex(0));
+}
+
 double GasPressureForce::calcGasForce(const SimTK::State& state) const {
   return valve_.fraction(state.getTime()) * gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
 }
@@ -23,19 +32,17 @@ SimTK::Real GasPressureForce::calcPotentialEnergy(const SimTK::State& state) con
   return valve_.instantaneous() ? -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0))) : 0.0;
 }
 
-double GasPressureForce::calcPower(const SimTK::State& state) const {
-  return calcGasForce(state) * piston_.getOneU(state, MobilizerUIndex(0));
-}
+double GasPressureForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
 
-double GasPressureForce::calcPowerRate(const SimTK::State& state) const {
-  // P = r(t)·F(y)·ẏ, so dP/dt = ṙ·F·ẏ + r·(F'·ẏ² + F·ÿ).
+double GasPressureForce::calcGasForceRate(const SimTK::State& state) const {
+  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ.
   const double t = state.getTime();
   const double q = piston_.getOneQ(state, MobilizerQIndex(0));
-  const double u = piston_.getOneU(state, MobilizerUIndex(0));
-  const double force = gas_.force(q);
-  return valve_.fractionRate(t) * force * u +
-         valve_.fraction(t) * (gas_.stiffness(q) * u * u + force * piston_.getOneUDot(state, MobilizerUIndex(0)));
+  return valve_.fractionRate(t) * gas_.force(q) +
+         valve_.fraction(t) * gas_.stiffness(q) * piston_.getOneU(state, MobilizerUIndex(0));
 }
+
+double GasPressureForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
 
 void ChargedCylinderForce::realizeTopology(SimTK::State& state) const {
   const GasCharge initial = valve_.initialCharge();
@@ -71,20 +78,45 @@ void ChargedCylinderForce::realizeAcceleration(const SimTK::State& state) const 
   zdot[firstZ_ + 2] = rate.cylinderPressure;
 }
 
+double ChargedCylinderForce::calcGasForce(const SimTK::State& state) const { return valve_.force(charge(state)); }
+
+double ChargedCylinderForce::calcGasForceRate(const SimTK::State& state) const {
+  // F = A·(p_c − p_a), so Ḟ = A·ṗ_c.
+  return valve_.pistonArea() * chargeRate(state).cylinderPressure;
+}
+
 void ChargedCylinderForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                                      SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), valve_.force(charge(state)), mobilityForces);
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcGasForce(state), mobilityForces);
 }
 
-double ChargedCylinderForce::calcPower(const SimTK::State& state) const {
-  return valve_.force(charge(state)) * piston_.getOneU(state, MobilizerUIndex(0));
+double ChargedCylinderForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
+
+double ChargedCylinderForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
+
+double RetractorFrictionForce::calcFriction(const SimTK::State& state) const {
+  return -friction_.magnitude(gas_.calcGasForce(state)) *
+         friction_.opposedDirection(piston_.getOneU(state, MobilizerUIndex(0)));
 }
 
-double ChargedCylinderForce::calcPowerRate(const SimTK::State& state) const {
-  // P = A·(p_c − p_a)·ẏ, so dP/dt = A·ṗ_c·ẏ + F·ÿ.
+void RetractorFrictionForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                                       SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcFriction(state), mobilityForces);
+}
+
+double RetractorFrictionForce::calcPower(const SimTK::State& state) const {
+  return calcFriction(state) * piston_.getOneU(state, MobilizerUIndex(0));
+}
+
+double RetractorFrictionForce::calcPowerRate(const SimTK::State& state) const {
+  // P = −f·σ(ẏ)·ẏ, so dP/dt = −(ḟ·σ·ẏ + f·σ'·ÿ·ẏ + f·σ·ÿ).
   const double u = piston_.getOneU(state, MobilizerUIndex(0));
-  return valve_.pistonArea() * chargeRate(state).cylinderPressure * u +
-         valve_.force(charge(state)) * piston_.getOneUDot(state, MobilizerUIndex(0));
+  const double udot = piston_.getOneUDot(state, MobilizerUIndex(0));
+  const double gas = gas_.calcGasForce(state);
+  const double f = friction_.magnitude(gas);
+  const double fRate = friction_.magnitudeRate(gas, gas_.calcGasForceRate(state));
+  const double sigma = friction_.opposedDirection(u);
+  return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
 }
 
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
@@ -214,25 +246,39 @@ double TensionLine::damperPowerRate(const SimTK::State& state) const {
   return p.stiffness * (rate * rate + s * acceleration);                      // +k·s·ṡ while it recoils slack
 }
 
+WorkMeter::WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources,
+                     std::vector<bool> metered)
+    : forces_(forces), sources_(std::move(sources)), offsets_(sources_.size(), -1) {
+  int next = 0;
+  for (std::size_t i = 0; i < sources_.size(); ++i)
+    if (metered.empty() || metered[i]) offsets_[i] = next++;
+}
+
 void WorkMeter::realizeTopology(SimTK::State& state) const {
-  firstZ_ = state.allocateZ(forces_, SimTK::Vector(static_cast<int>(sources_.size()), 0.0));
+  const auto count = std::count_if(offsets_.begin(), offsets_.end(), [](int offset) { return offset >= 0; });
+  firstZ_ = state.allocateZ(forces_, SimTK::Vector(static_cast<int>(count), 0.0));
 }
 
 void WorkMeter::realizeAcceleration(const SimTK::State& state) const {
   SimTK::Vector& zdot = state.updZDot(forces_);
-  for (std::size_t i = 0; i < sources_.size(); ++i) zdot[firstZ_ + static_cast<int>(i)] = sources_[i]->calcPower(state);
+  for (std::size_t i = 0; i < sources_.size(); ++i)
+    if (offsets_[i] >= 0) zdot[firstZ_ + offsets_[i]] = sources_[i]->calcPower(state);
 }
 
 double WorkMeter::power(const SimTK::State& state, std::size_t source) const {
-  return state.getZDot(forces_)[firstZ_ + static_cast<int>(source)];
+  return offsets_[source] >= 0 ? state.getZDot(forces_)[firstZ_ + offsets_[source]] : 0.0;
+}
+
+double WorkMeter::powerRate(const SimTK::State& state, std::size_t source) const {
+  return offsets_[source] >= 0 ? sources_[source]->calcPowerRate(state) : 0.0;
 }
 
 void WorkMeter::setWork(SimTK::State& state, std::size_t source, double work) const {
-  state.updZ(forces_)[firstZ_ + static_cast<int>(source)] = work;
+  if (offsets_[source] >= 0) state.updZ(forces_)[firstZ_ + offsets_[source]] = work;
 }
 
 double WorkMeter::work(const SimTK::State& state, std::size_t source) const {
-  return state.getZ(forces_)[firstZ_ + static_cast<int>(source)];
+  return offsets_[source] >= 0 ? state.getZ(forces_)[firstZ_ + offsets_[source]] : 0.0;
 }
 
 using SimTK::ConstrainedMobilizerIndex;

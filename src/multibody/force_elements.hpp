@@ -11,6 +11,7 @@
 
 #include "physics/gas_law.hpp"
 #include "physics/parachute.hpp"
+#include "physics/retractor_friction.hpp"
 #include "physics/valve_flow.hpp"
 #include "physics/valve_opening.hpp"
 
@@ -42,11 +43,26 @@ private:
   Reading power_, rate_;
 };
 
+/// The gas's force on the piston, for elements that depend on it (the retractor's friction).
+class GasForceSource {
+public:
+  virtual ~GasForceSource() = default;
+  /// N, positive in retraction.
+  virtual double calcGasForce(const SimTK::State& state) const = 0;
+  /// dF/dt, N/s; the state is realized to Velocity.
+  virtual double calcGasForceRate(const SimTK::State& state) const = 0;
+
+protected:
+  /// The power F·ẏ of the gas on `piston`'s slider, W, and its rate Ḟ·ẏ + F·ÿ, W/s.
+  double gasPower(const SimTK::MobilizedBody& piston, const SimTK::State& state) const;
+  double gasPowerRate(const SimTK::MobilizedBody& piston, const SimTK::State& state) const;
+};
+
 /// Gas pressure on a piston: a mobility force on its slider, r(t)·F(y) net of ambient, from
 /// the gas law and the valve's opening fraction r (physics/valve_opening.hpp). Conservative
 /// when the valve opens instantaneously (its potential energy is then −W(y)); otherwise the
 /// ledger's gas work is the integral of its power, which the WorkMeter keeps.
-class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource, public GasForceSource {
 public:
   GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve)
       : piston_(piston), gas_(std::move(gas)), valve_(valve) {}
@@ -57,8 +73,8 @@ public:
   bool dependsOnlyOnPositions() const override { return valve_.instantaneous(); }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
-  /// The force on the piston now, N, positive in retraction.
-  double calcGasForce(const SimTK::State& state) const;
+  double calcGasForce(const SimTK::State& state) const override;
+  double calcGasForceRate(const SimTK::State& state) const override;
 
 private:
   SimTK::MobilizedBody piston_;
@@ -70,7 +86,7 @@ private:
 /// (tank mass, cylinder mass, cylinder pressure) is three auxiliary state variables of its
 /// own, integrated with the motion; the force is the cylinder's pressure net of ambient.
 /// Not conservative: the ledger's gas work is the integral of its power.
-class ChargedCylinderForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+class ChargedCylinderForce : public SimTK::Force::Custom::Implementation, public PowerSource, public GasForceSource {
 public:
   ChargedCylinderForce(SimTK::MobilizedBody piston, ValveFlow valve, SimTK::SubsystemIndex forces)
       : piston_(piston), valve_(std::move(valve)), forces_(forces) {}
@@ -83,6 +99,9 @@ public:
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
 
+  double calcGasForce(const SimTK::State& state) const override;
+  double calcGasForceRate(const SimTK::State& state) const override;
+
   GasCharge charge(const SimTK::State& state) const;
   /// Its rates; the state realized through Velocity.
   GasCharge chargeRate(const SimTK::State& state) const;
@@ -94,6 +113,29 @@ private:
   ValveFlow valve_;
   SimTK::SubsystemIndex forces_;
   mutable SimTK::ZIndex firstZ_;  // set once, at topology
+};
+
+/// The retractor's seal and sheave friction (physics/retractor_friction.hpp) on the piston's
+/// slider: a mobility force −f·σ(ẏ), so the piston and the payload it slides on feel it
+/// equal and opposite. f follows the gas force, read from the gas element. Dissipative while
+/// the piston retracts: its power −f·σ·ẏ is then never positive.
+class RetractorFrictionForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+public:
+  RetractorFrictionForce(SimTK::MobilizedBody piston, const GasForceSource& gas, RetractorFriction friction)
+      : piston_(piston), gas_(gas), friction_(friction) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
+  /// The friction on the piston along its slider, N (negative while it retracts).
+  double calcFriction(const SimTK::State& state) const;
+
+private:
+  SimTK::MobilizedBody piston_;
+  const GasForceSource& gas_;
+  RetractorFriction friction_;
 };
 
 /// Quadratic aerodynamic drag on a body's origin, −C1·|v|·v (v in Ground), from the
@@ -212,8 +254,11 @@ private:
 /// since the start), at the integrator's accuracy. Applies no force.
 class WorkMeter : public SimTK::Force::Custom::Implementation {
 public:
-  WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources)
-      : forces_(forces), sources_(std::move(sources)) {}
+  /// One work integral per source, or only for those `metered` marks (empty: all): a source
+  /// left out reads as zero work and power. Each integral is a state variable, and the
+  /// integrator's error norm is an RMS over all of them, so channels a model cannot use are
+  /// better left out than carried as zeros.
+  WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources, std::vector<bool> metered = {});
 
   void realizeTopology(SimTK::State& state) const override;
   void realizeAcceleration(const SimTK::State& state) const override;
@@ -227,11 +272,12 @@ public:
   /// Its power now, W (the state realized through Acceleration).
   double power(const SimTK::State& state, std::size_t source) const;
   /// The rate of that power, W/s.
-  double powerRate(const SimTK::State& state, std::size_t source) const { return sources_[source]->calcPowerRate(state); }
+  double powerRate(const SimTK::State& state, std::size_t source) const;
 
 private:
   SimTK::SubsystemIndex forces_;
   std::vector<const PowerSource*> sources_;
+  std::vector<int> offsets_;  // per source, its integral's place among the meter's z; −1 if not metered
   mutable SimTK::ZIndex firstZ_;  // set once, at topology
 };
 

@@ -18,12 +18,27 @@ void buildGasPressure(ForceBuild& build) {
     SimTK::Force::Custom(build.forces, gas);
     build.ledger.gas.add(gas);
     build.useChargedCylinder(gas);
+    build.useGasForce(gas);
     return;
   }
   auto* gas = new GasPressureForce(build.body(joint.child), build.physics.gas(),
                                    ValveOpening(build.scenario.retractor.valveOpeningTime));
   SimTK::Force::Custom(build.forces, gas);
   build.ledger.gas.add(gas);
+  build.useGasForce(gas);
+}
+
+/// The retractor's friction on the piston's slider, as the scenario's retractor.sheave_efficiency
+/// and retractor.seal_friction say; nothing at all for the report's frictionless device.
+void buildRetractorFriction(ForceBuild& build) {
+  if (build.element.joint.empty()) build.refuse("needs joint=\"…\" (the piston's slider)");
+  const Scenario::Retractor& retractor = build.scenario.retractor;
+  if (retractor.frictionless()) return;
+  const RetractorFriction friction(retractor.sealFriction, retractor.sheaveEfficiency, retractor.mechanicalAdvantage);
+  auto* element = new RetractorFrictionForce(build.body(build.model.findJoint(build.element.joint)->child),
+                                             build.gasForce(), friction);
+  SimTK::Force::Custom(build.forces, element);
+  build.ledger.friction.add(element);
 }
 
 void buildParachuteDrag(ForceBuild& build) {
@@ -94,6 +109,7 @@ const std::map<std::string, ForceBuilder>& forceBuilders() {
       {"gas_pressure", buildGasPressure},
       {"parachute_drag", buildParachuteDrag},
       {"tension_line", buildTensionLine},
+      {"retractor_friction", buildRetractorFriction},
       {"spring_damper", buildSpringDamper},
   };
   return builders;

@@ -26,6 +26,7 @@ struct LedgerChannels {
   SumOfPowers drag;     ///< aerodynamic drag
   SumOfPowers elastic;  ///< springs: minus the change of their elastic energy
   SumOfPowers damping;  ///< dampers (never positive)
+  SumOfPowers friction; ///< the retractor's seal and sheaves
 };
 
 /// What a builder may use while it adds its element. SI units, URDF frames (z up).
@@ -65,6 +66,11 @@ public:
   /// The piston's gas is an orifice-fed cylinder with a charge of its own (state variables
   /// the engine carries through interpolation, events and the history's gas columns).
   virtual void useChargedCylinder(const ChargedCylinderForce* gas) = 0;
+  /// The gas element already built (gas_pressure elements are built before the others), for
+  /// elements whose force follows the gas's; refuses when the model has none.
+  virtual const GasForceSource& gasForce() const = 0;
+  /// Records the gas element for gasForce().
+  virtual void useGasForce(const GasForceSource* gas) = 0;
   /// The suspension lines' segment at the confluence point, whose load the history reports.
   virtual void reportSuspensionLine(const TensionLine* lowest) = 0;
   /// The element's attribute, or refuses naming it when absent.

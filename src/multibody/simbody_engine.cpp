@@ -32,7 +32,9 @@ constexpr const char* kPiston = "piston";
 /// Masses agree when equal to this relative tolerance (the model may repeat the scenario).
 constexpr double kAgreement = 1e-9;
 
-enum WorkChannel : std::size_t { kGasWork, kGravityWork, kDragWork, kElasticWork, kDampingWork, kChannels };
+enum WorkChannel : std::size_t {
+  kGasWork, kGravityWork, kDragWork, kElasticWork, kDampingWork, kFrictionWork, kChannels
+};
 
 /// What the history needs of one instant, read off a realized state (or interpolated between
 /// two): per body, its slider coordinate with rate and acceleration; per ledger channel, the
@@ -84,6 +86,7 @@ struct SimbodyEngine::System {
   std::unique_ptr<PowerSource> gravityPower;
   const WorkMeter* workMeter = nullptr;
   const multibody::ChargedCylinderForce* chargedCylinder = nullptr;
+  const multibody::GasForceSource* gasForce = nullptr;
   const multibody::TensionLine* suspensionLine = nullptr;
   std::size_t suspensionLower = 0, suspensionUpper = 0;  // its bodies, in `bodies`
   ValveOpening valve{0};
@@ -164,6 +167,11 @@ struct SimbodyEngine::System {
       return below.mass * above.mass / (below.mass + above.mass);
     }
     void useChargedCylinder(const multibody::ChargedCylinderForce* gas) override { system_.chargedCylinder = gas; }
+    void useGasForce(const multibody::GasForceSource* gas) override { system_.gasForce = gas; }
+    const multibody::GasForceSource& gasForce() const override {
+      if (!system_.gasForce) refuse("needs the model's gas_pressure force");
+      return *system_.gasForce;
+    }
     void reportSuspensionLine(const multibody::TensionLine* lowest) override {
       system_.suspensionLine = lowest;
       system_.suspensionLower = system_.indexOfBody(lowest->span().lower);
@@ -306,8 +314,14 @@ struct SimbodyEngine::System {
     for (const ForceDescription& force : model.forces)
       if (force.type == "parachute_drag" && !force.link.empty()) canopyIndex = indexOfLink(force.link);
 
-    // Force elements by registered type.
-    for (const ForceDescription& force : model.forces) {
+    // Force elements by registered type; the gas first, since the friction follows its force.
+    std::vector<const ForceDescription*> buildOrder;
+    for (const ForceDescription& force : model.forces)
+      if (force.type == "gas_pressure") buildOrder.push_back(&force);
+    for (const ForceDescription& force : model.forces)
+      if (force.type != "gas_pressure") buildOrder.push_back(&force);
+    for (const ForceDescription* element : buildOrder) {
+      const ForceDescription& force = *element;
       const auto builder = multibody::forceBuilders().find(force.type);
       if (builder == multibody::forceBuilders().end()) {
         std::string known;
@@ -328,6 +342,12 @@ struct SimbodyEngine::System {
     if (count("gas_pressure") != 1)
       refuse(model, 0, "prsls:force 'gas_pressure'", "expected exactly one gas_pressure force on the piston");
     if (count("parachute_drag") != 1) refuse(model, 0, "prsls:force 'parachute_drag'", "expected exactly one parachute_drag force");
+    if (count("retractor_friction") > 1)
+      refuse(model, 0, "prsls:force 'retractor_friction'", "expected at most one retractor_friction force");
+    if (!scenario.retractor.frictionless() && count("retractor_friction") == 0)
+      refuse(model, 0, "prsls:force 'retractor_friction'",
+             "the scenario's retractor friction (sheave_efficiency, seal_friction) needs "
+             "<prsls:force type=\"retractor_friction\" joint=\"…\"/> on the piston's slider in the model");
 
     // Which bodies are the payload's side: the payload and what rides on it.
     onPayloadSide.assign(bodies.size(), false);
@@ -349,8 +369,12 @@ struct SimbodyEngine::System {
     // Steady descent before valve opening: the canopy's drag carries everything that weighs.
     terminalVelocity = physics.parachute().terminalVelocity(totalWeight);
 
-    const std::vector<const PowerSource*> sources{&ledger.gas, weight, &ledger.drag, &ledger.elastic, &ledger.damping};
-    auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources);
+    const std::vector<const PowerSource*> sources{&ledger.gas,     weight,           &ledger.drag,
+                                                  &ledger.elastic, &ledger.damping, &ledger.friction};
+    // The friction channel is metered only when there is friction: a channel of zeros would
+    // still count in the integrator's RMS error norm and so change a frictionless run's steps.
+    const std::vector<bool> metered{true, true, true, true, true, !ledger.friction.empty()};
+    auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources, metered);
     Force::Custom(forces, meter);
     workMeter = meter;
 
@@ -625,6 +649,7 @@ struct SimbodyEngine::System {
     s.dragWork = snap.work[kDragWork].value;
     s.elasticWork = snap.work[kElasticWork].value;
     s.dampingWork = snap.work[kDampingWork].value;
+    s.frictionWork = snap.work[kFrictionWork].value;
     s.impactWork = snap.impactWork;
     s.pistonLocked = snap.pistonLocked;
     s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - totalWork(s);
@@ -829,12 +854,14 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
       if (link.name != kPayload && link.name != kPiston) names += (names.empty() ? "" : ", ") + link.name;
     extensions.push_back(std::to_string(model.links.size()) + " bodies instead of three (" + names + ")");
   }
+  // The three-mass model's own elements add nothing; the friction acts only as the scenario's
+  // keys say, and beyondThreeMassModel names those.
   for (const auto& force : model.forces)
     if (force.type == "tension_line") {
       const multibody::TensionLineSpec spec = multibody::tensionLineSpec(scenario, model, force);
       extensions.push_back(std::string(spec.section == "risers" ? "an elastic riser, " : "elastic suspension lines, ") +
                            std::to_string(spec.segments) + " segment(s)");
-    } else if (force.type != "gas_pressure" && force.type != "parachute_drag") {
+    } else if (force.type != "gas_pressure" && force.type != "parachute_drag" && force.type != "retractor_friction") {
       extensions.push_back("a " + force.type + " force element");
     }
   for (const ScenarioExtension& extension : beyondThreeMassModel(scenario)) extensions.push_back(extension.description);

@@ -135,12 +135,15 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
     for (const auto& [column, name] : std::vector<std::pair<const char*, const char*>>{
              {"gas_work_inlbf", "gas work"}, {"gravity_work_inlbf", "gravity work"},
              {"drag_work_inlbf", "drag work"}, {"line_elastic_work_inlbf", "line spring work"},
-             {"line_damping_work_inlbf", "line damping work"}, {"impact_work_inlbf", "lock impact"},
+             {"line_damping_work_inlbf", "line damping work"},
+             {"retractor_friction_work_inlbf", "retractor friction work"}, {"impact_work_inlbf", "lock impact"},
              {"energy_residual_inlbf", "residual"}}) {
       const std::vector<double>& values = run.column(column);
-      // Rigid models have no lines: their columns are zero and would only crowd the key.
-      const bool lineTerm = std::string(column).rfind("line_", 0) == 0;
-      if (lineTerm && std::all_of(values.begin(), values.end(), [](double v) { return v == 0; })) continue;
+      // Rigid, frictionless models have no lines or friction: those columns are zero and would
+      // only crowd the key.
+      const bool optionalTerm =
+          std::string(column).rfind("line_", 0) == 0 || std::string(column).rfind("retractor_", 0) == 0;
+      if (optionalTerm && std::all_of(values.begin(), values.end(), [](double v) { return v == 0; })) continue;
       ledger.series.push_back({prefix + name, time, values});
     }
   }

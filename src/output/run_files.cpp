@@ -49,6 +49,7 @@ const std::vector<Column>& columns() {
       {"drag_work_inlbf", [](const Station& s) { return inchPounds(s.dragWork); }},
       {"line_elastic_work_inlbf", [](const Station& s) { return inchPounds(s.elasticWork); }},
       {"line_damping_work_inlbf", [](const Station& s) { return inchPounds(s.dampingWork); }},
+      {"retractor_friction_work_inlbf", [](const Station& s) { return inchPounds(s.frictionWork); }},
       {"impact_work_inlbf", [](const Station& s) { return inchPounds(s.impactWork); }},
       {"energy_residual_inlbf", [](const Station& s) { return inchPounds(s.energyResidual); }},
       {"piston_locked", [](const Station& s) { return s.pistonLocked ? 1.0 : 0.0; }},

@@ -45,7 +45,7 @@ void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnerg
 }
 
 double totalWork(const Station& s) {
-  return s.gasWork + s.gravityWork + s.dragWork + s.elasticWork + s.dampingWork + s.impactWork;
+  return s.gasWork + s.gravityWork + s.dragWork + s.elasticWork + s.dampingWork + s.frictionWork + s.impactWork;
 }
 
 }  // namespace prsls

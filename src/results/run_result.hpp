@@ -37,8 +37,9 @@ struct Station {
   double dragWork = 0;
   double elasticWork = 0;     ///< of elastic lines' springs: minus the change of their elastic energy
   double dampingWork = 0;     ///< of elastic lines' dampers (≤ 0)
+  double frictionWork = 0;    ///< of the retractor's seal and sheave friction (≤ 0 while it retracts)
   double impactWork = 0;      ///< kinetic energy lost in the piston's lock at full stroke (≤ 0)
-  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + elastic + damping + impact work)
+  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + elastic + damping + friction + impact work)
   bool pistonLocked = false;  ///< the piston is on its top stop, the line a fixed length
 };
 

@@ -59,6 +59,10 @@ struct Scenario {
     double valveFlowDiameter = 0;          ///< orifice: equivalent diameter of the open valve's passage
     double valveDischargeCoefficient = 0;  ///< orifice: Cd
     double cylinderDeadVolume = 0;         ///< orifice: gas space behind the piston at y = 0
+    /// Friction (physics/retractor_friction.hpp); 1 and 0 are the report's frictionless device.
+    double sheaveEfficiency = 1;  ///< e: the share of a line's tension a turning sheave passes on
+    double sealFriction = 0;      ///< the piston seal's running friction
+    bool frictionless() const { return !(sheaveEfficiency < 1) && !(sealFriction > 0); }
   } retractor;
 
   struct Payload {

@@ -293,7 +293,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
                                                     "stroke", "mechanical_advantage", "piston_weight",
                                                     "valve_opening_time", "valve_model", "valve_flow_diameter",
-                                                    "valve_discharge_coefficient", "cylinder_dead_volume"});
+                                                    "valve_discharge_coefficient", "cylinder_dead_volume",
+                                                    "sheave_efficiency", "seal_friction"});
   auto& r = scenario.retractor;
   r.initialGaugePressure = readQuantity(retractor, "initial_pressure", kPressure);
   r.tankVolume = readQuantity(retractor, "tank_volume", kTankVolume);
@@ -321,6 +322,9 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
         throw InputError(file, lineOf(retractor.required(key)), retractor.dotted(key),
                          "applies to valve_model orifice only; expected no such key for valve_model pressure_ramp");
   }
+
+  if (retractor.has("sheave_efficiency")) r.sheaveEfficiency = readNumber(retractor, "sheave_efficiency", 0.5, 1.0);
+  r.sealFriction = readOptionalQuantity(retractor, "seal_friction", kOptionalWeight, 0.0);
 
   const Mapping payload = top.child("payload", {"weight"});
   scenario.payload.suspendedWeight = readQuantity(payload, "weight", kWeight);
