@@ -373,6 +373,26 @@ TEST(TensionLineSections, TheModelsSegmentCountOverridesTheScenarios) {
   }
 }
 
+TEST(TensionLineSections, TheHistorysConfluencePointIsTheRisersUpperEnd) {
+  // The pulleys move the riser's foot by N·y − yp; the confluence point, above the riser,
+  // lags it by the riser's extra stretch, (T − T₀)/k when its damping and the foot's and
+  // node's inertia are left out (they make the 10 % allowed here).
+  const Scenario s = elastic();
+  const RunResult run = runSimbody(s);
+  const double n = s.retractor.mechanicalAdvantage, k = s.risers->stiffness();
+  const double initialTension = run.history.front().lineTension;
+  double worst = 0, largest = 0;
+  for (const Station& station : run.history) {
+    const ThreeMassMotion& m = station.motion;
+    const double lag = n * m.pistonDisplacement - m.payloadDisplacement - m.confluenceDisplacement;
+    const double stretch = (station.lineTension - initialTension) / k;
+    worst = std::max(worst, std::abs(lag - stretch));
+    largest = std::max(largest, std::abs(stretch));
+  }
+  EXPECT_GT(largest, 0.002);  // m: the riser's stretch is visible
+  EXPECT_LT(worst, 0.1 * largest);
+}
+
 TEST(TensionLineSections, TheRiserCarriesThePayloadAndTheLinesCarryTheRiserToo) {
   // At valve opening each line's lowest segment holds what hangs below it: the riser the
   // payload and its own half segment at the foot; the lines that and the rest of the riser.
