@@ -115,6 +115,15 @@ void SimbodyOrifice(benchmark::State& state) {
 }
 BENCHMARK(SimbodyOrifice)->Unit(benchmark::kMillisecond);
 
+/// The three-mass Tustin with the friction scenario's seal and sheave friction, 1 ms history.
+void SimbodyFriction(benchmark::State& state) {
+  const prsls::Scenario scenario =
+      prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20-friction.yaml");
+  const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile));
+  for (auto _ : state) benchmark::DoNotOptimize(engine.run());
+}
+BENCHMARK(SimbodyFriction)->Unit(benchmark::kMillisecond);
+
 void SimbodyBuild(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
   const auto model = prsls::loadModelDescription(scenario.modelFile);
