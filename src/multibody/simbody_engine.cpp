@@ -711,7 +711,7 @@ RunResult SimbodyEngine::run() const {
   const double interval = sys.settings.outputInterval;
   // The sampled rows up to max_time, bounded (a row is a few hundred bytes), so that the
   // history is not copied as it grows: reallocation was an eighth of a 1 ms-row run.
-  if (interval > 0) run.history.reserve(static_cast<std::size_t>(std::min(maxTime / interval, 2.0e5)) + 64);
+  if (interval > 0) run.history.reserve(static_cast<std::size_t>(std::min(maxTime / interval, 2.0e4)) + 64);
   run.history.push_back(sys.toStation(previous, 0, 0.0, initialKineticEnergy));
   long nextSample = 1;
   int step = 0;
