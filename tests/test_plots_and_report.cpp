@@ -92,6 +92,23 @@ TEST(Plots, AnOverlayOfTwoRunsHasTwoLabelledSeries) {
   EXPECT_NE(svg.find("(analytic, consistent)"), std::string::npos);
 }
 
+TEST(Plots, AKeyOfLongModelNamesIsDrawnInOneColumnOnATallerCanvas) {
+  // Several models named at length: gnuplot leaves the key empty when an entry outgrows its
+  // column, so each name must appear as drawn text, not only as the series' SVG title.
+  const fs::path dir = scratch();
+  PlotSpec plot{"Long names", "x (-)", "y (-)", {}};
+  for (int i = 0; i < 8; ++i)
+    plot.series.push_back({"model " + std::to_string(i) + std::string(130, 'n'), {0, 1}, {0, double(i)}});
+  std::string problem;
+  ASSERT_TRUE(renderPlots({plot}, dir.string(), &problem)) << problem;
+  const std::string svg = slurp(dir / "long-names.svg");
+  for (int i = 0; i < 8; ++i)
+    EXPECT_NE(svg.find(">model " + std::to_string(i) + std::string(130, 'n') + "</tspan>"), std::string::npos) << i;
+  const auto [width, height] = pngSize(slurp(dir / "long-names.png"));
+  EXPECT_EQ(width, kPlotWidth);
+  EXPECT_GT(height, kPlotHeight);
+}
+
 TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {
   ::setenv("PATH", "/nonexistent", 1);
   const fs::path dir = scratch();

@@ -195,6 +195,24 @@ PlotSpec activationPlot(const ActivationStudy& study) {
   return plot;
 }
 
+/// The key's columns and rows for a plot's series. Widths are estimated from the longest
+/// label at the 11 pt font's average character width, plus the sample line.
+struct KeyLayout {
+  int columns, rows;
+};
+constexpr int kKeyLineHeight = 17;  // px, a key row at 11 pt
+std::size_t utf8Length(const std::string& text) {  // characters: bytes that do not continue one
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+}
+KeyLayout keyLayout(const std::vector<Series>& series) {
+  std::size_t longest = 1;
+  for (const Series& s : series) longest = std::max(longest, utf8Length(s.label));
+  const int entryWidth = static_cast<int>(longest) * 7 + 70;
+  const int count = std::max<int>(1, static_cast<int>(series.size()));
+  const int columns = std::clamp((kPlotWidth - 40) / entryWidth, 1, std::min(count, 4));
+  return {columns, (count + columns - 1) / columns};
+}
+
 std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
                                                     std::string* problem) {
   fs::create_directories(directory);
@@ -203,7 +221,7 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   std::vector<std::string> stems;
   {
     std::ofstream out(script);
-    out << "set grid\nset key below box\nset encoding utf8\n";
+    out << "set grid\nset encoding utf8\n";
     for (std::size_t p = 0; p < plots.size(); ++p) {
       const PlotSpec& plot = plots[p];
       const std::string stem = kebabCase(plot.title);
@@ -215,15 +233,19 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
         command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
                    (plot.series[s].points ? "points pt 7 ps 1.5" : "lines lw 2") + " title " +
                    quoted(plot.series[s].label);
-      // Room below for the key: one line per series once they no longer fit side by side.
-      out << "set bmargin " << std::min<std::size_t>(7 + (plot.series.size() > 2 ? plot.series.size() - 2 : 0), 24) << "\n";
+      // The key below the plot, in as many columns as its longest entry allows: gnuplot draws
+      // an empty key when an entry is wider than a column, as several models' names are. The
+      // canvas grows by a line for every row of the key beyond three.
+      const KeyLayout key = keyLayout(plot.series);
+      out << "set key below box maxcols " << key.columns << " Left reverse\nset bmargin " << 4 + key.rows << "\n";
+      const int height = kPlotHeight + kKeyLineHeight * std::max(0, key.rows - 3);
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";
       for (const auto& [terminal, extension] :
            {std::pair<std::string, std::string>{"pngcairo size " + std::to_string(kPlotWidth) + "," +
-                                                    std::to_string(kPlotHeight) + " font \"DejaVu Sans,11\"",
+                                                    std::to_string(height) + " font \"DejaVu Sans,11\"",
                                                 ".png"},
-            {"svg size " + std::to_string(kPlotWidth) + "," + std::to_string(kPlotHeight) + " dynamic", ".svg"}}) {
+            {"svg size " + std::to_string(kPlotWidth) + "," + std::to_string(height) + " dynamic", ".svg"}}) {
         out << "set terminal " << terminal << "\nset output " << quoted((fs::path(directory) / ("." + stem + extension + suffix)).string())
             << "\n" << command << "\nunset output\n";
       }
