@@ -237,13 +237,15 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
   const ThreeMassSystem system(scenario);
   const LinearAccelerationScheme scheme(system, scenario.simulation.formulation, settings);
   RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
-  run.history.push_back(scheme.initialStation());
-
   const double step = scenario.simulation.pistonStep;
   const double stroke = scenario.retractor.stroke;
   const std::optional<double>& activationHeight = scenario.simulation.activationHeight;
   // The last station sits on the stroke itself (the listing writes one beyond it).
   const long stations = static_cast<long>(std::ceil(stroke / step - 1e-9));
+  // A row per station (a few hundred bytes each), bounded: a millionth-of-the-stroke step
+  // grows the history as it goes instead of claiming it all at once.
+  run.history.reserve(static_cast<std::size_t>(std::min(stations, 100000L)) + 4);
+  run.history.push_back(scheme.initialStation());
   double previousTarget = 0;
   for (long i = 1; i <= stations; ++i) {
     const double target = std::min(static_cast<double>(i) * step, stroke);
