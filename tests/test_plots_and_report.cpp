@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -134,6 +136,23 @@ TEST(Report, IsOneSelfContainedPageWithInputsVersionAndCommand) {
   EXPECT_NE(html.find("prsls run"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched
   EXPECT_EQ(html.find("src=\"plots/"), std::string::npos);
+}
+
+TEST(Report, ListsTheExtensionKeysAScenarioSetsAndNoOthers) {
+  const std::vector<std::string> friction{"retractor.sheave_efficiency", "retractor.seal_friction"};
+  const std::vector<std::string> elastic{"risers.rated_load", "suspension_lines.segments", "retractor.valve_opening_time"};
+  const fs::path dir = scratch();
+  std::ostringstream out, err;
+  for (const auto& [scenario, set, unset] : {std::tuple{"friction", friction, elastic}, std::tuple{"elastic", elastic, friction}}) {
+    ASSERT_EQ(cli::runCommandLine({"run", test::sourcePath(std::string("assets/scenarios/tustin-1994-04-20-") + scenario + ".yaml"),
+                                   "--force", "--out", dir.string()},
+                                  out, err),
+              0)
+        << err.str();
+    const std::string html = slurp(dir / "report.html");
+    for (const std::string& key : set) EXPECT_NE(html.find(key), std::string::npos) << scenario << ": " << key;
+    for (const std::string& key : unset) EXPECT_EQ(html.find(key), std::string::npos) << scenario << ": " << key;
+  }
 }
 
 /// Loads a page in headless Chromium; returns the DOM and the browser's log.

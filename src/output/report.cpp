@@ -88,6 +88,9 @@ ReportTable inputsTable(const Scenario& s) {
     add("gas.initial_temperature", quantity(s.gas.initialTemperature, "K", Dimension::Temperature, 2));
     add("gas.gas_constant", quantity(s.gas.gasConstant, "J/kg/K", Dimension::GasConstant, 2));
   }
+  if (s.retractor.sheaveEfficiency < 1) add("retractor.sheave_efficiency", formatFixed(s.retractor.sheaveEfficiency, 4));
+  if (s.retractor.sealFriction > 0)
+    add("retractor.seal_friction", quantity(s.retractor.sealFriction, "lbf", Dimension::Force, 3));
   add("payload.weight", quantity(s.payload.suspendedWeight, "lbf", Dimension::Force, 3));
   add("parachute.diameter", quantity(s.parachute.diameter, "ft", Dimension::Length, 3));
   add("parachute.drag_coefficient", formatFixed(s.parachute.dragCoefficient, 4));
