@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "analytic/linear_acceleration_scheme.hpp"
 #include "cli/commands.hpp"
