@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <tuple>
-
 #include <array>
 #include <cstdio>
 #include <cstdlib>
