@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "analytic/linear_acceleration_scheme.hpp"
 #include "multibody/model_description.hpp"
@@ -127,14 +128,30 @@ TEST(RetractorFriction, AModelWithoutTheElementIsRefusedWhenTheScenarioHasFricti
   }
 }
 
-TEST(RetractorFriction, TheAnalyticEngineRefusesItNamingTheKey) {
-  try {
-    runAnalytic(withFriction(1.0, 10));
-    FAIL() << "expected a refusal";
-  } catch (const InputError& error) {
-    EXPECT_EQ(error.key(), "retractor.seal_friction");
-  }
-  EXPECT_TRUE(beyondThreeMassModel(threeMassReduction(withFriction(0.98, 10))).empty());
+TEST(RetractorFriction, TheAnalyticEngineAgreesWithTheSimbodyElement) {
+  // Two implementations: the analytic engines take the gas force net of the friction in the
+  // three closed-form accelerations; Simbody applies the element on the piston's slider.
+  Scenario s = withFriction(0.99, 10);
+  s.simulation.pistonStep = 0.01 * 0.0254;
+  const Summary analytic = summarize(runAnalytic(s));
+  const Summary simbody = summarize(runSimbody(s));
+  for (const auto& [a, b] : {std::pair{*analytic.strokeTime, *simbody.strokeTime},
+                             std::pair{analytic.minPayloadSpeed, simbody.minPayloadSpeed},
+                             std::pair{analytic.peakLineTension, simbody.peakLineTension},
+                             std::pair{analytic.finalLineTension, simbody.finalLineTension},
+                             std::pair{analytic.payloadSpeedAtEnd, simbody.payloadSpeedAtEnd}})
+    EXPECT_NEAR(a / b, 1, 1e-4);
+  EXPECT_LT(analytic.maxEnergyResidual, 1e-5 * analytic.finalGasWork);
+}
+
+TEST(RetractorFriction, IsPartOfTheThreeMassModelSoEngineAutoKeepsTheAnalyticEngine) {
+  EXPECT_TRUE(beyondThreeMassModel(withFriction(0.98, 10)).empty());
+  const auto dir = test::scratchFolder("prsls-friction-");
+  const test::Outcome o =
+      test::runPrsls({"run", test::sourcePath("assets/scenarios/tustin-1994-04-20-friction.yaml"), "--out", dir.string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(test::slurp(dir / "summary.json").find("\"engine\": \"analytic\""), std::string::npos);
+  EXPECT_NE(test::slurp(dir / "history.csv").find("retractor_friction_work_inlbf"), std::string::npos);
 }
 
 }  // namespace

@@ -222,8 +222,6 @@ Scenario threeMassReduction(Scenario scenario) {
   scenario.retractor.valveOpeningTime = 0;
   scenario.retractor.valveModel = ValveModel::PressureRamp;
   scenario.parachute.canopyWeight = 0;
-  scenario.retractor.sheaveEfficiency = 1;
-  scenario.retractor.sealFriction = 0;
   return scenario;
 }
 

@@ -62,11 +62,12 @@ private:
 /// stations from valve opening to full stroke, max_time or a stall.
 /// `settings` default to SchemeSettings::forScenario.
 /// Throws InputError naming the scenario key when the scenario asks for physics beyond the
-/// report's three-mass model (a valve opening time, an orifice valve, a canopy weight, friction): only the
-/// multibody engine has those. Elastic suspension lines belong to the multibody model and are ignored here.
+/// report's three-mass model (a valve opening time, an orifice valve, a canopy weight): only the
+/// multibody engine has those. Retractor friction acts within the three masses: both engines have
+/// it. Elastic suspension lines belong to the multibody model and are ignored here.
 void requireThreeMassScenario(const Scenario& scenario);
 /// The scenario as the report's three-mass model sees it: an instantaneous valve, no canopy
-/// weight, no friction (what requireThreeMassScenario would refuse, removed).
+/// weight (what requireThreeMassScenario would refuse, removed).
 Scenario threeMassReduction(Scenario scenario);
 /// Runs the scenario's scheme; refuses what requireThreeMassScenario refuses.
 RunResult runAnalytic(const Scenario& scenario);

@@ -5,6 +5,8 @@ namespace prsls {
 ThreeMassSystem::ThreeMassSystem(const Scenario& scenario)
     : gas_(scenario.retractor, scenario.gas, scenario.environment.ambientPressure),
       parachute_(scenario.parachute, scenario.environment.airDensity),
+      friction_(scenario.retractor.sealFriction, scenario.retractor.sheaveEfficiency,
+                scenario.retractor.mechanicalAdvantage),
       mechanicalAdvantage_(scenario.retractor.mechanicalAdvantage),
       gravity_(scenario.environment.gravity),
       stroke_(scenario.retractor.stroke),
@@ -46,7 +48,7 @@ ThreeMassDynamics::ThreeMassDynamics(const ThreeMassSystem& system, Formulation 
 }
 
 double ThreeMassDynamics::confluenceAcceleration(double gasForce, double confluenceVelocity) const {
-  return (c5_ * gasForce - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
+  return (c5_ * system_.drivingForce(gasForce) - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
 }
 
 double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
@@ -56,7 +58,8 @@ double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluen
 double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,
                                               double confluenceAcceleration) const {
   const double n = system_.mechanicalAdvantage();
-  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - gasForce - system_.payloadWeight()) /
+  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - system_.drivingForce(gasForce) -
+          system_.payloadWeight()) /
          system_.payloadMass();
 }
 
@@ -64,7 +67,8 @@ double ThreeMassDynamics::pistonAcceleration(double gasForce, double confluenceV
                                              double confluenceAcceleration) const {
   const double n = system_.mechanicalAdvantage();
   const double netPistonForce =
-      gasForce - n * lineTension(confluenceVelocity, confluenceAcceleration) - system_.pistonWeight();
+      system_.drivingForce(gasForce) - n * lineTension(confluenceVelocity, confluenceAcceleration) -
+      system_.pistonWeight();
   const double absoluteAcceleration = netPistonForce / system_.pistonMass();
   if (formulation_ == Formulation::Seed) return absoluteAcceleration;
   return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);

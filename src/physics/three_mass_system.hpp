@@ -7,6 +7,7 @@
 
 #include "physics/gas_law.hpp"
 #include "physics/parachute.hpp"
+#include "physics/retractor_friction.hpp"
 #include "scenario/scenario.hpp"
 
 namespace prsls {
@@ -37,6 +38,22 @@ public:
   /// Steady descent speed of the whole system before valve opening.
   double terminalVelocity() const { return parachute_.terminalVelocity(suspendedWeight()); }
 
+  /// The retractor's seal and sheave friction (none in the report's model).
+  const RetractorFriction& friction() const { return friction_; }
+  /// What of the gas force drives the pulleys once the friction has taken its share, N. The
+  /// friction acts between piston and cylinder, as the gas does, so the equations of motion take
+  /// this in place of the gas force. The analytic engines' piston only advances (ẏ ≥ 0), so the
+  /// friction always opposes retraction there; exactly the gas force without friction.
+  double drivingForce(double gasForce) const { return gasForce - friction_.magnitude(gasForce); }
+  /// Work of the friction over the piston's first `pistonDisplacement` of travel, J (≤ 0):
+  /// −(F_s·y + (1 − η)·(W(y) − F_s·y)), W the gas law's work, while the gas force exceeds the
+  /// seal's friction (it does wherever the piston can advance).
+  double frictionWork(double pistonDisplacement) const {
+    if (friction_.frictionless()) return 0;  // not −0: the history's bytes stay the report's
+    const double seal = friction_.sealFriction() * pistonDisplacement;
+    return -(seal + (1 - friction_.reevingEfficiency()) * (gas_.work(pistonDisplacement) - seal));
+  }
+
   /// Kinetic energy with the piston's absolute velocity ẏp + ẏ and the canopy's apparent mass.
   double kineticEnergy(const ThreeMassMotion& motion) const;
   /// Work of gravity since valve opening on payload and piston (the canopy is air).
@@ -45,6 +62,7 @@ public:
 private:
   GasLaw gas_;
   Parachute parachute_;
+  RetractorFriction friction_;
   int mechanicalAdvantage_;
   double gravity_;
   double stroke_;
@@ -54,7 +72,8 @@ private:
 
 /// The accelerations of the three masses for a gas force and a canopy velocity, by the
 /// closed forms of the report (eqs. 19, 14a, 14b) or of the consistent formulation
-/// (model.md §7.1). Drag keeps its sign: C1·ẏc·|ẏc|.
+/// (model.md §7.1). Drag keeps its sign: C1·ẏc·|ẏc|. The gas force given is the gas law's; the
+/// equations take its driving part (ThreeMassSystem::drivingForce), net of any friction.
 class ThreeMassDynamics {
 public:
   ThreeMassDynamics(const ThreeMassSystem& system, Formulation formulation);

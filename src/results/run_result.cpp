@@ -41,6 +41,7 @@ void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) 
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station) {
   station.kineticEnergy = system.kineticEnergy(station.motion);
   station.gravityWork = system.gravityWork(station.motion);
+  station.frictionWork = system.frictionWork(station.motion.pistonDisplacement);
   station.energyResidual = (station.kineticEnergy - initialKineticEnergy) - totalWork(station);
 }
 

@@ -93,11 +93,11 @@ RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, cons
 /// the parachute's drag and the retraction with its rates.
 void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& station);
 
-/// Fills the ledger columns of `station` from its motion: kinetic energy and gravity work
-/// from the system, the residual from those and the gas and drag work already set.
+/// Fills the ledger columns of `station` from its motion: kinetic energy, gravity and friction
+/// work from the system, the residual from those and the gas and drag work already set.
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
 
-/// Sum of the ledger's works in `station`: gas, gravity, drag, elastic, damping and impact.
+/// Sum of the ledger's works in `station`: gas, gravity, drag, elastic, damping, friction and impact.
 double totalWork(const Station& station);
 
 }  // namespace prsls

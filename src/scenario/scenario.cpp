@@ -25,9 +25,6 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
     extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
   }
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
-  if (s.retractor.sheaveEfficiency < 1)
-    extensions.push_back({"retractor.sheave_efficiency", "friction in the pulleys' sheaves"});
-  if (s.retractor.sealFriction > 0) extensions.push_back({"retractor.seal_friction", "friction of the piston's seal"});
   return extensions;
 }
 
