@@ -857,8 +857,8 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
       if (link.name != kPayload && link.name != kPiston) names += (names.empty() ? "" : ", ") + link.name;
     extensions.push_back(std::to_string(model.links.size()) + " bodies instead of three (" + names + ")");
   }
-  // The three-mass model's own elements add nothing; the friction acts only as the scenario's
-  // keys say, and beyondThreeMassModel names those.
+  // The three-mass model's own elements add nothing, and the retractor's friction is part of it
+  // (the analytic engines have it too).
   for (const auto& force : model.forces)
     if (force.type == "tension_line") {
       const multibody::TensionLineSpec spec = multibody::tensionLineSpec(scenario, model, force);

@@ -27,7 +27,7 @@
 /// into the cylinder, ẏ < 0, the friction turns over a slip speed v_s as a smooth step to
 /// oppose that motion. Within that band, −v_s < ẏ < 0, it could do positive work (at most
 /// f·v_s); the piston's stop and the line keep a retracting piston out of it, and the tests
-/// check that the friction's work never grows in the shipped scenarios.
+/// check that the friction's work never grows in the Tustin runs with friction.
 
 #include <algorithm>
 
