@@ -100,18 +100,16 @@ TEST(SimbodyEngine, MultiplierTensionSatisfiesTheParachuteAndPayloadEquationsOfM
   }
 }
 
-TEST(SimbodyEngine, ARunOverItsStepBudgetStopsWithADiagnosis) {
+TEST(SimbodyEngine, ARunOverItsStepBudgetEndsWithAnIterationLimitVerdict) {
   SimbodySettings settings;
   settings.maxSteps = 5;  // Tustin takes about 20
-  try {
-    runSimbody(test::tustin(), settings);
-    ADD_FAILURE() << "ran to the end in 5 steps";
-  } catch (const std::runtime_error& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("took 5 steps"), std::string::npos) << message;
-    EXPECT_NE(message.find("try --integrator bdf"), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos);
-  }
+  const RunResult r = runSimbody(test::tustin(), settings);
+  EXPECT_EQ(r.endReason, EndReason::IterationLimit);
+  ASSERT_TRUE(r.iterationLimit.has_value());
+  EXPECT_EQ(r.iterationLimit->budget, 5);
+  EXPECT_FALSE(r.stall.has_value());
+  EXPECT_NE(r.iterationLimit->why.find("try --integrator bdf"), std::string::npos) << r.iterationLimit->why;
+  EXPECT_EQ(r.iterationLimit->why.find('\n'), std::string::npos);
 }
 
 TEST(SimbodyEngine, FullStrokeIsLocatedToTheIntegratorsAccuracy) {
@@ -172,9 +170,12 @@ TEST(SimbodyHardPhysics, WeakGasLeavesThePistonOnItsBottomStop) {
     EXPECT_EQ(s.motion.pistonDisplacement, 0.0);
     EXPECT_TRUE(s.pistonLocked);
   }
-  // Nothing retracts: the system goes on at terminal velocity.
+  // Nothing retracts: the system goes on at terminal velocity, and the verdict says why.
   EXPECT_NEAR(-r.history.back().motion.payloadVelocity, r.terminalVelocity, 1e-6 * r.terminalVelocity);
-  EXPECT_EQ(r.endReason, EndReason::MaxTime);
+  EXPECT_EQ(r.endReason, EndReason::Stalled);
+  ASSERT_TRUE(r.stall.has_value());
+  EXPECT_EQ(r.stall->pistonDisplacement, 0.0);
+  EXPECT_NE(r.stall->establishedBy.find("bottom stop"), std::string::npos);
 }
 
 TEST(SimbodyHardPhysics, PistonNeverLeavesItsTravel) {
@@ -191,12 +192,23 @@ TEST(SimbodyHardPhysics, PistonNeverLeavesItsTravel) {
   }
 }
 
-TEST(SimbodyHardPhysics, PartWayStallRunsToMaxTimeAndSaysHowFarThePistonGot) {
-  const Summary summary = summarize(runSimbody(tustinAt(140)));
+TEST(SimbodyHardPhysics, PartWayStallIsAStallWhereTheAnalyticEngineFindsIt) {
+  Scenario s = tustinAt(140);
+  const Summary summary = summarize(runSimbody(s));
   EXPECT_FALSE(summary.fullStroke);
-  EXPECT_EQ(summary.endReason, EndReason::MaxTime);
+  EXPECT_EQ(summary.endReason, EndReason::Stalled);
   EXPECT_GT(test::inches(summary.maxPistonDisplacement), 3.0);
   EXPECT_LT(test::inches(summary.maxPistonDisplacement), 24.0);
+  // The same turning point as the adaptive scheme's (the same equations): where and when the
+  // piston stopped, and the forces there.
+  s.simulation.formulation = Formulation::Consistent;
+  s.simulation.scheme = Scheme::Adaptive;
+  const Summary analytic = summarize(runAnalytic(s));
+  ASSERT_TRUE(summary.stall && analytic.stall);
+  EXPECT_NEAR(summary.stall->time, analytic.stall->time, 1e-4);
+  EXPECT_NEAR(summary.stall->pistonDisplacement / analytic.stall->pistonDisplacement, 1, 1e-5);
+  EXPECT_NEAR(summary.stall->pistonForce / analytic.stall->pistonForce, 1, 1e-5);
+  EXPECT_NEAR(summary.stall->lineTension / analytic.stall->lineTension, 1, 1e-4);
 }
 
 TEST(SimbodyHardPhysics, OverPressureThrowsThePayloadUpInBothEngines) {

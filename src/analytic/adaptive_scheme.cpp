@@ -85,7 +85,9 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
   };
   run.endReason = EndReason::MaxTime;
   // Each pass is one accepted step; the bound guards against a step size collapsing.
-  for (long pass = 0; pass < 10000000; ++pass) {
+  constexpr long kMaxSteps = 10000000;
+  bool ended = false;
+  for (long pass = 0; pass < kMaxSteps && !ended; ++pass) {
     const auto [t0, t1] = stepper.do_step(equations);
     const StateVector x0 = stateAt(t0), x1 = stepper.current_state();
     StateVector rate0, rate1;
@@ -122,13 +124,30 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
     const Station last = stationAt(tEnd == t1 ? x1 : stateAt(tEnd), tEnd);
     run.history.push_back(last);
     run.endReason = reason;
-    if (reason == EndReason::Stalled)
-      run.stall = RunResult::Stall{last.time, last.motion.pistonDisplacement, stroke, static_cast<int>(pass)};
+    if (reason == EndReason::Stalled) {
+      RunResult::Stall stall;
+      stall.time = last.time;
+      stall.pistonDisplacement = last.motion.pistonDisplacement;
+      stall.targetDisplacement = stroke;
+      stall.pistonForce = last.gasForce;
+      stall.lineTension = last.lineTension;
+      stall.iterations = pass + 1;
+      stall.establishedBy = "the piston's velocity relative to the cylinder reaches zero short of the stroke, "
+                            "its acceleration pointing back into the cylinder";
+      run.stall = stall;
+    }
     if (reason == EndReason::Touchdown)
       run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting};
     if (reason == EndReason::FullStroke && ground)
       lockAndDescend(system, *ground, maxTime, kLockedOutputInterval, run);
-    break;
+    ended = true;
+  }
+  if (!ended) {
+    const Station& last = run.history.back();
+    run.endReason = EndReason::IterationLimit;
+    run.iterationLimit = RunResult::IterationLimit{
+        "the adaptive scheme's Dormand-Prince steps", kMaxSteps, last.time, last.motion.pistonDisplacement,
+        "the error control held the step to " + std::to_string(last.timeStep) + " s"};
   }
   return run;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "analytic/adaptive_scheme.hpp"
 #include "analytic/descent.hpp"
@@ -18,7 +19,40 @@ constexpr double kLockedOutputInterval = 1e-3;
 struct LinearAccelerationScheme::Trial {
   double confluenceVelocity, confluenceDisplacement, confluenceAcceleration;
   double pistonAcceleration, pistonDisplacement;
+  double pistonVelocity;  ///< at the step's end (the scheme's trapezoid)
 };
+
+namespace {
+
+/// Brent's cycle detection for a deterministic iteration: true once a value repeats exactly,
+/// which proves the iteration would go round for ever. Costs one comparison per iterate.
+class RepeatDetector {
+public:
+  bool repeats(double value) {
+    if (seen_ && value == anchor_) return true;
+    if (!seen_ || ++sinceAnchor_ == span_) {
+      anchor_ = value;
+      seen_ = true;
+      sinceAnchor_ = 0;
+      span_ *= 2;
+    }
+    return false;
+  }
+
+private:
+  double anchor_ = 0;
+  bool seen_ = false;
+  long span_ = 1, sinceAnchor_ = 0;
+};
+
+std::string inches(double meters) {
+  std::ostringstream text;
+  text.precision(6);
+  text << meters / 0.0254 << " in";
+  return text.str();
+}
+
+}  // namespace
 
 LinearAccelerationScheme::LinearAccelerationScheme(const ThreeMassSystem& system, Formulation formulation,
                                                    SchemeSettings settings)
@@ -48,9 +82,9 @@ Station LinearAccelerationScheme::initialStation() const {
   return station;
 }
 
-std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::solveCanopy(const Station& previous,
-                                                                                       double gasForce,
-                                                                                       double dt) const {
+std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::listingTrial(const Station& previous,
+                                                                                     double gasForce, double dt,
+                                                                                     std::string* why) const {
   const ThreeMassMotion& m = previous.motion;
   // Linear acceleration over the step: v = A + a·Δt/2, x = B + v·Δt/3 with a the end value.
   const double a = m.confluenceVelocity + m.confluenceAcceleration * dt / 2.0;
@@ -62,24 +96,59 @@ std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::solveCa
   trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
   trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
   double previousDisplacement = trial.confluenceDisplacement;
-  bool converged = false;
-  for (int iteration = 0; iteration < settings_.maxFixedPointIterations; ++iteration) {
+  RepeatDetector cycle;
+  for (long iteration = 0;; ++iteration) {
+    if (iteration >= settings_.maxFixedPointIterations) {
+      *why = "the canopy's fixed point had not converged after " + std::to_string(iteration) + " iterations";
+      return std::nullopt;
+    }
+    // Each iterate follows from the acceleration alone: a repeat is a cycle the listing never leaves.
+    if (cycle.repeats(trial.confluenceAcceleration)) {
+      *why = "the canopy's fixed point repeats without converging";
+      return std::nullopt;
+    }
     trial.confluenceVelocity = a + trial.confluenceAcceleration * dt / 2.0;
     trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
     trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
-    if (!std::isfinite(trial.confluenceDisplacement)) break;
-    if (std::abs(trial.confluenceDisplacement - previousDisplacement) < settings_.displacementTolerance) {
-      converged = true;
-      break;
+    // A non-finite iterate never passes the listing's test again: it would loop for ever.
+    if (!std::isfinite(trial.confluenceDisplacement) || !std::isfinite(trial.confluenceAcceleration)) {
+      *why = "the canopy's fixed point diverges at this time step";
+      return std::nullopt;
     }
+    if (std::abs(trial.confluenceDisplacement - previousDisplacement) < settings_.displacementTolerance) break;
     previousDisplacement = trial.confluenceDisplacement;
   }
-  if (!converged || !std::isfinite(trial.confluenceAcceleration)) return std::nullopt;
   trial.pistonAcceleration =
       dynamics_.pistonAcceleration(gasForce, trial.confluenceVelocity, trial.confluenceAcceleration);
   trial.pistonDisplacement = m.pistonDisplacement + m.pistonVelocity * dt +
                              (2.0 * m.pistonAcceleration + trial.pistonAcceleration) * dt * dt / 6.0;
-  if (!std::isfinite(trial.pistonDisplacement)) return std::nullopt;
+  trial.pistonVelocity = m.pistonVelocity + dt * (m.pistonAcceleration + trial.pistonAcceleration) / 2.0;
+  if (!std::isfinite(trial.pistonDisplacement)) {
+    *why = "the piston's displacement is not finite at this time step";
+    return std::nullopt;
+  }
+  return trial;
+}
+
+LinearAccelerationScheme::Trial LinearAccelerationScheme::exactTrial(const Station& previous, double gasForce,
+                                                                     double dt) const {
+  const ThreeMassMotion& m = previous.motion;
+  // The canopy's end velocity v solves v = A + (Δt/2)·(K − c·v|v|), the right side falling in
+  // v: one root, v = 2S/(1 + √(1 + 2c·Δt·|S|)) with S = A + K·Δt/2 (the quadratic's stable form).
+  const double forcing = dynamics_.confluenceForcing(gasForce), c = dynamics_.confluenceDragRate();
+  const double a = m.confluenceVelocity + m.confluenceAcceleration * dt / 2.0;
+  const double b = m.confluenceDisplacement + 2.0 * m.confluenceVelocity * dt / 3.0 +
+                   m.confluenceAcceleration * dt * dt / 6.0;
+  const double sum = a + forcing * dt / 2.0;
+  Trial trial{};
+  trial.confluenceVelocity = 2.0 * sum / (1.0 + std::sqrt(1.0 + 2.0 * c * dt * std::abs(sum)));
+  trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
+  trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
+  trial.pistonAcceleration =
+      dynamics_.pistonAcceleration(gasForce, trial.confluenceVelocity, trial.confluenceAcceleration);
+  trial.pistonDisplacement = m.pistonDisplacement + m.pistonVelocity * dt +
+                             (2.0 * m.pistonAcceleration + trial.pistonAcceleration) * dt * dt / 6.0;
+  trial.pistonVelocity = m.pistonVelocity + dt * (m.pistonAcceleration + trial.pistonAcceleration) / 2.0;
   return trial;
 }
 
@@ -88,7 +157,7 @@ SchemeSettings SchemeSettings::forScenario(const Scenario& scenario, const Three
   if (scenario.simulation.scheme == Scheme::Listing) return settings;
   const double stroke = scenario.retractor.stroke;
   settings.displacementTolerance = 1e-10 * stroke;
-  settings.bracketTimeStep = true;
+  settings.refined = true;
   // Nominal time per station: the stroke's duration under the opening acceleration over the
   // number of stations. Starting from rest, the first stations would otherwise take time steps
   // that scale with the square root of the piston step, and cost the scheme its second order.
@@ -102,77 +171,196 @@ SchemeSettings SchemeSettings::forScenario(const Scenario& scenario, const Three
   return settings;
 }
 
-std::optional<Station> LinearAccelerationScheme::advance(const Station& previous, double target, double increment,
-                                                         int* trials) const {
-  int spent = 0;
-  auto station = advanceSplitting(previous, target, increment, 0, &spent);
-  if (trials) *trials = spent;
-  if (!station) return std::nullopt;
-  station->step = previous.step + 1;
-  station->timeStep = station->time - previous.time;
-  return station;
+LinearAccelerationScheme::Advance LinearAccelerationScheme::advance(const Station& previous, double target,
+                                                                    double increment, double horizon,
+                                                                    long* trials) const {
+  Advance result = advanceSplitting(previous, target, increment, horizon, 0, trials);
+  if (result.station) {
+    result.station->step = previous.step + 1;
+    result.station->timeStep = result.station->time - previous.time;
+  }
+  return result;
 }
 
-std::optional<Station> LinearAccelerationScheme::advanceSplitting(const Station& previous, double target,
-                                                                  double increment, int depth, int* trials) const {
-  auto station = advanceOnce(previous, target, increment, trials);
-  if (!station || settings_.maxTimeStep <= 0 || station->timeStep <= settings_.maxTimeStep ||
+LinearAccelerationScheme::Advance LinearAccelerationScheme::advanceSplitting(const Station& previous, double target,
+                                                                             double increment, double horizon,
+                                                                             int depth, long* trials) const {
+  Advance whole = settings_.refined ? advanceRefined(previous, target, increment, horizon, trials)
+                                    : advanceListing(previous, target, increment, horizon, trials);
+  if (!whole.station || settings_.maxTimeStep <= 0 || whole.station->timeStep <= settings_.maxTimeStep ||
       depth >= settings_.maxSplitDepth)
-    return station;
+    return whole;
   const double middle = target - increment / 2;
-  auto half = advanceSplitting(previous, middle, increment / 2, depth + 1, trials);
-  if (!half) return std::nullopt;
-  return advanceSplitting(*half, target, increment / 2, depth + 1, trials);
+  Advance half = advanceSplitting(previous, middle, increment / 2, horizon, depth + 1, trials);
+  if (!half.station) return half;
+  return advanceSplitting(*half.station, target, increment / 2, horizon - (half.station->time - previous.time),
+                          depth + 1, trials);
 }
 
-std::optional<Station> LinearAccelerationScheme::advanceOnce(const Station& previous, double target,
-                                                             double increment, int* trials) const {
+LinearAccelerationScheme::Advance LinearAccelerationScheme::advanceListing(const Station& previous, double target,
+                                                                           double increment, double horizon,
+                                                                           long* trials) const {
   const double gasForce = system_.gas().force(target);
+  const std::string iteration = "the listing's time-step search for the station at " + inches(target);
   double dt = settings_.initialTimeStep;
-  // Once a step overshoots, [short, long] brackets the answer (a zero step misses by about
-  // −increment). The listing has no bracket; the refined scheme closes it by regula falsi,
-  // because the listing's update converges only slowly when the piston starts from rest.
-  double shortStep = 0, shortMiss = -increment;
-  double longStep = 0, longMiss = 0;
-  int sameEndInARow = 0;
-  int trial = 0;
-  for (; trial < settings_.maxTimeStepTrials && dt >= settings_.minTimeStep && std::isfinite(dt); ++trial) {
-    const auto solved = solveCanopy(previous, gasForce, dt);
-    if (!solved) {  // the fixed point diverges at this step size (the listing would hang)
-      dt /= 2.0;
-      continue;
+  RepeatDetector cycle;  // each trial follows from its time step alone
+  for (long trial = 0; trial < settings_.maxTimeStepTrials; ++trial) {
+    if (cycle.repeats(dt)) {
+      *trials += trial;
+      return {std::nullopt, diagnose(previous, target, horizon, iteration, settings_.maxTimeStepTrials,
+                                     "its time step repeats after " + std::to_string(trial) +
+                                         " trials without meeting the 1e-5 in tolerance (the listing would "
+                                         "loop for ever here)")};
+    }
+    std::string why;
+    const auto solved = listingTrial(previous, gasForce, dt, &why);
+    if (!solved) {
+      *trials += trial + 1;
+      return {std::nullopt, diagnose(previous, target, horizon, iteration, settings_.maxTimeStepTrials,
+                                     why + " (trial " + std::to_string(trial + 1) + ", time step " +
+                                         std::to_string(dt) + " s; the listing would loop for ever here)")};
     }
     const double miss = solved->pistonDisplacement - target;
     if (std::abs(miss) <= settings_.displacementTolerance && miss < increment) {
       *trials += trial + 1;
-      return completeStation(previous, target, gasForce, dt, *solved);
+      return {completeStation(previous, target, gasForce, dt, *solved), std::nullopt};
     }
-    if (!settings_.bracketTimeStep) {
-      // The listing: halve on a large overshoot, else rescale the step by the miss (a Newton
-      // step for 1/Δt when the piston moves steadily).
-      dt = miss >= increment ? dt / 2.0 : dt - dt * miss / increment;
-      continue;
+    // The listing: halve on a large overshoot, else rescale the step by the miss (a Newton
+    // step for 1/Δt when the piston moves steadily).
+    dt = miss >= increment ? dt / 2.0 : dt - dt * miss / increment;
+  }
+  *trials += settings_.maxTimeStepTrials;
+  return {std::nullopt, diagnose(previous, target, horizon, iteration, settings_.maxTimeStepTrials,
+                                 "it had not met the 1e-5 in tolerance after " +
+                                     std::to_string(settings_.maxTimeStepTrials) + " trials")};
+}
+
+LinearAccelerationScheme::Advance LinearAccelerationScheme::advanceRefined(const Station& previous, double target,
+                                                                           double increment, double horizon,
+                                                                           long* trials) const {
+  const double gasForce = system_.gas().force(target);
+  const double tolerance = settings_.displacementTolerance;
+  const auto missAt = [&](double dt) { return exactTrial(previous, gasForce, dt).pistonDisplacement - target; };
+  // Bracket the first time step that reaches the station: [short, long] with a miss below and
+  // above it. A zero step misses by about −increment.
+  double shortStep = 0, shortMiss = previous.motion.pistonDisplacement - target;
+  double longStep = 0, longMiss = 0;
+  double dt = std::min(settings_.initialTimeStep, horizon);
+  constexpr int kBracketTrials = 400, kSolveTrials = 200;
+  int trial = 0;
+  for (; trial < kBracketTrials && longStep == 0; ++trial) {
+    const Trial t = exactTrial(previous, gasForce, dt);
+    const double miss = t.pistonDisplacement - target;
+    if (std::abs(miss) <= tolerance) {
+      *trials += trial + 1;
+      return {completeStation(previous, target, gasForce, dt, t), std::nullopt};
     }
     if (miss > 0) {
-      sameEndInARow = longStep > 0 && longMiss > 0 ? sameEndInARow + 1 : 0;
       longStep = dt;
       longMiss = miss;
-      if (sameEndInARow > 0) shortMiss /= 2;  // Illinois: keep regula falsi from stalling on one end
+      break;
+    }
+    shortStep = dt;
+    shortMiss = miss;
+    // Short of the station and no longer rising at the step's end, or out of time: whether
+    // the station can be reached at all is for the physics to say.
+    if (t.pistonVelocity <= 0 || dt >= horizon) {
+      *trials += trial + 1;
+      return {std::nullopt, diagnose(previous, target, horizon, "the refined time-step search for the station at " +
+                                                                    inches(target),
+                                     kBracketTrials, "no time step up to " + std::to_string(dt) + " s reaches it")};
+    }
+    // Rescale by the miss as the listing does (never less than 10 % longer), within the horizon.
+    dt = std::min(horizon, dt * std::max(1.1, std::min(4.0, 1.0 - miss / increment)));
+  }
+  if (longStep == 0) {
+    *trials += trial;
+    return {std::nullopt, diagnose(previous, target, horizon, "the refined time-step search for the station at " +
+                                                                  inches(target),
+                                   kBracketTrials, "no bracket after " + std::to_string(trial) + " trials")};
+  }
+  // Regula falsi with the Illinois modification, which keeps it from stalling on one end.
+  int sameEndInARow = 0;
+  for (int k = 0; k < kSolveTrials; ++k) {
+    dt = shortStep - shortMiss * (longStep - shortStep) / (longMiss - shortMiss);
+    if (!(dt > shortStep && dt < longStep)) dt = (shortStep + longStep) / 2;
+    const double miss = missAt(dt);
+    if (std::abs(miss) <= tolerance || longStep - shortStep <= 1e-15 * longStep) {
+      *trials += trial + k + 1;
+      return {completeStation(previous, target, gasForce, dt, exactTrial(previous, gasForce, dt)), std::nullopt};
+    }
+    if (miss > 0) {
+      sameEndInARow = sameEndInARow > 0 ? sameEndInARow + 1 : 1;
+      longStep = dt;
+      longMiss = miss;
+      if (sameEndInARow > 1) shortMiss /= 2;
     } else {
-      sameEndInARow = 0;
+      sameEndInARow = sameEndInARow < 0 ? sameEndInARow - 1 : -1;
       shortStep = dt;
       shortMiss = miss;
-      if (longStep > 0) longMiss /= 2;
-    }
-    if (longStep > 0) {
-      dt = shortStep - shortMiss * (longStep - shortStep) / (longMiss - shortMiss);
-      if (!(dt > shortStep && dt < longStep)) dt = (shortStep + longStep) / 2;
-    } else {
-      dt -= dt * miss / increment;
+      if (sameEndInARow < -1) longMiss /= 2;
     }
   }
-  *trials += trial;
-  return std::nullopt;
+  *trials += trial + kSolveTrials;
+  return {std::nullopt, diagnose(previous, target, horizon,
+                                 "the refined time-step search for the station at " + inches(target), kSolveTrials,
+                                 "regula falsi had not met the tolerance")};
+}
+
+LinearAccelerationScheme::Failure LinearAccelerationScheme::diagnose(const Station& previous, double target,
+                                                                     double horizon, const std::string& iteration,
+                                                                     long budget, const std::string& why) const {
+  const double gasForce = system_.gas().force(target);
+  const auto reached = [&](double dt) { return exactTrial(previous, gasForce, dt).pistonDisplacement; };
+  // The maximum of y(Δt) over (0, horizon]: a geometric grid down from the horizon to a
+  // vanishing step, then golden section about the best point. y is smooth in log Δt.
+  constexpr int kGrid = 90;
+  double bestStep = horizon, best = reached(horizon);
+  int bestIndex = 0;
+  for (int k = 1; k <= kGrid; ++k) {
+    const double dt = horizon * std::pow(0.5, k);
+    const double y = reached(dt);
+    if (y > best) best = y, bestStep = dt, bestIndex = k;
+  }
+  double lo = bestIndex < kGrid ? bestStep / 2 : 0.0, hi = bestIndex > 0 ? bestStep * 2 : horizon;
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  for (int k = 0; k < 100 && hi - lo > 1e-14 * hi; ++k) {
+    const double c = hi - ratio * (hi - lo), d = lo + ratio * (hi - lo);
+    if (reached(c) >= reached(d))
+      hi = d;
+    else
+      lo = c;
+  }
+  if (reached((lo + hi) / 2) > best) bestStep = (lo + hi) / 2, best = reached(bestStep);
+
+  Failure failure;
+  if (best >= target - settings_.displacementTolerance) {
+    // Within reach: the iteration failed where the physics does not.
+    failure.verdict = EndReason::IterationLimit;
+    failure.limit = {iteration, budget, previous.time, previous.motion.pistonDisplacement,
+                     why + "; the station is within reach (the piston gets there in " + std::to_string(bestStep) +
+                         " s or less)"};
+    return failure;
+  }
+  const Trial peak = exactTrial(previous, gasForce, bestStep);
+  if (bestIndex == 0 && peak.pistonVelocity > 0) {
+    failure.verdict = EndReason::MaxTime;  // still rising when max_time comes
+    return failure;
+  }
+  failure.verdict = EndReason::Stalled;
+  RunResult::Stall& stall = failure.stall;
+  stall.time = previous.time + (best > previous.motion.pistonDisplacement ? bestStep : 0.0);
+  stall.pistonDisplacement = std::max(best, previous.motion.pistonDisplacement);
+  stall.targetDisplacement = target;
+  stall.pistonForce = system_.gas().force(stall.pistonDisplacement);
+  stall.lineTension = best > previous.motion.pistonDisplacement
+                          ? dynamics_.lineTension(peak.confluenceVelocity, peak.confluenceAcceleration)
+                          : previous.lineTension;
+  stall.establishedBy = "over every time step from the station at " + inches(previous.motion.pistonDisplacement) +
+                        " (t = " + std::to_string(previous.time) + " s) up to max_time, the scheme's piston "
+                        "displacement peaks at " + inches(stall.pistonDisplacement) +
+                        ", short of the next station at " + inches(target);
+  return failure;
 }
 
 Station LinearAccelerationScheme::completeStation(const Station& previous, double target, double gasForce,
@@ -237,6 +425,7 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
   RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
   const double step = scenario.simulation.pistonStep;
   const double stroke = scenario.retractor.stroke;
+  const double maxTime = scenario.simulation.maxTime;
   const std::optional<double>& activationHeight = scenario.simulation.activationHeight;
   // The last station sits on the stroke itself (the listing writes one beyond it).
   const long stations = static_cast<long>(std::ceil(stroke / step - 1e-9));
@@ -247,33 +436,37 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
   double previousTarget = 0;
   for (long i = 1; i <= stations; ++i) {
     const double target = std::min(static_cast<double>(i) * step, stroke);
-    int trials = 0;
-    auto next = scheme.advance(run.history.back(), target, target - previousTarget, &trials);
-    if (!next) {
-      const Station& last = run.history.back();
-      run.endReason = EndReason::Stalled;
-      run.stall = RunResult::Stall{last.time, last.motion.pistonDisplacement, target, trials};
+    long trials = 0;
+    const Station& last = run.history.back();
+    auto next = scheme.advance(last, target, target - previousTarget, maxTime - last.time, &trials);
+    if (next.failure) {
+      run.endReason = next.failure->verdict;
+      if (run.endReason == EndReason::Stalled) {
+        run.stall = next.failure->stall;
+        run.stall->iterations = trials;
+      } else if (run.endReason == EndReason::IterationLimit) {
+        run.iterationLimit = next.failure->limit;
+      }
       return run;
     }
     if (activationHeight) {
-      if (auto contact = groundContactWithinStep(system, run.history.back(), *next, *activationHeight);
-          contact && contact->time <= scenario.simulation.maxTime) {
+      if (auto contact = groundContactWithinStep(system, run.history.back(), *next.station, *activationHeight);
+          contact && contact->time <= maxTime) {
         run.history.push_back(*contact);
         run.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting};
         run.endReason = EndReason::Touchdown;
         return run;
       }
     }
-    if (next->time > scenario.simulation.maxTime) {
+    if (next.station->time > maxTime) {
       run.endReason = EndReason::MaxTime;
       return run;
     }
-    run.history.push_back(*next);
+    run.history.push_back(*next.station);
     previousTarget = target;
   }
   run.endReason = EndReason::FullStroke;
-  if (activationHeight)
-    lockAndDescend(system, *activationHeight, scenario.simulation.maxTime, kLockedOutputInterval, run);
+  if (activationHeight) lockAndDescend(system, *activationHeight, maxTime, kLockedOutputInterval, run);
   return run;
 }
 

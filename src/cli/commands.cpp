@@ -51,6 +51,7 @@ std::vector<std::string> warningsOf(const Summary& s) {
   std::vector<std::string> warnings;
   const std::string who = s.engine + " " + s.formulation + ": ";
   if (s.stall) warnings.push_back(who + stallDescription(s));
+  if (s.iterationLimit) warnings.push_back(who + iterationLimitDescription(s));
   if (s.payloadThrownUpward) warnings.push_back(who + "the payload is thrown upward (over-pressure)");
   if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
     warnings.push_back(who + "landed after the piston locked at full stroke");

@@ -729,14 +729,42 @@ RunResult SimbodyEngine::run() const {
   };
 
   run.endReason = EndReason::MaxTime;
+  // The piston stalls when it stops advancing short of the stroke: the first time its velocity
+  // relative to the cylinder turns from retraction back into the cylinder, located on the dense
+  // output. The run goes on (the piston falls back); if it never reaches the stroke after that,
+  // that is the verdict, with this instant's evidence.
+  const std::size_t pistonCoordinate = sys.indexOfBody(sys.piston);
+  std::optional<RunResult::Stall> turnedBack;
+  const auto noteTurnBack = [&](const Snapshot& from, const Snapshot& to) {
+    const numerics::Kinematic& a = from.coordinates[pistonCoordinate];
+    const numerics::Kinematic& b = to.coordinates[pistonCoordinate];
+    if (turnedBack || from.pistonLocked || to.pistonLocked || !(a.rate > 0 && b.rate <= 0) || b.value >= stroke) return;
+    double lo = from.time, hi = to.time;
+    for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
+      const double mid = (lo + hi) / 2;
+      (numerics::interpolateQuintic(from.time, a, to.time, b, mid).rate > 0 ? lo : hi) = mid;
+    }
+    const Station at = sys.toStation(sys.interpolate(from, to, hi, integrator.getAdvancedState()), 0, 0.0, 0.0);
+    RunResult::Stall stall;
+    stall.time = at.time;
+    stall.pistonDisplacement = at.motion.pistonDisplacement;
+    stall.targetDisplacement = stroke;
+    stall.pistonForce = at.gasForce;
+    stall.lineTension = at.lineTension;
+    stall.establishedBy = "the piston's velocity relative to the cylinder turned back into the cylinder short of "
+                          "the stroke, and the piston did not reach the stroke afterwards";
+    turnedBack = stall;
+  };
   // Each pass is one internal step; the budget guards against an integrator held to tiny
   // steps (a model too stiff for it), which would otherwise run for hours.
   bool finished = false;
-  for (long pass = 0; pass < sys.settings.maxSteps && !finished; ++pass) {
+  long pass = 0;
+  for (; pass < sys.settings.maxSteps && !finished; ++pass) {
     const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
     Snapshot advanced = sys.capture(integrator.getAdvancedState());
     advanced.impactWork = impactWork;
+    noteTurnBack(previous, advanced);
     if (status == Integrator::ReachedEventTrigger) {
       // The step from `previous` to `advanced` holds a crossing; find which, and locate it on
       // the dense output to double precision in time.
@@ -839,12 +867,35 @@ RunResult SimbodyEngine::run() const {
     previous = advanced;
   }
   if (!finished) {
+    const Station& last = run.history.back();
     std::ostringstream why;
-    why << "the " << (implicit ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator took " << sys.settings.maxSteps
-        << " steps and reached only t = " << run.history.back().time << " s of max_time " << maxTime
-        << " s: the model is too stiff or too fast for it"
+    why << "the " << (implicit ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator reached only t = " << last.time
+        << " s of max_time " << maxTime << " s: the model is too stiff or too fast for it"
         << (implicit ? "" : " (try --integrator bdf)");
-    throw std::runtime_error(why.str());
+    run.endReason = EndReason::IterationLimit;
+    run.iterationLimit = RunResult::IterationLimit{"the Simbody engine's integrator steps", sys.settings.maxSteps,
+                                                   last.time, last.motion.pistonDisplacement, why.str()};
+    return run;
+  }
+  if (run.endReason == EndReason::FullStroke || run.lock) return run;
+  // Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
+  // never left its bottom stop once the valve was open), else still on its way at max_time.
+  if (!turnedBack && onBottomStop) {
+    const Station& last = run.history.back();
+    RunResult::Stall stall;
+    stall.time = last.time;
+    stall.pistonDisplacement = 0;
+    stall.targetDisplacement = stroke;
+    stall.pistonForce = last.gasForce;
+    stall.lineTension = last.lineTension;
+    stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
+                          "the line's pull and its own weight";
+    turnedBack = stall;
+  }
+  if (turnedBack) {
+    turnedBack->iterations = pass;
+    run.stall = turnedBack;
+    if (run.endReason == EndReason::MaxTime) run.endReason = EndReason::Stalled;
   }
   return run;
 }

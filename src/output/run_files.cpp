@@ -131,9 +131,22 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
     j["stall"] = {{"time_s", checked(s.stall->time, "stall.time_s")},
                   {"piston_disp_in", checked(inches(s.stall->pistonDisplacement), "stall.piston_disp_in")},
                   {"target_piston_disp_in", checked(inches(s.stall->targetDisplacement), "stall.target")},
-                  {"time_step_trials", s.stall->iterations}};
+                  {"piston_force_lbf", checked(poundsForce(s.stall->pistonForce), "stall.piston_force_lbf")},
+                  {"line_tension_lbf", checked(poundsForce(s.stall->lineTension), "stall.line_tension_lbf")},
+                  {"time_step_trials", s.stall->iterations},
+                  {"established_by", s.stall->establishedBy}};
   } else {
     j["stall"] = nullptr;
+  }
+  if (s.iterationLimit) {
+    j["iteration_limit"] = {{"iteration", s.iterationLimit->iteration},
+                            {"budget", s.iterationLimit->budget},
+                            {"time_s", checked(s.iterationLimit->time, "iteration_limit.time_s")},
+                            {"piston_disp_in", checked(inches(s.iterationLimit->pistonDisplacement),
+                                                       "iteration_limit.piston_disp_in")},
+                            {"why", s.iterationLimit->why}};
+  } else {
+    j["iteration_limit"] = nullptr;
   }
   return j;
 }
@@ -141,9 +154,17 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
 std::string stallDescription(const Summary& s) {
   if (!s.stall) return "";
   return "piston stalled at " + formatFixed(inches(s.stall->pistonDisplacement), 3) + " in (t = " +
-         formatFixed(s.stall->time, 4) + " s): no time step brings it to the next station at " +
-         formatFixed(inches(s.stall->targetDisplacement), 3) + " in (" + std::to_string(s.stall->iterations) +
-         " trials); the gas cannot overcome the line load there";
+         formatFixed(s.stall->time, 4) + " s), short of " + formatFixed(inches(s.stall->targetDisplacement), 3) +
+         " in: the gas pushes with " + formatFixed(poundsForce(s.stall->pistonForce), 1) +
+         " lbf there against a line load of " + formatFixed(poundsForce(s.stall->lineTension), 1) + " lbf (" +
+         s.stall->establishedBy + ")";
+}
+
+std::string iterationLimitDescription(const Summary& s) {
+  if (!s.iterationLimit) return "";
+  return s.iterationLimit->iteration + " ran out of its budget of " + std::to_string(s.iterationLimit->budget) +
+         " at t = " + formatFixed(s.iterationLimit->time, 4) + " s, piston at " +
+         formatFixed(inches(s.iterationLimit->pistonDisplacement), 3) + " in: " + s.iterationLimit->why;
 }
 
 std::string summaryTable(const Summary& s) {
@@ -182,6 +203,7 @@ std::string summaryTable(const Summary& s) {
                                    formatFixed(inchPounds(s.finalGasWork), 1) + " in-lbf gas work");
   if (s.payloadThrownUpward) out << "  warning: the payload is thrown upward (over-pressure)\n";
   if (s.stall) out << "  warning: " << stallDescription(s) << '\n';
+  if (s.iterationLimit) out << "  warning: " << iterationLimitDescription(s) << '\n';
   if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
     out << "  warning: landed after the piston locked at full stroke; fire lower to land during the retraction\n";
   return out.str();

@@ -26,6 +26,8 @@ nlohmann::ordered_json summaryJson(const Summary& summary);
 std::string summaryTable(const Summary& summary);
 /// The stall, if any, in words.
 std::string stallDescription(const Summary& summary);
+/// The iteration limit, if one ended the run, in words.
+std::string iterationLimitDescription(const Summary& summary);
 
 /// Writes history.csv and summary.json into `directory`, each atomically.
 void writeRunFiles(const std::string& directory, const RunResult& run, const Summary& summary);

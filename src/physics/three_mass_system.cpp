@@ -51,6 +51,10 @@ double ThreeMassDynamics::confluenceAcceleration(double gasForce, double conflue
   return (c5_ * system_.drivingForce(gasForce) - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
 }
 
+double ThreeMassDynamics::confluenceForcing(double gasForce) const {
+  return (c5_ * system_.drivingForce(gasForce) + c4_) / c3_;
+}
+
 double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
   return system_.parachute().drag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
 }

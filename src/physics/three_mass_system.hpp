@@ -80,6 +80,11 @@ public:
 
   /// ÿc (positive down) from eq. (19) or its consistent counterpart.
   double confluenceAcceleration(double gasForce, double confluenceVelocity) const;
+  /// The same equation split as ÿc = forcing(F) − dragRate·ẏc|ẏc|: the part that does not
+  /// depend on the canopy's speed, m/s², and the drag's coefficient c2/c3, 1/m (positive), so
+  /// that schemes can solve the implicit canopy equation of a step in closed form.
+  double confluenceForcing(double gasForce) const;
+  double confluenceDragRate() const { return c2_ / c3_; }
   /// Line tension at the confluence point, Tc = C1·ẏc·|ẏc| + Mc·ÿc.
   double lineTension(double confluenceVelocity, double confluenceAcceleration) const;
   /// ÿp (positive up), eq. (14b), the same in both formulations.

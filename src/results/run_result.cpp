@@ -8,6 +8,7 @@ const char* toString(EndReason reason) {
     case EndReason::MaxTime: return "max_time";
     case EndReason::Stalled: return "stalled";
     case EndReason::Touchdown: return "touchdown";
+    case EndReason::IterationLimit: return "iteration_limit";
   }
   return "";
 }

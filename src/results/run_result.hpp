@@ -43,7 +43,16 @@ struct Station {
   bool pistonLocked = false;  ///< the piston is on its top stop, the line a fixed length
 };
 
-enum class EndReason { FullStroke, MaxTime, Stalled, Touchdown };
+/// How a run ended, in one vocabulary for every engine:
+///  - FullStroke: the piston reached its stroke (and, without a ground, the run ends there);
+///  - MaxTime: simulation.max_time came first;
+///  - Stalled: the physics keeps the piston short of the stroke (RunResult::Stall says how that
+///    was established and gives the forces there);
+///  - Touchdown: the payload reached the ground;
+///  - IterationLimit: an iteration ran out of its budget before the physics decided
+///    (RunResult::IterationLimit says which, its budget and where): a numerical verdict, never
+///    a stall.
+enum class EndReason { FullStroke, MaxTime, Stalled, Touchdown, IterationLimit };
 enum class ImpactPhase { Retracting, AfterStroke };
 const char* toString(ImpactPhase phase);
 const char* toString(EndReason reason);
@@ -56,15 +65,30 @@ struct RunResult {
   double terminalVelocity = 0;
   std::vector<Station> history;
   EndReason endReason = EndReason::FullStroke;
-  /// Set when the piston could not reach its next station (analytic engine) or stopped short
-  /// of the stroke: where and when it stalled, and the station it was aiming for.
+  /// Set when the physics keeps the piston short of the stroke: the point where it stopped
+  /// advancing (its displacement reached, the time, and the forces there) and how that was
+  /// established, in words.
   struct Stall {
-    double time = 0;
-    double pistonDisplacement = 0;
-    double targetDisplacement = 0;
-    int iterations = 0;  ///< time-step trials spent before giving up
+    double time = 0;                ///< s, when the piston stopped advancing
+    double pistonDisplacement = 0;  ///< m, the farthest it got
+    double targetDisplacement = 0;  ///< m, the station (or the stroke) it could not reach
+    double pistonForce = 0;         ///< N, the gas's net force on the piston there
+    double lineTension = 0;         ///< N, the line's load at the confluence point there
+    long iterations = 0;            ///< time-step trials (station schemes) or steps spent on it
+    std::string establishedBy;      ///< how the engine knows, e.g. "the piston's velocity reaches zero"
   };
   std::optional<Stall> stall;
+
+  /// Set when an iteration ran out of its budget (EndReason::IterationLimit): which, how many
+  /// iterations it was allowed, and where the run stood.
+  struct IterationLimit {
+    std::string iteration;          ///< e.g. "the listing's time-step search at station 1"
+    long budget = 0;
+    double time = 0;                ///< s, of the last state reached
+    double pistonDisplacement = 0;  ///< m, there
+    std::string why;                ///< what the iteration was doing, in words
+  };
+  std::optional<IterationLimit> iterationLimit;
 
   /// The piston's inelastic lock at full stroke: payload speeds (positive down) just before
   /// and after, and the kinetic energy it took.

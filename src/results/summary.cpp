@@ -14,6 +14,7 @@ Summary summarize(const RunResult& run) {
   s.terminalVelocity = run.terminalVelocity;
   s.endReason = run.endReason;
   s.stall = run.stall;
+  s.iterationLimit = run.iterationLimit;
   s.fullStroke = run.endReason == EndReason::FullStroke || run.lock.has_value();
   s.lock = run.lock;
   s.impact = run.impact;

@@ -20,6 +20,7 @@ struct Summary {
   bool fullStroke = false;
   EndReason endReason = EndReason::FullStroke;
   std::optional<RunResult::Stall> stall;
+  std::optional<RunResult::IterationLimit> iterationLimit;
   double payloadSpeedAtEnd = 0;
   double endTime = 0;
   double finalPistonDisplacement = 0;

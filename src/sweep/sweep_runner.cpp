@@ -32,7 +32,7 @@ const std::vector<std::string>& summaryColumns() {
     std::vector<std::string> names;
     const nlohmann::ordered_json json = summaryJson(Summary{});
     for (const auto& [key, value] : json.items())
-      if (key != "scenario" && key != "stall" && key != "engine") names.push_back(key);
+      if (key != "scenario" && key != "stall" && key != "engine" && key != "iteration_limit") names.push_back(key);
     return names;
   }();
   return keys;
