@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "analytic/descent.hpp"
+#include "numerics/dense_output.hpp"
 #include "physics/three_mass_system.hpp"
 
 namespace prsls {
@@ -93,14 +94,19 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
     StateVector rate0, rate1;
     equations(x0, rate0, t0);
     equations(x1, rate1, t1);
-    // The payload's minimum speed: its acceleration (up positive) changes sign while it descends.
-    if (rate0[kVp] > 0 && rate1[kVp] <= 0 && x1[kVp] < 0) {
-      const double tMin = locate(t0, t1, [&](const StateVector& s, double t) {
-        StateVector r;
-        equations(s, r, t);
-        return -r[kVp];
-      });
-      if (tMin < maxTime) run.history.push_back(stationAt(stateAt(tMin), tMin));
+    // The payload's least speed inside the step, on the dense output: a row there.
+    const auto payloadAt = [&](double t) {
+      const StateVector s = stateAt(t);
+      StateVector r;
+      equations(s, r, t);
+      return numerics::Kinematic{s[kYp], s[kVp], r[kVp]};
+    };
+    if (const auto tMin = numerics::timeOfLeastSpeed(t0, {x0[kYp], x0[kVp], rate0[kVp]}, t1,
+                                                     {x1[kYp], x1[kVp], rate1[kVp]}, payloadAt);
+        tMin && *tMin < maxTime) {
+      run.history.push_back(stationAt(stateAt(*tMin), *tMin));
+      run.noteLeastPayloadSpeed({*tMin, std::abs(run.history.back().motion.payloadVelocity),
+                                 -run.history.back().motion.payloadDisplacement});
     }
     double tEnd = std::min(t1, maxTime);
     EndReason reason = t1 >= maxTime ? EndReason::MaxTime : EndReason::FullStroke;

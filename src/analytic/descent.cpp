@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "numerics/dense_output.hpp"
 #include "physics/locked_descent.hpp"
 
 namespace prsls {
@@ -54,6 +55,21 @@ Station interpolateWithinStep(const ThreeMassSystem& system, const Station& p, c
   const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - totalWork(p);
   completeFromMotion(system, initialKineticEnergy, s);
   return s;
+}
+
+void noteLeastSpeedWithinStep(const Station& p, const Station& n, RunResult& run) {
+  const double dt = n.time - p.time;
+  if (!(dt > 0)) return;
+  const LinearAccelerationPath payload{p.motion.payloadDisplacement, p.motion.payloadVelocity,
+                                       p.motion.payloadAcceleration, n.motion.payloadAcceleration, dt};
+  const auto at = [&](double t) {
+    const double tau = t - p.time;
+    return numerics::Kinematic{payload.position(tau), payload.velocity(tau), payload.acceleration(tau)};
+  };
+  const auto least = numerics::timeOfLeastSpeed(p.time, at(p.time), n.time, at(n.time), at);
+  if (!least) return;
+  const numerics::Kinematic k = at(*least);
+  run.noteLeastPayloadSpeed({*least, std::abs(k.rate), -k.value});
 }
 
 std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, const Station& previous,

@@ -23,6 +23,10 @@ namespace prsls {
 Station interpolateWithinStep(const ThreeMassSystem& system, const Station& previous, const Station& next,
                               double tau);
 
+/// Notes in `run` the payload's least speed inside the step from `previous` to `next`, on the
+/// scheme's interpolant, when it lies inside the step (RunResult::noteLeastPayloadSpeed).
+void noteLeastSpeedWithinStep(const Station& previous, const Station& next, RunResult& run);
+
 /// The first state in the step from `previous` to `next` at which the payload has dropped
 /// `activationHeight`, or nullopt if it does not get there within the step.
 std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, const Station& previous,

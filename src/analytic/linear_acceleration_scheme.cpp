@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "analytic/adaptive_scheme.hpp"
@@ -262,13 +263,25 @@ LinearAccelerationScheme::Advance LinearAccelerationScheme::advanceRefined(const
     }
     shortStep = dt;
     shortMiss = miss;
-    // Short of the station and no longer rising at the step's end, or out of time: whether
-    // the station can be reached at all is for the physics to say.
+    // Short of the station and no longer rising at the step's end, or out of time: the station
+    // is reached, if at all, at or before the highest point of the steps up to this one.
     if (t.pistonVelocity <= 0 || dt >= horizon) {
-      *trials += trial + 1;
-      return {std::nullopt, diagnose(previous, target, horizon, "the refined time-step search for the station at " +
-                                                                    inches(target),
-                                     kBracketTrials, "no time step up to " + std::to_string(dt) + " s reaches it")};
+      const Peak peak = peakWithin(previous, gasForce, dt);
+      if (peak.displacement < target - tolerance) {
+        *trials += trial + 1;
+        return {std::nullopt, diagnose(previous, target, horizon, "the refined time-step search for the station at " +
+                                                                      inches(target),
+                                       kBracketTrials, "no time step up to " + std::to_string(dt) + " s reaches it")};
+      }
+      if (shortStep >= peak.step) shortStep = 0, shortMiss = previous.motion.pistonDisplacement - target;
+      longStep = peak.step;
+      longMiss = peak.displacement - target;
+      if (std::abs(longMiss) <= tolerance) {
+        *trials += trial + 1;
+        return {completeStation(previous, target, gasForce, longStep, exactTrial(previous, gasForce, longStep)),
+                std::nullopt};
+      }
+      break;
     }
     // Rescale by the miss as the listing does (never less than 10 % longer), within the horizon.
     dt = std::min(horizon, dt * std::max(1.1, std::min(4.0, 1.0 - miss / increment)));
@@ -307,22 +320,20 @@ LinearAccelerationScheme::Advance LinearAccelerationScheme::advanceRefined(const
                                  "regula falsi had not met the tolerance")};
 }
 
-LinearAccelerationScheme::Failure LinearAccelerationScheme::diagnose(const Station& previous, double target,
-                                                                     double horizon, const std::string& iteration,
-                                                                     long budget, const std::string& why) const {
-  const double gasForce = system_.gas().force(target);
+LinearAccelerationScheme::Peak LinearAccelerationScheme::peakWithin(const Station& previous, double gasForce,
+                                                                    double upTo) const {
   const auto reached = [&](double dt) { return exactTrial(previous, gasForce, dt).pistonDisplacement; };
-  // The maximum of y(Δt) over (0, horizon]: a geometric grid down from the horizon to a
-  // vanishing step, then golden section about the best point. y is smooth in log Δt.
+  // A geometric grid down from `upTo` to a vanishing step, then golden section about the best
+  // point: y is smooth in log Δt.
   constexpr int kGrid = 90;
-  double bestStep = horizon, best = reached(horizon);
+  Peak best{upTo, reached(upTo)};
   int bestIndex = 0;
   for (int k = 1; k <= kGrid; ++k) {
-    const double dt = horizon * std::pow(0.5, k);
+    const double dt = upTo * std::pow(0.5, k);
     const double y = reached(dt);
-    if (y > best) best = y, bestStep = dt, bestIndex = k;
+    if (y > best.displacement) best = {dt, y}, bestIndex = k;
   }
-  double lo = bestIndex < kGrid ? bestStep / 2 : 0.0, hi = bestIndex > 0 ? bestStep * 2 : horizon;
+  double lo = bestIndex < kGrid ? best.step / 2 : 0.0, hi = bestIndex > 0 ? std::min(upTo, best.step * 2) : upTo;
   const double ratio = (std::sqrt(5.0) - 1) / 2;
   for (int k = 0; k < 100 && hi - lo > 1e-14 * hi; ++k) {
     const double c = hi - ratio * (hi - lo), d = lo + ratio * (hi - lo);
@@ -331,31 +342,38 @@ LinearAccelerationScheme::Failure LinearAccelerationScheme::diagnose(const Stati
     else
       lo = c;
   }
-  if (reached((lo + hi) / 2) > best) bestStep = (lo + hi) / 2, best = reached(bestStep);
+  const double middle = (lo + hi) / 2;
+  if (reached(middle) > best.displacement) best = {middle, reached(middle)};
+  return best;
+}
 
+LinearAccelerationScheme::Failure LinearAccelerationScheme::diagnose(const Station& previous, double target,
+                                                                     double horizon, const std::string& iteration,
+                                                                     long budget, const std::string& why) const {
+  const double gasForce = system_.gas().force(target);
+  const Peak peak = peakWithin(previous, gasForce, horizon);
   Failure failure;
-  if (best >= target - settings_.displacementTolerance) {
-    // Within reach: the iteration failed where the physics does not.
-    failure.verdict = EndReason::IterationLimit;
+  if (peak.displacement >= target - settings_.displacementTolerance) {
+    failure.verdict = EndReason::IterationLimit;  // the iteration failed where the physics does not
     failure.limit = {iteration, budget, previous.time, previous.motion.pistonDisplacement,
-                     why + "; the station is within reach (the piston gets there in " + std::to_string(bestStep) +
-                         " s or less)"};
+                     why + "; yet the station is within reach (a time step of " + std::to_string(peak.step) +
+                         " s gets the piston there)"};
     return failure;
   }
-  const Trial peak = exactTrial(previous, gasForce, bestStep);
-  if (bestIndex == 0 && peak.pistonVelocity > 0) {
+  const Trial atPeak = exactTrial(previous, gasForce, peak.step);
+  if (peak.step >= horizon && atPeak.pistonVelocity > 0) {
     failure.verdict = EndReason::MaxTime;  // still rising when max_time comes
     return failure;
   }
   failure.verdict = EndReason::Stalled;
   RunResult::Stall& stall = failure.stall;
-  stall.time = previous.time + (best > previous.motion.pistonDisplacement ? bestStep : 0.0);
-  stall.pistonDisplacement = std::max(best, previous.motion.pistonDisplacement);
+  const bool advanced = peak.displacement > previous.motion.pistonDisplacement;
+  stall.time = previous.time + (advanced ? peak.step : 0.0);
+  stall.pistonDisplacement = std::max(peak.displacement, previous.motion.pistonDisplacement);
   stall.targetDisplacement = target;
   stall.pistonForce = system_.gas().force(stall.pistonDisplacement);
-  stall.lineTension = best > previous.motion.pistonDisplacement
-                          ? dynamics_.lineTension(peak.confluenceVelocity, peak.confluenceAcceleration)
-                          : previous.lineTension;
+  stall.lineTension =
+      advanced ? dynamics_.lineTension(atPeak.confluenceVelocity, atPeak.confluenceAcceleration) : previous.lineTension;
   stall.establishedBy = "over every time step from the station at " + inches(previous.motion.pistonDisplacement) +
                         " (t = " + std::to_string(previous.time) + " s) up to max_time, the scheme's piston "
                         "displacement peaks at " + inches(stall.pistonDisplacement) +
@@ -462,6 +480,7 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
       run.endReason = EndReason::MaxTime;
       return run;
     }
+    noteLeastSpeedWithinStep(run.history.back(), *next.station, run);
     run.history.push_back(*next.station);
     previousTarget = target;
   }

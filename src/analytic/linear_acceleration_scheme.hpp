@@ -87,6 +87,12 @@ private:
   std::optional<Trial> listingTrial(const Station& previous, double gasForce, double timeStep, std::string* why) const;
   /// The same step with the canopy's implicit equation solved exactly.
   Trial exactTrial(const Station& previous, double gasForce, double timeStep) const;
+  /// The largest piston displacement y(Δt) a step from `previous` reaches for Δt in (0, upTo],
+  /// and the step that reaches it; the gas force is the station's.
+  struct Peak {
+    double step = 0, displacement = 0;
+  };
+  Peak peakWithin(const Station& previous, double gasForce, double upTo) const;
   /// The verdict when the iteration found no station: from the maximum of y(Δt).
   Failure diagnose(const Station& previous, double target, double horizon, const std::string& iteration, long budget,
                    const std::string& why) const;

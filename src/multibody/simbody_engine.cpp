@@ -3,6 +3,7 @@
 #include <Simbody.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -755,6 +756,15 @@ RunResult SimbodyEngine::run() const {
                           "the stroke, and the piston did not reach the stroke afterwards";
     turnedBack = stall;
   };
+  // The payload's least speed inside each step, on the dense output.
+  const std::size_t payloadCoordinate = sys.indexOfBody(sys.payload);
+  const auto noteLeastSpeed = [&](const Snapshot& from, const Snapshot& to) {
+    const numerics::Kinematic& a = from.coordinates[payloadCoordinate];
+    const numerics::Kinematic& b = to.coordinates[payloadCoordinate];
+    const auto at = [&](double t) { return numerics::interpolateQuintic(from.time, a, to.time, b, t); };
+    if (const auto least = numerics::timeOfLeastSpeed(from.time, a, to.time, b, at))
+      run.noteLeastPayloadSpeed({*least, std::abs(at(*least).rate), -at(*least).value});
+  };
   // Each pass is one internal step; the budget guards against an integrator held to tiny
   // steps (a model too stiff for it), which would otherwise run for hours.
   bool finished = false;
@@ -765,6 +775,7 @@ RunResult SimbodyEngine::run() const {
     Snapshot advanced = sys.capture(integrator.getAdvancedState());
     advanced.impactWork = impactWork;
     noteTurnBack(previous, advanced);
+    noteLeastSpeed(previous, advanced);
     if (status == Integrator::ReachedEventTrigger) {
       // The step from `previous` to `advanced` holds a crossing; find which, and locate it on
       // the dense output to double precision in time.
@@ -802,8 +813,14 @@ RunResult SimbodyEngine::run() const {
           first = c.kind;
         }
       }
-      const Snapshot event = sys.interpolate(previous, advanced, firstTime, integrator.getAdvancedState());
-      const State atEvent = sys.stateFrom(event, integrator.getAdvancedState());
+      // The event's state from the dense output, realized: its accelerations and line tension
+      // are then the equations' own at that state, not the interpolant's, whose accelerations
+      // are the least accurate thing it carries.
+      const State atEvent =
+          sys.stateFrom(sys.interpolate(previous, advanced, firstTime, integrator.getAdvancedState()),
+                        integrator.getAdvancedState());
+      Snapshot event = sys.capture(atEvent);
+      event.impactWork = impactWork;
       sampleUpTo(advanced, event.time);
       add(event);
       const bool lockAtStroke = first == Crossing::FullStroke && activationHeight;
@@ -881,13 +898,17 @@ RunResult SimbodyEngine::run() const {
   // Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
   // never left its bottom stop once the valve was open), else still on its way at max_time.
   if (!turnedBack && onBottomStop) {
-    const Station& last = run.history.back();
+    // The evidence from when the valve was fully open (valve opening, if instantaneous): from
+    // then on the piston had the whole gas force and still did not move.
+    const double open = sys.scenario.retractor.valveOpeningTime;
+    const auto row = std::find_if(run.history.begin(), run.history.end(), [&](const Station& s) { return s.time >= open; });
+    const Station& at = row == run.history.end() ? run.history.back() : *row;
     RunResult::Stall stall;
-    stall.time = last.time;
+    stall.time = at.time;
     stall.pistonDisplacement = 0;
     stall.targetDisplacement = stroke;
-    stall.pistonForce = last.gasForce;
-    stall.lineTension = last.lineTension;
+    stall.pistonForce = at.gasForce;
+    stall.lineTension = at.lineTension;
     stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
                           "the line's pull and its own weight";
     turnedBack = stall;

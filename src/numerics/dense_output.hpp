@@ -7,6 +7,8 @@
 /// arithmetic only, where a Simbody realization per sample would cost far more than the
 /// integration itself.
 
+#include <optional>
+
 namespace prsls::numerics {
 
 /// A coordinate and its first two time derivatives.
@@ -16,6 +18,32 @@ struct Kinematic {
 
 /// The quintic through `start` at t0 and `end` at t1, evaluated (with its derivatives) at t.
 Kinematic interpolateQuintic(double t0, const Kinematic& start, double t1, const Kinematic& end, double t);
+
+/// The instant inside a step where a coordinate's speed |rate| is least, given its motion along
+/// the step (`at(t)` gives the Kinematic at t): where the rate passes zero (the speed is zero
+/// there), or where the second rate passes zero as the speed stops falling. nullopt when the
+/// speed is least at an end of the step. Bisection to double precision in time.
+template <typename At>
+std::optional<double> timeOfLeastSpeed(double t0, const Kinematic& start, double t1, const Kinematic& end, At at) {
+  const auto bisect = [&](auto positiveBefore) {
+    double lo = t0, hi = t1;
+    for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + (hi < 0 ? -hi : hi)); ++i) {
+      const double mid = (lo + hi) / 2;
+      (positiveBefore(at(mid)) ? lo : hi) = mid;
+    }
+    return hi;
+  };
+  if ((start.rate > 0) != (end.rate > 0)) {
+    const bool upward = start.rate > 0;
+    return bisect([upward](const Kinematic& k) { return (k.rate > 0) == upward; });
+  }
+  // Same direction throughout: the speed falls while the second rate opposes the rate, so its
+  // least value is where the second rate turns to agree with it.
+  const double direction = start.rate > 0 ? 1.0 : -1.0;
+  if (direction * start.secondRate < 0 && direction * end.secondRate >= 0)
+    return bisect([direction](const Kinematic& k) { return direction * k.secondRate < 0; });
+  return std::nullopt;
+}
 
 /// The cubic through (value, rate) at t0 and t1, evaluated at t.
 double interpolateCubic(double t0, double value0, double rate0, double t1, double value1, double rate1, double t);

@@ -162,9 +162,9 @@ std::string stallDescription(const Summary& s) {
 
 std::string iterationLimitDescription(const Summary& s) {
   if (!s.iterationLimit) return "";
-  return s.iterationLimit->iteration + " ran out of its budget of " + std::to_string(s.iterationLimit->budget) +
-         " at t = " + formatFixed(s.iterationLimit->time, 4) + " s, piston at " +
-         formatFixed(inches(s.iterationLimit->pistonDisplacement), 3) + " in: " + s.iterationLimit->why;
+  return s.iterationLimit->iteration + " gave up at t = " + formatFixed(s.iterationLimit->time, 4) +
+         " s, piston at " + formatFixed(inches(s.iterationLimit->pistonDisplacement), 3) + " in: " +
+         s.iterationLimit->why + " (budget " + std::to_string(s.iterationLimit->budget) + ")";
 }
 
 std::string summaryTable(const Summary& s) {

@@ -99,6 +99,20 @@ struct RunResult {
   };
   std::optional<Lock> lock;
 
+  /// The payload's least speed, located inside the step that holds it on the engine's own
+  /// interpolant (rows alone miss it by up to a row's spacing); the summary takes it when it is
+  /// below every row's.
+  struct LeastSpeed {
+    double time = 0;
+    double speed = 0;  ///< m/s, positive
+    double drop = 0;   ///< m the payload has dropped by then
+  };
+  std::optional<LeastSpeed> leastPayloadSpeed;
+  /// Keeps `candidate` if it is the least so far.
+  void noteLeastPayloadSpeed(const LeastSpeed& candidate) {
+    if (!leastPayloadSpeed || candidate.speed < leastPayloadSpeed->speed) leastPayloadSpeed = candidate;
+  }
+
   /// Ground contact, located within the step that crosses it.
   struct Impact {
     double time = 0;

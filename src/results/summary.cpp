@@ -51,6 +51,11 @@ Summary summarize(const RunResult& run) {
     if (station.motion.payloadVelocity > 0) s.payloadThrownUpward = true;
     s.maxEnergyResidual = std::max(s.maxEnergyResidual, std::abs(station.energyResidual));
   }
+  if (run.leastPayloadSpeed && run.leastPayloadSpeed->speed < s.minPayloadSpeed) {
+    s.minPayloadSpeed = run.leastPayloadSpeed->speed;
+    s.timeOfMinPayloadSpeed = run.leastPayloadSpeed->time;
+    s.payloadDropAtMinSpeed = run.leastPayloadSpeed->drop;
+  }
   return s;
 }
 

@@ -1,0 +1,322 @@
+// Properties that must hold for every plausible retractor from 20 to 5000 lbf of cargo, not
+// only near the Tustin drop (design_space.hpp draws them).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <functional>
+#include <sstream>
+
+#include "analytic/linear_acceleration_scheme.hpp"
+#include "design_space.hpp"
+#include "multibody/simbody_engine.hpp"
+#include "results/summary.hpp"
+#include "scenario/scenario_loader.hpp"
+#include "scenario/units.hpp"
+
+namespace prsls {
+namespace {
+
+constexpr std::uint64_t kSeed = 20261216;
+constexpr long kDraws = 200;
+
+Summary analytic(Scenario s, Formulation formulation, Scheme scheme, double stepDivisor = 1) {
+  s.simulation.formulation = formulation;
+  s.simulation.scheme = scheme;
+  s.simulation.pistonStep /= stepDivisor;
+  return summarize(runAnalytic(s));
+}
+
+Summary simbody(const Scenario& s, double accuracy = 1e-6) {
+  SimbodySettings settings;
+  settings.accuracy = accuracy;
+  return summarize(runSimbody(s, settings));
+}
+
+std::string describe(const test::RetractorDraw& draw) {
+  std::ostringstream out;
+  const Scenario& s = draw.scenario;
+  out << s.name << ": " << s.payload.suspendedWeight / 4.4482216152605 << " lbf, N " << s.retractor.mechanicalAdvantage
+      << ", gas force " << draw.gasForceRatio << " N W, stroke " << s.retractor.stroke / 0.0254 << " in, "
+      << toString(s.gas.process);
+  return out.str();
+}
+
+TEST(DesignSpace, EveryEngineReachesTheSameVerdict) {
+  std::map<std::string, int> verdicts;
+  int listingFailures = 0;
+  for (long i = 0; i < kDraws; ++i) {
+    const test::RetractorDraw draw = test::plausibleRetractor(kSeed, i);
+    const Scenario& s = draw.scenario;
+    const Summary adaptive = analytic(s, Formulation::Consistent, Scheme::Adaptive);
+    const Summary refined = analytic(s, Formulation::Consistent, Scheme::Refined);
+    const Summary listing = analytic(s, Formulation::Consistent, Scheme::Listing);
+    const Summary multibody = simbody(s);
+    ++verdicts[toString(adaptive.endReason)];
+    // The consistent formulation conserves energy: both ledgers close, whatever the verdict, at
+    // the scale of the energies that flow: the gas's work, the weight lifted through a stroke, or
+    // gravity's work over the run on a piston that never moves.
+    const auto energyScale = [&](const Summary& run) {
+      const double weight = s.payload.suspendedWeight;
+      return std::max({std::abs(run.finalGasWork), weight * s.retractor.stroke,
+                       weight * run.terminalVelocity * run.endTime});
+    };
+    EXPECT_LT(adaptive.maxEnergyResidual, 1e-6 * energyScale(adaptive)) << describe(draw);
+    EXPECT_LT(multibody.maxEnergyResidual, 1e-5 * energyScale(multibody)) << describe(draw);  // accuracy 1e-6
+    if (adaptive.stall && multibody.stall) {
+      // The same turning point: where the piston stopped, when, and the forces there.
+      EXPECT_NEAR(multibody.stall->pistonDisplacement, adaptive.stall->pistonDisplacement,
+                  1e-5 * s.retractor.stroke) << describe(draw);
+      EXPECT_NEAR(multibody.stall->time, adaptive.stall->time, 1e-4 * (1 + adaptive.stall->time)) << describe(draw);
+      EXPECT_NEAR(multibody.stall->pistonForce, adaptive.stall->pistonForce, 1e-4 * adaptive.stall->pistonForce)
+          << describe(draw);
+    }
+    // The seed formulation's schemes reach their own common verdict.
+    const Summary seedAdaptive = analytic(s, Formulation::Seed, Scheme::Adaptive);
+    const Summary seedRefined = analytic(s, Formulation::Seed, Scheme::Refined);
+    const Summary seedListing = analytic(s, Formulation::Seed, Scheme::Listing);
+    EXPECT_EQ(toString(seedRefined.endReason), std::string(toString(seedAdaptive.endReason))) << describe(draw);
+    if (seedListing.endReason == EndReason::IterationLimit)
+      ++listingFailures;
+    else
+      EXPECT_EQ(toString(seedListing.endReason), std::string(toString(seedAdaptive.endReason))) << describe(draw);
+    EXPECT_EQ(toString(refined.endReason), std::string(toString(adaptive.endReason))) << describe(draw);
+    EXPECT_EQ(toString(multibody.endReason), std::string(toString(adaptive.endReason))) << describe(draw);
+    if (listing.endReason == EndReason::IterationLimit) {
+      // The listing's own procedure fails here (its canopy iteration diverges or repeats):
+      // the report's program would loop for ever. Nothing else may end this way.
+      ++listingFailures;
+      EXPECT_NE(listing.iterationLimit->why.find("the listing would loop for ever"), std::string::npos)
+          << describe(draw) << ": " << listing.iterationLimit->why;
+    } else {
+      EXPECT_EQ(toString(listing.endReason), std::string(toString(adaptive.endReason))) << describe(draw);
+    }
+  }
+  for (const auto& [verdict, count] : verdicts) std::cout << "  " << verdict << ": " << count << "\n";
+  std::cout << "  listing's own procedure fails: " << listingFailures << "\n";
+  EXPECT_GT(verdicts["full_stroke"], kDraws / 2);
+  EXPECT_GT(verdicts["stalled"], kDraws / 20);
+  EXPECT_LT(listingFailures, kDraws / 20);
+}
+
+}  // namespace
+}  // namespace prsls
+
+namespace prsls {
+namespace {
+
+double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(DesignSpace, ConsistentEnginesAgreeWhereTheStrokeCompletes) {
+  double worst[3] = {0, 0, 0};
+  int compared = 0;
+  for (long i = 0; i < kDraws; ++i) {
+    const test::RetractorDraw draw = test::plausibleRetractor(kSeed, i);
+    const Summary adaptive = analytic(draw.scenario, Formulation::Consistent, Scheme::Adaptive);
+    if (adaptive.endReason != EndReason::FullStroke) continue;
+    ++compared;
+    const Summary refined = analytic(draw.scenario, Formulation::Consistent, Scheme::Refined, 32);
+    const Summary multibody = simbody(draw.scenario, 1e-9);
+    for (const Summary* other : {&refined, &multibody}) {
+      ASSERT_EQ(other->endReason, EndReason::FullStroke) << describe(draw);
+      // Speeds at the scale of the run's speeds: a payload nearly stopped (or thrown upward, its
+      // least speed zero) is compared at a tenth of the terminal velocity it started from, the
+      // precision any engine carries its velocities to.
+      const double speedScale = std::max(adaptive.minPayloadSpeed, 0.1 * adaptive.terminalVelocity);
+      const double d[3] = {relative(*other->strokeTime, *adaptive.strokeTime),
+                           std::abs(other->minPayloadSpeed - adaptive.minPayloadSpeed) / speedScale,
+                           relative(other->finalLineTension, adaptive.finalLineTension)};
+      for (int k = 0; k < 3; ++k) worst[k] = std::max(worst[k], d[k]);
+      EXPECT_LT(d[0], 1e-6) << describe(draw) << (other == &refined ? " refined" : " simbody") << " stroke time";
+      EXPECT_LT(d[1], 1e-6) << describe(draw) << (other == &refined ? " refined" : " simbody") << " min speed";
+      EXPECT_LT(d[2], 1e-6) << describe(draw) << (other == &refined ? " refined" : " simbody") << " final tension";
+    }
+  }
+  std::cout << "  " << compared << " full strokes; worst relative differences: stroke time " << worst[0]
+            << ", minimum payload speed " << worst[1] << ", final tension " << worst[2] << "\n";
+}
+
+}  // namespace
+}  // namespace prsls
+
+namespace prsls {
+namespace {
+
+TEST(DesignSpace, SeedStationSchemesConvergeAsTheStepHalves) {
+  // Stroke time at 4Δy, 2Δy and Δy (25 to 300 stations) against the adaptive scheme's (the same equations to
+  // 1e-10): the refined scheme is second order (each halving about four times closer), the
+  // listing about order 1.5 (its first station starts from rest: ratio 2^1.5 = 2.8). Below a
+  // floor the error is the schemes' tolerances, not their order: 1e-7 of the stroke time for
+  // the refined scheme, 1e-5 for the listing's 1e-5 in.
+  struct Expectation {
+    Scheme scheme;
+    double floor, lowestMedian, highestMedian;
+  };
+  for (const Expectation& e : {Expectation{Scheme::Refined, 1e-7, 3.5, 4.6}, Expectation{Scheme::Listing, 1e-5, 2.3, 3.4}}) {
+    std::vector<double> ratios;
+    for (long i = 0; i < kDraws; ++i) {
+      const test::RetractorDraw draw = test::plausibleRetractor(kSeed, i);
+      const Summary reference = analytic(draw.scenario, Formulation::Seed, Scheme::Adaptive);
+      if (reference.endReason != EndReason::FullStroke) continue;
+      double error[3];
+      bool complete = true;
+      for (int k = 0; k < 3; ++k) {
+        const Summary s = analytic(draw.scenario, Formulation::Seed, e.scheme, std::pow(2.0, k - 2));
+        complete = complete && s.endReason == EndReason::FullStroke;
+        error[k] = complete ? std::abs(*s.strokeTime - *reference.strokeTime) / *reference.strokeTime : 0;
+      }
+      if (!complete) continue;  // the listing's own procedure may fail at some step
+      EXPECT_TRUE(error[2] < error[0] || error[0] < e.floor)
+          << describe(draw) << " " << toString(e.scheme) << ": errors " << error[0] << ", " << error[1] << ", "
+          << error[2];
+      if (error[1] > 10 * e.floor) ratios.push_back(std::abs(error[0] - error[1]) / std::abs(error[1] - error[2]));
+    }
+    ASSERT_GT(ratios.size(), 20u) << toString(e.scheme);
+    std::sort(ratios.begin(), ratios.end());
+    const double median = ratios[ratios.size() / 2];
+    std::cout << "  " << toString(e.scheme) << ": halving ratio over " << ratios.size() << " draws: median " << median
+              << " (" << ratios.front() << " to " << ratios.back() << ")\n";
+    EXPECT_GT(median, e.lowestMedian) << toString(e.scheme);
+    EXPECT_LT(median, e.highestMedian) << toString(e.scheme);
+  }
+}
+
+}  // namespace
+}  // namespace prsls
+
+// Regression tests: legal inputs on which the listing scheme once declared `stalled` at station
+// 0 (its time-step search gave up after 1000 trials) while the piston goes all the way.
+namespace prsls {
+namespace {
+
+using units::Dimension;
+using units::toSI;
+
+Scenario heavyRetractor() {
+  Scenario s = test::plausibleRetractor(kSeed, 0).scenario;  // the report's environment
+  s.name = "1460 lbf retractor";
+  s.retractor.initialGaugePressure = toSI(682.73, "psi", Dimension::Pressure);
+  s.retractor.tankVolume = toSI(790.5, "in^3", Dimension::Volume);
+  s.retractor.pistonRadius = toSI(3.351, "in", Dimension::Length);
+  s.retractor.pistonWeight = toSI(18.641, "lbf", Dimension::Force);
+  s.payload.suspendedWeight = toSI(1460.43, "lbf", Dimension::Force);
+  s.retractor.stroke = toSI(13.6, "in", Dimension::Length);
+  s.simulation.pistonStep = toSI(0.1133, "in", Dimension::Length);
+  s.retractor.mechanicalAdvantage = 8;
+  s.parachute.diameter = toSI(55.841, "ft", Dimension::Length);
+  s.parachute.dragCoefficient = 0.8175;
+  s.gas.process = GasProcess::Adiabatic;
+  s.gas.specificHeatRatio = 1.4;
+  s.simulation.maxTime = 6;
+  return s;
+}
+
+/// The listing scheme reaches full stroke where the listing itself does, at the stroke time of
+/// the same equations solved tightly (its own error: order 1.5 in the step and 1e-5 in).
+void expectListingFullStroke(const Scenario& s, double tolerance) {
+  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  const Summary tight = analytic(s, Formulation::Seed, Scheme::Adaptive);
+  ASSERT_EQ(listing.endReason, EndReason::FullStroke) << s.name;
+  ASSERT_EQ(tight.endReason, EndReason::FullStroke) << s.name;
+  EXPECT_NEAR(*listing.strokeTime / *tight.strokeTime, 1, tolerance) << s.name;
+}
+
+/// Where the listing's own procedure cannot go on (it would loop for ever), the verdict says
+/// so; the refined and adaptive schemes and the Simbody engine finish the stroke.
+void expectListingIterationLimitAndFullStrokeElsewhere(const Scenario& s) {
+  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  EXPECT_EQ(listing.endReason, EndReason::IterationLimit) << s.name;
+  ASSERT_TRUE(listing.iterationLimit.has_value());
+  EXPECT_NE(listing.iterationLimit->why.find("within reach"), std::string::npos) << listing.iterationLimit->why;
+  EXPECT_EQ(analytic(s, Formulation::Seed, Scheme::Refined).endReason, EndReason::FullStroke) << s.name;
+  EXPECT_EQ(analytic(s, Formulation::Consistent, Scheme::Adaptive).endReason, EndReason::FullStroke) << s.name;
+  EXPECT_EQ(simbody(s).endReason, EndReason::FullStroke) << s.name;
+}
+
+Scenario tustinWith(const std::string& what, const std::function<void(Scenario&)>& change) {
+  Scenario s = loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20.yaml");
+  s.name = "Tustin with " + what;
+  change(s);
+  return s;
+}
+
+TEST(StallRegression, TheHeavyRetractorWhoseFirstStationTakesTheListing1099Trials) {
+  expectListingFullStroke(heavyRetractor(), 2e-3);
+}
+
+TEST(StallRegression, TwoPartReeving) {
+  expectListingFullStroke(tustinWith("N = 2", [](Scenario& s) { s.retractor.mechanicalAdvantage = 2; }), 2e-3);
+}
+
+TEST(StallRegression, NearlyDraglessCanopy) {
+  expectListingFullStroke(tustinWith("Cd 1e-9", [](Scenario& s) { s.parachute.dragCoefficient = 1e-9; }), 2e-3);
+}
+
+TEST(StallRegression, ThousandFootCanopyOnWhichTheListingIteratesTwentyFiveMillionTimes) {
+  expectListingFullStroke(
+      tustinWith("a 1000 ft canopy", [](Scenario& s) { s.parachute.diameter = toSI(1000, "ft", Dimension::Length); }),
+      2e-3);
+}
+
+TEST(StallRegression, FeatherweightPiston) {
+  const Scenario s =
+      tustinWith("a 1e-9 lbf piston", [](Scenario& t) { t.retractor.pistonWeight = toSI(1e-9, "lbf", Dimension::Force); });
+  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  const Summary refined = analytic(s, Formulation::Seed, Scheme::Refined, 8);
+  ASSERT_EQ(listing.endReason, EndReason::FullStroke);
+  ASSERT_EQ(refined.endReason, EndReason::FullStroke);
+  EXPECT_NEAR(*listing.strokeTime / *refined.strokeTime, 1, 2e-3);
+  EXPECT_EQ(simbody(s).endReason, EndReason::FullStroke);
+}
+
+TEST(StallRegression, PayloadBarelyHeavierThanItsPiston) {
+  expectListingFullStroke(
+      tustinWith("a 1.000001 lbf payload",
+                 [](Scenario& s) { s.payload.suspendedWeight = toSI(1.000001, "lbf", Dimension::Force); }),
+      2e-3);
+}
+
+TEST(StallRegression, TenThousandPsiWhereTheListingsCanopyIterationDivergesAtItsFirstGuess) {
+  expectListingIterationLimitAndFullStrokeElsewhere(tustinWith(
+      "10000 psi", [](Scenario& s) { s.retractor.initialGaugePressure = toSI(10000, "psi", Dimension::Pressure); }));
+}
+
+TEST(StallRegression, OneStationForTheWholeStroke) {
+  expectListingIterationLimitAndFullStrokeElsewhere(
+      tustinWith("a 24 in piston step", [](Scenario& s) { s.simulation.pistonStep = s.retractor.stroke; }));
+}
+
+TEST(StallRegression, ARepeatingTimeStepIsDetectedAtOnce) {
+  // Near equilibrium (the gas force 1.03 times N times the weight) the listing's time step for
+  // station 1 settles into a two-cycle whose misses, ±1.5e-5 in, stay above its 1e-5 in
+  // tolerance: the listing loops for ever. The repeat ends it after a few hundred trials.
+  Scenario s = test::plausibleRetractor(kSeed, 0).scenario;
+  s.retractor.initialGaugePressure = toSI(264.10574158782026, "psi", Dimension::Pressure);
+  s.retractor.tankVolume = toSI(56.08105140263624, "in^3", Dimension::Volume);
+  s.retractor.pistonRadius = toSI(0.540738178802065, "in", Dimension::Length);
+  s.retractor.pistonWeight = toSI(0.7028813022370267, "lbf", Dimension::Force);
+  s.payload.suspendedWeight = toSI(29.399269446935662, "lbf", Dimension::Force);
+  s.retractor.stroke = toSI(38.31498990486932, "in", Dimension::Length);
+  s.simulation.pistonStep = toSI(0.38314989904869323, "in", Dimension::Length);
+  s.gas.process = GasProcess::Isothermal;
+  s.parachute.diameter = toSI(12.628534940506128, "ft", Dimension::Length);
+  s.retractor.mechanicalAdvantage = 8;
+  s.parachute.dragCoefficient = 0.8154793285936928;
+  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  ASSERT_EQ(listing.endReason, EndReason::IterationLimit);
+  EXPECT_NE(listing.iterationLimit->why.find("repeats"), std::string::npos) << listing.iterationLimit->why;
+  EXPECT_LT(listing.iterationLimit->time, 1e-12);  // at station 1
+  // The physics goes on: the piston stalls near its equilibrium, stations later.
+  const Summary refined = analytic(s, Formulation::Seed, Scheme::Refined);
+  EXPECT_EQ(refined.endReason, EndReason::Stalled);
+  ASSERT_TRUE(refined.stall.has_value());
+  EXPECT_GT(refined.stall->pistonDisplacement, 3 * s.simulation.pistonStep);
+  const Summary adaptive = analytic(s, Formulation::Seed, Scheme::Adaptive);
+  ASSERT_TRUE(adaptive.stall.has_value());
+  EXPECT_NEAR(refined.stall->pistonDisplacement / adaptive.stall->pistonDisplacement, 1, 1e-2);
+}
+
+}  // namespace
+}  // namespace prsls
