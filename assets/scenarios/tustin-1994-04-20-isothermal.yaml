@@ -20,4 +20,8 @@ gas:
 simulation:
   piston_step: 0.1 in
   max_time: 4 s
+  # The report's equations and its FORTRAN's integration scheme, so that this file reproduces
+  # the report's numbers; a scenario that names neither gets the consistent formulation and
+  # the adaptive scheme.
   formulation: seed
+  scheme: listing

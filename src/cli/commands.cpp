@@ -311,6 +311,7 @@ int studyActivationHeights(const ScenarioOptions& options, const EngineOptions& 
   report.tables.push_back(results);
   if (study.optimal.phase == ImpactPhase::AfterStroke)
     report.warnings.push_back("the best height lands after the piston locks at full stroke");
+  if (const std::string warning = retractionWarning(study); !warning.empty()) report.warnings.push_back(warning);
   const Summary summary = summarize(run);
   report.images = drawPlots({activationPlot(study)}, directory, folder.path(), report, out);
   const auto runImages =

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "output/run_files.hpp"
 #include "results/summary.hpp"
@@ -43,6 +44,19 @@ Comparison compareRuns(std::vector<EngineRun> runs) {
   result.runs = std::move(runs);
   std::vector<nlohmann::ordered_json> summaries;
   for (const auto& r : result.runs) summaries.push_back(summaryJson(summarize(r.run)));
+  for (const auto& summary : summaries) result.endReasons.push_back(summary["end_reason"].get<std::string>());
+  std::string verdicts;
+  for (std::size_t i = 0; i < result.runs.size(); ++i)
+    verdicts += (i ? ", " : "") + result.runs[i].label + " " + result.endReasons[i];
+  if (std::adjacent_find(result.endReasons.begin(), result.endReasons.end(), std::not_equal_to<>()) !=
+      result.endReasons.end())
+    result.physicsDifference = "the engines reach different verdicts (" + verdicts +
+                               "): they differ in what happens, not only in its numbers";
+  else if (std::find(result.endReasons.begin(), result.endReasons.end(), "stalled") != result.endReasons.end())
+    result.physicsDifference = "the piston stalls in every engine (" + verdicts +
+                               "); the analytic engines stop at the stall, while the Simbody engine lets the piston "
+                               "fall back and runs on to max_time, so what follows the stall differs by physics, not "
+                               "numerics";
   for (const auto& [key, value] : summaries.front().items()) {
     if (!value.is_number() || key == "steps") continue;
     MetricComparison metric{key, {}};

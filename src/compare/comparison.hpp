@@ -39,6 +39,12 @@ struct Comparison {
   /// elastic lines, a valve that takes time to open, ...), which the analytic runs leave out:
   /// when not empty, consistent vs Simbody differ by these as well as numerically.
   std::vector<std::string> modelExtensions;
+  /// Each run's verdict (summary.json's end_reason), in the runs' order.
+  std::vector<std::string> endReasons;
+  /// Why the runs differ in what happens, not only in numbers: their verdicts differ, or the
+  /// piston stalls (the analytic engines stop there, the Simbody engine lets the piston fall
+  /// back). Empty when they tell the same story and their differences are numbers.
+  std::string physicsDifference;
 };
 
 /// Relative difference (b − a)/|a|, or b − a when a is zero.

@@ -17,6 +17,20 @@ std::string number(double value, const char* what) { return formatRoundTrip(valu
 
 }  // namespace
 
+std::string retractionWarning(const ActivationStudy& s) {
+  switch (s.retraction) {
+    case EndReason::FullStroke: return "";
+    case EndReason::Stalled:
+      return "the retractor never finishes its stroke: the piston stalls at " +
+             formatFixed(inches(s.stall ? s.stall->pistonDisplacement : 0), 2) + " in, so every height lands with "
+             "the retraction stalled (no height reaches the cliff)";
+    case EndReason::IterationLimit:
+      return "the run ended at an iteration limit before the stroke (" +
+             (s.iterationLimit ? s.iterationLimit->iteration : std::string("?")) + "): heights beyond it are unknown";
+    default: return "max_time came before full stroke: heights beyond the drop reached are unknown";
+  }
+}
+
 std::string activationCsv(const ActivationStudy& study) {
   std::string text = "activation_height_in,impact_speed_in_s,impact_phase,impact_time_s\n";
   for (const ImpactPoint& p : study.grid)
@@ -51,6 +65,8 @@ nlohmann::ordered_json activationJson(const ActivationStudy& s, const std::strin
   j["drop_at_full_stroke_in"] =
       s.dropAtFullStroke ? nlohmann::ordered_json(inches(*s.dropAtFullStroke)) : nlohmann::ordered_json(nullptr);
   j["reach_in"] = inches(s.reach);
+  j["end_reason"] = toString(s.retraction);
+  j["full_stroke"] = s.retraction == EndReason::FullStroke;
   return j;
 }
 
@@ -58,6 +74,7 @@ std::string activationTable(const ActivationStudy& s, const std::string& scenari
   std::ostringstream out;
   char line[200];
   out << scenario << ": impact speed against activation height\n";
+  if (const std::string warning = retractionWarning(s); !warning.empty()) out << "  warning: " << warning << "\n";
   out << "  height (in)   impact (in/s)   (ft/s)   phase\n";
   const std::size_t every = std::max<std::size_t>(1, s.grid.size() / 24);
   for (std::size_t i = 0; i < s.grid.size(); i += every) {

@@ -11,6 +11,8 @@
 namespace prsls {
 
 std::string activationCsv(const ActivationStudy& study);
+/// What the study's run says of the retraction when it does not reach full stroke, else "".
+std::string retractionWarning(const ActivationStudy& study);
 nlohmann::ordered_json activationJson(const ActivationStudy& study, const std::string& scenario,
                                       const std::string& engine, const std::string& formulation);
 std::string activationTable(const ActivationStudy& study, const std::string& scenario);

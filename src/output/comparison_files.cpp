@@ -99,7 +99,15 @@ nlohmann::ordered_json comparisonJson(const Comparison& c) {
                   {"columns", columns}};
   const Largest numerical = largestDifference(c, kConsistent, kSimbody);
   const Largest defect = largestDifference(c, kConsistent, kSeed);
-  j["verdict"] = {{"largest_numerical_relative_difference", numerical.relative},
+  nlohmann::ordered_json endReasons;
+  for (std::size_t i = 0; i < c.runs.size() && i < c.endReasons.size(); ++i) endReasons[c.runs[i].label] = c.endReasons[i];
+  j["end_reasons"] = endReasons;
+  j["verdict"] = {{"difference_kind", !c.physicsDifference.empty() ? "physics"
+                                      : c.modelExtensions.empty()  ? "numerical"
+                                                                   : "model"},
+                  {"physics_means", c.physicsDifference.empty() ? nlohmann::ordered_json(nullptr)
+                                                                : nlohmann::ordered_json(c.physicsDifference)},
+                  {"largest_numerical_relative_difference", numerical.relative},
                   {"largest_numerical_metric", numerical.name},
                   {"largest_seed_relative_difference", defect.relative},
                   {"largest_seed_metric", defect.name},
@@ -118,8 +126,13 @@ std::string comparisonTable(const Comparison& c) {
   out << c.runs.front().run.scenarioName << ": three engines\n";
   char line[256];
   const bool extended = !c.modelExtensions.empty();
+  const bool physics = !c.physicsDifference.empty();
+  out << "  end:";
+  for (std::size_t i = 0; i < c.runs.size() && i < c.endReasons.size(); ++i)
+    out << (i ? ", " : " ") << c.runs[i].label << " " << c.endReasons[i];
+  out << "\n";
   std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %11s %11s\n", "metric", "seed", "consistent", "simbody",
-                extended ? "model+num." : "numerical", "seed defect");
+                physics ? "physics" : extended ? "model+num." : "numerical", "seed defect");
   out << line;
   for (const auto& m : c.metrics) {
     if (!std::isfinite(m.values[kSeed]) || !std::isfinite(m.values[kConsistent]) || !std::isfinite(m.values[kSimbody]))
@@ -132,7 +145,10 @@ std::string comparisonTable(const Comparison& c) {
   }
   const Largest numerical = largestDifference(c, kConsistent, kSimbody);
   const Largest defect = largestDifference(c, kConsistent, kSeed);
-  if (c.modelExtensions.empty()) {
+  if (physics) {
+    out << "  physics (analytic consistent vs Simbody): largest " << scientific(numerical.relative) << " ("
+        << numerical.name << "): " << c.physicsDifference << "\n";
+  } else if (c.modelExtensions.empty()) {
     out << "  numerical (analytic consistent vs Simbody, same equations): largest " << scientific(numerical.relative)
         << " (" << numerical.name << ")\n";
   } else {
@@ -149,7 +165,8 @@ std::string comparisonTable(const Comparison& c) {
       worstColumn = d.numerical / d.scale;
       worstName = d.column;
     }
-  out << "  history over " << c.commonStations << " common piston stations: largest " << (extended ? "" : "numerical ")
+  out << "  history over " << c.commonStations << " common piston stations: largest "
+      << (extended || physics ? "" : "numerical ")
       << "deviation "
       << scientific(worstColumn) << " of the column's range (" << worstName << ")\n";
   return out.str();

@@ -123,10 +123,12 @@ struct Scenario {
   } environment;
 
   struct Simulation {
-    double pistonStep = 0;  ///< Δy between stations of the analytic scheme
-    double maxTime = 0;     ///< from valve opening
-    Formulation formulation = Formulation::Seed;
-    Scheme scheme = Scheme::Listing;
+    double pistonStep = 0;  ///< m, Δy between stations of the station schemes
+    double maxTime = 0;     ///< s, from valve opening
+    /// The defaults are the physics that conserves energy at the fastest accurate scheme; the
+    /// report's own (seed, listing) is asked for by name.
+    Formulation formulation = Formulation::Consistent;
+    Scheme scheme = Scheme::Adaptive;
     /// Payload height above ground at valve opening. When set, the run follows the drop to
     /// the ground: through the rest of the retraction, or the piston's lock at full stroke
     /// and the locked descent after it.

@@ -27,6 +27,8 @@ using units::Dimension;
 
 /// Limits on the number of analytic stations: the run's cost and memory are proportional.
 constexpr double kMaxStations = 1.0e6;
+/// Stations per stroke when the scenario gives no piston step: the report's 240.
+constexpr double kDefaultStationsPerStroke = 240;
 
 int lineOf(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
@@ -377,7 +379,9 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   e.gravity = readOptionalQuantity(environment, "gravity", kGravity, e.gravity);
 
   const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height"});
-  scenario.simulation.pistonStep = readQuantity(simulation, "piston_step", kPistonStep);
+  // The station schemes' spacing; the report's ratio (0.1 in of a 24 in stroke) when absent.
+  scenario.simulation.pistonStep =
+      readOptionalQuantity(simulation, "piston_step", kPistonStep, r.stroke / kDefaultStationsPerStroke);
   scenario.simulation.maxTime = readQuantity(simulation, "max_time", kMaxTime);
   if (simulation.has("formulation"))
     scenario.simulation.formulation = readChoice<Formulation>(

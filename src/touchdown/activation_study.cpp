@@ -63,6 +63,10 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   study.request.to = std::min(request.to, curve.reach());
   study.dropAtFullStroke = curve.dropAtFullStroke();
   study.reach = curve.reach();
+  const RunResult& run = curve.run();
+  study.retraction = run.lock || run.endReason == EndReason::FullStroke ? EndReason::FullStroke : run.endReason;
+  study.stall = run.stall;
+  study.iterationLimit = run.iterationLimit;
   const double from = study.request.from, to = study.request.to;
 
   const long count = static_cast<long>(std::floor((to - from) / request.step + 1e-9));

@@ -27,6 +27,11 @@ struct ActivationStudy {
   double robustWorstHeight = 0;                        ///< where in ±E that worst impact is
   std::optional<double> dropAtFullStroke;
   double reach = 0;
+  /// How the retraction ended: FullStroke when the piston reached its stroke (and locked), else
+  /// the run's verdict (Stalled, MaxTime, IterationLimit), which every height shares.
+  EndReason retraction = EndReason::FullStroke;
+  std::optional<RunResult::Stall> stall;
+  std::optional<RunResult::IterationLimit> iterationLimit;
 };
 
 /// Throws std::invalid_argument when the range is empty or outside what the run reaches.

@@ -33,6 +33,8 @@ public:
   double reach() const { return reach_; }
   /// Payload drop at full stroke (the cliff), if the piston got there.
   std::optional<double> dropAtFullStroke() const { return dropAtLock_; }
+  /// The run the curve comes from.
+  const RunResult& run() const { return run_; }
 
 private:
   const RunResult& run_;

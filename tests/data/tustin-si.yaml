@@ -24,3 +24,4 @@ simulation:
   piston_step: 2.54 mm
   max_time: 4000 ms
   formulation: seed
+  scheme: listing
