@@ -37,6 +37,7 @@ add_library(prsls_core
   sweep/case_study.cpp
   sweep/design.cpp
   sweep/distributed.cpp
+  sweep/sweep_csv.cpp
   sweep/sweep_runner.cpp
   validation/validation.cpp
   cli/commands.cpp

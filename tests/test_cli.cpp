@@ -51,8 +51,10 @@ TEST_F(Cli, RunWritesHistoryAndSummaryAndPrintsTheReportNumbers) {
   const std::string history = slurp(dir_ / "out/history.csv");
   EXPECT_EQ(history.rfind("step,time_s,dt_s,piston_force_lbf,piston_disp_in,confluence_disp_in,", 0), 0u);
   EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 242);
-  for (const auto& entry : fs::directory_iterator(dir_ / "out"))  // no temporaries left behind
-    EXPECT_NE(entry.path().filename().string().front(), '.') << entry.path();
+  for (const auto& entry : fs::directory_iterator(dir_ / "out")) {  // no temporaries left behind, the manifest only
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == ".prsls-results" || name.front() != '.') << entry.path();
+  }
 }
 
 TEST_F(Cli, SameInputGivesTheSameBytes) {

@@ -82,13 +82,71 @@ TEST(BadInputCorpus, EveryMalformedModelIsRefusedInOneLineNamingTheModel) {
 TEST(OutputFolder, AnEarlierResultFolderIsReplacedWhole) {
   const fs::path dir = scratch() / "out";
   const std::string tustin = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
-  ASSERT_EQ(prsls({"run", tustin, "--out", dir.string()}).code, 0);
-  std::ofstream(dir / "stale.csv") << "from an older run\n";
+  ASSERT_EQ(prsls({"run", tustin, "--plots", "--out", dir.string()}).code, 0);
+  ASSERT_TRUE(fs::exists(dir / "plots"));
+  // The next run draws no plots: the folder is the new run's alone, no plot of the old one left.
   ASSERT_EQ(prsls({"run", tustin, "--formulation", "consistent", "--out", dir.string()}).code, 0);
-  EXPECT_FALSE(fs::exists(dir / "stale.csv"));
+  EXPECT_FALSE(fs::exists(dir / "plots"));
   EXPECT_NE(slurp(dir / "summary.json").find("\"consistent\""), std::string::npos);
   for (const auto& entry : fs::directory_iterator(dir.parent_path()))
     EXPECT_EQ(entry.path().filename().string().find(".staging."), std::string::npos) << entry.path();
+}
+
+TEST(OutputFolder, AUsersFileInAResultFolderIsNeverReplaced) {
+  const fs::path dir = scratch() / "out";
+  const std::string tustin = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  ASSERT_EQ(prsls({"run", tustin, "--out", dir.string()}).code, 0);
+  std::ofstream(dir / "chapter1.tex") << "precious\n";
+  const Outcome refused = prsls({"run", tustin, "--out", dir.string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("chapter1.tex"), std::string::npos) << refused.err;
+  EXPECT_EQ(slurp(dir / "chapter1.tex"), "precious\n");
+}
+
+TEST(OutputFolder, AUsersSubfolderInAResultFolderIsNeverReplaced) {
+  const fs::path dir = scratch() / "out";
+  const std::string tustin = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  ASSERT_EQ(prsls({"run", tustin, "--out", dir.string()}).code, 0);
+  fs::create_directories(dir / "Documents");
+  const Outcome refused = prsls({"run", tustin, "--out", dir.string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("Documents/"), std::string::npos) << refused.err;
+  EXPECT_TRUE(fs::is_directory(dir / "Documents"));
+}
+
+TEST(OutputFolder, AFolderWithOurFileNamesButNoManifestIsNotOurs) {
+  // The old guard took a folder for a result if it held any one file of ours by name.
+  const fs::path dir = scratch() / "thesis";
+  fs::create_directories(dir);
+  std::ofstream(dir / "report.html") << "my own report\n";
+  const Outcome refused = prsls({"run", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--out", dir.string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_EQ(slurp(dir / "report.html"), "my own report\n");
+}
+
+TEST(OutputFolder, OutThroughASymbolicLinkWritesWhereItPointsAndKeepsTheLink) {
+  const fs::path dir = scratch();
+  const std::string tustin = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  fs::create_directories(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", dir / "link");
+  ASSERT_EQ(prsls({"run", tustin, "--out", (dir / "link").string()}).code, 0);
+  ASSERT_EQ(prsls({"run", tustin, "--out", (dir / "link").string()}).code, 0);  // and again, replacing it
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  EXPECT_TRUE(fs::exists(dir / "elsewhere/summary.json"));
+  // A link to nothing is refused, never replaced by a folder.
+  fs::create_directory_symlink(dir / "nowhere", dir / "dangling");
+  EXPECT_EQ(prsls({"run", tustin, "--out", (dir / "dangling").string()}).code, 2);
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling"));
+}
+
+TEST(OutputFolder, TheCurrentFolderAndAnEmptyPathAreRefusedBeforeAnyRun) {
+  const std::string tustin = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  for (const std::string& out : std::vector<std::string>{".", "", fs::current_path().parent_path().string()}) {
+    const Outcome refused = prsls({"run", tustin, "--out", out});
+    EXPECT_EQ(refused.code, 2) << "'" << out << "'";
+    EXPECT_EQ(refused.out, "") << "'" << out << "': printed before refusing";
+    EXPECT_NE(refused.err.find("--out"), std::string::npos) << refused.err;
+  }
 }
 
 TEST(OutputFolder, AFolderOfOtherFilesIsRefusedWithoutForce) {
@@ -138,7 +196,10 @@ TEST_P(Interrupted, RunLeavesThePreviousFilesCompleteAndUntouched) {
   EXPECT_TRUE(WIFSIGNALED(status)) << "finished before the signal: make the run slower";
   EXPECT_EQ(slurp(dir / "activation.csv"), csv);
   EXPECT_EQ(slurp(dir / "activation.json"), json);
-  for (const auto& entry : fs::directory_iterator(dir)) EXPECT_NE(entry.path().filename().string()[0], '.');
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == ".prsls-results" || name.front() != '.') << entry.path();
+  }
   // The next command clears what the interrupted one left beside the folder.
   ASSERT_EQ(prsls({"activation", tustin, "--out", dir.string()}).code, 0);
   for (const auto& entry : fs::directory_iterator(dir.parent_path()))

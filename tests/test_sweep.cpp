@@ -109,6 +109,7 @@ TEST(Sweep, ResumeKeepsTheFinishedRowsAndEndsWithTheSameFile) {
   const std::string whole = slurp(dir / "whole/sweep.csv");
   // An interrupted run: four rows and half of the fifth on disk.
   fs::create_directories(dir / "cut");
+  fs::copy_file(dir / "whole/sweep.plan", dir / "cut/sweep.plan");
   const auto cut = whole.find('\n', whole.find('\n', whole.find('\n', whole.find('\n', whole.find('\n') + 1) + 1) + 1) + 1);
   std::ofstream(dir / "cut/sweep.csv.partial", std::ios::binary) << whole.substr(0, cut + 1) << whole.substr(cut + 1, 20);
   long reported = 0;

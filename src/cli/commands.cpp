@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <ostream>
 
@@ -102,8 +103,9 @@ struct ScenarioOptions {
     command.add_option("--scheme", scheme, "Override simulation.scheme: listing, refined or adaptive")
         ->check(CLI::IsMember({"listing", "refined", "adaptive"}));
     command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in'");
-    command.add_option("--out", outDirectory, "Output folder (default results/<scenario file stem>/)");
+    outOption = command.add_option("--out", outDirectory, "Output folder (default results/<scenario file stem>/)");
   }
+  CLI::Option* outOption = nullptr;
 
   Scenario load() const {
     Scenario scenario = loadScenarioFile(scenarioPath);
@@ -122,6 +124,8 @@ struct ScenarioOptions {
   }
 
   std::string outputDirectory() const {
+    if (outOption && outOption->count() > 0 && outDirectory.empty())
+      throw InputError("", 0, "--out", "expected a folder, got an empty path");
     if (!outDirectory.empty()) return outDirectory;
     return (fs::path("results") / fs::path(scenarioPath).stem()).string();
   }
@@ -322,16 +326,36 @@ int studyActivationHeights(const ScenarioOptions& options, const EngineOptions& 
   return kSuccess;
 }
 
-int sweepCases(const std::string& sweepFile, std::string directory, int threads, bool resume, std::ostream& out,
-               std::ostream& err) {
+int sweepCases(const std::string& sweepFile, std::string directory, int threads, bool resume, bool force,
+               std::ostream& out, std::ostream& err) {
   const SweepPlan plan = loadSweepPlan(sweepFile);
   if (directory.empty()) directory = (fs::path("results") / fs::path(sweepFile).stem()).string();
+  const bool distributed = launchedByMpi();
+  const bool writer = !distributed || mpiRankFromEnvironment() == 0;
+  // The writer's folder: resumable, so that an interrupted sweep's rows wait for --resume.
+  std::unique_ptr<OutputFolder> folder;
+  if (writer) {
+    folder = std::make_unique<OutputFolder>(directory, OutputFolder::Options{force, true, resume});
+    // Nothing interrupted to resume: the folder may hold this plan's finished sweep already.
+    const fs::path finished = fs::path(directory) / "sweep.csv";
+    if (resume && !folder->resumed() && fs::exists(finished)) {
+      std::ifstream planFile(fs::path(directory) / "sweep.plan");
+      std::string line;
+      std::getline(planFile, line);
+      if (line != "prsls sweep plan " + plan.fingerprint)
+        throw InputError(finished.string(), 0, "--resume",
+                         "the finished result of another plan (the sweep file, its base scenario, the model or prsls "
+                         "changed); run without --resume to replace it");
+      out << "  " << finished.string() << " is this plan's finished sweep already; nothing to do\n";
+      return kSuccess;
+    }
+  }
   SweepOptions options;
-  options.directory = directory;
+  options.directory = writer ? folder->staging() : std::string();
   options.threads = threads;
   options.resume = resume;
   const auto started = std::chrono::steady_clock::now();
-  if (::isatty(STDERR_FILENO))
+  if (writer && ::isatty(STDERR_FILENO))
     options.progress = [&err, started](long done, long total) {
       if (done % 10 != 0 && done != total) return;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -339,15 +363,15 @@ int sweepCases(const std::string& sweepFile, std::string directory, int threads,
       err << "\r  " << done << "/" << total << " cases, about " << static_cast<long>(eta) << " s left   "
           << (done == total ? "\n" : "") << std::flush;
     };
-  bool writer = true;
-  const bool distributed = launchedByMpi();
-  const SweepOutcome outcome = distributed ? runDistributedSweep(plan, options, &writer) : runSweep(plan, options);
-  if (!writer) return kSuccess;  // another MPI rank reports
+  bool isWriter = writer;
+  const SweepOutcome outcome = distributed ? runDistributedSweep(plan, options, &isWriter) : runSweep(plan, options);
+  if (!isWriter) return kSuccess;  // another MPI rank reports
+  folder->commit();
   out << "  " << outcome.cases << " cases (" << plan.engine << " engine, "
       << (distributed ? std::string("MPI ranks") : std::to_string(threads) + " threads") << ")";
   if (outcome.resumedFrom > 0) out << ", " << outcome.resumedFrom << " kept from the interrupted run";
   if (outcome.failed > 0) out << ", " << outcome.failed << " failed (see their verdicts)";
-  out << "\n  wrote " << directory << "/sweep.csv\n";
+  out << "\n  wrote " << folder->path() << "/sweep.csv\n";
   return kSuccess;
 }
 
@@ -511,6 +535,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
   sweep->add_option("--out", sweepOut, "Output folder (default results/<sweep file stem>/)");
   sweep->add_option("--threads", sweepThreads, "Worker threads (default 1)")->check(CLI::Range(1, 256));
   sweep->add_flag("--resume", sweepResume, "Continue an interrupted sweep without recomputing its rows");
+  bool sweepForce = false;
+  sweep->add_flag("--force", sweepForce, "Replace --out even if it holds files that are not prsls results");
 
   std::string designScenario, designTarget, designKey = "retractor.initial_pressure", designEngine = "analytic",
                                             designOut;
@@ -571,7 +597,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     if (activation->parsed())
       return studyActivationHeights(activationScenario, activationSimbody, activationOptions, command, out);
     if (plot->parsed()) return plotResults(plotDirectories, plotOut, plotForce, command, out);
-    if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, out, err);
+    if (sweep->parsed()) return sweepCases(sweepFile, sweepOut, sweepThreads, sweepResume, sweepForce, out, err);
     if (validate->parsed())
       return validateModel(validateScenario, validateAlso, validateSimbody, validateReference, validatePlots, command, out);
     if (design->parsed())

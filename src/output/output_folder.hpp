@@ -1,11 +1,21 @@
 #pragma once
 /// @file
-/// Result folders are replaced whole, never mixed: a command writes into a hidden staging
-/// folder beside the target and commit() swaps it in with one atomic rename (Linux
-/// RENAME_EXCHANGE). An interrupted command (SIGINT, SIGTERM, a crash) leaves the previous
-/// folder as it was; its staging folder is removed by the next command on the same target.
-/// A non-empty folder that is not a prsls result is refused unless forced, so `--out ~` cannot
-/// replace a home directory.
+/// Result folders are replaced whole, never mixed, and never at the cost of a user's files.
+///
+/// A command writes into a hidden staging folder beside the target and commit() swaps it in
+/// with one atomic rename (Linux RENAME_EXCHANGE). An interrupted command (SIGINT, SIGTERM, a
+/// crash) leaves the previous folder as it was; its staging folder is removed by the next
+/// command on the same target.
+///
+/// What may be replaced: a folder that does not exist, an empty one, or one that holds nothing
+/// but what prsls wrote there. commit() writes a manifest, `.prsls-results`, listing every file
+/// of the folder; a folder whose files are all in its manifest is ours. Anything else (a user's
+/// file added to a result folder, a folder prsls never wrote) is refused, naming the first
+/// foreign file, unless `force`. The check is made when the folder is opened, before any work,
+/// and again at commit, so that a file added meanwhile is not lost either.
+///
+/// `--out` through a symbolic link writes where the link points and leaves the link alone. The
+/// current folder, a folder holding it and the file system's root are refused.
 
 #include <string>
 
@@ -13,24 +23,44 @@ namespace prsls {
 
 class OutputFolder {
 public:
-  /// Throws InputError (key "--out") when `path` holds something other than prsls results and
-  /// `force` is false.
-  OutputFolder(std::string path, bool force);
+  struct Options {
+    bool force = false;
+    /// The staging folder keeps a fixed name (`.NAME.resumable`) and survives an interruption,
+    /// for commands that continue where they stopped (`sweep --resume`); it is locked while in
+    /// use, so two such commands cannot write one folder at once.
+    bool resumable = false;
+    /// With `resumable`: keep what an interrupted run left in the staging folder.
+    bool resume = false;
+  };
+  /// Throws InputError (key "--out") when the target may not be replaced.
+  OutputFolder(std::string path, Options options);
+  OutputFolder(std::string path, bool force) : OutputFolder(std::move(path), Options{force, false, false}) {}
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
 
   /// Where to write now.
   const std::string& staging() const { return staging_; }
-  /// The folder the results end up in.
-  const std::string& path() const { return path_; }
-  /// Swaps the staging folder in; the old folder, if any, is removed.
+  /// The folder the results end up in, as the user named it.
+  const std::string& path() const { return shown_; }
+  /// Whether the staging folder held an interrupted run's files when opened (resume).
+  bool resumed() const { return resumed_; }
+  /// Writes the manifest and swaps the staging folder in; the old folder, if any, is removed.
+  /// Throws InputError if the target gained foreign files meanwhile (the staging folder stays).
   void commit();
 
+  /// The manifest's name.
+  static constexpr const char* kManifest = ".prsls-results";
+
 private:
-  std::string path_;
+  std::string shown_;    ///< as given
+  std::string target_;   ///< absolute, through any symbolic link
   std::string staging_;
+  bool force_ = false;
+  bool resumable_ = false;
+  bool resumed_ = false;
   bool committed_ = false;
+  int lock_ = -1;  ///< the resumable staging folder's lock file descriptor
 };
 
 }  // namespace prsls

@@ -8,13 +8,20 @@
 
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <algorithm>
 #include <map>
+#include <memory>
+
+#include "scenario/input_error.hpp"
+#include "sweep/sweep_csv.hpp"
 #endif
 
 namespace prsls {
+
+int mpiRankFromEnvironment() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return 0;
+}
 
 bool launchedByMpi() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
@@ -60,7 +67,6 @@ std::pair<long, std::string> receiveRow(int source) {
 }  // namespace
 
 SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& options, bool* isWriter) {
-  namespace fs = std::filesystem;
   MPI_Init(nullptr, nullptr);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -69,34 +75,26 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   SweepOutcome outcome;
   outcome.cases = plan.caseCount();
   const long total = outcome.cases;
-  const fs::path partial = fs::path(options.directory) / "sweep.csv.partial";
-  const fs::path finished = fs::path(options.directory) / "sweep.csv";
 
+  // The writer opens the file exactly as a single process would, and tells the others where
+  // to start (or that the resume is refused: −1).
+  std::unique_ptr<SweepCsv> csv;
+  std::string refusal;
   long start = 0;
   if (rank == 0) {
-    // The writer prepares the partial file exactly as a single process would.
-    fs::create_directories(options.directory);
-    const std::string header = sweepHeader(plan);
-    if (options.resume && fs::exists(partial)) {
-      std::ifstream in(partial, std::ios::binary);
-      std::string text((std::istreambuf_iterator<char>(in)), {});
-      const auto headerEnd = text.find('\n');
-      if (headerEnd != std::string::npos && text.substr(0, headerEnd) == header) {
-        const std::size_t complete = text.rfind('\n') + 1;
-        start = static_cast<long>(std::count(text.begin() + static_cast<long>(headerEnd) + 1,
-                                             text.begin() + static_cast<long>(complete), '\n'));
-        fs::resize_file(partial, complete);
-      } else {
-        start = -1;  // refused: every rank stops
-      }
-    } else {
-      std::ofstream(partial, std::ios::binary | std::ios::trunc) << header << '\n';
+    try {
+      csv = std::make_unique<SweepCsv>(options.directory, plan, sweepHeader(plan), options.resume);
+      start = csv->finished() ? total : csv->kept();
+    } catch (const std::exception& error) {
+      refusal = error.what();
+      start = -1;
     }
   }
   MPI_Bcast(&start, 1, MPI_LONG, 0, MPI_COMM_WORLD);
   if (start < 0) {
     MPI_Finalize();
-    throw std::runtime_error(partial.string() + " is not the partial result of this sweep (its header differs)");
+    if (rank == 0) throw InputError("", 0, "--resume", refusal);
+    return outcome;
   }
   outcome.resumedFrom = start;
 
@@ -106,7 +104,6 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     MPI_Finalize();
     return outcome;
   }
-  std::FILE* out = std::fopen(partial.c_str(), "ab");
   std::map<long, std::string> ready;
   long written = start;
   const auto drain = [&](bool wait) {
@@ -120,21 +117,25 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
       if (ready.count(written)) break;
     }
     while (ready.count(written)) {
-      std::string row = ready[written] + "\n";
+      const std::string& row = ready[written];
       if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
-      std::fwrite(row.data(), 1, row.size(), out);
-      std::fflush(out);
+      csv->append(row);
       ready.erase(written++);
       if (options.progress) options.progress(written, total);
     }
   };
-  for (long i = start; i < total; i += size) {
-    ready.emplace(i, sweepRow(plan, i));
-    drain(false);
+  try {
+    for (long i = start; i < total; i += size) {
+      ready.emplace(i, sweepRow(plan, i));
+      drain(false);
+    }
+    while (written < total) drain(true);
+    csv->finish();
+  } catch (const std::exception& error) {
+    // MPI_Abort ends the other ranks with this one; the partial keeps its whole rows for --resume.
+    std::fprintf(stderr, "prsls: %s\n", error.what());
+    MPI_Abort(MPI_COMM_WORLD, 3);
   }
-  while (written < total) drain(true);
-  std::fclose(out);
-  fs::rename(partial, finished);
   MPI_Barrier(MPI_COMM_WORLD);
   MPI_Finalize();
   return outcome;

@@ -12,6 +12,8 @@ namespace prsls {
 
 /// Whether this process was started by an MPI launcher (OpenMPI's or a PMI one).
 bool launchedByMpi();
+/// This process's rank as its launcher says (0 when not launched by MPI), before MPI starts.
+int mpiRankFromEnvironment();
 /// Whether this build has MPI.
 bool builtWithMpi();
 

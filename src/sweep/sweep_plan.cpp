@@ -1,6 +1,7 @@
 #include "sweep/sweep_plan.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -137,7 +138,7 @@ SweepPlan loadSweepPlan(const std::string& path) {
   } catch (const YAML::Exception& error) {
     throw InputError(plan.baseFile, error.mark.is_null() ? 0 : error.mark.line + 1, "", "not valid YAML: " + error.msg);
   }
-  scenarioFromYaml(plan.base, plan.baseFile, plan.baseDirectory);  // the base itself must be valid
+  const Scenario baseScenario = scenarioFromYaml(plan.base, plan.baseFile, plan.baseDirectory);  // must be valid
   if (root["engine"]) {
     plan.engine = root["engine"].as<std::string>("");
     if (plan.engine != "analytic" && plan.engine != "simbody")
@@ -210,6 +211,22 @@ SweepPlan loadSweepPlan(const std::string& path) {
     }
   }
   if (plan.caseCount() > kMaxCases) throw InputError(path, 0, "grid", "more than 1e8 cases");
+  {
+    std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
+    const auto add = [&hash](const std::string& bytes) {
+      for (unsigned char c : bytes) hash = (hash ^ c) * 0x100000001b3ull;
+      hash = (hash ^ 0xff) * 0x100000001b3ull;  // a separator, so that "ab"+"c" differs from "a"+"bc"
+    };
+    for (const std::string& file : {path, plan.baseFile, baseScenario.modelFile}) {
+      std::ifstream in(file, std::ios::binary);
+      add(std::string((std::istreambuf_iterator<char>(in)), {}));
+    }
+    add(plan.engine);
+    add(PRSLS_VERSION);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+    plan.fingerprint = hex;
+  }
   // Every varied key must be one the loader accepts: try the first case.
   try {
     scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory);

@@ -47,6 +47,10 @@ struct SweepPlan {
   std::vector<RandomAxis> random;
   long samples = 1;  ///< draws per grid point (1 without monte_carlo)
   std::uint64_t seed = 0;
+  /// Identifies what the rows depend on: the sweep file, the base scenario and its model (their
+  /// bytes), the engine and the program's version (FNV-1a, hexadecimal). A partial sweep.csv is
+  /// resumed only by a plan with the same fingerprint.
+  std::string fingerprint;
 
   long caseCount() const;
   /// The varied keys' values of case `index` (grid axes first, then random), in their units.

@@ -19,6 +19,7 @@
 #include "scenario/input_error.hpp"
 #include "scenario/scenario_loader.hpp"
 #include "sweep/case_study.hpp"
+#include "sweep/sweep_csv.hpp"
 #include "touchdown/activation_study.hpp"
 
 namespace prsls {
@@ -95,41 +96,20 @@ std::string sweepRow(const SweepPlan& plan, long index) {
 }
 
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
-  fs::create_directories(options.directory);
-  const fs::path partial = fs::path(options.directory) / "sweep.csv.partial";
-  const fs::path finished = fs::path(options.directory) / "sweep.csv";
-  const std::string header = sweepHeader(plan);
+  SweepCsv csv(options.directory, plan, sweepHeader(plan), options.resume);
   SweepOutcome outcome;
   outcome.cases = plan.caseCount();
+  outcome.resumedFrom = csv.kept();
+  if (csv.finished()) return outcome;  // this plan's sweep.csv is already whole
 
-  long start = 0;
-  if (options.resume && fs::exists(partial)) {
-    std::ifstream in(partial, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    const auto headerEnd = text.find('\n');
-    if (headerEnd == std::string::npos || text.substr(0, headerEnd) != header)
-      throw InputError(partial.string(), 1, "", "not the partial result of this sweep (its header differs)");
-    const std::size_t complete = text.rfind('\n') + 1;  // drop a row cut short by the interrupt
-    start = static_cast<long>(std::count(text.begin() + static_cast<long>(headerEnd) + 1,
-                                         text.begin() + static_cast<long>(complete), '\n'));
-    fs::resize_file(partial, complete);
-  } else if (options.resume && fs::exists(finished)) {
-    outcome.resumedFrom = outcome.cases;
-    return outcome;  // already complete
-  } else {
-    std::ofstream(partial, std::ios::binary | std::ios::trunc) << header << '\n';
-  }
-  outcome.resumedFrom = start;
-
-  std::FILE* out = std::fopen(partial.c_str(), "ab");
-  if (!out) throw std::runtime_error("cannot write " + partial.string());
   const long total = outcome.cases;
   const int threads = std::max(1, options.threads);
   const long window = 8L * threads;  // finished rows waiting for their turn, at most
   std::mutex mutex;
   std::condition_variable changed;
   std::map<long, std::string> ready;
-  long next = start, written = start;
+  long next = csv.kept(), written = csv.kept();
+  bool stop = false;  // a failed write stops the workers
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t) {
     workers.emplace_back([&] {
@@ -137,8 +117,8 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
         long index;
         {
           std::unique_lock<std::mutex> lock(mutex);
-          changed.wait(lock, [&] { return next >= total || next < written + window; });
-          if (next >= total) return;
+          changed.wait(lock, [&] { return stop || next >= total || next < written + window; });
+          if (stop || next >= total) return;
           index = next++;
         }
         std::string row = sweepRow(plan, index);
@@ -148,28 +128,38 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
       }
     });
   }
-  while (written < total) {
-    std::string row;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      changed.wait(lock, [&] { return ready.count(written) > 0; });
-      row = std::move(ready[written]);
-      ready.erase(written);
-    }
-    if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
-    row += '\n';
-    std::fwrite(row.data(), 1, row.size(), out);
-    std::fflush(out);
+  const auto stopWorkers = [&] {
     {
       std::lock_guard<std::mutex> lock(mutex);
-      ++written;
+      stop = true;
     }
     changed.notify_all();
-    if (options.progress) options.progress(written, total);
+    for (auto& worker : workers) worker.join();
+  };
+  try {
+    while (written < total) {
+      std::string row;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return ready.count(written) > 0; });
+        row = std::move(ready[written]);
+        ready.erase(written);
+      }
+      if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
+      csv.append(row);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++written;
+      }
+      changed.notify_all();
+      if (options.progress) options.progress(written, total);
+    }
+  } catch (...) {
+    stopWorkers();
+    throw;
   }
-  for (auto& worker : workers) worker.join();
-  std::fclose(out);
-  fs::rename(partial, finished);
+  stopWorkers();
+  csv.finish();
   return outcome;
 }
 
