@@ -1,18 +1,17 @@
 cmake_minimum_required(VERSION 3.25)
-project(prsls VERSION 0.1.0 LANGUAGES CXX)
+project(prsls VERSION 0.2.0 DESCRIPTION "Parachute retraction soft landing simulator" LANGUAGES CXX)
 
 # Simbody 3.7's headers do not compile as C++20.
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# Release unless the user asks otherwise; the flags stay the user's (Simbody's assert setting is
+# kept on the library target, see src/CMakeLists.txt).
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type")
 endif()
-# Debian builds Simbody without NDEBUG, and some of its inline header code differs with it
-# (its State's cache bookkeeping): objects of ours compiled with NDEBUG crashed inside
-# realizeTopology. So Release here is optimised but keeps asserts.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no NDEBUG, see above)" FORCE)
 
+option(BUILD_SHARED_LIBS "Build prsls::core as a shared library" ON)
 option(PRSLS_WERROR "Treat warnings as errors" ON)
 option(PRSLS_BUILD_TESTS "Build the unit tests" ON)
 option(PRSLS_BUILD_BENCHMARKS "Build the Google Benchmarks" ON)
@@ -31,6 +30,18 @@ if(PRSLS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
+# The build tree is laid out as an installation is (bin, lib, share/prsls), so that the
+# library finds its models the same way in both: relative to itself.
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(PRSLS_BUILD_DATADIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/prsls)
+file(MAKE_DIRECTORY ${PRSLS_BUILD_DATADIR})
+foreach(data models assets/scenarios assets/sweeps assets/reference)
+  get_filename_component(name ${data} NAME)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${data} ${PRSLS_BUILD_DATADIR}/${name} SYMBOLIC)
+endforeach()
+
 # All dependencies come from Debian packages (see README, "Dependencies").
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
@@ -48,3 +59,16 @@ if(PRSLS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# A Debian package: cpack -G DEB in the build folder. Its library dependencies come from
+# dpkg-shlibdeps; gnuplot draws the plots and is recommended, not required.
+set(CPACK_PACKAGE_NAME prsls)
+set(CPACK_PACKAGE_VENDOR "prsls")
+set(CPACK_PACKAGE_CONTACT "prsls maintainers <prsls@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, fonts-dejavu-core, libudunits2-data")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libudunits2-data")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)

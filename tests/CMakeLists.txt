@@ -25,8 +25,8 @@ add_executable(prsls_tests
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")
 add_dependencies(prsls_tests prsls)
-# The force-element tests build small Simbody systems of their own.
-target_link_libraries(prsls_tests PRIVATE prsls_core GTest::gtest_main Eigen3::Eigen SimTKsimbody SimTKmath SimTKcommon)
+# The library and GoogleTest only: the command line is tested as a user runs it, as a program.
+target_link_libraries(prsls_tests PRIVATE prsls::core GTest::gtest_main)
 # A bound on every test, so that a run that never ends fails instead of holding CI.
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -35,7 +35,7 @@ if(PRSLS_BUILD_BENCHMARKS)
   add_executable(prsls_benchmarks benchmarks/bench_engines.cpp)
   target_compile_options(prsls_benchmarks PRIVATE ${PRSLS_WARNINGS})
   target_compile_definitions(prsls_benchmarks PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(prsls_benchmarks PRIVATE prsls_core benchmark::benchmark)
+  target_link_libraries(prsls_benchmarks PRIVATE prsls::core benchmark::benchmark)
 endif()
 
 # libFuzzer targets (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DPRSLS_FUZZ=ON
@@ -45,6 +45,6 @@ if(PRSLS_FUZZ)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(${target} PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(${target} PRIVATE prsls_core)
+    target_link_libraries(${target} PRIVATE prsls::core)
   endforeach()
 endif()

@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <string>
 
-#include "scenario/scenario.hpp"
-#include "scenario/units.hpp"
+#include "prsls/scenario/scenario.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls::test {
 

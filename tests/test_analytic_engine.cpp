@@ -3,8 +3,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "results/summary.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

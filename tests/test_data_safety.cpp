@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "output/output_folder.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/output/output_folder.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "numerics/dense_output.hpp"
+#include "prsls/numerics/dense_output.hpp"
 
 namespace prsls::numerics {
 namespace {

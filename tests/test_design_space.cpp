@@ -9,12 +9,12 @@
 #include <functional>
 #include <sstream>
 
-#include "analytic/linear_acceleration_scheme.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "design_space.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "results/summary.hpp"
-#include "scenario/scenario_loader.hpp"
-#include "scenario/units.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls {
 namespace {

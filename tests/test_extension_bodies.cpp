@@ -10,10 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "multibody/force_elements.hpp"
-#include "scenario/input_error.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "results/summary.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/multibody/force_elements.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

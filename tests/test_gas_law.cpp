@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "physics/gas_law.hpp"
+#include "prsls/physics/gas_law.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "multibody/model_description.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

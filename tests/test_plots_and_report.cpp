@@ -8,11 +8,10 @@
 #include <sstream>
 #include <tuple>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "cli/commands.hpp"
-#include "output/plots.hpp"
-#include "output/report.hpp"
-#include "results/summary.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/output/plots.hpp"
+#include "prsls/output/report.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -122,12 +121,9 @@ TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {
 
 TEST(Report, IsOneSelfContainedPageWithInputsVersionAndCommand) {
   const fs::path dir = scratch();
-  std::ostringstream out, err;
-  ASSERT_EQ(cli::runCommandLine({"run", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--plots", "--out",
-                                 dir.string()},
-                                out, err),
-            0)
-      << err.str();
+  ASSERT_EQ(test::runPrsls({"run", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--plots", "--out",
+                                 dir.string()}).code,
+            0);
   const std::string html = slurp(dir / "report.html");
   EXPECT_NE(html.find("retractor.initial_pressure"), std::string::npos);
   EXPECT_NE(html.find("220.00 psi"), std::string::npos);
@@ -141,13 +137,10 @@ TEST(Report, ListsTheExtensionKeysAScenarioSetsAndNoOthers) {
   const std::vector<std::string> friction{"retractor.sheave_efficiency", "retractor.seal_friction"};
   const std::vector<std::string> elastic{"risers.rated_load", "suspension_lines.segments", "retractor.valve_opening_time"};
   const fs::path dir = scratch();
-  std::ostringstream out, err;
   for (const auto& [scenario, set, unset] : {std::tuple{"friction", friction, elastic}, std::tuple{"elastic", elastic, friction}}) {
-    ASSERT_EQ(cli::runCommandLine({"run", test::sourcePath(std::string("assets/scenarios/tustin-1994-04-20-") + scenario + ".yaml"),
-                                   "--force", "--out", dir.string()},
-                                  out, err),
-              0)
-        << err.str();
+    ASSERT_EQ(test::runPrsls({"run", test::sourcePath(std::string("assets/scenarios/tustin-1994-04-20-") + scenario + ".yaml"),
+                                   "--force", "--out", dir.string()}).code,
+            0);
     const std::string html = slurp(dir / "report.html");
     for (const std::string& key : set) EXPECT_NE(html.find(key), std::string::npos) << scenario << ": " << key;
     for (const std::string& key : unset) EXPECT_EQ(html.find(key), std::string::npos) << scenario << ": " << key;
@@ -177,12 +170,9 @@ TEST(Report, LoadsInHeadlessChromiumWithEveryImageDecodedAndNoConsoleErrors) {
     GTEST_SKIP() << "chromium is not installed";
   }
   const fs::path dir = scratch();
-  std::ostringstream out, err;
-  ASSERT_EQ(cli::runCommandLine({"compare", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--out",
-                                 dir.string()},
-                                out, err),
-            0)
-      << err.str();
+  ASSERT_EQ(test::runPrsls({"compare", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--out",
+                                 dir.string()}).code,
+            0);
   const auto [dom, log] = loadInChromium(dir / "report.html");
   const auto at = dom.find("data-images-decoded=\"");
   ASSERT_NE(at, std::string::npos) << "the page's load handler did not run:\n" << dom.substr(0, 500);

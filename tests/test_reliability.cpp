@@ -13,7 +13,6 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/commands.hpp"
 #include "test_support.hpp"
 
 extern char** environ;

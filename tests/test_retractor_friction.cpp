@@ -6,12 +6,12 @@
 #include <cmath>
 #include <utility>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/model_description.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "physics/retractor_friction.hpp"
-#include "results/summary.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/physics/retractor_friction.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

@@ -2,8 +2,8 @@
 
 #include <regex>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cmath>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "scenario/input_error.hpp"
-#include "sweep/sweep_plan.hpp"
-#include "sweep/sweep_runner.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -141,8 +141,8 @@ TEST(Sweep, TheShippedFrictionGridRetractsFullyInEveryCase) {
 }  // namespace
 }  // namespace prsls
 
-#include "sweep/case_study.hpp"
-#include "sweep/design.hpp"
+#include "prsls/sweep/case_study.hpp"
+#include "prsls/sweep/design.hpp"
 
 namespace prsls {
 namespace {
@@ -192,7 +192,7 @@ TEST(Design, CommandWritesDesignJson) {
 }  // namespace
 }  // namespace prsls
 
-#include "sweep/distributed.hpp"
+#include "prsls/sweep/distributed.hpp"
 
 namespace prsls {
 namespace {

@@ -5,12 +5,12 @@
 
 #include <cmath>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "physics/locked_descent.hpp"
-#include "results/summary.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/physics/locked_descent.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
-#include "touchdown/activation_study.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
 namespace {

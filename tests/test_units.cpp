@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "scenario/units.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls::units {
 namespace {
@@ -46,7 +46,7 @@ TEST(Units, OffsetUnitsAreRejected) { EXPECT_THROW(siPerUnit("degC", Dimension::
 }  // namespace
 }  // namespace prsls::units
 
-#include "scenario/text.hpp"
+#include "prsls/scenario/text.hpp"
 
 namespace prsls {
 namespace {

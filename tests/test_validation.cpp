@@ -3,12 +3,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "test_support.hpp"
-#include "validation/validation.hpp"
+#include "prsls/validation/validation.hpp"
 
 namespace prsls {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <regex>
 
-#include "multibody/simbody_engine.hpp"
-#include "results/summary.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/results/summary.hpp"
 #include "test_support.hpp"
 
 namespace prsls {

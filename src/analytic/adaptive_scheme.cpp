@@ -1,12 +1,13 @@
-#include "analytic/adaptive_scheme.hpp"
+#include "prsls/physics/three_mass_rows.hpp"
+#include "prsls/analytic/adaptive_scheme.hpp"
 
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 
-#include "analytic/descent.hpp"
-#include "numerics/dense_output.hpp"
-#include "physics/three_mass_system.hpp"
+#include "prsls/analytic/descent.hpp"
+#include "prsls/numerics/dense_output.hpp"
+#include "prsls/physics/three_mass_system.hpp"
 
 namespace prsls {
 namespace {

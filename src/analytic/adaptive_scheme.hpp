@@ -7,8 +7,8 @@
 /// speed are located on the dense output. For trade studies, where the listing's iterations
 /// per station cost most of the run.
 
-#include "results/run_result.hpp"
-#include "scenario/scenario.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 

@@ -1,9 +1,10 @@
-#include "analytic/descent.hpp"
+#include "prsls/physics/three_mass_rows.hpp"
+#include "prsls/analytic/descent.hpp"
 
 #include <cmath>
 
-#include "numerics/dense_output.hpp"
-#include "physics/locked_descent.hpp"
+#include "prsls/numerics/dense_output.hpp"
+#include "prsls/physics/locked_descent.hpp"
 
 namespace prsls {
 namespace {

@@ -13,8 +13,8 @@
 
 #include <optional>
 
-#include "physics/three_mass_system.hpp"
-#include "results/run_result.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/run_result.hpp"
 
 namespace prsls {
 

@@ -1,14 +1,16 @@
-#include "analytic/linear_acceleration_scheme.hpp"
+#include "prsls/physics/three_mass_rows.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
 
-#include "scenario/input_error.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/output_units.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "analytic/adaptive_scheme.hpp"
-#include "analytic/descent.hpp"
+#include "prsls/analytic/adaptive_scheme.hpp"
+#include "prsls/analytic/descent.hpp"
 
 namespace prsls {
 namespace {
@@ -49,7 +51,7 @@ private:
 std::string inches(double meters) {
   std::ostringstream text;
   text.precision(6);
-  text << meters / 0.0254 << " in";
+  text << report_units::inches(meters) << " in";
   return text.str();
 }
 

@@ -25,8 +25,8 @@
 #include <optional>
 #include <string>
 
-#include "physics/three_mass_system.hpp"
-#include "results/run_result.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/run_result.hpp"
 
 namespace prsls {
 

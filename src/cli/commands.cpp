@@ -1,4 +1,4 @@
-#include "cli/commands.hpp"
+#include "prsls/cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -12,28 +12,28 @@
 #include <optional>
 #include <ostream>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "compare/comparison.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "output/activation_files.hpp"
-#include "output/comparison_files.hpp"
-#include "output/output_folder.hpp"
-#include "output/atomic_file.hpp"
-#include "output/plots.hpp"
-#include "output/report_units.hpp"
-#include "output/report.hpp"
-#include "output/run_table.hpp"
-#include "sweep/design.hpp"
-#include "validation/validation.hpp"
-#include "sweep/distributed.hpp"
-#include "sweep/sweep_plan.hpp"
-#include "sweep/sweep_runner.hpp"
-#include "touchdown/activation_study.hpp"
-#include "output/number_format.hpp"
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/compare/comparison.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/output/activation_files.hpp"
+#include "prsls/output/comparison_files.hpp"
+#include "prsls/output/output_folder.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/plots.hpp"
+#include "prsls/scenario/output_units.hpp"
+#include "prsls/output/report.hpp"
+#include "prsls/output/run_table.hpp"
+#include "prsls/sweep/design.hpp"
+#include "prsls/validation/validation.hpp"
+#include "prsls/sweep/distributed.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
+#include "prsls/touchdown/activation_study.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
 
 namespace prsls::cli {
 namespace {
@@ -283,7 +283,7 @@ int studyActivationHeights(const ScenarioOptions& options, const EngineOptions& 
   const std::string engine = simbody.engineFor(scenario);
   const RunResult run = simbody.run(scenario);
   const ImpactCurve curve(run);
-  const double inch = 0.0254, foot = 0.3048;
+  const double inch = report_units::fromInches(1), foot = report_units::fromFeet(1);
   ActivationRequest request;
   request.from = activation.from.empty() ? foot : parseHeight(activation.from, "--from");
   request.to = activation.to.empty() ? curve.dropAtFullStroke().value_or(curve.reach()) + 5 * foot

@@ -1,11 +1,11 @@
-#include "compare/comparison.hpp"
+#include "prsls/compare/comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
+#include "prsls/results/history_columns.hpp"
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 namespace {
@@ -42,9 +42,11 @@ std::vector<double> resampleAtPistonDisplacement(const RunResult& run, double y)
 Comparison compareRuns(std::vector<EngineRun> runs) {
   Comparison result;
   result.runs = std::move(runs);
-  std::vector<nlohmann::ordered_json> summaries;
-  for (const auto& r : result.runs) summaries.push_back(summaryJson(summarize(r.run)));
-  for (const auto& summary : summaries) result.endReasons.push_back(summary["end_reason"].get<std::string>());
+  std::vector<std::vector<SummaryField>> summaries;
+  for (const auto& r : result.runs) summaries.push_back(summaryFields(summarize(r.run)));
+  for (const auto& fields : summaries)
+    for (const SummaryField& field : fields)
+      if (field.key == "end_reason") result.endReasons.push_back(std::get<std::string>(field.value));
   std::string verdicts;
   for (std::size_t i = 0; i < result.runs.size(); ++i)
     verdicts += (i ? ", " : "") + result.runs[i].label + " " + result.endReasons[i];
@@ -57,11 +59,15 @@ Comparison compareRuns(std::vector<EngineRun> runs) {
                                "); the analytic engines stop at the stall, while the Simbody engine lets the piston "
                                "fall back and runs on to max_time, so what follows the stall differs by physics, not "
                                "numerics";
-  for (const auto& [key, value] : summaries.front().items()) {
-    if (!value.is_number() || key == "steps") continue;
-    MetricComparison metric{key, {}};
-    for (const auto& summary : summaries)
-      metric.values.push_back(summary[key].is_number() ? summary[key].get<double>() : std::nan(""));
+  // Every metric with a number in the first run, side by side (NaN where another has none).
+  for (std::size_t k = 0; k < summaries.front().size(); ++k) {
+    const SummaryField& field = summaries.front()[k];
+    if (!field.number()) continue;
+    MetricComparison metric{field.key, {}};
+    for (const auto& fields : summaries) {
+      const double* value = fields[k].number();
+      metric.values.push_back(value ? *value : std::nan(""));
+    }
     result.metrics.push_back(metric);
   }
 

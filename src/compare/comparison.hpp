@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "results/run_result.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 

@@ -1,4 +1,4 @@
-#include "multibody/force_elements.hpp"
+#include "prsls/multibody/force_elements.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,11 +9,11 @@
 #include <memory>
 #include <vector>
 
-#include "physics/gas_law.hpp"
-#include "physics/parachute.hpp"
-#include "physics/retractor_friction.hpp"
-#include "physics/valve_flow.hpp"
-#include "physics/valve_opening.hpp"
+#include "prsls/physics/gas_law.hpp"
+#include "prsls/physics/parachute.hpp"
+#include "prsls/physics/retractor_friction.hpp"
+#include "prsls/physics/valve_flow.hpp"
+#include "prsls/physics/valve_opening.hpp"
 
 namespace prsls::multibody {
 

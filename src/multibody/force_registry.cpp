@@ -1,10 +1,13 @@
-#include "multibody/force_registry.hpp"
+#include "prsls/multibody/force_registry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
+#include <stdexcept>
 
-#include "multibody/spring_damper.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/multibody/spring_damper.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls::multibody {
 namespace {
@@ -16,15 +19,16 @@ void buildGasPressure(ForceBuild& build) {
     auto* gas = new ChargedCylinderForce(build.body(joint.child), ValveFlow(build.scenario),
                                          build.forces.getMySubsystemIndex());
     SimTK::Force::Custom(build.forces, gas);
-    build.ledger.gas.add(gas);
+    build.ledger[LedgerChannels::kGas].add(gas);
     build.useChargedCylinder(gas);
     build.useGasForce(gas);
+    build.markStiff();
     return;
   }
   auto* gas = new GasPressureForce(build.body(joint.child), build.physics.gas(),
                                    ValveOpening(build.scenario.retractor.valveOpeningTime));
   SimTK::Force::Custom(build.forces, gas);
-  build.ledger.gas.add(gas);
+  build.ledger[LedgerChannels::kGas].add(gas);
   build.useGasForce(gas);
 }
 
@@ -38,14 +42,14 @@ void buildRetractorFriction(ForceBuild& build) {
   auto* element = new RetractorFrictionForce(build.body(build.model.findJoint(build.element.joint)->child),
                                              build.gasForce(), friction);
   SimTK::Force::Custom(build.forces, element);
-  build.ledger.friction.add(element);
+  build.ledger[LedgerChannels::kRetractorFriction].add(element);
 }
 
 void buildParachuteDrag(ForceBuild& build) {
   if (build.element.link.empty()) build.refuse("needs link=\"…\" (the body that carries the canopy's drag)");
   auto* drag = new QuadraticDragForce(build.body(build.element.link), build.physics.parachute().dragConstant());
   SimTK::Force::Custom(build.forces, drag);
-  build.ledger.drag.add(drag);
+  build.ledger[LedgerChannels::kDrag].add(drag);
 }
 
 /// A line from `link` (below) to `to` (above) as the scenario's section says: M tension-only
@@ -80,10 +84,13 @@ void buildTensionLine(ForceBuild& build) {
     auto* line = new TensionLine({chain[segment], chain[segment + 1]}, properties, (top - bottom) / segments);
     SimTK::Force::Custom(build.forces, line);
     if (segment == 0 && spec.section == "suspension_lines") build.reportSuspensionLine(line);
-    build.ledger.elastic.add(&line->elasticPower());
-    build.ledger.damping.add(&line->dampingPower());
+    build.ledger[LedgerChannels::kLineElastic].add(&line->elasticPower());
+    build.ledger[LedgerChannels::kLineDamping].add(&line->dampingPower());
     staticTension += nodeMass * build.scenario.environment.gravity;  // the node above this segment
   }
+  // A riser joins the retractor's line to the confluence point: its upper end is that point.
+  if (spec.section == "risers") build.reportConfluencePoint(upper);
+  build.markStiff();
 }
 
 void buildSpringDamper(ForceBuild& build) {
@@ -98,21 +105,138 @@ void buildSpringDamper(ForceBuild& build) {
   auto* spring = new SpringDamper({build.body(lower), build.body(upper)}, properties,
                                   build.heightAtStart(upper) - build.heightAtStart(lower));
   SimTK::Force::Custom(build.forces, spring);
-  build.ledger.elastic.add(&spring->elasticPower());
-  build.ledger.damping.add(&spring->dampingPower());
+  build.ledger[LedgerChannels::kLineElastic].add(&spring->elasticPower());
+  build.ledger[LedgerChannels::kLineDamping].add(&spring->dampingPower());
+  build.markStiff();
+}
+
+std::vector<ForceType> builtInTypes() {
+  ForceType gas;
+  gas.name = "gas_pressure";
+  gas.build = buildGasPressure;
+  gas.buildOrder = 0;
+  gas.minimum = gas.maximum = 1;
+  gas.threeMassModel = true;
+  gas.channels = {LedgerChannels::kGas};
+
+  ForceType drag;
+  drag.name = "parachute_drag";
+  drag.build = buildParachuteDrag;
+  drag.minimum = drag.maximum = 1;
+  drag.threeMassModel = true;
+  drag.actsOnCanopy = true;
+  drag.channels = {LedgerChannels::kDrag};
+
+  ForceType friction;
+  friction.name = "retractor_friction";
+  friction.build = buildRetractorFriction;
+  friction.maximum = 1;
+  friction.threeMassModel = true;  // it acts within the three masses: the analytic engines have it too
+  friction.channels = {LedgerChannels::kRetractorFriction};
+  friction.neededBy = [](const Scenario& s) {
+    return s.retractor.frictionless() ? std::string()
+                                      : std::string("the scenario's retractor friction (sheave_efficiency, "
+                                                    "seal_friction) needs <prsls:force type=\"retractor_friction\" "
+                                                    "joint=\"…\"/> on the piston's slider in the model");
+  };
+
+  ForceType line;
+  line.name = "tension_line";
+  line.build = buildTensionLine;
+  line.channels = {LedgerChannels::kLineElastic, LedgerChannels::kLineDamping};
+  line.endMass = [](const Scenario& s, const ModelDescription& m, const ForceDescription& e) {
+    return tensionLineSpec(s, m, e).segmentMass(s.environment.gravity) / 2;
+  };
+  line.interiorMass = [](const Scenario& s, const ModelDescription& m, const ForceDescription& e) {
+    const TensionLineSpec spec = tensionLineSpec(s, m, e);
+    return spec.segmentMass(s.environment.gravity) * (spec.segments - 1);
+  };
+  line.describe = [](const Scenario& s, const ModelDescription& m, const ForceDescription& e) {
+    const TensionLineSpec spec = tensionLineSpec(s, m, e);
+    return std::string(spec.section == "risers" ? "an elastic riser, " : "elastic suspension lines, ") +
+           std::to_string(spec.segments) + " segment(s)";
+  };
+
+  ForceType spring;
+  spring.name = "spring_damper";
+  spring.build = buildSpringDamper;
+  spring.channels = {LedgerChannels::kLineElastic, LedgerChannels::kLineDamping};
+  return {gas, drag, friction, line, spring};
+}
+
+/// The registry: the built-in types, then those registered.
+struct Registry {
+  std::mutex mutex;
+  std::deque<ForceType> types{};  // a deque: a type found stays where it is as others are added
+  Registry() {
+    for (ForceType& type : builtInTypes()) types.push_back(std::move(type));
+  }
+};
+
+Registry& registry() {
+  static Registry instance;
+  return instance;
+}
+
+const std::vector<std::string>& standardChannels() {
+  static const std::vector<std::string> names{LedgerChannels::kGas, LedgerChannels::kDrag, LedgerChannels::kLineElastic,
+                                              LedgerChannels::kLineDamping, LedgerChannels::kRetractorFriction};
+  return names;
 }
 
 }  // namespace
 
-const std::map<std::string, ForceBuilder>& forceBuilders() {
-  static const std::map<std::string, ForceBuilder> builders = {
-      {"gas_pressure", buildGasPressure},
-      {"parachute_drag", buildParachuteDrag},
-      {"tension_line", buildTensionLine},
-      {"retractor_friction", buildRetractorFriction},
-      {"spring_damper", buildSpringDamper},
-  };
-  return builders;
+LedgerChannels::LedgerChannels() {
+  for (const std::string& name : standardChannels()) {
+    names_.push_back(name);
+    sums_.emplace_back();
+  }
+}
+
+SumOfPowers& LedgerChannels::operator[](const std::string& name) {
+  const auto found = std::find(names_.begin(), names_.end(), name);
+  if (found != names_.end()) return sums_[static_cast<std::size_t>(found - names_.begin())];
+  if (names_.size() >= standardChannels().size() + kMaxExtensionChannels)
+    throw std::length_error("more than " + std::to_string(kMaxExtensionChannels) +
+                            " ledger channels beyond the standard ones (adding '" + name + "')");
+  names_.push_back(name);
+  sums_.emplace_back();
+  return sums_.back();
+}
+
+std::vector<std::string> LedgerChannels::extensionNames() const {
+  return {names_.begin() + static_cast<long>(standardChannels().size()), names_.end()};
+}
+
+const SumOfPowers* LedgerChannels::find(const std::string& name) const {
+  const auto found = std::find(names_.begin(), names_.end(), name);
+  return found == names_.end() ? nullptr : &sums_[static_cast<std::size_t>(found - names_.begin())];
+}
+
+void registerForceType(ForceType type) {
+  if (type.name.empty() || !type.build) throw std::invalid_argument("a force type needs a name and a builder");
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  for (const ForceType& known : r.types)
+    if (known.name == type.name) throw std::invalid_argument("force type '" + type.name + "' is registered already");
+  r.types.push_back(std::move(type));
+}
+
+const ForceType* findForceType(const std::string& name) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  for (const ForceType& type : r.types)
+    if (type.name == name) return &type;
+  return nullptr;
+}
+
+std::vector<std::string> forceTypeNames() {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  std::vector<std::string> names;
+  for (const ForceType& type : r.types) names.push_back(type.name);
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 std::vector<std::string> linksActedOn(const ForceDescription& element) {
@@ -121,6 +245,16 @@ std::vector<std::string> linksActedOn(const ForceDescription& element) {
   const auto to = element.attributes.find("to");
   if (to != element.attributes.end() && !to->second.empty()) links.push_back(to->second);
   return links;
+}
+
+double endMassOf(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
+  const ForceType* type = findForceType(element.type);
+  return type && type->endMass ? type->endMass(scenario, model, element) : 0.0;
+}
+
+double interiorMassOf(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
+  const ForceType* type = findForceType(element.type);
+  return type && type->interiorMass ? type->interiorMass(scenario, model, element) : 0.0;
 }
 
 TensionLineSpec tensionLineSpec(const Scenario& scenario, const ModelDescription& model,
@@ -148,17 +282,6 @@ TensionLineSpec tensionLineSpec(const Scenario& scenario, const ModelDescription
   if (spec.segments > 1 && !(spec.line->weight > 0))
     refuse("more than one segment needs the scenario's " + spec.section + ".weight (the nodes between segments carry it)");
   return spec;
-}
-
-double lineEndMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
-  if (element.type != "tension_line") return 0;
-  return tensionLineSpec(scenario, model, element).segmentMass(scenario.environment.gravity) / 2;
-}
-
-double interiorMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element) {
-  if (element.type != "tension_line") return 0;
-  const TensionLineSpec spec = tensionLineSpec(scenario, model, element);
-  return spec.segmentMass(scenario.environment.gravity) * (spec.segments - 1);
 }
 
 std::string ForceBuild::attribute(const std::string& name) const {

@@ -1,32 +1,54 @@
 #pragma once
 /// @file
-/// Force elements by the name a model gives them: `<prsls:force type="NAME" …/>` in a URDF
-/// calls the builder registered under NAME, which adds the element to the Simbody system and
-/// its power to a ledger channel. Adding a force element to the project is one class (see
-/// force_elements.hpp) and one entry in forceBuilders() (force_registry.cpp); the README's
-/// "Adding a body" walks through it.
+/// Force types by the name a model gives them: `<prsls:force type="NAME" …/>` in a URDF builds
+/// the element with the type registered under NAME. A type describes itself (ForceType): how it
+/// builds, in what order, how many a model may have, the masses it adds, whether it belongs to
+/// the report's three-mass model, and the ledger channels its power goes to. The engine loops
+/// over these descriptions and never tests a type's name, so adding a force element, in this
+/// repository or in a project of one's own, is one class (see force_elements.hpp) and one
+/// registerForceType() call (examples/custom-force shows it outside the tree).
 
 #include <Simbody.h>
 
+#include <deque>
 #include <functional>
-#include <map>
+#include <limits>
 #include <string>
+#include <vector>
 
-#include "multibody/force_elements.hpp"
-#include "multibody/model_description.hpp"
-#include "physics/three_mass_system.hpp"
-#include "scenario/scenario.hpp"
+#include "prsls/multibody/force_elements.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls::multibody {
 
-/// The energy ledger's channels. Every element adds its power to one (or, when it is both
-/// elastic and dissipative, two); the WorkMeter integrates each into the work it reports.
-struct LedgerChannels {
-  SumOfPowers gas;      ///< gas pressure on the piston
-  SumOfPowers drag;     ///< aerodynamic drag
-  SumOfPowers elastic;  ///< springs: minus the change of their elastic energy
-  SumOfPowers damping;  ///< dampers (never positive)
-  SumOfPowers friction; ///< the retractor's seal and sheaves
+/// The energy ledger's channels, by name. Every element adds its power to one or more; the
+/// WorkMeter integrates each into the work the history reports. The standard channels have
+/// columns of their own in every history (gravity's is the engine's: the weight of each body's
+/// matter); a channel any other name gives (an extension element's) is added on first use and
+/// gets a column `<name>_work_inlbf` of its own, after the standard ones.
+class LedgerChannels {
+public:
+  static constexpr const char* kGas = "gas";
+  static constexpr const char* kDrag = "drag";
+  static constexpr const char* kLineElastic = "line_elastic";
+  static constexpr const char* kLineDamping = "line_damping";
+  static constexpr const char* kRetractorFriction = "retractor_friction";
+
+  LedgerChannels();
+  /// The channel called `name`, added if new. Throws std::length_error past the extension limit
+  /// (kMaxExtensionChannels beyond the standard ones).
+  SumOfPowers& operator[](const std::string& name);
+  /// The extension channels' names, in the order they were added.
+  std::vector<std::string> extensionNames() const;
+  /// The sum of the channel's sources, or nullptr when there is no such channel.
+  const SumOfPowers* find(const std::string& name) const;
+
+private:
+  std::vector<std::string> names_;
+  std::deque<SumOfPowers> sums_;  // a deque keeps each channel where it is as others are added
 };
 
 /// What a builder may use while it adds its element. SI units, URDF frames (z up).
@@ -66,13 +88,18 @@ public:
   /// The piston's gas is an orifice-fed cylinder with a charge of its own (state variables
   /// the engine carries through interpolation, events and the history's gas columns).
   virtual void useChargedCylinder(const ChargedCylinderForce* gas) = 0;
-  /// The gas element already built (gas_pressure elements are built before the others), for
-  /// elements whose force follows the gas's; refuses when the model has none.
+  /// The gas element already built (the gas is built before the elements that follow its
+  /// force), for elements whose force follows the gas's; refuses when the model has none.
   virtual const GasForceSource& gasForce() const = 0;
   /// Records the gas element for gasForce().
   virtual void useGasForce(const GasForceSource* gas) = 0;
   /// The suspension lines' segment at the confluence point, whose load the history reports.
   virtual void reportSuspensionLine(const TensionLine* lowest) = 0;
+  /// `link` is the confluence point (the history's yc): the upper end of a riser that joins the
+  /// retractor's line to it. Without such a report it is the pulleys' third body.
+  virtual void reportConfluencePoint(const std::string& link) = 0;
+  /// The element rings fast (a stiff spring, an orifice's gas): an implicit integrator suits.
+  virtual void markStiff() = 0;
   /// The element's attribute, or refuses naming it when absent.
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.
@@ -82,13 +109,48 @@ public:
   std::string where() const { return "prsls:force '" + element.type + "'"; }
 };
 
-using ForceBuilder = std::function<void(ForceBuild&)>;
+/// A mass an element adds, kg, from the scenario and its description.
+using MassOf = std::function<double(const Scenario&, const ModelDescription&, const ForceDescription&)>;
 
-/// The registered builders, by type name.
-const std::map<std::string, ForceBuilder>& forceBuilders();
+/// A force type, as it describes itself to the engine.
+struct ForceType {
+  std::string name;
+  std::function<void(ForceBuild&)> build;
+  /// Elements are built in this order, lower first, ties in the model's order: the gas (0)
+  /// before the elements whose force follows it.
+  int buildOrder = 1;
+  /// How many elements of the type a model must have and may have.
+  int minimum = 0, maximum = std::numeric_limits<int>::max();
+  /// When the scenario asks for what only this type models, why (else ""): a model without
+  /// such an element is then refused with that reason.
+  std::function<std::string(const Scenario&)> neededBy;
+  /// Part of the report's three-mass model, which the analytic engines solve too; other types
+  /// are extensions of it (listed by `compare` as the model's additions).
+  bool threeMassModel = false;
+  /// The link the element acts on is the canopy (the body that carries its drag): a model has
+  /// exactly one element of such a type.
+  bool actsOnCanopy = false;
+  /// The ledger channels its power goes to (LedgerChannels' names).
+  std::vector<std::string> channels;
+  /// Mass it adds at each of its two ends, and between them, kg (a lumped line's); none when empty.
+  MassOf endMass, interiorMass;
+  /// What it adds to the three-mass model, in words; "a NAME force element" when empty.
+  std::function<std::string(const Scenario&, const ModelDescription&, const ForceDescription&)> describe;
+};
+
+/// Registers a type (before any engine is built with it). Throws std::invalid_argument when the
+/// name is taken or the type cannot build.
+void registerForceType(ForceType type);
+/// The type registered under `name`, or nullptr.
+const ForceType* findForceType(const std::string& name);
+/// Every registered type's name, sorted.
+std::vector<std::string> forceTypeNames();
 
 /// The links an element acts on: `link`, and `to` when it joins two.
 std::vector<std::string> linksActedOn(const ForceDescription& element);
+/// The mass an element adds at each end and between its ends, kg (zero for types without).
+double endMassOf(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
+double interiorMassOf(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
 
 /// What a `tension_line` element draws from the scenario: the section its `section` attribute
 /// names (suspension_lines by default, or risers) and the number of segments, the model's
@@ -103,11 +165,5 @@ struct TensionLineSpec {
 };
 TensionLineSpec tensionLineSpec(const Scenario& scenario, const ModelDescription& model,
                                 const ForceDescription& element);
-
-/// Mass an element adds at each of its two ends, kg: half a segment for a `tension_line`, none
-/// for the others.
-double lineEndMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
-/// Mass an element carries between its ends, kg: a lumped line's M − 1 nodes.
-double interiorMass(const Scenario& scenario, const ModelDescription& model, const ForceDescription& element);
 
 }  // namespace prsls::multibody

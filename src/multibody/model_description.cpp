@@ -1,4 +1,4 @@
-#include "multibody/model_description.hpp"
+#include "prsls/multibody/model_description.hpp"
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -14,8 +14,8 @@
 #include <set>
 #include <sstream>
 
-#include "scenario/input_error.hpp"
-#include "scenario/text.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/text.hpp"
 
 namespace prsls {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "multibody/model_description.hpp"
-#include "results/run_result.hpp"
-#include "scenario/scenario.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 

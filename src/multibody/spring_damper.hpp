@@ -4,7 +4,7 @@
 /// a shock cord kept taut): tension T = k·s + c·ṡ, which may push. The worked example of
 /// the README's "Adding a body"; registered as `spring_damper` (force_registry.cpp).
 
-#include "multibody/force_elements.hpp"
+#include "prsls/multibody/force_elements.hpp"
 
 namespace prsls::multibody {
 

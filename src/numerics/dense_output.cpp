@@ -1,4 +1,4 @@
-#include "numerics/dense_output.hpp"
+#include "prsls/numerics/dense_output.hpp"
 
 namespace prsls::numerics {
 

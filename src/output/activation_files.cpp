@@ -1,12 +1,12 @@
-#include "output/activation_files.hpp"
+#include "prsls/output/activation_files.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "output/atomic_file.hpp"
-#include "output/number_format.hpp"
-#include "output/report_units.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "touchdown/activation_study.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
 

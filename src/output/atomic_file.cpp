@@ -1,4 +1,4 @@
-#include "output/atomic_file.hpp"
+#include "prsls/output/atomic_file.hpp"
 
 #include <unistd.h>
 

@@ -1,13 +1,13 @@
-#include "output/comparison_files.hpp"
+#include "prsls/output/comparison_files.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "output/atomic_file.hpp"
-#include "output/number_format.hpp"
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 namespace {

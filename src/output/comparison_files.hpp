@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compare/comparison.hpp"
+#include "prsls/compare/comparison.hpp"
 
 namespace prsls {
 

@@ -1,4 +1,4 @@
-#include "output/number_format.hpp"
+#include "prsls/output/number_format.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "output/output_folder.hpp"
+#include "prsls/output/output_folder.hpp"
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "output/atomic_file.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 namespace {

@@ -1,4 +1,4 @@
-#include "output/plots.hpp"
+#include "prsls/output/plots.hpp"
 
 #include <algorithm>
 
@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "output/number_format.hpp"
-#include "output/report_units.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/output_units.hpp"
 
 extern char** environ;
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "output/run_table.hpp"
-#include "touchdown/activation_study.hpp"
-#include "validation/validation.hpp"
+#include "prsls/output/run_table.hpp"
+#include "prsls/touchdown/activation_study.hpp"
+#include "prsls/validation/validation.hpp"
 
 namespace prsls {
 

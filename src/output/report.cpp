@@ -1,13 +1,13 @@
-#include "output/report.hpp"
+#include "prsls/output/report.hpp"
 
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "output/atomic_file.hpp"
-#include "output/number_format.hpp"
-#include "scenario/units.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/units.hpp"
 
 #ifndef PRSLS_VERSION
 #define PRSLS_VERSION "unknown"

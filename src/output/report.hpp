@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 

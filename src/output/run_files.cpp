@@ -1,12 +1,14 @@
-#include "output/run_files.hpp"
+#include "prsls/output/run_files.hpp"
 
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
-#include "output/atomic_file.hpp"
-#include "output/number_format.hpp"
-#include "output/report_units.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
 namespace {
@@ -15,74 +17,20 @@ using report_units::inches;
 using report_units::inchPounds;
 using report_units::poundsForce;
 
-struct Column {
-  std::string name;
-  std::function<double(const Station&)> value;  ///< in output units
-};
-
-const std::vector<Column>& columns() {
-  static const std::vector<Column> table = {
-      {"step", [](const Station& s) { return static_cast<double>(s.step); }},
-      {"time_s", [](const Station& s) { return s.time; }},
-      {"dt_s", [](const Station& s) { return s.timeStep; }},
-      {"piston_force_lbf", [](const Station& s) { return poundsForce(s.gasForce); }},
-      {"piston_disp_in", [](const Station& s) { return inches(s.motion.pistonDisplacement); }},
-      {"confluence_disp_in", [](const Station& s) { return inches(s.motion.confluenceDisplacement); }},
-      {"payload_disp_in", [](const Station& s) { return inches(s.motion.payloadDisplacement); }},
-      {"piston_acc_in_s2", [](const Station& s) { return inches(s.motion.pistonAcceleration); }},
-      {"confluence_acc_in_s2", [](const Station& s) { return inches(s.motion.confluenceAcceleration); }},
-      {"payload_acc_in_s2", [](const Station& s) { return inches(s.motion.payloadAcceleration); }},
-      {"piston_vel_in_s", [](const Station& s) { return inches(s.motion.pistonVelocity); }},
-      {"confluence_vel_in_s", [](const Station& s) { return inches(s.motion.confluenceVelocity); }},
-      {"payload_vel_in_s", [](const Station& s) { return inches(s.motion.payloadVelocity); }},
-      {"piston_work_inlbf", [](const Station& s) { return inchPounds(s.pistonWork); }},
-      {"line_tension_lbf", [](const Station& s) { return poundsForce(s.lineTension); }},
-      {"parachute_force_lbf", [](const Station& s) { return poundsForce(s.parachuteForce); }},
-      {"retraction_in", [](const Station& s) { return inches(s.retraction); }},
-      {"retraction_vel_in_s", [](const Station& s) { return inches(s.retractionRate); }},
-      {"retraction_acc_in_s2", [](const Station& s) { return inches(s.retractionAcceleration); }},
-      {"gas_pressure_psia", [](const Station& s) { return report_units::psi(s.gasPressure); }},
-      {"gas_temperature_ratio", [](const Station& s) { return s.gasTemperatureRatio; }},
-      {"kinetic_energy_inlbf", [](const Station& s) { return inchPounds(s.kineticEnergy); }},
-      {"gas_work_inlbf", [](const Station& s) { return inchPounds(s.gasWork); }},
-      {"gravity_work_inlbf", [](const Station& s) { return inchPounds(s.gravityWork); }},
-      {"drag_work_inlbf", [](const Station& s) { return inchPounds(s.dragWork); }},
-      {"line_elastic_work_inlbf", [](const Station& s) { return inchPounds(s.elasticWork); }},
-      {"line_damping_work_inlbf", [](const Station& s) { return inchPounds(s.dampingWork); }},
-      {"retractor_friction_work_inlbf", [](const Station& s) { return inchPounds(s.frictionWork); }},
-      {"impact_work_inlbf", [](const Station& s) { return inchPounds(s.impactWork); }},
-      {"energy_residual_inlbf", [](const Station& s) { return inchPounds(s.energyResidual); }},
-      {"piston_locked", [](const Station& s) { return s.pistonLocked ? 1.0 : 0.0; }},
-      {"suspension_tension_lbf", [](const Station& s) { return poundsForce(s.suspensionLoad()); }},
-  };
-  return table;
-}
-
 std::string finite(double value, const std::string& what) { return formatRoundTrip(value, what.c_str()); }
 
 }  // namespace
 
-const std::vector<std::string>& historyColumns() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> result;
-    for (const auto& column : columns()) result.push_back(column.name);
-    return result;
-  }();
-  return names;
-}
-
-double historyValue(const Station& station, std::size_t column) { return columns().at(column).value(station); }
-
 std::string historyCsv(const RunResult& run) {
+  const std::vector<std::string> names = historyColumns(run);
   std::string text;
-  const auto& table = columns();
-  for (std::size_t i = 0; i < table.size(); ++i) text += (i ? "," : "") + table[i].name;
+  for (std::size_t i = 0; i < names.size(); ++i) text += (i ? "," : "") + names[i];
   text += '\n';
   for (const Station& station : run.history) {
     text += std::to_string(station.step);
-    for (std::size_t i = 1; i < table.size(); ++i) {
+    for (std::size_t i = 1; i < names.size(); ++i) {
       text += ',';
-      text += finite(table[i].value(station), table[i].name + " at step " + std::to_string(station.step));
+      text += finite(historyValue(station, i), names[i] + " at step " + std::to_string(station.step));
     }
     text += '\n';
   }
@@ -90,43 +38,25 @@ std::string historyCsv(const RunResult& run) {
 }
 
 nlohmann::ordered_json summaryJson(const Summary& s) {
-  const auto checked = [](double value, const char* what) {
-    if (!std::isfinite(value)) throw NonFiniteOutput(std::string("non-finite value for ") + what);
+  const auto checked = [](double value, const std::string& what) {
+    if (!std::isfinite(value)) throw NonFiniteOutput("non-finite value for " + what);
     return value;
   };
   nlohmann::ordered_json j;
-  j["scenario"] = s.scenario;
-  j["engine"] = s.engine;
-  j["formulation"] = s.formulation;
-  j["gas_process"] = s.gasProcess;
-  j["terminal_velocity_in_s"] = checked(inches(s.terminalVelocity), "terminal_velocity_in_s");
-  j["initial_line_tension_lbf"] = checked(poundsForce(s.initialLineTension), "initial_line_tension_lbf");
-  j["peak_line_tension_lbf"] = checked(poundsForce(s.peakLineTension), "peak_line_tension_lbf");
-  j["final_line_tension_lbf"] = checked(poundsForce(s.finalLineTension), "final_line_tension_lbf");
-  j["peak_suspension_tension_lbf"] = checked(poundsForce(s.peakSuspensionTension), "peak_suspension_tension_lbf");
-  j["min_payload_speed_in_s"] = checked(inches(s.minPayloadSpeed), "min_payload_speed_in_s");
-  j["time_of_min_payload_speed_s"] = checked(s.timeOfMinPayloadSpeed, "time_of_min_payload_speed_s");
-  j["payload_drop_at_min_speed_in"] = checked(inches(s.payloadDropAtMinSpeed), "payload_drop_at_min_speed_in");
-  j["stroke_time_s"] = s.strokeTime ? nlohmann::ordered_json(checked(*s.strokeTime, "stroke_time_s")) : nullptr;
-  j["full_stroke"] = s.fullStroke;
-  j["end_reason"] = toString(s.endReason);
-  j["payload_speed_at_end_in_s"] = checked(inches(s.payloadSpeedAtEnd), "payload_speed_at_end_in_s");
-  j["steps"] = s.steps;
-  j["end_time_s"] = checked(s.endTime, "end_time_s");
-  j["final_piston_disp_in"] = checked(inches(s.finalPistonDisplacement), "final_piston_disp_in");
-  j["max_piston_disp_in"] = checked(inches(s.maxPistonDisplacement), "max_piston_disp_in");
-  j["payload_thrown_upward"] = s.payloadThrownUpward;
-  j["gas_work_at_end_inlbf"] = checked(inchPounds(s.finalGasWork), "gas_work_at_end_inlbf");
-  j["max_abs_energy_residual_inlbf"] = checked(inchPounds(s.maxEnergyResidual), "max_abs_energy_residual_inlbf");
-  j["impact_speed_in_s"] = s.impact ? nlohmann::ordered_json(checked(inches(s.impact->speed), "impact_speed")) : nullptr;
-  j["impact_time_s"] = s.impact ? nlohmann::ordered_json(checked(s.impact->time, "impact_time")) : nullptr;
-  j["impact_phase"] = s.impact ? nlohmann::ordered_json(toString(s.impact->phase)) : nullptr;
-  j["speed_after_lock_in_s"] =
-      s.lock ? nlohmann::ordered_json(checked(inches(s.lock->payloadSpeedAfter), "speed_after_lock")) : nullptr;
-  j["speed_before_lock_in_s"] =
-      s.lock ? nlohmann::ordered_json(checked(inches(s.lock->payloadSpeedBefore), "speed_before_lock")) : nullptr;
-  j["lock_energy_loss_inlbf"] =
-      s.lock ? nlohmann::ordered_json(checked(inchPounds(s.lock->energyLoss), "lock_energy_loss")) : nullptr;
+  for (const SummaryField& field : summaryFields(s)) {
+    nlohmann::ordered_json& entry = j[field.key];
+    std::visit(
+        [&](const auto& value) {
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, std::monostate>)
+            entry = nullptr;
+          else if constexpr (std::is_same_v<T, double>)
+            entry = checked(value, field.key);
+          else
+            entry = value;
+        },
+        field.value);
+  }
   if (s.stall) {
     j["stall"] = {{"time_s", checked(s.stall->time, "stall.time_s")},
                   {"piston_disp_in", checked(inches(s.stall->pistonDisplacement), "stall.piston_disp_in")},

@@ -8,15 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "results/run_result.hpp"
-#include "results/summary.hpp"
+#include "prsls/results/history_columns.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 
-/// The history.csv column names, in order.
-const std::vector<std::string>& historyColumns();
-/// One history column of a station in output units, by its index in historyColumns().
-double historyValue(const Station& station, std::size_t column);
 
 /// history.csv text: a header, then one row per station.
 std::string historyCsv(const RunResult& run);

@@ -1,11 +1,11 @@
-#include "output/run_table.hpp"
+#include "prsls/output/run_table.hpp"
 
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include "output/run_files.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 namespace {
@@ -35,7 +35,7 @@ RunTable tableFromRun(const RunResult& run, const Summary& summary) {
   RunTable table;
   table.summary = summaryJson(summary);
   table.label = labelOf(table.summary);
-  const auto& names = historyColumns();
+  const auto names = historyColumns(run);
   for (std::size_t c = 0; c < names.size(); ++c) {
     auto& values = table.columns[names[c]];
     for (const Station& s : run.history) values.push_back(historyValue(s, c));

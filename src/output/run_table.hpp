@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "results/run_result.hpp"
-#include "results/summary.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 

@@ -1,4 +1,4 @@
-#include "physics/gas_law.hpp"
+#include "prsls/physics/gas_law.hpp"
 
 #include <cmath>
 

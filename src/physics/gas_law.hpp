@@ -4,7 +4,7 @@
 /// the piston (shared/docs/model.md §4). SI units. `pistonDisplacement` is the piston's travel
 /// from its start, relative to the cylinder; the force pushes the piston in retraction.
 
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 

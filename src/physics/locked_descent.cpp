@@ -1,4 +1,4 @@
-#include "physics/locked_descent.hpp"
+#include "prsls/physics/locked_descent.hpp"
 
 #include <cmath>
 

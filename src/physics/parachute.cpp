@@ -1,4 +1,4 @@
-#include "physics/parachute.hpp"
+#include "prsls/physics/parachute.hpp"
 
 #include <cmath>
 

@@ -17,7 +17,7 @@
 
 #include <cmath>
 
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 

@@ -1,4 +1,4 @@
-#include "physics/three_mass_system.hpp"
+#include "prsls/physics/three_mass_system.hpp"
 
 namespace prsls {
 

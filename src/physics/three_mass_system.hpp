@@ -5,19 +5,13 @@
 /// (scenario.hpp): y relative to the cylinder and positive in retraction, yp positive up,
 /// yc positive down, N·y = yc + yp.
 
-#include "physics/gas_law.hpp"
-#include "physics/parachute.hpp"
-#include "physics/retractor_friction.hpp"
-#include "scenario/scenario.hpp"
+#include "prsls/physics/gas_law.hpp"
+#include "prsls/physics/parachute.hpp"
+#include "prsls/physics/retractor_friction.hpp"
+#include "prsls/results/run_result.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
-
-/// Positions, velocities and accelerations of the three coordinates at one instant.
-struct ThreeMassMotion {
-  double pistonDisplacement = 0, pistonVelocity = 0, pistonAcceleration = 0;
-  double payloadDisplacement = 0, payloadVelocity = 0, payloadAcceleration = 0;
-  double confluenceDisplacement = 0, confluenceVelocity = 0, confluenceAcceleration = 0;
-};
 
 class ThreeMassSystem {
 public:

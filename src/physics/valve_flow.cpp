@@ -1,4 +1,4 @@
-#include "physics/valve_flow.hpp"
+#include "prsls/physics/valve_flow.hpp"
 
 #include <algorithm>
 #include <cmath>

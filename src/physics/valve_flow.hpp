@@ -29,8 +29,8 @@
 /// dead volume the two pressures stay equal and the whole charge expands as the report's gas
 /// law on V_t + A·y (tested).
 
-#include "scenario/scenario.hpp"
-#include "physics/valve_opening.hpp"
+#include "prsls/scenario/scenario.hpp"
+#include "prsls/physics/valve_opening.hpp"
 
 namespace prsls {
 

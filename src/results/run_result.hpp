@@ -3,14 +3,26 @@
 /// What an engine produces: a time history of stations and how the run ended. Engine-neutral,
 /// SI units, the seed's sign conventions (scenario.hpp).
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "physics/three_mass_system.hpp"
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
+
+/// Positions, velocities and accelerations of the history's three coordinates at one instant
+/// (scenario.hpp's sign conventions): the piston relative to the cylinder, the payload, the
+/// confluence point. SI units.
+struct ThreeMassMotion {
+  double pistonDisplacement = 0, pistonVelocity = 0, pistonAcceleration = 0;
+  double payloadDisplacement = 0, payloadVelocity = 0, payloadAcceleration = 0;
+  double confluenceDisplacement = 0, confluenceVelocity = 0, confluenceAcceleration = 0;
+};
+
+/// Ledger channels a model's extension elements may add beyond the standard ones.
+constexpr std::size_t kMaxExtensionChannels = 4;
 
 /// One output row: the state at an instant (a piston station for the analytic engine, a
 /// sample for the multibody engine).
@@ -39,7 +51,9 @@ struct Station {
   double dampingWork = 0;     ///< of elastic lines' dampers (≤ 0)
   double frictionWork = 0;    ///< of the retractor's seal and sheave friction (≤ 0 while it retracts)
   double impactWork = 0;      ///< kinetic energy lost in the piston's lock at full stroke (≤ 0)
-  double energyResidual = 0;  ///< ΔKE − (gas + gravity + drag + elastic + damping + friction + impact work)
+  /// Work of the model's extension elements, channel by channel (RunResult::extensionChannels).
+  std::array<double, kMaxExtensionChannels> extensionWork{};
+  double energyResidual = 0;  ///< ΔKE − (every work above)
   bool pistonLocked = false;  ///< the piston is on its top stop, the line a fixed length
 };
 
@@ -63,6 +77,9 @@ struct RunResult {
   Formulation formulation = Formulation::Seed;
   GasProcess gasProcess = GasProcess::Adiabatic;
   double terminalVelocity = 0;
+  double suspendedMass = 0;  ///< kg, payload and retractor (what lands)
+  /// The names of the ledger channels the model's extension elements add (Station::extensionWork).
+  std::vector<std::string> extensionChannels;
   std::vector<Station> history;
   EndReason endReason = EndReason::FullStroke;
   /// Set when the physics keeps the piston short of the stroke: the point where it stopped
@@ -121,19 +138,6 @@ struct RunResult {
   };
   std::optional<Impact> impact;
 };
-
-/// An empty run of `scenario` on `engine` in `formulation`: the header every engine fills.
-RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, const std::string& engine,
-                   Formulation formulation);
-
-/// Fills the columns that follow from the motion alone: the gas state at piston displacement
-/// `gasAt` (the analytic scheme evaluates it at its station, the others at the motion's own),
-/// the parachute's drag and the retraction with its rates.
-void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& station);
-
-/// Fills the ledger columns of `station` from its motion: kinetic energy, gravity and friction
-/// work from the system, the residual from those and the gas and drag work already set.
-void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
 
 /// Sum of the ledger's works in `station`: gas, gravity, drag, elastic, damping, friction and impact.
 double totalWork(const Station& station);

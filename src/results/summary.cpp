@@ -1,7 +1,9 @@
-#include "results/summary.hpp"
+#include "prsls/results/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
 
@@ -50,13 +52,58 @@ Summary summarize(const RunResult& run) {
     // Payload velocity is positive up.
     if (station.motion.payloadVelocity > 0) s.payloadThrownUpward = true;
     s.maxEnergyResidual = std::max(s.maxEnergyResidual, std::abs(station.energyResidual));
+    s.peakPayloadDeceleration = std::max(s.peakPayloadDeceleration, station.motion.payloadAcceleration);
   }
+  if (run.impact) s.impactEnergy = 0.5 * run.suspendedMass * run.impact->speed * run.impact->speed;
   if (run.leastPayloadSpeed && run.leastPayloadSpeed->speed < s.minPayloadSpeed) {
     s.minPayloadSpeed = run.leastPayloadSpeed->speed;
     s.timeOfMinPayloadSpeed = run.leastPayloadSpeed->time;
     s.payloadDropAtMinSpeed = run.leastPayloadSpeed->drop;
   }
   return s;
+}
+
+std::vector<SummaryField> summaryFields(const Summary& s) {
+  using report_units::inchPounds;
+  using report_units::inches;
+  using report_units::poundsForce;
+  const auto optional = [](const auto& present, double value) {
+    return present ? SummaryField{"", value}.value : std::monostate{};
+  };
+  const double footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
+  return {
+      {"scenario", s.scenario},
+      {"engine", s.engine},
+      {"formulation", s.formulation},
+      {"gas_process", s.gasProcess},
+      {"terminal_velocity_in_s", inches(s.terminalVelocity)},
+      {"initial_line_tension_lbf", poundsForce(s.initialLineTension)},
+      {"peak_line_tension_lbf", poundsForce(s.peakLineTension)},
+      {"final_line_tension_lbf", poundsForce(s.finalLineTension)},
+      {"peak_suspension_tension_lbf", poundsForce(s.peakSuspensionTension)},
+      {"min_payload_speed_in_s", inches(s.minPayloadSpeed)},
+      {"time_of_min_payload_speed_s", s.timeOfMinPayloadSpeed},
+      {"payload_drop_at_min_speed_in", inches(s.payloadDropAtMinSpeed)},
+      {"stroke_time_s", optional(s.strokeTime, s.strokeTime.value_or(0))},
+      {"full_stroke", s.fullStroke},
+      {"end_reason", std::string(toString(s.endReason))},
+      {"payload_speed_at_end_in_s", inches(s.payloadSpeedAtEnd)},
+      {"steps", static_cast<long>(s.steps)},
+      {"end_time_s", s.endTime},
+      {"final_piston_disp_in", inches(s.finalPistonDisplacement)},
+      {"max_piston_disp_in", inches(s.maxPistonDisplacement)},
+      {"payload_thrown_upward", s.payloadThrownUpward},
+      {"gas_work_at_end_inlbf", inchPounds(s.finalGasWork)},
+      {"max_abs_energy_residual_inlbf", inchPounds(s.maxEnergyResidual)},
+      {"impact_speed_in_s", optional(s.impact, s.impact ? inches(s.impact->speed) : 0)},
+      {"impact_time_s", optional(s.impact, s.impact ? s.impact->time : 0)},
+      {"impact_phase", s.impact ? SummaryField{"", std::string(toString(s.impact->phase))}.value : std::monostate{}},
+      {"speed_after_lock_in_s", optional(s.lock, s.lock ? inches(s.lock->payloadSpeedAfter) : 0)},
+      {"speed_before_lock_in_s", optional(s.lock, s.lock ? inches(s.lock->payloadSpeedBefore) : 0)},
+      {"lock_energy_loss_inlbf", optional(s.lock, s.lock ? inchPounds(s.lock->energyLoss) : 0)},
+      {"peak_payload_deceleration_g", report_units::gees(s.peakPayloadDeceleration)},
+      {"impact_energy_ftlbf", optional(s.impactEnergy, s.impactEnergy.value_or(0) / footPound)},
+  };
 }
 
 }  // namespace prsls

@@ -5,8 +5,10 @@
 
 #include <optional>
 #include <string>
+#include <variant>
+#include <vector>
 
-#include "results/run_result.hpp"
+#include "prsls/results/run_result.hpp"
 
 namespace prsls {
 
@@ -31,8 +33,21 @@ struct Summary {
   int steps = 0;
   std::optional<RunResult::Lock> lock;
   std::optional<RunResult::Impact> impact;
+  double peakPayloadDeceleration = 0;  ///< m/s², the payload's largest upward acceleration
+  std::optional<double> impactEnergy;  ///< J, the suspended mass's kinetic energy at ground contact
 };
 
 Summary summarize(const RunResult& run);
+
+/// A summary.json entry: its key and its value in the outputs' units, or none (null).
+struct SummaryField {
+  std::string key;
+  std::variant<std::monostate, double, long, bool, std::string> value;
+  const double* number() const { return std::get_if<double>(&value); }
+};
+/// The summary's entries in summary.json's order and units (inch, pound-force, second; the
+/// nested stall and iteration limit excepted): what summary.json, a sweep's columns and the
+/// comparisons read, declared once.
+std::vector<SummaryField> summaryFields(const Summary& summary);
 
 }  // namespace prsls

@@ -1,4 +1,4 @@
-#include "scenario/input_error.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 namespace {

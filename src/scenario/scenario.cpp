@@ -1,8 +1,8 @@
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 #include <sstream>
 
-#include "scenario/units.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls {
 

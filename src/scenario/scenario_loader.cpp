@@ -1,4 +1,4 @@
-#include "scenario/scenario_loader.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,13 +11,11 @@
 #include <sstream>
 #include <vector>
 
-#include "scenario/input_error.hpp"
-#include "scenario/text.hpp"
-#include "scenario/units.hpp"
+#include "prsls/scenario/data_directory.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/text.hpp"
+#include "prsls/scenario/units.hpp"
 
-#ifndef PRSLS_MODELS_DIR
-#define PRSLS_MODELS_DIR "models"
-#endif
 
 namespace prsls {
 namespace {
@@ -216,8 +214,9 @@ Enum readChoice(const Mapping& mapping, const std::string& key,
 std::string resolveModelPath(const std::string& requested, const std::string& baseDirectory) {
   const fs::path path(requested);
   if (path.is_absolute()) return path.string();
-  for (const fs::path& base : {fs::path(baseDirectory), fs::current_path(),
-                               fs::path(builtInModelDirectory()).parent_path()}) {
+  // The scenario's own folder, the working folder, then the bundled data (share/prsls).
+  for (const fs::path& base : {fs::path(baseDirectory), fs::current_path(), fs::path(dataDirectory())}) {
+    if (base.empty()) continue;
     const fs::path candidate = base / path;
     std::error_code error;  // a path the system refuses (too long, say) is simply not found
     if (fs::exists(candidate, error)) return candidate.lexically_normal().string();
@@ -272,7 +271,6 @@ std::optional<Scenario::ElasticLine> readElasticLine(const std::string& file, co
 
 }  // namespace
 
-std::string builtInModelDirectory() { return PRSLS_MODELS_DIR; }
 
 std::optional<std::pair<double, std::string>> splitNumberAndUnit(const std::string& text) {
   const auto parts = splitQuantity(text);
@@ -289,8 +287,10 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   Scenario scenario;
   scenario.sourceFile = file;
   scenario.name = readString(top, "name");
-  scenario.modelFile = resolveModelPath(
-      top.has("model") ? readString(top, "model") : builtInModelDirectory() + "/prsls.urdf", baseDirectory);
+  // Without a model of its own, the report's three masses: the bundled prsls.urdf.
+  const std::string defaultModel =
+      dataDirectory().empty() ? std::string("models/prsls.urdf") : dataDirectory() + "/models/prsls.urdf";
+  scenario.modelFile = resolveModelPath(top.has("model") ? readString(top, "model") : defaultModel, baseDirectory);
 
   const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
                                                     "stroke", "mechanical_advantage", "piston_weight",

@@ -8,7 +8,8 @@
 #include <string>
 #include <utility>
 
-#include "scenario/scenario.hpp"
+#include "prsls/scenario/data_directory.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace YAML {
 class Node;
@@ -42,8 +43,5 @@ double parseSpeed(const std::string& text, const std::string& key);
 /// Splits "<number> <unit>" (the unit may be empty); nullopt if the text does not start with a
 /// decimal number. For sweeps, which write values back as text for the loader to check.
 std::optional<std::pair<double, std::string>> splitNumberAndUnit(const std::string& text);
-
-/// The directory of built-in models (`models/` of the source tree).
-std::string builtInModelDirectory();
 
 }  // namespace prsls

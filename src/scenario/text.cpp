@@ -1,4 +1,4 @@
-#include "scenario/text.hpp"
+#include "prsls/scenario/text.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "scenario/units.hpp"
+#include "prsls/scenario/units.hpp"
 
 #include <udunits2.h>
 

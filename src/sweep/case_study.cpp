@@ -1,11 +1,12 @@
-#include "sweep/case_study.hpp"
+#include "prsls/sweep/case_study.hpp"
 
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/simbody_engine.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
 
@@ -20,8 +21,10 @@ RunResult runEngine(const std::string& engine, const Scenario& scenario) {
 
 std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve) {
   if (!curve.dropAtFullStroke()) return std::nullopt;
-  const double foot = 0.3048;
-  return ActivationRequest{foot, *curve.dropAtFullStroke() + 5 * foot, 0.0254, foot, 10 * foot};
+  using report_units::fromFeet;
+  using report_units::fromInches;
+  return ActivationRequest{fromFeet(1), *curve.dropAtFullStroke() + fromFeet(5), fromInches(1), fromFeet(1),
+                           fromFeet(10)};
 }
 
 std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario) {

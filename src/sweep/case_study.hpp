@@ -9,8 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "results/summary.hpp"
-#include "touchdown/activation_study.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
 

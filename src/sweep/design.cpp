@@ -1,13 +1,13 @@
-#include "sweep/design.hpp"
+#include "prsls/sweep/design.hpp"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "output/number_format.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
-#include "sweep/case_study.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/case_study.hpp"
 
 namespace prsls {
 namespace {

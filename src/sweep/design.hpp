@@ -12,7 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "touchdown/activation_study.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
 

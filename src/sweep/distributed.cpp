@@ -1,4 +1,4 @@
-#include "sweep/distributed.hpp"
+#include "prsls/sweep/distributed.hpp"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -11,8 +11,8 @@
 #include <map>
 #include <memory>
 
-#include "scenario/input_error.hpp"
-#include "sweep/sweep_csv.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/sweep/sweep_csv.hpp"
 #endif
 
 namespace prsls {

@@ -6,7 +6,7 @@
 /// environment says so), so prsls runs as usual without it; without MPI at build time the
 /// distributed path reports that it is missing.
 
-#include "sweep/sweep_runner.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
 
 namespace prsls {
 

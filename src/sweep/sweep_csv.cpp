@@ -1,4 +1,4 @@
-#include "sweep/sweep_csv.hpp"
+#include "prsls/sweep/sweep_csv.hpp"
 
 #include <unistd.h>
 
@@ -9,9 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "output/atomic_file.hpp"
-#include "output/number_format.hpp"
-#include "scenario/input_error.hpp"
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 namespace {

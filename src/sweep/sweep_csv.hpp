@@ -15,7 +15,7 @@
 #include <cstdio>
 #include <string>
 
-#include "sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
 
 namespace prsls {
 

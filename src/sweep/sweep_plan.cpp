@@ -1,4 +1,4 @@
-#include "sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,10 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "output/number_format.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
-#include "sweep/case_study.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/case_study.hpp"
 
 namespace prsls {
 namespace {

@@ -1,4 +1,4 @@
-#include "sweep/sweep_runner.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
 
 #include <algorithm>
 #include <condition_variable>
@@ -10,17 +10,17 @@
 #include <thread>
 #include <vector>
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "output/number_format.hpp"
-#include "output/report_units.hpp"
-#include "output/run_files.hpp"
-#include "results/summary.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
-#include "sweep/case_study.hpp"
-#include "sweep/sweep_csv.hpp"
-#include "touchdown/activation_study.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/output/number_format.hpp"
+#include "prsls/scenario/output_units.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/case_study.hpp"
+#include "prsls/sweep/sweep_csv.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
 namespace {

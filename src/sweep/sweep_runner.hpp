@@ -11,7 +11,7 @@
 #include <functional>
 #include <string>
 
-#include "sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
 
 namespace prsls {
 

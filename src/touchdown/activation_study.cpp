@@ -1,4 +1,4 @@
-#include "touchdown/activation_study.hpp"
+#include "prsls/touchdown/activation_study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,13 +6,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "prsls/scenario/output_units.hpp"
+
 namespace prsls {
 namespace {
 
-/// Inches, for the resolutions the issue asks of heights.
-constexpr double kInch = 0.0254;
-/// The robust search and the window edges are resolved to this, m.
-constexpr double kFineResolution = 0.1 * kInch;
+/// An inch, m: the robust search and the window edges are resolved to a tenth of one.
+double inch() { return report_units::fromInches(1); }
 
 double speedAt(const ImpactCurve& curve, double height) {
   const auto point = curve.at(height);
@@ -44,7 +44,7 @@ double goldenMinimum(const ImpactCurve& curve, double a, double b, double tolera
 
 /// The height in [lo, hi] where the speed crosses `target` (inside on the `lo` side).
 double crossing(const ImpactCurve& curve, double inside, double outside, double target) {
-  for (int i = 0; i < 100 && std::abs(outside - inside) > 1e-6 * kInch; ++i) {
+  for (int i = 0; i < 100 && std::abs(outside - inside) > 1e-6 * inch(); ++i) {
     const double mid = (inside + outside) / 2;
     (speedAt(curve, mid) <= target ? inside : outside) = mid;
   }
@@ -78,7 +78,7 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const auto best = std::min_element(study.grid.begin(), study.grid.end(),
                                      [](const ImpactPoint& a, const ImpactPoint& b) { return a.speed < b.speed; });
   const double refined = goldenMinimum(curve, std::max(from, best->activationHeight - request.step),
-                                       std::min(to, best->activationHeight + request.step), 1e-4 * kInch);
+                                       std::min(to, best->activationHeight + request.step), 1e-4 * inch());
   study.optimal = *curve.at(refined);
   if (best->speed < study.optimal.speed) study.optimal = *best;
 
@@ -98,10 +98,10 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   // maximum. Heights below zero are clipped (an altimeter cannot read below the ground).
   const double e = request.altimeterError;
   const double fineFrom = std::max(0.0, from - e), fineTo = std::min(curve.reach(), to + e);
-  const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / kFineResolution), 2000000);
+  const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / (0.1 * inch())), 2000000);
   std::vector<double> heights, speeds;
   for (long i = 0; i <= fineCount; ++i) {
-    heights.push_back(fineFrom + static_cast<double>(i) * kFineResolution);
+    heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
     speeds.push_back(speedAt(curve, heights.back()));
   }
   study.robust = study.optimal;

@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "touchdown/impact_curve.hpp"
+#include "prsls/touchdown/impact_curve.hpp"
 
 namespace prsls {
 

@@ -1,9 +1,9 @@
-#include "touchdown/impact_curve.hpp"
+#include "prsls/touchdown/impact_curve.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "numerics/dense_output.hpp"
+#include "prsls/numerics/dense_output.hpp"
 
 namespace prsls {
 namespace {

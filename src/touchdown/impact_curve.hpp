@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "results/run_result.hpp"
+#include "prsls/results/run_result.hpp"
 
 namespace prsls {
 

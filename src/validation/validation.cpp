@@ -1,11 +1,11 @@
-#include "validation/validation.hpp"
+#include "prsls/validation/validation.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
 
-#include "scenario/input_error.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 namespace {

@@ -7,11 +7,11 @@
 #include <cstdlib>
 
 
-#include "analytic/linear_acceleration_scheme.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "scenario/scenario_loader.hpp"
-#include "sweep/sweep_plan.hpp"
-#include "sweep/sweep_runner.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
 
 namespace {
 

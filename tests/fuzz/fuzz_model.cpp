@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <string>
 
-#include "multibody/model_description.hpp"
-#include "multibody/simbody_engine.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const prsls::Scenario scenario =

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "scenario/input_error.hpp"
-#include "scenario/scenario_loader.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

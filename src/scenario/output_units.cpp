@@ -1,6 +1,6 @@
-#include "output/report_units.hpp"
+#include "prsls/scenario/output_units.hpp"
 
-#include "scenario/units.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls::report_units {
 
@@ -9,6 +9,8 @@ const Factors& factors() {
     using units::Dimension;
     Factors f{};
     f.inch = units::siPerUnit("in", Dimension::Length);
+    f.foot = units::siPerUnit("ft", Dimension::Length);
+    f.standardGravity = units::siPerUnit("standard_free_fall", Dimension::Acceleration);
     f.poundForce = units::siPerUnit("lbf", Dimension::Force);
     f.inchPoundForce = f.inch * f.poundForce;
     f.psi = units::siPerUnit("psi", Dimension::Pressure);

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// The three-mass system's part in a run's rows, shared by every engine: the run's header, the
+/// columns that follow from the motion (gas state, drag, retraction) and the energy ledger's
+/// closed-form terms. SI units.
+
+#include <string>
+
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/run_result.hpp"
+
+namespace prsls {
+
+/// An empty run of `scenario` on `engine` in `formulation`: the header every engine fills.
+RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, const std::string& engine,
+                   Formulation formulation);
+
+/// Fills the columns that follow from the motion alone: the gas state at piston displacement
+/// `gasAt` (the analytic scheme evaluates it at its station, the others at the motion's own),
+/// the parachute's drag and the retraction with its rates.
+void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& station);
+
+/// Fills the ledger columns of `station` from its motion: kinetic energy, gravity and friction
+/// work from the system, the residual from those and the gas and drag work already set.
+void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
+
+}  // namespace prsls

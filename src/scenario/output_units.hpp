@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// The units every output is written in (the report's): inch, pound-force, second, and feet
+/// where the report speaks of heights and speeds in feet. SI values from the engines are
+/// divided by these factors when written, and values given in them multiplied by them when
+/// read (the command line's bare numbers). The factors come from the units database, once.
+
+namespace prsls::report_units {
+
+/// SI value of one output unit.
+struct Factors {
+  double inch;            ///< m
+  double foot;            ///< m
+  double poundForce;      ///< N
+  double inchPoundForce;  ///< J
+  double psi;             ///< Pa
+  double standardGravity; ///< m/s², for accelerations in g
+};
+const Factors& factors();
+
+inline double inches(double meters) { return meters / factors().inch; }
+inline double feet(double meters) { return meters / factors().foot; }
+inline double poundsForce(double newtons) { return newtons / factors().poundForce; }
+inline double inchPounds(double joules) { return joules / factors().inchPoundForce; }
+inline double psi(double pascals) { return pascals / factors().psi; }
+/// An acceleration in standard gravities.
+inline double gees(double metersPerSecondSquared) { return metersPerSecondSquared / factors().standardGravity; }
+
+inline double fromInches(double value) { return value * factors().inch; }
+inline double fromFeet(double value) { return value * factors().foot; }
+
+}  // namespace prsls::report_units
