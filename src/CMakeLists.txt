@@ -8,6 +8,7 @@ add_library(prsls_core
   scenario/text.cpp
   scenario/data_directory.cpp
   scenario/scenario.cpp
+  scenario/quantities.cpp
   scenario/scenario_loader.cpp
   physics/gas_law.cpp
   physics/parachute.cpp
@@ -29,6 +30,7 @@ add_library(prsls_core
   multibody/sampling.cpp
   multibody/piston_stops.cpp
   multibody/simbody_engine.cpp
+  engines/run_engine.cpp
   touchdown/impact_curve.cpp
   touchdown/activation_study.cpp
   compare/comparison.cpp
@@ -39,6 +41,9 @@ add_library(prsls_core
   output/run_files.cpp
   output/comparison_files.cpp
   output/activation_files.cpp
+  output/design_files.cpp
+  output/validation_files.cpp
+  output/sweep_files.cpp
   output/run_table.cpp
   output/plots.cpp
   output/report.cpp
@@ -47,6 +52,7 @@ add_library(prsls_core
   sweep/design.cpp
   sweep/distributed.cpp
   sweep/sweep_csv.cpp
+  sweep/sweep_statistics.cpp
   sweep/sweep_runner.cpp
 )
 add_library(prsls::core ALIAS prsls_core)
@@ -89,7 +95,14 @@ endif()
 # The command line: its own target, thin over the library.
 add_executable(prsls
   cli/main.cpp
-  cli/commands.cpp
+  cli/options.cpp
+  cli/run_command.cpp
+  cli/compare_command.cpp
+  cli/activation_command.cpp
+  cli/plot_command.cpp
+  cli/sweep_command.cpp
+  cli/design_command.cpp
+  cli/validate_command.cpp
 )
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls PRIVATE PRSLS_VERSION="${PROJECT_VERSION}")

@@ -126,7 +126,7 @@ TEST(Report, IsOneSelfContainedPageWithInputsVersionAndCommand) {
             0);
   const std::string html = slurp(dir / "report.html");
   EXPECT_NE(html.find("retractor.initial_pressure"), std::string::npos);
-  EXPECT_NE(html.find("220.00 psi"), std::string::npos);
+  EXPECT_NE(html.find(">220 psi<"), std::string::npos);
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
   EXPECT_NE(html.find("prsls run"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched

@@ -47,7 +47,7 @@ TEST(SweepPlan, GridIsTheProductOfItsAxesLastFastest) {
 TEST(SweepPlan, MonteCarloDrawsAreReproducibleAndFollowTheirLaws) {
   const fs::path dir = scratch();
   const SweepPlan plan = loadSweepPlan(writeSweep(
-      dir, "monte_carlo:\n  samples: 4000\n  seed: 7\n  vary:\n    parachute.drag_coefficient: {normal: [0.75, 0.0375]}\n"
+      dir, "monte_carlo:\n  samples: 4000\n  seed: 7\n  vary:\n    parachute.drag_coefficient: {normal: [0.75, 0.0375], min: 0.6, max: 0.9}\n"
            "    simulation.activation_height: {uniform: [13 ft, 15 ft]}\n"));
   double sum = 0, sumSquares = 0;
   for (long i = 0; i < plan.caseCount(); ++i) {
@@ -55,6 +55,8 @@ TEST(SweepPlan, MonteCarloDrawsAreReproducibleAndFollowTheirLaws) {
     EXPECT_EQ(values, plan.valuesOf(i));  // a pure function of the case
     EXPECT_GE(values[1], 13.0);
     EXPECT_LE(values[1], 15.0);
+    EXPECT_GE(values[0], 0.6);  // truncated at four standard deviations
+    EXPECT_LE(values[0], 0.9);
     sum += values[0];
     sumSquares += values[0] * values[0];
   }

@@ -16,7 +16,7 @@ namespace {
 TEST(Validation, TustinMatchesTheDropButForThePeakTensionOfItsInstantaneousStart) {
   const Reference reference = loadReference(test::sourcePath("assets/reference/tustin-1994-04-20-measured.yaml"));
   ASSERT_GE(reference.points.size(), 5u);
-  const auto points = comparePoints(reference, summaryJson(summarize(runAnalytic(test::tustin()))));
+  const auto points = comparePoints(reference, summarize(runAnalytic(test::tustin())));
   for (const auto& p : points) {
     EXPECT_FALSE(p.measured.source.empty());
     // The report: "this overprediction of the peak tension ... is undoubtedly due to the
@@ -32,7 +32,7 @@ TEST(Validation, AReferenceNamingAnUnknownQuantityIsRefused) {
   const auto dir = test::scratchFolder("prsls-validation-");
   std::ofstream(dir / "ref.yaml") << "name: x\npoints:\n  - {quantity: peak_tension, value: 1, uncertainty: 1, source: s}\n";
   const Reference reference = loadReference((dir / "ref.yaml").string());
-  EXPECT_THROW(comparePoints(reference, summaryJson(summarize(runAnalytic(test::tustin())))), InputError);
+  EXPECT_THROW(comparePoints(reference, summarize(runAnalytic(test::tustin()))), InputError);
   std::ofstream(dir / "bad.yaml") << "name: x\npoints:\n  - {quantity: stroke_time_s, value: 1, uncertainty: 0, source: s}\n";
   EXPECT_THROW(loadReference((dir / "bad.yaml").string()), InputError);
 }

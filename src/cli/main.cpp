@@ -1,7 +1,124 @@
-#include <iostream>
+// The prsls program: the table of subcommands (command.hpp) on a CLI11 parser, and the exit
+// codes. Everything else is in the library and in the subcommands' own files.
 
-#include "prsls/cli/commands.hpp"
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "prsls/cli/command.hpp"
+#include "prsls/scenario/input_error.hpp"
+
+#ifndef PRSLS_VERSION
+#define PRSLS_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace prsls::cli;
+
+/// Edit distance, for "did you mean".
+std::size_t distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The closest of `known` to `typed`, if it is close enough to be what was meant.
+std::string nearest(const std::string& typed, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t bestDistance = 3;
+  for (const auto& candidate : known) {
+    const std::size_t d = distance(typed, candidate);
+    if (d < bestDistance || (d == bestDistance && best.empty() && candidate.rfind(typed, 0) == 0)) {
+      best = candidate;
+      bestDistance = d;
+    }
+    if (candidate.rfind(typed, 0) == 0 && best.empty()) best = candidate;
+  }
+  return best;
+}
+
+/// "did you mean ..." for an unknown subcommand or option in `args`.
+std::string suggestion(const CLI::App& app, const std::vector<std::string>& args) {
+  std::vector<std::string> subcommands;
+  for (const CLI::App* sub : app.get_subcommands({})) subcommands.push_back(sub->get_name());
+  if (!args.empty() && args.front().rfind("-", 0) != 0 &&
+      std::find(subcommands.begin(), subcommands.end(), args.front()) == subcommands.end()) {
+    const std::string near = nearest(args.front(), subcommands);
+    return near.empty() ? "" : "; did you mean '" + near + "'?";
+  }
+  const CLI::App* command = nullptr;
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (!args.empty() && sub->get_name() == args.front()) command = sub;
+  if (!command) return "";
+  std::vector<std::string> options;
+  for (const CLI::Option* option : command->get_options())
+    for (const auto& name : option->get_lnames()) options.push_back("--" + name);
+  for (const auto& arg : args) {
+    if (arg.rfind("--", 0) != 0) continue;
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+    const std::string near = nearest(name, options);
+    if (!near.empty()) return "; did you mean '" + near + "'?";
+  }
+  return "";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  return prsls::cli::runCommandLine(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  CLI::App app{"prsls: parachute retraction soft landing simulator", "prsls"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("prsls ") + PRSLS_VERSION);
+  std::vector<std::pair<CLI::App*, Action>> actions;
+  for (const Command& command : commandTable()) {
+    CLI::App* sub = app.add_subcommand(command.name, command.help);
+    actions.emplace_back(sub, command.define(*sub));
+  }
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return kSuccess;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return kSuccess;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << "prsls " << PRSLS_VERSION << '\n';
+    return kSuccess;
+  } catch (const CLI::ParseError& error) {
+    std::cerr << "prsls: " << error.what() << suggestion(app, args) << " (see prsls --help)\n";
+    return kBadInput;
+  }
+  std::string commandText = "prsls";
+  for (const auto& arg : args) commandText += " " + (arg.find(' ') == std::string::npos ? arg : "'" + arg + "'");
+  const Invocation io{std::cout, std::cerr, commandText, ::isatty(STDERR_FILENO) != 0};
+  try {
+    for (const auto& [sub, action] : actions)
+      if (sub->parsed()) return action(io);
+  } catch (const prsls::InputError& error) {
+    std::cerr << "prsls: " << error.what() << '\n';
+    return kBadInput;
+  } catch (const std::exception& error) {
+    std::cerr << "prsls: " << error.what() << '\n';
+    return kRunFailure;
+  }
+  return kSuccess;
 }

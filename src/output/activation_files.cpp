@@ -31,10 +31,59 @@ std::string retractionWarning(const ActivationStudy& s) {
   }
 }
 
+/// A grid height in inches as the grid's own decimal (120, not 119.99999999999999): the grid is
+/// made in SI from decimals of inches or feet, so its values are those to within rounding.
+std::string gridHeight(double meters) {
+  const double in = inches(meters);
+  return number(std::round(in * 1e9) / 1e9, "activation height");
+}
+
+Headline activationHeadline(const ActivationStudy& s, const std::string& scenario, const std::string& engine,
+                            const std::string& formulation) {
+  Headline h;
+  h.subject = scenario + ": impact speed against activation height (" + engine + " engine, " + formulation + ")";
+  h.verdict = s.retraction != EndReason::FullStroke ? retractionWarning(s)
+              : s.window.empty() ? "No height lands at or under " + speedForPeople(s.request.targetSpeed)
+                                 : "Fire at " + formatForPeople(inches(s.robust.activationHeight), 4) + " in (" +
+                                       formatForPeople(inches(s.robust.activationHeight) / 12, 4) + " ft) for at most " +
+                                       speedForPeople(s.robust.speed) + " within ±" +
+                                       formatForPeople(inches(s.request.altimeterError), 3) + " in of altimeter error";
+  h.numbers.push_back({"best height", formatForPeople(inches(s.optimal.activationHeight), 4) + " in (" +
+                                          formatForPeople(inches(s.optimal.activationHeight) / 12, 4) + " ft)"});
+  h.numbers.push_back({"impact at the best height", speedForPeople(s.optimal.speed)});
+  for (const auto& [lo, hi] : s.window)
+    h.numbers.push_back({"window at or under " + speedForPeople(s.request.targetSpeed),
+                         formatForPeople(inches(lo), 4) + " to " + formatForPeople(inches(hi), 4) + " in"});
+  if (s.dropAtFullStroke)
+    h.numbers.push_back({"the cliff (full stroke)", "above " + formatForPeople(inches(*s.dropAtFullStroke), 4) + " in"});
+  return h;
+}
+
+ReportTable activationResultsTable(const ActivationStudy& s) {
+  ReportTable t{"Activation study", {"result", "value"}, {}};
+  const auto add = [&t](const std::string& label, const std::string& value) { t.rows.push_back({label, value}); };
+  const auto height = [](double m) { return formatForPeople(inches(m), 5) + " in"; };
+  add("heights studied", height(s.request.from) + " to " + height(s.request.to) + " in steps of " + height(s.request.step));
+  add("target impact speed", speedForPeople(s.request.targetSpeed));
+  add("altimeter error", "±" + height(s.request.altimeterError));
+  add("best height", height(s.optimal.activationHeight));
+  add("impact at the best height", speedForPeople(s.optimal.speed) + ", " +
+                                       (s.optimal.phase == ImpactPhase::Retracting ? "during the retraction"
+                                                                                   : "after the piston locks"));
+  if (s.window.empty()) add("soft-landing window", "none");
+  for (const auto& [lo, hi] : s.window) add("soft-landing window", height(lo) + " to " + height(hi));
+  add("robust height", height(s.robust.activationHeight));
+  add("worst impact within the altimeter error", speedForPeople(s.robust.speed) + " (fired at " +
+                                                     height(s.robustWorstHeight) + ")");
+  if (s.dropAtFullStroke) add("drop at full stroke (the cliff)", height(*s.dropAtFullStroke));
+  add("retraction", s.retraction == EndReason::FullStroke ? "reaches full stroke" : retractionWarning(s));
+  return t;
+}
+
 std::string activationCsv(const ActivationStudy& study) {
   std::string text = "activation_height_in,impact_speed_in_s,impact_phase,impact_time_s\n";
   for (const ImpactPoint& p : study.grid)
-    text += number(inches(p.activationHeight), "activation height") + "," + number(inches(p.speed), "impact speed") +
+    text += gridHeight(p.activationHeight) + "," + number(inches(p.speed), "impact speed") +
             "," + toString(p.phase) + "," + number(p.time, "impact time") + "\n";
   return text;
 }
@@ -52,7 +101,7 @@ nlohmann::ordered_json activationJson(const ActivationStudy& s, const std::strin
   j["from_in"] = inches(s.request.from);
   j["to_in"] = inches(s.request.to);
   j["step_in"] = inches(s.request.step);
-  j["target_speed_in_s"] = inches(s.request.targetSpeed);
+  j["target_speed_in_s"] = report_units::asEntered(inches(s.request.targetSpeed));
   j["altimeter_error_in"] = inches(s.request.altimeterError);
   j["optimal_activation_height_in"] = finite(inches(s.optimal.activationHeight), "optimal height");
   j["min_impact_speed_in_s"] = finite(inches(s.optimal.speed), "minimum impact speed");

@@ -9,11 +9,13 @@
 #include <fcntl.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "prsls/output/number_format.hpp"
+#include "prsls/results/summary.hpp"
 #include "prsls/scenario/output_units.hpp"
 
 extern char** environ;
@@ -96,6 +98,47 @@ int runGnuplot(const std::string& script) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// The palette: distinct on white, none of them pale (no yellow).
+const char* kPalette[] = {"#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#17808a", "#5d4037", "#34495e"};
+
+std::string styleOf(const Series& series) {
+  const std::string color = series.color.empty() ? "" : " lc rgb " + quoted(series.color);
+  switch (series.style) {
+    case Series::Style::Boxes: return "boxes fs solid 0.65 noborder" + color;
+    case Series::Style::Dots: return "points pt 7 ps 0.35" + color;
+    case Series::Style::Band:
+      return "filledcurves y1=" + formatRoundTrip(series.bandFrom, "band") + " fs transparent solid 0.18 noborder" + color;
+    case Series::Style::Default: break;
+  }
+  return (series.points ? "points pt 7 ps 1.5" : "lines lw 2") + color;
+}
+
+/// Writes the heat map's data block and returns its plot command (a colour map and a contour).
+std::string heatMapCommand(std::ostream& out, const std::string& name, const HeatMap& map) {
+  // gnuplot's nonuniform matrix: first row the x values (after a count), each next row y then z.
+  out << "$" << name << " << EOD\n" << map.x.size();
+  for (double x : map.x) out << ' ' << formatRoundTrip(x, "map x");
+  out << '\n';
+  for (std::size_t j = 0; j < map.y.size(); ++j) {
+    out << formatRoundTrip(map.y[j], "map y");
+    for (std::size_t i = 0; i < map.x.size(); ++i) {
+      const double z = j < map.z.size() && i < map.z[j].size() ? map.z[j][i] : std::nan("");
+      out << ' ' << (std::isfinite(z) ? formatRoundTrip(z, "map z") : std::string("NaN"));
+    }
+    out << '\n';
+  }
+  out << "EOD\nset view map\nset pm3d map interpolate 0,0\nset palette defined (0 '#1f5fa8', 1 '#f2f2f2', 2 '#c0392b')\n"
+         "set cblabel " << quoted(map.zLabel) << "\nunset surface\nset datafile missing 'NaN'\n";
+  std::string command = "splot $" + name + " nonuniform matrix using 1:2:3 with pm3d notitle";
+  if (map.contour) {
+    out << "set contour base\nset cntrparam levels discrete " << formatRoundTrip(*map.contour, "contour")
+        << "\nunset clabel\n";
+    command += ", $" + name + " nonuniform matrix using 1:2:3 with lines lw 3 lc rgb '#111111' title " +
+               quoted(map.contourLabel);
+  }
+  return command;
+}
+
 void writeDataBlock(std::ostream& out, const std::string& name, const Series& series) {
   out << "$" << name << " << EOD\n";
   for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i)
@@ -104,6 +147,15 @@ void writeDataBlock(std::ostream& out, const std::string& name, const Series& se
 }
 
 }  // namespace
+
+std::string captionOf(const PlotSpec& plot) {
+  if (!plot.caption.empty()) return plot.caption;
+  std::string runs;
+  for (const Series& s : plot.series)
+    if (!s.points && runs.find(s.label) == std::string::npos && plot.series.size() <= 4)
+      runs += (runs.empty() ? "" : "; ") + s.label;
+  return plot.title + ": " + plot.yLabel + " against " + plot.xLabel + (runs.empty() ? "" : " (" + runs + ")") + ".";
+}
 
 std::string kebabCase(const std::string& title) {
   std::string out;
@@ -124,6 +176,20 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
     for (const RunTable& run : runs) plot.series.push_back({run.label, run.column(entry.x.column), run.column(entry.y.column)});
     plots.push_back(plot);
   }
+  // Models with lines of their own: their load, which differs from the retractor's line.
+  bool linesOfTheirOwn = false;
+  for (const RunTable& run : runs)
+    if (run.column("suspension_tension_lbf") != run.column("line_tension_lbf")) linesOfTheirOwn = true;
+  if (linesOfTheirOwn) {
+    PlotSpec lines{"Suspension line load vs time", kTime.label, "load (lbf)", {}};
+    for (const RunTable& run : runs) {
+      lines.series.push_back({run.label + ": suspension lines", run.column("time_s"), run.column("suspension_tension_lbf")});
+      lines.series.push_back({run.label + ": retractor's line", run.column("time_s"), run.column("line_tension_lbf")});
+    }
+    lines.caption = "The suspension lines' load at the confluence point, beside the retractor's line tension: elastic "
+                    "lines ring when the valve opens.";
+    plots.push_back(lines);
+  }
   // The energy ledger of each run: every term since valve opening and what does not close.
   PlotSpec ledger{"Energy ledger vs time", kTime.label, "energy since valve opening (in-lbf)", {}};
   for (const RunTable& run : runs) {
@@ -138,6 +204,7 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
              {"line_damping_work_inlbf", "line damping work"},
              {"retractor_friction_work_inlbf", "retractor friction work"}, {"impact_work_inlbf", "lock impact"},
              {"energy_residual_inlbf", "residual"}}) {
+      if (!run.columns.count(column)) continue;
       const std::vector<double>& values = run.column(column);
       // Rigid, frictionless models have no lines or friction: those columns are zero and would
       // only crowd the key.
@@ -147,27 +214,47 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
       ledger.series.push_back({prefix + name, time, values});
     }
   }
+  // Extension elements' own channels.
+  for (const RunTable& run : runs)
+    for (const auto& [name, values] : run.columns)
+      if (name.size() > 11 && name.compare(name.size() - 11, 11, "_work_inlbf") == 0 && name != "piston_work_inlbf" &&
+          name != "gas_work_inlbf" && name != "gravity_work_inlbf" && name != "drag_work_inlbf" &&
+          name != "line_elastic_work_inlbf" && name != "line_damping_work_inlbf" &&
+          name != "retractor_friction_work_inlbf" && name != "impact_work_inlbf")
+        ledger.series.push_back({(runs.size() > 1 ? run.label + ": " : "") + name.substr(0, name.size() - 11) + " work",
+                                 run.column("time_s"), values});
   plots.push_back(ledger);
   return plots;
 }
 
 PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models, const std::vector<RunTable>& runs) {
-  PlotSpec plot{"Deviation from the measured points", "measured point (reference order)",
-                "(model - measured) / uncertainty", {}};
+  PlotSpec plot{"Deviation from the measured points", "measured quantity", "(model - measured) / uncertainty", {}};
+  plot.keyInside = true;
   std::size_t count = 0;
+  for (const auto& points : models) count = std::max(count, points.size());
+  const double right = static_cast<double>(count) + 0.5;
+  // The band first, so the models' markers stand on it: inside it, a model agrees with the
+  // measurement as well as the measurement can say.
+  Series band{"within the uncertainty (±1)", {0.5, right}, {1, 1}};
+  band.style = Series::Style::Band;
+  band.bandFrom = -1;
+  band.color = "#2e8b57";
+  plot.series.push_back(band);
   for (std::size_t m = 0; m < models.size(); ++m) {
     Series series{m < runs.size() ? runs[m].label : "model", {}, {}, true};
+    series.color = kPalette[m % std::size(kPalette)];
     for (std::size_t i = 0; i < models[m].size(); ++i) {
       const PointComparison& p = models[m][i];
-      series.x.push_back(static_cast<double>(i + 1));
+      series.x.push_back(static_cast<double>(i + 1) + 0.08 * (static_cast<double>(m) - (static_cast<double>(models.size()) - 1) / 2));
       series.y.push_back(p.deviation / p.measured.uncertainty);
     }
-    count = std::max(count, models[m].size());
     plot.series.push_back(series);
   }
-  const double right = static_cast<double>(count) + 0.5;
-  plot.series.push_back({"+1 uncertainty", {0.5, right}, {1, 1}});
-  plot.series.push_back({"-1 uncertainty", {0.5, right}, {-1, -1}});
+  if (!models.empty())
+    for (std::size_t i = 0; i < models.front().size(); ++i)
+      plot.xTicks.emplace_back(static_cast<double>(i + 1), summaryLabel(models.front()[i].measured.quantity));
+  plot.caption = "Each model's deviation from each measured point of the drop, in units of the point's uncertainty; "
+                 "inside the band the model agrees with the measurement as well as the measurement can say.";
   return plot;
 }
 
@@ -187,11 +274,18 @@ PlotSpec activationPlot(const ActivationStudy& study) {
   for (const auto& [a, b] : study.window)
     plot.series.push_back({"window " + formatFixed(inches(a), 1) + "-" + formatFixed(inches(b), 1) + " in",
                            {inches(a), inches(b)}, {v, v}, true});
-  plot.series.push_back({"optimum " + formatFixed(inches(study.optimal.activationHeight), 1) + " in",
-                         {inches(study.optimal.activationHeight)}, {inches(study.optimal.speed)}, true});
-  plot.series.push_back({"robust " + formatFixed(inches(study.robust.activationHeight), 1) + " in (worst " +
-                             formatFixed(inches(study.robust.speed), 1) + " in/s)",
-                         {inches(study.robust.activationHeight)}, {inches(study.robust.speed)}, true});
+  Series optimum{"optimum " + formatFixed(inches(study.optimal.activationHeight), 1) + " in",
+                 {inches(study.optimal.activationHeight)}, {inches(study.optimal.speed)}, true};
+  optimum.color = "#c0392b";
+  plot.series.push_back(optimum);
+  Series robust{"robust " + formatFixed(inches(study.robust.activationHeight), 1) + " in (worst " +
+                    formatFixed(inches(study.robust.speed), 1) + " in/s)",
+                {inches(study.robust.activationHeight)}, {inches(study.robust.speed)}, true};
+  robust.color = "#2e8b57";
+  plot.series.push_back(robust);
+  plot.caption = "Impact speed against the height the retractor is fired at: below the cliff the payload lands "
+                 "during the retraction, above it after the piston locks; the target, the window, the optimum and the "
+                 "robust height are marked.";
   return plot;
 }
 
@@ -221,7 +315,6 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   std::vector<std::string> stems;
   {
     std::ofstream out(script);
-    out << "set grid\nset encoding utf8\n";
     for (std::size_t p = 0; p < plots.size(); ++p) {
       const PlotSpec& plot = plots[p];
       const std::string stem = kebabCase(plot.title);
@@ -229,16 +322,30 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       for (std::size_t s = 0; s < plot.series.size(); ++s)
         writeDataBlock(out, "D" + std::to_string(p) + "_" + std::to_string(s), plot.series[s]);
       std::string command = "plot ";
-      for (std::size_t s = 0; s < plot.series.size(); ++s)
-        command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
-                   (plot.series[s].points ? "points pt 7 ps 1.5" : "lines lw 2") + " title " +
-                   quoted(plot.series[s].label);
+      const KeyLayout key = keyLayout(plot.series);
+      out << "reset\nset grid\nset encoding utf8\n";
+      if (plot.heatMap) {
+        command = heatMapCommand(out, "H" + std::to_string(p), *plot.heatMap);
+      } else {
+        for (std::size_t s = 0; s < plot.series.size(); ++s)
+          command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
+                     styleOf(plot.series[s]) + " title " + quoted(plot.series[s].label);
+      }
+      if (!plot.xTicks.empty()) {
+        out << "set xtics (";
+        for (std::size_t t = 0; t < plot.xTicks.size(); ++t)
+          out << (t ? ", " : "") << quoted(plot.xTicks[t].second) << " " << formatRoundTrip(plot.xTicks[t].first, "tick");
+        out << ") rotate by -20\n";
+      }
       // The key below the plot, in as many columns as its longest entry allows: gnuplot draws
       // an empty key when an entry is wider than a column, as several models' names are. The
       // canvas grows by a line for every row of the key beyond three.
-      const KeyLayout key = keyLayout(plot.series);
-      out << "set key below box maxcols " << key.columns << " Left reverse\nset bmargin " << 4 + key.rows << "\n";
-      const int height = kPlotHeight + kKeyLineHeight * std::max(0, key.rows - 3);
+      if (plot.keyInside)
+        out << "set key inside top right box opaque\nset bmargin " << (plot.xTicks.empty() ? 4 : 7) << "\n";
+      else
+        out << "set key below box maxcols " << key.columns << " Left reverse\nset bmargin "
+            << 4 + key.rows + (plot.xTicks.empty() ? 0 : 3) << "\n";
+      const int height = kPlotHeight + (plot.keyInside ? 0 : kKeyLineHeight * std::max(0, key.rows - 3));
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";
       for (const auto& [terminal, extension] :

@@ -16,15 +16,47 @@
 namespace prsls {
 
 struct Series {
+  Series() = default;
+  Series(std::string name, std::vector<double> xs, std::vector<double> ys, bool markers = false)
+      : label(std::move(name)), x(std::move(xs)), y(std::move(ys)), points(markers) {}
   std::string label;
   std::vector<double> x, y;
   bool points = false;  ///< markers instead of a line
+  /// How it is drawn when not the default line (or `points` markers): bars from zero, small dots
+  /// (a scatter of many cases), or a band filled between y and `bandFrom`.
+  enum class Style { Default, Boxes, Dots, Band } style = Style::Default;
+  std::string color;    ///< "#rrggbb", or the palette's next
+  double bandFrom = 0;  ///< the band's other edge
+};
+
+/// A quantity over two keys (a two-key grid), drawn as a colour map with one contour.
+struct HeatMap {
+  HeatMap() = default;
+  HeatMap(std::vector<double> xs, std::vector<double> ys, std::vector<std::vector<double>> zs, std::string label,
+          std::optional<double> level, std::string levelLabel)
+      : x(std::move(xs)), y(std::move(ys)), z(std::move(zs)), zLabel(std::move(label)), contour(level),
+        contourLabel(std::move(levelLabel)) {}
+  std::vector<double> x, y;            ///< the keys' values, increasing
+  std::vector<std::vector<double>> z;  ///< z[j][i] at (x[i], y[j]); NaN where there is none
+  std::string zLabel;
+  std::optional<double> contour;       ///< drawn as a line, e.g. the target speed
+  std::string contourLabel;
 };
 
 struct PlotSpec {
+  PlotSpec() = default;
+  PlotSpec(std::string plotTitle, std::string x, std::string y, std::vector<Series> drawn = {})
+      : title(std::move(plotTitle)), xLabel(std::move(x)), yLabel(std::move(y)), series(std::move(drawn)) {}
   std::string title, xLabel, yLabel;
   std::vector<Series> series;
+  std::string caption;  ///< what it shows, in words; captionOf() makes one from the axes when empty
+  std::vector<std::pair<double, std::string>> xTicks;  ///< labelled ticks in place of numbers
+  bool keyInside = false;                             ///< the key inside the canvas, top right
+  std::optional<HeatMap> heatMap;                     ///< drawn instead of the series
 };
+
+/// The plot's caption: its own, or one in words from its title and axes.
+std::string captionOf(const PlotSpec& plot);
 
 /// "Line tension vs time" → "line-tension-vs-time".
 std::string kebabCase(const std::string& title);

@@ -1,12 +1,16 @@
 #include "prsls/output/report.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "prsls/output/atomic_file.hpp"
-#include "prsls/output/number_format.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/scenario/output_units.hpp"
+#include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/units.hpp"
 
 #ifndef PRSLS_VERSION
@@ -15,6 +19,12 @@
 
 namespace prsls {
 namespace {
+
+using report_units::inches;
+using report_units::poundsForce;
+
+/// The soft-landing goal of the Army programme the report belongs to, for the headline.
+double goalSpeed() { return report_units::fromFeet(10); }
 
 std::string escaped(const std::string& text) {
   std::string out;
@@ -49,115 +59,242 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-std::string quantity(double si, const char* unit, units::Dimension dimension, int decimals = 4) {
-  return formatFixed(units::fromSI(si, unit, dimension), decimals) + " " + unit;
+/// "report-plots" from a caption, for anchors.
+std::string anchor(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "section" : out;
 }
 
-const char* kStyle = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:2em auto;max-width:1040px;color:#222}
-h1{font-size:1.5em}h2{font-size:1.15em;margin-top:1.6em}table{border-collapse:collapse;margin:.5em 0}
-td,th{border:1px solid #bbb;padding:.2em .6em;text-align:left;font-size:.9em}th{background:#eee}
-td.n{text-align:right;font-variant-numeric:tabular-nums}.warn{background:#fff3cd;border:1px solid #e0b400;padding:.4em .8em;margin:.3em 0}
-pre{font-size:.75em;overflow-x:auto}figure{margin:1em 0;page-break-inside:avoid}img{max-width:100%}footer{margin-top:2em;font-size:.8em;color:#666}
-@media print{body{margin:0;max-width:none}})";
+const char* kStyle = R"(
+:root{--ink:#1d2330;--muted:#5b6372;--rule:#d5d9e0;--band:#f3f5f8;--accent:#1f5fa8;--warn:#8a5a00;--warnbg:#fff4d6}
+body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:0;color:var(--ink);line-height:1.4}
+main{max-width:1080px;margin:0 auto;padding:1.5em 2em 3em}
+h1{font-size:1.55em;margin:.2em 0 .6em}h2{font-size:1.15em;margin:1.8em 0 .5em;border-bottom:1px solid var(--rule);padding-bottom:.2em}
+.headline{background:var(--band);border:1px solid var(--rule);border-radius:6px;padding:1em 1.3em;margin-bottom:1.2em}
+.headline .subject{color:var(--muted);margin:0 0 .3em}.headline .verdict{font-size:1.2em;font-weight:bold;margin:0 0 .7em}
+.numbers{display:grid;grid-template-columns:repeat(auto-fill,minmax(230px,1fr));gap:.6em 1.2em;margin:0}
+.numbers div{background:#fff;border:1px solid var(--rule);border-radius:4px;padding:.45em .7em}
+.numbers dt{font-size:.8em;color:var(--muted)}.numbers dd{margin:0;font-size:1.05em;font-weight:bold;font-variant-numeric:tabular-nums}
+.warn{background:var(--warnbg);border-left:4px solid #e0a800;color:var(--warn);padding:.45em .8em;margin:.4em 0;border-radius:3px}
+nav.toc{font-size:.9em;margin:.8em 0 0}nav.toc a{color:var(--accent);margin-right:1.1em;text-decoration:none}
+table{border-collapse:collapse;margin:.4em 0 1em;font-size:.9em}
+th,td{border-bottom:1px solid var(--rule);padding:.3em .8em;text-align:left;vertical-align:top}
+th{background:var(--band);font-weight:bold}td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(300px,1fr));gap:1em}
+figure{margin:0;border:1px solid var(--rule);border-radius:4px;padding:.4em;background:#fff;page-break-inside:avoid}
+figure img{width:100%;height:auto;cursor:zoom-in;display:block}figcaption{font-size:.82em;color:var(--muted);margin-top:.3em}
+#lightbox{display:none;position:fixed;inset:0;background:rgba(20,24,32,.85);z-index:10;align-items:center;justify-content:center;cursor:zoom-out}
+#lightbox img{max-width:96vw;max-height:92vh;background:#fff}
+pre{font-size:.75em;overflow-x:auto;background:var(--band);padding:.6em}
+footer{margin-top:2.5em;font-size:.8em;color:var(--muted);border-top:1px solid var(--rule);padding-top:.6em}
+@media print{main{max-width:none;padding:0}nav.toc,#lightbox{display:none!important}.grid{grid-template-columns:repeat(2,1fr)}
+h2{page-break-after:avoid}table,figure,.headline{page-break-inside:avoid}a{color:inherit;text-decoration:none}}
+)";
 
 bool looksNumeric(const std::string& text) {
-  return !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '-' || text[0] == '+');
+  return !text.empty() && (std::isdigit(static_cast<unsigned char>(text[0])) ||
+                           ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
+                            std::isdigit(static_cast<unsigned char>(text[1]))));
+}
+
+void writeTable(std::ostringstream& out, const ReportTable& table) {
+  out << "<h2 id=\"" << anchor(table.caption) << "\">" << escaped(table.caption) << "</h2>\n<table><tr>";
+  for (const auto& cell : table.header) out << "<th>" << escaped(cell) << "</th>";
+  out << "</tr>\n";
+  for (const auto& row : table.rows) {
+    out << "<tr>";
+    for (const auto& cell : row) out << (looksNumeric(cell) ? "<td class=\"n\">" : "<td>") << escaped(cell) << "</td>";
+    out << "</tr>\n";
+  }
+  out << "</table>\n";
+}
+
+std::string quantityText(double si, const std::string& unit, units::Dimension dimension, int digits) {
+  return formatForPeople(units::fromSI(si, unit, dimension), digits) + " " + unit;
 }
 
 }  // namespace
 
-ReportTable inputsTable(const Scenario& s) {
-  using units::Dimension;
-  ReportTable t{"Inputs", {"key", "value"}, {}};
-  const auto add = [&t](const std::string& key, const std::string& value) { t.rows.push_back({key, value}); };
-  add("name", s.name);
-  add("scenario file", s.sourceFile);
-  add("retractor.initial_pressure (gauge)", quantity(s.retractor.initialGaugePressure, "psi", Dimension::Pressure, 2));
-  add("retractor.tank_volume", quantity(s.retractor.tankVolume, "in^3", Dimension::Volume, 2));
-  add("retractor.piston_radius", quantity(s.retractor.pistonRadius, "in", Dimension::Length));
-  add("retractor.stroke", quantity(s.retractor.stroke, "in", Dimension::Length, 3));
-  add("retractor.mechanical_advantage", std::to_string(s.retractor.mechanicalAdvantage));
-  add("retractor.piston_weight", quantity(s.retractor.pistonWeight, "lbf", Dimension::Force));
-  if (s.retractor.valveOpeningTime > 0)
-    add("retractor.valve_opening_time", quantity(s.retractor.valveOpeningTime, "s", Dimension::Time, 4));
-  if (s.retractor.valveModel == ValveModel::Orifice) {
-    add("retractor.valve_model", toString(s.retractor.valveModel));
-    add("retractor.valve_flow_diameter", quantity(s.retractor.valveFlowDiameter, "in", Dimension::Length, 4));
-    add("retractor.valve_discharge_coefficient", formatFixed(s.retractor.valveDischargeCoefficient, 3));
-    add("retractor.cylinder_dead_volume", quantity(s.retractor.cylinderDeadVolume, "in^3", Dimension::Volume, 3));
-    add("gas.initial_temperature", quantity(s.gas.initialTemperature, "K", Dimension::Temperature, 2));
-    add("gas.gas_constant", quantity(s.gas.gasConstant, "J/kg/K", Dimension::GasConstant, 2));
-  }
-  if (s.retractor.sheaveEfficiency < 1) add("retractor.sheave_efficiency", formatFixed(s.retractor.sheaveEfficiency, 4));
-  if (s.retractor.sealFriction > 0)
-    add("retractor.seal_friction", quantity(s.retractor.sealFriction, "lbf", Dimension::Force, 3));
-  add("payload.weight", quantity(s.payload.suspendedWeight, "lbf", Dimension::Force, 3));
-  add("parachute.diameter", quantity(s.parachute.diameter, "ft", Dimension::Length, 3));
-  add("parachute.drag_coefficient", formatFixed(s.parachute.dragCoefficient, 4));
-  add("parachute.apparent_mass", toString(s.parachute.apparentMass));
-  if (s.parachute.apparentMass == ApparentMassModel::PorosityCorrected)
-    add("parachute.porosity", formatFixed(s.parachute.porosity, 4));
-  if (s.parachute.canopyWeight > 0)
-    add("parachute.canopy_weight", quantity(s.parachute.canopyWeight, "lbf", Dimension::Force, 3));
-  for (const char* section : {"suspension_lines", "risers"})
-    if (const Scenario::ElasticLine* l = s.elasticLine(section)) {
-      const std::string key = std::string(section) + ".";
-      add(key + "length", quantity(l->length, "ft", Dimension::Length, 3));
-      add(key + "rated_load", quantity(l->ratedLoad, "lbf", Dimension::Force, 1));
-      add(key + "elongation_at_rated_load", formatFixed(l->elongationAtRatedLoad, 4));
-      add(key + "damping_ratio", formatFixed(l->dampingRatio, 4));
-      add(key + "weight", quantity(l->weight, "lbf", Dimension::Force, 3));
-      add(key + "segments", std::to_string(l->segments));
+std::string formatForPeople(double value, int digits) {
+  if (!std::isfinite(value)) return "not a number";
+  if (value == 0) return "0";
+  const double magnitude = std::abs(value);
+  char buffer[64];
+  if (magnitude >= 1e-4 && magnitude < 1e9) {
+    const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
+    const int decimals = std::max(0, digits - 1 - exponent);
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+    std::string text = buffer;
+    if (text.find('.') != std::string::npos) {
+      while (text.back() == '0') text.pop_back();
+      if (text.back() == '.') text.pop_back();
     }
-  add("gas.process", toString(s.gas.process));
-  if (s.gas.process == GasProcess::Adiabatic) add("gas.specific_heat_ratio", formatFixed(s.gas.specificHeatRatio, 4));
-  if (s.gas.process == GasProcess::Polytropic) add("gas.polytropic_exponent", formatFixed(s.gas.polytropicExponent, 4));
-  add("environment.ambient_pressure", quantity(s.environment.ambientPressure, "psi", Dimension::Pressure, 3));
-  add("environment.air_density", quantity(s.environment.airDensity, "slug/ft^3", Dimension::Density, 7));
-  add("environment.gravity", quantity(s.environment.gravity, "ft/s^2", Dimension::Acceleration, 3));
-  add("simulation.piston_step", quantity(s.simulation.pistonStep, "in", Dimension::Length));
-  add("simulation.max_time", quantity(s.simulation.maxTime, "s", Dimension::Time, 3));
-  add("simulation.formulation", toString(s.simulation.formulation));
-  add("simulation.scheme", toString(s.simulation.scheme));
-  if (s.simulation.activationHeight)
-    add("simulation.activation_height", quantity(*s.simulation.activationHeight, "ft", Dimension::Length, 3));
-  add("model", s.modelFile);
+    return text == "-0" ? "0" : text;
+  }
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+std::string speedForPeople(double metersPerSecond) {
+  return formatForPeople(inches(metersPerSecond), 4) + " in/s (" + formatForPeople(report_units::feet(metersPerSecond), 4) +
+         " ft/s)";
+}
+
+ReportTable inputsTable(const Scenario& scenario) {
+  ReportTable t{"Inputs", {"input", "value", "key"}, {}};
+  const auto add = [&t](const std::string& label, const std::string& value, const std::string& key) {
+    t.rows.push_back({label, value, key});
+  };
+  add("scenario", scenario.name, "name");
+  add("scenario file", scenario.sourceFile, "");
+  add("mechanical advantage N", std::to_string(scenario.retractor.mechanicalAdvantage), "retractor.mechanical_advantage");
+  add("gas process", toString(scenario.gas.process), "gas.process");
+  if (scenario.retractor.valveModel == ValveModel::Orifice)
+    add("valve model", toString(scenario.retractor.valveModel), "retractor.valve_model");
+  if (scenario.parachute.apparentMass != ApparentMassModel::Hemisphere)
+    add("apparent mass", toString(scenario.parachute.apparentMass), "parachute.apparent_mass");
+  Scenario copy = scenario;  // the declarations hand out fields of a scenario they may write
+  for (const QuantityDeclaration& d : quantityDeclarations()) {
+    if (!d.present(scenario)) continue;
+    const double* value = d.field(copy);
+    if (!value) continue;
+    add(d.label,
+        d.dimension ? quantityText(*value, d.unit, *d.dimension, d.significantDigits)
+                    : formatForPeople(*value, d.significantDigits),
+        d.key);
+  }
+  for (const char* section : {"suspension_lines", "risers"})
+    if (const Scenario::ElasticLine* line = scenario.elasticLine(section))
+      add(std::string(section) == "risers" ? "riser segments" : "suspension line segments", std::to_string(line->segments),
+          std::string(section) + ".segments");
+  add("formulation", toString(scenario.simulation.formulation), "simulation.formulation");
+  add("scheme", toString(scenario.simulation.scheme), "simulation.scheme");
+  add("model", scenario.modelFile, "model");
+  return t;
+}
+
+std::string verdictInWords(const Summary& s) {
+  std::string text;
+  switch (s.endReason) {
+    case EndReason::FullStroke: text = "Full stroke at " + formatForPeople(s.strokeTime.value_or(s.endTime), 4) + " s"; break;
+    case EndReason::Touchdown:
+      text = "Touchdown at " + (s.impact ? speedForPeople(s.impact->speed) : std::string("?")) +
+             (s.impact && s.impact->phase == ImpactPhase::AfterStroke ? ", after the piston locked at full stroke"
+                                                                      : ", during the retraction");
+      break;
+    case EndReason::Stalled:
+      text = "Stalled: the piston stops at " + formatForPeople(inches(s.stall ? s.stall->pistonDisplacement : 0), 4) +
+             " in, short of its stroke";
+      break;
+    case EndReason::MaxTime:
+      text = s.fullStroke ? "Full stroke at " + formatForPeople(s.strokeTime.value_or(0), 4) + " s; ran on to max_time"
+                          : "max_time came before full stroke (piston at " +
+                                formatForPeople(inches(s.finalPistonDisplacement), 4) + " in)";
+      break;
+    case EndReason::IterationLimit: text = "Iteration limit: the run could not go on (see the warning)"; break;
+  }
+  return text;
+}
+
+Headline runHeadline(const Summary& s) {
+  Headline h;
+  h.subject = s.scenario + ": " + s.engine + " engine, " + s.formulation + " formulation, " + s.gasProcess + " gas";
+  h.verdict = verdictInWords(s);
+  const bool met = s.impact ? s.impact->speed <= goalSpeed() : s.minPayloadSpeed <= goalSpeed();
+  const std::string goal = met ? " — at or under the 10 ft/s goal" : " — above the 10 ft/s goal";
+  if (s.impact)
+    h.numbers.push_back({"impact speed", speedForPeople(s.impact->speed) + goal});
+  else
+    h.numbers.push_back({"minimum payload speed", speedForPeople(s.minPayloadSpeed) + goal});
+  if (s.strokeTime) h.numbers.push_back({"stroke time", formatForPeople(*s.strokeTime, 4) + " s"});
+  h.numbers.push_back({"peak line tension", formatForPeople(poundsForce(s.peakLineTension), 4) + " lbf"});
+  h.numbers.push_back({"peak payload deceleration", formatForPeople(report_units::gees(s.peakPayloadDeceleration), 3) + " g"});
+  h.numbers.push_back({"terminal velocity", speedForPeople(s.terminalVelocity)});
+  return h;
+}
+
+ReportTable summaryTableOf(const Summary& s) {
+  ReportTable t{"Results", {"result", "value"}, {}};
+  const auto add = [&t](const std::string& label, const std::string& value) { t.rows.push_back({label, value}); };
+  const auto force = [](double newtons) { return formatForPeople(poundsForce(newtons), 5) + " lbf"; };
+  add("how it ended", verdictInWords(s));
+  add("terminal velocity before valve opening", speedForPeople(s.terminalVelocity));
+  add("line tension at valve opening", force(s.initialLineTension));
+  add("peak line tension", force(s.peakLineTension));
+  if (std::abs(s.peakSuspensionTension - s.peakLineTension) > 1e-9 * s.peakLineTension)
+    add("peak suspension line load", force(s.peakSuspensionTension));
+  add("final line tension", force(s.finalLineTension));
+  add("minimum payload speed", speedForPeople(s.minPayloadSpeed) + " at " + formatForPeople(s.timeOfMinPayloadSpeed, 4) +
+                                   " s, after a drop of " + formatForPeople(inches(s.payloadDropAtMinSpeed), 4) + " in");
+  add("payload speed at the end", speedForPeople(s.payloadSpeedAtEnd));
+  if (s.strokeTime) add("stroke time", formatForPeople(*s.strokeTime, 5) + " s");
+  if (!s.fullStroke) add("farthest piston travel", formatForPeople(inches(s.maxPistonDisplacement), 4) + " in");
+  add("peak payload deceleration", formatForPeople(report_units::gees(s.peakPayloadDeceleration), 4) + " g");
+  if (s.lock)
+    add("payload speed at the lock", speedForPeople(s.lock->payloadSpeedBefore) + " before, " +
+                                         speedForPeople(s.lock->payloadSpeedAfter) + " after");
+  if (s.impact) {
+    add("impact speed", speedForPeople(s.impact->speed) + " at " + formatForPeople(s.impact->time, 4) + " s");
+    add("landed", s.impact->phase == ImpactPhase::Retracting ? "during the retraction" : "after the piston locked");
+  }
+  if (s.impactEnergy)
+    add("impact energy", formatForPeople(report_units::inchPounds(*s.impactEnergy) / 12, 4) + " ft·lbf");
+  add("gas work to the end", formatForPeople(report_units::inchPounds(s.finalGasWork), 5) + " in·lbf");
+  add("energy ledger's largest residual", formatForPeople(report_units::inchPounds(s.maxEnergyResidual), 3) + " in·lbf");
+  add("payload thrown upward", s.payloadThrownUpward ? "yes (over-pressure)" : "no");
   return t;
 }
 
 std::string reportHtml(const ReportContent& c) {
   std::ostringstream out;
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escaped(c.title)
-      << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n<h1>" << escaped(c.title) << "</h1>\n";
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>"
+      << escaped(c.title) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n<main>\n<h1>" << escaped(c.title)
+      << "</h1>\n";
+  out << "<section class=\"headline\" id=\"headline\">\n";
+  if (!c.headline.subject.empty()) out << "<p class=\"subject\">" << escaped(c.headline.subject) << "</p>\n";
+  if (!c.headline.verdict.empty()) out << "<p class=\"verdict\">" << escaped(c.headline.verdict) << "</p>\n";
+  if (!c.headline.numbers.empty()) {
+    out << "<dl class=\"numbers\">";
+    for (const HeadlineNumber& n : c.headline.numbers)
+      out << "<div><dt>" << escaped(n.label) << "</dt><dd>" << escaped(n.value) << "</dd></div>";
+    out << "</dl>\n";
+  }
   for (const auto& warning : c.warnings) out << "<div class=\"warn\">&#9888; " << escaped(warning) << "</div>\n";
+  out << "</section>\n<nav class=\"toc\"><b>Contents:</b> ";
+  for (const ReportTable& table : c.tables)
+    out << "<a href=\"#" << anchor(table.caption) << "\">" << escaped(table.caption) << "</a>";
+  if (!c.figures.empty()) out << "<a href=\"#plots\">Plots</a>";
+  for (const ReportTable& table : c.appendix)
+    out << "<a href=\"#" << anchor(table.caption) << "\">" << escaped(table.caption) << "</a>";
+  out << "</nav>\n";
   for (const auto& note : c.notes)
-    out << (note.find('\n') == std::string::npos ? "<p>" + escaped(note) + "</p>\n"
-                                                   : "<pre>" + escaped(note) + "</pre>\n");
-  for (const ReportTable& table : c.tables) {
-    out << "<h2>" << escaped(table.caption) << "</h2>\n<table><tr>";
-    for (const auto& cell : table.header) out << "<th>" << escaped(cell) << "</th>";
-    out << "</tr>\n";
-    for (const auto& row : table.rows) {
-      out << "<tr>";
-      for (const auto& cell : row) out << (looksNumeric(cell) ? "<td class=\"n\">" : "<td>") << escaped(cell) << "</td>";
-      out << "</tr>\n";
+    out << (note.find('\n') == std::string::npos ? "<p>" + escaped(note) + "</p>\n" : "<pre>" + escaped(note) + "</pre>\n");
+  for (const ReportTable& table : c.tables) writeTable(out, table);
+  if (!c.figures.empty()) {
+    out << "<h2 id=\"plots\">Plots</h2>\n<div class=\"grid\">\n";
+    for (const ReportFigure& figure : c.figures) {
+      std::ifstream in(figure.image, std::ios::binary);
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      out << "<figure id=\"" << escaped(std::filesystem::path(figure.image).stem().string()) << "\"><img alt=\"" << escaped(figure.caption) << "\" src=\"data:image/png;base64," << base64(bytes.str())
+          << "\" onclick=\"prslsZoom(this)\"><figcaption>" << escaped(figure.caption) << "</figcaption></figure>\n";
     }
-    out << "</table>\n";
+    out << "</div>\n<div id=\"lightbox\" onclick=\"this.style.display='none'\"><img alt=\"\"></div>\n";
   }
-  if (!c.images.empty()) out << "<h2>Plots</h2>\n";
-  for (const auto& path : c.images) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    const std::string name = std::filesystem::path(path).stem().string();
-    out << "<figure><img alt=\"" << escaped(name) << "\" src=\"data:image/png;base64," << base64(bytes.str())
-        << "\"><figcaption>" << escaped(name) << "</figcaption></figure>\n";
-  }
-  out << "<footer>Made by prsls " << PRSLS_VERSION << " with: <code>" << escaped(c.command) << "</code></footer>\n";
-  // Marks the page once every image has decoded, so a headless browser can check it.
-  out << "<script>window.addEventListener('load',function(){var i=document.images,n=0;"
-         "for(var k=0;k<i.length;k++){if(i[k].complete&&i[k].naturalWidth>0)n++;}"
-         "document.body.setAttribute('data-images-decoded',n+'/'+i.length);});</script>\n";
+  for (const ReportTable& table : c.appendix) writeTable(out, table);
+  out << "<footer>Made by prsls " << PRSLS_VERSION << " with: <code>" << escaped(c.command) << "</code></footer>\n</main>\n";
+  // Full size on click; and, once every image has decoded, a mark a headless browser can check.
+  out << "<script>function prslsZoom(i){var b=document.getElementById('lightbox');b.firstChild.src=i.src;"
+         "b.style.display='flex';}\nwindow.addEventListener('load',function(){var i=document.images,n=0,t=0;"
+         "for(var k=0;k<i.length;k++){if(!i[k].getAttribute('src'))continue;t++;if(i[k].complete&&i[k].naturalWidth>0)n++;}"
+         "document.body.setAttribute('data-images-decoded',n+'/'+t);});</script>\n";
   out << "</body></html>\n";
   return out.str();
 }

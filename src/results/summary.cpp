@@ -106,4 +106,34 @@ std::vector<SummaryField> summaryFields(const Summary& s) {
   };
 }
 
+std::string summaryLabel(const std::string& key) {
+  static const std::vector<std::pair<std::string, std::string>> labels = {
+      {"terminal_velocity_in_s", "terminal velocity (in/s)"},
+      {"initial_line_tension_lbf", "line tension at valve opening (lbf)"},
+      {"peak_line_tension_lbf", "peak line tension (lbf)"},
+      {"final_line_tension_lbf", "final line tension (lbf)"},
+      {"peak_suspension_tension_lbf", "peak suspension line load (lbf)"},
+      {"min_payload_speed_in_s", "minimum payload speed (in/s)"},
+      {"time_of_min_payload_speed_s", "time of the minimum speed (s)"},
+      {"payload_drop_at_min_speed_in", "drop at the minimum speed (in)"},
+      {"stroke_time_s", "stroke time (s)"},
+      {"payload_speed_at_end_in_s", "payload speed at the end (in/s)"},
+      {"end_time_s", "end of the run (s)"},
+      {"final_piston_disp_in", "final piston travel (in)"},
+      {"max_piston_disp_in", "farthest piston travel (in)"},
+      {"gas_work_at_end_inlbf", "gas work (in·lbf)"},
+      {"max_abs_energy_residual_inlbf", "largest energy residual (in·lbf)"},
+      {"impact_speed_in_s", "impact speed (in/s)"},
+      {"impact_time_s", "time of impact (s)"},
+      {"speed_after_lock_in_s", "payload speed after the lock (in/s)"},
+      {"speed_before_lock_in_s", "payload speed before the lock (in/s)"},
+      {"lock_energy_loss_inlbf", "energy the lock takes (in·lbf)"},
+      {"peak_payload_deceleration_g", "peak payload deceleration (g)"},
+      {"impact_energy_ftlbf", "impact energy (ft·lbf)"},
+  };
+  for (const auto& [name, label] : labels)
+    if (name == key) return label;
+  return key;
+}
+
 }  // namespace prsls

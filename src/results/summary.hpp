@@ -49,5 +49,7 @@ struct SummaryField {
 /// nested stall and iteration limit excepted): what summary.json, a sweep's columns and the
 /// comparisons read, declared once.
 std::vector<SummaryField> summaryFields(const Summary& summary);
+/// A summary.json key in words, with its unit: "minimum payload speed (in/s)".
+std::string summaryLabel(const std::string& key);
 
 }  // namespace prsls

@@ -1,5 +1,8 @@
 #include "prsls/scenario/output_units.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include "prsls/scenario/units.hpp"
 
 namespace prsls::report_units {
@@ -17,6 +20,12 @@ const Factors& factors() {
     return f;
   }();
   return cached;
+}
+
+double asEntered(double valueInOutputUnits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", valueInOutputUnits);
+  return std::strtod(text, nullptr);
 }
 
 }  // namespace prsls::report_units

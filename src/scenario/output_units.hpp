@@ -26,6 +26,10 @@ inline double psi(double pascals) { return pascals / factors().psi; }
 /// An acceleration in standard gravities.
 inline double gees(double metersPerSecondSquared) { return metersPerSecondSquared / factors().standardGravity; }
 
+/// An input echoed in output units: the round trip through SI leaves the last bit of a value
+/// the user typed as 120 in/s at 119.99999999999999; fifteen significant digits give it back.
+double asEntered(double valueInOutputUnits);
+
 inline double fromInches(double value) { return value * factors().inch; }
 inline double fromFeet(double value) { return value * factors().foot; }
 

@@ -13,6 +13,7 @@
 
 #include "prsls/scenario/data_directory.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/text.hpp"
 #include "prsls/scenario/units.hpp"
 
@@ -149,7 +150,8 @@ double quantityFromText(const std::string& text, const QuantitySpec& spec, const
     throw InputError(file, line, key, std::string(error.what()) + "; expected " + expected);
   }
   const double si = parts->number * perUnit;
-  const double inDefault = si / units::siPerUnit(spec.defaultUnit, spec.dimension);
+  // In the default unit itself the number is checked as written (120 in is at most 120 in).
+  const double inDefault = unit == spec.defaultUnit ? parts->number : si / units::siPerUnit(spec.defaultUnit, spec.dimension);
   if (!std::isfinite(si) || !(inDefault > spec.lowerExclusive) || !(inDefault <= spec.upperInclusive))
     throw InputError(file, line, key,
                      "expected a value " + lowerBoundText(spec.lowerExclusive) + " and at most " +
@@ -165,11 +167,6 @@ double readQuantity(const Mapping& mapping, const std::string& key, const Quanti
                      std::string("expected a ") + units::dimensionName(spec.dimension) + " such as '1 " +
                          spec.defaultUnit + "', got " + describe(node));
   return quantityFromText(node.Scalar(), spec, mapping.file(), lineOf(node), mapping.dotted(key));
-}
-
-double readOptionalQuantity(const Mapping& mapping, const std::string& key, const QuantitySpec& spec,
-                            double fallback) {
-  return mapping.has(key) ? readQuantity(mapping, key, spec) : fallback;
 }
 
 /// A plain number (no unit) in (lower, upper].
@@ -198,6 +195,25 @@ std::string readString(const Mapping& mapping, const std::string& key) {
   return node.Scalar();
 }
 
+/// The declaration of a mapping's key (scenario/quantities.hpp).
+const QuantityDeclaration& declared(const Mapping& mapping, const std::string& key) {
+  const QuantityDeclaration* declaration = findQuantity(mapping.dotted(key));
+  if (!declaration) throw std::logic_error("no declaration for " + mapping.dotted(key));
+  return *declaration;
+}
+
+/// A declared quantity, its dimension, unit and range from its declaration.
+double readDeclared(const Mapping& mapping, const std::string& key) {
+  const QuantityDeclaration& d = declared(mapping, key);
+  if (d.dimension)
+    return readQuantity(mapping, key, QuantitySpec{*d.dimension, d.unit.c_str(), d.lowerExclusive, d.upperInclusive});
+  return readNumber(mapping, key, d.lowerExclusive, d.upperInclusive);
+}
+
+double readOptionalDeclared(const Mapping& mapping, const std::string& key, double fallback) {
+  return mapping.has(key) ? readDeclared(mapping, key) : fallback;
+}
+
 template <typename Enum>
 Enum readChoice(const Mapping& mapping, const std::string& key,
                 const std::vector<std::pair<std::string, Enum>>& choices) {
@@ -224,24 +240,8 @@ std::string resolveModelPath(const std::string& requested, const std::string& ba
   return (fs::path(baseDirectory) / path).lexically_normal().string();
 }
 
-// Ranges are sanity bounds, wide enough for any airdrop system; a value beyond one is a typo.
-const QuantitySpec kPressure{Dimension::Pressure, "psi", 0.0, 1.0e4};
-const QuantitySpec kTankVolume{Dimension::Volume, "in^3", 0.0, 1.0e7};
-const QuantitySpec kPistonRadius{Dimension::Length, "in", 0.0, 120.0};
-const QuantitySpec kStroke{Dimension::Length, "in", 0.0, 1.0e4};
-const QuantitySpec kWeight{Dimension::Force, "lbf", 0.0, 1.0e7};
-const QuantitySpec kDiameter{Dimension::Length, "ft", 0.0, 1000.0};
-const QuantitySpec kAmbientPressure{Dimension::Pressure, "psi", 0.0, 1.0e3};
-const QuantitySpec kAirDensity{Dimension::Density, "lb/ft^3", 0.0, 10.0};
-const QuantitySpec kGravity{Dimension::Acceleration, "ft/s^2", 0.0, 1.0e3};
+/// The piston step on the command line: a length up to the longest stroke.
 const QuantitySpec kPistonStep{Dimension::Length, "in", 0.0, 1.0e4};
-const QuantitySpec kMaxTime{Dimension::Time, "s", 0.0, 3600.0};
-const QuantitySpec kActivationHeight{Dimension::Length, "ft", 0.0, 1.0e4};
-const QuantitySpec kOpeningTime{Dimension::Time, "s", -1e-300, 10.0};
-const QuantitySpec kOptionalWeight{Dimension::Force, "lbf", -1e-300, 1.0e7};
-const QuantitySpec kLineLength{Dimension::Length, "ft", 0.0, 1000.0};
-const QuantitySpec kTemperature{Dimension::Temperature, "K", 0.0, 2000.0};
-const QuantitySpec kGasConstant{Dimension::GasConstant, "J/kg/K", 0.0, 1.0e5};
 
 /// An elastic line's section (`suspension_lines` or `risers`), absent when the scenario has none.
 std::optional<Scenario::ElasticLine> readElasticLine(const std::string& file, const Mapping& top,
@@ -250,11 +250,11 @@ std::optional<Scenario::ElasticLine> readElasticLine(const std::string& file, co
   const Mapping lines =
       top.child(section, {"length", "rated_load", "elongation_at_rated_load", "damping_ratio", "weight", "segments"});
   Scenario::ElasticLine l;
-  l.length = readQuantity(lines, "length", kLineLength);
-  l.ratedLoad = readQuantity(lines, "rated_load", kWeight);
-  l.elongationAtRatedLoad = readNumber(lines, "elongation_at_rated_load", 0.0, 1.0);
-  l.dampingRatio = lines.has("damping_ratio") ? readNumber(lines, "damping_ratio", -1e-300, 10.0) : 0.0;
-  l.weight = readOptionalQuantity(lines, "weight", kOptionalWeight, 0.0);
+  l.length = readDeclared(lines, "length");
+  l.ratedLoad = readDeclared(lines, "rated_load");
+  l.elongationAtRatedLoad = readDeclared(lines, "elongation_at_rated_load");
+  l.dampingRatio = readOptionalDeclared(lines, "damping_ratio", 0.0);
+  l.weight = readOptionalDeclared(lines, "weight", 0.0);
   if (lines.has("segments")) {
     const double segments = readNumber(lines, "segments", 0.0, 200.0);
     if (segments != std::floor(segments))
@@ -298,10 +298,10 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                                                     "valve_discharge_coefficient", "cylinder_dead_volume",
                                                     "sheave_efficiency", "seal_friction"});
   auto& r = scenario.retractor;
-  r.initialGaugePressure = readQuantity(retractor, "initial_pressure", kPressure);
-  r.tankVolume = readQuantity(retractor, "tank_volume", kTankVolume);
-  r.pistonRadius = readQuantity(retractor, "piston_radius", kPistonRadius);
-  r.stroke = readQuantity(retractor, "stroke", kStroke);
+  r.initialGaugePressure = readDeclared(retractor, "initial_pressure");
+  r.tankVolume = readDeclared(retractor, "tank_volume");
+  r.pistonRadius = readDeclared(retractor, "piston_radius");
+  r.stroke = readDeclared(retractor, "stroke");
   const double advantage = readNumber(retractor, "mechanical_advantage", 0.0, 1000.0);
   if (advantage != std::floor(advantage) || static_cast<long>(advantage) % 2 != 0)
     throw InputError(file, lineOf(retractor.required("mechanical_advantage")),
@@ -309,15 +309,15 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                      "expected an even integer (two symmetric pulley banks), got '" +
                          retractor.required("mechanical_advantage").Scalar() + "'");
   r.mechanicalAdvantage = static_cast<int>(advantage);
-  r.pistonWeight = readQuantity(retractor, "piston_weight", kWeight);
-  r.valveOpeningTime = readOptionalQuantity(retractor, "valve_opening_time", kOpeningTime, 0.0);
+  r.pistonWeight = readDeclared(retractor, "piston_weight");
+  r.valveOpeningTime = readOptionalDeclared(retractor, "valve_opening_time", 0.0);
   if (retractor.has("valve_model"))
     r.valveModel = readChoice<ValveModel>(retractor, "valve_model",
                                           {{"pressure_ramp", ValveModel::PressureRamp}, {"orifice", ValveModel::Orifice}});
   if (r.valveModel == ValveModel::Orifice) {
-    r.valveFlowDiameter = readQuantity(retractor, "valve_flow_diameter", kPistonRadius);
-    r.valveDischargeCoefficient = readNumber(retractor, "valve_discharge_coefficient", 0.0, 1.0);
-    r.cylinderDeadVolume = readQuantity(retractor, "cylinder_dead_volume", kTankVolume);
+    r.valveFlowDiameter = readDeclared(retractor, "valve_flow_diameter");
+    r.valveDischargeCoefficient = readDeclared(retractor, "valve_discharge_coefficient");
+    r.cylinderDeadVolume = readDeclared(retractor, "cylinder_dead_volume");
   } else {
     for (const char* key : {"valve_flow_diameter", "valve_discharge_coefficient", "cylinder_dead_volume"})
       if (retractor.has(key))
@@ -325,11 +325,11 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                          "applies to valve_model orifice only; expected no such key for valve_model pressure_ramp");
   }
 
-  if (retractor.has("sheave_efficiency")) r.sheaveEfficiency = readNumber(retractor, "sheave_efficiency", 0.5, 1.0);
-  r.sealFriction = readOptionalQuantity(retractor, "seal_friction", kOptionalWeight, 0.0);
+  if (retractor.has("sheave_efficiency")) r.sheaveEfficiency = readDeclared(retractor, "sheave_efficiency");
+  r.sealFriction = readOptionalDeclared(retractor, "seal_friction", 0.0);
 
   const Mapping payload = top.child("payload", {"weight"});
-  scenario.payload.suspendedWeight = readQuantity(payload, "weight", kWeight);
+  scenario.payload.suspendedWeight = readDeclared(payload, "weight");
   if (!(r.pistonWeight < scenario.payload.suspendedWeight))
     throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
                      "expected less than payload.weight (the suspended weight includes the piston)");
@@ -337,15 +337,15 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   const Mapping parachute =
       top.child("parachute", {"diameter", "drag_coefficient", "apparent_mass", "porosity", "canopy_weight"});
   auto& p = scenario.parachute;
-  p.diameter = readQuantity(parachute, "diameter", kDiameter);
-  p.dragCoefficient = readNumber(parachute, "drag_coefficient", 0.0, 5.0);
+  p.diameter = readDeclared(parachute, "diameter");
+  p.dragCoefficient = readDeclared(parachute, "drag_coefficient");
   if (parachute.has("apparent_mass"))
     p.apparentMass = readChoice<ApparentMassModel>(
         parachute, "apparent_mass",
         {{"hemisphere", ApparentMassModel::Hemisphere}, {"porosity_corrected", ApparentMassModel::PorosityCorrected}});
   if (p.apparentMass == ApparentMassModel::PorosityCorrected || parachute.has("porosity"))
-    p.porosity = readNumber(parachute, "porosity", -1e-300, 0.5);
-  p.canopyWeight = readOptionalQuantity(parachute, "canopy_weight", kOptionalWeight, 0.0);
+    p.porosity = readDeclared(parachute, "porosity");
+  p.canopyWeight = readOptionalDeclared(parachute, "canopy_weight", 0.0);
 
   scenario.suspensionLines = readElasticLine(file, top, "suspension_lines");
   scenario.risers = readElasticLine(file, top, "risers");
@@ -357,13 +357,13 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                                                  {"isothermal", GasProcess::Isothermal},
                                                  {"polytropic", GasProcess::Polytropic}});
   if (scenario.gas.process == GasProcess::Adiabatic || gas.has("specific_heat_ratio"))
-    scenario.gas.specificHeatRatio = readNumber(gas, "specific_heat_ratio", 1.0, 3.0);
+    scenario.gas.specificHeatRatio = readDeclared(gas, "specific_heat_ratio");
   if (scenario.gas.process == GasProcess::Polytropic) {
     const double k = scenario.gas.specificHeatRatio;
     scenario.gas.polytropicExponent = readNumber(gas, "polytropic_exponent", 1.0, k);
   }
-  scenario.gas.initialTemperature = readOptionalQuantity(gas, "initial_temperature", kTemperature, 288.15);
-  scenario.gas.gasConstant = readOptionalQuantity(gas, "gas_constant", kGasConstant, 287.05);
+  scenario.gas.initialTemperature = readOptionalDeclared(gas, "initial_temperature", 288.15);
+  scenario.gas.gasConstant = readOptionalDeclared(gas, "gas_constant", 287.05);
   if (scenario.gas.process != GasProcess::Polytropic && gas.has("polytropic_exponent")) {
     throw InputError(file, lineOf(gas.required("polytropic_exponent")), "gas.polytropic_exponent",
                      "applies to process polytropic only; expected no such key for process " +
@@ -374,20 +374,20 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
       top.child("environment", {"ambient_pressure", "air_density", "gravity"}, /*isRequired=*/false);
   scenario.environment = reportEnvironment();
   auto& e = scenario.environment;
-  e.ambientPressure = readOptionalQuantity(environment, "ambient_pressure", kAmbientPressure, e.ambientPressure);
-  e.airDensity = readOptionalQuantity(environment, "air_density", kAirDensity, e.airDensity);
-  e.gravity = readOptionalQuantity(environment, "gravity", kGravity, e.gravity);
+  e.ambientPressure = readOptionalDeclared(environment, "ambient_pressure", e.ambientPressure);
+  e.airDensity = readOptionalDeclared(environment, "air_density", e.airDensity);
+  e.gravity = readOptionalDeclared(environment, "gravity", e.gravity);
 
   const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height"});
   // The station schemes' spacing; the report's ratio (0.1 in of a 24 in stroke) when absent.
   scenario.simulation.pistonStep =
-      readOptionalQuantity(simulation, "piston_step", kPistonStep, r.stroke / kDefaultStationsPerStroke);
-  scenario.simulation.maxTime = readQuantity(simulation, "max_time", kMaxTime);
+      readOptionalDeclared(simulation, "piston_step", r.stroke / kDefaultStationsPerStroke);
+  scenario.simulation.maxTime = readDeclared(simulation, "max_time");
   if (simulation.has("formulation"))
     scenario.simulation.formulation = readChoice<Formulation>(
         simulation, "formulation", {{"seed", Formulation::Seed}, {"consistent", Formulation::Consistent}});
   if (simulation.has("activation_height"))
-    scenario.simulation.activationHeight = readQuantity(simulation, "activation_height", kActivationHeight);
+    scenario.simulation.activationHeight = readDeclared(simulation, "activation_height");
   if (simulation.has("scheme"))
     scenario.simulation.scheme =
         readChoice<Scheme>(simulation, "scheme",
@@ -426,6 +426,11 @@ Scenario loadScenarioFile(const std::string& path) {
   text << in.rdbuf();
   const fs::path parent = fs::path(path).parent_path();
   return loadScenarioText(text.str(), path, parent.empty() ? "." : parent.string());
+}
+
+double parseQuantity(const std::string& text, const std::string& key, units::Dimension dimension,
+                     const std::string& defaultUnit, double lowerExclusive, double upperInclusive) {
+  return quantityFromText(text, {dimension, defaultUnit.c_str(), lowerExclusive, upperInclusive}, "", 0, key);
 }
 
 double parseLength(const std::string& text, const std::string& key) {

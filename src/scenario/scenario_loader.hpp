@@ -10,6 +10,7 @@
 
 #include "prsls/scenario/data_directory.hpp"
 #include "prsls/scenario/scenario.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace YAML {
 class Node;
@@ -28,6 +29,12 @@ Scenario loadScenarioText(const std::string& text, const std::string& displayNam
 /// Validates an already parsed YAML document (sweeps edit the tree before this). Throws InputError.
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& displayName,
                           const std::string& baseDirectory);
+
+/// Parses "<number> <unit>" (or a bare number, in `defaultUnit`) of `dimension`, converted to SI,
+/// and checks it lies in (lowerExclusive, upperInclusive] of `defaultUnit` (a lower bound of
+/// −1e-300 admits zero). Throws InputError naming `key` (an option) on a bad number, unit or value.
+double parseQuantity(const std::string& text, const std::string& key, units::Dimension dimension,
+                     const std::string& defaultUnit, double lowerExclusive, double upperInclusive);
 
 /// Parses "<number> <unit>" (or a bare number, in `defaultUnit`) as a quantity and converts it
 /// to SI; for command-line values such as `--piston-step "0.01 in"`. Throws InputError naming

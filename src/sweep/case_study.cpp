@@ -4,19 +4,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/engines/run_engine.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
 
-RunResult runEngine(const std::string& engine, const Scenario& scenario) {
-  if (engine == "simbody") {
-    SimbodySettings settings;
-    settings.outputInterval = 0;  // a row per step: what the summary and the curve need
-    return runSimbody(scenario, settings);
-  }
-  return runAnalytic(scenario);
+RunResult caseRun(const std::string& engine, const Scenario& scenario) {
+  SimbodySettings settings;
+  settings.outputInterval = 0;  // a row per step: what the summary and the curve need
+  return runEngine(engine == "simbody" ? Engine::Simbody : Engine::Analytic, scenario, settings);
 }
 
 std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve) {
@@ -27,13 +24,16 @@ std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& cur
                            fromFeet(10)};
 }
 
-std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario) {
+std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
+                                                 std::optional<double> altimeterError, std::optional<double> targetSpeed) {
   Scenario unlimited = scenario;
   unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
-  const RunResult descent = runEngine(engine, unlimited);
+  const RunResult descent = caseRun(engine, unlimited);
   const ImpactCurve curve(descent);
-  const auto request = defaultActivationRequest(curve);
+  auto request = defaultActivationRequest(curve);
   if (!request) return std::nullopt;
+  if (altimeterError) request->altimeterError = *altimeterError;
+  if (targetSpeed) request->targetSpeed = *targetSpeed;
   try {
     return studyActivation(curve, *request);
   } catch (const std::invalid_argument&) {

@@ -14,15 +14,19 @@
 
 namespace prsls {
 
-/// Runs `scenario` on "analytic" or "simbody" (the latter with one row per step).
-RunResult runEngine(const std::string& engine, const Scenario& scenario);
+/// Runs a case of `scenario` on "analytic" or "simbody" (the latter with one row per step: what
+/// a summary and an impact curve need).
+RunResult caseRun(const std::string& engine, const Scenario& scenario);
 
 /// The default activation request for a curve (see above); nullopt if the run never reaches
 /// full stroke (no cliff to place the range by).
 std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve);
 
-/// The activation study of `scenario`, or nullopt when there is none to make.
-std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario);
+/// The activation study of `scenario` with the default request (its altimeter error and target
+/// speed overridden when given), or nullopt when there is none to make.
+std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
+                                                 std::optional<double> altimeterError = std::nullopt,
+                                                 std::optional<double> targetSpeed = std::nullopt);
 
 /// Sets a dotted key of a scenario document to `text` (creating mappings on the way).
 void setDottedKey(YAML::Node document, const std::string& dotted, const std::string& text);

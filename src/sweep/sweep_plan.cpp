@@ -1,6 +1,7 @@
 #include "prsls/sweep/sweep_plan.hpp"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,8 @@
 
 #include "prsls/output/number_format.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/quantities.hpp"
+#include "prsls/scenario/units.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/sweep/case_study.hpp"
 
@@ -56,7 +59,60 @@ double unitDraw(std::uint64_t seed, long index, std::size_t axis, int which) {
   return (static_cast<double>(bits >> 11) + 0.5) / 9007199254740992.0;
 }
 
+/// The largest |z| a Box–Muller draw of unitDraw's can reach (u1 is at least 2^-54): 8.65. A
+/// normal law reaches no further than this many standard deviations from its mean, so whether
+/// a law can leave a key's range is decided exactly, not by a tail probability.
+const double kFarthestNormalDraw = std::sqrt(-2 * std::log(0.5 / 9007199254740992.0));
+
+/// One draw of `axis` for case `index` (attempt 0; a truncated law draws again on attempts 1, 2, …).
+double drawOf(const RandomAxis& axis, std::uint64_t seed, long index, std::size_t r) {
+  // Attempt k uses the axis's streams 2·(r + 1000·k) and 2·(r + 1000·k) + 1: attempt 0 is the
+  // first draw of the untruncated law, whatever the truncation.
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const std::size_t stream = r + 1000 * static_cast<std::size_t>(attempt);
+    const double u1 = unitDraw(seed, index, stream, 0);
+    double value = 0;
+    switch (axis.law) {
+      case RandomAxis::Law::Uniform: value = axis.a + (axis.b - axis.a) * u1; break;
+      case RandomAxis::Law::Triangular: {
+        const double lo = axis.a, mode = axis.b, hi = axis.c;
+        const double split = hi > lo ? (mode - lo) / (hi - lo) : 0.5;
+        value = u1 < split ? lo + std::sqrt(u1 * (hi - lo) * (mode - lo)) : hi - std::sqrt((1 - u1) * (hi - lo) * (hi - mode));
+        break;
+      }
+      case RandomAxis::Law::Normal:
+      case RandomAxis::Law::Lognormal: {
+        const double u2 = unitDraw(seed, index, stream, 1);  // Box–Muller
+        const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+        value = axis.law == RandomAxis::Law::Normal ? axis.a + axis.b * z : axis.a * std::exp(axis.b * z);
+        break;
+      }
+    }
+    if ((!axis.min || value >= *axis.min) && (!axis.max || value <= *axis.max)) return value;
+  }
+  // A truncation that keeps almost nothing: the bound nearest the law's centre.
+  return axis.min ? *axis.min : *axis.max;
+}
+
 }  // namespace
+
+std::string describeLaw(const RandomAxis& axis) {
+  std::ostringstream text;
+  text.precision(6);
+  const std::string unit = axis.unit.empty() ? "" : " " + axis.unit;
+  switch (axis.law) {
+    case RandomAxis::Law::Normal: text << "normal, mean " << axis.a << unit << ", sd " << axis.b << unit; break;
+    case RandomAxis::Law::Lognormal: text << "lognormal, median " << axis.a << unit << ", sd of the logarithm " << axis.b; break;
+    case RandomAxis::Law::Uniform: text << "uniform from " << axis.a << " to " << axis.b << unit; break;
+    case RandomAxis::Law::Triangular:
+      text << "triangular from " << axis.a << " to " << axis.c << unit << ", most likely " << axis.b << unit;
+      break;
+  }
+  if (axis.min || axis.max)
+    text << ", truncated to [" << (axis.min ? std::to_string(*axis.min) : std::string("-inf")) << ", "
+         << (axis.max ? std::to_string(*axis.max) : std::string("inf")) << "]" << unit;
+  return text.str();
+}
 
 long SweepPlan::caseCount() const {
   long count = samples;
@@ -72,16 +128,7 @@ std::vector<double> SweepPlan::valuesOf(long index) const {
     values[a] = grid[a].values[static_cast<std::size_t>(rest % n)];
     rest /= n;
   }
-  for (std::size_t r = 0; r < random.size(); ++r) {
-    const RandomAxis& axis = random[r];
-    const double u1 = unitDraw(seed, index, r, 0);
-    if (axis.law == RandomAxis::Law::Uniform) {
-      values.push_back(axis.a + (axis.b - axis.a) * u1);
-    } else {
-      const double u2 = unitDraw(seed, index, r, 1);  // Box–Muller
-      values.push_back(axis.a + axis.b * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2));
-    }
-  }
+  for (std::size_t r = 0; r < random.size(); ++r) values.push_back(drawOf(random[r], seed, index, r));
   return values;
 }
 
@@ -106,6 +153,32 @@ YAML::Node SweepPlan::documentOf(long index) const {
     setDottedKey(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
   }
   return document;
+}
+
+std::vector<std::pair<std::string, std::string>> describeAxes(const SweepPlan& plan) {
+  std::vector<std::pair<std::string, std::string>> axes;
+  const auto withUnit = [](double v, const std::string& unit) {
+    std::ostringstream text;
+    text.precision(6);
+    text << v;
+    return text.str() + (unit.empty() ? "" : " " + unit);
+  };
+  for (const GridAxis& axis : plan.grid)
+    axes.emplace_back(axis.key, axis.values.size() == 1
+                                    ? "fixed at " + withUnit(axis.values.front(), axis.unit)
+                                    : "a grid of " + std::to_string(axis.values.size()) + " values from " +
+                                          withUnit(axis.values.front(), "") + " to " + withUnit(axis.values.back(), axis.unit));
+  for (const RandomAxis& axis : plan.random) axes.emplace_back(axis.key, describeLaw(axis));
+  return axes;
+}
+
+std::string describePlan(const SweepPlan& plan) {
+  std::string text;
+  for (const auto& [key, how] : describeAxes(plan)) text += (text.empty() ? "" : "; ") + key + " " + how;
+  if (!plan.random.empty())
+    text += " (" + std::to_string(plan.samples) + " draws" + (plan.grid.empty() ? "" : " per grid point") + ", seed " +
+            std::to_string(plan.seed) + ")";
+  return text.empty() ? "the base scenario alone" : text;
 }
 
 SweepPlan loadSweepPlan(const std::string& path) {
@@ -192,20 +265,73 @@ SweepPlan loadSweepPlan(const std::string& path) {
       RandomAxis axis;
       axis.key = key;
       const YAML::Node spec = entry.second;
-      if (spec.IsMap() && spec.size() == 1 && spec["normal"]) {
-        axis.law = RandomAxis::Law::Normal;
-        const auto [ab, unit] = pairOf(spec["normal"], path, where);
-        if (!(ab.second >= 0)) throw InputError(path, lineOf(spec), where, "expected a non-negative standard deviation");
-        std::tie(axis.a, axis.b) = ab;
-        axis.unit = unit;
-      } else if (spec.IsMap() && spec.size() == 1 && spec["uniform"]) {
-        axis.law = RandomAxis::Law::Uniform;
-        const auto [ab, unit] = pairOf(spec["uniform"], path, where);
-        if (!(ab.second >= ab.first)) throw InputError(path, lineOf(spec), where, "expected lower <= upper");
-        std::tie(axis.a, axis.b) = ab;
-        axis.unit = unit;
+      static const std::vector<std::pair<std::string, RandomAxis::Law>> laws = {
+          {"normal", RandomAxis::Law::Normal}, {"lognormal", RandomAxis::Law::Lognormal},
+          {"uniform", RandomAxis::Law::Uniform}, {"triangular", RandomAxis::Law::Triangular}};
+      std::string law;
+      if (spec.IsMap())
+        for (const auto& [name, value] : laws)
+          if (spec[name]) law = name, axis.law = value;
+      const bool truncatable = axis.law == RandomAxis::Law::Normal || axis.law == RandomAxis::Law::Lognormal;
+      if (law.empty() || !spec.IsMap() ||
+          spec.size() != 1u + (spec["min"] ? 1u : 0u) + (spec["max"] ? 1u : 0u) || (!truncatable && spec.size() != 1u))
+        throw InputError(path, lineOf(spec), where,
+                         "expected {normal: [mean, sd]}, {lognormal: [median, sd of the log]} (either with optional "
+                         "min: and max:), {uniform: [low, high]} or {triangular: [low, mode, high]}");
+      const YAML::Node parameters = spec[law];
+      if (axis.law == RandomAxis::Law::Triangular) {
+        if (!parameters.IsSequence() || parameters.size() != 3)
+          throw InputError(path, lineOf(spec), where, "expected [low, mode, high]");
+        const auto lo = quantity(parameters[0], path, where), mode = quantity(parameters[1], path, where),
+                   hi = quantity(parameters[2], path, where);
+        if (mode.second != lo.second || hi.second != lo.second)
+          throw InputError(path, lineOf(spec), where, "expected low, mode and high in one unit");
+        if (!(lo.first <= mode.first && mode.first <= hi.first && lo.first < hi.first))
+          throw InputError(path, lineOf(spec), where, "expected low <= mode <= high, low < high");
+        axis.a = lo.first, axis.b = mode.first, axis.c = hi.first, axis.unit = lo.second;
       } else {
-        throw InputError(path, lineOf(spec), where, "expected {normal: [mean, sd]} or {uniform: [low, high]}");
+        const auto [ab, unit] = pairOf(parameters, path, where);
+        std::tie(axis.a, axis.b) = ab;
+        axis.unit = unit;
+        if (axis.law == RandomAxis::Law::Uniform && !(axis.b >= axis.a))
+          throw InputError(path, lineOf(spec), where, "expected lower <= upper");
+        if (truncatable && !(axis.b >= 0))
+          throw InputError(path, lineOf(spec), where, "expected a non-negative standard deviation");
+        if (axis.law == RandomAxis::Law::Lognormal && !(axis.a > 0))
+          throw InputError(path, lineOf(spec), where, "expected a positive median");
+      }
+      for (const char* bound : {"min", "max"})
+        if (spec[bound]) {
+          const auto [value, unit] = quantity(spec[bound], path, where + "." + bound);
+          if (!unit.empty() && unit != axis.unit)
+            throw InputError(path, lineOf(spec[bound]), where + "." + bound, "expected the law's unit '" + axis.unit + "'");
+          (std::string(bound) == "min" ? axis.min : axis.max) = value;
+        }
+      if (axis.min && axis.max && !(*axis.max > *axis.min))
+        throw InputError(path, lineOf(spec), where, "expected min < max");
+      // Whatever the law can draw must be a value the key accepts, or the plan is refused now
+      // rather than its cases one by one later.
+      if (const QuantityDeclaration* declared = findQuantity(key)) {
+        const double perUnit = declared->dimension ? units::siPerUnit(axis.unit.empty() ? declared->unit : axis.unit,
+                                                                      *declared->dimension)
+                                                   : 1.0;
+        const double perDeclared = declared->dimension ? units::siPerUnit(declared->unit, *declared->dimension) : 1.0;
+        const double scale = perUnit / perDeclared;
+        double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+        if (axis.law == RandomAxis::Law::Uniform) lo = axis.a, hi = axis.b;
+        if (axis.law == RandomAxis::Law::Triangular) lo = axis.a, hi = axis.c;
+        if (axis.law == RandomAxis::Law::Normal)
+          lo = axis.a - kFarthestNormalDraw * axis.b, hi = axis.a + kFarthestNormalDraw * axis.b;
+        if (axis.law == RandomAxis::Law::Lognormal)
+          lo = axis.a * std::exp(-kFarthestNormalDraw * axis.b), hi = axis.a * std::exp(kFarthestNormalDraw * axis.b);
+        if (axis.min) lo = std::max(lo, *axis.min);
+        if (axis.max) hi = std::min(hi, *axis.max);
+        const bool zeroAllowed = declared->lowerExclusive < 0 && declared->lowerExclusive > -1e-200;
+        const bool below = zeroAllowed ? lo * scale < 0 : !(lo * scale > declared->lowerExclusive);
+        if (below || !(hi * scale <= declared->upperInclusive))
+          throw InputError(path, lineOf(spec), where,
+                           describeLaw(axis) + " can draw values outside " + key + "'s range (" + rangeText(*declared) +
+                               "); truncate it with min: and max: inside that range");
       }
       plan.random.push_back(axis);
     }

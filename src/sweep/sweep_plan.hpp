@@ -19,6 +19,7 @@
 ///       simulation.activation_height: {uniform: [13 ft, 15 ft]}
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,11 +33,22 @@ struct GridAxis {
   std::vector<double> values;
 };
 
+/// A key drawn at random. Laws and their parameters (in the axis's unit):
+///   normal [mean, sd], lognormal [median, sd of the logarithm], uniform [low, high],
+///   triangular [low, mode, high];
+/// normal and lognormal may be truncated to [min, max]: a draw outside is drawn again (up to
+/// 1000 times, each a draw of its own), so draws inside are those of the untruncated law.
+/// A plan is refused when a law can draw a value its key does not accept: a normal draw
+/// reaches 8.65 standard deviations at most (the generator's resolution), so 0.75 ± 0.0375 for
+/// a drag coefficient needs no truncation and 60 ± 15 lbf for a weight does.
 struct RandomAxis {
-  enum class Law { Normal, Uniform } law = Law::Normal;
+  enum class Law { Normal, Uniform, Lognormal, Triangular } law = Law::Normal;
   std::string key, unit;
-  double a = 0, b = 0;  ///< mean and standard deviation, or lower and upper bound
+  double a = 0, b = 0, c = 0;  ///< the law's parameters, as above
+  std::optional<double> min, max;  ///< truncation
 };
+/// The law in words: "normal, mean 0.75, sd 0.0375, truncated to [0.5, 1]".
+std::string describeLaw(const RandomAxis& axis);
 
 struct SweepPlan {
   std::string file;
@@ -60,6 +72,11 @@ struct SweepPlan {
   /// The case's scenario document (a deep copy of the base with the values set).
   YAML::Node documentOf(long index) const;
 };
+
+/// The plan in words: "retractor.initial_pressure over 8 values from 160 to 300 psi; ...".
+std::string describePlan(const SweepPlan& plan);
+/// Each varied key and how it varies, in words, one per key.
+std::vector<std::pair<std::string, std::string>> describeAxes(const SweepPlan& plan);
 
 /// Reads and checks a sweep file; throws InputError naming file, line and key.
 SweepPlan loadSweepPlan(const std::string& path);

@@ -74,7 +74,7 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
   try {
     const Scenario scenario = scenarioFromYaml(plan.documentOf(index), plan.baseFile, plan.baseDirectory);
-    const RunResult run = runEngine(plan.engine, scenario);
+    const RunResult run = caseRun(plan.engine, scenario);
     const Summary summary = summarize(run);
     const nlohmann::ordered_json json = summaryJson(summary);
     for (const auto& key : summaryColumns()) row += "," + cell(json[key]);

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -54,14 +55,22 @@ Reference loadReference(const std::string& path) {
   return reference;
 }
 
-std::vector<PointComparison> comparePoints(const Reference& reference, const nlohmann::ordered_json& summary) {
+int ValidatedModel::within() const {
+  int count = 0;
+  for (const PointComparison& p : points) count += p.withinUncertainty ? 1 : 0;
+  return count;
+}
+
+std::vector<PointComparison> comparePoints(const Reference& reference, const Summary& summary) {
+  const std::vector<SummaryField> fields = summaryFields(summary);
   std::vector<PointComparison> result;
   for (const MeasuredPoint& m : reference.points) {
-    if (!summary.contains(m.quantity) || !summary[m.quantity].is_number())
+    const auto field = std::find_if(fields.begin(), fields.end(), [&](const SummaryField& f) { return f.key == m.quantity; });
+    if (field == fields.end() || !field->number())
       throw InputError(reference.file, 0, m.quantity, "not a numeric summary quantity of this run");
     PointComparison c;
     c.measured = m;
-    c.model = summary[m.quantity].get<double>();
+    c.model = *field->number();
     c.deviation = c.model - m.value;
     c.withinUncertainty = std::abs(c.deviation) <= m.uncertainty;
     result.push_back(c);

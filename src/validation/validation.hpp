@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "prsls/results/summary.hpp"
 
 namespace prsls {
 
@@ -37,8 +37,16 @@ struct PointComparison {
 /// Reads a reference file; throws InputError naming the file, line and key.
 Reference loadReference(const std::string& path);
 
-/// Compares a summary (summary.json content) with the reference. Throws InputError when a
-/// quantity is not a numeric summary key.
-std::vector<PointComparison> comparePoints(const Reference& reference, const nlohmann::ordered_json& summary);
+/// Compares a run's summary with the reference, point by point. Throws InputError when a
+/// quantity is not a numeric summary key (summary.json's).
+std::vector<PointComparison> comparePoints(const Reference& reference, const Summary& summary);
+
+/// One model validated against a reference: which scenario, how it ran, its points.
+struct ValidatedModel {
+  std::string scenario, scenarioFile;
+  Summary summary;
+  std::vector<PointComparison> points;
+  int within() const;
+};
 
 }  // namespace prsls

@@ -1,0 +1,104 @@
+// prsls activation SCENARIO: impact speed against activation height from one run that goes on
+// past full stroke; the optimum, the soft-landing window and the robust height.
+
+#include <memory>
+#include <ostream>
+
+#include "prsls/cli/command.hpp"
+#include "prsls/cli/options.hpp"
+#include "prsls/output/activation_files.hpp"
+#include "prsls/output/output_folder.hpp"
+#include "prsls/output/report.hpp"
+#include "prsls/output/run_table.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/output_units.hpp"
+#include "prsls/touchdown/activation_study.hpp"
+#include "prsls/touchdown/impact_curve.hpp"
+
+namespace prsls::cli {
+
+namespace {
+
+using units::Dimension;
+
+struct ActivationOptions {
+  ScenarioOptions scenario;
+  EngineOptions engine;
+  std::string from, to, step, altimeterError, targetSpeed;
+};
+
+int studyActivationHeights(const ActivationOptions& options, const Invocation& io) {
+  Scenario scenario = options.scenario.load();
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  // Heights in inches when bare, as every output gives them; speeds in ft/s, as the goal is set.
+  const auto height = [&](const std::string& text, const char* option, bool zero) {
+    return quantityOption(text, option, Dimension::Length, "in", zero ? -1e-300 : 0.0, 1.2e5, io);
+  };
+  ActivationRequest request;
+  request.from = options.from.empty() ? report_units::fromFeet(1) : height(options.from, "--from", true);
+  request.step = options.step.empty() ? report_units::fromInches(1) : height(options.step, "--step", false);
+  request.altimeterError =
+      options.altimeterError.empty() ? report_units::fromFeet(1) : height(options.altimeterError, "--altimeter-error", true);
+  request.targetSpeed = options.targetSpeed.empty()
+                            ? report_units::fromFeet(10)
+                            : quantityOption(options.targetSpeed, "--target-speed", Dimension::Velocity, "ft/s", 0, 1e4, io);
+  // One run that never meets the ground serves every height (touchdown/impact_curve.hpp).
+  scenario.simulation.activationHeight = 1e9;
+  const Engine engine = options.engine.engineFor(scenario);
+  const RunResult run = options.engine.run(scenario, options.scenario, io);
+  const ImpactCurve curve(run);
+  request.to = options.to.empty() ? curve.dropAtFullStroke().value_or(curve.reach()) + report_units::fromFeet(5)
+                                  : height(options.to, "--to", false);
+  if (!(request.to > request.from)) throw InputError("", 0, "--to", "expected a height above --from");
+  if ((request.to - request.from) / request.step > 1e6)
+    throw InputError("", 0, "--step", "expected at most a million heights between --from and --to");
+  ActivationStudy study;
+  try {
+    study = studyActivation(curve, request);
+  } catch (const std::invalid_argument& error) {
+    throw InputError("", 0, "--from", error.what());
+  }
+  const std::string& directory = folder.staging();
+  const std::string formulation = engine == Engine::Simbody ? "consistent" : toString(scenario.simulation.formulation);
+  writeActivationFiles(directory, study, scenario.name, toString(engine), formulation);
+
+  ReportContent report;
+  report.title = "PRSLS activation height: " + scenario.name;
+  report.command = io.commandText;
+  report.headline = activationHeadline(study, scenario.name, toString(engine), formulation);
+  if (study.optimal.phase == ImpactPhase::AfterStroke)
+    report.warnings.push_back("the best height lands after the piston locks at full stroke");
+  if (const std::string warning = retractionWarning(study); !warning.empty()) report.warnings.push_back(warning);
+  report.tables = {activationResultsTable(study)};
+  report.appendix = {inputsTable(scenario)};
+  const Summary summary = summarize(run);
+  report.figures = drawPlots({activationPlot(study)}, directory, folder.path(), report, io);
+  const auto runFigures =
+      drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", folder.path() + "/descent", report, io);
+  report.figures.insert(report.figures.end(), runFigures.begin(), runFigures.end());
+  writeReport(directory, report);
+  folder.commit();
+  io.out << activationTable(study, scenario.name);
+  io.out << "  wrote " << folder.path() << "/activation.csv, activation.json, report.html\n";
+  return kSuccess;
+}
+
+}  // namespace
+
+Command activationCommand() {
+  return {"activation",
+          "Impact speed against activation height: the optimum, the soft-landing window, the robust height",
+          [](CLI::App& command) {
+            auto o = std::make_shared<ActivationOptions>();
+            o->scenario.addTo(command, "-activation");
+            o->engine.addTo(command);
+            command.add_option("--from", o->from, "Lowest activation height, e.g. '1 ft' (default 1 ft; bare: in)");
+            command.add_option("--to", o->to, "Highest activation height (default: drop at full stroke + 5 ft; bare: in)");
+            command.add_option("--step", o->step, "Grid step (default 1 in; bare: in)");
+            command.add_option("--altimeter-error", o->altimeterError, "± error of the height reading (default 1 ft; bare: in)");
+            command.add_option("--target-speed", o->targetSpeed, "Soft-landing goal (default 10 ft/s; bare: ft/s)");
+            return Action([o](const Invocation& io) { return studyActivationHeights(*o, io); });
+          }};
+}
+
+}  // namespace prsls::cli

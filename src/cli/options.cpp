@@ -1,0 +1,147 @@
+#include "prsls/cli/options.hpp"
+
+#include <filesystem>
+#include <ostream>
+
+#include "prsls/output/number_format.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+
+namespace prsls::cli {
+
+namespace fs = std::filesystem;
+
+std::string plural(long count, const std::string& one, const std::string& many) {
+  return std::to_string(count) + " " + (count == 1 ? one : many.empty() ? one + "s" : many);
+}
+
+double quantityOption(const std::string& text, const std::string& option, units::Dimension dimension,
+                      const std::string& unit, double lowerExclusive, double upperInclusive, const Invocation& io) {
+  const double value = parseQuantity(text, option, dimension, unit, lowerExclusive, upperInclusive);
+  const auto parts = splitNumberAndUnit(text);
+  if (parts && parts->second.empty())
+    io.err << "prsls: " << option << " " << text << " is " << text << " " << unit << " (a bare number is in " << unit
+           << ")\n";
+  return value;
+}
+
+void ScenarioOptions::addTo(CLI::App& command, const std::string& folderSuffix) {
+  folderSuffix_ = folderSuffix;
+  command.add_flag("--force", force, "Replace --out even if it holds files that are not prsls results");
+  command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
+  formulationOption = command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
+                          ->check(CLI::IsMember({"seed", "consistent"}));
+  command.add_option("--scheme", scheme, "Override simulation.scheme: listing, refined or adaptive")
+      ->check(CLI::IsMember({"listing", "refined", "adaptive"}));
+  command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in' (bare: in)");
+  outOption = command.add_option("--out", outDirectory,
+                                 "Output folder (default results/<scenario file stem>" + folderSuffix + "/)");
+}
+
+Scenario ScenarioOptions::load() const {
+  Scenario scenario = loadScenarioFile(scenarioPath);
+  if (!formulation.empty())
+    scenario.simulation.formulation = formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+  if (!scheme.empty())
+    scenario.simulation.scheme =
+        scheme == "listing" ? Scheme::Listing : scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
+  if (!pistonStep.empty()) {
+    const double step = parseLength(pistonStep, "--piston-step");
+    if (step > scenario.retractor.stroke || scenario.retractor.stroke / step > 1e6)
+      throw InputError("", 0, "--piston-step", "expected a length between stroke/1e6 and the stroke");
+    scenario.simulation.pistonStep = step;
+  }
+  return scenario;
+}
+
+std::string ScenarioOptions::outputDirectory() const {
+  if (outOption && outOption->count() > 0 && outDirectory.empty())
+    throw InputError("", 0, "--out", "expected a folder, got an empty path");
+  if (!outDirectory.empty()) return outDirectory;
+  return (fs::path("results") / (fs::path(scenarioPath).stem().string() + folderSuffix_)).string();
+}
+
+void EngineOptions::addTo(CLI::App& command, bool choosesEngine) {
+  if (choosesEngine)
+    command.add_option("--engine", engine, "auto (default), analytic or simbody")
+        ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
+  command.add_option("--output-interval", outputInterval,
+                     "Simbody engine: time between history rows, e.g. '1 ms' (default; bare: s); 0 = one per step");
+  command.add_option("--accuracy", accuracy,
+                     "Simbody engine: integrator's relative accuracy (default 1e-6 for rkf, 1e-8 for bdf)")
+      ->check(CLI::Range(1e-12, 1e-2));
+  command.add_option("--integrator", integrator,
+                     "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
+                     "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
+      ->check(CLI::IsMember({"auto", "rkf", "bdf"}));
+}
+
+Engine EngineOptions::engineFor(const Scenario& scenario) const {
+  if (engine == "analytic") return Engine::Analytic;
+  if (engine == "simbody") return Engine::Simbody;
+  return automaticEngine(scenario);
+}
+
+SimbodySettings EngineOptions::settings() const {
+  SimbodySettings s;
+  if (accuracy) s.accuracy = s.bdfAccuracy = *accuracy;
+  using Choice = SimbodySettings::Integrator;
+  s.integrator = integrator == "bdf" ? Choice::CPodesBdf : integrator == "rkf" ? Choice::RungeKuttaFehlberg : Choice::Automatic;
+  if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
+  return s;
+}
+
+std::string EngineOptions::unusedOptions(Engine chosen, const ScenarioOptions& overrides) const {
+  std::vector<std::string> unused;
+  if (chosen == Engine::Analytic) {
+    if (!outputInterval.empty()) unused.push_back("--output-interval");
+    if (accuracy) unused.push_back("--accuracy");
+    if (!integrator.empty()) unused.push_back("--integrator");
+  } else {
+    if (overrides.formulation == "seed") unused.push_back("--formulation seed (the multibody model is consistent)");
+    if (!overrides.scheme.empty()) unused.push_back("--scheme");
+    if (!overrides.pistonStep.empty()) unused.push_back("--piston-step");
+  }
+  if (unused.empty()) return "";
+  std::string list;
+  for (const auto& option : unused) list += (list.empty() ? "" : ", ") + option;
+  return list + (unused.size() == 1 ? " does" : " do") + " not apply to the " + toString(chosen) + " engine; ignored";
+}
+
+RunResult EngineOptions::run(const Scenario& scenario, const ScenarioOptions& overrides, const Invocation& io) const {
+  const Engine chosen = engineFor(scenario);
+  if (const std::string warning = unusedOptions(chosen, overrides); !warning.empty())
+    io.err << "prsls: warning: " << warning << "\n";
+  return runEngine(chosen, scenario, settings());
+}
+
+std::vector<std::string> warningsOf(const Summary& s) {
+  std::vector<std::string> warnings;
+  const std::string who = s.engine + " " + s.formulation + ": ";
+  if (s.stall) warnings.push_back(who + stallDescription(s));
+  if (s.iterationLimit) warnings.push_back(who + iterationLimitDescription(s));
+  if (s.payloadThrownUpward) warnings.push_back(who + "the payload is thrown upward (over-pressure)");
+  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
+    warnings.push_back(who + "landed after the piston locked at full stroke");
+  if (s.endReason == EndReason::MaxTime && !s.fullStroke) warnings.push_back(who + "max_time came before full stroke");
+  return warnings;
+}
+
+std::vector<ReportFigure> drawPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
+                                    const std::string& shown, ReportContent& report, const Invocation& io) {
+  std::string problem;
+  const std::string folder = directory + "/plots";
+  const auto stems = renderPlots(plots, folder, &problem);
+  std::vector<ReportFigure> figures;
+  if (!stems) {
+    io.out << "  " << problem << '\n';
+    report.notes.push_back(problem);
+    return figures;
+  }
+  for (std::size_t i = 0; i < stems->size(); ++i) figures.push_back({folder + "/" + (*stems)[i] + ".png", captionOf(plots[i])});
+  io.out << "  drew " << plural(static_cast<long>(stems->size()), "plot") << " (PNG and SVG) in " << shown << "/plots\n";
+  return figures;
+}
+
+}  // namespace prsls::cli

@@ -1,0 +1,59 @@
+// prsls run SCENARIO: one scenario, from valve opening to full stroke (or the ground, max_time,
+// a stall); history.csv, summary.json and report.html.
+
+#include <memory>
+#include <ostream>
+
+#include "prsls/cli/command.hpp"
+#include "prsls/cli/options.hpp"
+#include "prsls/output/output_folder.hpp"
+#include "prsls/output/report.hpp"
+#include "prsls/output/run_files.hpp"
+#include "prsls/output/run_table.hpp"
+
+namespace prsls::cli {
+
+namespace {
+
+struct RunOptions {
+  ScenarioOptions scenario;
+  EngineOptions engine;
+  bool plots = false;
+};
+
+int runScenario(const RunOptions& options, const Invocation& io) {
+  const Scenario scenario = options.scenario.load();
+  // The folder is checked before the run: a refusal costs nothing.
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  const RunResult run = options.engine.run(scenario, options.scenario, io);
+  const Summary summary = summarize(run);
+  const std::string& directory = folder.staging();
+  writeRunFiles(directory, run, summary);
+  ReportContent report;
+  report.title = "PRSLS run: " + scenario.name;
+  report.command = io.commandText;
+  report.headline = runHeadline(summary);
+  report.warnings = warningsOf(summary);
+  report.tables = {summaryTableOf(summary)};
+  report.appendix = {inputsTable(scenario)};
+  if (options.plots) report.figures = drawPlots(runPlots({tableFromRun(run, summary)}), directory, folder.path(), report, io);
+  writeReport(directory, report);
+  folder.commit();
+  io.out << summaryTable(summary);
+  io.out << "  wrote " << folder.path() << "/history.csv, summary.json, report.html\n";
+  return kSuccess;
+}
+
+}  // namespace
+
+Command runCommand() {
+  return {"run", "Simulate one scenario; write history.csv, summary.json and report.html", [](CLI::App& command) {
+            auto options = std::make_shared<RunOptions>();
+            options->scenario.addTo(command, "");
+            options->engine.addTo(command);
+            command.add_flag("--plots", options->plots, "Draw the plots into DIR/plots (and the report)");
+            return Action([options](const Invocation& io) { return runScenario(*options, io); });
+          }};
+}
+
+}  // namespace prsls::cli

@@ -1,0 +1,134 @@
+// prsls sweep SWEEP.yaml: every case of a grid or Monte Carlo plan, one row each in sweep.csv,
+// with the statistics (sweep.json), the pictures and a report; across MPI ranks under mpirun.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <ostream>
+
+#include "prsls/cli/command.hpp"
+#include "prsls/cli/options.hpp"
+#include "prsls/output/output_folder.hpp"
+#include "prsls/output/sweep_files.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/output_units.hpp"
+#include "prsls/sweep/distributed.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_runner.hpp"
+
+namespace prsls::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepCommandOptions {
+  std::string file, out, targetSpeed;
+  int threads = 1;
+  bool resume = false, force = false, quiet = false;
+  CLI::Option* outOption = nullptr;
+};
+
+/// "12 s", "4 min 10 s", "2 h 05 min".
+std::string duration(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  char text[40];
+  if (s < 120)
+    std::snprintf(text, sizeof text, "%ld s", s);
+  else if (s < 7200)
+    std::snprintf(text, sizeof text, "%ld min %02ld s", s / 60, s % 60);
+  else
+    std::snprintf(text, sizeof text, "%ld h %02ld min", s / 3600, (s / 60) % 60);
+  return text;
+}
+
+int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
+  if (options.outOption->count() > 0 && options.out.empty())
+    throw InputError("", 0, "--out", "expected a folder, got an empty path");
+  const SweepPlan plan = loadSweepPlan(options.file);
+  const std::string directory =
+      options.out.empty() ? (fs::path("results") / fs::path(options.file).stem()).string() : options.out;
+  const double targetSpeed = options.targetSpeed.empty()
+                                 ? report_units::fromFeet(10)
+                                 : quantityOption(options.targetSpeed, "--target-speed", units::Dimension::Velocity,
+                                                  "ft/s", 0, 1e4, io);
+  const bool distributed = launchedByMpi();
+  const bool writer = !distributed || mpiRankFromEnvironment() == 0;
+  // The writer's folder: resumable, so that an interrupted sweep's rows wait for --resume.
+  std::unique_ptr<OutputFolder> folder;
+  if (writer) {
+    folder = std::make_unique<OutputFolder>(directory, OutputFolder::Options{options.force, true, options.resume});
+    // Nothing interrupted to resume: the folder may hold this plan's finished sweep already.
+    const fs::path finished = fs::path(directory) / "sweep.csv";
+    if (options.resume && !folder->resumed() && fs::exists(finished)) {
+      std::ifstream planFile(fs::path(directory) / "sweep.plan");
+      std::string line;
+      std::getline(planFile, line);
+      if (line != "prsls sweep plan " + plan.fingerprint)
+        throw InputError(finished.string(), 0, "--resume",
+                         "the finished result of another plan (the sweep file, its base scenario, the model or prsls "
+                         "changed); run without --resume to replace it");
+      io.out << "  " << finished.string() << " is this plan's finished sweep already; nothing to do\n";
+      return kSuccess;
+    }
+  }
+  if (writer && !options.quiet) {
+    io.out << "  " << plural(plan.caseCount(), "case") << " of " << plan.baseFile << " on the " << plan.engine
+           << " engine: " << describePlan(plan) << "\n  "
+           << (distributed ? std::string("across MPI ranks") : "on " + plural(options.threads, "thread")) << ", into "
+           << directory << "\n";
+  }
+  SweepOptions run;
+  run.directory = writer ? folder->staging() : std::string();
+  run.threads = options.threads;
+  run.resume = options.resume;
+  const auto started = std::chrono::steady_clock::now();
+  // Progress with an estimate of the time left, on a terminal only: a pipe gets nothing extra.
+  if (writer && io.terminal && !options.quiet)
+    run.progress = [&io, started, last = std::chrono::steady_clock::time_point{}](long done, long total) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (done != total && now - last < std::chrono::milliseconds(200)) return;
+      last = now;
+      const double elapsed = std::chrono::duration<double>(now - started).count();
+      const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0;
+      io.err << "\r  " << done << "/" << total << " cases, " << duration(eta) << " left   " << (done == total ? "\n" : "")
+             << std::flush;
+    };
+  bool isWriter = writer;
+  const SweepOutcome outcome = distributed ? runDistributedSweep(plan, run, &isWriter) : runSweep(plan, run);
+  if (!isWriter) return kSuccess;  // another MPI rank reports
+  SweepFigures figures;
+  const SweepStatistics statistics = writeSweepResults(folder->staging(), plan, targetSpeed, io.commandText, &figures);
+  folder->commit();
+  io.out << "  " << plural(outcome.cases, "case");
+  if (outcome.resumedFrom > 0) io.out << ", " << outcome.resumedFrom << " kept from the interrupted run";
+  if (outcome.failed > 0) io.out << ", " << outcome.failed << " failed (see their verdicts)";
+  io.out << "\n" << sweepStatisticsText(statistics);
+  if (!figures.problem.empty()) io.out << "  " << figures.problem << "\n";
+  io.out << "  wrote " << folder->path() << "/sweep.csv, sweep.json, report.html"
+         << (figures.count > 0 ? " and " + plural(figures.count, "plot") : std::string()) << "\n";
+  return kSuccess;
+}
+
+}  // namespace
+
+Command sweepCommand() {
+  return {"sweep", "Run every case of a sweep file (grid, Monte Carlo) into one CSV, with statistics and a report",
+          [](CLI::App& command) {
+            auto o = std::make_shared<SweepCommandOptions>();
+            command.add_option("sweep", o->file, "Sweep file (YAML)")->required();
+            o->outOption = command.add_option("--out", o->out, "Output folder (default results/<sweep file stem>/)");
+            command.add_option("--threads", o->threads, "Worker threads (default 1)")->check(CLI::Range(1, 256));
+            command.add_flag("--resume", o->resume, "Continue an interrupted sweep without recomputing its rows");
+            command.add_flag("--force", o->force, "Replace --out even if it holds files that are not prsls results");
+            command.add_flag("--quiet", o->quiet, "Print neither the plan nor the progress");
+            command.add_option("--target-speed", o->targetSpeed,
+                               "Impact speed the statistics count landings above (default 10 ft/s; bare: ft/s)");
+            return Action([o](const Invocation& io) { return sweepCases(*o, io); });
+          }};
+}
+
+}  // namespace prsls::cli

@@ -1,0 +1,340 @@
+#include "prsls/output/sweep_files.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "prsls/output/atomic_file.hpp"
+#include "prsls/output/plots.hpp"
+#include "prsls/scenario/output_units.hpp"
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Cases shown as dots in a scatter plot, at most: every k-th of a larger sweep.
+constexpr std::size_t kMaxDots = 20000;
+/// Points of the distribution's curve, at most.
+constexpr std::size_t kMaxCdfPoints = 2000;
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+    cells.push_back(line.substr(start, comma - start));
+  cells.push_back(line.substr(start));
+  return cells;
+}
+
+double cellValue(const std::string& cell) {
+  char* end = nullptr;
+  const double value = std::strtod(cell.c_str(), &end);
+  return cell.empty() || end != cell.c_str() + cell.size() ? std::nan("") : value;
+}
+
+std::string percent(double fraction) { return formatForPeople(100 * fraction, 3) + " %"; }
+
+nlohmann::ordered_json optionalNumber(const std::optional<double>& value) {
+  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
+}
+
+/// What a sweep's pictures are drawn from, read in one pass over sweep.csv.
+struct Cases {
+  std::string impactColumn;  ///< impact_speed_in_s when cases land, else the best (min_impact_speed_in_s)
+  std::vector<double> impact;
+  std::vector<char> afterStroke;                 ///< per impact
+  std::vector<std::vector<double>> keyValues;    ///< per varied key, per impact (every k-th: dots)
+  std::vector<double> dotImpact;
+  std::vector<char> dotAfterStroke;
+  std::vector<double> optimalHeight;             ///< per valid case, in case order (grid maps)
+  std::vector<std::vector<double>> allKeyValues; ///< per varied key, per valid case (grid maps)
+  std::vector<double> allImpact;                 ///< per valid case, NaN where none
+};
+
+Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatistics& s) {
+  Cases cases;
+  const auto impactStats = std::find_if(s.metrics.begin(), s.metrics.end(), [](const auto& m) {
+    return m.first == "impact_speed_in_s";
+  });
+  cases.impactColumn = impactStats != s.metrics.end() && impactStats->second.count > 0 ? "impact_speed_in_s"
+                                                                                       : "min_impact_speed_in_s";
+  std::ifstream in(csv, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = splitCsv(line);
+  const auto indexOf = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t impact = indexOf(cases.impactColumn), phase = indexOf("impact_phase"),
+                    verdict = indexOf("verdict"), optimal = indexOf("optimal_activation_height_in");
+  const std::size_t keys = plan.columns().size();
+  cases.keyValues.assign(keys, {});
+  cases.allKeyValues.assign(keys, {});
+  const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(s.valid) / kMaxDots + 1);
+  std::size_t seen = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = splitCsv(line);
+    if (cells.size() != header.size() || cells[verdict].rfind("invalid", 0) == 0 || cells[verdict].rfind("failed", 0) == 0)
+      continue;
+    const double v = impact < cells.size() ? cellValue(cells[impact]) : std::nan("");
+    const bool after = phase < cells.size() && cells[phase] == "after_stroke";
+    cases.allImpact.push_back(v);
+    cases.optimalHeight.push_back(optimal < cells.size() ? cellValue(cells[optimal]) : std::nan(""));
+    for (std::size_t k = 0; k < keys; ++k) cases.allKeyValues[k].push_back(cellValue(cells[1 + k]));
+    if (std::isnan(v)) continue;
+    cases.impact.push_back(v);
+    cases.afterStroke.push_back(after ? 1 : 0);
+    if (seen++ % every == 0) {
+      cases.dotImpact.push_back(v);
+      cases.dotAfterStroke.push_back(after ? 1 : 0);
+      for (std::size_t k = 0; k < keys; ++k) cases.keyValues[k].push_back(cellValue(cells[1 + k]));
+    }
+  }
+  return cases;
+}
+
+const char* kRetracting = "#1f5fa8";
+const char* kAfterStroke = "#c0392b";
+
+std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s, const Cases& cases) {
+  std::vector<PlotSpec> plots;
+  if (cases.impact.empty()) return plots;
+  const double target = s.targetSpeedInS;
+  const std::string what = cases.impactColumn == "impact_speed_in_s" ? "impact speed" : "impact speed at the best height";
+  const std::string axis = what + " (in/s)";
+  // Histogram, the two landing phases stacked.
+  const auto [lo, hi] = std::minmax_element(cases.impact.begin(), cases.impact.end());
+  const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cases.impact.size()))), 10, 60);
+  const double width = *hi > *lo ? (*hi - *lo) / bins : 1.0;
+  std::vector<double> retracting(static_cast<std::size_t>(bins), 0), after(static_cast<std::size_t>(bins), 0);
+  for (std::size_t i = 0; i < cases.impact.size(); ++i) {
+    const auto bin = static_cast<std::size_t>(std::clamp(static_cast<int>((cases.impact[i] - *lo) / width), 0, bins - 1));
+    (cases.afterStroke[i] ? after : retracting)[bin] += 1;
+  }
+  PlotSpec histogram{"Impact speed histogram", axis, "cases", {}};
+  Series total{"lands after the stroke (piston locked)", {}, {}}, during{"lands during the retraction", {}, {}};
+  total.style = during.style = Series::Style::Boxes;
+  total.color = kAfterStroke;
+  during.color = kRetracting;
+  double tallest = 0;
+  for (int b = 0; b < bins; ++b) {
+    const double centre = *lo + (b + 0.5) * width;
+    const auto k = static_cast<std::size_t>(b);
+    total.x.push_back(centre);
+    total.y.push_back(retracting[k] + after[k]);
+    during.x.push_back(centre);
+    during.y.push_back(retracting[k]);
+    tallest = std::max(tallest, retracting[k] + after[k]);
+  }
+  histogram.series = {total, during, {"target " + formatForPeople(target, 4) + " in/s", {target, target}, {0, tallest}}};
+  histogram.series.back().color = "#111111";
+  histogram.caption = "How many cases land at each " + what + ", those landing during the retraction and after the "
+                      "piston locks stacked apart; the vertical line is the target.";
+  plots.push_back(histogram);
+  // The distribution, as the share of cases at or under each speed.
+  std::vector<double> sorted = cases.impact;
+  std::sort(sorted.begin(), sorted.end());
+  PlotSpec cdf{"Impact speed CDF", axis, "share of cases at or under it", {}};
+  Series curve{"all cases", {}, {}};
+  const std::size_t step = std::max<std::size_t>(1, sorted.size() / kMaxCdfPoints);
+  for (std::size_t i = 0; i < sorted.size(); i += step) {
+    curve.x.push_back(sorted[i]);
+    curve.y.push_back(static_cast<double>(i + 1) / static_cast<double>(sorted.size()));
+  }
+  curve.x.push_back(sorted.back());
+  curve.y.push_back(1);
+  cdf.series = {curve, {"target " + formatForPeople(target, 4) + " in/s", {target, target}, {0, 1}}};
+  cdf.series.back().color = "#111111";
+  cdf.caption = "The share of cases that land at or under each " + what + "; where the curve meets the target line, "
+                "the share that lands soft enough.";
+  plots.push_back(cdf);
+  // Against each varied key, a dot per case (every k-th of a large sweep).
+  const std::vector<std::string> columns = plan.columns();
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    PlotSpec scatter{"Impact speed vs " + columns[k].substr(0, columns[k].find(' ')), columns[k], axis, {}};
+    Series during2{"lands during the retraction", {}, {}}, after2{"lands after the stroke", {}, {}};
+    during2.style = after2.style = Series::Style::Dots;
+    during2.color = kRetracting;
+    after2.color = kAfterStroke;
+    for (std::size_t i = 0; i < cases.dotImpact.size(); ++i)
+      (cases.dotAfterStroke[i] ? after2 : during2).x.push_back(cases.keyValues[k][i]),
+          (cases.dotAfterStroke[i] ? after2 : during2).y.push_back(cases.dotImpact[i]);
+    for (Series* series : {&during2, &after2})
+      if (!series->x.empty()) scatter.series.push_back(*series);
+    const auto [kmin, kmax] = std::minmax_element(cases.keyValues[k].begin(), cases.keyValues[k].end());
+    scatter.series.push_back({"target " + formatForPeople(target, 4) + " in/s", {*kmin, *kmax}, {target, target}});
+    scatter.series.back().color = "#111111";
+    scatter.caption = what + " of each case against " + columns[k] +
+                      (cases.dotImpact.size() < cases.impact.size() ? " (every " +
+                                                                          std::to_string(cases.impact.size() / cases.dotImpact.size()) +
+                                                                          "th case)"
+                                                                    : "") +
+                      ", coloured by when it lands; the horizontal line is the target.";
+    plots.push_back(scatter);
+  }
+  // A grid over two keys: maps over them, each grid point's mean over its draws.
+  if (plan.grid.size() == 2) {
+    const GridAxis &a = plan.grid[0], &b = plan.grid[1];
+    const auto map = [&](const std::vector<double>& values, const std::string& title, const std::string& zLabel,
+                         std::optional<double> contour, const std::string& caption) {
+      HeatMap heat{b.values, a.values, {}, zLabel, contour, contour ? "target " + formatForPeople(*contour, 4) + " in/s" : ""};
+      heat.z.assign(a.values.size(), std::vector<double>(b.values.size(), 0.0));
+      std::vector<std::vector<int>> counts(a.values.size(), std::vector<int>(b.values.size(), 0));
+      for (std::size_t c = 0; c < values.size(); ++c) {
+        const auto ia = static_cast<std::size_t>(std::find(a.values.begin(), a.values.end(), cases.allKeyValues[0][c]) - a.values.begin());
+        const auto ib = static_cast<std::size_t>(std::find(b.values.begin(), b.values.end(), cases.allKeyValues[1][c]) - b.values.begin());
+        if (ia >= a.values.size() || ib >= b.values.size() || std::isnan(values[c])) continue;
+        heat.z[ia][ib] += values[c];
+        ++counts[ia][ib];
+      }
+      for (std::size_t i = 0; i < a.values.size(); ++i)
+        for (std::size_t j = 0; j < b.values.size(); ++j) heat.z[i][j] = counts[i][j] ? heat.z[i][j] / counts[i][j] : std::nan("");
+      PlotSpec plot{title, columns[1], columns[0], {}};
+      plot.heatMap = heat;
+      plot.caption = caption;
+      plots.push_back(plot);
+    };
+    map(cases.allImpact, "Impact speed map", axis, target,
+        what + " over the two keys of the grid; the black line is the target: cases on its blue side land soft enough.");
+    map(cases.optimalHeight, "Optimal activation height map", "optimal activation height (in)", std::nullopt,
+        "The best height to fire the retractor at over the two keys of the grid.");
+  }
+  return plots;
+}
+
+}  // namespace
+
+nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
+  nlohmann::ordered_json j;
+  j["cases"] = s.cases;
+  j["valid"] = s.valid;
+  j["invalid"] = s.invalid;
+  j["target_speed_in_s"] = s.targetSpeedInS;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  for (const auto& [name, c] : s.metrics) {
+    nlohmann::ordered_json m;
+    m["count"] = c.count;
+    const bool any = c.count > 0;
+    for (const auto& [key, value] : std::vector<std::pair<const char*, double>>{
+             {"mean", c.mean}, {"std", c.standardDeviation}, {"min", c.minimum}, {"max", c.maximum}, {"p01", c.p01},
+             {"p05", c.p05}, {"p50", c.p50}, {"p95", c.p95}, {"p99", c.p99}})
+      m[key] = any ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+    metrics[name] = m;
+  }
+  j["metrics"] = metrics;
+  nlohmann::ordered_json exceedance = nlohmann::ordered_json::object();
+  for (const auto& [name, e] : s.exceedance)
+    exceedance[name] = {{"limit_in_s", e.limit},
+                        {"count", e.count},
+                        {"of", e.of},
+                        {"probability", optionalNumber(e.probability)},
+                        {"ci95", e.ci95 ? nlohmann::ordered_json({e.ci95->first, e.ci95->second}) : nlohmann::ordered_json(nullptr)}};
+  j["exceedance"] = exceedance;
+  j["impact_phase"] = {{"retracting", s.retracting}, {"after_stroke", s.afterStroke}, {"none", s.noImpact}};
+  nlohmann::ordered_json sensitivity = nlohmann::ordered_json::object();
+  for (const auto& [metric, correlations] : s.sensitivity) {
+    nlohmann::ordered_json m = nlohmann::ordered_json::object();
+    for (const auto& [column, rho] : correlations) m[column.substr(0, column.find(" ["))] = optionalNumber(rho);  // the key, without its unit
+    sensitivity[metric] = m;
+  }
+  j["sensitivity"] = sensitivity;
+  return j;
+}
+
+std::string exceedanceInWords(const SweepStatistics& s) {
+  const double feetPerSecond = s.targetSpeedInS / 12;
+  for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
+    const auto found = s.exceedance.find(metric);
+    if (found == s.exceedance.end() || !found->second.probability) continue;
+    const Exceedance& e = found->second;
+    std::string text = percent(*e.probability) + " of " + (std::string(metric) == "impact_speed_in_s" ? "drops land" : "designs land, even at their best height,") +
+                       " above " + formatForPeople(feetPerSecond, 3) + " ft/s (95 % CI " + percent(e.ci95->first) + " to " +
+                       percent(e.ci95->second) + ", " + std::to_string(e.count) + " of " + std::to_string(e.of) + ")";
+    if (std::string(metric) == "impact_speed_in_s" && e.count > 0)
+      text += s.exceedingAfterStroke == e.count ? "; all of them after the stroke ends"
+              : s.exceedingAfterStroke == 0     ? "; all of them during the retraction"
+                                                : "; " + std::to_string(s.exceedingAfterStroke) + " of them after the stroke ends";
+    return text;
+  }
+  return "no case reaches the ground or full stroke, so none lands";
+}
+
+std::string sweepStatisticsText(const SweepStatistics& s) {
+  std::ostringstream out;
+  out << "  " << s.valid << " valid, " << s.invalid << " invalid; " << exceedanceInWords(s) << "\n";
+  for (const auto& [name, c] : s.metrics)
+    if ((name == "impact_speed_in_s" || name == "min_impact_speed_in_s") && c.count > 0)
+      out << "  " << name << ": mean " << formatForPeople(c.mean, 4) << ", 5th to 95th percentile "
+          << formatForPeople(c.p05, 4) << " to " << formatForPeople(c.p95, 4) << " (" << c.count << " cases)\n";
+  return out.str();
+}
+
+SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
+                                  const std::string& command, SweepFigures* figures) {
+  const std::string csv = (fs::path(directory) / "sweep.csv").string();
+  const SweepStatistics s = sweepStatistics(csv, plan.columns().size(), report_units::asEntered(report_units::inches(targetSpeed)),
+                                            (fs::path(directory) / ".statistics").string());
+  writeFileAtomically((fs::path(directory) / "sweep.json").string(), sweepJson(s).dump(2) + "\n");
+
+  ReportContent report;
+  report.title = "PRSLS sweep: " + fs::path(plan.file).filename().string();
+  report.command = command;
+  report.headline.subject = std::to_string(s.cases) + " cases of " + plan.baseFile + " on the " + plan.engine + " engine";
+  report.headline.verdict = exceedanceInWords(s);
+  for (const auto& [name, c] : s.metrics)
+    if ((name == "impact_speed_in_s" || name == "min_impact_speed_in_s") && c.count > 0) {
+      report.headline.numbers.push_back({summaryLabel(name) + ", mean", formatForPeople(c.mean, 4)});
+      report.headline.numbers.push_back({summaryLabel(name) + ", 95th percentile", formatForPeople(c.p95, 4)});
+    }
+  report.headline.numbers.push_back({"landed during the retraction / after the stroke / not at all",
+                                     std::to_string(s.retracting) + " / " + std::to_string(s.afterStroke) + " / " +
+                                         std::to_string(s.noImpact)});
+  if (s.invalid > 0) report.warnings.push_back(std::to_string(s.invalid) + " cases are invalid (see their verdicts in sweep.csv)");
+  ReportTable planTable{"The plan", {"what", "how"}, {}};
+  planTable.rows.push_back({"base scenario", plan.baseFile});
+  planTable.rows.push_back({"engine", plan.engine});
+  for (const auto& [key, how] : describeAxes(plan)) planTable.rows.push_back({key, how});
+  if (!plan.random.empty()) {
+    planTable.rows.push_back({"draws", std::to_string(plan.samples) + (plan.grid.empty() ? "" : " per grid point")});
+    planTable.rows.push_back({"seed", std::to_string(plan.seed)});
+  }
+  planTable.rows.push_back({"cases", std::to_string(s.cases)});
+  ReportTable statistics{"Statistics over the valid cases",
+                         {"result", "cases", "mean", "std", "min", "5th pct", "median", "95th pct", "max"}, {}};
+  for (const auto& [name, c] : s.metrics)
+    if (c.count > 0)
+      statistics.rows.push_back({summaryLabel(name), std::to_string(c.count), formatForPeople(c.mean, 5),
+                                 formatForPeople(c.standardDeviation, 4), formatForPeople(c.minimum, 5),
+                                 formatForPeople(c.p05, 5), formatForPeople(c.p50, 5), formatForPeople(c.p95, 5),
+                                 formatForPeople(c.maximum, 5)});
+  ReportTable sensitivity{"What the impact speed follows (Spearman's rank correlation)", {"impact speed", "varied key", "ρ"}, {}};
+  for (const auto& [metric, correlations] : s.sensitivity)
+    for (const auto& [key, rho] : correlations)
+      sensitivity.rows.push_back({summaryLabel(metric), key, rho ? formatForPeople(*rho, 3) : "undefined (constant)"});
+  report.tables = {planTable, statistics, sensitivity};
+
+  const Cases cases = readCases(csv, plan, s);
+  const std::vector<PlotSpec> plots = sweepPlots(plan, s, cases);
+  if (!plots.empty()) {
+    std::string problem;
+    const std::string folder = (fs::path(directory) / "plots").string();
+    if (const auto stems = renderPlots(plots, folder, &problem)) {
+      for (std::size_t i = 0; i < stems->size(); ++i)
+        report.figures.push_back({folder + "/" + (*stems)[i] + ".png", captionOf(plots[i])});
+    } else {
+      report.notes.push_back(problem);
+      if (figures) figures->problem = problem;
+    }
+  }
+  if (figures) {
+    figures->figures = report.figures;
+    figures->count = static_cast<long>(report.figures.size());
+  }
+  writeReport(directory, report);
+  return s;
+}
+
+}  // namespace prsls

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// What a finished sweep leaves beside sweep.csv: sweep.json (the statistics), the pictures in
+/// plots/ (impact speed's histogram and distribution, impact speed against each varied key, and
+/// for a grid over two keys the maps of impact speed and of the best activation height), and
+/// report.html (the plan, the statistics in words and tables, the pictures).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "prsls/output/report.hpp"
+#include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/sweep/sweep_statistics.hpp"
+
+namespace prsls {
+
+/// sweep.json's content: exactly the keys the README lists, and a few more.
+nlohmann::ordered_json sweepJson(const SweepStatistics& statistics);
+/// The statistics in a few lines for the terminal.
+std::string sweepStatisticsText(const SweepStatistics& statistics);
+/// "5.5 % of drops land above 10 ft/s (95 % CI 4.2 to 7.1 %); all of them after the stroke ends".
+std::string exceedanceInWords(const SweepStatistics& statistics);
+
+struct SweepFigures {
+  std::vector<ReportFigure> figures;
+  long count = 0;
+  std::string problem;  ///< why there are none, when gnuplot could not draw
+};
+
+/// Reads DIR/sweep.csv and writes DIR/sweep.json, DIR/plots/ and DIR/report.html. `targetSpeed`
+/// is in m/s. Returns the statistics.
+SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
+                                  const std::string& command, SweepFigures* figures);
+
+}  // namespace prsls

@@ -1,0 +1,216 @@
+#include "prsls/sweep/sweep_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+namespace prsls {
+namespace {
+
+namespace fs = std::filesystem;
+
+const double kMissing = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+    cells.push_back(line.substr(start, comma - start));
+  cells.push_back(line.substr(start));
+  return cells;
+}
+
+/// A number, or NaN for an empty cell or text.
+double cellValue(const std::string& cell) {
+  if (cell.empty()) return kMissing;
+  char* end = nullptr;
+  const double value = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() ? value : kMissing;
+}
+
+/// The mean ranks of `values` (1-based, ties sharing their mean).
+std::vector<double> ranks(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::vector<double> rank(values.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && values[order[j + 1]] == values[order[i]]) ++j;
+    const double mean = (static_cast<double>(i) + static_cast<double>(j)) / 2 + 1;
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = mean;
+    i = j + 1;
+  }
+  return rank;
+}
+
+/// Reads back a spilled column.
+std::vector<double> readColumn(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const auto bytes = static_cast<std::size_t>(in.tellg());
+  in.seekg(0);
+  std::vector<double> values(bytes / sizeof(double));
+  in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(double)));
+  return values;
+}
+
+ColumnStatistics describe(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
+  ColumnStatistics c;
+  c.count = static_cast<long>(values.size());
+  if (values.empty()) return c;
+  std::sort(values.begin(), values.end());
+  // Mean and spread by Welford's recurrence: stable for a million values.
+  double mean = 0, squares = 0;
+  long n = 0;
+  for (double v : values) {
+    ++n;
+    const double delta = v - mean;
+    mean += delta / static_cast<double>(n);
+    squares += delta * (v - mean);
+  }
+  c.mean = mean;
+  c.standardDeviation = n > 1 ? std::sqrt(squares / static_cast<double>(n - 1)) : 0.0;
+  c.minimum = values.front();
+  c.maximum = values.back();
+  c.p01 = percentile(values, 0.01);
+  c.p05 = percentile(values, 0.05);
+  c.p50 = percentile(values, 0.50);
+  c.p95 = percentile(values, 0.95);
+  c.p99 = percentile(values, 0.99);
+  return c;
+}
+
+}  // namespace
+
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return kMissing;
+  const double h = (static_cast<double>(sorted.size()) - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+std::pair<double, double> wilsonInterval(long successes, long trials, double z) {
+  const double n = static_cast<double>(trials), p = static_cast<double>(successes) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size() || x.size() < 3) return std::nullopt;
+  const std::vector<double> rx = ranks(x), ry = ranks(y);
+  const double n = static_cast<double>(x.size());
+  const double mean = (n + 1) / 2;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    sxy += (rx[i] - mean) * (ry[i] - mean);
+    sxx += (rx[i] - mean) * (rx[i] - mean);
+    syy += (ry[i] - mean) * (ry[i] - mean);
+  }
+  if (!(sxx > 0) || !(syy > 0)) return std::nullopt;
+  return sxy / std::sqrt(sxx * syy);
+}
+
+SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
+                                const std::string& scratch) {
+  std::ifstream in(csvPath, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + csvPath);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = splitCsv(line);
+  const auto indexOf = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t verdict = indexOf("verdict"), phase = indexOf("impact_phase"), impact = indexOf("impact_speed_in_s");
+  // The numeric columns: all but the case number, the verdict and the text ones.
+  std::vector<std::size_t> numeric;
+  for (std::size_t c = 1; c < header.size(); ++c)
+    if (c != verdict && c != phase && header[c] != "formulation" && header[c] != "gas_process" &&
+        header[c] != "end_reason" && header[c] != "full_stroke" && header[c] != "payload_thrown_upward")
+      numeric.push_back(c);
+
+  fs::create_directories(scratch);
+  std::vector<std::unique_ptr<std::FILE, int (*)(std::FILE*)>> spills;
+  for (std::size_t c : numeric)
+    spills.emplace_back(std::fopen((fs::path(scratch) / (std::to_string(c) + ".bin")).c_str(), "wb"), &std::fclose);
+  for (const auto& spill : spills)
+    if (!spill) throw std::runtime_error("cannot write the sweep's statistics in " + scratch);
+
+  SweepStatistics s;
+  s.targetSpeedInS = targetSpeedInS;
+  for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) s.variedColumns.push_back(header[c]);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    ++s.cases;
+    const std::vector<std::string> cells = splitCsv(line);
+    const bool valid = cells.size() == header.size() && verdict < cells.size() &&
+                       cells[verdict].rfind("invalid", 0) != 0 && cells[verdict].rfind("failed", 0) != 0;
+    if (!valid) {
+      ++s.invalid;
+      continue;
+    }
+    ++s.valid;
+    for (std::size_t k = 0; k < numeric.size(); ++k) {
+      const double value = cellValue(cells[numeric[k]]);
+      std::fwrite(&value, sizeof value, 1, spills[k].get());
+    }
+    const std::string& landed = phase < cells.size() ? cells[phase] : std::string();
+    if (landed == "retracting")
+      ++s.retracting;
+    else if (landed == "after_stroke")
+      ++s.afterStroke;
+    else
+      ++s.noImpact;
+    if (impact < cells.size() && cellValue(cells[impact]) > targetSpeedInS && landed == "after_stroke")
+      ++s.exceedingAfterStroke;
+  }
+  for (auto& spill : spills) spill.reset();
+
+  const auto column = [&](std::size_t c) { return readColumn(fs::path(scratch) / (std::to_string(c) + ".bin")); };
+  for (std::size_t c : numeric) {
+    if (c <= variedColumns) continue;  // the varied keys are the plan's, not results
+    s.metrics.emplace_back(header[c], describe(column(c)));
+  }
+  for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
+    const std::size_t m = indexOf(metric);
+    if (m >= header.size()) continue;
+    const std::vector<double> values = column(m);
+    Exceedance e;
+    e.limit = targetSpeedInS;
+    for (double v : values)
+      if (!std::isnan(v)) {
+        ++e.of;
+        e.count += v > targetSpeedInS ? 1 : 0;
+      }
+    if (e.of > 0) {
+      e.probability = static_cast<double>(e.count) / static_cast<double>(e.of);
+      e.ci95 = wilsonInterval(e.count, e.of);
+    }
+    s.exceedance[metric] = e;
+    auto& correlations = s.sensitivity[metric];
+    for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) {
+      const std::vector<double> key = column(c);
+      std::vector<double> x, y;
+      for (std::size_t i = 0; i < key.size() && i < values.size(); ++i)
+        if (!std::isnan(key[i]) && !std::isnan(values[i])) {
+          x.push_back(key[i]);
+          y.push_back(values[i]);
+        }
+      correlations.emplace_back(header[c], spearman(x, y));
+    }
+  }
+  std::error_code ignored;
+  fs::remove_all(scratch, ignored);
+  return s;
+}
+
+}  // namespace prsls

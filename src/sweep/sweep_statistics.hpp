@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The statistics of a finished sweep, from its sweep.csv: per numeric column over the valid
+/// cases, the count, mean, sample standard deviation (n − 1), extremes and percentiles (linear
+/// interpolation between order statistics, numpy's default "type 7"); the share of landings
+/// above a target speed with its Wilson score interval at 95 %; how the cases landed (during
+/// the retraction, after the stroke, not at all); and Spearman's rank correlation of each varied
+/// key with the impact speeds.
+///
+/// Memory stays flat in the number of cases: one pass over the file spills each numeric column
+/// into a file of its own (binary doubles), and each is then read back alone, sorted, and let go.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace prsls {
+
+struct ColumnStatistics {
+  long count = 0;
+  double mean = 0, standardDeviation = 0, minimum = 0, maximum = 0;
+  double p01 = 0, p05 = 0, p50 = 0, p95 = 0, p99 = 0;
+};
+
+struct Exceedance {
+  double limit = 0;  ///< in the column's unit
+  long count = 0, of = 0;
+  std::optional<double> probability;             ///< count/of, none when of is zero
+  std::optional<std::pair<double, double>> ci95;  ///< Wilson score interval
+};
+
+struct SweepStatistics {
+  long cases = 0, valid = 0, invalid = 0;
+  double targetSpeedInS = 0;
+  std::vector<std::string> variedColumns;  ///< the varied keys' columns, "<key> [<unit>]"
+  std::vector<std::pair<std::string, ColumnStatistics>> metrics;  ///< sweep.csv's order
+  std::map<std::string, Exceedance> exceedance;  ///< by metric (impact_speed_in_s, min_impact_speed_in_s)
+  long retracting = 0, afterStroke = 0, noImpact = 0;
+  /// Of the cases that land above the target, how many after the stroke ended.
+  long exceedingAfterStroke = 0;
+  /// By metric, then varied column: Spearman's ρ (none when undefined).
+  std::map<std::string, std::vector<std::pair<std::string, std::optional<double>>>> sensitivity;
+};
+
+/// Percentile p in [0, 1] of sorted values, numpy's linear interpolation ("type 7").
+double percentile(const std::vector<double>& sorted, double p);
+/// The Wilson score interval for k successes in n trials at z (1.96: 95 %).
+std::pair<double, double> wilsonInterval(long successes, long trials, double z = 1.959963984540054);
+/// Spearman's rank correlation of paired values (ties take their mean rank); none when either
+/// side is constant or there are fewer than three pairs.
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+/// The statistics of `csvPath` (a sweep.csv whose first `variedColumns` columns after `case` are
+/// the varied keys), landings counted above `targetSpeedInS`. `scratch` is a folder for the
+/// spilled columns (emptied afterwards). Throws std::runtime_error when the file cannot be read.
+SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
+                                const std::string& scratch);
+
+}  // namespace prsls
