@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
@@ -214,6 +215,45 @@ TEST(DistributedSweep, TwoMpiRanksWriteTheSameFileAsOneProcess) {
   ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir / "mpirun.log");
   EXPECT_EQ(slurp(dir / "two/sweep.csv"), slurp(dir / "one/sweep.csv"));
   EXPECT_NE(slurp(dir / "mpirun.log").find("MPI ranks"), std::string::npos);
+}
+
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : lines(text)) {
+    rows.emplace_back();
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) rows.back().push_back(cell);
+  }
+  return rows;
+}
+
+// The faster activation study (closed-form locked descent, Newton on the dense output, one run
+// per case) against the shipped grid's sweep.csv of version 0.2.0: the runs' own columns are
+// the same bytes; impact speeds move in the last digits (bisection then, Newton now); heights
+// found by golden section move within its tolerance of 1e-4 in.
+TEST(Sweep, TheShippedGridMatchesItsRowsOfVersion020) {
+  const fs::path dir = scratch();
+  runSweep(loadSweepPlan(test::sourcePath("assets/sweeps/tustin-pressure-weight-grid.yaml")),
+           {(dir / "now").string(), 2, false, {}});
+  const auto before = csvRows(slurp(test::sourcePath("tests/data/tustin-pressure-weight-grid-0.2.0.csv")));
+  const auto now = csvRows(slurp(dir / "now/sweep.csv"));
+  ASSERT_EQ(before.size(), now.size());
+  ASSERT_EQ(before[0], now[0]);
+  const auto& header = before[0];
+  for (std::size_t r = 1; r < before.size(); ++r) {
+    ASSERT_EQ(before[r].size(), now[r].size()) << r;
+    for (std::size_t c = 0; c < header.size(); ++c) {
+      const std::string& name = header[c];
+      const bool speed = name == "min_impact_speed_in_s" || name == "robust_worst_impact_speed_in_s";
+      const bool height = name == "optimal_activation_height_in";
+      if (!(speed || height) || before[r][c].empty()) {
+        EXPECT_EQ(before[r][c], now[r][c]) << "case " << r - 1 << ", " << name;
+        continue;
+      }
+      const double was = std::stod(before[r][c]), is = std::stod(now[r][c]);
+      EXPECT_NEAR(is, was, speed ? 1e-9 * std::abs(was) + 1e-10 : 1e-4) << "case " << r - 1 << ", " << name;
+    }
+  }
 }
 
 }  // namespace

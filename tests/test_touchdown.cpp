@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "prsls/analytic/descent.hpp"
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/physics/locked_descent.hpp"
@@ -209,6 +210,58 @@ TEST(ActivationStudy, FindsTheOptimumWindowAndRobustHeight) {
     // The robust height keeps the worst of ±E below the cliff, so its worst is retracting.
     EXPECT_LT(study.robust.activationHeight + request.altimeterError, *curve.dropAtFullStroke());
     EXPECT_GE(study.robust.speed, study.optimal.speed);
+  }
+}
+
+/// The closed-form tail (a run to full stroke and the locked descent after it) against the
+/// same descent as rows of a run to max_time, height by height and on a fine grid.
+void expectTailMatchesRows(const Scenario& scenario) {
+  Scenario toStroke = scenario;
+  toStroke.simulation.activationHeight.reset();
+  const RunResult stroke = runAnalytic(toStroke);
+  ASSERT_EQ(stroke.endReason, EndReason::FullStroke);
+  const ImpactCurve closed(stroke, lockedTailOf(ThreeMassSystem(toStroke), stroke.history.back(), toStroke.simulation.maxTime));
+  const RunResult rows = unlimitedDescent(scenario, false);
+  const ImpactCurve sampled(rows);
+  EXPECT_EQ(closed.dropAtFullStroke(), sampled.dropAtFullStroke());
+  EXPECT_NEAR(closed.reach(), sampled.reach(), 1e-9 * sampled.reach());
+  const double step = 0.1 * 0.0254;
+  const long count = static_cast<long>(closed.reach() / step) - 1;
+  const std::vector<double> grid = closed.speedsOnGrid(0, step, count);
+  for (long k = 1; k < count; k += 7) {
+    const double height = static_cast<double>(k) * step;
+    const auto a = closed.at(height), b = sampled.at(height);
+    ASSERT_TRUE(a && b) << height;
+    EXPECT_EQ(a->phase, b->phase) << inches(height) << " in";
+    EXPECT_NEAR(a->speed, b->speed, 1e-9 * b->speed + 1e-12) << inches(height) << " in";
+    EXPECT_NEAR(grid[static_cast<std::size_t>(k)], a->speed, 1e-12 * a->speed + 1e-12) << inches(height) << " in";
+  }
+}
+
+TEST(ImpactCurve, ClosedFormLockedDescentMatchesTheRowsOfALongerRun) { expectTailMatchesRows(tustinConsistent()); }
+
+// Found by comparing the pressure-weight grid's sweep.csv before and after the closed-form
+// tail: a light payload on a strong retractor drops further while retracting (66 in) than
+// where the piston locks (57.5 in); heights in between are first reached on the way down
+// during the retraction, not after the lock.
+TEST(ImpactCurve, ALightPayloadThatDropsFurtherThanWhereItLocksIsFoundOnTheRetraction) {
+  Scenario light = tustinConsistent();
+  light.payload.suspendedWeight = 50 * 4.4482216152605;  // lbf
+  expectTailMatchesRows(light);
+  const RunResult stroke = runAnalytic(light);
+  const ImpactCurve curve(stroke, lockedTailOf(ThreeMassSystem(light), stroke.history.back(), light.simulation.maxTime));
+  const auto beyondTheLock = curve.at(*curve.dropAtFullStroke() + 0.05);
+  ASSERT_TRUE(beyondTheLock.has_value());
+  EXPECT_EQ(beyondTheLock->phase, ImpactPhase::Retracting);
+}
+
+TEST(LockedDescent, SpeedAtADropIsTheSpeedAtTheTimeOfThatDrop) {
+  for (double start : {0.65, 1.8, 1.0, -0.4}) {
+    const double mass = 53.0, weight = 278.0, c1 = 6.5;
+    const LockedDescent descent(mass, weight, c1, start * std::sqrt(weight / c1));
+    for (double x : {0.01, 0.5, 3.0, 40.0})
+      EXPECT_NEAR(descent.speedAtDrop(x), descent.speed(descent.timeToDrop(x)), 1e-12 * descent.terminalVelocity())
+          << start << " " << x;
   }
 }
 

@@ -89,16 +89,39 @@ std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, co
   return interpolateWithinStep(system, previous, next, hi);
 }
 
+namespace {
+
+/// The locked body's mass: payload, piston and the canopy's apparent mass.
+double lockedMass(const ThreeMassSystem& system) {
+  return system.payloadMass() + system.pistonMass() + system.parachute().apparentMass();
+}
+
+/// The common velocity (up positive) after the inelastic lock: the momentum up of payload,
+/// piston at its absolute speed and canopy (its velocity is down-positive), over the mass.
+double velocityUpAfterLock(const ThreeMassSystem& system, const ThreeMassMotion& m) {
+  const double momentum = system.payloadMass() * m.payloadVelocity +
+                          system.pistonMass() * (m.payloadVelocity + m.pistonVelocity) -
+                          system.parachute().apparentMass() * m.confluenceVelocity;
+  return momentum / lockedMass(system);
+}
+
+LockedDescent lockedDescentOf(const ThreeMassSystem& system, const ThreeMassMotion& m) {
+  return LockedDescent(lockedMass(system), system.suspendedWeight(), system.parachute().dragConstant(),
+                       -velocityUpAfterLock(system, m));
+}
+
+}  // namespace
+
+LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, double maxTime) {
+  return LockedTail{atStroke.time, -atStroke.motion.payloadDisplacement, maxTime, lockedDescentOf(system, atStroke.motion)};
+}
+
 void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
                     RunResult& run) {
   const Station atStroke = run.history.back();
   const ThreeMassMotion& m = atStroke.motion;
-  const double mc = system.parachute().apparentMass();
-  const double totalMass = system.payloadMass() + system.pistonMass() + mc;
-  // Momentum up: payload, piston at its absolute speed, canopy (its velocity is down-positive).
-  const double momentum = system.payloadMass() * m.payloadVelocity +
-                          system.pistonMass() * (m.payloadVelocity + m.pistonVelocity) - mc * m.confluenceVelocity;
-  const double commonVelocityUp = momentum / totalMass;
+  const double totalMass = lockedMass(system);
+  const double commonVelocityUp = velocityUpAfterLock(system, m);
   const double initialKineticEnergy = initialKineticEnergyOf(system, run);
 
   Station locked = atStroke;
@@ -109,8 +132,7 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
   const double lossOfKineticEnergy = atStroke.kineticEnergy - system.kineticEnergy(locked.motion);
   run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
 
-  const LockedDescent descent(totalMass, system.suspendedWeight(), system.parachute().dragConstant(),
-                              -commonVelocityUp);
+  const LockedDescent descent = lockedDescentOf(system, m);
   const double remaining = activationHeight + m.payloadDisplacement;  // height left at the lock
   const double touchdown = atStroke.time + descent.timeToDrop(remaining);
   const auto stateAt = [&](double t) {

@@ -13,6 +13,7 @@
 
 #include <optional>
 
+#include "prsls/physics/locked_descent.hpp"
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/results/run_result.hpp"
 
@@ -31,6 +32,10 @@ void noteLeastSpeedWithinStep(const Station& previous, const Station& next, RunR
 /// `activationHeight`, or nullopt if it does not get there within the step.
 std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, const Station& previous,
                                                const Station& next, double activationHeight);
+
+/// The lock at `atStroke` (a full-stroke station) and the locked descent after it, to
+/// `maxTime`: what lockAndDescend follows row by row, in closed form for an impact curve.
+LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, double maxTime);
 
 /// Locks the piston at the run's last station (full stroke) and follows the locked descent,
 /// a row every `outputInterval`, to ground contact at `activationHeight` or to `maxTime`.

@@ -1,5 +1,7 @@
 #include "prsls/numerics/dense_output.hpp"
 
+#include <cmath>
+
 namespace prsls::numerics {
 
 Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kinematic& b, double t) {
@@ -24,6 +26,41 @@ Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kin
   k.rate /= h;
   k.secondRate /= h * h;
   return k;
+}
+
+QuinticSegment::QuinticSegment(double t0, const Kinematic& a, double t1, const Kinematic& b)
+    : t0_(t0), h_(t1 - t0), start_(a.value) {
+  const double d = b.value - a.value;
+  const double r0 = h_ * a.rate, r1 = h_ * b.rate, q0 = h_ * h_ * a.secondRate, q1 = h_ * h_ * b.secondRate;
+  // The Hermite basis of interpolateQuintic collected by powers of s.
+  c_[0] = 0;
+  c_[1] = r0;
+  c_[2] = 0.5 * q0;
+  c_[3] = 10 * d - 6 * r0 - 4 * r1 - 1.5 * q0 + 0.5 * q1;
+  c_[4] = -15 * d + 8 * r0 + 7 * r1 + 1.5 * q0 - q1;
+  c_[5] = 6 * d - 3 * r0 - 3 * r1 - 0.5 * q0 + 0.5 * q1;
+}
+
+double QuinticSegment::firstTimeReaching(double level, double guess) const {
+  // In s = (t − t0)/h, where the polynomial lives: one division an iteration.
+  const double target = level - start_;
+  double lo = 0, hi = 1;
+  double s = guess > t0_ && guess < t0_ + h_ ? (guess - t0_) / h_ : 0.5;
+  for (int i = 0; i < 100; ++i) {
+    const double miss = s * (c_[1] + s * (c_[2] + s * (c_[3] + s * (c_[4] + s * c_[5])))) - target;
+    if (miss == 0) break;
+    (miss < 0 ? lo : hi) = s;
+    const double slope = c_[1] + s * (2 * c_[2] + s * (3 * c_[3] + s * (4 * c_[4] + s * 5 * c_[5])));
+    double next = slope > 0 ? s - miss / slope : (lo + hi) / 2;
+    const bool newton = next > lo && next < hi;
+    if (!newton) next = (lo + hi) / 2;  // Newton left the bracket: bisect
+    // Newton converges quadratically: after a correction of 1e-9 the next would be below the
+    // last place, so this iterate is final.
+    const bool converged = (newton && std::abs(next - s) <= 1e-9) || hi - lo <= 4e-16;
+    s = next;
+    if (converged) break;
+  }
+  return t0_ + s * h_;
 }
 
 double interpolateCubic(double t0, double value0, double rate0, double t1, double value1, double rate1, double t) {

@@ -19,6 +19,34 @@ struct Kinematic {
 /// The quintic through `start` at t0 and `end` at t1, evaluated (with its derivatives) at t.
 Kinematic interpolateQuintic(double t0, const Kinematic& start, double t1, const Kinematic& end, double t);
 
+/// The same quintic as interpolateQuintic, its coefficients formed once for many evaluations
+/// (a curve evaluated at thousands of points): in powers of s = (t − t0)/(t1 − t0), with the
+/// ends' difference formed first so a coordinate far from zero keeps its digits.
+class QuinticSegment {
+public:
+  QuinticSegment(double t0, const Kinematic& start, double t1, const Kinematic& end);
+  double startTime() const { return t0_; }
+  double endTime() const { return t0_ + h_; }
+  /// Value and rate at time t.
+  double valueAt(double t) const {
+    const double s = (t - t0_) / h_;
+    return start_ + s * (c_[1] + s * (c_[2] + s * (c_[3] + s * (c_[4] + s * c_[5]))));
+  }
+  double rateAt(double t) const {
+    const double s = (t - t0_) / h_;
+    return (c_[1] + s * (2 * c_[2] + s * (3 * c_[3] + s * (4 * c_[4] + s * 5 * c_[5])))) / h_;
+  }
+  /// The first time in the segment where the value reaches `level`, given that the value
+  /// starts below it and ends at or above it (Newton's method kept inside a shrinking bracket,
+  /// to double precision; 100 iterations at most).
+  double firstTimeReaching(double level, double guess) const;
+
+private:
+  double t0_, h_;
+  double start_;
+  double c_[6];  ///< c_[0] = 0: the value is start_ + Σ c_k s^k
+};
+
 /// The instant inside a step where a coordinate's speed |rate| is least, given its motion along
 /// the step (`at(t)` gives the Kinematic at t): where the rate passes zero (the speed is zero
 /// there), or where the second rate passes zero as the speed stops falling. nullopt when the

@@ -79,4 +79,17 @@ double LockedDescent::timeToDrop(double distance) const {
   return distance / terminal_;
 }
 
+double LockedDescent::speedAtDrop(double distance) const {
+  // d(s²)/dx = 2(W − C1·s²)/M while falling, so s² relaxes to VT² over the length M/(2·C1):
+  // s² = VT² − (VT² − s0²)·e^(−2x/L), from rest at the apex when the body first rises.
+  const double vt2 = terminal_ * terminal_;
+  if (initial_ < 0) {
+    if (distance <= apexDrop_) return 0;
+    return std::sqrt(-vt2 * std::expm1(-2 * (distance - apexDrop_) / length_));
+  }
+  if (distance <= 0) return initial_;
+  const double s02 = initial_ * initial_;
+  return std::sqrt(s02 - (vt2 - s02) * std::expm1(-2 * distance / length_));
+}
+
 }  // namespace prsls

@@ -20,6 +20,10 @@ public:
   /// The first time the drop reaches `distance` (≥ the highest point's drop, which is ≤ 0).
   double timeToDrop(double distance) const;
 
+  /// The descent speed once the drop is `distance`, without the time (one exponential): 0 at
+  /// and above the highest point of a rising start.
+  double speedAtDrop(double distance) const;
+
   double terminalVelocity() const { return terminal_; }
 
 private:
@@ -31,6 +35,15 @@ private:
   // Rising start (initial speed < 0): the time and drop of the highest point.
   double apexTime_ = 0, apexDrop_ = 0, apexAngle_ = 0;
   double phase_ = 0;  ///< atanh(s0/VT) or atanh(VT/s0), the falling branch's offset
+};
+
+/// What follows full stroke where the piston locks: the locked body's descent, from the lock's
+/// instant and the payload's drop there, as far as the run's end time. SI units.
+struct LockedTail {
+  double lockTime = 0;    ///< s from valve opening
+  double dropAtLock = 0;  ///< payload drop, m
+  double endTime = 0;     ///< s, the run's max_time
+  LockedDescent descent;
 };
 
 }  // namespace prsls

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "prsls/analytic/descent.hpp"
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -24,12 +25,24 @@ std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& cur
                            fromFeet(10)};
 }
 
-std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
-                                                 std::optional<double> altimeterError, std::optional<double> targetSpeed) {
+CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
+  if (engine != "simbody") {
+    // The run to full stroke, and the lock and locked descent after it in closed form.
+    Scenario toStroke = scenario;
+    toStroke.simulation.activationHeight.reset();
+    CaseDescent descent{caseRun(engine, toStroke), std::nullopt};
+    if (descent.run.endReason == EndReason::FullStroke && !descent.run.history.empty())
+      descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.run.history.back(), toStroke.simulation.maxTime);
+    return descent;
+  }
   Scenario unlimited = scenario;
   unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
-  const RunResult descent = caseRun(engine, unlimited);
-  const ImpactCurve curve(descent);
+  return CaseDescent{caseRun(engine, unlimited), std::nullopt};
+}
+
+std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std::optional<double> altimeterError,
+                                                 std::optional<double> targetSpeed) {
+  const ImpactCurve curve(descent.run, descent.tail);
   auto request = defaultActivationRequest(curve);
   if (!request) return std::nullopt;
   if (altimeterError) request->altimeterError = *altimeterError;
@@ -39,6 +52,11 @@ std::optional<ActivationStudy> activationStudyOf(const std::string& engine, cons
   } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
+}
+
+std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
+                                                 std::optional<double> altimeterError, std::optional<double> targetSpeed) {
+  return activationStudyOf(caseDescent(engine, scenario), altimeterError, targetSpeed);
 }
 
 void setDottedKey(YAML::Node root, const std::string& dotted, const std::string& text) {

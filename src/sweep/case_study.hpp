@@ -22,6 +22,21 @@ RunResult caseRun(const std::string& engine, const Scenario& scenario);
 /// full stroke (no cliff to place the range by).
 std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve);
 
+/// The run an activation study reads, never meeting the ground: on the analytic engine the
+/// run to full stroke (the scenario's own run when it has no activation height) with the
+/// lock and locked descent in closed form; on the multibody engine a run on to max_time.
+struct CaseDescent {
+  RunResult run;
+  std::optional<LockedTail> tail;
+};
+CaseDescent caseDescent(const std::string& engine, const Scenario& scenario);
+
+/// The activation study of a case's descent with the default request (its altimeter error and
+/// target speed overridden when given), or nullopt when there is none to make.
+std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent,
+                                                 std::optional<double> altimeterError = std::nullopt,
+                                                 std::optional<double> targetSpeed = std::nullopt);
+
 /// The activation study of `scenario` with the default request (its altimeter error and target
 /// speed overridden when given), or nullopt when there is none to make.
 std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <malloc.h>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -58,6 +59,17 @@ std::string clean(std::string text) {
   return text;
 }
 
+/// Every case allocates and frees about the same memory (a run's history, the study's grids).
+/// glibc would hand the freed top of the heap back to the kernel after each case and fault it
+/// in again for the next (a quarter of a sweep's time went to brk and TLB flushes), so freed
+/// memory up to 32 MB stays in the process for the next case; the peak stays what one case
+/// per thread needs.
+bool keepFreedMemoryForTheNextCase() {
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  return true;
+}
+
 }  // namespace
 
 std::string sweepHeader(const SweepPlan& plan) {
@@ -69,17 +81,22 @@ std::string sweepHeader(const SweepPlan& plan) {
 }
 
 std::string sweepRow(const SweepPlan& plan, long index) {
+  static const bool tuned = keepFreedMemoryForTheNextCase();
+  (void)tuned;
   std::string row = std::to_string(index);
   for (double value : plan.valuesOf(index)) row += "," + formatRoundTrip(value, "varied value");
   const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
   try {
     const Scenario scenario = scenarioFromYaml(plan.documentOf(index), plan.baseFile, plan.baseDirectory);
-    const RunResult run = caseRun(plan.engine, scenario);
-    const Summary summary = summarize(run);
+    // One run serves both where it can: the case's own run is its descent's when the case has
+    // no activation height and the analytic engine stops it at full stroke.
+    const CaseDescent descent = caseDescent(plan.engine, scenario);
+    const bool shared = plan.engine != "simbody" && !scenario.simulation.activationHeight;
+    const Summary summary = summarize(shared ? descent.run : caseRun(plan.engine, scenario));
     const nlohmann::ordered_json json = summaryJson(summary);
     for (const auto& key : summaryColumns()) row += "," + cell(json[key]);
     std::string study(std::size(kStudyColumns), ',');
-    if (const auto s = activationStudyOf(plan.engine, scenario)) {
+    if (const auto s = activationStudyOf(descent)) {
       using report_units::inches;
       study = "," + formatRoundTrip(inches(s->optimal.activationHeight), "optimal") + "," +
               formatRoundTrip(inches(s->optimal.speed), "min impact") + "," +

@@ -99,13 +99,13 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const double e = request.altimeterError;
   const double fineFrom = std::max(0.0, from - e), fineTo = std::min(curve.reach(), to + e);
   const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / (0.1 * inch())), 2000000);
-  std::vector<double> heights, speeds;
-  for (long i = 0; i <= fineCount; ++i) {
-    heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
-    speeds.push_back(speedAt(curve, heights.back()));
-  }
+  std::vector<double> heights;
+  heights.reserve(static_cast<std::size_t>(fineCount + 1));
+  for (long i = 0; i <= fineCount; ++i) heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
+  const std::vector<double> speeds = curve.speedsOnGrid(fineFrom, 0.1 * inch(), fineCount + 1);
   study.robust = study.optimal;
   double bestWorst = std::numeric_limits<double>::infinity();
+  std::optional<double> bestHeight;
   std::deque<std::size_t> window;  // indices of a decreasing run of speeds: window[0] is the max
   std::size_t next = 0;
   for (std::size_t k = 0; k < heights.size(); ++k) {
@@ -118,10 +118,13 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
     if (h < from - 1e-12 || h > to + 1e-12) continue;
     if (speeds[window.front()] < bestWorst) {
       bestWorst = speeds[window.front()];
-      study.robust = *curve.at(h);
-      study.robust.speed = bestWorst;
+      bestHeight = h;
       study.robustWorstHeight = heights[window.front()];
     }
+  }
+  if (bestHeight) {
+    study.robust = *curve.at(*bestHeight);
+    study.robust.speed = bestWorst;
   }
   return study;
 }

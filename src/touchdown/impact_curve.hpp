@@ -3,11 +3,15 @@
 /// Impact speed against activation height from a single run. Until the payload touches the
 /// ground nothing depends on where the ground is, so one run that goes on past full stroke
 /// (through the lock and the locked descent) answers every activation height: the impact at
-/// height H is where that run's payload has dropped H. SI units.
+/// height H is where that run's payload has dropped H. The locked descent may come as rows of
+/// the run (any engine) or in closed form (LockedTail: the analytic engine's, a run that ends
+/// at full stroke). SI units.
 
 #include <optional>
 #include <vector>
 
+#include "prsls/numerics/dense_output.hpp"
+#include "prsls/physics/locked_descent.hpp"
 #include "prsls/results/run_result.hpp"
 
 namespace prsls {
@@ -22,12 +26,19 @@ struct ImpactPoint {
 class ImpactCurve {
 public:
   /// `run` must not have stopped at the ground (its activation height, if any, is ignored).
-  explicit ImpactCurve(const RunResult& run);
+  /// With `tail`, the run ends at full stroke and heights beyond its drop there land on the
+  /// closed-form locked descent.
+  explicit ImpactCurve(const RunResult& run, std::optional<LockedTail> tail = std::nullopt);
 
   /// The impact for activation height `height`, or nullopt if the run ended before the
   /// payload had dropped that far. The payload's path between rows is the quintic through
   /// their position, velocity and acceleration.
   std::optional<ImpactPoint> at(double height) const;
+
+  /// The impact speeds at heights from + k·step, k = 0 … count − 1 (increasing), in one walk
+  /// along the run: +infinity where the run does not reach. What a fine grid needs, at the cost
+  /// of a Newton step or two per height.
+  std::vector<double> speedsOnGrid(double from, double step, long count) const;
 
   /// The largest height the run covers.
   double reach() const { return reach_; }
@@ -37,9 +48,25 @@ public:
   const RunResult& run() const { return run_; }
 
 private:
+  /// The first segment (index into segments_) whose end reaches `height`, from `hint` on.
+  std::size_t segmentReaching(double height, std::size_t hint) const;
+  ImpactPoint onSegment(std::size_t segment, double height, double* time) const;
+
   const RunResult& run_;
-  std::vector<double> highestDrop_;  ///< running maximum of the drop, row by row (for bisection)
+  std::optional<LockedTail> tail_;
+  /// The payload's drop between consecutive rows that move forward in time (a locked row at
+  /// the lock's instant is skipped, so a height equal to the drop at full stroke lands just
+  /// before the lock).
+  struct Segment {
+    numerics::QuinticSegment drop;
+    double highest;  ///< running maximum of the drop at the segment's end
+    bool locked;     ///< its end row has the piston locked
+  };
+  std::vector<Segment> segments_;
   double reach_ = 0;
+  /// The highest drop of the rows: a light payload can drop further while retracting than
+  /// where the piston locks, and every height up to here is first reached on the rows.
+  double rowsReach_ = 0;
   std::optional<double> dropAtLock_;
 };
 

@@ -5,11 +5,15 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <string>
 
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/sweep/case_study.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
 #include "prsls/sweep/sweep_runner.hpp"
 
@@ -43,6 +47,63 @@ void AnalyticAdaptive(benchmark::State& state, prsls::Formulation formulation) {
 }
 BENCHMARK_CAPTURE(AnalyticAdaptive, seed, prsls::Formulation::Seed)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(AnalyticAdaptive, consistent, prsls::Formulation::Consistent)->Unit(benchmark::kMicrosecond);
+
+/// One case of a sweep, as `prsls sweep` computes it (its run, summary and activation study,
+/// the row formatted): on the Tustin scenario with the listing scheme (as shipped) and with the
+/// defaults (consistent formulation, adaptive scheme). Issue 13's floors: adaptive ≤ 100 µs,
+/// listing ≤ one run of the compiled FORTRAN listing.
+prsls::SweepPlan oneCasePlan(const std::string& scheme) {
+  const std::string directory = "/tmp/prsls-bench-case-" + scheme;
+  std::system(("mkdir -p " + directory).c_str());
+  {
+    std::ofstream base(directory + "/base.yaml");
+    std::ifstream tustinFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20.yaml");
+    for (std::string line; std::getline(tustinFile, line);) {
+      if (scheme == "adaptive" && (line.find("formulation:") != std::string::npos || line.find("scheme:") != std::string::npos))
+        continue;  // the defaults
+      if (line.find("model:") != std::string::npos) line = "  model: " + std::string(PRSLS_SOURCE_DIR) + "/models/three_mass.urdf";
+      base << line << "\n";
+    }
+  }
+  std::ofstream(directory + "/sweep.yaml") << "base: base.yaml\ngrid:\n  payload.weight: [70 lbf]\n";
+  return prsls::loadSweepPlan(directory + "/sweep.yaml");
+}
+
+void SweepCase(benchmark::State& state, const std::string& scheme) {
+  const prsls::SweepPlan plan = oneCasePlan(scheme);
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::sweepRow(plan, 0));
+}
+BENCHMARK_CAPTURE(SweepCase, adaptive, std::string("adaptive"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(SweepCase, listing, std::string("listing"))->Unit(benchmark::kMicrosecond);
+
+/// The adaptive case's parts: the case's scenario read from the plan, its run (with the locked
+/// descent in closed form), the activation study and the summary.
+void SweepCaseScenario(benchmark::State& state) {
+  const prsls::SweepPlan plan = oneCasePlan("adaptive");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+}
+BENCHMARK(SweepCaseScenario)->Unit(benchmark::kMicrosecond);
+void SweepCaseRun(benchmark::State& state) {
+  const prsls::SweepPlan plan = oneCasePlan("adaptive");
+  const prsls::Scenario scenario = prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory);
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::caseDescent("analytic", scenario));
+}
+BENCHMARK(SweepCaseRun)->Unit(benchmark::kMicrosecond);
+void SweepCaseStudy(benchmark::State& state) {
+  const prsls::SweepPlan plan = oneCasePlan("adaptive");
+  const auto descent =
+      prsls::caseDescent("analytic", prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::activationStudyOf(descent));
+}
+BENCHMARK(SweepCaseStudy)->Unit(benchmark::kMicrosecond);
+void SweepCaseSummary(benchmark::State& state) {
+  const prsls::SweepPlan plan = oneCasePlan("adaptive");
+  const auto descent =
+      prsls::caseDescent("analytic", prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::summarize(descent.run));
+}
+BENCHMARK(SweepCaseSummary)->Unit(benchmark::kMicrosecond);
 
 /// Sweep throughput: the shipped pressure × weight grid (48 cases), by thread count.
 void SweepGrid(benchmark::State& state) {
