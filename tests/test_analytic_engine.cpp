@@ -20,7 +20,7 @@ Summary run(Scenario scenario, Formulation formulation, double pistonStepInches,
   return summarize(runAnalytic(scenario));
 }
 
-// The report's published numbers (shared/docs/model.md §8), to their printed precision.
+// The report's published numbers (docs/theory.md §11), to their printed precision.
 TEST(AnalyticEngine, ReproducesTheReportAtTustin) {
   const Summary s = summarize(runAnalytic(test::tustin()));
   EXPECT_EQ(s.endReason, EndReason::FullStroke);
@@ -44,7 +44,7 @@ inline void PrintTo(const TightSolution& c, std::ostream* os) { *os << toString(
 
 class TightTolerance : public ::testing::TestWithParam<TightSolution> {};
 
-// model.md §8's tight-tolerance solution of the continuous equations, to its printed digits.
+// docs/theory.md §11's tight-tolerance solution of the continuous equations, to its printed digits.
 TEST_P(TightTolerance, FineStepMatchesTheContinuousSolution) {
   const TightSolution& expected = GetParam();
   const Summary s = run(test::tustin(), expected.formulation, 0.01);

@@ -1,5 +1,5 @@
 # What the drop at Tustin MCAS on 20 April 1994 measured, as the Natick report states it
-# (its Figure 3, read by eye; restated in shared/docs/model.md §8). The figure is not
+# (its Figure 3, read by eye; restated in docs/theory.md §11). The figure is not
 # tabulated in the report, so every value here is approximate: the uncertainties are the
 # resolution of reading a small printed plot, not of the instruments.
 name: Tustin MCAS drop test, 20 April 1994 (measured)

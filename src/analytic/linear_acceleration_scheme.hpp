@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The report's integration scheme (docs/theory.md, "The station schemes"), ported from its
+/// The report's integration scheme (docs/theory.md §6), ported from its
 /// FORTRAN listing: the linear-acceleration method stepped in piston displacement. Station i
 /// sits at a prescribed piston displacement; the time step that brings the piston there is
 /// found by iteration, and within each trial the canopy's implicit equation of motion is

@@ -4,7 +4,7 @@
 /// and consistent formulations, and the Simbody engine — compared metric by metric and, after
 /// resampling onto common piston stations, column by column. Analytic-consistent vs Simbody
 /// solve the same equations by different integrators: their difference is numerical. Seed vs
-/// the other two is the seed's piston-inertia defect (shared/docs/model.md §7.1).
+/// the other two is the seed's piston-inertia defect (docs/theory.md §5).
 
 #include <string>
 #include <vector>

@@ -44,7 +44,7 @@ std::string scientific(double value) {
 const char* kDefectExplanation =
     "the seed formulation takes the piston's acceleration relative to the cylinder as if it were\n"
     "    absolute, so it leaves out Mpist*yp'', the piston's share of the cylinder's (payload's)\n"
-    "    deceleration (shared/docs/model.md 7.1); the consistent formulation and the multibody\n"
+    "    deceleration (docs/theory.md §5); the consistent formulation and the multibody\n"
     "    model, where the piston slides on the cylinder, include it";
 
 std::string oneLine(std::string text) {

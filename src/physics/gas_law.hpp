@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The retractor's gas spring: an ideal gas expanding from the tank into the cylinder behind
-/// the piston (shared/docs/model.md §4). SI units. `pistonDisplacement` is the piston's travel
+/// the piston (docs/theory.md §4). SI units. `pistonDisplacement` is the piston's travel
 /// from its start, relative to the cylinder; the force pushes the piston in retraction.
 
 #include "prsls/scenario/scenario.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The parachute lumped at the confluence point: quadratic drag with a constant drag
-/// coefficient and the apparent mass of the air it carries along (shared/docs/model.md §4).
+/// coefficient and the apparent mass of the air it carries along (docs/theory.md §4).
 /// SI units; velocities positive downward (the seed's yc).
 ///
 /// Apparent mass models:

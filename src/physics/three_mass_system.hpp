@@ -66,7 +66,7 @@ private:
 
 /// The accelerations of the three masses for a gas force and a canopy velocity, by the
 /// closed forms of the report (eqs. 19, 14a, 14b) or of the consistent formulation
-/// (model.md §7.1). Drag keeps its sign: C1·ẏc·|ẏc|. The gas force given is the gas law's; the
+/// (docs/theory.md §5). Drag keeps its sign: C1·ẏc·|ẏc|. The gas force given is the gas law's; the
 /// equations take its driving part (ThreeMassSystem::drivingForce), net of any friction.
 class ThreeMassDynamics {
 public:

@@ -25,7 +25,7 @@ enum class ValveModel { PressureRamp, Orifice };
 /// factor (physics/parachute.hpp names its source).
 enum class ApparentMassModel { Hemisphere, PorosityCorrected };
 /// Seed: the report's equations (7a) with the piston's relative acceleration as if absolute.
-/// Consistent: the piston's absolute acceleration ÿp + ÿ (shared/docs/model.md §7.1).
+/// Consistent: the piston's absolute acceleration ÿp + ÿ (docs/theory.md §5).
 enum class Formulation { Seed, Consistent };
 /// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
 /// about 1.5 in the piston step, because the first station starts from rest). Refined: the
@@ -144,7 +144,7 @@ struct ScenarioExtension {
 /// valve, a canopy weight); empty for the report's model.
 std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& scenario);
 
-/// The report's environment (shared/docs/model.md §2): 14.7 psi, 0.07648 lbf/ft³ of air
+/// The report's environment (docs/theory.md §2): 14.7 psi, 0.07648 lbf/ft³ of air
 /// divided by 32.174 ft/s² (the listing's density, slug/ft³), 32.174 ft/s².
 Scenario::Environment reportEnvironment();
 

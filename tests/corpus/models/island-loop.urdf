@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  The report's three-mass PRSLS (shared/docs/model.md §3) as a multibody model.
+  The report's three-mass PRSLS (docs/theory.md §3) as a multibody model.
   URDF frames, z up, SI units. Masses come from the scenario (payload.weight,
   retractor.piston_weight) and the parachute's from its apparent mass: these links carry no
   <inertial>. A model may state them, but then they must equal the scenario's.

@@ -1,5 +1,5 @@
 # The drop test at Tustin MCAS, 20 April 1994, as modelled in the Natick report
-# "Predictive Model of a Parachute Retraction Soft Landing System" (shared/docs/model.md §8).
+# "Predictive Model of a Parachute Retraction Soft Landing System" (docs/theory.md §11).
 name: Tustin MCAS drop test, 20 April 1994
 retractor:
   initial_pressure: 220 psi        # gauge
