@@ -6,6 +6,7 @@ add_library(prsls_core
   scenario/units.cpp
   scenario/output_units.cpp
   scenario/text.cpp
+  scenario/input_file.cpp
   scenario/data_directory.cpp
   scenario/scenario.cpp
   scenario/quantities.cpp

@@ -246,6 +246,20 @@ TEST(StallRegression, TheHeavyRetractorWhoseFirstStationTakesTheListing1099Trial
   expectListingFullStroke(heavyRetractor(), 2e-3);
 }
 
+// The probe: a 1e-9 lbf piston made the adaptive scheme take three million steps and
+// write a 1.5 GB history. Its budget ends the run with its own verdict and a bounded history.
+TEST(IterationBudget, AFeatherweightPistonEndsTheAdaptiveRunAtItsStepBudget) {
+  Scenario s = tustinWith("a 1e-9 lbf piston", [](Scenario& t) { t.retractor.pistonWeight = 1e-9 * 4.4482216152605; });
+  s.simulation.formulation = Formulation::Consistent;
+  s.simulation.scheme = Scheme::Adaptive;
+  const RunResult run = runAnalytic(s);
+  EXPECT_EQ(run.endReason, EndReason::IterationLimit);
+  ASSERT_TRUE(run.iterationLimit.has_value());
+  EXPECT_EQ(run.iterationLimit->budget, 200000);
+  EXPECT_LE(run.history.size(), 200002u);
+  EXPECT_NE(run.iterationLimit->why.find("held the step to"), std::string::npos);
+}
+
 TEST(StallRegression, TwoPartReeving) {
   expectListingFullStroke(tustinWith("N = 2", [](Scenario& s) { s.retractor.mechanicalAdvantage = 2; }), 2e-3);
 }

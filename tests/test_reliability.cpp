@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,7 +59,9 @@ TEST(BadInputCorpus, EveryMalformedScenarioIsRefusedInOneLineNamingFileAndKey) {
     const Outcome o = prsls({"run", path.string(), "--out", (dir / "out").string()});
     expectOneLineRefusal(o, dir / "out", file);
     EXPECT_EQ(o.err.rfind("prsls: " + path.string(), 0), 0u) << o.err;
-    if (!key.empty()) {
+    if (key.rfind("~ ", 0) == 0) {
+      EXPECT_NE(o.err.find(key.substr(2)), std::string::npos) << file << ": " << o.err;
+    } else if (!key.empty()) {
       EXPECT_NE(o.err.find(": " + key + ": "), std::string::npos) << file << ": " << o.err;
     }
   }
@@ -75,6 +78,25 @@ TEST(BadInputCorpus, EveryMalformedModelIsRefusedInOneLineNamingTheModel) {
     expectOneLineRefusal(o, dir / "out", file);
     EXPECT_NE(o.err.find(".urdf"), std::string::npos) << file << ": " << o.err;
     EXPECT_NE(o.err.find(text), std::string::npos) << file << ": " << o.err;
+  }
+}
+
+// The probe: each of these read "no such scenario file".
+TEST(BadInput, WhatIsNotARegularFileIsNamedForWhatItIs) {
+  const fs::path dir = scratch();
+  fs::create_directories(dir / "folder.yaml");
+  ASSERT_EQ(::mkfifo((dir / "pipe.yaml").c_str(), 0600), 0);
+  fs::create_symlink(dir / "loop-b.yaml", dir / "loop-a.yaml");
+  fs::create_symlink(dir / "loop-a.yaml", dir / "loop-b.yaml");
+  for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+           {(dir / "folder.yaml").string(), "is a folder"},
+           {(dir / "pipe.yaml").string(), "is a FIFO"},
+           {(dir / "loop-a.yaml").string(), "is a symbolic link that loops"},
+           {"/dev/zero", "is a device"},
+           {(dir / "absent.yaml").string(), "no such scenario file"}}) {
+    const Outcome o = prsls({"run", path, "--out", (dir / "out").string()});
+    expectOneLineRefusal(o, dir / "out", path);
+    EXPECT_NE(o.err.find(what), std::string::npos) << o.err;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "prsls/analytic/descent.hpp"
 #include "prsls/numerics/dense_output.hpp"
@@ -37,6 +38,13 @@ struct Equations {
     dxdt[kDragWork] = system.parachute().dragPower(x[kVc]);
   }
 };
+
+/// "2.5e-08": a step size in a message.
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
 
 }  // namespace
 
@@ -87,7 +95,9 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
   };
   run.endReason = EndReason::MaxTime;
   // Each pass is one accepted step; the bound guards against a step size collapsing.
-  constexpr long kMaxSteps = 10000000;
+  // Tustin takes about 90 steps and the stiffest plausible retractor a few thousand; a budget
+  // 200,000 steps deep bounds a run (and its history) at seconds and about 100 MB.
+  constexpr long kMaxSteps = 200000;
   bool ended = false;
   for (long pass = 0; pass < kMaxSteps && !ended; ++pass) {
     const auto [t0, t1] = stepper.do_step(equations);
@@ -154,7 +164,7 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
     run.endReason = EndReason::IterationLimit;
     run.iterationLimit = RunResult::IterationLimit{
         "the adaptive scheme's Dormand-Prince steps", kMaxSteps, last.time, last.motion.pistonDisplacement,
-        "the error control held the step to " + std::to_string(last.timeStep) + " s"};
+        "the error control held the step to " + shortNumber(last.timeStep) + " s (a stiff model: a very light piston?)"};
   }
   return run;
 }

@@ -4,6 +4,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <deque>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/input_file.hpp"
 #include "prsls/scenario/text.hpp"
 
 namespace prsls {
@@ -119,6 +121,12 @@ void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
                            "coefficient '" + attribute(*t, "coefficient") +
                                "': expected a number or [-]mechanical_advantage");
         }
+        // A pulley ratio is a small number; 1e308 would pass for one and break the integrator.
+        const double magnitude = std::abs(term.coefficient);
+        if (!(magnitude >= 1e-3 && magnitude <= 1e3))
+          throw InputError(file, t->Row(), where,
+                           "coefficient '" + attribute(*t, "coefficient") +
+                               "': expected a magnitude from 0.001 to 1000 (a pulley ratio)");
         coupling.terms.push_back(term);
       }
       if (coupling.terms.size() < 2)
@@ -171,18 +179,73 @@ const JointDescription* ModelDescription::jointCarrying(const std::string& link)
   return nullptr;
 }
 
+namespace {
+
+/// TinyXML parses nested elements by recursion: 60,000 levels exhaust the stack. A URDF
+/// nests a handful deep; refuse more than kMaxDepth before the parser sees it. A DOCTYPE (an
+/// internal subset can define entities) has no place in one either.
+void refuseDeepOrDoctype(const std::string& xml, const std::string& path) {
+  constexpr int kMaxDepth = 64;
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    const char c = xml[i];
+    if (c == '\n') ++line;
+    if (c != '<' || i + 1 >= xml.size()) continue;
+    const char next = xml[i + 1];
+    if (next == '!') {
+      if (xml.compare(i, 9, "<!DOCTYPE") == 0)
+        throw InputError(path, line, "", "a DOCTYPE is not allowed in a URDF model");
+      if (xml.compare(i, 4, "<!--") == 0) {  // skip the comment
+        const std::size_t end = xml.find("-->", i + 4);
+        if (end == std::string::npos) return;  // the parser will say so
+        line += static_cast<int>(std::count(xml.begin() + static_cast<long>(i), xml.begin() + static_cast<long>(end), '\n'));
+        i = end + 2;
+      }
+      continue;
+    }
+    if (next == '?') continue;
+    if (next == '/') {
+      --depth;
+      continue;
+    }
+    const std::size_t close = xml.find('>', i);
+    if (close != std::string::npos && xml[close - 1] == '/') continue;  // <empty/>
+    if (++depth > kMaxDepth)
+      throw InputError(path, line, "", "elements nested more than " + std::to_string(kMaxDepth) + " deep; a URDF model nests a few");
+  }
+}
+
+/// A link's <inertial><mass value=…>, as written: urdfdom reads "nan" and "1e-320" without a
+/// word. Bodies of a milligram to a thousand tonnes cover every airdrop; outside that the
+/// integrator cannot follow them (a 1e30 kg body held Simbody for hours).
+void requireLinkMass(const TiXmlElement* robot, const std::string& name, int line, const std::string& path) {
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    if (attribute(*e, "name") != name) continue;
+    const TiXmlElement* inertial = e->FirstChildElement("inertial");
+    const TiXmlElement* mass = inertial ? inertial->FirstChildElement("mass") : nullptr;
+    if (!mass) return;
+    const std::string text = attribute(*mass, "value");
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(value) || !(value >= 1e-6 && value <= 1e6))
+      throw InputError(path, mass->Row() > 0 ? mass->Row() : line, "link '" + name + "' mass",
+                       "expected a mass from 1e-6 to 1e6 kg, got '" + shortened(text, 40) + "'");
+    return;
+  }
+}
+
+}  // namespace
+
 ModelDescription loadModelDescription(const std::string& path) {
-  std::error_code ignored;
-  if (!std::filesystem::is_regular_file(path, ignored)) throw InputError(path, 0, "", "no such model file");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return loadModelDescriptionText(buffer.str(), path);
+  return loadModelDescriptionText(readInputFile(path, "model", kMaxModelInputBytes), path);
 }
 
 ModelDescription loadModelDescriptionText(const std::string& xml, const std::string& path) {
   if (const auto bad = firstInvalidUtf8(xml))
     throw InputError(path, lineAt(xml, *bad), "", "not UTF-8 text (byte " + std::to_string(*bad) + "); expected URDF");
+  if (xml.size() > kMaxModelInputBytes)
+    throw InputError(path, 0, "", "a model may have at most " + std::to_string(kMaxModelInputBytes) + " bytes");
+  refuseDeepOrDoctype(xml, path);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error())
@@ -214,6 +277,7 @@ ModelDescription loadModelDescriptionText(const std::string& xml, const std::str
     pending.pop_front();
     LinkDescription linkDescription{link->name, std::nullopt, lineOf(robot, "link", link->name)};
     if (link->inertial) linkDescription.mass = link->inertial->mass;
+    requireLinkMass(robot, link->name, linkDescription.line, path);
     const urdf::JointConstSharedPtr joint = link->parent_joint;
     JointDescription jointDescription;
     jointDescription.name = joint->name;

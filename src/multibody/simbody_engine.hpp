@@ -37,7 +37,7 @@ struct SimbodySettings {
   double bdfAccuracy = 1e-8;
   /// Integrator steps a run may take before it gives up with a diagnosis (a few minutes'
   /// work; Tustin takes about 20 steps rigid, 400 with elastic lines).
-  long maxSteps = 2000000;
+  long maxSteps = 500000;  // Tustin takes about 20; an elastic 16-segment model some thousands
 };
 
 class SimbodyEngine {

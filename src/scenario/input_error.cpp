@@ -1,5 +1,7 @@
 #include "prsls/scenario/input_error.hpp"
 
+#include "prsls/scenario/input_file.hpp"
+
 namespace prsls {
 namespace {
 
@@ -8,8 +10,9 @@ std::string formatMessage(const std::string& file, int line, const std::string& 
   std::string message = file.empty() ? std::string("command line") : file;
   if (line > 0) message += ":" + std::to_string(line);
   message += ": ";
-  if (!key.empty()) message += key + ": ";
-  message += what;
+  // A key or a value a user typed can be megabytes long: echo the start of it.
+  if (!key.empty()) message += shortened(key, 120) + ": ";
+  message += shortened(what, 400);
   // One line on stderr, whatever the parser below us put in its text.
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';

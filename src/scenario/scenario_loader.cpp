@@ -13,6 +13,7 @@
 
 #include "prsls/scenario/data_directory.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/input_file.hpp"
 #include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/text.hpp"
 #include "prsls/scenario/units.hpp"
@@ -403,29 +404,15 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
 
 Scenario loadScenarioText(const std::string& text, const std::string& displayName,
                           const std::string& baseDirectory) {
-  if (const auto bad = firstInvalidUtf8(text))
-    throw InputError(displayName, lineAt(text, *bad), "",
-                     "not UTF-8 text (byte " + std::to_string(*bad) + "); expected a YAML scenario");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw InputError(displayName, error.mark.is_null() ? 0 : error.mark.line + 1, "",
-                     "not valid YAML: " + error.msg);
-  }
-  return scenarioFromYaml(root, displayName, baseDirectory);
+  if (text.size() > kMaxYamlInputBytes)
+    throw InputError(displayName, 0, "", "a scenario may have at most " + std::to_string(kMaxYamlInputBytes) + " bytes");
+  return scenarioFromYaml(parseYamlDocument(text, displayName, "scenario"), displayName, baseDirectory);
 }
 
 Scenario loadScenarioFile(const std::string& path) {
-  std::error_code ignored;
-  if (!fs::is_regular_file(path, ignored))
-    throw InputError(path, 0, "", "no such scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(path, "scenario", kMaxYamlInputBytes);
   const fs::path parent = fs::path(path).parent_path();
-  return loadScenarioText(text.str(), path, parent.empty() ? "." : parent.string());
+  return loadScenarioText(text, path, parent.empty() ? "." : parent.string());
 }
 
 double parseQuantity(const std::string& text, const std::string& key, units::Dimension dimension,

@@ -10,6 +10,7 @@
 
 #include "prsls/output/number_format.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/input_file.hpp"
 #include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/units.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
@@ -183,13 +184,7 @@ std::string describePlan(const SweepPlan& plan) {
 
 SweepPlan loadSweepPlan(const std::string& path) {
   std::error_code ignored;
-  if (!fs::is_regular_file(path, ignored)) throw InputError(path, 0, "", "no such sweep file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& error) {
-    throw InputError(path, error.mark.is_null() ? 0 : error.mark.line + 1, "", "not valid YAML: " + error.msg);
-  }
+  const YAML::Node root = parseYamlDocument(readInputFile(path, "sweep", kMaxYamlInputBytes), path, "sweep");
   if (!root.IsMap()) throw InputError(path, 0, "", "expected a mapping with base, grid and/or monte_carlo");
   SweepPlan plan;
   plan.file = path;
@@ -206,11 +201,7 @@ SweepPlan loadSweepPlan(const std::string& path) {
   plan.baseDirectory = fs::path(plan.baseFile).parent_path().string();
   if (!fs::is_regular_file(plan.baseFile, ignored))
     throw InputError(path, lineOf(root["base"]), "base", "no scenario at '" + plan.baseFile + "'");
-  try {
-    plan.base = YAML::LoadFile(plan.baseFile);
-  } catch (const YAML::Exception& error) {
-    throw InputError(plan.baseFile, error.mark.is_null() ? 0 : error.mark.line + 1, "", "not valid YAML: " + error.msg);
-  }
+  plan.base = parseYamlDocument(readInputFile(plan.baseFile, "scenario", kMaxYamlInputBytes), plan.baseFile, "scenario");
   const Scenario baseScenario = scenarioFromYaml(plan.base, plan.baseFile, plan.baseDirectory);  // must be valid
   if (root["engine"]) {
     plan.engine = root["engine"].as<std::string>("");

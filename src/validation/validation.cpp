@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/input_file.hpp"
 
 namespace prsls {
 namespace {
@@ -25,14 +26,7 @@ double number(const YAML::Node& node, const std::string& file, const std::string
 }  // namespace
 
 Reference loadReference(const std::string& path) {
-  std::error_code ignored;
-  if (!std::filesystem::is_regular_file(path, ignored)) throw InputError(path, 0, "", "no such reference file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& error) {
-    throw InputError(path, error.mark.is_null() ? 0 : error.mark.line + 1, "", "not valid YAML: " + error.msg);
-  }
+  const YAML::Node root = parseYamlDocument(readInputFile(path, "reference", kMaxYamlInputBytes), path, "reference");
   if (!root.IsMap() || !root["points"] || !root["points"].IsSequence())
     throw InputError(path, 0, "points", "expected a list of measured points");
   Reference reference;

@@ -1,0 +1,131 @@
+#include "prsls/scenario/input_file.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/text.hpp"
+
+namespace prsls {
+namespace {
+
+/// What a path that is not a regular file is, in words.
+std::string whatIsAt(const std::string& path) {
+  struct stat target {};
+  if (::stat(path.c_str(), &target) != 0) {
+    if (errno == ELOOP) return "a symbolic link that loops";
+    struct stat link {};
+    if (::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) return "a symbolic link to nothing";
+    return "";
+  }
+  if (S_ISDIR(target.st_mode)) return "a folder";
+  if (S_ISFIFO(target.st_mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(target.st_mode) || S_ISBLK(target.st_mode)) return "a device";
+  if (S_ISSOCK(target.st_mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// Tags yaml-cpp reports for untagged nodes: "?" (plain) and "!" (quoted).
+bool untagged(const YAML::Node& node) { return node.Tag() == "?" || node.Tag() == "!" || node.Tag().empty(); }
+
+void refuseTags(const YAML::Node& node, const std::string& path) {
+  if (!untagged(node))
+    throw InputError(path, node.Mark().line + 1, "",
+                     "a YAML tag ('" + shortened(node.Tag(), 40) + "') is not allowed; write the value alone");
+  if (node.IsMap())
+    for (const auto& entry : node) {
+      refuseTags(entry.first, path);
+      refuseTags(entry.second, path);
+    }
+  else if (node.IsSequence())
+    for (const auto& item : node) refuseTags(item, path);
+}
+
+}  // namespace
+
+std::string shortened(const std::string& text, std::size_t limit) {
+  if (text.size() <= limit) return text;
+  std::size_t cut = limit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
+  return text.substr(0, cut) + "… (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string readInputFile(const std::string& path, const std::string& kind, std::size_t maxBytes) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) {
+    const std::string what = whatIsAt(path);
+    throw InputError(path, 0, "", what.empty() ? "no such " + kind + " file" : "is " + what + "; expected a " + kind + " file");
+  }
+  if (static_cast<unsigned long long>(info.st_size) > maxBytes)
+    throw InputError(path, 0, "",
+                     "is " + std::to_string(info.st_size) + " bytes; a " + kind + " file may have at most " +
+                         std::to_string(maxBytes) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot be read");
+  std::string text;
+  text.resize(maxBytes + 1);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > maxBytes)  // grew since stat
+    throw InputError(path, 0, "", "a " + kind + " file may have at most " + std::to_string(maxBytes) + " bytes");
+  return text;
+}
+
+YAML::Node parseYamlDocument(const std::string& text, const std::string& path, const std::string& kind) {
+  if (const auto bad = firstInvalidUtf8(text))
+    throw InputError(path, lineAt(text, *bad), "",
+                     "not UTF-8 text (byte " + std::to_string(*bad) + "); expected a YAML " + kind);
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))
+      throw InputError(path, 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(i), '\r')), "",
+                       "line ends in a bare carriage return (CR); expected LF or CRLF line ends");
+  // A tab where indentation is: YAML forbids it, and yaml-cpp's own message does not say so.
+  for (std::size_t start = 0, line = 1; start < text.size(); ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::size_t i = start;
+    while (i < end && text[i] == ' ') ++i;
+    if (i < end && text[i] == '\t')
+      throw InputError(path, static_cast<int>(line), "", "a tab in the indentation; YAML indents with spaces only");
+    start = end + 1;
+  }
+  std::vector<std::string> lines;
+  for (std::stringstream in(text); lines.size() < 100000;) {
+    std::string line;
+    if (!std::getline(in, line)) break;
+    lines.push_back(line);
+  }
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& error) {
+    int line = error.mark.is_null() ? 0 : error.mark.line + 1;
+    // yaml-cpp stumbles on the line after a key without its colon: point at that key's line.
+    for (int k = line - 1; k >= 1 && k >= line - 1; --k) {
+      if (k > static_cast<int>(lines.size())) continue;
+      const std::string& suspect = lines[static_cast<std::size_t>(k - 1)];
+      const auto first = suspect.find_first_not_of(' ');
+      if (first == std::string::npos || suspect[first] == '#') continue;
+      if (suspect.find(':') == std::string::npos && suspect[first] != '-')
+        throw InputError(path, k, "", "expected 'key: value', got '" + shortened(suspect.substr(first), 40) + "' (a missing colon?)");
+    }
+    throw InputError(path, line, "", "not valid YAML: " + error.msg);
+  }
+  if (documents.size() > 1) {
+    // The separator's line: the first '---' after the start, or the line after a '...'.
+    int line = 0;
+    for (std::size_t k = 0; k < lines.size() && line == 0; ++k)
+      if ((lines[k].rfind("---", 0) == 0 && k > 0) || lines[k].rfind("...", 0) == 0) line = static_cast<int>(k) + 1;
+    throw InputError(path, line, "", "a second YAML document (after '---' or '...'); expected one " + kind);
+  }
+  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  refuseTags(root, path);
+  return root;
+}
+
+}  // namespace prsls
