@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
+#include <cctype>
+
+#include <cstring>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -182,6 +188,121 @@ TEST(Report, LoadsInHeadlessChromiumWithEveryImageDecodedAndNoConsoleErrors) {
   EXPECT_GT(std::stoi(decoded.substr(0, slash)), 20) << decoded;
   EXPECT_EQ(log.find("CONSOLE"), std::string::npos) << log;
 }
+
+/// The text a reader sees: the DOM without scripts, styles and tags, entities decoded.
+std::string visibleText(std::string dom) {
+  for (const char* element : {"script", "style"})
+    for (std::size_t at; (at = dom.find(std::string("<") + element)) != std::string::npos;) {
+      const std::size_t end = dom.find(std::string("</") + element + ">", at);
+      dom.erase(at, end == std::string::npos ? std::string::npos : end - at + std::strlen(element) + 3);
+    }
+  std::string text;
+  bool inTag = false;
+  for (char c : dom) {
+    if (c == '<') inTag = true;
+    if (!inTag) text += c;
+    if (c == '>') {
+      inTag = false;
+      text += ' ';
+    }
+  }
+  for (const auto& [entity, character] : {std::pair{"&amp;", "&"}, {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}})
+    for (std::size_t at; (at = text.find(entity)) != std::string::npos;) text.replace(at, std::strlen(entity), character);
+  return text;
+}
+
+/// Numbers in `text` written with more than `limit` significant digits (paths and the command
+/// line, in the footer, excepted).
+std::vector<std::string> overPrecise(const std::string& text, int limit) {
+  std::vector<std::string> found;
+  for (std::size_t i = 0; i < text.size();) {
+    if (!std::isdigit(static_cast<unsigned char>(text[i])) || (i > 0 && (std::isalnum(static_cast<unsigned char>(text[i - 1])) ||
+                                                                         text[i - 1] == '/' || text[i - 1] == '-' || text[i - 1] == '_'))) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    int digits = 0;
+    bool leading = true;
+    while (j < text.size() && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.')) {
+      if (text[j] != '.') {
+        if (text[j] != '0') leading = false;
+        if (!leading) ++digits;
+      }
+      ++j;
+    }
+    if (digits > limit && (j >= text.size() || text[j] != '/')) found.push_back(text.substr(i, j - i));
+    i = j;
+  }
+  return found;
+}
+
+TEST(ReportText, OverPreciseNumbersAreFoundAndPathsSpared) {
+  const auto found = overPrecise(visibleText("<p>peak <b>107.87663545772078</b> lbf</p><script>var x=1.23456789012;</script>"
+                                             "<p>/tmp/run-123456789012/a, 83.19 in/s, 0.000012345 s</p>"),
+                                 8);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], "107.87663545772078");
+}
+
+struct ReportCase {
+  const char* name;
+  std::vector<std::string> arguments;  ///< after the command, before --out
+  bool figures;
+};
+
+class EveryReport : public ::testing::TestWithParam<ReportCase> {};
+
+// What the issue asks of every report: a headline, no "null", no number with more than 8
+// significant digits, every image decoded, no console errors; and a screenshot, for a person.
+TEST_P(EveryReport, ReadsCleanlyInHeadlessChromium) {
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+    if (std::getenv("CI")) FAIL() << "chromium is not installed (.ci/setup installs it)";
+    GTEST_SKIP() << "chromium is not installed";
+  }
+  const ReportCase& c = GetParam();
+  const fs::path dir = scratch() / c.name;
+  std::vector<std::string> arguments = c.arguments;
+  for (std::string& a : arguments)
+    if (a.rfind("assets/", 0) == 0) a = test::sourcePath(a);
+  arguments.insert(arguments.end(), {"--out", (dir / "out").string()});
+  const auto o = test::runPrsls(arguments);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto [dom, log] = loadInChromium(dir / "out" / "report.html");
+  EXPECT_NE(dom.find("class=\"headline\""), std::string::npos) << c.name;
+  const std::string text = visibleText(dom.substr(0, dom.find("<footer")));
+  EXPECT_EQ(text.find("null"), std::string::npos) << c.name << ": " << text.substr(text.find("null") - std::min<std::size_t>(text.find("null"), 80), 160);
+  const auto numbers = overPrecise(text, 8);
+  EXPECT_TRUE(numbers.empty()) << c.name << ": " << numbers.size() << " numbers such as " << (numbers.empty() ? "" : numbers[0]);
+  const auto at = dom.find("data-images-decoded=\"");
+  if (c.figures) {
+    ASSERT_NE(at, std::string::npos) << c.name;
+    const std::string decoded = dom.substr(at + 21, dom.find('"', at + 21) - at - 21);
+    const auto slash = decoded.find('/');
+    EXPECT_EQ(decoded.substr(0, slash), decoded.substr(slash + 1)) << c.name << ": " << decoded;
+    EXPECT_GT(std::stoi(decoded.substr(0, slash)), 0) << c.name;
+  }
+  EXPECT_EQ(log.find("CONSOLE"), std::string::npos) << c.name << ": " << log;
+  const std::string shot = "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
+                           (dir / "profile").string() + " --window-size=1200,1600 --screenshot=" +
+                           (dir / "screenshot.png").string() + " file://" + (dir / "out" / "report.html").string() +
+                           " >/dev/null 2>&1";
+  EXPECT_EQ(std::system(shot.c_str()), 0);
+  EXPECT_GT(fs::file_size(dir / "screenshot.png"), 10000u) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Commands, EveryReport,
+    ::testing::Values(
+        ReportCase{"run", {"run", "assets/scenarios/tustin-1994-04-20.yaml", "--plots"}, true},
+        ReportCase{"compare", {"compare", "assets/scenarios/tustin-1994-04-20.yaml"}, true},
+        ReportCase{"activation", {"activation", "assets/scenarios/tustin-1994-04-20.yaml"}, true},
+        ReportCase{"validate",
+                   {"validate", "assets/scenarios/tustin-1994-04-20.yaml", "assets/reference/tustin-1994-04-20-measured.yaml"},
+                   true},
+        ReportCase{"design", {"design", "assets/scenarios/tustin-1994-04-20.yaml", "--target-speed", "10 ft/s"}, false},
+        ReportCase{"sweep", {"sweep", "assets/sweeps/tustin-pressure-weight-grid.yaml"}, true}),
+    [](const ::testing::TestParamInfo<ReportCase>& param) { return std::string(param.param.name); });
 
 }  // namespace
 }  // namespace prsls

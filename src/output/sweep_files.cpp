@@ -311,9 +311,15 @@ SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan&
                                  formatForPeople(c.p05, 5), formatForPeople(c.p50, 5), formatForPeople(c.p95, 5),
                                  formatForPeople(c.maximum, 5)});
   ReportTable sensitivity{"What the impact speed follows (Spearman's rank correlation)", {"impact speed", "varied key", "ρ"}, {}};
+  const auto hasValues = [&](const std::string& metric) {
+    for (const auto& [name, c] : s.metrics)
+      if (name == metric) return c.count > 0;
+    return false;
+  };
   for (const auto& [metric, correlations] : s.sensitivity)
     for (const auto& [key, rho] : correlations)
-      sensitivity.rows.push_back({summaryLabel(metric), key, rho ? formatForPeople(*rho, 3) : "undefined (constant)"});
+      if (hasValues(metric))  // a drop that never lands has no impact speed to follow
+        sensitivity.rows.push_back({summaryLabel(metric), key, rho ? formatForPeople(*rho, 3) : "undefined (constant)"});
   report.tables = {planTable, statistics, sensitivity};
 
   const Cases cases = readCases(csv, plan, s);

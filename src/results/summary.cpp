@@ -130,6 +130,12 @@ std::string summaryLabel(const std::string& key) {
       {"lock_energy_loss_inlbf", "energy the lock takes (in·lbf)"},
       {"peak_payload_deceleration_g", "peak payload deceleration (g)"},
       {"impact_energy_ftlbf", "impact energy (ft·lbf)"},
+      // A trade study's columns beside the summary's (sweep.csv, design.json).
+      {"optimal_activation_height_in", "optimal activation height (in)"},
+      {"min_impact_speed_in_s", "impact speed at the optimal height (in/s)"},
+      {"robust_activation_height_in", "robust activation height (in)"},
+      {"robust_worst_impact_speed_in_s", "worst impact at the robust height (in/s)"},
+      {"drop_at_full_stroke_in", "drop at full stroke (in)"},
   };
   for (const auto& [name, label] : labels)
     if (name == key) return label;
