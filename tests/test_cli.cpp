@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -177,6 +178,23 @@ TEST_F(Cli, ActivationWritesTheCurveAndTheHeights) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 62);
   EXPECT_EQ(prsls({"activation", tustin_, "--step", "-1 in", "--out", (dir_ / "b").string()}).code, 2);
   EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
+TEST_F(Cli, TheAnalyticEnginesRefusalOfAnExtendedScenarioNamesTheLine) {
+  const fs::path scenario = test::sourcePath("assets/scenarios/tustin-1994-04-20-elastic.yaml");
+  const auto o = prsls({"run", scenario.string(), "--engine", "analytic", "--out", (dir_ / "out").string()});
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find(scenario.string() + ":17: retractor.valve_opening_time: "), std::string::npos) << o.err;
+}
+
+TEST_F(Cli, SimbodyCountsItsIntegratorStepsNotItsRows) {
+  const auto o = prsls({"run", tustin_, "--engine", "simbody", "--out", (dir_ / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto summary = nlohmann::json::parse(test::slurp(dir_ / "out/summary.json"));
+  const auto rows = std::count(std::istreambuf_iterator<char>(*std::make_unique<std::ifstream>(dir_ / "out/history.csv")),
+                               std::istreambuf_iterator<char>(), '\n');
+  EXPECT_GT(rows, 1000);  // a row every millisecond
+  EXPECT_LT(summary["steps"].get<long>(), 200);  // the integrator's steps
 }
 
 TEST_F(Cli, HelpAndVersionExitZero) {

@@ -80,6 +80,22 @@ TEST(SweepPlan, AnUnknownScenarioKeyIsAnInputErrorNamingIt) {
   EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [40 lbf, 50 N]\n")), InputError);
 }
 
+// The probe: a typo in a sweep file's key was reported against the base scenario.
+TEST(SweepPlan, ATypoInAVariedKeyNamesTheSweepFileAndItsLine) {
+  const fs::path dir = scratch();
+  for (const std::string& body : {std::string("grid:\n  retractor.initial_presure: [200 psi]\n"),
+                                  std::string("grid:\n  retractor.initial_pressure: [200 psu]\n")}) {
+    try {
+      loadSweepPlan(writeSweep(dir, body));
+      FAIL() << "accepted: " << body;
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.file(), (dir / "sweep.yaml").string()) << error.what();
+      EXPECT_EQ(error.line(), 3) << error.what();
+      EXPECT_EQ(error.key().rfind("grid.retractor.", 0), 0u) << error.what();
+    }
+  }
+}
+
 TEST(Sweep, RowsAreTheSameBytesForAnyThreadCount) {
   const fs::path dir = scratch();
   const SweepPlan plan = loadSweepPlan(writeSweep(dir, "grid:\n  retractor.initial_pressure: [150 psi, 220 psi, 280 psi]\n"

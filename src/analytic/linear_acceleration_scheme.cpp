@@ -420,7 +420,7 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
 void requireThreeMassScenario(const Scenario& scenario) {
   const auto extensions = beyondThreeMassModel(scenario);
   if (!extensions.empty())
-    throw InputError(scenario.sourceFile, 0, extensions.front().key,
+    throw InputError(scenario.sourceFile, scenario.lineOf(extensions.front().key), extensions.front().key,
                      extensions.front().description +
                          " is not in the report's three-mass model the analytic engines solve; "
                          "expected it absent, or run the multibody engine (--engine simbody)");

@@ -255,6 +255,7 @@ RunResult SimbodyEngine::run() const {
     if (last) finished = true;
     previous = advanced;
   }
+  run.integratorSteps = pass;
   if (!finished) {
     const Station& last = run.history.back();
     std::ostringstream why;

@@ -80,6 +80,9 @@ struct RunResult {
   double suspendedMass = 0;  ///< kg, payload and retractor (what lands)
   /// The names of the ledger channels the model's extension elements add (Station::extensionWork).
   std::vector<std::string> extensionChannels;
+  /// The integrator steps a time-stepping engine took, where its rows are samples of its dense
+  /// output rather than steps (the multibody engine); the summary's `steps` reports these.
+  std::optional<long> integratorSteps;
   std::vector<Station> history;
   EndReason endReason = EndReason::FullStroke;
   /// Set when the physics keeps the piston short of the stroke: the point where it stopped

@@ -30,7 +30,7 @@ Summary summarize(const RunResult& run) {
   s.endTime = last.time;
   s.finalPistonDisplacement = last.motion.pistonDisplacement;
   s.finalGasWork = last.gasWork;
-  s.steps = last.step;
+  s.steps = static_cast<int>(run.integratorSteps.value_or(last.step));
   if (run.lock)
     s.strokeTime = run.lock->time;
   else if (s.fullStroke)

@@ -23,6 +23,6 @@ std::string formatMessage(const std::string& file, int line, const std::string& 
 
 InputError::InputError(const std::string& file, int line, const std::string& key,
                        const std::string& what)
-    : std::runtime_error(formatMessage(file, line, key, what)), file_(file), line_(line), key_(key) {}
+    : std::runtime_error(formatMessage(file, line, key, what)), file_(file), line_(line), key_(key), reason_(what) {}
 
 }  // namespace prsls

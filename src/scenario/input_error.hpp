@@ -20,11 +20,14 @@ public:
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }
+  /// What was expected and what was found, without the file, line and key.
+  const std::string& reason() const { return reason_; }
 
 private:
   std::string file_;
   int line_;
   std::string key_;
+  std::string reason_;
 };
 
 }  // namespace prsls

@@ -9,6 +9,7 @@
 ///   confluenceDisplacement yc absolute, positive **down**;
 ///   retraction L = N·y = yc + yp (line shortening). All displacements are zero at valve opening.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,12 @@ struct Scenario {
   std::string name;
   std::string sourceFile;  ///< where it was read from, "" if built in code
   std::string modelFile;   ///< URDF model of the multibody engine, resolved path
+  /// The line of each dotted key in the file it was read from (for errors found after loading).
+  std::map<std::string, int> keyLines;
+  int lineOf(const std::string& dottedKey) const {
+    const auto found = keyLines.find(dottedKey);
+    return found == keyLines.end() ? 0 : found->second;
+  }
 
   struct Retractor {
     double initialGaugePressure = 0;  ///< tank pressure above ambient at valve opening

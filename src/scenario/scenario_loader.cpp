@@ -279,6 +279,17 @@ std::optional<std::pair<double, std::string>> splitNumberAndUnit(const std::stri
   return std::make_pair(parts->number, parts->unit);
 }
 
+/// The line of every dotted key under `node`.
+static void recordKeyLines(const YAML::Node& node, const std::string& prefix, std::map<std::string, int>& lines) {
+  if (!node.IsMap()) return;
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar()) continue;
+    const std::string key = prefix.empty() ? entry.first.Scalar() : prefix + "." + entry.first.Scalar();
+    lines[key] = lineOf(entry.first);
+    recordKeyLines(entry.second, key, lines);
+  }
+}
+
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const std::string& baseDirectory) {
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
@@ -286,6 +297,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
                     {"name", "model", "retractor", "payload", "parachute", "suspension_lines", "risers", "gas", "environment",
                      "simulation"});
   Scenario scenario;
+  recordKeyLines(root, "", scenario.keyLines);
   scenario.sourceFile = file;
   scenario.name = readString(top, "name");
   // Without a model of its own, the report's three masses: the bundled prsls.urdf.

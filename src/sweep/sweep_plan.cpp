@@ -209,13 +209,13 @@ SweepPlan loadSweepPlan(const std::string& path) {
       throw InputError(path, lineOf(root["engine"]), "engine", "expected analytic or simbody");
   }
 
-  std::set<std::string> varied;
+  std::map<std::string, std::pair<int, std::string>> varied;  // key -> its line and section in the sweep file
   if (const YAML::Node grid = root["grid"]) {
     if (!grid.IsMap()) throw InputError(path, lineOf(grid), "grid", "expected a mapping of dotted keys to values");
     for (const auto& entry : grid) {
       const std::string key = entry.first.Scalar();
       const std::string where = "grid." + key;
-      if (!varied.insert(key).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
+      if (!varied.emplace(key, std::make_pair(lineOf(entry.first), where)).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
       GridAxis axis{key, "", {}};
       const YAML::Node spec = entry.second;
       if (spec.IsSequence()) {
@@ -252,7 +252,7 @@ SweepPlan loadSweepPlan(const std::string& path) {
     for (const auto& entry : mc["vary"]) {
       const std::string key = entry.first.Scalar();
       const std::string where = "monte_carlo.vary." + key;
-      if (!varied.insert(key).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
+      if (!varied.emplace(key, std::make_pair(lineOf(entry.first), where)).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
       RandomAxis axis;
       axis.key = key;
       const YAML::Node spec = entry.second;
@@ -348,8 +348,11 @@ SweepPlan loadSweepPlan(const std::string& path) {
   try {
     scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory);
   } catch (const InputError& error) {
-    if (error.key().empty() || !varied.count(error.key())) throw;
-    throw InputError(path, 0, error.key(), std::string("the first case is not a valid scenario: ") + error.what());
+    // A varied key the scenario does not have, or a value it refuses: the sweep file's fault,
+    // at the key's own line there.
+    const auto key = varied.find(error.key());
+    if (key == varied.end()) throw;
+    throw InputError(path, key->second.first, key->second.second, error.reason());
   }
   return plan;
 }
