@@ -13,6 +13,7 @@
 #include "design_space.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/results/summary.hpp"
+#include "prsls/sweep/case_study.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/scenario/units.hpp"
 
@@ -258,6 +259,25 @@ TEST(IterationBudget, AFeatherweightPistonEndsTheAdaptiveRunAtItsStepBudget) {
   EXPECT_EQ(run.iterationLimit->budget, 200000);
   EXPECT_LE(run.history.size(), 200002u);
   EXPECT_NE(run.iterationLimit->why.find("held the step to"), std::string::npos);
+}
+
+// The bundled heavy-cargo scenario is what its comments say: sized by `prsls design` to land a
+// 2000 lbf pallet at or under 10 ft/s within +-1 ft of its robust height, on both engines.
+TEST(HeavyPallet, TheBundledScenarioSoftLandsWithinTheAltimeterErrorOnBothEngines) {
+  const Scenario s = loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/heavy-pallet-2000lbf.yaml");
+  const double goal = 10 * 0.3048;
+  const auto analytic = activationStudyOf("analytic", s);
+  const auto simbody = activationStudyOf("simbody", s);
+  ASSERT_TRUE(analytic && simbody);
+  EXPECT_LE(analytic->robust.speed, goal);
+  EXPECT_LE(simbody->robust.speed, goal);
+  EXPECT_NEAR(analytic->robust.activationHeight, simbody->robust.activationHeight, 0.2 * 0.0254);
+  EXPECT_NEAR(analytic->optimal.speed / simbody->optimal.speed, 1, 1e-5);
+  // The listing scheme (the report's method, seed formulation) finishes its stroke too.
+  Scenario listing = s;
+  listing.simulation.formulation = Formulation::Seed;
+  listing.simulation.scheme = Scheme::Listing;
+  EXPECT_EQ(runAnalytic(listing).endReason, EndReason::FullStroke);
 }
 
 TEST(StallRegression, TwoPartReeving) {
