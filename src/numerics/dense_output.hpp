@@ -36,6 +36,10 @@ public:
     const double s = (t - t0_) / h_;
     return (c_[1] + s * (2 * c_[2] + s * (3 * c_[3] + s * (4 * c_[4] + s * 5 * c_[5])))) / h_;
   }
+  double secondRateAt(double t) const {
+    const double s = (t - t0_) / h_;
+    return (2 * c_[2] + s * (6 * c_[3] + s * (12 * c_[4] + s * 20 * c_[5]))) / (h_ * h_);
+  }
   /// The first time in the segment where the value reaches `level`, given that the value
   /// starts below it and ends at or above it (Newton's method kept inside a shrinking bracket,
   /// to double precision; 100 iterations at most).

@@ -70,8 +70,8 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const double from = study.request.from, to = study.request.to;
 
   const long count = static_cast<long>(std::floor((to - from) / request.step + 1e-9));
-  for (long i = 0; i <= count && i <= 1000000; ++i)
-    if (auto point = curve.at(from + static_cast<double>(i) * request.step)) study.grid.push_back(*point);
+  for (const auto& point : curve.pointsOnGrid(from, request.step, std::min(count, 1000000L) + 1))
+    if (point) study.grid.push_back(*point);
   if (study.grid.empty()) throw std::invalid_argument("no activation height in the range reaches the ground");
 
   // Optimum: the best grid point, then golden section within a grid step either side.

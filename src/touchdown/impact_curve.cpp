@@ -69,33 +69,65 @@ std::optional<ImpactPoint> ImpactCurve::at(double height) const {
   return onSegment(segment, height, nullptr);
 }
 
-std::vector<double> ImpactCurve::speedsOnGrid(double from, double step, long count) const {
-  std::vector<double> speeds;
-  speeds.reserve(static_cast<std::size_t>(std::max(0L, count)));
+template <typename Emit>
+void ImpactCurve::walkGrid(double from, double step, long count, bool times, Emit emit) const {
   std::size_t segment = 0;
-  double time = 0;
+  double time = 0, speed = 0, acceleration = 0;  // at the last height's impact, on the rows
+  bool warm = false;
   for (long k = 0; k < count; ++k) {
     const double height = from + static_cast<double>(k) * step;
     if (tail_ && height > rowsReach_) {
-      speeds.push_back(height > reach_ ? std::numeric_limits<double>::infinity()
-                                       : tail_->descent.speedAtDrop(height - tail_->dropAtLock));
+      // On the closed-form locked descent: the speed from the drop alone, the time if asked.
+      if (height > reach_) {
+        emit(std::optional<ImpactPoint>());
+      } else if (times) {
+        emit(at(height));
+      } else {
+        emit(std::optional<ImpactPoint>(
+            ImpactPoint{height, tail_->descent.speedAtDrop(height - tail_->dropAtLock), 0, ImpactPhase::AfterStroke}));
+      }
       continue;
     }
-    if (height == 0 || !(height >= 0)) {
-      const auto point = at(height);
-      speeds.push_back(point ? point->speed : std::numeric_limits<double>::infinity());
+    if (!(height > 0)) {
+      emit(at(height));
       continue;
     }
-    segment = segmentReaching(height, segment);
+    // Heights increase, so the segment only moves forward.
+    while (segment < segments_.size() && segments_[segment].highest < height) {
+      ++segment;
+      warm = false;
+    }
     if (segment >= segments_.size()) {
-      speeds.push_back(std::numeric_limits<double>::infinity());
+      emit(std::optional<ImpactPoint>());
       continue;
     }
-    // First guess: the last height's time and speed carried a grid step further; Newton then
-    // needs one or two iterations.
-    if (!speeds.empty() && std::isfinite(speeds.back()) && speeds.back() > 0) time += step / speeds.back();
-    speeds.push_back(onSegment(segment, height, &time).speed);
+    const numerics::QuinticSegment& drop = segments_[segment].drop;
+    // First guess: the last impact carried a grid step further to second order, so a single
+    // Newton correction reaches double precision.
+    double guess = drop.startTime();
+    if (warm && speed > 0) guess = time + step / speed - acceleration * step * step / (2 * speed * speed * speed);
+    time = drop.firstTimeReaching(height, guess);
+    speed = drop.rateAt(time);
+    acceleration = drop.secondRateAt(time);
+    warm = true;
+    emit(std::optional<ImpactPoint>(ImpactPoint{height, std::abs(speed), time,
+                                                segments_[segment].locked ? ImpactPhase::AfterStroke : ImpactPhase::Retracting}));
   }
+}
+
+std::vector<std::optional<ImpactPoint>> ImpactCurve::pointsOnGrid(double from, double step, long count) const {
+  std::vector<std::optional<ImpactPoint>> points;
+  points.reserve(static_cast<std::size_t>(std::max(0L, count)));
+  walkGrid(from, step, count, true, [&](const std::optional<ImpactPoint>& point) { points.push_back(point); });
+  return points;
+}
+
+std::vector<double> ImpactCurve::speedsOnGrid(double from, double step, long count) const {
+  std::vector<double> speeds;
+  speeds.reserve(static_cast<std::size_t>(std::max(0L, count)));
+  walkGrid(from, step, count, false, [&](const std::optional<ImpactPoint>& point) {
+    speeds.push_back(point ? point->speed : std::numeric_limits<double>::infinity());
+  });
   return speeds;
 }
 

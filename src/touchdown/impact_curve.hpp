@@ -35,6 +35,10 @@ public:
   /// their position, velocity and acceleration.
   std::optional<ImpactPoint> at(double height) const;
 
+  /// The impacts at heights from + k·step, k = 0 … count − 1 (increasing), in one walk along
+  /// the run (nullopt where it does not reach): what a grid needs, a Newton step or two a height.
+  std::vector<std::optional<ImpactPoint>> pointsOnGrid(double from, double step, long count) const;
+
   /// The impact speeds at heights from + k·step, k = 0 … count − 1 (increasing), in one walk
   /// along the run: +infinity where the run does not reach. What a fine grid needs, at the cost
   /// of a Newton step or two per height.
@@ -48,6 +52,10 @@ public:
   const RunResult& run() const { return run_; }
 
 private:
+  /// Walks increasing heights from + k·step, handing each impact (or nullopt) to `emit`; the
+  /// locked descent's times only when `times` (its speeds need none).
+  template <typename Emit>
+  void walkGrid(double from, double step, long count, bool times, Emit emit) const;
   /// The first segment (index into segments_) whose end reaches `height`, from `hint` on.
   std::size_t segmentReaching(double height, std::size_t hint) const;
   ImpactPoint onSegment(std::size_t segment, double height, double* time) const;
