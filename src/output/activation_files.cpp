@@ -45,11 +45,11 @@ Headline activationHeadline(const ActivationStudy& s, const std::string& scenari
   h.verdict = s.retraction != EndReason::FullStroke ? retractionWarning(s)
               : s.window.empty() ? "No height lands at or under " + speedForPeople(s.request.targetSpeed)
                                  : "Fire at " + formatForPeople(inches(s.robust.activationHeight), 4) + " in (" +
-                                       formatForPeople(inches(s.robust.activationHeight) / 12, 4) + " ft) for at most " +
+                                       formatForPeople(report_units::feet(s.robust.activationHeight), 4) + " ft) for at most " +
                                        speedForPeople(s.robust.speed) + " within ±" +
                                        formatForPeople(inches(s.request.altimeterError), 3) + " in of altimeter error";
   h.numbers.push_back({"best height", formatForPeople(inches(s.optimal.activationHeight), 4) + " in (" +
-                                          formatForPeople(inches(s.optimal.activationHeight) / 12, 4) + " ft)"});
+                                          formatForPeople(report_units::feet(s.optimal.activationHeight), 4) + " ft)"});
   h.numbers.push_back({"impact at the best height", speedForPeople(s.optimal.speed)});
   for (const auto& [lo, hi] : s.window)
     h.numbers.push_back({"window at or under " + speedForPeople(s.request.targetSpeed),
@@ -129,12 +129,12 @@ std::string activationTable(const ActivationStudy& s, const std::string& scenari
   for (std::size_t i = 0; i < s.grid.size(); i += every) {
     const ImpactPoint& p = s.grid[i];
     std::snprintf(line, sizeof line, "  %11.1f   %13.1f   %6.2f   %s\n", inches(p.activationHeight), inches(p.speed),
-                  inches(p.speed) / 12, toString(p.phase));
+                  report_units::feet(p.speed), toString(p.phase));
     out << line;
   }
   std::snprintf(line, sizeof line, "  optimum: fire at %.1f in (%.2f ft): lands at %.2f in/s (%.2f ft/s), %s\n",
-                inches(s.optimal.activationHeight), inches(s.optimal.activationHeight) / 12, inches(s.optimal.speed),
-                inches(s.optimal.speed) / 12, toString(s.optimal.phase));
+                inches(s.optimal.activationHeight), report_units::feet(s.optimal.activationHeight), inches(s.optimal.speed),
+                report_units::feet(s.optimal.speed), toString(s.optimal.phase));
   out << line;
   if (s.dropAtFullStroke) {
     std::snprintf(line, sizeof line,
@@ -144,7 +144,7 @@ std::string activationTable(const ActivationStudy& s, const std::string& scenari
   }
   if (s.window.empty()) {
     std::snprintf(line, sizeof line, "  no height lands at or under %.1f in/s (%.1f ft/s)\n",
-                  inches(s.request.targetSpeed), inches(s.request.targetSpeed) / 12);
+                  inches(s.request.targetSpeed), report_units::feet(s.request.targetSpeed));
     out << line;
   }
   for (const auto& [lo, hi] : s.window) {

@@ -244,7 +244,7 @@ ReportTable summaryTableOf(const Summary& s) {
     add("landed", s.impact->phase == ImpactPhase::Retracting ? "during the retraction" : "after the piston locked");
   }
   if (s.impactEnergy)
-    add("impact energy", formatForPeople(report_units::inchPounds(*s.impactEnergy) / 12, 4) + " ft·lbf");
+    add("impact energy", formatForPeople(report_units::footPounds(*s.impactEnergy), 4) + " ft·lbf");
   add("gas work to the end", formatForPeople(report_units::inchPounds(s.finalGasWork), 5) + " in·lbf");
   add("energy ledger's largest residual", formatForPeople(report_units::inchPounds(s.maxEnergyResidual), 3) + " in·lbf");
   add("payload thrown upward", s.payloadThrownUpward ? "yes (over-pressure)" : "no");

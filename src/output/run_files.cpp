@@ -105,7 +105,7 @@ std::string summaryTable(const Summary& s) {
   out << s.scenario << '\n';
   out << "  engine " << s.engine << ", formulation " << s.formulation << ", gas " << s.gasProcess << "\n";
   row("terminal velocity", formatFixed(inches(s.terminalVelocity), 1) + " in/s (" +
-                               formatFixed(inches(s.terminalVelocity) / 12.0, 2) + " ft/s)");
+                               formatFixed(report_units::feet(s.terminalVelocity), 2) + " ft/s)");
   row("initial line tension", formatFixed(poundsForce(s.initialLineTension), 1) + " lbf");
   row("peak line tension", formatFixed(poundsForce(s.peakLineTension), 1) + " lbf");
   if (std::abs(s.peakSuspensionTension - s.peakLineTension) > 1e-9 * s.peakLineTension)
@@ -126,7 +126,7 @@ std::string summaryTable(const Summary& s) {
                                            formatFixed(inches(s.lock->payloadSpeedAfter), 1) + " in/s");
   if (s.impact)
     row("ground impact", formatFixed(inches(s.impact->speed), 1) + " in/s (" +
-                             formatFixed(inches(s.impact->speed) / 12.0, 2) + " ft/s) at " +
+                             formatFixed(report_units::feet(s.impact->speed), 2) + " ft/s) at " +
                              formatFixed(s.impact->time, 3) + " s, " + toString(s.impact->phase));
   row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
   row("energy residual (max)", formatFixed(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +

@@ -245,7 +245,7 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
 }
 
 std::string exceedanceInWords(const SweepStatistics& s) {
-  const double feetPerSecond = s.targetSpeedInS / 12;
+  const double feetPerSecond = report_units::feetFromInches(s.targetSpeedInS);
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
     const auto found = s.exceedance.find(metric);
     if (found == s.exceedance.end() || !found->second.probability) continue;

@@ -22,6 +22,9 @@ inline double inches(double meters) { return meters / factors().inch; }
 inline double feet(double meters) { return meters / factors().foot; }
 inline double poundsForce(double newtons) { return newtons / factors().poundForce; }
 inline double inchPounds(double joules) { return joules / factors().inchPoundForce; }
+inline double footPounds(double joules) { return joules / (factors().foot * factors().poundForce); }
+/// A length (or speed) already in inches, in feet.
+inline double feetFromInches(double inchesValue) { return inchesValue * factors().inch / factors().foot; }
 inline double psi(double pascals) { return pascals / factors().psi; }
 /// An acceleration in standard gravities.
 inline double gees(double metersPerSecondSquared) { return metersPerSecondSquared / factors().standardGravity; }
