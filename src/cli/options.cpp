@@ -1,5 +1,9 @@
 #include "prsls/cli/options.hpp"
 
+#include <cstdio>
+
+#include <chrono>
+
 #include <filesystem>
 #include <ostream>
 
@@ -113,7 +117,26 @@ RunResult EngineOptions::run(const Scenario& scenario, const ScenarioOptions& ov
   const Engine chosen = engineFor(scenario);
   if (const std::string warning = unusedOptions(chosen, overrides); !warning.empty())
     io.err << "prsls: warning: " << warning << "\n";
-  return runEngine(chosen, scenario, settings());
+  SimbodySettings simbody = settings();
+  // A slow model (elastic lines, seconds a run) shows how far it has got, on a terminal only
+  // and only once it has taken a second; the line is cleared when the run ends.
+  bool shown = false;
+  if (io.terminal && chosen == Engine::Simbody) {
+    const auto started = std::chrono::steady_clock::now();
+    simbody.progress = [&io, &shown, started, last = started](double time, double maxTime) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - started < std::chrono::seconds(1) || now - last < std::chrono::milliseconds(200)) return;
+      last = now;
+      shown = true;
+      char text[96];
+      std::snprintf(text, sizeof text, "\r  simulated %.3f of %.3g s (%.0f s so far)   ", time, maxTime,
+                    std::chrono::duration<double>(now - started).count());
+      io.err << text << std::flush;
+    };
+  }
+  RunResult run = runEngine(chosen, scenario, simbody);
+  if (shown) io.err << "\r" << std::string(60, ' ') << "\r" << std::flush;
+  return run;
 }
 
 std::vector<std::string> warningsOf(const Summary& s) {

@@ -144,6 +144,7 @@ RunResult SimbodyEngine::run() const {
   for (; pass < sys.settings.maxSteps && !finished; ++pass) {
     const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
+    if (sys.settings.progress) sys.settings.progress(integrator.getTime(), maxTime);
     Snapshot advanced = sampler.capture(integrator.getAdvancedState());
     advanced.impactWork = impactWork;
     noteTurnBack(previous, advanced);

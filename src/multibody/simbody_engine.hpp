@@ -8,6 +8,7 @@
 /// Build once, run many times: the constructor builds and realizes the Simbody system;
 /// run() integrates a fresh state and shares nothing mutable between calls.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ struct SimbodySettings {
   /// Integrator steps a run may take before it gives up with a diagnosis (a few minutes'
   /// work; Tustin takes about 20 steps rigid, 400 with elastic lines).
   long maxSteps = 500000;  // Tustin takes about 20; an elastic 16-segment model some thousands
+  /// Called after every integrator step with the simulated time and max_time, s (a slow
+  /// elastic model's progress on a terminal); none by default.
+  std::function<void(double simulatedTime, double maxTime)> progress;
 };
 
 class SimbodyEngine {
