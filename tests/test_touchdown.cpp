@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <cmath>
+#include <limits>
 
 #include "prsls/analytic/descent.hpp"
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
@@ -263,6 +264,40 @@ TEST(LockedDescent, SpeedAtADropIsTheSpeedAtTheTimeOfThatDrop) {
       EXPECT_NEAR(descent.speedAtDrop(x), descent.speed(descent.timeToDrop(x)), 1e-12 * descent.terminalVelocity())
           << start << " " << x;
   }
+}
+
+// The robust search fills only the band of the fine grid where a candidate can win; against a
+// brute-force search over every 0.1 in height (each window's maximum taken in full), it must
+// pick the same height with the same worst impact, light payloads that rise and heavy ones.
+TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights) {
+  for (double psi : {160.0, 220.0, 300.0})
+    for (double lbf : {40.0, 62.5, 90.0}) {
+      Scenario s = tustinConsistent();
+      s.retractor.initialGaugePressure = psi * 6894.757293168;
+      s.payload.suspendedWeight = lbf * 4.4482216152605;
+      const RunResult run = unlimitedDescent(s, false);
+      const ImpactCurve curve(run);
+      if (!curve.dropAtFullStroke()) continue;
+      ActivationRequest request{12 * 0.0254, *curve.dropAtFullStroke() + 60 * 0.0254, 0.0254, 12 * 0.0254, 10 * 0.3048};
+      const ActivationStudy study = studyActivation(curve, request);
+      const double d = 0.1 * 0.0254, e = request.altimeterError;
+      const double fineFrom = std::max(0.0, request.from - e), fineTo = std::min(curve.reach(), study.request.to + e);
+      const long n = static_cast<long>((fineTo - fineFrom) / d) + 1;
+      const std::vector<double> speeds = curve.speedsOnGrid(fineFrom, d, n);
+      double best = std::numeric_limits<double>::infinity(), bestHeight = 0;
+      for (long k = 0; k < n; ++k) {
+        const double h = fineFrom + static_cast<double>(k) * d;
+        if (h < request.from - 1e-12 || h > study.request.to + 1e-12) continue;
+        double worst = -std::numeric_limits<double>::infinity();
+        for (long i = 0; i < n; ++i) {
+          const double hi = fineFrom + static_cast<double>(i) * d;
+          if (hi <= h + e + 1e-12 && !(hi < h - e - 1e-12)) worst = std::max(worst, speeds[static_cast<std::size_t>(i)]);
+        }
+        if (worst < best) best = worst, bestHeight = h;
+      }
+      EXPECT_NEAR(study.robust.activationHeight, bestHeight, 1e-9) << psi << " psi, " << lbf << " lbf";  // the same grid point
+      EXPECT_NEAR(study.robust.speed, best, 1e-12 * best) << psi << " psi, " << lbf << " lbf";
+    }
 }
 
 }  // namespace

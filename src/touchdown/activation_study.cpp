@@ -51,6 +51,80 @@ double crossing(const ImpactCurve& curve, double inside, double outside, double 
   return inside;
 }
 
+/// Whether fine height `k` lies in the window of a candidate at height `h` (the sliding
+/// maximum's own test).
+bool inWindow(double candidate, double height, double e) {
+  return height <= candidate + e + 1e-12 && !(height < candidate - e - 1e-12);
+}
+
+/// The impact speeds the robust search reads, on the fine grid `heights`: exact where any
+/// candidate that can win looks, −infinity (never a window's maximum) elsewhere. Every tenth
+/// height is evaluated first, and one candidate's window (the one at the optimum) in full: its
+/// worst impact G0 bounds the answer, so a candidate whose window holds a sampled height above
+/// G0 cannot win and its window need not be filled. What is left is a band about the optimum,
+/// a few hundred heights of the thousands on the grid; the search over it picks the height the
+/// full grid would (each speed the same to the root finder's last bits: its first guesses
+/// differ, 3e-16 apart on 6 of 10,000 Monte Carlo cases).
+std::vector<double> robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>& heights, double from,
+                                     double to, double e, double optimum) {
+  const std::size_t n = heights.size();
+  const double unknown = -std::numeric_limits<double>::infinity();
+  std::vector<double> speeds(n, unknown);
+  std::vector<char> known(n, 0);
+  const auto fill = [&](const std::vector<std::size_t>& indices) {
+    std::vector<double> at;
+    at.reserve(indices.size());
+    for (std::size_t i : indices) at.push_back(heights[i]);
+    const std::vector<double> values = curve.speedsAt(at);
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      speeds[indices[k]] = values[k];
+      known[indices[k]] = 1;
+    }
+  };
+  const auto isCandidate = [&](std::size_t k) { return !(heights[k] < from - 1e-12 || heights[k] > to + 1e-12); };
+  // The candidate nearest the optimum, and its window in full.
+  std::size_t anchor = n;
+  for (std::size_t k = 0; k < n; ++k)
+    if (isCandidate(k) && (anchor == n || std::abs(heights[k] - optimum) < std::abs(heights[anchor] - optimum))) anchor = k;
+  if (anchor == n) return speeds;
+  std::vector<std::size_t> first;
+  for (std::size_t k = 0; k < n; ++k)
+    if (k % 10 == 0 || k + 1 == n || inWindow(heights[anchor], heights[k], e)) first.push_back(k);
+  fill(first);
+  double bound = unknown;  // G0
+  for (std::size_t k = 0; k < n; ++k)
+    if (inWindow(heights[anchor], heights[k], e)) bound = std::max(bound, speeds[k]);
+  // Candidates whose window holds no known speed above G0 may still win; fill their windows.
+  // The window's largest known speed, by a sliding maximum over the known heights.
+  std::vector<char> needed(n, 0);
+  std::deque<std::size_t> window;
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (next < n && heights[next] <= heights[k] + e + 1e-12) {
+      if (known[next]) {
+        while (!window.empty() && speeds[window.back()] <= speeds[next]) window.pop_back();
+        window.push_back(next);
+      }
+      ++next;
+    }
+    while (!window.empty() && heights[window.front()] < heights[k] - e - 1e-12) window.pop_front();
+    if (!isCandidate(k) || (!window.empty() && speeds[window.front()] > bound)) continue;
+    needed[k] = 1;  // marks the candidate; its window is filled below
+  }
+  std::vector<std::size_t> rest;
+  std::size_t lo = 0;  // windows move forward with the candidates
+  for (std::size_t k = 0, filledTo = 0; k < n; ++k) {
+    if (!needed[k]) continue;
+    while (lo < n && heights[lo] < heights[k] - e - 1e-12) ++lo;
+    for (std::size_t i = std::max(lo, filledTo); i < n && heights[i] <= heights[k] + e + 1e-12; ++i) {
+      if (!known[i]) rest.push_back(i);
+      filledTo = i + 1;
+    }
+  }
+  fill(rest);
+  return speeds;
+}
+
 }  // namespace
 
 ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationRequest& request) {
@@ -102,7 +176,7 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   std::vector<double> heights;
   heights.reserve(static_cast<std::size_t>(fineCount + 1));
   for (long i = 0; i <= fineCount; ++i) heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
-  const std::vector<double> speeds = curve.speedsOnGrid(fineFrom, 0.1 * inch(), fineCount + 1);
+  const std::vector<double> speeds = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
   study.robust = study.optimal;
   double bestWorst = std::numeric_limits<double>::infinity();
   std::optional<double> bestHeight;

@@ -69,13 +69,15 @@ std::optional<ImpactPoint> ImpactCurve::at(double height) const {
   return onSegment(segment, height, nullptr);
 }
 
-template <typename Emit>
-void ImpactCurve::walkGrid(double from, double step, long count, bool times, Emit emit) const {
+template <typename HeightAt, typename Emit>
+void ImpactCurve::walk(long count, HeightAt heightAt, bool times, Emit emit) const {
   std::size_t segment = 0;
-  double time = 0, speed = 0, acceleration = 0;  // at the last height's impact, on the rows
+  double time = 0, speed = 0, acceleration = 0, last = 0;  // at the last height's impact, on the rows
   bool warm = false;
   for (long k = 0; k < count; ++k) {
-    const double height = from + static_cast<double>(k) * step;
+    const double height = heightAt(k);
+    const double step = height - last;
+    last = height;
     if (tail_ && height > rowsReach_) {
       // On the closed-form locked descent: the speed from the drop alone, the time if asked.
       if (height > reach_) {
@@ -118,16 +120,27 @@ void ImpactCurve::walkGrid(double from, double step, long count, bool times, Emi
 std::vector<std::optional<ImpactPoint>> ImpactCurve::pointsOnGrid(double from, double step, long count) const {
   std::vector<std::optional<ImpactPoint>> points;
   points.reserve(static_cast<std::size_t>(std::max(0L, count)));
-  walkGrid(from, step, count, true, [&](const std::optional<ImpactPoint>& point) { points.push_back(point); });
+  walk(count, [&](long k) { return from + static_cast<double>(k) * step; }, true,
+       [&](const std::optional<ImpactPoint>& point) { points.push_back(point); });
   return points;
 }
 
 std::vector<double> ImpactCurve::speedsOnGrid(double from, double step, long count) const {
   std::vector<double> speeds;
   speeds.reserve(static_cast<std::size_t>(std::max(0L, count)));
-  walkGrid(from, step, count, false, [&](const std::optional<ImpactPoint>& point) {
+  walk(count, [&](long k) { return from + static_cast<double>(k) * step; }, false, [&](const std::optional<ImpactPoint>& point) {
     speeds.push_back(point ? point->speed : std::numeric_limits<double>::infinity());
   });
+  return speeds;
+}
+
+std::vector<double> ImpactCurve::speedsAt(const std::vector<double>& heights) const {
+  std::vector<double> speeds;
+  speeds.reserve(heights.size());
+  walk(static_cast<long>(heights.size()), [&](long k) { return heights[static_cast<std::size_t>(k)]; }, false,
+       [&](const std::optional<ImpactPoint>& point) {
+         speeds.push_back(point ? point->speed : std::numeric_limits<double>::infinity());
+       });
   return speeds;
 }
 

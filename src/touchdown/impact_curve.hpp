@@ -44,6 +44,9 @@ public:
   /// of a Newton step or two per height.
   std::vector<double> speedsOnGrid(double from, double step, long count) const;
 
+  /// The impact speeds at `heights` (increasing), as speedsOnGrid.
+  std::vector<double> speedsAt(const std::vector<double>& heights) const;
+
   /// The largest height the run covers.
   double reach() const { return reach_; }
   /// Payload drop at full stroke (the cliff), if the piston got there.
@@ -52,10 +55,10 @@ public:
   const RunResult& run() const { return run_; }
 
 private:
-  /// Walks increasing heights from + k·step, handing each impact (or nullopt) to `emit`; the
+  /// Walks increasing heights heightAt(0 … count − 1), handing each impact (or nullopt) to `emit`; the
   /// locked descent's times only when `times` (its speeds need none).
-  template <typename Emit>
-  void walkGrid(double from, double step, long count, bool times, Emit emit) const;
+  template <typename HeightAt, typename Emit>
+  void walk(long count, HeightAt heightAt, bool times, Emit emit) const;
   /// The first segment (index into segments_) whose end reaches `height`, from `hint` on.
   std::size_t segmentReaching(double height, std::size_t hint) const;
   ImpactPoint onSegment(std::size_t segment, double height, double* time) const;
