@@ -51,25 +51,46 @@ double crossing(const ImpactCurve& curve, double inside, double outside, double 
   return inside;
 }
 
-/// Whether fine height `k` lies in the window of a candidate at height `h` (the sliding
-/// maximum's own test).
-bool inWindow(double candidate, double height, double e) {
-  return height <= candidate + e + 1e-12 && !(height < candidate - e - 1e-12);
-}
+/// Indices of a sliding window's maximum: a decreasing run of values, the front the largest
+/// (among equals the latest). Indices come in increasing order.
+class SlidingMaximum {
+public:
+  explicit SlidingMaximum(std::size_t capacity) { indices_.reserve(capacity); }
+  void push(std::size_t index, const std::vector<double>& values) {
+    while (indices_.size() > head_ && values[indices_.back()] <= values[index]) indices_.pop_back();
+    indices_.push_back(index);
+  }
+  /// Drops the front while `outside(front)`.
+  template <typename Outside>
+  void dropWhile(Outside outside) {
+    while (head_ < indices_.size() && outside(indices_[head_])) ++head_;
+  }
+  bool empty() const { return head_ == indices_.size(); }
+  std::size_t front() const { return indices_[head_]; }
 
-/// The impact speeds the robust search reads, on the fine grid `heights`: exact where any
-/// candidate that can win looks, −infinity (never a window's maximum) elsewhere. Every tenth
-/// height is evaluated first, and one candidate's window (the one at the optimum) in full: its
-/// worst impact G0 bounds the answer, so a candidate whose window holds a sampled height above
-/// G0 cannot win and its window need not be filled. What is left is a band about the optimum,
-/// a few hundred heights of the thousands on the grid; the search over it picks the height the
-/// full grid would (each speed the same to the root finder's last bits: its first guesses
-/// differ, 3e-16 apart on 6 of 10,000 Monte Carlo cases).
-std::vector<double> robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>& heights, double from,
-                                     double to, double e, double optimum) {
+private:
+  std::vector<std::size_t> indices_;
+  std::size_t head_ = 0;
+};
+
+/// What the robust search reads on the fine grid `heights`: the speeds, exact where a candidate
+/// that can win looks and −infinity (never a window's maximum) elsewhere, and the candidates
+/// that can win, [first, last]. Every tenth height is evaluated first, and the window of the
+/// candidate nearest the optimum in full: its worst impact G0 bounds the answer, so a candidate
+/// whose window holds a sampled height above G0 cannot win and its window need not be filled.
+/// What is left is a band about the optimum, a few hundred heights of the thousands on the
+/// grid; the search over it picks the height the full grid would (each speed the same to the
+/// root finder's last bits: its first guesses differ, 3e-16 apart on 6 of 10,000 Monte Carlo
+/// cases).
+struct RobustGrid {
+  std::vector<double> speeds;
+  std::size_t first = 0, last = 0;  ///< candidates that can win; first > last when none
+};
+
+RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>& heights, double from, double to,
+                            double e, double optimum) {
   const std::size_t n = heights.size();
-  const double unknown = -std::numeric_limits<double>::infinity();
-  std::vector<double> speeds(n, unknown);
+  RobustGrid grid{std::vector<double>(n, -std::numeric_limits<double>::infinity()), 1, 0};
   std::vector<char> known(n, 0);
   const auto fill = [&](const std::vector<std::size_t>& indices) {
     std::vector<double> at;
@@ -77,52 +98,47 @@ std::vector<double> robustGridSpeeds(const ImpactCurve& curve, const std::vector
     for (std::size_t i : indices) at.push_back(heights[i]);
     const std::vector<double> values = curve.speedsAt(at);
     for (std::size_t k = 0; k < indices.size(); ++k) {
-      speeds[indices[k]] = values[k];
+      grid.speeds[indices[k]] = values[k];
       known[indices[k]] = 1;
     }
   };
-  const auto isCandidate = [&](std::size_t k) { return !(heights[k] < from - 1e-12 || heights[k] > to + 1e-12); };
-  // The candidate nearest the optimum, and its window in full.
-  std::size_t anchor = n;
+  // Heights are increasing: windows and the candidates' range by bisection, with the sliding
+  // maximum's own tolerance.
+  const auto firstAtOrAbove = [&](double h) {
+    return static_cast<std::size_t>(std::lower_bound(heights.begin(), heights.end(), h - 1e-12) - heights.begin());
+  };
+  const auto firstAbove = [&](double h) {
+    return static_cast<std::size_t>(std::upper_bound(heights.begin(), heights.end(), h + 1e-12) - heights.begin());
+  };
+  const std::size_t c0 = firstAtOrAbove(from), c1 = firstAbove(to);  // candidates [c0, c1)
+  if (c0 >= c1) return grid;
+  std::size_t anchor = std::min(c1 - 1, std::max(c0, firstAtOrAbove(optimum)));
+  if (anchor > c0 && std::abs(heights[anchor - 1] - optimum) <= std::abs(heights[anchor] - optimum)) --anchor;
+  const std::size_t a0 = firstAtOrAbove(heights[anchor] - e), a1 = firstAbove(heights[anchor] + e);
+  std::vector<std::size_t> sampled;
   for (std::size_t k = 0; k < n; ++k)
-    if (isCandidate(k) && (anchor == n || std::abs(heights[k] - optimum) < std::abs(heights[anchor] - optimum))) anchor = k;
-  if (anchor == n) return speeds;
-  std::vector<std::size_t> first;
-  for (std::size_t k = 0; k < n; ++k)
-    if (k % 10 == 0 || k + 1 == n || inWindow(heights[anchor], heights[k], e)) first.push_back(k);
-  fill(first);
-  double bound = unknown;  // G0
-  for (std::size_t k = 0; k < n; ++k)
-    if (inWindow(heights[anchor], heights[k], e)) bound = std::max(bound, speeds[k]);
-  // Candidates whose window holds no known speed above G0 may still win; fill their windows.
-  // The window's largest known speed, by a sliding maximum over the known heights.
-  std::vector<char> needed(n, 0);
-  std::deque<std::size_t> window;
-  std::size_t next = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    while (next < n && heights[next] <= heights[k] + e + 1e-12) {
-      if (known[next]) {
-        while (!window.empty() && speeds[window.back()] <= speeds[next]) window.pop_back();
-        window.push_back(next);
-      }
-      ++next;
-    }
-    while (!window.empty() && heights[window.front()] < heights[k] - e - 1e-12) window.pop_front();
-    if (!isCandidate(k) || (!window.empty() && speeds[window.front()] > bound)) continue;
-    needed[k] = 1;  // marks the candidate; its window is filled below
-  }
+    if (k % 10 == 0 || k + 1 == n || (k >= a0 && k < a1)) sampled.push_back(k);
+  fill(sampled);
+  double bound = -std::numeric_limits<double>::infinity();  // G0
+  for (std::size_t k = a0; k < a1; ++k) bound = std::max(bound, grid.speeds[k]);
+  // A candidate can win only if no known speed in its window exceeds G0 (a sliding maximum
+  // over the known heights); such candidates get their windows filled.
   std::vector<std::size_t> rest;
-  std::size_t lo = 0;  // windows move forward with the candidates
-  for (std::size_t k = 0, filledTo = 0; k < n; ++k) {
-    if (!needed[k]) continue;
-    while (lo < n && heights[lo] < heights[k] - e - 1e-12) ++lo;
-    for (std::size_t i = std::max(lo, filledTo); i < n && heights[i] <= heights[k] + e + 1e-12; ++i) {
+  SlidingMaximum window(sampled.size());
+  std::size_t next = firstAtOrAbove(heights[c0] - e), filledTo = 0;
+  for (std::size_t k = c0; k < c1; ++k) {
+    for (; next < n && heights[next] <= heights[k] + e + 1e-12; ++next)
+      if (known[next]) window.push(next, grid.speeds);
+    window.dropWhile([&](std::size_t i) { return heights[i] < heights[k] - e - 1e-12; });
+    if (!window.empty() && grid.speeds[window.front()] > bound) continue;
+    if (grid.first > grid.last) grid.first = k;
+    grid.last = k;
+    for (std::size_t i = std::max(firstAtOrAbove(heights[k] - e), filledTo); i < next; ++i)
       if (!known[i]) rest.push_back(i);
-      filledTo = i + 1;
-    }
+    filledTo = std::max(filledTo, next);
   }
   fill(rest);
-  return speeds;
+  return grid;
 }
 
 }  // namespace
@@ -176,24 +192,25 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   std::vector<double> heights;
   heights.reserve(static_cast<std::size_t>(fineCount + 1));
   for (long i = 0; i <= fineCount; ++i) heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
-  const std::vector<double> speeds = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
+  const RobustGrid grid = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
+  const std::vector<double>& speeds = grid.speeds;
   study.robust = study.optimal;
   double bestWorst = std::numeric_limits<double>::infinity();
   std::optional<double> bestHeight;
-  std::deque<std::size_t> window;  // indices of a decreasing run of speeds: window[0] is the max
-  std::size_t next = 0;
-  for (std::size_t k = 0; k < heights.size(); ++k) {
-    const double h = heights[k];
-    while (next < heights.size() && heights[next] <= h + e + 1e-12) {
-      while (!window.empty() && speeds[window.back()] <= speeds[next]) window.pop_back();
-      window.push_back(next++);
-    }
-    while (heights[window.front()] < h - e - 1e-12) window.pop_front();
-    if (h < from - 1e-12 || h > to + 1e-12) continue;
-    if (speeds[window.front()] < bestWorst) {
-      bestWorst = speeds[window.front()];
-      bestHeight = h;
-      study.robustWorstHeight = heights[window.front()];
+  if (grid.first <= grid.last) {
+    // Only the candidates that can win; their windows are whole.
+    SlidingMaximum window(heights.size());
+    std::size_t next = static_cast<std::size_t>(
+        std::lower_bound(heights.begin(), heights.end(), heights[grid.first] - e - 1e-12) - heights.begin());
+    for (std::size_t k = grid.first; k <= grid.last; ++k) {
+      const double h = heights[k];
+      for (; next < heights.size() && heights[next] <= h + e + 1e-12; ++next) window.push(next, speeds);
+      window.dropWhile([&](std::size_t i) { return heights[i] < h - e - 1e-12; });
+      if (speeds[window.front()] < bestWorst) {
+        bestWorst = speeds[window.front()];
+        bestHeight = h;
+        study.robustWorstHeight = heights[window.front()];
+      }
     }
   }
   if (bestHeight) {
