@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -112,13 +111,39 @@ struct NumberAndUnit {
 };
 
 /// Splits "<number> <unit>" (unit optional); nullopt if the text does not start with a
-/// decimal number.
+/// decimal number. The grammar of ^\s*([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)\s*(.*?)\s*$,
+/// scanned by hand: std::regex took a fifth of a sweep case's scenario.
 std::optional<NumberAndUnit> splitQuantity(const std::string& text) {
-  static const std::regex pattern(
-      R"(^\s*([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\s*(.*?)\s*$)");
-  std::smatch match;
-  if (!std::regex_match(text, match, pattern)) return std::nullopt;
-  return NumberAndUnit{std::strtod(match[1].str().c_str(), nullptr), match[2].str()};
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n && space(text[i])) ++i;
+  const std::size_t start = i;
+  if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+  const std::size_t integer = i;
+  while (i < n && digit(text[i])) ++i;
+  if (i > integer) {
+    if (i < n && text[i] == '.')
+      for (++i; i < n && digit(text[i]);) ++i;
+  } else if (i + 1 < n && text[i] == '.' && digit(text[i + 1])) {
+    for (++i; i < n && digit(text[i]);) ++i;
+  } else {
+    return std::nullopt;
+  }
+  if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < n && (text[j] == '+' || text[j] == '-')) ++j;
+    if (j < n && digit(text[j])) {
+      while (j < n && digit(text[j])) ++j;
+      i = j;
+    }
+  }
+  const std::string number = text.substr(start, i - start);
+  while (i < n && space(text[i])) ++i;
+  std::size_t end = n;
+  while (end > i && space(text[end - 1])) --end;
+  return NumberAndUnit{std::strtod(number.c_str(), nullptr), text.substr(i, end - i)};
 }
 
 std::string formatNumber(double value) {
