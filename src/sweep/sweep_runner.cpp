@@ -28,13 +28,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// summary.json keys that go into the sweep (all but the constant and the nested ones).
+/// summary.json's flat keys that go into the sweep (all but the scenario's name and the
+/// engine, which every row shares).
+bool inSweep(const std::string& key) { return key != "scenario" && key != "engine"; }
+
 const std::vector<std::string>& summaryColumns() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> names;
-    const nlohmann::ordered_json json = summaryJson(Summary{});
-    for (const auto& [key, value] : json.items())
-      if (key != "scenario" && key != "stall" && key != "engine" && key != "iteration_limit") names.push_back(key);
+    for (const SummaryField& field : summaryFields(Summary{}))
+      if (inSweep(field.key)) names.push_back(field.key);
     return names;
   }();
   return keys;
@@ -43,13 +45,16 @@ const std::vector<std::string>& summaryColumns() {
 const char* kStudyColumns[] = {"optimal_activation_height_in", "min_impact_speed_in_s", "robust_activation_height_in",
                                "robust_worst_impact_speed_in_s", "drop_at_full_stroke_in"};
 
-std::string cell(const nlohmann::ordered_json& value) {
-  if (value.is_null()) return "";
-  if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
-  if (value.is_number_integer()) return std::to_string(value.get<long>());
-  if (value.is_number()) return formatRoundTrip(value.get<double>(), "sweep value");
-  if (value.is_string()) return value.get<std::string>();
-  return "";
+/// A summary field as a sweep.csv cell: empty where absent, round-trip decimals.
+std::string cell(const SummaryField& field) {
+  struct Cell {
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(double value) const { return formatRoundTrip(value, "sweep value"); }
+    std::string operator()(long value) const { return std::to_string(value); }
+    std::string operator()(bool value) const { return value ? "true" : "false"; }
+    std::string operator()(const std::string& value) const { return value; }
+  };
+  return std::visit(Cell{}, field.value);
 }
 
 /// A verdict for the last column: no commas or line breaks.
@@ -93,8 +98,8 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     const CaseDescent descent = caseDescent(plan.engine, scenario);
     const bool shared = plan.engine != "simbody" && !scenario.simulation.activationHeight;
     const Summary summary = summarize(shared ? descent.run : caseRun(plan.engine, scenario));
-    const nlohmann::ordered_json json = summaryJson(summary);
-    for (const auto& key : summaryColumns()) row += "," + cell(json[key]);
+    for (const SummaryField& field : summaryFields(summary))
+      if (inSweep(field.key)) row += "," + cell(field);
     std::string study(std::size(kStudyColumns), ',');
     if (const auto s = activationStudyOf(descent)) {
       using report_units::inches;
