@@ -1,5 +1,7 @@
 #include "prsls/scenario/input_file.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -45,6 +47,20 @@ void refuseTags(const YAML::Node& node, const std::string& path) {
   else if (node.IsSequence())
     for (const auto& item : node) refuseTags(item, path);
 }
+
+/// Counts the documents a parse meets, with the line each starts on.
+struct DocumentCounter : YAML::EventHandler {
+  std::vector<int> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark.is_null() ? 0 : mark.line + 1); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 }  // namespace
 
@@ -100,9 +116,16 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& path, c
     if (!std::getline(in, line)) break;
     lines.push_back(line);
   }
-  std::vector<YAML::Node> documents;
+  // Documents counted with a bounded parse first: yaml-cpp's LoadAll never ends on some junk
+  // after a document ("- 1\n, 2", found by fuzz_scenario), its parser yielding empty documents
+  // for ever; two are enough to know there is a second.
+  DocumentCounter counter;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    std::stringstream in(text);
+    YAML::Parser parser(in);
+    for (int documents = 0; documents < 2 && parser.HandleNextDocument(counter);) ++documents;
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     int line = error.mark.is_null() ? 0 : error.mark.line + 1;
     // yaml-cpp stumbles on the line after a key without its colon: point at that key's line.
@@ -116,14 +139,17 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& path, c
     }
     throw InputError(path, line, "", "not valid YAML: " + error.msg);
   }
-  if (documents.size() > 1) {
-    // The separator's line: the first '---' after the start, or the line after a '...'.
-    int line = 0;
-    for (std::size_t k = 0; k < lines.size() && line == 0; ++k)
-      if ((lines[k].rfind("---", 0) == 0 && k > 0) || lines[k].rfind("...", 0) == 0) line = static_cast<int>(k) + 1;
-    throw InputError(path, line, "", "a second YAML document (after '---' or '...'); expected one " + kind);
+  if (counter.starts.size() > 1) {
+    // The separator's line: the first '---' after the start, or a '...'; else where the
+    // parser saw the second document begin.
+    int line = counter.starts[1];
+    for (std::size_t k = 0; k < lines.size(); ++k)
+      if ((lines[k].rfind("---", 0) == 0 && k > 0) || lines[k].rfind("...", 0) == 0) {
+        line = static_cast<int>(k) + 1;
+        break;
+      }
+    throw InputError(path, line, "", "a second YAML document (after '---' or '...', or text after the first); expected one " + kind);
   }
-  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
   refuseTags(root, path);
   return root;
 }
