@@ -115,6 +115,17 @@ void SweepGrid(benchmark::State& state) {
 }
 BENCHMARK(SweepGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// The shipped Monte Carlo (1000 cases, each with its own activation height: two runs and a
+/// study), the sweep alone (no statistics or plots), by thread count.
+void SweepMonteCarlo(benchmark::State& state) {
+  const prsls::SweepPlan plan =
+      prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/tustin-monte-carlo.yaml");
+  const std::string directory = "/tmp/prsls-bench-mc-" + std::to_string(state.range(0));
+  for (auto _ : state) prsls::runSweep(plan, {directory, static_cast<int>(state.range(0)), false, {}});
+  state.SetItemsProcessed(state.iterations() * plan.caseCount());
+}
+BENCHMARK(SweepMonteCarlo)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 /// Memory as the number of cases grows: a Monte Carlo sweep of N cases in a child process,
 /// whose peak resident set is reported (counter max_rss_kB). Flat means rows are streamed.
 void SweepMemory(benchmark::State& state) {
