@@ -300,5 +300,25 @@ TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights
     }
 }
 
+// Found reading the adaptive scheme: in the step where a run ends (ground contact, full stroke,
+// a stall) the payload's least speed inside the step was kept even when it came after the end,
+// as a row after the last one and as the run's least speed.
+TEST(Touchdown, NoRowAndNoLeastSpeedAfterTheEndOfTheRun) {
+  int checked = 0;
+  for (double inchesHigh = 40; inchesHigh <= 240; inchesHigh += 0.7) {
+    Scenario s = tustinConsistent();
+    s.simulation.scheme = Scheme::Adaptive;
+    s.simulation.activationHeight = inchesHigh * 0.0254;
+    const RunResult run = runAnalytic(s);
+    for (std::size_t i = 1; i < run.history.size(); ++i)
+      ASSERT_GE(run.history[i].time, run.history[i - 1].time) << inchesHigh << " in, row " << i;
+    if (run.leastPayloadSpeed) {
+      EXPECT_LE(run.leastPayloadSpeed->time, run.history.back().time) << inchesHigh << " in";
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 250);
+}
+
 }  // namespace
 }  // namespace prsls

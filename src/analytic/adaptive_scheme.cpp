@@ -105,20 +105,6 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
     StateVector rate0, rate1;
     equations(x0, rate0, t0);
     equations(x1, rate1, t1);
-    // The payload's least speed inside the step, on the dense output: a row there.
-    const auto payloadAt = [&](double t) {
-      const StateVector s = stateAt(t);
-      StateVector r;
-      equations(s, r, t);
-      return numerics::Kinematic{s[kYp], s[kVp], r[kVp]};
-    };
-    if (const auto tMin = numerics::timeOfLeastSpeed(t0, {x0[kYp], x0[kVp], rate0[kVp]}, t1,
-                                                     {x1[kYp], x1[kVp], rate1[kVp]}, payloadAt);
-        tMin && *tMin < maxTime) {
-      run.history.push_back(stationAt(stateAt(*tMin), *tMin));
-      run.noteLeastPayloadSpeed({*tMin, std::abs(run.history.back().motion.payloadVelocity),
-                                 -run.history.back().motion.payloadDisplacement});
-    }
     double tEnd = std::min(t1, maxTime);
     EndReason reason = t1 >= maxTime ? EndReason::MaxTime : EndReason::FullStroke;
     bool ends = t1 >= maxTime;
@@ -133,6 +119,21 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
     if (ground && -x1[kYp] >= *ground) {
       const double t = locate(t0, t1, [&](const StateVector& s, double) { return -s[kYp] - *ground; });
       if (t <= tEnd) tEnd = t, reason = EndReason::Touchdown, ends = true;
+    }
+    // The payload's least speed inside the step, on the dense output: a row there, unless the
+    // run ends in this step before it (then it is no part of the run).
+    const auto payloadAt = [&](double t) {
+      const StateVector s = stateAt(t);
+      StateVector r;
+      equations(s, r, t);
+      return numerics::Kinematic{s[kYp], s[kVp], r[kVp]};
+    };
+    if (const auto tMin = numerics::timeOfLeastSpeed(t0, {x0[kYp], x0[kVp], rate0[kVp]}, t1,
+                                                     {x1[kYp], x1[kVp], rate1[kVp]}, payloadAt);
+        tMin && (ends ? *tMin < tEnd : *tMin < maxTime)) {
+      run.history.push_back(stationAt(stateAt(*tMin), *tMin));
+      run.noteLeastPayloadSpeed({*tMin, std::abs(run.history.back().motion.payloadVelocity),
+                                 -run.history.back().motion.payloadDisplacement});
     }
     if (!ends) {
       run.history.push_back(stationAt(x1, t1));
