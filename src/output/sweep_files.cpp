@@ -20,21 +20,6 @@ constexpr std::size_t kMaxDots = 20000;
 /// Points of the distribution's curve, at most.
 constexpr std::size_t kMaxCdfPoints = 2000;
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-    cells.push_back(line.substr(start, comma - start));
-  cells.push_back(line.substr(start));
-  return cells;
-}
-
-double cellValue(const std::string& cell) {
-  char* end = nullptr;
-  const double value = std::strtod(cell.c_str(), &end);
-  return cell.empty() || end != cell.c_str() + cell.size() ? std::nan("") : value;
-}
-
 std::string percent(double fraction) { return formatForPeople(100 * fraction, 3) + " %"; }
 
 nlohmann::ordered_json optionalNumber(const std::optional<double>& value) {

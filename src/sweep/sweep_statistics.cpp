@@ -17,23 +17,6 @@ namespace fs = std::filesystem;
 
 const double kMissing = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-    cells.push_back(line.substr(start, comma - start));
-  cells.push_back(line.substr(start));
-  return cells;
-}
-
-/// A number, or NaN for an empty cell or text.
-double cellValue(const std::string& cell) {
-  if (cell.empty()) return kMissing;
-  char* end = nullptr;
-  const double value = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() ? value : kMissing;
-}
-
 /// The mean ranks of `values` (1-based, ties sharing their mean).
 std::vector<double> ranks(const std::vector<double>& values) {
   std::vector<std::size_t> order(values.size());
@@ -89,6 +72,22 @@ ColumnStatistics describe(std::vector<double> values) {
 }
 
 }  // namespace
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+    cells.push_back(line.substr(start, comma - start));
+  cells.push_back(line.substr(start));
+  return cells;
+}
+
+double cellValue(const std::string& cell) {
+  if (cell.empty()) return kMissing;
+  char* end = nullptr;
+  const double value = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() ? value : kMissing;
+}
 
 double percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return kMissing;

@@ -43,6 +43,11 @@ struct SweepStatistics {
   std::map<std::string, std::vector<std::pair<std::string, std::optional<double>>>> sensitivity;
 };
 
+/// The cells of a sweep.csv line (its cells hold no commas: sweepRow cleans its verdicts).
+std::vector<std::string> splitCsv(const std::string& line);
+/// A cell's number, or NaN for an empty cell or text.
+double cellValue(const std::string& cell);
+
 /// Percentile p in [0, 1] of sorted values, numpy's linear interpolation ("type 7").
 double percentile(const std::vector<double>& sorted, double p);
 /// The Wilson score interval for k successes in n trials at z (1.96: 95 %).
