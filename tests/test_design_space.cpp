@@ -9,7 +9,9 @@
 #include <functional>
 #include <sstream>
 
+#include "prsls/analytic/adaptive_scheme.hpp"
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/results/history_columns.hpp"
 #include "design_space.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/results/summary.hpp"
@@ -350,6 +352,64 @@ TEST(StallRegression, ARepeatingTimeStepIsDetectedAtOnce) {
   const Summary adaptive = analytic(s, Formulation::Seed, Scheme::Adaptive);
   ASSERT_TRUE(adaptive.stall.has_value());
   EXPECT_NEAR(refined.stall->pistonDisplacement / adaptive.stall->pistonDisplacement, 1, 1e-2);
+}
+
+}  // namespace
+}  // namespace prsls
+
+namespace prsls {
+namespace {
+
+/// Every column of every row, the verdict and the events of two runs, bit for bit.
+void expectSameRun(const RunResult& a, const RunResult& b, const std::string& what) {
+  ASSERT_EQ(a.history.size(), b.history.size()) << what;
+  const std::size_t columns = historyColumns(a).size();
+  for (std::size_t i = 0; i < a.history.size(); ++i)
+    for (std::size_t c = 0; c < columns; ++c) {
+      const double x = historyValue(a.history[i], c), y = historyValue(b.history[i], c);
+      ASSERT_TRUE(x == y || (std::isnan(x) && std::isnan(y)))
+          << what << ": row " << i << ", " << historyColumns(a)[c] << ": " << x << " vs " << y;
+    }
+  EXPECT_EQ(a.endReason, b.endReason) << what;
+  EXPECT_EQ(a.impact.has_value(), b.impact.has_value()) << what;
+  if (a.impact && b.impact) {
+    EXPECT_EQ(a.impact->time, b.impact->time) << what;
+    EXPECT_EQ(a.impact->speed, b.impact->speed) << what;
+    EXPECT_EQ(a.impact->phase, b.impact->phase) << what;
+  }
+  EXPECT_EQ(a.lock.has_value(), b.lock.has_value()) << what;
+  EXPECT_EQ(a.stall.has_value(), b.stall.has_value()) << what;
+  EXPECT_EQ(a.leastPayloadSpeed.has_value(), b.leastPayloadSpeed.has_value()) << what;
+  if (a.leastPayloadSpeed && b.leastPayloadSpeed) {
+    EXPECT_EQ(a.leastPayloadSpeed->time, b.leastPayloadSpeed->time) << what;
+    EXPECT_EQ(a.leastPayloadSpeed->speed, b.leastPayloadSpeed->speed) << what;
+  }
+  EXPECT_EQ(summaryFields(summarize(a)).size(), summaryFields(summarize(b)).size());
+}
+
+// A sweep case with an activation height integrates once for its own run (to the ground) and
+// the run its activation study reads (past the ground): each must be the run a dedicated
+// integration gives, for activation heights on both sides of the drop at full stroke.
+TEST(AdaptiveRuns, OneIntegrationGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
+  std::map<std::string, int> endings;  // how the runs to the ground end: every way is covered
+  for (long i = 0; i < 60; ++i) {
+    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
+    s.simulation.formulation = i % 3 == 0 ? Formulation::Seed : Formulation::Consistent;
+    s.simulation.scheme = Scheme::Adaptive;
+    const RunResult past = runAnalytic(s);
+    const double reach = -past.history.back().motion.payloadDisplacement;
+    test::DrawStream draw(kSeed + 1, i);
+    s.simulation.activationHeight = draw.uniform(0.02, 1.6) * reach;
+    const AdaptiveRuns runs = runAdaptiveToGroundAndPast(s);
+    const std::string what = describe(test::plausibleRetractor(kSeed, i)) + ", activation at " +
+                             std::to_string(*s.simulation.activationHeight / reach) + " of the drop at its end";
+    expectSameRun(runs.pastGround, past, what + " (past the ground)");
+    expectSameRun(runs.toGround, runAnalytic(s), what + " (to the ground)");
+    ++endings[runs.toGround.impact ? toString(runs.toGround.impact->phase) : toString(runs.toGround.endReason)];
+  }
+  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], 5);
+  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], 5);
+  EXPECT_GE(endings[toString(EndReason::Stalled)], 5);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "prsls/analytic/descent.hpp"
 #include "prsls/numerics/dense_output.hpp"
@@ -46,128 +47,213 @@ std::string shortNumber(double value) {
   return text;
 }
 
-}  // namespace
+/// Where and why a run ends inside a step, if it does.
+struct StepEnd {
+  double time = 0;
+  EndReason reason = EndReason::MaxTime;
+  bool ends = false;
+};
 
-RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings) {
-  const ThreeMassSystem system(scenario);
-  const ThreeMassDynamics dynamics(system, scenario.simulation.formulation);
-  const Equations equations{system, dynamics};
-  RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
+/// One accepted step: its end state and rates, the instants inside it where something that
+/// ends a run happens (located on the dense output) and the payload's least speed there.
+struct Step {
+  long pass = 0;
+  double t1 = 0;
+  StateVector end{}, endRate{};
+  std::optional<double> fullStroke, turnBack, ground, leastSpeed;
 
-  const double vt = system.terminalVelocity();
-  StateVector x{0, 0, 0, -vt, 0, vt, 0};
-  double initialKineticEnergy = 0;
-  const auto stationAt = [&](const StateVector& state, double t) {
+  /// The end of a run that stops at the ground (`withGround`) or goes on past it, given
+  /// max_time. Full stroke and ground contact at one instant: full stroke (the lock first).
+  StepEnd endFor(bool withGround, double maxTime) const {
+    StepEnd e{std::min(t1, maxTime), t1 >= maxTime ? EndReason::MaxTime : EndReason::FullStroke, t1 >= maxTime};
+    if (fullStroke && *fullStroke <= e.time) e = {*fullStroke, EndReason::FullStroke, true};
+    if (turnBack && *turnBack < e.time) e = {*turnBack, EndReason::Stalled, true};
+    if (withGround && ground && *ground <= e.time) e = {*ground, EndReason::Touchdown, true};
+    return e;
+  }
+};
+
+/// The adaptive scheme's integration. One integration can feed two runs: the steps do not
+/// depend on where the ground is, so the run that stops at the ground is the one that goes
+/// on past it up to the step that reaches the ground, and ends inside that step.
+class AdaptiveIntegration {
+public:
+  AdaptiveIntegration(const Scenario& scenario, const AdaptiveSettings& settings)
+      : scenario_(scenario),
+        system_(scenario),
+        dynamics_(system_, scenario.simulation.formulation),
+        equations_{system_, dynamics_},
+        stepper_(odeint::make_dense_output(settings.absoluteTolerance, settings.relativeTolerance,
+                                           odeint::runge_kutta_dopri5<StateVector>())) {}
+
+  /// Integrates to the end of `primary`, which the ground ends when `primaryStopsAtGround`.
+  /// `toGround`, when given, receives the run that stops at the ground, forked from `primary`
+  /// at the step that ends it.
+  void integrate(RunResult& primary, bool primaryStopsAtGround, RunResult* toGround) {
+    const double vt = system_.terminalVelocity();
+    StateVector x{0, 0, 0, -vt, 0, vt, 0};
     StateVector rate;
-    equations(state, rate, t);
+    equations_(x, rate, 0);
+    initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, 0, primary).motion);
+    primary.history.push_back(stationAt(x, rate, 0, primary));
+
+    const double maxTime = scenario_.simulation.maxTime, stroke = scenario_.retractor.stroke;
+    const std::optional<double>& ground = scenario_.simulation.activationHeight;
+    stepper_.initialize(x, 0.0, std::min(1e-3, maxTime));
+    /// The time in [lo, hi] where `value` (of the dense state) crosses zero going from ≤ 0 to > 0.
+    const auto locate = [&](double lo, double hi, auto value) {
+      for (int i = 0; i < 100 && hi - lo > 1e-15 * (1 + hi); ++i) {
+        const double mid = (lo + hi) / 2;
+        (value(stateAt(mid)) > 0 ? hi : lo) = mid;
+      }
+      return hi;
+    };
+    // The last step's end and rates, the next one's start (unless the dense output there
+    // differs in the last bits): one evaluation of the equations a step saved.
+    StateVector previousEnd = x, previousRate = rate;
+    bool forked = toGround == nullptr;
+    primary.endReason = EndReason::MaxTime;
+    // Each pass is one accepted step; the bound guards against a step size collapsing.
+    // Tustin takes about 90 steps and the stiffest plausible retractor a few thousand; a budget
+    // 200,000 steps deep bounds a run (and its history) at seconds and about 100 MB.
+    for (long pass = 0; pass < kMaxSteps; ++pass) {
+      Step step;
+      step.pass = pass;
+      const auto [t0, t1] = stepper_.do_step(equations_);
+      step.t1 = t1;
+      const StateVector x0 = stateAt(t0);
+      step.end = stepper_.current_state();
+      StateVector rate0 = previousRate;
+      if (x0 != previousEnd) equations_(x0, rate0, t0);
+      equations_(step.end, step.endRate, t1);
+      previousEnd = step.end;
+      previousRate = step.endRate;
+      const StateVector& x1 = step.end;
+      if (x1[kY] >= stroke) step.fullStroke = locate(t0, t1, [&](const StateVector& s) { return s[kY] - stroke; });
+      if (x1[kV] < 0 && x0[kV] >= 0)  // the piston turns back: it cannot reach full stroke
+        step.turnBack = locate(t0, t1, [&](const StateVector& s) { return -s[kV]; });
+      if (ground && -x1[kYp] >= *ground)
+        step.ground = locate(t0, t1, [&](const StateVector& s) { return -s[kYp] - *ground; });
+      const auto payloadAt = [&](double t) {
+        const StateVector s = stateAt(t);
+        StateVector r;
+        equations_(s, r, t);
+        return numerics::Kinematic{s[kYp], s[kVp], r[kVp]};
+      };
+      step.leastSpeed = numerics::timeOfLeastSpeed(t0, {x0[kYp], x0[kVp], rate0[kVp]}, t1,
+                                                   {x1[kYp], x1[kVp], step.endRate[kVp]}, payloadAt);
+      if (!forked) {
+        if (const StepEnd end = step.endFor(true, maxTime); end.ends) {
+          *toGround = primary;  // the two share every row before this step
+          addStep(*toGround, end, step, true);
+          forked = true;
+        }
+      }
+      if (addStep(primary, step.endFor(primaryStopsAtGround, maxTime), step, primaryStopsAtGround)) return;
+    }
+    const Station& last = primary.history.back();
+    primary.endReason = EndReason::IterationLimit;
+    primary.iterationLimit = RunResult::IterationLimit{
+        "the adaptive scheme's Dormand-Prince steps", kMaxSteps, last.time, last.motion.pistonDisplacement,
+        "the error control held the step to " + shortNumber(last.timeStep) + " s (a stiff model: a very light piston?)"};
+    if (!forked) *toGround = primary;
+  }
+
+  const ThreeMassSystem& system() const { return system_; }
+
+private:
+  static constexpr long kMaxSteps = 200000;
+
+  StateVector stateAt(double t) const {
+    StateVector s;
+    stepper_.calc_state(t, s);
+    return s;
+  }
+
+  Station stationAt(const StateVector& state, const StateVector& rate, double t, const RunResult& run) const {
     Station s;
     s.step = run.history.empty() ? 0 : run.history.back().step + 1;
     s.time = t;
     s.timeStep = run.history.empty() ? 0 : t - run.history.back().time;
     s.motion = {state[kY], state[kV], rate[kV], state[kYp], state[kVp], rate[kVp], state[kYc], state[kVc], rate[kVc]};
-    fillMotionColumns(system, state[kY], s);
-    s.lineTension = dynamics.lineTension(state[kVc], rate[kVc]);
+    fillMotionColumns(system_, state[kY], s);
+    s.lineTension = dynamics_.lineTension(state[kVc], rate[kVc]);
     s.gasWork = s.pistonWork;
     s.dragWork = state[kDragWork];
-    closeEnergyLedger(system, initialKineticEnergy, s);
+    closeEnergyLedger(system_, initialKineticEnergy_, s);
     return s;
-  };
-  initialKineticEnergy = system.kineticEnergy(stationAt(x, 0).motion);
-  run.history.push_back(stationAt(x, 0));
+  }
+  Station stationAt(const StateVector& state, double t, const RunResult& run) const {
+    StateVector rate;
+    equations_(state, rate, t);
+    return stationAt(state, rate, t, run);
+  }
 
-  auto stepper = odeint::make_dense_output(settings.absoluteTolerance, settings.relativeTolerance,
-                                           odeint::runge_kutta_dopri5<StateVector>());
-  const double maxTime = scenario.simulation.maxTime, stroke = scenario.retractor.stroke;
-  const std::optional<double>& ground = scenario.simulation.activationHeight;
-  stepper.initialize(x, 0.0, std::min(1e-3, maxTime));
-  StateVector at;
-  const auto stateAt = [&](double t) {
-    stepper.calc_state(t, at);
-    return at;
-  };
-  /// The time in [lo, hi] where `value` (of the dense state) crosses zero going from ≤ 0 to > 0.
-  const auto locate = [&](double lo, double hi, auto value) {
-    for (int i = 0; i < 100 && hi - lo > 1e-15 * (1 + hi); ++i) {
-      const double mid = (lo + hi) / 2;
-      (value(stateAt(mid), mid) > 0 ? hi : lo) = mid;
-    }
-    return hi;
-  };
-  run.endReason = EndReason::MaxTime;
-  // Each pass is one accepted step; the bound guards against a step size collapsing.
-  // Tustin takes about 90 steps and the stiffest plausible retractor a few thousand; a budget
-  // 200,000 steps deep bounds a run (and its history) at seconds and about 100 MB.
-  constexpr long kMaxSteps = 200000;
-  bool ended = false;
-  for (long pass = 0; pass < kMaxSteps && !ended; ++pass) {
-    const auto [t0, t1] = stepper.do_step(equations);
-    const StateVector x0 = stateAt(t0), x1 = stepper.current_state();
-    StateVector rate0, rate1;
-    equations(x0, rate0, t0);
-    equations(x1, rate1, t1);
-    double tEnd = std::min(t1, maxTime);
-    EndReason reason = t1 >= maxTime ? EndReason::MaxTime : EndReason::FullStroke;
-    bool ends = t1 >= maxTime;
-    if (x1[kY] >= stroke) {
-      const double t = locate(t0, t1, [&](const StateVector& s, double) { return s[kY] - stroke; });
-      if (t <= tEnd) tEnd = t, reason = EndReason::FullStroke, ends = true;
-    }
-    if (x1[kV] < 0 && x0[kV] >= 0) {  // the piston turns back: it cannot reach full stroke
-      const double t = locate(t0, t1, [&](const StateVector& s, double) { return -s[kV]; });
-      if (t < tEnd) tEnd = t, reason = EndReason::Stalled, ends = true;
-    }
-    if (ground && -x1[kYp] >= *ground) {
-      const double t = locate(t0, t1, [&](const StateVector& s, double) { return -s[kYp] - *ground; });
-      if (t <= tEnd) tEnd = t, reason = EndReason::Touchdown, ends = true;
-    }
-    // The payload's least speed inside the step, on the dense output: a row there, unless the
-    // run ends in this step before it (then it is no part of the run).
-    const auto payloadAt = [&](double t) {
-      const StateVector s = stateAt(t);
-      StateVector r;
-      equations(s, r, t);
-      return numerics::Kinematic{s[kYp], s[kVp], r[kVp]};
-    };
-    if (const auto tMin = numerics::timeOfLeastSpeed(t0, {x0[kYp], x0[kVp], rate0[kVp]}, t1,
-                                                     {x1[kYp], x1[kVp], rate1[kVp]}, payloadAt);
-        tMin && (ends ? *tMin < tEnd : *tMin < maxTime)) {
-      run.history.push_back(stationAt(stateAt(*tMin), *tMin));
-      run.noteLeastPayloadSpeed({*tMin, std::abs(run.history.back().motion.payloadVelocity),
+  /// Adds an accepted step's rows to `run`, which ends at `end` or goes on; true when it ends.
+  /// A run `toGround` that reaches full stroke in this step locks and descends to the ground.
+  bool addStep(RunResult& run, const StepEnd& end, const Step& step, bool toGround) const {
+    const double maxTime = scenario_.simulation.maxTime;
+    const std::optional<double>& ground = scenario_.simulation.activationHeight;
+    // The payload's least speed inside the step is a row, unless the run ends in this step
+    // before it (then it is no part of the run).
+    if (step.leastSpeed && (end.ends ? *step.leastSpeed < end.time : *step.leastSpeed < maxTime)) {
+      run.history.push_back(stationAt(stateAt(*step.leastSpeed), *step.leastSpeed, run));
+      run.noteLeastPayloadSpeed({*step.leastSpeed, std::abs(run.history.back().motion.payloadVelocity),
                                  -run.history.back().motion.payloadDisplacement});
     }
-    if (!ends) {
-      run.history.push_back(stationAt(x1, t1));
-      continue;
+    if (!end.ends) {
+      run.history.push_back(stationAt(step.end, step.endRate, step.t1, run));
+      return false;
     }
-    const Station last = stationAt(tEnd == t1 ? x1 : stateAt(tEnd), tEnd);
-    run.history.push_back(last);
-    run.endReason = reason;
-    if (reason == EndReason::Stalled) {
+    run.history.push_back(end.time == step.t1 ? stationAt(step.end, step.endRate, end.time, run)
+                                              : stationAt(stateAt(end.time), end.time, run));
+    const Station& last = run.history.back();
+    run.endReason = end.reason;
+    if (end.reason == EndReason::Stalled) {
       RunResult::Stall stall;
       stall.time = last.time;
       stall.pistonDisplacement = last.motion.pistonDisplacement;
-      stall.targetDisplacement = stroke;
+      stall.targetDisplacement = scenario_.retractor.stroke;
       stall.pistonForce = last.gasForce;
       stall.lineTension = last.lineTension;
-      stall.iterations = pass + 1;
+      stall.iterations = step.pass + 1;
       stall.establishedBy = "the piston's velocity relative to the cylinder reaches zero short of the stroke, "
                             "its acceleration pointing back into the cylinder";
       run.stall = stall;
     }
-    if (reason == EndReason::Touchdown)
+    if (end.reason == EndReason::Touchdown)
       run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting};
-    if (reason == EndReason::FullStroke && ground)
-      lockAndDescend(system, *ground, maxTime, kLockedOutputInterval, run);
-    ended = true;
+    if (end.reason == EndReason::FullStroke && toGround && ground)
+      lockAndDescend(system_, *ground, maxTime, kLockedOutputInterval, run);
+    return true;
   }
-  if (!ended) {
-    const Station& last = run.history.back();
-    run.endReason = EndReason::IterationLimit;
-    run.iterationLimit = RunResult::IterationLimit{
-        "the adaptive scheme's Dormand-Prince steps", kMaxSteps, last.time, last.motion.pistonDisplacement,
-        "the error control held the step to " + shortNumber(last.timeStep) + " s (a stiff model: a very light piston?)"};
-  }
+
+  using Stepper = decltype(odeint::make_dense_output(1.0, 1.0, odeint::runge_kutta_dopri5<StateVector>()));
+  const Scenario& scenario_;
+  ThreeMassSystem system_;
+  ThreeMassDynamics dynamics_;
+  Equations equations_;
+  Stepper stepper_;
+  double initialKineticEnergy_ = 0;
+};
+
+}  // namespace
+
+RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings) {
+  AdaptiveIntegration integration(scenario, settings);
+  RunResult run = beginRun(scenario, integration.system(), "analytic", scenario.simulation.formulation);
+  integration.integrate(run, true, nullptr);
   return run;
+}
+
+AdaptiveRuns runAdaptiveToGroundAndPast(const Scenario& scenario, const AdaptiveSettings& settings) {
+  if (!scenario.simulation.activationHeight)
+    throw std::invalid_argument("runAdaptiveToGroundAndPast needs an activation height");
+  AdaptiveIntegration integration(scenario, settings);
+  AdaptiveRuns runs;
+  runs.pastGround = beginRun(scenario, integration.system(), "analytic", scenario.simulation.formulation);
+  integration.integrate(runs.pastGround, false, &runs.toGround);
+  return runs;
 }
 
 }  // namespace prsls

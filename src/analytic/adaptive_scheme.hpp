@@ -19,4 +19,15 @@ struct AdaptiveSettings {
 
 RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings = {});
 
+/// The two runs a trade study's case needs, from one integration (the steps do not depend on
+/// where the ground is): the run that stops at the scenario's activation height, and the one
+/// that goes on past the ground (to full stroke, a stall or max_time). Each is the run
+/// runAdaptive gives with and without the activation height, to the last bit.
+struct AdaptiveRuns {
+  RunResult toGround;
+  RunResult pastGround;
+};
+/// Throws std::invalid_argument when the scenario has no activation height.
+AdaptiveRuns runAdaptiveToGroundAndPast(const Scenario& scenario, const AdaptiveSettings& settings = {});
+
 }  // namespace prsls

@@ -4,7 +4,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "prsls/analytic/adaptive_scheme.hpp"
 #include "prsls/analytic/descent.hpp"
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -38,6 +40,23 @@ CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
   Scenario unlimited = scenario;
   unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
   return CaseDescent{caseRun(engine, unlimited), std::nullopt};
+}
+
+CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
+  if (engine != "simbody" && !scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
+  if (engine != "simbody" && scenario.simulation.scheme == Scheme::Adaptive) {
+    requireThreeMassScenario(scenario);
+    AdaptiveRuns runs = runAdaptiveToGroundAndPast(scenario);
+    CaseRuns result{CaseDescent{std::move(runs.pastGround), std::nullopt}, std::move(runs.toGround)};
+    const RunResult& descent = result.descent.run;
+    if (descent.endReason == EndReason::FullStroke && !descent.history.empty()) {
+      Scenario toStroke = scenario;
+      toStroke.simulation.activationHeight.reset();
+      result.descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.history.back(), toStroke.simulation.maxTime);
+    }
+    return result;
+  }
+  return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
 }
 
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std::optional<double> altimeterError,

@@ -31,6 +31,18 @@ struct CaseDescent {
 };
 CaseDescent caseDescent(const std::string& engine, const Scenario& scenario);
 
+/// A case's runs: its own (what its summary reads) and the descent its activation study reads.
+/// One integration serves both where it can: a case without an activation height on the
+/// analytic engine (its run is the run to full stroke), and one with an activation height on
+/// the adaptive scheme (runAdaptiveToGroundAndPast). Otherwise the case's own run is a second
+/// run.
+struct CaseRuns {
+  CaseDescent descent;
+  std::optional<RunResult> own;  ///< nullopt: the case's own run is descent.run
+  const RunResult& ownRun() const { return own ? *own : descent.run; }
+};
+CaseRuns caseRuns(const std::string& engine, const Scenario& scenario);
+
 /// The activation study of a case's descent with the default request (its altimeter error and
 /// target speed overridden when given), or nullopt when there is none to make.
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent,

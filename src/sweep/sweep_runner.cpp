@@ -93,11 +93,9 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
   try {
     const Scenario scenario = scenarioFromYaml(plan.documentOf(index), plan.baseFile, plan.baseDirectory);
-    // One run serves both where it can: the case's own run is its descent's when the case has
-    // no activation height and the analytic engine stops it at full stroke.
-    const CaseDescent descent = caseDescent(plan.engine, scenario);
-    const bool shared = plan.engine != "simbody" && !scenario.simulation.activationHeight;
-    const Summary summary = summarize(shared ? descent.run : caseRun(plan.engine, scenario));
+    const CaseRuns runs = caseRuns(plan.engine, scenario);
+    const CaseDescent& descent = runs.descent;
+    const Summary summary = summarize(runs.ownRun());
     for (const SummaryField& field : summaryFields(summary))
       if (inSweep(field.key)) row += "," + cell(field);
     std::string study(std::size(kStudyColumns), ',');
