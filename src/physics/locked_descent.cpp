@@ -31,8 +31,10 @@ LockedDescent::LockedDescent(double mass, double weight, double dragConstant, do
     apexDrop_ = length_ * std::log(std::cos(apexAngle_));
   } else if (initial_ < terminal_) {
     phase_ = std::atanh(initial_ / terminal_);
+    logPhase_ = logCosh(phase_);
   } else if (initial_ > terminal_) {
     phase_ = std::atanh(terminal_ / initial_);
+    logPhase_ = logSinh(phase_);
   }
 }
 
@@ -56,8 +58,8 @@ double LockedDescent::drop(double t) const {
     if (t < apexTime_) return -length_ * std::log(std::cos(apexAngle_ - rate_ * t) / std::cos(apexAngle_));
     return apexDrop_ + length_ * logCosh(rate_ * (t - apexTime_));
   }
-  if (initial_ < terminal_) return length_ * (logCosh(rate_ * t + phase_) - logCosh(phase_));
-  if (initial_ > terminal_) return length_ * (logSinh(rate_ * t + phase_) - logSinh(phase_));
+  if (initial_ < terminal_) return length_ * (logCosh(rate_ * t + phase_) - logPhase_);
+  if (initial_ > terminal_) return length_ * (logSinh(rate_ * t + phase_) - logPhase_);
   return terminal_ * t;
 }
 
@@ -69,10 +71,10 @@ double LockedDescent::timeToDrop(double distance) const {
   }
   if (distance <= 0) return 0;
   if (initial_ < terminal_)
-    return (acoshOfExp(distance / length_ + logCosh(phase_)) - phase_) / rate_;
+    return (acoshOfExp(distance / length_ + logPhase_) - phase_) / rate_;
   if (initial_ > terminal_) {
     // sinh(κt + φ) = sinh φ · exp(x/L), in logs: asinh of a possibly huge number.
-    const double logTarget = logSinh(phase_) + distance / length_;
+    const double logTarget = logPhase_ + distance / length_;
     const double z = logTarget > 30 ? logTarget + std::log(2.0) : std::asinh(std::exp(logTarget));
     return (z - phase_) / rate_;
   }

@@ -35,6 +35,8 @@ private:
   // Rising start (initial speed < 0): the time and drop of the highest point.
   double apexTime_ = 0, apexDrop_ = 0, apexAngle_ = 0;
   double phase_ = 0;  ///< atanh(s0/VT) or atanh(VT/s0), the falling branch's offset
+  /// ln cosh φ (slower than terminal) or ln sinh φ (faster): the drop's offset, formed once.
+  double logPhase_ = 0;
 };
 
 /// What follows full stroke where the piston locks: the locked body's descent, from the lock's

@@ -44,7 +44,8 @@ double goldenMinimum(const ImpactCurve& curve, double a, double b, double tolera
 
 /// The height in [lo, hi] where the speed crosses `target` (inside on the `lo` side).
 double crossing(const ImpactCurve& curve, double inside, double outside, double target) {
-  for (int i = 0; i < 100 && std::abs(outside - inside) > 1e-6 * inch(); ++i) {
+  const double tolerance = 1e-6 * inch();
+  for (int i = 0; i < 100 && std::abs(outside - inside) > tolerance; ++i) {
     const double mid = (inside + outside) / 2;
     (speedAt(curve, mid) <= target ? inside : outside) = mid;
   }
@@ -91,16 +92,12 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
                             double e, double optimum) {
   const std::size_t n = heights.size();
   RobustGrid grid{std::vector<double>(n, -std::numeric_limits<double>::infinity()), 1, 0};
-  std::vector<char> known(n, 0);
   const auto fill = [&](const std::vector<std::size_t>& indices) {
     std::vector<double> at;
     at.reserve(indices.size());
     for (std::size_t i : indices) at.push_back(heights[i]);
     const std::vector<double> values = curve.speedsAt(at);
-    for (std::size_t k = 0; k < indices.size(); ++k) {
-      grid.speeds[indices[k]] = values[k];
-      known[indices[k]] = 1;
-    }
+    for (std::size_t k = 0; k < indices.size(); ++k) grid.speeds[indices[k]] = values[k];
   };
   // Heights are increasing: windows and the candidates' range by bisection, with the sliding
   // maximum's own tolerance.
@@ -115,27 +112,37 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
   std::size_t anchor = std::min(c1 - 1, std::max(c0, firstAtOrAbove(optimum)));
   if (anchor > c0 && std::abs(heights[anchor - 1] - optimum) <= std::abs(heights[anchor] - optimum)) --anchor;
   const std::size_t a0 = firstAtOrAbove(heights[anchor] - e), a1 = firstAbove(heights[anchor] + e);
+  // The sampled heights, increasing: every tenth, the anchor's window, the last.
   std::vector<std::size_t> sampled;
-  for (std::size_t k = 0; k < n; ++k)
-    if (k % 10 == 0 || k + 1 == n || (k >= a0 && k < a1)) sampled.push_back(k);
+  sampled.reserve(n / 10 + (a1 - a0) + 2);
+  for (std::size_t k = 0; k < a0; k += 10) sampled.push_back(k);
+  for (std::size_t k = a0; k < a1; ++k) sampled.push_back(k);
+  for (std::size_t k = (a1 + 9) / 10 * 10; k < n; k += 10) sampled.push_back(k);
+  if (sampled.back() != n - 1) sampled.push_back(n - 1);
   fill(sampled);
+  std::vector<char> known(n, 0);
+  for (std::size_t k : sampled) known[k] = 1;
   double bound = -std::numeric_limits<double>::infinity();  // G0
   for (std::size_t k = a0; k < a1; ++k) bound = std::max(bound, grid.speeds[k]);
-  // A candidate can win only if no known speed in its window exceeds G0 (a sliding maximum
-  // over the known heights); such candidates get their windows filled.
+  // A candidate can win only if no sampled speed in its window exceeds G0 (a sliding maximum
+  // over the sampled heights); such candidates get their windows filled.
   std::vector<std::size_t> rest;
   SlidingMaximum window(sampled.size());
-  std::size_t next = firstAtOrAbove(heights[c0] - e), filledTo = 0;
+  std::size_t next = static_cast<std::size_t>(
+      std::lower_bound(sampled.begin(), sampled.end(), firstAtOrAbove(heights[c0] - e)) - sampled.begin());
+  std::size_t filledTo = 0;
   for (std::size_t k = c0; k < c1; ++k) {
-    for (; next < n && heights[next] <= heights[k] + e + 1e-12; ++next)
-      if (known[next]) window.push(next, grid.speeds);
-    window.dropWhile([&](std::size_t i) { return heights[i] < heights[k] - e - 1e-12; });
+    const double h = heights[k];
+    for (; next < sampled.size() && heights[sampled[next]] <= h + e + 1e-12; ++next) window.push(sampled[next], grid.speeds);
+    window.dropWhile([&](std::size_t i) { return heights[i] < h - e - 1e-12; });
     if (!window.empty() && grid.speeds[window.front()] > bound) continue;
     if (grid.first > grid.last) grid.first = k;
     grid.last = k;
-    for (std::size_t i = std::max(firstAtOrAbove(heights[k] - e), filledTo); i < next; ++i)
+    // The window's unsampled heights, each once.
+    const std::size_t lo = std::max(firstAtOrAbove(h - e), filledTo), top = firstAbove(h + e);
+    for (std::size_t i = lo; i < top; ++i)
       if (!known[i]) rest.push_back(i);
-    filledTo = std::max(filledTo, next);
+    filledTo = std::max(filledTo, top);
   }
   fill(rest);
   return grid;
@@ -188,10 +195,10 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   // maximum. Heights below zero are clipped (an altimeter cannot read below the ground).
   const double e = request.altimeterError;
   const double fineFrom = std::max(0.0, from - e), fineTo = std::min(curve.reach(), to + e);
-  const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / (0.1 * inch())), 2000000);
-  std::vector<double> heights;
-  heights.reserve(static_cast<std::size_t>(fineCount + 1));
-  for (long i = 0; i <= fineCount; ++i) heights.push_back(fineFrom + static_cast<double>(i) * (0.1 * inch()));
+  const double tenth = 0.1 * inch();
+  const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / tenth), 2000000);
+  std::vector<double> heights(static_cast<std::size_t>(fineCount + 1));
+  for (long i = 0; i <= fineCount; ++i) heights[static_cast<std::size_t>(i)] = fineFrom + static_cast<double>(i) * tenth;
   const RobustGrid grid = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
   const std::vector<double>& speeds = grid.speeds;
   study.robust = study.optimal;
