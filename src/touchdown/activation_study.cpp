@@ -124,25 +124,46 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
   for (std::size_t k : sampled) known[k] = 1;
   double bound = -std::numeric_limits<double>::infinity();  // G0
   for (std::size_t k = a0; k < a1; ++k) bound = std::max(bound, grid.speeds[k]);
-  // A candidate can win only if no sampled speed in its window exceeds G0 (a sliding maximum
-  // over the sampled heights); such candidates get their windows filled.
+  // A candidate can win only if no sampled speed in its window exceeds G0; such candidates
+  // get their windows filled. Windows slide with the candidate, so the ones clear of every
+  // sampled speed above G0 lie between two consecutive such samples (or beyond the first or
+  // last), where the gap is wider than a window: found by bisection in those gaps alone.
+  std::vector<std::size_t> high;
+  for (std::size_t k : sampled)
+    if (grid.speeds[k] > bound) high.push_back(k);
+  // Candidate k's window leaves out a high sample i below it / j above it.
+  const auto clearAbove = [&](std::size_t i, std::size_t k) { return heights[i] < heights[k] - e - 1e-12; };
+  const auto clearBelow = [&](std::size_t j, std::size_t k) { return heights[j] > heights[k] + e + 1e-12; };
+  // The first candidate in [lo, hi) for which `holds` does (it holds from there on).
+  const auto firstWhere = [](std::size_t lo, std::size_t hi, auto holds) {
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (holds(mid))
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    return lo;
+  };
   std::vector<std::size_t> rest;
-  SlidingMaximum window(sampled.size());
-  std::size_t next = static_cast<std::size_t>(
-      std::lower_bound(sampled.begin(), sampled.end(), firstAtOrAbove(heights[c0] - e)) - sampled.begin());
   std::size_t filledTo = 0;
-  for (std::size_t k = c0; k < c1; ++k) {
-    const double h = heights[k];
-    for (; next < sampled.size() && heights[sampled[next]] <= h + e + 1e-12; ++next) window.push(sampled[next], grid.speeds);
-    window.dropWhile([&](std::size_t i) { return heights[i] < h - e - 1e-12; });
-    if (!window.empty() && grid.speeds[window.front()] > bound) continue;
-    if (grid.first > grid.last) grid.first = k;
-    grid.last = k;
-    // The window's unsampled heights, each once.
-    const std::size_t lo = std::max(firstAtOrAbove(h - e), filledTo), top = firstAbove(h + e);
-    for (std::size_t i = lo; i < top; ++i)
-      if (!known[i]) rest.push_back(i);
-    filledTo = std::max(filledTo, top);
+  for (std::size_t gap = 0; gap <= high.size(); ++gap) {
+    const bool below = gap > 0, above = gap < high.size();  // a high sample on that side
+    if (below && above && heights[high[gap]] - heights[high[gap - 1]] <= 2 * e) continue;  // no window fits
+    const std::size_t first =
+        below ? firstWhere(c0, c1, [&](std::size_t k) { return clearAbove(high[gap - 1], k); }) : c0;
+    const std::size_t end =
+        above ? firstWhere(first, c1, [&](std::size_t k) { return !clearBelow(high[gap], k); }) : c1;
+    for (std::size_t k = first; k < end; ++k) {
+      if (grid.first > grid.last) grid.first = k;
+      grid.last = k;
+      // The window's unsampled heights, each once.
+      const double h = heights[k];
+      const std::size_t lo = std::max(firstAtOrAbove(h - e), filledTo), top = firstAbove(h + e);
+      for (std::size_t i = lo; i < top; ++i)
+        if (!known[i]) rest.push_back(i);
+      filledTo = std::max(filledTo, top);
+    }
   }
   fill(rest);
   return grid;
