@@ -274,3 +274,115 @@ TEST(Sweep, TheShippedGridMatchesItsRowsOfVersion020) {
 
 }  // namespace
 }  // namespace prsls
+
+#include <set>
+
+#include "prsls/scenario/quantities.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+
+namespace prsls {
+namespace {
+
+/// Everything of a scenario the engines read, exactly (hexadecimal floats).
+std::string everythingOf(Scenario s) {
+  std::ostringstream out;
+  out << std::hexfloat;
+  for (const QuantityDeclaration& d : quantityDeclarations()) {
+    const double* field = d.field(s);
+    out << d.key << '=' << (field ? *field : -1.0) << ';';
+  }
+  out << s.name << '|' << s.sourceFile << '|' << s.modelFile << '|' << s.retractor.mechanicalAdvantage << '|'
+      << toString(s.simulation.formulation) << toString(s.simulation.scheme) << toString(s.gas.process)
+      << toString(s.retractor.valveModel) << static_cast<int>(s.parachute.apparentMass) << '|'
+      << s.simulation.activationHeight.has_value() << s.suspensionLines.has_value() << s.risers.has_value();
+  return out.str();
+}
+
+/// The scenario of every case, or the loader's refusal (its key and reason): scenarioOf (the
+/// values set into the base read once, where it can) against the loader on the case's YAML.
+/// Keys are reported at the base's lines, a varied key at none.
+void expectCasesAsTheLoaderReadsThem(const SweepPlan& plan, const std::string& what, int& cases, int& refused) {
+  std::set<std::string> varied;
+  for (const auto& axis : plan.grid) varied.insert(axis.key);
+  for (const auto& axis : plan.random) varied.insert(axis.key);
+  const auto expectedLine = [&](const std::string& key) { return varied.count(key) ? 0 : plan.baseScenario->lineOf(key); };
+  for (long i = 0; i < plan.caseCount(); ++i) {
+    std::string fast, loader;
+    try {
+      const Scenario scenario = plan.scenarioOf(i);
+      fast = everythingOf(scenario);
+      for (const QuantityDeclaration& d : quantityDeclarations())
+        ASSERT_EQ(scenario.lineOf(d.key), expectedLine(d.key)) << what << ", case " << i << ", " << d.key;
+    } catch (const InputError& error) {
+      fast = "refused: " + error.key() + ": " + error.reason();
+      ASSERT_EQ(error.line(), expectedLine(error.key())) << what << ", case " << i << ": " << error.what();
+    }
+    try {
+      loader = everythingOf(scenarioFromYaml(plan.documentOf(i), plan.baseFile, plan.baseDirectory));
+    } catch (const InputError& error) {
+      loader = "refused: " + error.key() + ": " + error.reason();
+      ++refused;
+    }
+    ++cases;
+    ASSERT_EQ(fast, loader) << what << ", case " << i;
+  }
+}
+
+/// A value of `key` in its declared unit, written as a sweep file would.
+std::string valueText(double value, const QuantityDeclaration& d) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return d.unit.empty() ? out.str() : out.str() + " " + d.unit;
+}
+
+// Every declared key on every bundled scenario, each over values inside its range, at and
+// beyond its bounds and across the checks between keys: a case's scenario set straight into
+// the base read once is the loader's, field for field, or the loader's own refusal.
+TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
+  const fs::path dir = scratch();
+  int plans = 0, cases = 0, refused = 0, fast = 0;
+  for (const char* base : {"tustin-1994-04-20", "tustin-1994-04-20-friction", "tustin-1994-04-20-elastic",
+                           "tustin-1994-04-20-isothermal", "tustin-1994-04-20-pod", "heavy-pallet-2000lbf"}) {
+    const std::string basePath = test::sourcePath("assets/scenarios/" + std::string(base) + ".yaml");
+    const Scenario scenario = loadScenarioFile(basePath);
+    for (const QuantityDeclaration& d : quantityDeclarations()) {
+      Scenario copy = scenario;
+      const double* field = d.field(copy);
+      // The base's own value in the declared unit (a mid-range one where it has none).
+      const double perUnit = d.dimension ? units::siPerUnit(d.unit, *d.dimension) : 1.0;
+      const double own = field ? *field / perUnit : std::min(d.upperInclusive, std::max(1.0, d.lowerExclusive * 2));
+      std::string values = valueText(own, d);
+      for (double v : {own * 0.5, own * 2, own * 40, d.upperInclusive, d.upperInclusive * 1.5, d.lowerExclusive, -own})
+        values += ", " + valueText(v, d);
+      std::ofstream(dir / "sweep.yaml") << "base: " << basePath << "\ngrid:\n  " << d.key << ": [" << values << "]\n";
+      SweepPlan plan;
+      try {
+        plan = loadSweepPlan((dir / "sweep.yaml").string());
+      } catch (const InputError&) {
+        continue;  // a key this base does not take at its first value
+      }
+      ++plans;
+      if (!plan.directKeys.empty()) ++fast;
+      expectCasesAsTheLoaderReadsThem(plan, std::string(base) + ", " + d.key, cases, refused);
+    }
+  }
+  // Across keys: the piston against the payload, the piston step against the stroke.
+  for (const std::string grid : {"  retractor.piston_weight: [1 lbf, 62 lbf, 62.5 lbf, 70 lbf]\n"
+                                 "  payload.weight: [62.5 lbf, 1.5 lbf, 80 lbf]\n",
+                                 "  retractor.stroke: [24 in, 0.05 in, 1e-5 in, 2e-5 in]\n",
+                                 "  retractor.stroke: [24 in, 0.05 in]\n  simulation.piston_step: [0.1 in, 1e-7 in]\n"}) {
+    const std::string path = writeSweep(dir, "grid:\n" + grid);
+    const SweepPlan plan = loadSweepPlan(path);
+    ++plans;
+    if (!plan.directKeys.empty()) ++fast;
+    expectCasesAsTheLoaderReadsThem(plan, grid, cases, refused);
+  }
+  EXPECT_GT(plans, 60);
+  EXPECT_GT(fast, 40);  // most keys take the fast path
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(cases - refused, 100);
+}
+
+}  // namespace
+}  // namespace prsls

@@ -195,22 +195,28 @@ double readQuantity(const Mapping& mapping, const std::string& key, const Quanti
   return quantityFromText(node.Scalar(), spec, mapping.file(), lineOf(node), mapping.dotted(key));
 }
 
+/// A plain number (no unit) in (lower, upper] from its text; `where` locates errors.
+double numberFromText(const std::string& text, double lowerExclusive, double upperInclusive, const std::string& file,
+                      int line, const std::string& where) {
+  const std::string range = "a number " + lowerBoundText(lowerExclusive) + " and at most " + formatNumber(upperInclusive);
+  const auto parts = splitQuantity(text);
+  if (!parts || !parts->unit.empty())
+    throw InputError(file, line, where, "expected " + range + " (no unit), got '" + text + "'");
+  if (!std::isfinite(parts->number) || !(parts->number > lowerExclusive) || !(parts->number <= upperInclusive))
+    throw InputError(file, line, where, "expected " + range + ", got '" + text + "'");
+  return parts->number;
+}
+
 /// A plain number (no unit) in (lower, upper].
 double readNumber(const Mapping& mapping, const std::string& key, double lowerExclusive,
                   double upperInclusive) {
   const YAML::Node node = mapping.required(key);
   const std::string where = mapping.dotted(key);
-  const std::string range = "a number " + lowerBoundText(lowerExclusive) + " and at most " + formatNumber(upperInclusive);
   if (!node.IsScalar())
-    throw InputError(mapping.file(), lineOf(node), where, "expected " + range + ", got " + describe(node));
-  const auto parts = splitQuantity(node.Scalar());
-  if (!parts || !parts->unit.empty())
     throw InputError(mapping.file(), lineOf(node), where,
-                     "expected " + range + " (no unit), got '" + node.Scalar() + "'");
-  if (!std::isfinite(parts->number) || !(parts->number > lowerExclusive) ||
-      !(parts->number <= upperInclusive))
-    throw InputError(mapping.file(), lineOf(node), where, "expected " + range + ", got '" + node.Scalar() + "'");
-  return parts->number;
+                     "expected a number " + lowerBoundText(lowerExclusive) + " and at most " +
+                         formatNumber(upperInclusive) + ", got " + describe(node));
+  return numberFromText(node.Scalar(), lowerExclusive, upperInclusive, mapping.file(), lineOf(node), where);
 }
 
 std::string readString(const Mapping& mapping, const std::string& key) {
@@ -368,7 +374,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
 
   const Mapping payload = top.child("payload", {"weight"});
   scenario.payload.suspendedWeight = readDeclared(payload, "weight");
-  if (!(r.pistonWeight < scenario.payload.suspendedWeight))
+  if (!pistonLighterThanPayload(scenario))
     throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
                      "expected less than payload.weight (the suspended weight includes the piston)");
 
@@ -418,8 +424,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
 
   const Mapping simulation = top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height"});
   // The station schemes' spacing; the report's ratio (0.1 in of a 24 in stroke) when absent.
-  scenario.simulation.pistonStep =
-      readOptionalDeclared(simulation, "piston_step", r.stroke / kDefaultStationsPerStroke);
+  scenario.simulation.pistonStep = readOptionalDeclared(simulation, "piston_step", defaultPistonStep(r.stroke));
   scenario.simulation.maxTime = readDeclared(simulation, "max_time");
   if (simulation.has("formulation"))
     scenario.simulation.formulation = readChoice<Formulation>(
@@ -430,13 +435,26 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     scenario.simulation.scheme =
         readChoice<Scheme>(simulation, "scheme",
                           {{"listing", Scheme::Listing}, {"refined", Scheme::Refined}, {"adaptive", Scheme::Adaptive}});
-  if (!(scenario.simulation.pistonStep <= r.stroke))
+  if (!pistonStepWithinStroke(scenario))
     throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
                      "expected at most retractor.stroke");
-  if (r.stroke / scenario.simulation.pistonStep > kMaxStations)
+  if (!atMostAMillionStations(scenario))
     throw InputError(file, lineOf(simulation.required("piston_step")), "simulation.piston_step",
                      "expected at least stroke / 1e6 (at most a million stations)");
   return scenario;
+}
+
+double defaultPistonStep(double stroke) { return stroke / kDefaultStationsPerStroke; }
+
+bool pistonLighterThanPayload(const Scenario& s) { return s.retractor.pistonWeight < s.payload.suspendedWeight; }
+bool pistonStepWithinStroke(const Scenario& s) { return s.simulation.pistonStep <= s.retractor.stroke; }
+bool atMostAMillionStations(const Scenario& s) { return !(s.retractor.stroke / s.simulation.pistonStep > kMaxStations); }
+
+double declaredValueFromText(const QuantityDeclaration& d, const std::string& text, const std::string& file, int line) {
+  if (d.dimension)
+    return quantityFromText(text, QuantitySpec{*d.dimension, d.unit.c_str(), d.lowerExclusive, d.upperInclusive}, file,
+                            line, d.key);
+  return numberFromText(text, d.lowerExclusive, d.upperInclusive, file, line, d.key);
 }
 
 Scenario loadScenarioText(const std::string& text, const std::string& displayName,

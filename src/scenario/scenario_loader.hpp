@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "prsls/scenario/data_directory.hpp"
+#include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/scenario.hpp"
 #include "prsls/scenario/units.hpp"
 
@@ -29,6 +30,20 @@ Scenario loadScenarioText(const std::string& text, const std::string& displayNam
 /// Validates an already parsed YAML document (sweeps edit the tree before this). Throws InputError.
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& displayName,
                           const std::string& baseDirectory);
+
+/// The value of a declared quantity (scenario/quantities.hpp) from the text a file would give it,
+/// in SI, checked as the loader checks the key in a file (`file` and `line` locate errors).
+/// Throws InputError. Sweeps set their cases' values through this into a scenario read once.
+double declaredValueFromText(const QuantityDeclaration& declaration, const std::string& text, const std::string& file,
+                             int line);
+
+/// The loader's checks across keys, as predicates (each key alone already in its range): what a
+/// sweep that sets values into a scenario read once runs again, and the piston step a scenario
+/// without one gets from its stroke.
+bool pistonLighterThanPayload(const Scenario& scenario);
+bool pistonStepWithinStroke(const Scenario& scenario);
+bool atMostAMillionStations(const Scenario& scenario);
+double defaultPistonStep(double stroke);
 
 /// Parses "<number> <unit>" (or a bare number, in `defaultUnit`) of `dimension`, converted to SI,
 /// and checks it lies in (lowerExclusive, upperInclusive] of `defaultUnit` (a lower bound of

@@ -156,6 +156,53 @@ YAML::Node SweepPlan::documentOf(long index) const {
   return document;
 }
 
+Scenario SweepPlan::scenarioOf(long index) const {
+  // A case's document is a copy without the base's line marks: its keys are at the base's
+  // lines, and a varied key's value (the sweep file's) at none.
+  const auto isVaried = [&](const std::string& key) {
+    for (const auto& axis : grid)
+      if (axis.key == key) return true;
+    for (const auto& axis : random)
+      if (axis.key == key) return true;
+    return false;
+  };
+  const auto lineOfKey = [&](const std::string& key) {
+    return !baseScenario || isVaried(key) ? 0 : baseScenario->lineOf(key);
+  };
+  if (baseScenario && !directKeys.empty()) {
+    try {
+      Scenario scenario = *baseScenario;
+      const std::vector<double> values = valuesOf(index);
+      std::size_t i = 0;
+      const auto set = [&](const std::string& key, const std::string& unit) {
+        const QuantityDeclaration& declaration = *directKeys[i];
+        const std::string number = formatRoundTrip(values[i++], key.c_str());
+        const double si = declaredValueFromText(declaration, unit.empty() ? number : number + " " + unit, baseFile, 0);
+        if (key == "simulation.activation_height") scenario.simulation.activationHeight.emplace();
+        *declaration.field(scenario) = si;
+        scenario.keyLines.erase(key);
+      };
+      for (const auto& axis : grid) set(axis.key, axis.unit);
+      for (const auto& axis : random) set(axis.key, axis.unit);
+      if (!basePistonStepGiven) scenario.simulation.pistonStep = defaultPistonStep(scenario.retractor.stroke);
+      if (pistonLighterThanPayload(scenario) && pistonStepWithinStroke(scenario) && atMostAMillionStations(scenario))
+        return scenario;
+    } catch (const InputError&) {
+    }
+  }
+  try {
+    Scenario scenario = scenarioFromYaml(documentOf(index), baseFile, baseDirectory);
+    if (baseScenario) {
+      scenario.keyLines.clear();
+      for (const auto& [key, line] : baseScenario->keyLines)
+        if (!isVaried(key)) scenario.keyLines.emplace(key, line);
+    }
+    return scenario;
+  } catch (const InputError& error) {
+    throw InputError(error.file(), lineOfKey(error.key()), error.key(), error.reason());
+  }
+}
+
 std::vector<std::pair<std::string, std::string>> describeAxes(const SweepPlan& plan) {
   std::vector<std::pair<std::string, std::string>> axes;
   const auto withUnit = [](double v, const std::string& unit) {
@@ -343,6 +390,26 @@ SweepPlan loadSweepPlan(const std::string& path) {
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
     plan.fingerprint = hex;
+  }
+  plan.baseScenario = std::make_shared<const Scenario>(baseScenario);
+  plan.basePistonStepGiven = plan.base["simulation"] && plan.base["simulation"]["piston_step"];
+  // Keys scenarioOf may set straight into the base scenario: declared quantities the loader
+  // reads whenever the base gives them, with no bound that depends on another key (a
+  // polytropic exponent is bounded by k) and outside the elastic lines' sections (whose checks
+  // across keys stay with the loader); and the activation height, which a base may omit.
+  std::vector<std::string> keys;
+  for (const GridAxis& axis : plan.grid) keys.push_back(axis.key);
+  for (const RandomAxis& axis : plan.random) keys.push_back(axis.key);
+  for (const std::string& key : keys) {
+    const QuantityDeclaration* declaration = findQuantity(key);
+    const bool direct = declaration && key != "gas.polytropic_exponent" && key != "gas.specific_heat_ratio" &&
+                        key.rfind("suspension_lines.", 0) != 0 && key.rfind("risers.", 0) != 0 &&
+                        (declaration->present(baseScenario) || key == "simulation.activation_height");
+    if (!direct) {
+      plan.directKeys.clear();
+      break;
+    }
+    plan.directKeys.push_back(declaration);
   }
   // Every varied key must be one the loader accepts: try the first case.
   try {

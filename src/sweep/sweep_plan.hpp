@@ -19,11 +19,15 @@
 ///       simulation.activation_height: {uniform: [13 ft, 15 ft]}
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "prsls/scenario/quantities.hpp"
+#include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
 
@@ -71,6 +75,20 @@ struct SweepPlan {
   std::vector<std::string> columns() const;
   /// The case's scenario document (a deep copy of the base with the values set).
   YAML::Node documentOf(long index) const;
+  /// The case's scenario: the scenario of documentOf(index), as the loader reads it (or its
+  /// InputError). Where every varied key is a declared quantity the base gives (or the
+  /// activation height), the values are set straight into the base scenario read once, each
+  /// checked by the loader's own conversion from the text documentOf would write, and the
+  /// loader's checks across keys run again; any refusal is left to the loader itself, on
+  /// documentOf, for its message.
+  Scenario scenarioOf(long index) const;
+
+  /// The base scenario, read once (set by loadSweepPlan).
+  std::shared_ptr<const Scenario> baseScenario;
+  /// Each varied key's declaration (grid axes first, then random) when scenarioOf may set it
+  /// straight into baseScenario; empty when some key must go through the loader.
+  std::vector<const QuantityDeclaration*> directKeys;
+  bool basePistonStepGiven = false;  ///< else a varied stroke changes the default piston step
 };
 
 /// The plan in words: "retractor.initial_pressure over 8 values from 160 to 300 psi; ...".

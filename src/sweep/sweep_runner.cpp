@@ -92,7 +92,7 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   for (double value : plan.valuesOf(index)) row += "," + formatRoundTrip(value, "varied value");
   const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
   try {
-    const Scenario scenario = scenarioFromYaml(plan.documentOf(index), plan.baseFile, plan.baseDirectory);
+    const Scenario scenario = plan.scenarioOf(index);
     const CaseRuns runs = caseRuns(plan.engine, scenario);
     const CaseDescent& descent = runs.descent;
     const Summary summary = summarize(runs.ownRun());

@@ -81,26 +81,26 @@ BENCHMARK_CAPTURE(SweepCase, listing, std::string("listing"))->Unit(benchmark::k
 void SweepCaseScenario(benchmark::State& state) {
   const prsls::SweepPlan plan = oneCasePlan("adaptive");
   for (auto _ : state)
-    benchmark::DoNotOptimize(prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+    benchmark::DoNotOptimize(plan.scenarioOf(0));
 }
 BENCHMARK(SweepCaseScenario)->Unit(benchmark::kMicrosecond);
 void SweepCaseRun(benchmark::State& state) {
   const prsls::SweepPlan plan = oneCasePlan("adaptive");
-  const prsls::Scenario scenario = prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory);
+  const prsls::Scenario scenario = plan.scenarioOf(0);
   for (auto _ : state) benchmark::DoNotOptimize(prsls::caseDescent("analytic", scenario));
 }
 BENCHMARK(SweepCaseRun)->Unit(benchmark::kMicrosecond);
 void SweepCaseStudy(benchmark::State& state) {
   const prsls::SweepPlan plan = oneCasePlan("adaptive");
   const auto descent =
-      prsls::caseDescent("analytic", prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+      prsls::caseDescent("analytic", plan.scenarioOf(0));
   for (auto _ : state) benchmark::DoNotOptimize(prsls::activationStudyOf(descent));
 }
 BENCHMARK(SweepCaseStudy)->Unit(benchmark::kMicrosecond);
 void SweepCaseSummary(benchmark::State& state) {
   const prsls::SweepPlan plan = oneCasePlan("adaptive");
   const auto descent =
-      prsls::caseDescent("analytic", prsls::scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory));
+      prsls::caseDescent("analytic", plan.scenarioOf(0));
   for (auto _ : state) benchmark::DoNotOptimize(prsls::summarize(descent.run));
 }
 BENCHMARK(SweepCaseSummary)->Unit(benchmark::kMicrosecond);
