@@ -5,6 +5,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 
 #include "prsls/analytic/descent.hpp"
@@ -28,6 +29,9 @@ struct Equations {
   const ThreeMassDynamics& dynamics;
 
   void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) const {
+    evaluate(x, dxdt);
+  }
+  void evaluate(const StateVector& x, StateVector& dxdt) const {
     const double force = system.gas().force(x[kY]);
     const double ac = dynamics.confluenceAcceleration(force, x[kVc]);
     dxdt[kY] = x[kV];
@@ -37,6 +41,25 @@ struct Equations {
     dxdt[kYc] = x[kVc];
     dxdt[kVc] = ac;
     dxdt[kDragWork] = system.parachute().dragPower(x[kVc]);
+  }
+};
+
+/// The equations as the stepper calls them, keeping the last evaluation: Dormand-Prince's last
+/// stage of an accepted step is the rates at its end, which the rows need again.
+struct RememberingEquations {
+  const Equations& equations;
+  StateVector lastState{}, lastRate{};
+  void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) {
+    equations.evaluate(x, dxdt);
+    lastState = x;
+    lastRate = dxdt;
+  }
+  /// The rates at `x`: the last evaluation's when it was there.
+  void ratesAt(const StateVector& x, StateVector& dxdt) const {
+    if (x == lastState)
+      dxdt = lastRate;
+    else
+      equations.evaluate(x, dxdt);
   }
 };
 
@@ -116,16 +139,17 @@ public:
     // Each pass is one accepted step; the bound guards against a step size collapsing.
     // Tustin takes about 90 steps and the stiffest plausible retractor a few thousand; a budget
     // 200,000 steps deep bounds a run (and its history) at seconds and about 100 MB.
+    RememberingEquations stepped{equations_};
     for (long pass = 0; pass < kMaxSteps; ++pass) {
       Step step;
       step.pass = pass;
-      const auto [t0, t1] = stepper_.do_step(equations_);
+      const auto [t0, t1] = stepper_.do_step(std::ref(stepped));
       step.t1 = t1;
       const StateVector x0 = stateAt(t0);
       step.end = stepper_.current_state();
       StateVector rate0 = previousRate;
       if (x0 != previousEnd) equations_(x0, rate0, t0);
-      equations_(step.end, step.endRate, t1);
+      stepped.ratesAt(step.end, step.endRate);
       previousEnd = step.end;
       previousRate = step.endRate;
       const StateVector& x1 = step.end;
