@@ -76,8 +76,8 @@ private:
 
 /// What the robust search reads on the fine grid `heights`: the speeds, exact where a candidate
 /// that can win looks and −infinity (never a window's maximum) elsewhere, and the candidates
-/// that can win, [first, last]. Every tenth height is evaluated first, and the window of the
-/// candidate nearest the optimum in full: its worst impact G0 bounds the answer, so a candidate
+/// that can win, [first, last]. A sample of the heights is evaluated first (every 40th at ±1 ft:
+/// six or more to a window), and the window of the candidate nearest the optimum in full: its worst impact G0 bounds the answer, so a candidate
 /// whose window holds a sampled height above G0 cannot win and its window need not be filled.
 /// What is left is a band about the optimum, a few hundred heights of the thousands on the
 /// grid; the search over it picks the height the full grid would (each speed the same to the
@@ -112,12 +112,15 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
   std::size_t anchor = std::min(c1 - 1, std::max(c0, firstAtOrAbove(optimum)));
   if (anchor > c0 && std::abs(heights[anchor - 1] - optimum) <= std::abs(heights[anchor] - optimum)) --anchor;
   const std::size_t a0 = firstAtOrAbove(heights[anchor] - e), a1 = firstAbove(heights[anchor] + e);
-  // The sampled heights, increasing: every tenth, the anchor's window, the last.
+  // The sampled heights, increasing: every stride-th (a window holds six or more), the anchor's
+  // window, the last.
+  const std::size_t kSampleStride = std::clamp<std::size_t>((a1 - a0) / 6, 1, 40);
   std::vector<std::size_t> sampled;
-  sampled.reserve(n / 10 + (a1 - a0) + 2);
-  for (std::size_t k = 0; k < a0; k += 10) sampled.push_back(k);
+  sampled.reserve(n / kSampleStride + (a1 - a0) + 2);
+  for (std::size_t k = 0; k < a0; k += kSampleStride) sampled.push_back(k);
   for (std::size_t k = a0; k < a1; ++k) sampled.push_back(k);
-  for (std::size_t k = (a1 + 9) / 10 * 10; k < n; k += 10) sampled.push_back(k);
+  for (std::size_t k = (a1 + kSampleStride - 1) / kSampleStride * kSampleStride; k < n; k += kSampleStride)
+    sampled.push_back(k);
   if (sampled.back() != n - 1) sampled.push_back(n - 1);
   fill(sampled);
   std::vector<char> known(n, 0);
