@@ -131,8 +131,6 @@ public:
       }
       return hi;
     };
-    // The last step's end and rates, the next one's start (unless the dense output there
-    // differs in the last bits): one evaluation of the equations a step saved.
     StateVector previousEnd = x, previousRate = rate;
     bool forked = toGround == nullptr;
     primary.endReason = EndReason::MaxTime;
@@ -145,10 +143,9 @@ public:
       step.pass = pass;
       const auto [t0, t1] = stepper_.do_step(std::ref(stepped));
       step.t1 = t1;
-      const StateVector x0 = stateAt(t0);
+      // The step starts where the last one ended (the stepper's own state), at its rates.
+      const StateVector x0 = previousEnd, rate0 = previousRate;
       step.end = stepper_.current_state();
-      StateVector rate0 = previousRate;
-      if (x0 != previousEnd) equations_(x0, rate0, t0);
       stepped.ratesAt(step.end, step.endRate);
       previousEnd = step.end;
       previousRate = step.endRate;

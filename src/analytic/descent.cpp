@@ -19,9 +19,10 @@ struct LinearAccelerationPath {
   double acceleration(double t) const { return a0 + (dt > 0 ? (a1 - a0) * t / dt : 0); }
 };
 
-/// Fills the columns that follow from the motion (forces, line, gas state, ledger but drag).
-void completeFromMotion(const ThreeMassSystem& system, double initialKineticEnergy, Station& s) {
-  fillMotionColumns(system, s.motion.pistonDisplacement, s);
+/// Fills the columns that follow from the motion (forces, line, gas state, ledger but drag),
+/// the gas state the piston's displacement gives.
+void completeFromMotion(const ThreeMassSystem& system, const GasState& gas, double initialKineticEnergy, Station& s) {
+  fillMotionColumns(system, gas, s);
   s.gasWork = s.pistonWork;
   // The canopy's own equation of motion: tension − drag = Mc·ÿc (positive down).
   s.lineTension = s.parachuteForce + system.parachute().apparentMass() * s.motion.confluenceAcceleration;
@@ -54,7 +55,7 @@ Station interpolateWithinStep(const ThreeMassSystem& system, const Station& p, c
                                        parachute.dragPower(s.motion.confluenceVelocity));
   s.impactWork = p.impactWork;
   const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - totalWork(p);
-  completeFromMotion(system, initialKineticEnergy, s);
+  completeFromMotion(system, system.gas().stateAt(s.motion.pistonDisplacement), initialKineticEnergy, s);
   return s;
 }
 
@@ -133,6 +134,7 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
   run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
 
   const LockedDescent descent = lockedDescentOf(system, m);
+  const GasState lockedGas = system.gas().stateAt(m.pistonDisplacement);  // the piston stays there
   const double remaining = activationHeight + m.payloadDisplacement;  // height left at the lock
   const double touchdown = atStroke.time + descent.timeToDrop(remaining);
   const auto stateAt = [&](double t) {
@@ -153,7 +155,7 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
     s.dragWork = atStroke.dragWork +
                  0.5 * totalMass * (v * v - commonVelocityUp * commonVelocityUp) - system.suspendedWeight() * x;
     s.impactWork = atStroke.impactWork - lossOfKineticEnergy;
-    completeFromMotion(system, initialKineticEnergy, s);
+    completeFromMotion(system, lockedGas, initialKineticEnergy, s);
     return s;
   };
   // The lock itself: same instant, velocities after the impulse.
@@ -167,6 +169,9 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
   run.history.back().timeStep = 0;
 
   const long maxRows = static_cast<long>(std::ceil((maxTime - atStroke.time) / outputInterval)) + 2;
+  // The rows to come, at once (a row every millisecond of a descent that may last seconds).
+  const double rowsUntil = std::min(touchdown, maxTime) - atStroke.time;
+  if (rowsUntil > 0) run.history.reserve(run.history.size() + static_cast<std::size_t>(std::min(rowsUntil / outputInterval, 1e6)) + 4);
   for (long k = 1; k <= maxRows; ++k) {
     const double t = atStroke.time + static_cast<double>(k) * outputInterval;
     if (t >= touchdown && touchdown <= maxTime) {

@@ -15,8 +15,11 @@ RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, cons
 }
 
 void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& s) {
+  fillMotionColumns(system, system.gas().stateAt(gasAt), s);
+}
+
+void fillMotionColumns(const ThreeMassSystem& system, const GasState& gas, Station& s) {
   const ThreeMassMotion& m = s.motion;
-  const GasState gas = system.gas().stateAt(gasAt);
   s.gasForce = gas.force;
   s.pistonWork = gas.work;
   s.gasPressure = gas.absolutePressure;

@@ -19,6 +19,8 @@ RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, cons
 /// `gasAt` (the analytic scheme evaluates it at its station, the others at the motion's own),
 /// the parachute's drag and the retraction with its rates.
 void fillMotionColumns(const ThreeMassSystem& system, double gasAt, Station& station);
+/// The same with the gas state at the piston's displacement already known (a locked piston's).
+void fillMotionColumns(const ThreeMassSystem& system, const GasState& gas, Station& station);
 
 /// Fills the ledger columns of `station` from its motion: kinetic energy, gravity and friction
 /// work from the system, the residual from those and the gas and drag work already set.

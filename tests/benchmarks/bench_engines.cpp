@@ -76,6 +76,23 @@ void SweepCase(benchmark::State& state, const std::string& scheme) {
 BENCHMARK_CAPTURE(SweepCase, adaptive, std::string("adaptive"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(SweepCase, listing, std::string("listing"))->Unit(benchmark::kMicrosecond);
 
+/// A case of the million-case Monte Carlo (adaptive Tustin, drag coefficient, activation height
+/// and pressure drawn): its own run to the ground and the run past it from one integration, the
+/// study and the row; averaged over the plan's first 256 cases.
+void SweepCaseMonteCarlo(benchmark::State& state) {
+  const std::string directory = "/tmp/prsls-bench-case-adaptive";
+  oneCasePlan("adaptive");  // writes the adaptive base
+  std::ofstream(directory + "/monte-carlo.yaml")
+      << "base: base.yaml\nmonte_carlo:\n  samples: 1000000\n  seed: 7\n  vary:\n"
+         "    parachute.drag_coefficient: {normal: [0.75, 0.0375], min: 0.45, max: 1.05}\n"
+         "    simulation.activation_height: {uniform: [10 ft, 16 ft]}\n"
+         "    retractor.initial_pressure: {normal: [220 psi, 11 psi], min: 150 psi, max: 300 psi}\n";
+  const prsls::SweepPlan plan = prsls::loadSweepPlan(directory + "/monte-carlo.yaml");
+  long index = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::sweepRow(plan, index++ % 256));
+}
+BENCHMARK(SweepCaseMonteCarlo)->Unit(benchmark::kMicrosecond);
+
 /// The adaptive case's parts: the case's scenario read from the plan, its run (with the locked
 /// descent in closed form), the activation study and the summary.
 void SweepCaseScenario(benchmark::State& state) {
