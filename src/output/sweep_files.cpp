@@ -34,9 +34,13 @@ struct Cases {
   std::vector<std::vector<double>> keyValues;    ///< per varied key, per impact (every k-th: dots)
   std::vector<double> dotImpact;
   std::vector<char> dotAfterStroke;
-  std::vector<double> optimalHeight;             ///< per valid case, in case order (grid maps)
-  std::vector<std::vector<double>> allKeyValues; ///< per varied key, per valid case (grid maps)
-  std::vector<double> allImpact;                 ///< per valid case, NaN where none
+  /// A grid over two keys: per grid point (first key's value, second key's), the sums of the
+  /// impact speeds and of the optimal heights over its cases and their counts, in case order.
+  struct GridPoint {
+    double impact = 0, optimalHeight = 0;
+    int impacts = 0, optimalHeights = 0;
+  };
+  std::vector<std::vector<GridPoint>> gridPoints;
 };
 
 Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatistics& s) {
@@ -57,18 +61,29 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
                     verdict = indexOf("verdict"), optimal = indexOf("optimal_activation_height_in");
   const std::size_t keys = plan.columns().size();
   cases.keyValues.assign(keys, {});
-  cases.allKeyValues.assign(keys, {});
+  const bool maps = plan.grid.size() == 2;
+  if (maps) cases.gridPoints.assign(plan.grid[0].values.size(), std::vector<Cases::GridPoint>(plan.grid[1].values.size()));
   const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(s.valid) / kMaxDots + 1);
   std::size_t seen = 0;
+  std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
-    const std::vector<std::string> cells = splitCsv(line);
+    splitCsv(line, cells);
     if (cells.size() != header.size() || cells[verdict].rfind("invalid", 0) == 0 || cells[verdict].rfind("failed", 0) == 0)
       continue;
     const double v = impact < cells.size() ? cellValue(cells[impact]) : std::nan("");
     const bool after = phase < cells.size() && cells[phase] == "after_stroke";
-    cases.allImpact.push_back(v);
-    cases.optimalHeight.push_back(optimal < cells.size() ? cellValue(cells[optimal]) : std::nan(""));
-    for (std::size_t k = 0; k < keys; ++k) cases.allKeyValues[k].push_back(cellValue(cells[1 + k]));
+    if (maps) {
+      const auto& a = plan.grid[0].values;
+      const auto& b = plan.grid[1].values;
+      const auto ia = static_cast<std::size_t>(std::find(a.begin(), a.end(), cellValue(cells[1])) - a.begin());
+      const auto ib = static_cast<std::size_t>(std::find(b.begin(), b.end(), cellValue(cells[2])) - b.begin());
+      if (ia < a.size() && ib < b.size()) {
+        Cases::GridPoint& point = cases.gridPoints[ia][ib];
+        const double height = optimal < cells.size() ? cellValue(cells[optimal]) : std::nan("");
+        if (!std::isnan(v)) point.impact += v, ++point.impacts;
+        if (!std::isnan(height)) point.optimalHeight += height, ++point.optimalHeights;
+      }
+    }
     if (std::isnan(v)) continue;
     cases.impact.push_back(v);
     cases.afterStroke.push_back(after ? 1 : 0);
@@ -84,7 +99,7 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
 const char* kRetracting = "#1f5fa8";
 const char* kAfterStroke = "#c0392b";
 
-std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s, const Cases& cases) {
+std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s, Cases cases) {
   std::vector<PlotSpec> plots;
   if (cases.impact.empty()) return plots;
   const double target = s.targetSpeedInS;
@@ -120,7 +135,7 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
                       "piston locks stacked apart; the vertical line is the target.";
   plots.push_back(histogram);
   // The distribution, as the share of cases at or under each speed.
-  std::vector<double> sorted = cases.impact;
+  std::vector<double>& sorted = cases.impact;  // the histogram is drawn: sorted in place
   std::sort(sorted.begin(), sorted.end());
   PlotSpec cdf{"Impact speed CDF", axis, "share of cases at or under it", {}};
   Series curve{"all cases", {}, {}};
@@ -163,29 +178,24 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
   // A grid over two keys: maps over them, each grid point's mean over its draws.
   if (plan.grid.size() == 2) {
     const GridAxis &a = plan.grid[0], &b = plan.grid[1];
-    const auto map = [&](const std::vector<double>& values, const std::string& title, const std::string& zLabel,
-                         std::optional<double> contour, const std::string& caption) {
+    const auto map = [&](double Cases::GridPoint::*sum, int Cases::GridPoint::*count, const std::string& title,
+                         const std::string& zLabel, std::optional<double> contour, const std::string& caption) {
       HeatMap heat{b.values, a.values, {}, zLabel, contour, contour ? "target " + formatForPeople(*contour, 4) + " in/s" : ""};
       heat.z.assign(a.values.size(), std::vector<double>(b.values.size(), 0.0));
-      std::vector<std::vector<int>> counts(a.values.size(), std::vector<int>(b.values.size(), 0));
-      for (std::size_t c = 0; c < values.size(); ++c) {
-        const auto ia = static_cast<std::size_t>(std::find(a.values.begin(), a.values.end(), cases.allKeyValues[0][c]) - a.values.begin());
-        const auto ib = static_cast<std::size_t>(std::find(b.values.begin(), b.values.end(), cases.allKeyValues[1][c]) - b.values.begin());
-        if (ia >= a.values.size() || ib >= b.values.size() || std::isnan(values[c])) continue;
-        heat.z[ia][ib] += values[c];
-        ++counts[ia][ib];
-      }
       for (std::size_t i = 0; i < a.values.size(); ++i)
-        for (std::size_t j = 0; j < b.values.size(); ++j) heat.z[i][j] = counts[i][j] ? heat.z[i][j] / counts[i][j] : std::nan("");
+        for (std::size_t j = 0; j < b.values.size(); ++j) {
+          const Cases::GridPoint& point = cases.gridPoints[i][j];
+          heat.z[i][j] = point.*count ? point.*sum / point.*count : std::nan("");
+        }
       PlotSpec plot{title, columns[1], columns[0], {}};
       plot.heatMap = heat;
       plot.caption = caption;
       plots.push_back(plot);
     };
-    map(cases.allImpact, "Impact speed map", axis, target,
+    map(&Cases::GridPoint::impact, &Cases::GridPoint::impacts, "Impact speed map", axis, target,
         what + " over the two keys of the grid; the black line is the target: cases on its blue side land soft enough.");
-    map(cases.optimalHeight, "Optimal activation height map", "optimal activation height (in)", std::nullopt,
-        "The best height to fire the retractor at over the two keys of the grid.");
+    map(&Cases::GridPoint::optimalHeight, &Cases::GridPoint::optimalHeights, "Optimal activation height map",
+        "optimal activation height (in)", std::nullopt, "The best height to fire the retractor at over the two keys of the grid.");
   }
   return plots;
 }
@@ -307,8 +317,7 @@ SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan&
         sensitivity.rows.push_back({summaryLabel(metric), key, rho ? formatForPeople(*rho, 3) : "undefined (constant)"});
   report.tables = {planTable, statistics, sensitivity};
 
-  const Cases cases = readCases(csv, plan, s);
-  const std::vector<PlotSpec> plots = sweepPlots(plan, s, cases);
+  const std::vector<PlotSpec> plots = sweepPlots(plan, s, readCases(csv, plan, s));
   if (!plots.empty()) {
     std::string problem;
     const std::string folder = (fs::path(directory) / "plots").string();

@@ -1,6 +1,8 @@
 #include "prsls/sweep/sweep_statistics.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,9 +21,10 @@ const double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 /// The mean ranks of `values` (1-based, ties sharing their mean).
 std::vector<double> ranks(const std::vector<double>& values) {
-  std::vector<std::size_t> order(values.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  // 32-bit indices: a sweep has at most 1e8 cases.
+  std::vector<std::uint32_t> order(values.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return values[a] < values[b]; });
   std::vector<double> rank(values.size());
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
@@ -82,11 +85,19 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return cells;
 }
 
-double cellValue(const std::string& cell) {
+void splitCsv(std::string_view line, std::vector<std::string_view>& cells) {
+  cells.clear();
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string_view::npos; start = comma + 1)
+    cells.push_back(line.substr(start, comma - start));
+  cells.push_back(line.substr(start));
+}
+
+double cellValue(std::string_view cell) {
   if (cell.empty()) return kMissing;
-  char* end = nullptr;
-  const double value = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() ? value : kMissing;
+  double value = 0;
+  const auto [end, error] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  return error == std::errc() && end == cell.data() + cell.size() ? value : kMissing;
 }
 
 double percentile(const std::vector<double>& sorted, double p) {
@@ -104,10 +115,15 @@ std::pair<double, double> wilsonInterval(long successes, long trials, double z) 
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y) {
+std::optional<double> spearman(std::vector<double> x, std::vector<double> y) {
   if (x.size() != y.size() || x.size() < 3) return std::nullopt;
-  const std::vector<double> rx = ranks(x), ry = ranks(y);
   const double n = static_cast<double>(x.size());
+  // Each variable's ranks replace its values as soon as they are formed: a million pairs peak
+  // at about 28 MB.
+  const std::vector<double> rx = ranks(x);
+  std::vector<double>().swap(x);
+  const std::vector<double> ry = ranks(y);
+  std::vector<double>().swap(y);
   const double mean = (n + 1) / 2;
   double sxy = 0, sxx = 0, syy = 0;
   for (std::size_t i = 0; i < rx.size(); ++i) {
@@ -147,10 +163,11 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   SweepStatistics s;
   s.targetSpeedInS = targetSpeedInS;
   for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) s.variedColumns.push_back(header[c]);
+  std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     ++s.cases;
-    const std::vector<std::string> cells = splitCsv(line);
+    splitCsv(line, cells);
     const bool valid = cells.size() == header.size() && verdict < cells.size() &&
                        cells[verdict].rfind("invalid", 0) != 0 && cells[verdict].rfind("failed", 0) != 0;
     if (!valid) {
@@ -162,7 +179,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
       const double value = cellValue(cells[numeric[k]]);
       std::fwrite(&value, sizeof value, 1, spills[k].get());
     }
-    const std::string& landed = phase < cells.size() ? cells[phase] : std::string();
+    const std::string_view landed = phase < cells.size() ? cells[phase] : std::string_view();
     if (landed == "retracting")
       ++s.retracting;
     else if (landed == "after_stroke")
@@ -197,14 +214,16 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     s.exceedance[metric] = e;
     auto& correlations = s.sensitivity[metric];
     for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) {
-      const std::vector<double> key = column(c);
       std::vector<double> x, y;
-      for (std::size_t i = 0; i < key.size() && i < values.size(); ++i)
-        if (!std::isnan(key[i]) && !std::isnan(values[i])) {
-          x.push_back(key[i]);
-          y.push_back(values[i]);
-        }
-      correlations.emplace_back(header[c], spearman(x, y));
+      {
+        const std::vector<double> key = column(c);
+        for (std::size_t i = 0; i < key.size() && i < values.size(); ++i)
+          if (!std::isnan(key[i]) && !std::isnan(values[i])) {
+            x.push_back(key[i]);
+            y.push_back(values[i]);
+          }
+      }
+      correlations.emplace_back(header[c], spearman(std::move(x), std::move(y)));
     }
   }
   std::error_code ignored;

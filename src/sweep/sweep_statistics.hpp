@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace prsls {
@@ -45,8 +46,11 @@ struct SweepStatistics {
 
 /// The cells of a sweep.csv line (its cells hold no commas: sweepRow cleans its verdicts).
 std::vector<std::string> splitCsv(const std::string& line);
+/// The same as views into `line` (valid while it is), into `cells`: for reading a million rows
+/// without a string per cell.
+void splitCsv(std::string_view line, std::vector<std::string_view>& cells);
 /// A cell's number, or NaN for an empty cell or text.
-double cellValue(const std::string& cell);
+double cellValue(std::string_view cell);
 
 /// Percentile p in [0, 1] of sorted values, numpy's linear interpolation ("type 7").
 double percentile(const std::vector<double>& sorted, double p);
@@ -54,7 +58,7 @@ double percentile(const std::vector<double>& sorted, double p);
 std::pair<double, double> wilsonInterval(long successes, long trials, double z = 1.959963984540054);
 /// Spearman's rank correlation of paired values (ties take their mean rank); none when either
 /// side is constant or there are fewer than three pairs.
-std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y);
+std::optional<double> spearman(std::vector<double> x, std::vector<double> y);
 
 /// The statistics of `csvPath` (a sweep.csv whose first `variedColumns` columns after `case` are
 /// the varied keys), landings counted above `targetSpeedInS`. `scratch` is a folder for the
