@@ -116,6 +116,11 @@ TEST(Plots, AKeyOfLongModelNamesIsDrawnInOneColumnOnATallerCanvas) {
 }
 
 TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {
+  // The process's PATH, back as it was for the tests after this one in the same process.
+  struct RestorePath {
+    std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+    ~RestorePath() { ::setenv("PATH", saved.c_str(), 1); }
+  } restore;
   ::setenv("PATH", "/nonexistent", 1);
   const fs::path dir = scratch();
   std::string problem;
