@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -44,24 +45,35 @@ namespace {
 
 constexpr int kRowTag = 1;
 
-/// Rows travel as the case index (8 bytes) followed by the row's text.
-void sendRow(long index, const std::string& row) {
-  std::string message(sizeof index, '\0');
-  std::memcpy(message.data(), &index, sizeof index);
-  message += row;
+/// Rows travel a few at a time, each as its case index and its length (8 bytes each) followed
+/// by its text.
+void sendRows(const std::vector<std::pair<long, std::string>>& rows) {
+  std::string message;
+  for (const auto& [index, row] : rows) {
+    const long length = static_cast<long>(row.size());
+    message.append(reinterpret_cast<const char*>(&index), sizeof index);
+    message.append(reinterpret_cast<const char*>(&length), sizeof length);
+    message += row;
+  }
   MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD);
 }
 
-std::pair<long, std::string> receiveRow(int source) {
+/// Receives one message of rows into `ready`.
+void receiveRows(std::map<long, std::string>& ready) {
   MPI_Status status;
-  MPI_Probe(source, kRowTag, MPI_COMM_WORLD, &status);
+  MPI_Probe(MPI_ANY_SOURCE, kRowTag, MPI_COMM_WORLD, &status);
   int size = 0;
   MPI_Get_count(&status, MPI_CHAR, &size);
   std::string message(static_cast<std::size_t>(size), '\0');
   MPI_Recv(message.data(), size, MPI_CHAR, status.MPI_SOURCE, kRowTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  long index = 0;
-  std::memcpy(&index, message.data(), sizeof index);
-  return {index, message.substr(sizeof index)};
+  for (std::size_t at = 0; at + 2 * sizeof(long) <= message.size();) {
+    long index = 0, length = 0;
+    std::memcpy(&index, message.data() + at, sizeof index);
+    std::memcpy(&length, message.data() + at + sizeof index, sizeof length);
+    at += 2 * sizeof(long);
+    ready.emplace(index, message.substr(at, static_cast<std::size_t>(length)));
+    at += static_cast<std::size_t>(length);
+  }
 }
 
 }  // namespace
@@ -98,31 +110,42 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   }
   outcome.resumedFrom = start;
 
+  // A few rows a message: fewer messages for the writer to take between its own cases.
+  const long rowsPerMessage = std::clamp((total - start) / (64L * size), 1L, 16L);
   if (rank != 0) {
-    for (long i = start + rank; i < total; i += size) sendRow(i, sweepRow(plan, i));
+    std::vector<std::pair<long, std::string>> rows;
+    for (long i = start + rank; i < total; i += size) {
+      rows.emplace_back(i, sweepRow(plan, i));
+      if (static_cast<long>(rows.size()) == rowsPerMessage || i + size >= total) {
+        sendRows(rows);
+        rows.clear();
+      }
+    }
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Finalize();
     return outcome;
   }
   std::map<long, std::string> ready;
   long written = start;
+  std::vector<std::string> batch;
   const auto drain = [&](bool wait) {
     for (;;) {
       int pending = 0;
       MPI_Iprobe(MPI_ANY_SOURCE, kRowTag, MPI_COMM_WORLD, &pending, MPI_STATUS_IGNORE);
       if (!pending && !(wait && !ready.count(written))) break;
-      auto [index, row] = receiveRow(MPI_ANY_SOURCE);
-      ready.emplace(index, std::move(row));
-      if (!wait) continue;
-      if (ready.count(written)) break;
+      receiveRows(ready);
+      if (wait && ready.count(written)) break;
     }
-    while (ready.count(written)) {
-      const std::string& row = ready[written];
-      if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
-      csv->append(row);
-      ready.erase(written++);
-      if (options.progress) options.progress(written, total);
+    batch.clear();
+    for (auto found = ready.find(written); found != ready.end() && found->first == written;
+         found = ready.erase(found), ++written) {
+      if (found->second.find(",invalid: ") != std::string::npos || found->second.find(",failed: ") != std::string::npos)
+        ++outcome.failed;
+      batch.push_back(std::move(found->second));
     }
+    if (batch.empty()) return;
+    csv->append(batch);
+    if (options.progress) options.progress(written, total);
   };
   try {
     for (long i = start; i < total; i += size) {

@@ -125,6 +125,16 @@ void SweepCsv::append(const std::string& row) {
   bytes_ += static_cast<long>(line.size());
 }
 
+void SweepCsv::append(const std::vector<std::string>& rows) {
+  long bytes = 0;
+  for (const std::string& row : rows) {
+    if (std::fwrite(row.data(), 1, row.size(), out_) != row.size() || std::fputc('\n', out_) == EOF) failWrite(partial_);
+    bytes += static_cast<long>(row.size()) + 1;
+  }
+  if (std::fflush(out_) != 0) failWrite(partial_);
+  bytes_ += bytes;
+}
+
 void SweepCsv::finish() {
   if (finished_) return;
   if (std::fflush(out_) != 0 || ::fsync(::fileno(out_)) != 0) failWrite(partial_);

@@ -14,6 +14,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "prsls/sweep/sweep_plan.hpp"
 
@@ -35,6 +36,8 @@ public:
   /// Appends one row (without its newline). Throws std::runtime_error if the write fails (a full
   /// disk, say), after cutting the partial back to its last whole row.
   void append(const std::string& row);
+  /// Appends rows in order and flushes them together (a cut-off last line is no row on resume).
+  void append(const std::vector<std::string>& rows);
   /// Closes the partial and renames it to sweep.csv. Throws std::runtime_error on failure.
   void finish();
 

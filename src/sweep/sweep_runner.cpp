@@ -124,7 +124,11 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
 
   const long total = outcome.cases;
   const int threads = std::max(1, options.threads);
-  const long window = 8L * threads;  // finished rows waiting for their turn, at most
+  // Workers take consecutive cases a block at a time and hand their rows over together: one
+  // wake-up of the writer a block instead of a row (small sweeps take single cases, so every
+  // thread gets work).
+  const long block = std::clamp((total - csv.kept()) / (64L * threads), 1L, 16L);
+  const long window = 8L * threads * block;  // finished rows waiting for their turn, at most
   std::mutex mutex;
   std::condition_variable changed;
   std::map<long, std::string> ready;
@@ -133,17 +137,21 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
   std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t) {
     workers.emplace_back([&] {
+      std::vector<std::string> rows;
       for (;;) {
-        long index;
+        long first, last;
         {
           std::unique_lock<std::mutex> lock(mutex);
           changed.wait(lock, [&] { return stop || next >= total || next < written + window; });
           if (stop || next >= total) return;
-          index = next++;
+          first = next;
+          last = std::min(total, next + block);
+          next = last;
         }
-        std::string row = sweepRow(plan, index);
+        rows.clear();
+        for (long index = first; index < last; ++index) rows.push_back(sweepRow(plan, index));
         std::lock_guard<std::mutex> lock(mutex);
-        ready.emplace(index, std::move(row));
+        for (long index = first; index < last; ++index) ready.emplace(index, std::move(rows[static_cast<std::size_t>(index - first)]));
         changed.notify_all();
       }
     });
@@ -157,19 +165,22 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
     for (auto& worker : workers) worker.join();
   };
   try {
+    std::vector<std::string> rows;  // the next rows in case order, taken together
     while (written < total) {
-      std::string row;
       {
         std::unique_lock<std::mutex> lock(mutex);
         changed.wait(lock, [&] { return ready.count(written) > 0; });
-        row = std::move(ready[written]);
-        ready.erase(written);
+        rows.clear();
+        for (auto found = ready.find(written); found != ready.end() && found->first == written + static_cast<long>(rows.size());
+             found = ready.erase(found))
+          rows.push_back(std::move(found->second));
       }
-      if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
-      csv.append(row);
+      for (const std::string& row : rows)
+        if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
+      csv.append(rows);
       {
         std::lock_guard<std::mutex> lock(mutex);
-        ++written;
+        written += static_cast<long>(rows.size());
       }
       changed.notify_all();
       if (options.progress) options.progress(written, total);

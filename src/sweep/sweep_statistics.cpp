@@ -47,6 +47,26 @@ std::vector<double> readColumn(const fs::path& file) {
   return values;
 }
 
+/// The pairs of two spilled columns where neither is missing, read a block at a time (what
+/// Spearman's ρ ranks, without both whole columns beside it).
+std::pair<std::vector<double>, std::vector<double>> readPairs(const fs::path& first, const fs::path& second) {
+  std::ifstream a(first, std::ios::binary), b(second, std::ios::binary);
+  std::pair<std::vector<double>, std::vector<double>> pairs;
+  constexpr std::size_t kBlock = 8192;
+  std::vector<double> x(kBlock), y(kBlock);
+  for (;;) {
+    a.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(kBlock * sizeof(double)));
+    b.read(reinterpret_cast<char*>(y.data()), static_cast<std::streamsize>(kBlock * sizeof(double)));
+    const auto count = static_cast<std::size_t>(std::min(a.gcount(), b.gcount())) / sizeof(double);
+    for (std::size_t i = 0; i < count; ++i)
+      if (!std::isnan(x[i]) && !std::isnan(y[i])) {
+        pairs.first.push_back(x[i]);
+        pairs.second.push_back(y[i]);
+      }
+    if (count < kBlock) return pairs;
+  }
+}
+
 ColumnStatistics describe(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
   ColumnStatistics c;
@@ -191,7 +211,8 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   }
   for (auto& spill : spills) spill.reset();
 
-  const auto column = [&](std::size_t c) { return readColumn(fs::path(scratch) / (std::to_string(c) + ".bin")); };
+  const auto spillOf = [&](std::size_t c) { return fs::path(scratch) / (std::to_string(c) + ".bin"); };
+  const auto column = [&](std::size_t c) { return readColumn(spillOf(c)); };
   for (std::size_t c : numeric) {
     if (c <= variedColumns) continue;  // the varied keys are the plan's, not results
     s.metrics.emplace_back(header[c], describe(column(c)));
@@ -199,10 +220,9 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
     const std::size_t m = indexOf(metric);
     if (m >= header.size()) continue;
-    const std::vector<double> values = column(m);
     Exceedance e;
     e.limit = targetSpeedInS;
-    for (double v : values)
+    for (double v : column(m))
       if (!std::isnan(v)) {
         ++e.of;
         e.count += v > targetSpeedInS ? 1 : 0;
@@ -214,15 +234,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     s.exceedance[metric] = e;
     auto& correlations = s.sensitivity[metric];
     for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) {
-      std::vector<double> x, y;
-      {
-        const std::vector<double> key = column(c);
-        for (std::size_t i = 0; i < key.size() && i < values.size(); ++i)
-          if (!std::isnan(key[i]) && !std::isnan(values[i])) {
-            x.push_back(key[i]);
-            y.push_back(values[i]);
-          }
-      }
+      auto [x, y] = readPairs(spillOf(c), spillOf(m));
       correlations.emplace_back(header[c], spearman(std::move(x), std::move(y)));
     }
   }
