@@ -154,6 +154,7 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     }
     while (written < total) drain(true);
     csv->finish();
+    releaseFreedMemory();
   } catch (const std::exception& error) {
     // MPI_Abort ends the other ranks with this one; the partial keeps its whole rows for --resume.
     std::fprintf(stderr, "prsls: %s\n", error.what());

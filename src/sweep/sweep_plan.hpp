@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// A sweep file: a base scenario and the scalar keys to vary, over a grid, as Monte Carlo
-/// draws, or both (every grid point gets the draws). Each case is the base scenario's YAML with
-/// the varied keys replaced by "<number> <unit>" text, so the scenario loader checks every
-/// case's values exactly as it checks a file. Draws are a pure function of (seed, case), so
+/// draws, or both (every grid point gets the draws). Each case is the base scenario with the
+/// varied keys set to "<number> <unit>" text, checked exactly as the scenario loader checks a
+/// file (scenarioOf). Draws are a pure function of (seed, case), so
 /// any case can be computed alone: results do not depend on threads, ranks or resuming.
 ///
 ///   base: ../scenarios/tustin-1994-04-20.yaml      # relative to the sweep file

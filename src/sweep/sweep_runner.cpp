@@ -77,6 +77,8 @@ bool keepFreedMemoryForTheNextCase() {
 
 }  // namespace
 
+void releaseFreedMemory() { malloc_trim(0); }
+
 std::string sweepHeader(const SweepPlan& plan) {
   std::string header = "case";
   for (const auto& column : plan.columns()) header += "," + column;
@@ -191,6 +193,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
   }
   stopWorkers();
   csv.finish();
+  releaseFreedMemory();  // what the cases kept for each other, before the statistics need theirs
   return outcome;
 }
 

@@ -36,4 +36,8 @@ std::string sweepRow(const SweepPlan& plan, long index);
 
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options);
 
+/// Hands the memory the cases kept free for each other back to the system (sweepRow keeps up
+/// to 32 MB a thread), once the cases are done: the statistics after a sweep start from there.
+void releaseFreedMemory();
+
 }  // namespace prsls

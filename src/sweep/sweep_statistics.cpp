@@ -19,21 +19,53 @@ namespace fs = std::filesystem;
 
 const double kMissing = std::numeric_limits<double>::quiet_NaN();
 
-/// The mean ranks of `values` (1-based, ties sharing their mean).
-std::vector<double> ranks(const std::vector<double>& values) {
-  // 32-bit indices: a sweep has at most 1e8 cases.
+/// The mean ranks of `values` (1-based, ties sharing their mean), as `Rank`: a rank is a whole
+/// or half number, exact in a float up to 2^23 cases (half the memory of a double).
+template <typename Rank>
+std::vector<Rank> ranks(const std::vector<double>& values) {
+  // 32-bit indices (a sweep has at most 1e8 cases), ties in case order without stable_sort's
+  // buffer.
   std::vector<std::uint32_t> order(values.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return values[a] < values[b]; });
-  std::vector<double> rank(values.size());
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return values[a] < values[b] || (values[a] == values[b] && a < b);
+  });
+  std::vector<Rank> rank(values.size());
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
     while (j + 1 < order.size() && values[order[j + 1]] == values[order[i]]) ++j;
     const double mean = (static_cast<double>(i) + static_cast<double>(j)) / 2 + 1;
-    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = mean;
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = static_cast<Rank>(mean);
     i = j + 1;
   }
   return rank;
+}
+
+/// Pearson's correlation of two rankings of n values (their mean is (n + 1)/2).
+template <typename Rank>
+std::optional<double> rankCorrelation(const std::vector<Rank>& rx, const std::vector<Rank>& ry) {
+  const double n = static_cast<double>(rx.size());
+  const double mean = (n + 1) / 2;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    const double dx = static_cast<double>(rx[i]) - mean, dy = static_cast<double>(ry[i]) - mean;
+    sxy += dx * dy;
+    sxx += dx * dx;
+    syy += dy * dy;
+  }
+  if (!(sxx > 0) || !(syy > 0)) return std::nullopt;
+  return sxy / std::sqrt(sxx * syy);
+}
+
+/// Each variable's ranks replace its values as soon as they are formed: a million pairs peak at
+/// about 24 MB.
+template <typename Rank>
+std::optional<double> spearmanAs(std::vector<double> x, std::vector<double> y) {
+  const std::vector<Rank> rx = ranks<Rank>(x);
+  std::vector<double>().swap(x);
+  const std::vector<Rank> ry = ranks<Rank>(y);
+  std::vector<double>().swap(y);
+  return rankCorrelation(rx, ry);
 }
 
 /// Reads back a spilled column.
@@ -137,22 +169,8 @@ std::pair<double, double> wilsonInterval(long successes, long trials, double z) 
 
 std::optional<double> spearman(std::vector<double> x, std::vector<double> y) {
   if (x.size() != y.size() || x.size() < 3) return std::nullopt;
-  const double n = static_cast<double>(x.size());
-  // Each variable's ranks replace its values as soon as they are formed: a million pairs peak
-  // at about 28 MB.
-  const std::vector<double> rx = ranks(x);
-  std::vector<double>().swap(x);
-  const std::vector<double> ry = ranks(y);
-  std::vector<double>().swap(y);
-  const double mean = (n + 1) / 2;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < rx.size(); ++i) {
-    sxy += (rx[i] - mean) * (ry[i] - mean);
-    sxx += (rx[i] - mean) * (rx[i] - mean);
-    syy += (ry[i] - mean) * (ry[i] - mean);
-  }
-  if (!(sxx > 0) || !(syy > 0)) return std::nullopt;
-  return sxy / std::sqrt(sxx * syy);
+  if (x.size() <= (std::size_t{1} << 23)) return spearmanAs<float>(std::move(x), std::move(y));
+  return spearmanAs<double>(std::move(x), std::move(y));
 }
 
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
