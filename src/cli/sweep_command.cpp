@@ -101,7 +101,10 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   const SweepOutcome outcome = distributed ? runDistributedSweep(plan, run, &isWriter) : runSweep(plan, run);
   if (!isWriter) return kSuccess;  // another MPI rank reports
   SweepFigures figures;
-  const SweepStatistics statistics = writeSweepResults(folder->staging(), plan, targetSpeed, io.commandText, &figures);
+  // The statistics on this process's threads, or under MPI on the cores this machine's ranks had.
+  const int statisticsThreads = distributed ? mpiLocalRanksFromEnvironment() : options.threads;
+  const SweepStatistics statistics =
+      writeSweepResults(folder->staging(), plan, targetSpeed, io.commandText, &figures, statisticsThreads);
   folder->commit();
   io.out << "  " << plural(outcome.cases, "case");
   if (outcome.resumedFrom > 0) io.out << ", " << outcome.resumedFrom << " kept from the interrupted run";

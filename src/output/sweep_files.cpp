@@ -268,10 +268,10 @@ std::string sweepStatisticsText(const SweepStatistics& s) {
 }
 
 SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
-                                  const std::string& command, SweepFigures* figures) {
+                                  const std::string& command, SweepFigures* figures, int threads) {
   const std::string csv = (fs::path(directory) / "sweep.csv").string();
   const SweepStatistics s = sweepStatistics(csv, plan.columns().size(), report_units::asEntered(report_units::inches(targetSpeed)),
-                                            (fs::path(directory) / ".statistics").string());
+                                            (fs::path(directory) / ".statistics").string(), threads);
   writeFileAtomically((fs::path(directory) / "sweep.json").string(), sweepJson(s).dump(2) + "\n");
 
   ReportContent report;

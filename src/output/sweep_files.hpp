@@ -30,8 +30,8 @@ struct SweepFigures {
 };
 
 /// Reads DIR/sweep.csv and writes DIR/sweep.json, DIR/plots/ and DIR/report.html. `targetSpeed`
-/// is in m/s. Returns the statistics.
+/// is in m/s; `threads` share the statistics. Returns the statistics.
 SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
-                                  const std::string& command, SweepFigures* figures);
+                                  const std::string& command, SweepFigures* figures, int threads = 1);
 
 }  // namespace prsls

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <algorithm>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/sweep/sweep_csv.hpp"
@@ -22,6 +24,12 @@ int mpiRankFromEnvironment() {
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
     if (const char* value = std::getenv(name)) return std::atoi(value);
   return 0;
+}
+
+int mpiLocalRanksFromEnvironment() {
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"})
+    if (const char* value = std::getenv(name)) return std::max(1, std::atoi(value));
+  return 1;
 }
 
 bool launchedByMpi() {
@@ -43,11 +51,12 @@ bool builtWithMpi() { return true; }
 
 namespace {
 
-constexpr int kRowTag = 1;
+constexpr int kRowTag = 1;    // worker -> writer: the rows of a finished block
+constexpr int kBlockTag = 2;  // writer -> worker: the first case of its next block, or -1
 
-/// Rows travel a few at a time, each as its case index and its length (8 bytes each) followed
-/// by its text.
-void sendRows(const std::vector<std::pair<long, std::string>>& rows) {
+/// Rows travel a block at a time, each as its case index and its length (8 bytes each)
+/// followed by its text.
+std::string packRows(const std::vector<std::pair<long, std::string>>& rows) {
   std::string message;
   for (const auto& [index, row] : rows) {
     const long length = static_cast<long>(row.size());
@@ -55,11 +64,11 @@ void sendRows(const std::vector<std::pair<long, std::string>>& rows) {
     message.append(reinterpret_cast<const char*>(&length), sizeof length);
     message += row;
   }
-  MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD);
+  return message;
 }
 
-/// Receives one message of rows into `ready`.
-void receiveRows(std::map<long, std::string>& ready) {
+/// Receives one message of rows into `ready`; returns its sender.
+int receiveRows(std::map<long, std::string>& ready) {
   MPI_Status status;
   MPI_Probe(MPI_ANY_SOURCE, kRowTag, MPI_COMM_WORLD, &status);
   int size = 0;
@@ -74,6 +83,55 @@ void receiveRows(std::map<long, std::string>& ready) {
     ready.emplace(index, message.substr(at, static_cast<std::size_t>(length)));
     at += static_cast<std::size_t>(length);
   }
+  return status.MPI_SOURCE;
+}
+
+void sendBlock(long first, int worker) { MPI_Send(&first, 1, MPI_LONG, worker, kBlockTag, MPI_COMM_WORLD); }
+
+long receiveBlock() {
+  long first = -1;
+  MPI_Recv(&first, 1, MPI_LONG, 0, kBlockTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return first;
+}
+
+/// A worker rank: computes the blocks the writer hands it and sends their rows back. It holds
+/// two blocks, so it computes one while the writer answers for the other.
+void work(const SweepPlan& plan, long total, long blockSize) {
+  std::deque<long> blocks;
+  for (int i = 0; i < 2; ++i)
+    if (const long first = receiveBlock(); first >= 0) blocks.push_back(first);
+  long replies = 0;  // blocks asked for and not yet received
+  bool more = blocks.size() == 2;
+  std::string sending;
+  MPI_Request sent = MPI_REQUEST_NULL;
+  while (!blocks.empty() || replies > 0) {
+    if (blocks.empty()) {
+      const long first = receiveBlock();
+      --replies;
+      if (first >= 0) blocks.push_back(first);
+      continue;
+    }
+    const long first = blocks.front();
+    blocks.pop_front();
+    std::vector<std::pair<long, std::string>> rows;
+    for (long i = first; i < std::min(total, first + blockSize); ++i) rows.emplace_back(i, sweepRow(plan, i));
+    MPI_Wait(&sent, MPI_STATUS_IGNORE);  // the last block's rows have left
+    sending = packRows(rows);
+    MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD, &sent);
+    ++replies;  // every block of rows is answered with the next block or -1
+    // Take the answers that have arrived; the writer says -1 once every block is out.
+    for (int arrived = 1; replies > 0 && more;) {
+      MPI_Iprobe(0, kBlockTag, MPI_COMM_WORLD, &arrived, MPI_STATUS_IGNORE);
+      if (!arrived) break;
+      const long next = receiveBlock();
+      --replies;
+      if (next >= 0)
+        blocks.push_back(next);
+      else
+        more = false;
+    }
+  }
+  MPI_Wait(&sent, MPI_STATUS_IGNORE);
 }
 
 }  // namespace
@@ -110,30 +168,32 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   }
   outcome.resumedFrom = start;
 
-  // A few rows a message: fewer messages for the writer to take between its own cases.
-  const long rowsPerMessage = std::clamp((total - start) / (64L * size), 1L, 16L);
+  // Blocks of consecutive cases, handed out as ranks ask: the writer, which also takes the
+  // rows in and writes them, computes fewer than the others without anyone deciding how many.
+  const long blockSize = std::clamp((total - start) / (64L * size), 1L, 16L);
   if (rank != 0) {
-    std::vector<std::pair<long, std::string>> rows;
-    for (long i = start + rank; i < total; i += size) {
-      rows.emplace_back(i, sweepRow(plan, i));
-      if (static_cast<long>(rows.size()) == rowsPerMessage || i + size >= total) {
-        sendRows(rows);
-        rows.clear();
-      }
-    }
+    work(plan, total, blockSize);
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Finalize();
     return outcome;
   }
+  long next = start;  // the first case not yet handed out
+  const auto handOut = [&] {
+    const long first = next < total ? next : -1;
+    if (first >= 0) next = std::min(total, next + blockSize);
+    return first;
+  };
   std::map<long, std::string> ready;
   long written = start;
   std::vector<std::string> batch;
+  // Takes the rows that have arrived (all of them, or until row `written` is there when
+  // `wait`), answering each message with a block, and writes every row that is next.
   const auto drain = [&](bool wait) {
     for (;;) {
       int pending = 0;
       MPI_Iprobe(MPI_ANY_SOURCE, kRowTag, MPI_COMM_WORLD, &pending, MPI_STATUS_IGNORE);
       if (!pending && !(wait && !ready.count(written))) break;
-      receiveRows(ready);
+      sendBlock(handOut(), receiveRows(ready));
       if (wait && ready.count(written)) break;
     }
     batch.clear();
@@ -148,11 +208,18 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     if (options.progress) options.progress(written, total);
   };
   try {
-    for (long i = start; i < total; i += size) {
-      ready.emplace(i, sweepRow(plan, i));
-      drain(false);
+    for (int worker = 1; worker < size; ++worker)
+      for (int i = 0; i < 2; ++i) sendBlock(handOut(), worker);
+    while (written < total) {
+      if (const long first = handOut(); first >= 0) {
+        for (long i = first; i < std::min(total, first + blockSize); ++i) {
+          ready.emplace(i, sweepRow(plan, i));
+          drain(false);
+        }
+      } else {
+        drain(true);
+      }
     }
-    while (written < total) drain(true);
     csv->finish();
     releaseFreedMemory();
   } catch (const std::exception& error) {

@@ -14,6 +14,9 @@ namespace prsls {
 bool launchedByMpi();
 /// This process's rank as its launcher says (0 when not launched by MPI), before MPI starts.
 int mpiRankFromEnvironment();
+/// The ranks the launcher started on this machine (1 when not launched by MPI): the cores the
+/// writer may use once the others are done.
+int mpiLocalRanksFromEnvironment();
 /// Whether this build has MPI.
 bool builtWithMpi();
 

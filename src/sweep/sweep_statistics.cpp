@@ -1,8 +1,12 @@
 #include "prsls/sweep/sweep_statistics.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -174,7 +178,7 @@ std::optional<double> spearman(std::vector<double> x, std::vector<double> y) {
 }
 
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
-                                const std::string& scratch) {
+                                const std::string& scratch, int threads) {
   std::ifstream in(csvPath, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + csvPath);
   std::string line;
@@ -201,6 +205,15 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   SweepStatistics s;
   s.targetSpeedInS = targetSpeedInS;
   for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) s.variedColumns.push_back(header[c]);
+  // Each column's values go to its file a block at a time.
+  constexpr std::size_t kSpillBlock = 4096;
+  std::vector<std::vector<double>> buffers(numeric.size());
+  const auto spill = [&](std::size_t k) {
+    std::vector<double>& pending = buffers[k];
+    if (std::fwrite(pending.data(), sizeof(double), pending.size(), spills[k].get()) != pending.size())
+      throw std::runtime_error("cannot write the sweep's statistics in " + scratch);
+    pending.clear();
+  };
   std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
@@ -214,8 +227,9 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     }
     ++s.valid;
     for (std::size_t k = 0; k < numeric.size(); ++k) {
-      const double value = cellValue(cells[numeric[k]]);
-      std::fwrite(&value, sizeof value, 1, spills[k].get());
+      std::vector<double>& pending = buffers[k];
+      pending.push_back(cellValue(cells[numeric[k]]));
+      if (pending.size() == kSpillBlock) spill(k);
     }
     const std::string_view landed = phase < cells.size() ? cells[phase] : std::string_view();
     if (landed == "retracting")
@@ -227,14 +241,38 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     if (impact < cells.size() && cellValue(cells[impact]) > targetSpeedInS && landed == "after_stroke")
       ++s.exceedingAfterStroke;
   }
-  for (auto& spill : spills) spill.reset();
+  for (std::size_t k = 0; k < numeric.size(); ++k) spill(k);
+  for (auto& file : spills)
+    if (std::fclose(file.release()) != 0) throw std::runtime_error("cannot write the sweep's statistics in " + scratch);
 
   const auto spillOf = [&](std::size_t c) { return fs::path(scratch) / (std::to_string(c) + ".bin"); };
   const auto column = [&](std::size_t c) { return readColumn(spillOf(c)); };
-  for (std::size_t c : numeric) {
-    if (c <= variedColumns) continue;  // the varied keys are the plan's, not results
-    s.metrics.emplace_back(header[c], describe(column(c)));
+  // The results' columns (the varied keys are the plan's), described side by side: a column
+  // and its sort at a time per thread.
+  std::vector<std::size_t> results;
+  for (std::size_t c : numeric)
+    if (c > variedColumns) results.push_back(c);
+  std::vector<ColumnStatistics> described(results.size());
+  {
+    std::atomic<std::size_t> next{0};
+    std::mutex failure;
+    std::exception_ptr failed;
+    const auto work = [&] {
+      try {
+        for (std::size_t i; (i = next++) < results.size();) described[i] = describe(column(results[i]));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure);
+        failed = std::current_exception();
+        next = results.size();
+      }
+    };
+    std::vector<std::thread> helpers;
+    for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+    work();
+    for (auto& helper : helpers) helper.join();
+    if (failed) std::rethrow_exception(failed);
   }
+  for (std::size_t i = 0; i < results.size(); ++i) s.metrics.emplace_back(header[results[i]], described[i]);
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
     const std::size_t m = indexOf(metric);
     if (m >= header.size()) continue;

@@ -62,8 +62,9 @@ std::optional<double> spearman(std::vector<double> x, std::vector<double> y);
 
 /// The statistics of `csvPath` (a sweep.csv whose first `variedColumns` columns after `case` are
 /// the varied keys), landings counted above `targetSpeedInS`. `scratch` is a folder for the
-/// spilled columns (emptied afterwards). Throws std::runtime_error when the file cannot be read.
+/// spilled columns (emptied afterwards); `threads` describe columns side by side. Throws
+/// std::runtime_error when the file cannot be read.
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
-                                const std::string& scratch);
+                                const std::string& scratch, int threads = 1);
 
 }  // namespace prsls
