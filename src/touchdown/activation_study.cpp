@@ -191,7 +191,9 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const double from = study.request.from, to = study.request.to;
 
   const long count = static_cast<long>(std::floor((to - from) / request.step + 1e-9));
-  for (const auto& point : curve.pointsOnGrid(from, request.step, std::min(count, 1000000L) + 1))
+  const auto points = curve.pointsOnGrid(from, request.step, std::min(count, 1000000L) + 1);
+  study.grid.reserve(points.size());
+  for (const auto& point : points)
     if (point) study.grid.push_back(*point);
   if (study.grid.empty()) throw std::invalid_argument("no activation height in the range reaches the ground");
 
@@ -221,8 +223,9 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const double fineFrom = std::max(0.0, from - e), fineTo = std::min(curve.reach(), to + e);
   const double tenth = 0.1 * inch();
   const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / tenth), 2000000);
-  std::vector<double> heights(static_cast<std::size_t>(fineCount + 1));
-  for (long i = 0; i <= fineCount; ++i) heights[static_cast<std::size_t>(i)] = fineFrom + static_cast<double>(i) * tenth;
+  std::vector<double> heights;
+  heights.reserve(static_cast<std::size_t>(fineCount + 1));
+  for (long i = 0; i <= fineCount; ++i) heights.push_back(fineFrom + static_cast<double>(i) * tenth);
   const RobustGrid grid = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
   const std::vector<double>& speeds = grid.speeds;
   study.robust = study.optimal;
