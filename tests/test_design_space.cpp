@@ -412,5 +412,30 @@ TEST(AdaptiveRuns, OneIntegrationGivesTheRunToTheGroundAndTheRunPastItToTheLastB
   EXPECT_GE(endings[toString(EndReason::Stalled)], 5);
 }
 
+// The same for the station schemes (listing and refined): one pass over the stations gives
+// both runs, each the dedicated run's to the last bit.
+TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
+  std::map<std::string, int> endings;
+  for (long i = 0; i < 40; ++i) {
+    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
+    s.simulation.formulation = i % 3 == 0 ? Formulation::Seed : Formulation::Consistent;
+    s.simulation.scheme = i % 2 == 0 ? Scheme::Listing : Scheme::Refined;
+    const RunResult past = runAnalytic(s);
+    const double reach = -past.history.back().motion.payloadDisplacement;
+    test::DrawStream draw(kSeed + 2, i);
+    s.simulation.activationHeight = draw.uniform(0.02, 1.6) * reach;
+    const StationRuns runs = runStationsToGroundAndPast(s);
+    const std::string what = describe(test::plausibleRetractor(kSeed, i)) + ", " + toString(s.simulation.scheme) +
+                             ", activation at " + std::to_string(*s.simulation.activationHeight / reach) +
+                             " of the drop at its end";
+    expectSameRun(runs.pastGround, past, what + " (past the ground)");
+    expectSameRun(runs.toGround, runAnalytic(s), what + " (to the ground)");
+    ++endings[runs.toGround.impact ? toString(runs.toGround.impact->phase) : toString(runs.toGround.endReason)];
+  }
+  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], 4);
+  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], 4);
+  EXPECT_GE(endings[toString(EndReason::Stalled)], 4);
+}
+
 }  // namespace
 }  // namespace prsls

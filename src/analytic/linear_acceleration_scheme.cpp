@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <limits>
 #include <sstream>
 
@@ -439,7 +440,14 @@ RunResult runAnalytic(const Scenario& scenario) {
   return runAnalytic(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)));
 }
 
-RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {
+namespace {
+
+/// The station schemes' run. `stopsAtGround`: the scenario's activation height ends it; else
+/// it goes on past the ground, and `toGround`, when given, receives the run that stops there,
+/// forked from it at the station that reaches the ground (the stations before do not depend
+/// on where the ground is).
+RunResult runStations(const Scenario& scenario, const SchemeSettings& settings, bool stopsAtGround,
+                      RunResult* toGround) {
   const ThreeMassSystem system(scenario);
   const LinearAccelerationScheme scheme(system, scenario.simulation.formulation, settings);
   RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
@@ -453,6 +461,15 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
   // grows the history as it goes instead of claiming it all at once.
   run.history.reserve(static_cast<std::size_t>(std::min(stations, 100000L)) + 4);
   run.history.push_back(scheme.initialStation());
+  bool forked = toGround == nullptr || !activationHeight;
+  // Ends the run that stops at the ground as `run` ends, where it has not met the ground.
+  const auto endTogether = [&] {
+    if (forked) return;
+    *toGround = run;
+    if (run.endReason == EndReason::FullStroke)
+      lockAndDescend(system, *activationHeight, maxTime, kLockedOutputInterval, *toGround);
+    forked = true;
+  };
   double previousTarget = 0;
   for (long i = 1; i <= stations; ++i) {
     const double target = std::min(static_cast<double>(i) * step, stroke);
@@ -467,19 +484,24 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
       } else if (run.endReason == EndReason::IterationLimit) {
         run.iterationLimit = next.failure->limit;
       }
+      endTogether();
       return run;
     }
-    if (activationHeight) {
+    if (activationHeight && (stopsAtGround || !forked)) {
       if (auto contact = groundContactWithinStep(system, run.history.back(), *next.station, *activationHeight);
           contact && contact->time <= maxTime) {
-        run.history.push_back(*contact);
-        run.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting};
-        run.endReason = EndReason::Touchdown;
-        return run;
+        RunResult& landed = stopsAtGround ? run : *toGround;
+        if (!stopsAtGround) landed = run;
+        landed.history.push_back(*contact);
+        landed.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting};
+        landed.endReason = EndReason::Touchdown;
+        if (stopsAtGround) return run;
+        forked = true;
       }
     }
     if (next.station->time > maxTime) {
       run.endReason = EndReason::MaxTime;
+      endTogether();
       return run;
     }
     noteLeastSpeedWithinStep(run.history.back(), *next.station, run);
@@ -487,8 +509,25 @@ RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) 
     previousTarget = target;
   }
   run.endReason = EndReason::FullStroke;
-  if (activationHeight) lockAndDescend(system, *activationHeight, maxTime, kLockedOutputInterval, run);
+  if (activationHeight && stopsAtGround) lockAndDescend(system, *activationHeight, maxTime, kLockedOutputInterval, run);
+  endTogether();
   return run;
+}
+
+}  // namespace
+
+RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {
+  return runStations(scenario, settings, true, nullptr);
+}
+
+StationRuns runStationsToGroundAndPast(const Scenario& scenario) {
+  if (!scenario.simulation.activationHeight)
+    throw std::invalid_argument("runStationsToGroundAndPast needs an activation height");
+  requireThreeMassScenario(scenario);
+  StationRuns runs;
+  runs.pastGround = runStations(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)), false,
+                                &runs.toGround);
+  return runs;
 }
 
 }  // namespace prsls

@@ -43,20 +43,27 @@ CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
 }
 
 CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
-  if (engine != "simbody" && !scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
-  if (engine != "simbody" && scenario.simulation.scheme == Scheme::Adaptive) {
-    requireThreeMassScenario(scenario);
+  if (engine == "simbody") return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
+  if (!scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
+  // One pass serves both: the run past the ground (the study's) and the run to it.
+  requireThreeMassScenario(scenario);
+  CaseRuns result;
+  if (scenario.simulation.scheme == Scheme::Adaptive) {
     AdaptiveRuns runs = runAdaptiveToGroundAndPast(scenario);
-    CaseRuns result{CaseDescent{std::move(runs.pastGround), std::nullopt}, std::move(runs.toGround)};
-    const RunResult& descent = result.descent.run;
-    if (descent.endReason == EndReason::FullStroke && !descent.history.empty()) {
-      Scenario toStroke = scenario;
-      toStroke.simulation.activationHeight.reset();
-      result.descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.history.back(), toStroke.simulation.maxTime);
-    }
-    return result;
+    result.descent.run = std::move(runs.pastGround);
+    result.own = std::move(runs.toGround);
+  } else {
+    StationRuns runs = runStationsToGroundAndPast(scenario);
+    result.descent.run = std::move(runs.pastGround);
+    result.own = std::move(runs.toGround);
   }
-  return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
+  const RunResult& descent = result.descent.run;
+  if (descent.endReason == EndReason::FullStroke && !descent.history.empty()) {
+    Scenario toStroke = scenario;
+    toStroke.simulation.activationHeight.reset();
+    result.descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.history.back(), toStroke.simulation.maxTime);
+  }
+  return result;
 }
 
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std::optional<double> altimeterError,

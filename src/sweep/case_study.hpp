@@ -32,10 +32,10 @@ struct CaseDescent {
 CaseDescent caseDescent(const std::string& engine, const Scenario& scenario);
 
 /// A case's runs: its own (what its summary reads) and the descent its activation study reads.
-/// One integration serves both where it can: a case without an activation height on the
-/// analytic engine (its run is the run to full stroke), and one with an activation height on
-/// the adaptive scheme (runAdaptiveToGroundAndPast). Otherwise the case's own run is a second
-/// run.
+/// On the analytic engine one run serves both: without an activation height the case's run is
+/// the run to full stroke; with one, the run to the ground comes from the same pass as the run
+/// past it (runAdaptiveToGroundAndPast, runStationsToGroundAndPast). On the multibody engine the
+/// case's own run is a second run.
 struct CaseRuns {
   CaseDescent descent;
   std::optional<RunResult> own;  ///< nullopt: the case's own run is descent.run
