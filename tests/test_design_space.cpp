@@ -387,44 +387,22 @@ void expectSameRun(const RunResult& a, const RunResult& b, const std::string& wh
   EXPECT_EQ(summaryFields(summarize(a)).size(), summaryFields(summarize(b)).size());
 }
 
-// A sweep case with an activation height integrates once for its own run (to the ground) and
-// the run its activation study reads (past the ground): each must be the run a dedicated
-// integration gives, for activation heights on both sides of the drop at full stroke.
-TEST(AdaptiveRuns, OneIntegrationGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
-  std::map<std::string, int> endings;  // how the runs to the ground end: every way is covered
-  for (long i = 0; i < 60; ++i) {
+/// For `draws` design-space draws on `schemeOf(i)`, an activation height drawn on either side
+/// of the drop at the run's end: the two runs `both` gives against dedicated runs, bit for bit;
+/// every way a run to the ground ends (touchdown while retracting, after the stroke, a stall)
+/// at least `atLeast` times.
+template <typename SchemeOf, typename Both>
+void expectBothRunsAsDedicatedOnes(long draws, SchemeOf schemeOf, Both both, int atLeast) {
+  std::map<std::string, int> endings;
+  for (long i = 0; i < draws; ++i) {
     Scenario s = test::plausibleRetractor(kSeed, i).scenario;
     s.simulation.formulation = i % 3 == 0 ? Formulation::Seed : Formulation::Consistent;
-    s.simulation.scheme = Scheme::Adaptive;
+    s.simulation.scheme = schemeOf(i);
     const RunResult past = runAnalytic(s);
     const double reach = -past.history.back().motion.payloadDisplacement;
     test::DrawStream draw(kSeed + 1, i);
     s.simulation.activationHeight = draw.uniform(0.02, 1.6) * reach;
-    const AdaptiveRuns runs = runAdaptiveToGroundAndPast(s);
-    const std::string what = describe(test::plausibleRetractor(kSeed, i)) + ", activation at " +
-                             std::to_string(*s.simulation.activationHeight / reach) + " of the drop at its end";
-    expectSameRun(runs.pastGround, past, what + " (past the ground)");
-    expectSameRun(runs.toGround, runAnalytic(s), what + " (to the ground)");
-    ++endings[runs.toGround.impact ? toString(runs.toGround.impact->phase) : toString(runs.toGround.endReason)];
-  }
-  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], 5);
-  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], 5);
-  EXPECT_GE(endings[toString(EndReason::Stalled)], 5);
-}
-
-// The same for the station schemes (listing and refined): one pass over the stations gives
-// both runs, each the dedicated run's to the last bit.
-TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
-  std::map<std::string, int> endings;
-  for (long i = 0; i < 40; ++i) {
-    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
-    s.simulation.formulation = i % 3 == 0 ? Formulation::Seed : Formulation::Consistent;
-    s.simulation.scheme = i % 2 == 0 ? Scheme::Listing : Scheme::Refined;
-    const RunResult past = runAnalytic(s);
-    const double reach = -past.history.back().motion.payloadDisplacement;
-    test::DrawStream draw(kSeed + 2, i);
-    s.simulation.activationHeight = draw.uniform(0.02, 1.6) * reach;
-    const StationRuns runs = runStationsToGroundAndPast(s);
+    const auto runs = both(s);
     const std::string what = describe(test::plausibleRetractor(kSeed, i)) + ", " + toString(s.simulation.scheme) +
                              ", activation at " + std::to_string(*s.simulation.activationHeight / reach) +
                              " of the drop at its end";
@@ -432,9 +410,23 @@ TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
     expectSameRun(runs.toGround, runAnalytic(s), what + " (to the ground)");
     ++endings[runs.toGround.impact ? toString(runs.toGround.impact->phase) : toString(runs.toGround.endReason)];
   }
-  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], 4);
-  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], 4);
-  EXPECT_GE(endings[toString(EndReason::Stalled)], 4);
+  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], atLeast);
+  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], atLeast);
+  EXPECT_GE(endings[toString(EndReason::Stalled)], atLeast);
+}
+
+// A sweep case with an activation height integrates once for its own run (to the ground) and
+// the run its activation study reads (past the ground): each must be the run a dedicated
+// integration gives.
+TEST(AdaptiveRuns, OneIntegrationGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
+  expectBothRunsAsDedicatedOnes(
+      60, [](long) { return Scheme::Adaptive; }, [](const Scenario& s) { return runAdaptiveToGroundAndPast(s); }, 5);
+}
+
+// The same for the station schemes (listing and refined): one pass over the stations.
+TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
+  expectBothRunsAsDedicatedOnes(40, [](long i) { return i % 2 == 0 ? Scheme::Listing : Scheme::Refined; },
+                                runStationsToGroundAndPast, 4);
 }
 
 }  // namespace
