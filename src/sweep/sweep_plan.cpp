@@ -392,7 +392,8 @@ SweepPlan loadSweepPlan(const std::string& path) {
     plan.fingerprint = hex;
   }
   plan.baseScenario = std::make_shared<const Scenario>(baseScenario);
-  plan.basePistonStepGiven = plan.base["simulation"] && plan.base["simulation"]["piston_step"];
+  const YAML::Node& base = plan.base;  // const: looking a key up must not add it
+  plan.basePistonStepGiven = base["simulation"] && base["simulation"]["piston_step"];
   // Keys scenarioOf may set straight into the base scenario: declared quantities the loader
   // reads whenever the base gives them, with no bound that depends on another key (a
   // polytropic exponent is bounded by k) and outside the elastic lines' sections (whose checks
