@@ -118,6 +118,7 @@ public:
     StateVector rate;
     equations_(x, rate, 0);
     initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, 0, primary).motion);
+    primary.history.reserve(128);  // a Tustin run takes about 90 steps; more grow as they come
     primary.history.push_back(stationAt(x, rate, 0, primary));
 
     const double maxTime = scenario_.simulation.maxTime, stroke = scenario_.retractor.stroke;

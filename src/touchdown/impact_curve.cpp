@@ -18,6 +18,7 @@ numerics::Kinematic dropOf(const Station& s) {
 
 ImpactCurve::ImpactCurve(const RunResult& run, std::optional<LockedTail> tail) : run_(run), tail_(std::move(tail)) {
   const auto& h = run.history;
+  segments_.reserve(h.size());
   for (std::size_t i = 0; i < h.size(); ++i) {
     reach_ = std::max(reach_, drop(h[i]));
     if (i > 0 && h[i].time > h[i - 1].time)
