@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "prsls/output/number_format.hpp"
 #include "prsls/results/summary.hpp"
@@ -308,17 +309,22 @@ KeyLayout keyLayout(const std::vector<Series>& series) {
 }
 
 std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
-                                                    std::string* problem) {
+                                                    std::string* problem, int jobs) {
   fs::create_directories(directory);
   const std::string suffix = ".tmp." + std::to_string(::getpid());
-  const fs::path script = fs::path(directory) / (".plots" + suffix + ".gp");
   std::vector<std::string> stems;
-  {
+  for (const PlotSpec& plot : plots) stems.push_back(kebabCase(plot.title));
+  // Each plot starts from gnuplot's defaults (reset), so they split into scripts that run side
+  // by side: plot p goes to script p mod jobs.
+  const std::size_t scripts = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, std::max<std::size_t>(plots.size(), 1));
+  std::vector<fs::path> scriptPaths;
+  for (std::size_t j = 0; j < scripts; ++j) {
+    const fs::path script = fs::path(directory) / (".plots" + suffix + "." + std::to_string(j) + ".gp");
+    scriptPaths.push_back(script);
     std::ofstream out(script);
-    for (std::size_t p = 0; p < plots.size(); ++p) {
+    for (std::size_t p = j; p < plots.size(); p += scripts) {
       const PlotSpec& plot = plots[p];
-      const std::string stem = kebabCase(plot.title);
-      stems.push_back(stem);
+      const std::string& stem = stems[p];
       for (std::size_t s = 0; s < plot.series.size(); ++s)
         writeDataBlock(out, "D" + std::to_string(p) + "_" + std::to_string(s), plot.series[s]);
       std::string command = "plot ";
@@ -358,8 +364,18 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       }
     }
   }
-  const int status = runGnuplot(script.string());
-  fs::remove(script);
+  std::vector<int> statuses(scripts, 0);
+  {
+    std::vector<std::thread> running;
+    for (std::size_t j = 1; j < scripts; ++j)
+      running.emplace_back([&, j] { statuses[j] = runGnuplot(scriptPaths[j].string()); });
+    statuses[0] = runGnuplot(scriptPaths[0].string());
+    for (auto& thread : running) thread.join();
+  }
+  for (const fs::path& script : scriptPaths) fs::remove(script);
+  int status = 0;
+  for (int s : statuses)
+    if (s != 0 && (status == 0 || s < 0)) status = s;  // "not found" before a failure
   if (status != 0) {
     for (const auto& stem : stems)
       for (const char* extension : {".png", ".svg"}) fs::remove(fs::path(directory) / ("." + stem + extension + suffix));

@@ -75,9 +75,9 @@ PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models,
 constexpr int kPlotWidth = 1000, kPlotHeight = 650;
 
 /// Draws every plot into `directory` as <kebab title>.png and .svg (each written to a temporary
-/// name and renamed). Returns the file stems drawn, or, if gnuplot cannot be run, nullopt
-/// and `*problem` says why in one line.
+/// name and renamed), with up to `jobs` gnuplot processes side by side. Returns the file stems
+/// drawn, or, if gnuplot cannot be run, nullopt and `*problem` says why in one line.
 std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
-                                                    std::string* problem);
+                                                    std::string* problem, int jobs = 1);
 
 }  // namespace prsls

@@ -321,7 +321,7 @@ SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan&
   if (!plots.empty()) {
     std::string problem;
     const std::string folder = (fs::path(directory) / "plots").string();
-    if (const auto stems = renderPlots(plots, folder, &problem)) {
+    if (const auto stems = renderPlots(plots, folder, &problem, threads)) {
       for (std::size_t i = 0; i < stems->size(); ++i)
         report.figures.push_back({folder + "/" + (*stems)[i] + ".png", captionOf(plots[i])});
     } else {
