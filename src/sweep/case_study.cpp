@@ -27,15 +27,24 @@ std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& cur
                            fromFeet(10)};
 }
 
+namespace {
+
+/// An analytic run to full stroke (or its other end) of `scenario`, with the lock and the
+/// locked descent after it in closed form.
+CaseDescent withLockedTail(RunResult run, const Scenario& scenario) {
+  CaseDescent descent{std::move(run), std::nullopt};
+  if (descent.run.endReason == EndReason::FullStroke && !descent.run.history.empty())
+    descent.tail = lockedTailOf(ThreeMassSystem(scenario), descent.run.history.back(), scenario.simulation.maxTime);
+  return descent;
+}
+
+}  // namespace
+
 CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
   if (engine != "simbody") {
-    // The run to full stroke, and the lock and locked descent after it in closed form.
     Scenario toStroke = scenario;
     toStroke.simulation.activationHeight.reset();
-    CaseDescent descent{caseRun(engine, toStroke), std::nullopt};
-    if (descent.run.endReason == EndReason::FullStroke && !descent.run.history.empty())
-      descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.run.history.back(), toStroke.simulation.maxTime);
-    return descent;
+    return withLockedTail(caseRun(engine, toStroke), toStroke);
   }
   Scenario unlimited = scenario;
   unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
@@ -47,23 +56,11 @@ CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
   if (!scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
   // One pass serves both: the run past the ground (the study's) and the run to it.
   requireThreeMassScenario(scenario);
-  CaseRuns result;
-  if (scenario.simulation.scheme == Scheme::Adaptive) {
-    AdaptiveRuns runs = runAdaptiveToGroundAndPast(scenario);
-    result.descent.run = std::move(runs.pastGround);
-    result.own = std::move(runs.toGround);
-  } else {
-    StationRuns runs = runStationsToGroundAndPast(scenario);
-    result.descent.run = std::move(runs.pastGround);
-    result.own = std::move(runs.toGround);
-  }
-  const RunResult& descent = result.descent.run;
-  if (descent.endReason == EndReason::FullStroke && !descent.history.empty()) {
-    Scenario toStroke = scenario;
-    toStroke.simulation.activationHeight.reset();
-    result.descent.tail = lockedTailOf(ThreeMassSystem(toStroke), descent.history.back(), toStroke.simulation.maxTime);
-  }
-  return result;
+  const auto both = [&scenario](auto runs) {
+    return CaseRuns{withLockedTail(std::move(runs.pastGround), scenario), std::move(runs.toGround)};
+  };
+  return scenario.simulation.scheme == Scheme::Adaptive ? both(runAdaptiveToGroundAndPast(scenario))
+                                                        : both(runStationsToGroundAndPast(scenario));
 }
 
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std::optional<double> altimeterError,

@@ -120,7 +120,8 @@ void work(const SweepPlan& plan, long total, long blockSize) {
     MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD, &sent);
     ++replies;  // every block of rows is answered with the next block or -1
     // Take the answers that have arrived; the writer says -1 once every block is out.
-    for (int arrived = 1; replies > 0 && more;) {
+    while (more && replies > 0) {
+      int arrived = 0;
       MPI_Iprobe(0, kBlockTag, MPI_COMM_WORLD, &arrived, MPI_STATUS_IGNORE);
       if (!arrived) break;
       const long next = receiveBlock();
@@ -199,8 +200,7 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     batch.clear();
     for (auto found = ready.find(written); found != ready.end() && found->first == written;
          found = ready.erase(found), ++written) {
-      if (found->second.find(",invalid: ") != std::string::npos || found->second.find(",failed: ") != std::string::npos)
-        ++outcome.failed;
+      if (isFailedRow(found->second)) ++outcome.failed;
       batch.push_back(std::move(found->second));
     }
     if (batch.empty()) return;

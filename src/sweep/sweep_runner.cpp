@@ -79,6 +79,10 @@ bool keepFreedMemoryForTheNextCase() {
 
 void releaseFreedMemory() { malloc_trim(0); }
 
+bool isFailedRow(const std::string& row) {
+  return row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos;
+}
+
 std::string sweepHeader(const SweepPlan& plan) {
   std::string header = "case";
   for (const auto& column : plan.columns()) header += "," + column;
@@ -178,7 +182,7 @@ SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options) {
           rows.push_back(std::move(found->second));
       }
       for (const std::string& row : rows)
-        if (row.find(",invalid: ") != std::string::npos || row.find(",failed: ") != std::string::npos) ++outcome.failed;
+        if (isFailedRow(row)) ++outcome.failed;
       csv.append(rows);
       {
         std::lock_guard<std::mutex> lock(mutex);

@@ -33,6 +33,9 @@ struct SweepOutcome {
 std::string sweepHeader(const SweepPlan& plan);
 /// One case's row (without the newline). Never throws for a bad case.
 std::string sweepRow(const SweepPlan& plan, long index);
+/// Whether a row of sweepRow is a case that could not be computed (its verdict `invalid: …` or
+/// `failed: …`).
+bool isFailedRow(const std::string& row);
 
 SweepOutcome runSweep(const SweepPlan& plan, const SweepOptions& options);
 

@@ -122,25 +122,20 @@ void SweepCaseSummary(benchmark::State& state) {
 }
 BENCHMARK(SweepCaseSummary)->Unit(benchmark::kMicrosecond);
 
-/// Sweep throughput: the shipped pressure × weight grid (48 cases), by thread count.
-void SweepGrid(benchmark::State& state) {
-  const prsls::SweepPlan plan =
-      prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/tustin-pressure-weight-grid.yaml");
-  const std::string directory = "/tmp/prsls-bench-sweep-" + std::to_string(state.range(0));
+/// Sweep throughput of a shipped sweep file, the sweep alone (no statistics or plots), on
+/// state.range(0) threads.
+void SweepThroughput(benchmark::State& state, const std::string& sweep) {
+  const prsls::SweepPlan plan = prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/" + sweep);
+  const std::string directory = "/tmp/prsls-bench-" + sweep + "-" + std::to_string(state.range(0));
   for (auto _ : state) prsls::runSweep(plan, {directory, static_cast<int>(state.range(0)), false, {}});
   state.SetItemsProcessed(state.iterations() * plan.caseCount());
 }
+/// The pressure × weight grid (48 cases, no activation height: one run and a study a case).
+void SweepGrid(benchmark::State& state) { SweepThroughput(state, "tustin-pressure-weight-grid.yaml"); }
 BENCHMARK(SweepGrid)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-/// The shipped Monte Carlo (1000 cases, each with its own activation height: two runs and a
-/// study), the sweep alone (no statistics or plots), by thread count.
-void SweepMonteCarlo(benchmark::State& state) {
-  const prsls::SweepPlan plan =
-      prsls::loadSweepPlan(std::string(PRSLS_SOURCE_DIR) + "/assets/sweeps/tustin-monte-carlo.yaml");
-  const std::string directory = "/tmp/prsls-bench-mc-" + std::to_string(state.range(0));
-  for (auto _ : state) prsls::runSweep(plan, {directory, static_cast<int>(state.range(0)), false, {}});
-  state.SetItemsProcessed(state.iterations() * plan.caseCount());
-}
+/// The Monte Carlo (1000 cases, each with its own activation height: one pass gives its run to
+/// the ground and the run its study reads).
+void SweepMonteCarlo(benchmark::State& state) { SweepThroughput(state, "tustin-monte-carlo.yaml"); }
 BENCHMARK(SweepMonteCarlo)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Memory as the number of cases grows: a Monte Carlo sweep of N cases in a child process,
