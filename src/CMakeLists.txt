@@ -67,6 +67,15 @@ target_include_directories(prsls_core PUBLIC $<BUILD_INTERFACE:${PRSLS_BUILD_INC
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(prsls_core SYSTEM PRIVATE ${UDUNITS2_INCLUDE_DIR})
 target_compile_options(prsls_core PRIVATE ${PRSLS_WARNINGS})
+# A shared library's functions may be replaced at load time (ELF interposition), so the compiler
+# may neither inline nor call directly one function of the library from another: every call
+# goes through the PLT. Nothing replaces ours, and the integrators' inner loops call across
+# functions at every stage; this lets them inline (the same arithmetic, the same bits).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition PRSLS_HAS_NO_SEMANTIC_INTERPOSITION)
+if(PRSLS_HAS_NO_SEMANTIC_INTERPOSITION)
+  target_compile_options(prsls_core PRIVATE -fno-semantic-interposition)
+endif()
 # Debian builds Simbody without NDEBUG, and some of its inline header code differs with it (its
 # State's cache bookkeeping): objects compiled with NDEBUG against its headers crashed inside
 # realizeTopology. So whatever the build type, code that includes them keeps asserts: this

@@ -12,15 +12,6 @@ GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, d
       initialPressure_(retractor.initialGaugePressure + ambientPressure),
       ambientPressure_(ambientPressure) {}
 
-double GasLaw::absolutePressure(double pistonDisplacement) const {
-  const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
-  return initialPressure_ * (process_ == GasProcess::Isothermal ? volumeRatio : std::pow(volumeRatio, exponent_));
-}
-
-double GasLaw::force(double pistonDisplacement) const {
-  return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
-}
-
 GasState GasLaw::stateAt(double pistonDisplacement) const {
   const double v = volume(pistonDisplacement);
   const double volumeRatio = tankVolume_ / v;

@@ -4,6 +4,8 @@
 /// the piston (docs/theory.md §4). SI units. `pistonDisplacement` is the piston's travel
 /// from its start, relative to the cylinder; the force pushes the piston in retraction.
 
+#include <cmath>
+
 #include "prsls/scenario/scenario.hpp"
 
 namespace prsls {
@@ -22,14 +24,20 @@ public:
 
   /// The whole state, from a single power of the volume ratio.
   GasState stateAt(double pistonDisplacement) const;
-  /// Net force on the piston (gas minus ambient), positive in retraction.
-  double force(double pistonDisplacement) const;
+  /// Net force on the piston (gas minus ambient), positive in retraction. Inline, as is the
+  /// pressure: the integrators call it at every stage.
+  double force(double pistonDisplacement) const {
+    return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
+  }
   /// dF/dy, N/m (negative: the force falls as the gas expands).
   double stiffness(double pistonDisplacement) const;
   /// Work done on the piston by that net force from 0 to `pistonDisplacement` (closed form).
   double work(double pistonDisplacement) const;
   /// Absolute gas pressure.
-  double absolutePressure(double pistonDisplacement) const;
+  double absolutePressure(double pistonDisplacement) const {
+    const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
+    return initialPressure_ * (process_ == GasProcess::Isothermal ? volumeRatio : std::pow(volumeRatio, exponent_));
+  }
   /// Gas temperature over its temperature at valve opening, T/T0.
   double temperatureRatio(double pistonDisplacement) const;
 

@@ -47,35 +47,4 @@ ThreeMassDynamics::ThreeMassDynamics(const ThreeMassSystem& system, Formulation 
   }
 }
 
-double ThreeMassDynamics::confluenceAcceleration(double gasForce, double confluenceVelocity) const {
-  return (c5_ * system_.drivingForce(gasForce) - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
-}
-
-double ThreeMassDynamics::confluenceForcing(double gasForce) const {
-  return (c5_ * system_.drivingForce(gasForce) + c4_) / c3_;
-}
-
-double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
-  return system_.parachute().drag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
-}
-
-double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,
-                                              double confluenceAcceleration) const {
-  const double n = system_.mechanicalAdvantage();
-  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - system_.drivingForce(gasForce) -
-          system_.payloadWeight()) /
-         system_.payloadMass();
-}
-
-double ThreeMassDynamics::pistonAcceleration(double gasForce, double confluenceVelocity,
-                                             double confluenceAcceleration) const {
-  const double n = system_.mechanicalAdvantage();
-  const double netPistonForce =
-      system_.drivingForce(gasForce) - n * lineTension(confluenceVelocity, confluenceAcceleration) -
-      system_.pistonWeight();
-  const double absoluteAcceleration = netPistonForce / system_.pistonMass();
-  if (formulation_ == Formulation::Seed) return absoluteAcceleration;
-  return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);
-}
-
 }  // namespace prsls

@@ -5,6 +5,8 @@
 /// (scenario.hpp): y relative to the cylinder and positive in retraction, yp positive up,
 /// yc positive down, N·y = yc + yp.
 
+#include <cmath>
+
 #include "prsls/physics/gas_law.hpp"
 #include "prsls/physics/parachute.hpp"
 #include "prsls/physics/retractor_friction.hpp"
@@ -95,5 +97,40 @@ private:
   // Coefficients of ÿc = (c5·F − c2·ẏc|ẏc| + c4)/c3 (the seed's C4 enters with its sign flipped).
   double c2_, c3_, c4_, c5_;
 };
+
+// The accelerations are defined here, inline, because the integrators evaluate them at every
+// stage of every step: inlined, one evaluation computes the line tension and the driving force
+// once for all three (the same operations on the same operands, so the same bits).
+
+inline double ThreeMassDynamics::confluenceAcceleration(double gasForce, double confluenceVelocity) const {
+  return (c5_ * system_.drivingForce(gasForce) - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
+}
+
+inline double ThreeMassDynamics::confluenceForcing(double gasForce) const {
+  return (c5_ * system_.drivingForce(gasForce) + c4_) / c3_;
+}
+
+inline double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
+  return system_.parachute().drag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
+}
+
+inline double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,
+                                                     double confluenceAcceleration) const {
+  const double n = system_.mechanicalAdvantage();
+  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - system_.drivingForce(gasForce) -
+          system_.payloadWeight()) /
+         system_.payloadMass();
+}
+
+inline double ThreeMassDynamics::pistonAcceleration(double gasForce, double confluenceVelocity,
+                                                    double confluenceAcceleration) const {
+  const double n = system_.mechanicalAdvantage();
+  const double netPistonForce =
+      system_.drivingForce(gasForce) - n * lineTension(confluenceVelocity, confluenceAcceleration) -
+      system_.pistonWeight();
+  const double absoluteAcceleration = netPistonForce / system_.pistonMass();
+  if (formulation_ == Formulation::Seed) return absoluteAcceleration;
+  return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);
+}
 
 }  // namespace prsls
