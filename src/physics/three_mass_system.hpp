@@ -39,8 +39,11 @@ public:
   /// What of the gas force drives the pulleys once the friction has taken its share, N. The
   /// friction acts between piston and cylinder, as the gas does, so the equations of motion take
   /// this in place of the gas force. The analytic engines' piston only advances (ẏ ≥ 0), so the
-  /// friction always opposes retraction there; exactly the gas force without friction.
-  double drivingForce(double gasForce) const { return gasForce - friction_.magnitude(gasForce); }
+  /// friction always opposes retraction there; exactly the gas force without friction (which
+  /// skips the friction's arithmetic, F − 0 being F, at every stage of an integration).
+  double drivingForce(double gasForce) const {
+    return friction_.frictionless() ? gasForce : gasForce - friction_.magnitude(gasForce);
+  }
   /// Work of the friction over the piston's first `pistonDisplacement` of travel, J (≤ 0):
   /// −(F_s·y + (1 − η)·(W(y) − F_s·y)), W the gas law's work, while the gas force exceeds the
   /// seal's friction (it does wherever the piston can advance).

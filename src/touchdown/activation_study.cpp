@@ -223,8 +223,10 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const double fineFrom = std::max(0.0, from - e), fineTo = std::min(curve.reach(), to + e);
   const double tenth = 0.1 * inch();
   const long fineCount = std::min<long>(static_cast<long>((fineTo - fineFrom) / tenth), 2000000);
+  // An int index (the count is bounded above) converts to double in vector instructions.
   std::vector<double> heights(static_cast<std::size_t>(std::max(fineCount, -1L) + 1));
-  for (std::size_t i = 0; i < heights.size(); ++i) heights[i] = fineFrom + static_cast<double>(i) * tenth;
+  const int fineHeights = static_cast<int>(heights.size());
+  for (int i = 0; i < fineHeights; ++i) heights[static_cast<std::size_t>(i)] = fineFrom + static_cast<double>(i) * tenth;
   const RobustGrid grid = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
   const std::vector<double>& speeds = grid.speeds;
   study.robust = study.optimal;
