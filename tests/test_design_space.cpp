@@ -431,3 +431,90 @@ TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
 
 }  // namespace
 }  // namespace prsls
+
+#include "prsls/numerics/dense_output.hpp"
+#include "prsls/touchdown/impact_curve.hpp"
+
+namespace prsls {
+namespace {
+
+/// The first instant the payload's path (the quintic through consecutive rows, in its own
+/// Hermite form) reaches `height`: the first pair of rows moving forward in time whose later row
+/// is the first to get there, then bisection in time to the last place. Its speed and row pair.
+struct PathCrossing {
+  double time, speed, acceleration;
+  bool locked;
+};
+std::optional<PathCrossing> firstCrossing(const RunResult& run, double height) {
+  const auto dropOf = [](const Station& s) {
+    return numerics::Kinematic{-s.motion.payloadDisplacement, -s.motion.payloadVelocity, -s.motion.payloadAcceleration};
+  };
+  const auto& h = run.history;
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    if (!(h[i].time > h[i - 1].time) || -h[i].motion.payloadDisplacement < height) continue;
+    // Measured from the first row's drop, so the basis's large terms do not cancel (tens of
+    // metres of drop would cost the rate its last four digits).
+    auto a = dropOf(h[i - 1]), b = dropOf(h[i]);
+    const double start = a.value, level = height - start;
+    a.value = 0;
+    b.value -= start;
+    const auto at = [&](double t) { return numerics::interpolateQuintic(h[i - 1].time, a, h[i].time, b, t); };
+    double lo = h[i - 1].time, hi = h[i].time;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = lo + (hi - lo) / 2;
+      if (mid <= lo || mid >= hi) break;
+      (at(mid).value < level ? lo : hi) = mid;
+    }
+    return PathCrossing{hi, std::abs(at(hi).rate), at(hi).secondRate, h[i].pistonLocked};
+  }
+  return std::nullopt;
+}
+
+// The impact at a height is where the payload's path first reaches it. Against that crossing
+// found independently (firstCrossing), for design-space draws on the adaptive and refined
+// schemes, each run going on past the stroke (so the locked descent is rows too): the curve's
+// speed and time one height at a time (at) and on a walk of increasing heights (speedsAt), at
+// heights inside segments and at rows' own drops (a segment's end), to 1e-14 (relative, and
+// as much in m/s near zero).
+TEST(ImpactCurve, EveryImpactIsWhereThePayloadsPathFirstReachesTheHeight) {
+  int heightsChecked = 0, thrownUpward = 0;
+  for (long i = 0; i < 40; ++i) {
+    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
+    s.simulation.formulation = Formulation::Consistent;
+    s.simulation.scheme = i % 2 == 0 ? Scheme::Adaptive : Scheme::Refined;
+    s.simulation.activationHeight = 1e9;  // never reached: the run goes on to max_time
+    const RunResult run = runAnalytic(s);
+    const ImpactCurve curve(run);
+    const std::string what = describe(test::plausibleRetractor(kSeed, i)) + ", " + toString(s.simulation.scheme);
+    std::vector<double> heights;
+    for (int k = 1; k < 200; ++k) heights.push_back(curve.reach() * k / 200.5);
+    for (std::size_t r = 1; r < run.history.size(); r += 7) heights.push_back(-run.history[r].motion.payloadDisplacement);
+    std::sort(heights.begin(), heights.end());
+    heights.erase(std::remove_if(heights.begin(), heights.end(), [](double x) { return !(x > 0); }), heights.end());
+    const std::vector<double> walked = curve.speedsAt(heights);
+    for (std::size_t k = 0; k < heights.size(); ++k) {
+      const auto crossing = firstCrossing(run, heights[k]);
+      const auto point = curve.at(heights[k]);
+      ASSERT_EQ(crossing.has_value(), point.has_value()) << what << ", " << heights[k] << " m";
+      if (!crossing) continue;
+      // Where the path only touches the height (at the top of a rise, a row of least speed),
+      // a drop known to 1e-15 m places the crossing only to √(2·1e-15 m / |a|) in time: that
+      // much speed and time are added to the tolerance.
+      const double touch = std::sqrt(2e-15 * (heights[k] + 1) * std::abs(crossing->acceleration));
+      const double tolerance = 1e-14 * (crossing->speed + 1) + 2 * touch;
+      const double timeTolerance = 1e-12 * (crossing->time + 1) + 2 * touch / std::max(std::abs(crossing->acceleration), 1e-6);
+      EXPECT_NEAR(point->speed, crossing->speed, tolerance) << what << ", " << heights[k] << " m";
+      EXPECT_NEAR(walked[k], crossing->speed, tolerance) << what << ", " << heights[k] << " m (walk)";
+      EXPECT_NEAR(point->time, crossing->time, timeTolerance) << what << ", " << heights[k] << " m";
+      EXPECT_EQ(point->phase, crossing->locked ? ImpactPhase::AfterStroke : ImpactPhase::Retracting) << what;
+      ++heightsChecked;
+    }
+    if (std::any_of(run.history.begin(), run.history.end(), [](const Station& st) { return st.motion.payloadVelocity > 0; }))
+      ++thrownUpward;
+  }
+  EXPECT_GT(heightsChecked, 8000);
+  EXPECT_GT(thrownUpward, 0);  // some paths rise again, where "first" matters
+}
+
+}  // namespace
+}  // namespace prsls

@@ -243,15 +243,15 @@ std::vector<std::vector<std::string>> csvRows(const std::string& text) {
   return rows;
 }
 
-// The faster activation study (closed-form locked descent, Newton on the dense output, one run
-// per case) against the shipped grid's sweep.csv of version 0.2.0: the runs' own columns are
-// the same bytes; impact speeds move in the last digits (bisection then, Newton now); heights
-// found by golden section move within its tolerance of 1e-4 in.
-TEST(Sweep, TheShippedGridMatchesItsRowsOfVersion020) {
+/// The sweep `sweepFile` run now against its rows of an earlier version (`beforeCsv`): every
+/// column the same bytes, but the impact speeds the study finds (within `speedTolerance`
+/// relative, and as much in in/s near zero; the least speed, at the optimum, within
+/// `optimumTolerance`) and the optimal height (golden section's 1e-4 in).
+void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeCsv, double speedTolerance,
+                        double optimumTolerance) {
   const fs::path dir = scratch();
-  runSweep(loadSweepPlan(test::sourcePath("assets/sweeps/tustin-pressure-weight-grid.yaml")),
-           {(dir / "now").string(), 2, false, {}});
-  const auto before = csvRows(slurp(test::sourcePath("tests/data/tustin-pressure-weight-grid-0.2.0.csv")));
+  runSweep(loadSweepPlan(test::sourcePath(sweepFile)), {(dir / "now").string(), 2, false, {}});
+  const auto before = csvRows(slurp(test::sourcePath(beforeCsv)));
   const auto now = csvRows(slurp(dir / "now/sweep.csv"));
   ASSERT_EQ(before.size(), now.size());
   ASSERT_EQ(before[0], now[0]);
@@ -260,16 +260,39 @@ TEST(Sweep, TheShippedGridMatchesItsRowsOfVersion020) {
     ASSERT_EQ(before[r].size(), now[r].size()) << r;
     for (std::size_t c = 0; c < header.size(); ++c) {
       const std::string& name = header[c];
-      const bool speed = name == "min_impact_speed_in_s" || name == "robust_worst_impact_speed_in_s";
+      const bool optimum = name == "min_impact_speed_in_s", speed = optimum || name == "robust_worst_impact_speed_in_s";
       const bool height = name == "optimal_activation_height_in";
       if (!(speed || height) || before[r][c].empty()) {
         EXPECT_EQ(before[r][c], now[r][c]) << "case " << r - 1 << ", " << name;
         continue;
       }
       const double was = std::stod(before[r][c]), is = std::stod(now[r][c]);
-      EXPECT_NEAR(is, was, speed ? 1e-9 * std::abs(was) + 1e-10 : 1e-4) << "case " << r - 1 << ", " << name;
+      const double tolerance = speed ? (optimum ? optimumTolerance : speedTolerance) * (std::abs(was) + 1) : 1e-4;
+      EXPECT_NEAR(is, was, tolerance) << "case " << r - 1 << ", " << name;
     }
   }
+}
+
+// The faster activation study (closed-form locked descent, Newton on the dense output, one run
+// per case) against the shipped grid's sweep.csv of version 0.2.0: the runs' own columns are
+// the same bytes; impact speeds move in the last digits (bisection then, Newton now); heights
+// found by golden section move within its tolerance of 1e-4 in.
+TEST(Sweep, TheShippedGridMatchesItsRowsOfVersion020) {
+  expectRowsAsBefore("assets/sweeps/tustin-pressure-weight-grid.yaml", "tests/data/tustin-pressure-weight-grid-0.2.0.csv",
+                     1e-9, 1e-9);
+}
+
+// The same grid on the adaptive scheme against its rows at commit 33f3d0d, before the impact
+// curve's root finder took its guess from the inverse of each segment and its polynomials in
+// Estrin's form: the speeds at the robust heights are the same to 1e-12 (they moved by 1e-15
+// relative; the property test ImpactCurve.EveryImpactIsWhereThePayloadsPathFirstReachesTheHeight
+// bounds every speed against the path itself to 1e-14), the least speed 1e-9 (golden section
+// may take another path to its optimum when speeds move in the last place, and at a kink the
+// speed follows the height's 1e-4 in tolerance), everything else the same bytes (the robust
+// heights and the window's edges included).
+TEST(Sweep, TheAdaptiveGridMatchesItsRowsBeforeTheFasterRootFinder) {
+  expectRowsAsBefore("tests/data/tustin-adaptive-pressure-weight-grid.yaml",
+                     "tests/data/tustin-adaptive-pressure-weight-grid-33f3d0d.csv", 1e-12, 1e-9);
 }
 
 }  // namespace

@@ -39,18 +39,42 @@ QuinticSegment::QuinticSegment(double t0, const Kinematic& a, double t1, const K
   c_[3] = 10 * d - 6 * r0 - 4 * r1 - 1.5 * q0 + 0.5 * q1;
   c_[4] = -15 * d + 8 * r0 + 7 * r1 + 1.5 * q0 - q1;
   c_[5] = 6 * d - 3 * r0 - 3 * r1 - 0.5 * q0 + 0.5 * q1;
+  d_[0] = e_[0] = e_[1] = 0;
+  for (int k = 1; k < 6; ++k) d_[k] = k * c_[k];
+  for (int k = 2; k < 6; ++k) e_[k] = k * (k - 1) * c_[k];
+  const double rise = riseAt(1), slope0 = slopeAt(0), slope1 = slopeAt(1);
+  if (rise > 0 && slope0 > 0 && slope1 > 0) {
+    inverseRise_ = 1 / rise;
+    inverseSlope0_ = rise / slope0;
+    inverseSlope1_ = rise / slope1;
+  }
 }
 
-double QuinticSegment::firstTimeReaching(double level, double guess) const {
-  // In s = (t − t0)/h, where the polynomial lives: one division an iteration.
+double QuinticSegment::parameterReaching(double level, double guess) const {
   const double target = level - start_;
+  if (guess > 0 && guess < 1) {
+    // A close guess (a walk's): two Newton corrections whatever they are, so the common case
+    // has no branch to mispredict. A second correction under 1e-9 means the quadratic
+    // convergence has passed the last place; anything else takes the guarded iteration below.
+    double s = guess, correction = 0;
+    for (int i = 0; i < 2; ++i) {
+      correction = (riseAt(s) - target) / slopeAt(s);
+      s -= correction;
+    }
+    if (std::abs(correction) <= 1e-9 && s >= 0 && s <= 1) return s;
+  }
   double lo = 0, hi = 1;
-  double s = guess > t0_ && guess < t0_ + h_ ? (guess - t0_) / h_ : 0.5;
+  double s = guess;
+  if (!(s > 0 && s < 1)) {
+    const double rise = riseAt(1);
+    s = rise > 0 ? target / rise : 0.5;
+    if (!(s > 0 && s < 1)) s = 0.5;
+  }
   for (int i = 0; i < 100; ++i) {
-    const double miss = s * (c_[1] + s * (c_[2] + s * (c_[3] + s * (c_[4] + s * c_[5])))) - target;
+    const double miss = riseAt(s) - target;
     if (miss == 0) break;
     (miss < 0 ? lo : hi) = s;
-    const double slope = c_[1] + s * (2 * c_[2] + s * (3 * c_[3] + s * (4 * c_[4] + s * 5 * c_[5])));
+    const double slope = slopeAt(s);
     double next = slope > 0 ? s - miss / slope : (lo + hi) / 2;
     const bool newton = next > lo && next < hi;
     if (!newton) next = (lo + hi) / 2;  // Newton left the bracket: bisect
@@ -60,7 +84,7 @@ double QuinticSegment::firstTimeReaching(double level, double guess) const {
     s = next;
     if (converged) break;
   }
-  return t0_ + s * h_;
+  return s;
 }
 
 double interpolateCubic(double t0, double value0, double rate0, double t1, double value1, double rate1, double t) {

@@ -46,14 +46,13 @@ std::size_t ImpactCurve::segmentReaching(double height, std::size_t hint) const 
       segments_.begin());
 }
 
-ImpactPoint ImpactCurve::onSegment(std::size_t segment, double height, double* time) const {
+ImpactPoint ImpactCurve::onSegment(std::size_t segment, double height, bool time) const {
   // The first segment whose running maximum reaches the height starts below it (the maximum
   // before it does not reach) and ends at or above it (its end sets the new maximum).
   const Segment& s = segments_[segment];
-  const double guess = time && *time > s.drop.startTime() ? *time : s.drop.startTime();
-  const double t = s.drop.firstTimeReaching(height, guess);
-  if (time) *time = t;
-  return ImpactPoint{height, std::abs(s.drop.rateAt(t)), t, s.locked ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
+  const double parameter = s.drop.parameterReaching(height, s.drop.parameterGuess(height));
+  return ImpactPoint{height, std::abs(s.drop.slopeAt(parameter)) / s.drop.duration(), time ? s.drop.timeAt(parameter) : 0,
+                     s.locked ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
 }
 
 std::optional<ImpactPoint> ImpactCurve::at(double height) const {
@@ -67,18 +66,14 @@ std::optional<ImpactPoint> ImpactCurve::at(double height) const {
   }
   const std::size_t segment = segmentReaching(height, 0);
   if (segment >= segments_.size()) return std::nullopt;
-  return onSegment(segment, height, nullptr);
+  return onSegment(segment, height, true);
 }
 
 template <typename HeightAt, typename Emit>
 void ImpactCurve::walk(long count, HeightAt heightAt, bool times, Emit emit) const {
   std::size_t segment = 0;
-  double time = 0, speed = 0, acceleration = 0, last = 0;  // at the last height's impact, on the rows
-  bool warm = false;
   for (long k = 0; k < count; ++k) {
     const double height = heightAt(k);
-    const double step = height - last;
-    last = height;
     if (tail_ && height > rowsReach_) {
       // On the closed-form locked descent: the speed from the drop alone, the time if asked.
       if (height > reach_) {
@@ -96,25 +91,12 @@ void ImpactCurve::walk(long count, HeightAt heightAt, bool times, Emit emit) con
       continue;
     }
     // Heights increase, so the segment only moves forward.
-    while (segment < segments_.size() && segments_[segment].highest < height) {
-      ++segment;
-      warm = false;
-    }
+    while (segment < segments_.size() && segments_[segment].highest < height) ++segment;
     if (segment >= segments_.size()) {
       emit(std::optional<ImpactPoint>());
       continue;
     }
-    const numerics::QuinticSegment& drop = segments_[segment].drop;
-    // First guess: the last impact carried a grid step further to second order, so a single
-    // Newton correction reaches double precision.
-    double guess = drop.startTime();
-    if (warm && speed > 0) guess = time + step / speed - acceleration * step * step / (2 * speed * speed * speed);
-    time = drop.firstTimeReaching(height, guess);
-    speed = drop.rateAt(time);
-    acceleration = drop.secondRateAt(time);
-    warm = true;
-    emit(std::optional<ImpactPoint>(ImpactPoint{height, std::abs(speed), time,
-                                                segments_[segment].locked ? ImpactPhase::AfterStroke : ImpactPhase::Retracting}));
+    emit(std::optional<ImpactPoint>(onSegment(segment, height, times)));
   }
 }
 

@@ -36,12 +36,12 @@ public:
   std::optional<ImpactPoint> at(double height) const;
 
   /// The impacts at heights from + k·step, k = 0 … count − 1 (increasing), in one walk along
-  /// the run (nullopt where it does not reach): what a grid needs, a Newton step or two a height.
+  /// the run (nullopt where it does not reach): what a grid needs, two Newton steps a height.
   std::vector<std::optional<ImpactPoint>> pointsOnGrid(double from, double step, long count) const;
 
   /// The impact speeds at heights from + k·step, k = 0 … count − 1 (increasing), in one walk
   /// along the run: +infinity where the run does not reach. What a fine grid needs, at the cost
-  /// of a Newton step or two per height.
+  /// of two Newton steps per height.
   std::vector<double> speedsOnGrid(double from, double step, long count) const;
 
   /// The impact speeds at `heights` (increasing), as speedsOnGrid.
@@ -61,7 +61,8 @@ private:
   void walk(long count, HeightAt heightAt, bool times, Emit emit) const;
   /// The first segment (index into segments_) whose end reaches `height`, from `hint` on.
   std::size_t segmentReaching(double height, std::size_t hint) const;
-  ImpactPoint onSegment(std::size_t segment, double height, double* time) const;
+  /// The impact on `segment` (its time only when `time`).
+  ImpactPoint onSegment(std::size_t segment, double height, bool time) const;
 
   const RunResult& run_;
   std::optional<LockedTail> tail_;
