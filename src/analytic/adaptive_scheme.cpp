@@ -31,8 +31,10 @@ struct Equations {
   void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) const {
     evaluate(x, dxdt);
   }
-  void evaluate(const StateVector& x, StateVector& dxdt) const {
-    const double force = system.gas().force(x[kY]);
+  /// The rates at `x`; returns the gas's pressure ratio there (what a row's gas state needs).
+  double evaluate(const StateVector& x, StateVector& dxdt) const {
+    const double pressureRatio = system.gas().pressureRatio(x[kY]);
+    const double force = system.gas().forceAtPressureRatio(pressureRatio);
     const double ac = dynamics.confluenceAcceleration(force, x[kVc]);
     dxdt[kY] = x[kV];
     dxdt[kV] = dynamics.pistonAcceleration(force, x[kVc], ac);
@@ -41,6 +43,7 @@ struct Equations {
     dxdt[kYc] = x[kVc];
     dxdt[kVc] = ac;
     dxdt[kDragWork] = system.parachute().dragPower(x[kVc]);
+    return pressureRatio;
   }
 };
 
@@ -49,17 +52,17 @@ struct Equations {
 struct RememberingEquations {
   const Equations& equations;
   StateVector lastState{}, lastRate{};
+  double lastPressureRatio = 1;
   void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) {
-    equations.evaluate(x, dxdt);
+    lastPressureRatio = equations.evaluate(x, dxdt);
     lastState = x;
     lastRate = dxdt;
   }
-  /// The rates at `x`: the last evaluation's when it was there.
-  void ratesAt(const StateVector& x, StateVector& dxdt) const {
-    if (x == lastState)
-      dxdt = lastRate;
-    else
-      equations.evaluate(x, dxdt);
+  /// The rates at `x`, and the gas's pressure ratio: the last evaluation's when it was there.
+  double ratesAt(const StateVector& x, StateVector& dxdt) const {
+    if (!(x == lastState)) return equations.evaluate(x, dxdt);
+    dxdt = lastRate;
+    return lastPressureRatio;
   }
 };
 
@@ -83,6 +86,7 @@ struct Step {
   long pass = 0;
   double t1 = 0;
   StateVector end{}, endRate{};
+  double endPressureRatio = 1;
   std::optional<double> fullStroke, turnBack, ground, leastSpeed;
 
   /// The end of a run that stops at the ground (`withGround`) or goes on past it, given
@@ -116,10 +120,10 @@ public:
     const double vt = system_.terminalVelocity();
     StateVector x{0, 0, 0, -vt, 0, vt, 0};
     StateVector rate;
-    equations_(x, rate, 0);
-    initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, 0, primary).motion);
+    const double pressureRatio = equations_.evaluate(x, rate);
+    initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, pressureRatio, 0, primary).motion);
     primary.history.reserve(128);  // a Tustin run takes about 90 steps; more grow as they come
-    primary.history.push_back(stationAt(x, rate, 0, primary));
+    primary.history.push_back(stationAt(x, rate, pressureRatio, 0, primary));
 
     const double maxTime = scenario_.simulation.maxTime, stroke = scenario_.retractor.stroke;
     const std::optional<double>& ground = scenario_.simulation.activationHeight;
@@ -147,7 +151,7 @@ public:
       // The step starts where the last one ended (the stepper's own state), at its rates.
       const StateVector x0 = previousEnd, rate0 = previousRate;
       step.end = stepper_.current_state();
-      stepped.ratesAt(step.end, step.endRate);
+      step.endPressureRatio = stepped.ratesAt(step.end, step.endRate);
       previousEnd = step.end;
       previousRate = step.endRate;
       const StateVector& x1 = step.end;
@@ -192,13 +196,15 @@ private:
     return s;
   }
 
-  Station stationAt(const StateVector& state, const StateVector& rate, double t, const RunResult& run) const {
+  /// The row at `state`, with its rates and the gas's pressure ratio there.
+  Station stationAt(const StateVector& state, const StateVector& rate, double pressureRatio, double t,
+                    const RunResult& run) const {
     Station s;
     s.step = run.history.empty() ? 0 : run.history.back().step + 1;
     s.time = t;
     s.timeStep = run.history.empty() ? 0 : t - run.history.back().time;
     s.motion = {state[kY], state[kV], rate[kV], state[kYp], state[kVp], rate[kVp], state[kYc], state[kVc], rate[kVc]};
-    fillMotionColumns(system_, state[kY], s);
+    fillMotionColumns(system_, system_.gas().stateAt(state[kY], pressureRatio), s);
     s.lineTension = dynamics_.lineTension(state[kVc], rate[kVc]);
     s.gasWork = s.pistonWork;
     s.dragWork = state[kDragWork];
@@ -207,8 +213,8 @@ private:
   }
   Station stationAt(const StateVector& state, double t, const RunResult& run) const {
     StateVector rate;
-    equations_(state, rate, t);
-    return stationAt(state, rate, t, run);
+    const double pressureRatio = equations_.evaluate(state, rate);
+    return stationAt(state, rate, pressureRatio, t, run);
   }
 
   /// Adds an accepted step's rows to `run`, which ends at `end` or goes on; true when it ends.
@@ -224,10 +230,10 @@ private:
                                  -run.history.back().motion.payloadDisplacement});
     }
     if (!end.ends) {
-      run.history.push_back(stationAt(step.end, step.endRate, step.t1, run));
+      run.history.push_back(stationAt(step.end, step.endRate, step.endPressureRatio, step.t1, run));
       return false;
     }
-    run.history.push_back(end.time == step.t1 ? stationAt(step.end, step.endRate, end.time, run)
+    run.history.push_back(end.time == step.t1 ? stationAt(step.end, step.endRate, step.endPressureRatio, end.time, run)
                                               : stationAt(stateAt(end.time), end.time, run));
     const Station& last = run.history.back();
     run.endReason = end.reason;

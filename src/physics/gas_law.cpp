@@ -12,18 +12,17 @@ GasLaw::GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, d
       initialPressure_(retractor.initialGaugePressure + ambientPressure),
       ambientPressure_(ambientPressure) {}
 
-GasState GasLaw::stateAt(double pistonDisplacement) const {
+GasState GasLaw::stateAt(double pistonDisplacement, double pressureRatio) const {
   const double v = volume(pistonDisplacement);
   const double volumeRatio = tankVolume_ / v;
   GasState state;
   if (process_ != GasProcess::Isothermal) {
-    const double pressureRatio = std::pow(volumeRatio, exponent_);
     state.absolutePressure = initialPressure_ * pressureRatio;
     // T/T0 = (P/Pi)·(V/Vi), and the work Pi·Vi·(T/T0 − 1)/(1 − n): no further powers.
     state.temperatureRatio = pressureRatio / volumeRatio;
     state.work = initialPressure_ * tankVolume_ * (state.temperatureRatio - 1) / (1 - exponent_);
   } else {
-    state.absolutePressure = initialPressure_ * volumeRatio;
+    state.absolutePressure = initialPressure_ * pressureRatio;  // the volume ratio
     state.temperatureRatio = 1;
     state.work = initialPressure_ * tankVolume_ * std::log(v / tankVolume_);
   }

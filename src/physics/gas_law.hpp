@@ -23,21 +23,27 @@ public:
   GasLaw(const Scenario::Retractor& retractor, const Scenario::Gas& gas, double ambientPressure);
 
   /// The whole state, from a single power of the volume ratio.
-  GasState stateAt(double pistonDisplacement) const;
-  /// Net force on the piston (gas minus ambient), positive in retraction. Inline, as is the
-  /// pressure: the integrators call it at every stage.
-  double force(double pistonDisplacement) const {
-    return pistonArea_ * (absolutePressure(pistonDisplacement) - ambientPressure_);
+  GasState stateAt(double pistonDisplacement) const { return stateAt(pistonDisplacement, pressureRatio(pistonDisplacement)); }
+  /// The same from that power, `pressureRatio(pistonDisplacement)`, known already (an
+  /// integrator's last evaluation at the same state): no power taken again.
+  GasState stateAt(double pistonDisplacement, double pressureRatio) const;
+  /// P/Pi = (Vi/V)^n: the one power of the gas law, from which everything at a displacement
+  /// follows. Inline, as are the force and pressure: the integrators call them at every stage.
+  double pressureRatio(double pistonDisplacement) const {
+    const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
+    return process_ == GasProcess::Isothermal ? volumeRatio : std::pow(volumeRatio, exponent_);
+  }
+  /// Net force on the piston (gas minus ambient), positive in retraction.
+  double force(double pistonDisplacement) const { return forceAtPressureRatio(pressureRatio(pistonDisplacement)); }
+  double forceAtPressureRatio(double pressureRatio) const {
+    return pistonArea_ * (initialPressure_ * pressureRatio - ambientPressure_);
   }
   /// dF/dy, N/m (negative: the force falls as the gas expands).
   double stiffness(double pistonDisplacement) const;
   /// Work done on the piston by that net force from 0 to `pistonDisplacement` (closed form).
   double work(double pistonDisplacement) const;
   /// Absolute gas pressure.
-  double absolutePressure(double pistonDisplacement) const {
-    const double volumeRatio = tankVolume_ / volume(pistonDisplacement);
-    return initialPressure_ * (process_ == GasProcess::Isothermal ? volumeRatio : std::pow(volumeRatio, exponent_));
-  }
+  double absolutePressure(double pistonDisplacement) const { return initialPressure_ * pressureRatio(pistonDisplacement); }
   /// Gas temperature over its temperature at valve opening, T/T0.
   double temperatureRatio(double pistonDisplacement) const;
 
