@@ -314,19 +314,46 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   const std::string suffix = ".tmp." + std::to_string(::getpid());
   std::vector<std::string> stems;
   for (const PlotSpec& plot : plots) stems.push_back(kebabCase(plot.title));
-  // Each plot starts from gnuplot's defaults (reset), so they split into scripts that run side
-  // by side: plot p goes to script p mod jobs.
-  const std::size_t scripts = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, std::max<std::size_t>(plots.size(), 1));
+  // Each picture (a plot in one of its two formats) starts from gnuplot's defaults (reset), so
+  // the pictures split into scripts that run side by side. Drawing costs about a point of data
+  // each, four times that in PNG (cairo antialiases every marker), so the pictures go, the
+  // costliest first, to the script with the least so far.
+  struct Picture {
+    std::size_t plot;
+    bool png;
+    double cost;
+  };
+  std::vector<Picture> pictures;
+  for (std::size_t p = 0; p < plots.size(); ++p) {
+    double points = 1000;  // gnuplot's start and the axes
+    for (const Series& series : plots[p].series) points += static_cast<double>(series.x.size());
+    if (plots[p].heatMap) points += static_cast<double>(plots[p].heatMap->x.size() * plots[p].heatMap->y.size());
+    pictures.push_back({p, true, 4 * points});
+    pictures.push_back({p, false, points});
+  }
+  std::stable_sort(pictures.begin(), pictures.end(), [](const Picture& a, const Picture& b) { return a.cost > b.cost; });
+  const std::size_t scripts = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, std::max<std::size_t>(pictures.size(), 1));
+  std::vector<std::vector<Picture>> assigned(scripts);
+  std::vector<double> load(scripts, 0);
+  for (const Picture& picture : pictures) {
+    const std::size_t least = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    assigned[least].push_back(picture);
+    load[least] += picture.cost;
+  }
   std::vector<fs::path> scriptPaths;
   for (std::size_t j = 0; j < scripts; ++j) {
     const fs::path script = fs::path(directory) / (".plots" + suffix + "." + std::to_string(j) + ".gp");
     scriptPaths.push_back(script);
     std::ofstream out(script);
-    for (std::size_t p = j; p < plots.size(); p += scripts) {
+    std::vector<char> written(plots.size(), 0);  // a plot's data, once a script
+    for (const Picture& picture : assigned[j]) {
+      const std::size_t p = picture.plot;
       const PlotSpec& plot = plots[p];
-      const std::string& stem = stems[p];
-      for (std::size_t s = 0; s < plot.series.size(); ++s)
-        writeDataBlock(out, "D" + std::to_string(p) + "_" + std::to_string(s), plot.series[s]);
+      if (!written[p]) {
+        for (std::size_t s = 0; s < plot.series.size(); ++s)
+          writeDataBlock(out, "D" + std::to_string(p) + "_" + std::to_string(s), plot.series[s]);
+        written[p] = 1;
+      }
       std::string command = "plot ";
       const KeyLayout key = keyLayout(plot.series);
       out << "reset\nset grid\nset encoding utf8\n";
@@ -354,14 +381,12 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       const int height = kPlotHeight + (plot.keyInside ? 0 : kKeyLineHeight * std::max(0, key.rows - 3));
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";
-      for (const auto& [terminal, extension] :
-           {std::pair<std::string, std::string>{"pngcairo size " + std::to_string(kPlotWidth) + "," +
-                                                    std::to_string(height) + " font \"DejaVu Sans,11\"",
-                                                ".png"},
-            {"svg size " + std::to_string(kPlotWidth) + "," + std::to_string(height) + " dynamic", ".svg"}}) {
-        out << "set terminal " << terminal << "\nset output " << quoted((fs::path(directory) / ("." + stem + extension + suffix)).string())
-            << "\n" << command << "\nunset output\n";
-      }
+      const std::string size = " size " + std::to_string(kPlotWidth) + "," + std::to_string(height);
+      const std::string terminal = picture.png ? "pngcairo" + size + " font \"DejaVu Sans,11\"" : "svg" + size + " dynamic";
+      const std::string extension = picture.png ? ".png" : ".svg";
+      out << "set terminal " << terminal << "\nset output "
+          << quoted((fs::path(directory) / ("." + stems[p] + extension + suffix)).string()) << "\n"
+          << command << "\nunset output\n";
     }
   }
   std::vector<int> statuses(scripts, 0);
