@@ -68,6 +68,22 @@ TEST(SweepPlan, MonteCarloDrawsAreReproducibleAndFollowTheirLaws) {
   EXPECT_EQ(plan.columns()[1], "simulation.activation_height [ft]");
 }
 
+// Found in the plan line of the shipped Monte Carlo: the truncation bounds came out with six
+// decimals ("[0.450000, 1.050000]") where the law's own numbers have six significant digits.
+TEST(SweepPlan, ALawInWordsWritesItsTruncationAsItsOtherNumbers) {
+  RandomAxis axis;
+  axis.key = "parachute.drag_coefficient";
+  axis.a = 0.75;
+  axis.b = 0.0375;
+  axis.min = 0.45;
+  axis.max = 1.05;
+  EXPECT_EQ(describeLaw(axis), "normal, mean 0.75, sd 0.0375, truncated to [0.45, 1.05]");
+  axis.min.reset();
+  axis.unit = "psi";
+  axis.max = 300;
+  EXPECT_EQ(describeLaw(axis), "normal, mean 0.75 psi, sd 0.0375 psi, truncated to [-inf, 300] psi");
+}
+
 TEST(SweepPlan, AnUnknownScenarioKeyIsAnInputErrorNamingIt) {
   const fs::path dir = scratch();
   try {

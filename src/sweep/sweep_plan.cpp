@@ -109,9 +109,15 @@ std::string describeLaw(const RandomAxis& axis) {
       text << "triangular from " << axis.a << " to " << axis.c << unit << ", most likely " << axis.b << unit;
       break;
   }
-  if (axis.min || axis.max)
-    text << ", truncated to [" << (axis.min ? std::to_string(*axis.min) : std::string("-inf")) << ", "
-         << (axis.max ? std::to_string(*axis.max) : std::string("inf")) << "]" << unit;
+  // The bounds as the law's own numbers are written (six significant digits), not to_string's
+  // six decimals ("[0.450000, 1.050000]").
+  if (axis.min || axis.max) {
+    text << ", truncated to [";
+    if (axis.min) text << *axis.min; else text << "-inf";
+    text << ", ";
+    if (axis.max) text << *axis.max; else text << "inf";
+    text << "]" << unit;
+  }
   return text.str();
 }
 
