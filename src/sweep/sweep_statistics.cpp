@@ -1,5 +1,7 @@
 #include "prsls/sweep/sweep_statistics.hpp"
 
+#include "prsls/sweep/sweep_runner.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -88,6 +90,11 @@ std::vector<double> readColumn(const fs::path& file) {
 std::pair<std::vector<double>, std::vector<double>> readPairs(const fs::path& first, const fs::path& second) {
   std::ifstream a(first, std::ios::binary), b(second, std::ios::binary);
   std::pair<std::vector<double>, std::vector<double>> pairs;
+  // Room for every case at once: grown by doubling, a million pairs would pass through twice
+  // their size (and a copy) on the way.
+  const auto cases = static_cast<std::size_t>(std::min(fs::file_size(first), fs::file_size(second)) / sizeof(double));
+  pairs.first.reserve(cases);
+  pairs.second.reserve(cases);
   constexpr std::size_t kBlock = 8192;
   std::vector<double> x(kBlock), y(kBlock);
   for (;;) {
@@ -272,6 +279,9 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     for (auto& helper : helpers) helper.join();
     if (failed) std::rethrow_exception(failed);
   }
+  // The threads' sorted columns went back to their malloc arenas, which keep them: handed back
+  // now, before the rankings take as much again (a million cases: 32 → 24 MB resident here).
+  releaseFreedMemory();
   for (std::size_t i = 0; i < results.size(); ++i) s.metrics.emplace_back(header[results[i]], described[i]);
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
     const std::size_t m = indexOf(metric);
