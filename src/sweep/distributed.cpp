@@ -16,6 +16,9 @@
 
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/sweep/sweep_csv.hpp"
+#ifdef __linux__
+#include <sched.h>
+#endif
 #endif
 
 namespace prsls {
@@ -135,6 +138,27 @@ void work(const SweepPlan& plan, long total, long blockSize) {
   MPI_Wait(&sent, MPI_STATUS_IGNORE);
 }
 
+/// mpirun binds each rank to a core of its own, so the writer, which draws the statistics and
+/// pictures on this node's cores once the sweep is done (`mpiLocalRanksFromEnvironment()`
+/// threads and gnuplot processes), would have them all on its one core. Collective: every rank
+/// gives its cores, and the writer takes those of its node's ranks, which are then done.
+void takeTheNodesCores(int rank) {
+#ifdef __linux__
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node);
+  cpu_set_t mine, union_;
+  CPU_ZERO(&mine);
+  CPU_ZERO(&union_);
+  if (sched_getaffinity(0, sizeof mine, &mine) != 0) CPU_ZERO(&mine);
+  constexpr int kWords = static_cast<int>(sizeof(cpu_set_t) / sizeof(unsigned long));
+  MPI_Reduce(&mine, &union_, kWords, MPI_UNSIGNED_LONG, MPI_BOR, 0, node);
+  if (rank == 0 && CPU_COUNT(&union_) > CPU_COUNT(&mine)) sched_setaffinity(0, sizeof union_, &union_);
+  MPI_Comm_free(&node);
+#else
+  (void)rank;
+#endif
+}
+
 }  // namespace
 
 SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& options, bool* isWriter) {
@@ -174,6 +198,7 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   const long blockSize = std::clamp((total - start) / (64L * size), 1L, 16L);
   if (rank != 0) {
     work(plan, total, blockSize);
+    takeTheNodesCores(rank);
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Finalize();
     return outcome;
@@ -227,6 +252,7 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     std::fprintf(stderr, "prsls: %s\n", error.what());
     MPI_Abort(MPI_COMM_WORLD, 3);
   }
+  takeTheNodesCores(rank);
   MPI_Barrier(MPI_COMM_WORLD);
   MPI_Finalize();
   return outcome;
