@@ -11,6 +11,7 @@
 
 #include "prsls/output/output_folder.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/sweep/distributed.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -83,6 +84,30 @@ TEST(SweepFolder, AFullDiskIsExitThreeAndNoSweepCsv) {
   EXPECT_EQ(partial.back(), '\n');
   const Outcome resumed = prsls({"sweep", sweep, "--resume", "--out", (dir / "out").string()});
   ASSERT_EQ(resumed.code, 0) << resumed.err;
+  ASSERT_EQ(prsls({"sweep", sweep, "--out", (dir / "whole").string()}).code, 0);
+  EXPECT_EQ(slurp(dir / "out/sweep.csv"), slurp(dir / "whole/sweep.csv"));
+}
+
+// Under mpirun the ranks compute their first cases while MPI starts, before they know where a
+// resume starts (the writer tells them once MPI is up): the file resumed on two ranks is the
+// whole one.
+TEST(SweepFolder, AnInterruptedSweepResumedOnTwoMpiRanksIsTheWholeFile) {
+  if (!builtWithMpi()) GTEST_SKIP() << "built without MPI";
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    if (std::getenv("CI")) FAIL() << "mpirun is not installed (.ci/setup installs openmpi-bin)";
+    GTEST_SKIP() << "no mpirun";
+  }
+  const fs::path dir = test::scratchFolder("prsls-safety-");
+  const std::string sweep = writeSweep(dir).string();
+  const std::string interrupted = "trap '' XFSZ; ulimit -f 2; exec " + std::string(PRSLS_BINARY) + " sweep " + sweep +
+                                  " --out " + (dir / "out").string() + " > /dev/null 2>&1";
+  std::system(("bash -c \"" + interrupted + "\"").c_str());
+  ASSERT_FALSE(slurp(stagingOf(dir / "out") / "sweep.csv.partial").empty());
+  const std::string resume = std::string("mpirun --allow-run-as-root --oversubscribe -np 2 ") + PRSLS_BINARY + " sweep " +
+                             sweep + " --resume --out " + (dir / "out").string() + " > " + (dir / "mpirun.log").string() +
+                             " 2>&1";
+  ASSERT_EQ(std::system(resume.c_str()), 0) << slurp(dir / "mpirun.log");
+  EXPECT_NE(slurp(dir / "mpirun.log").find("kept from the interrupted run"), std::string::npos) << slurp(dir / "mpirun.log");
   ASSERT_EQ(prsls({"sweep", sweep, "--out", (dir / "whole").string()}).code, 0);
   EXPECT_EQ(slurp(dir / "out/sweep.csv"), slurp(dir / "whole/sweep.csv"));
 }

@@ -8,6 +8,11 @@
 
 #include <cstdio>
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <optional>
+#include <thread>
+#include <utility>
 #include <cstring>
 #include <deque>
 #include <map>
@@ -89,35 +94,49 @@ int receiveRows(std::map<long, std::string>& ready) {
   return status.MPI_SOURCE;
 }
 
-void sendBlock(long first, int worker) { MPI_Send(&first, 1, MPI_LONG, worker, kBlockTag, MPI_COMM_WORLD); }
+/// A block of consecutive cases [first, end); first < 0: there are no more.
+struct Block {
+  long first = -1, end = -1;
+};
 
-long receiveBlock() {
-  long first = -1;
-  MPI_Recv(&first, 1, MPI_LONG, 0, kBlockTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return first;
+void sendBlock(const Block& block, int worker) {
+  const long message[2] = {block.first, block.end};
+  MPI_Send(message, 2, MPI_LONG, worker, kBlockTag, MPI_COMM_WORLD);
+}
+
+Block receiveBlock() {
+  long message[2] = {-1, -1};
+  MPI_Recv(message, 2, MPI_LONG, 0, kBlockTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return {message[0], message[1]};
 }
 
 /// A worker rank: computes the blocks the writer hands it and sends their rows back. It holds
 /// two blocks, so it computes one while the writer answers for the other.
-void work(const SweepPlan& plan, long total, long blockSize) {
-  std::deque<long> blocks;
-  for (int i = 0; i < 2; ++i)
-    if (const long first = receiveBlock(); first >= 0) blocks.push_back(first);
+/// The rows it computed while MPI started (`early`) go first, and are answered like any others.
+void work(const SweepPlan& plan, const std::vector<std::pair<long, std::string>>& early) {
   long replies = 0;  // blocks asked for and not yet received
-  bool more = blocks.size() == 2;
   std::string sending;
   MPI_Request sent = MPI_REQUEST_NULL;
+  if (!early.empty()) {
+    sending = packRows(early);
+    MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD, &sent);
+    ++replies;
+  }
+  std::deque<Block> blocks;
+  for (int i = 0; i < 2; ++i)
+    if (const Block block = receiveBlock(); block.first >= 0) blocks.push_back(block);
+  bool more = blocks.size() == 2;
   while (!blocks.empty() || replies > 0) {
     if (blocks.empty()) {
-      const long first = receiveBlock();
+      const Block block = receiveBlock();
       --replies;
-      if (first >= 0) blocks.push_back(first);
+      if (block.first >= 0) blocks.push_back(block);
       continue;
     }
-    const long first = blocks.front();
+    const Block block = blocks.front();
     blocks.pop_front();
     std::vector<std::pair<long, std::string>> rows;
-    for (long i = first; i < std::min(total, first + blockSize); ++i) rows.emplace_back(i, sweepRow(plan, i));
+    for (long i = block.first; i < block.end; ++i) rows.emplace_back(i, sweepRow(plan, i));
     MPI_Wait(&sent, MPI_STATUS_IGNORE);  // the last block's rows have left
     sending = packRows(rows);
     MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kRowTag, MPI_COMM_WORLD, &sent);
@@ -127,15 +146,51 @@ void work(const SweepPlan& plan, long total, long blockSize) {
       int arrived = 0;
       MPI_Iprobe(0, kBlockTag, MPI_COMM_WORLD, &arrived, MPI_STATUS_IGNORE);
       if (!arrived) break;
-      const long next = receiveBlock();
+      const Block next = receiveBlock();
       --replies;
-      if (next >= 0)
+      if (next.first >= 0)
         blocks.push_back(next);
       else
         more = false;
     }
   }
   MPI_Wait(&sent, MPI_STATUS_IGNORE);
+}
+
+/// MPI's start takes a few tenths of a second (OpenMPI here: 0.3 s), which a rank spends
+/// computing instead: from the first case of its share of the first cases, [rank·span,
+/// (rank + 1)·span), on a thread of its own (which makes no MPI call) until MPI is up.
+class EarlyRows {
+public:
+  EarlyRows(const SweepPlan& plan, int rank, long span)
+      : thread_([this, &plan, first = rank * span, span] {
+          try {
+            for (long i = first; i < first + span && !stop_; ++i) rows_.emplace_back(i, sweepRow(plan, i));
+          } catch (...) {
+            failed_ = std::current_exception();
+          }
+        }) {}
+  ~EarlyRows() { finish(); }
+  /// Stops at the case under way and returns the rows computed (rethrows what failed).
+  std::vector<std::pair<long, std::string>>& finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    if (failed_) std::rethrow_exception(std::exchange(failed_, nullptr));
+    return rows_;
+  }
+
+private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::pair<long, std::string>> rows_;
+  std::exception_ptr failed_;
+  std::thread thread_;
+};
+
+/// The ranks' sizes from the launcher's environment, before MPI is up; 0 when it does not say.
+int mpiSizeFromEnvironment() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* value = std::getenv(name)) return std::max(0, std::atoi(value));
+  return 0;
 }
 
 /// mpirun binds each rank to a core of its own, so the writer, which draws the statistics and
@@ -162,14 +217,32 @@ void takeTheNodesCores(int rank) {
 }  // namespace
 
 SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& options, bool* isWriter) {
-  MPI_Init(nullptr, nullptr);
+  SweepOutcome outcome;
+  outcome.cases = plan.caseCount();
+  const long total = outcome.cases;
+  // Each rank's share of the first cases, to compute while MPI starts (none if the launcher
+  // does not say how many ranks there are, or the rank is beyond the cases).
+  const int expectedSize = mpiSizeFromEnvironment(), expectedRank = mpiRankFromEnvironment();
+  const long span = expectedSize > 0 ? std::min(4096L, total / expectedSize) : 0;
+  std::optional<EarlyRows> early;
+  if (span > 0 && expectedRank < expectedSize) early.emplace(plan, expectedRank, span);
+  int threading = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &threading);  // only this thread calls MPI
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   *isWriter = rank == 0;
-  SweepOutcome outcome;
-  outcome.cases = plan.caseCount();
-  const long total = outcome.cases;
+  std::vector<std::pair<long, std::string>> earlyRows;
+  std::string earlyFailure;
+  if (early) {
+    try {
+      earlyRows = std::move(early->finish());
+    } catch (const std::exception& error) {
+      earlyFailure = error.what();
+    }
+  }
+  // The early rows count only if the launcher told the truth and the sweep starts afresh.
+  if (rank != expectedRank || size != expectedSize) earlyRows.clear();
 
   // The writer opens the file exactly as a single process would, and tells the others where
   // to start (or that the resume is refused: −1).
@@ -192,24 +265,49 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     return outcome;
   }
   outcome.resumedFrom = start;
+  if (!earlyFailure.empty()) {
+    std::fprintf(stderr, "prsls: %s\n", earlyFailure.c_str());
+    MPI_Abort(MPI_COMM_WORLD, 3);
+  }
+  // Every rank learns how many early rows each has (none count on a resumed sweep): those
+  // cases are not handed out again.
+  if (start > 0) earlyRows.clear();
+  const long mine = static_cast<long>(earlyRows.size());
+  std::vector<long> earlyCounts(static_cast<std::size_t>(size), 0);
+  MPI_Allgather(&mine, 1, MPI_LONG, earlyCounts.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+  const bool anyEarly = std::any_of(earlyCounts.begin(), earlyCounts.end(), [](long n) { return n > 0; });
 
   // Blocks of consecutive cases, handed out as ranks ask: the writer, which also takes the
   // rows in and writes them, computes fewer than the others without anyone deciding how many.
   const long blockSize = std::clamp((total - start) / (64L * size), 1L, 16L);
   if (rank != 0) {
-    work(plan, total, blockSize);
+    work(plan, earlyRows);
     takeTheNodesCores(rank);
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Finalize();
     return outcome;
   }
-  long next = start;  // the first case not yet handed out
+  // What is left to hand out, in case order: after the early rows, the rest of each rank's
+  // share, then every case beyond the shares.
+  std::deque<std::pair<long, long>> left;  // [first, end)
+  if (anyEarly) {
+    for (int r = 0; r < size; ++r) {
+      const long from = r * span + earlyCounts[static_cast<std::size_t>(r)], to = std::min(total, (r + 1) * span);
+      if (from < to) left.emplace_back(from, to);
+    }
+    if (size * span < total) left.emplace_back(size * span, total);
+  } else if (start < total) {
+    left.emplace_back(start, total);
+  }
   const auto handOut = [&] {
-    const long first = next < total ? next : -1;
-    if (first >= 0) next = std::min(total, next + blockSize);
-    return first;
+    if (left.empty()) return Block{};
+    const Block block{left.front().first, std::min(left.front().second, left.front().first + blockSize)};
+    left.front().first = block.end;
+    if (left.front().first == left.front().second) left.pop_front();
+    return block;
   };
   std::map<long, std::string> ready;
+  for (auto& [index, row] : earlyRows) ready.emplace(index, std::move(row));
   long written = start;
   std::vector<std::string> batch;
   // Takes the rows that have arrived (all of them, or until row `written` is there when
@@ -236,8 +334,8 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
     for (int worker = 1; worker < size; ++worker)
       for (int i = 0; i < 2; ++i) sendBlock(handOut(), worker);
     while (written < total) {
-      if (const long first = handOut(); first >= 0) {
-        for (long i = first; i < std::min(total, first + blockSize); ++i) {
+      if (const Block block = handOut(); block.first >= 0) {
+        for (long i = block.first; i < block.end; ++i) {
           ready.emplace(i, sweepRow(plan, i));
           drain(false);
         }
