@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -102,12 +103,16 @@ TEST(SweepFolder, AnInterruptedSweepResumedOnTwoMpiRanksIsTheWholeFile) {
   const std::string interrupted = "trap '' XFSZ; ulimit -f 2; exec " + std::string(PRSLS_BINARY) + " sweep " + sweep +
                                   " --out " + (dir / "out").string() + " > /dev/null 2>&1";
   std::system(("bash -c \"" + interrupted + "\"").c_str());
-  ASSERT_FALSE(slurp(stagingOf(dir / "out") / "sweep.csv.partial").empty());
+  const std::string partial = slurp(stagingOf(dir / "out") / "sweep.csv.partial");
+  ASSERT_FALSE(partial.empty());
+  // Rows are written in batches, so how many got in before the limit depends on timing.
+  const bool keptRows = std::count(partial.begin(), partial.end(), '\n') > 1;
   const std::string resume = std::string("mpirun --allow-run-as-root --oversubscribe -np 2 ") + PRSLS_BINARY + " sweep " +
                              sweep + " --resume --out " + (dir / "out").string() + " > " + (dir / "mpirun.log").string() +
                              " 2>&1";
   ASSERT_EQ(std::system(resume.c_str()), 0) << slurp(dir / "mpirun.log");
-  EXPECT_NE(slurp(dir / "mpirun.log").find("kept from the interrupted run"), std::string::npos) << slurp(dir / "mpirun.log");
+  EXPECT_EQ(slurp(dir / "mpirun.log").find("kept from the interrupted run") != std::string::npos, keptRows)
+      << slurp(dir / "mpirun.log");
   ASSERT_EQ(prsls({"sweep", sweep, "--out", (dir / "whole").string()}).code, 0);
   EXPECT_EQ(slurp(dir / "out/sweep.csv"), slurp(dir / "whole/sweep.csv"));
 }
