@@ -242,6 +242,38 @@ std::vector<std::string> overPrecise(const std::string& text, int limit) {
   return found;
 }
 
+/// The cells of the report table row labelled `label`.
+std::vector<std::string> rowCells(const std::string& html, const std::string& label) {
+  std::vector<std::string> cells;
+  const auto row = html.find(label + "</td>");
+  if (row == std::string::npos) return cells;
+  const auto end = html.find("</tr>", row);
+  for (auto at = html.find("<td", row); at < end; at = html.find("<td", at + 1)) {
+    const auto open = html.find('>', at) + 1;
+    cells.push_back(html.substr(open, html.find("</td>", open) - open));
+  }
+  return cells;
+}
+
+// Found in the shipped Monte Carlo's report: the line tension at valve opening, the same in
+// every case but for round-off, had a standard deviation of "2.364e-14" lbf.
+TEST(Report, ASpreadOfRoundOffIsShownAsZero) {
+  const fs::path dir = scratch() / "round-off";
+  fs::create_directories(dir);
+  std::ofstream(dir / "sweep.yaml") << "base: " << test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml")
+                                    << "\nmonte_carlo:\n  samples: 12\n  seed: 3\n  vary:\n"
+                                       "    parachute.drag_coefficient: {normal: [0.75, 0.0375]}\n";
+  const auto o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string html = test::slurp(dir / "out" / "report.html");
+  const auto constant = rowCells(html, "line tension at valve opening (lbf)");
+  const auto varying = rowCells(html, "terminal velocity (in/s)");
+  ASSERT_EQ(constant.size(), 8u);  // cases, mean, std, min, percentiles, max
+  ASSERT_EQ(varying.size(), 8u);
+  EXPECT_EQ(constant[2], "0");
+  EXPECT_NE(varying[2], "0");
+}
+
 TEST(ReportText, OverPreciseNumbersAreFoundAndPathsSpared) {
   const auto found = overPrecise(visibleText("<p>peak <b>107.87663545772078</b> lbf</p><script>var x=1.23456789012;</script>"
                                              "<p>/tmp/run-123456789012/a, 83.19 in/s, 0.000012345 s</p>"),

@@ -22,6 +22,14 @@ constexpr std::size_t kMaxCdfPoints = 2000;
 
 std::string percent(double fraction) { return formatForPeople(100 * fraction, 3) + " %"; }
 
+/// A column's standard deviation as the report shows it: 0 where the values differ only by
+/// round-off (the line tension at valve opening of every case of a drag-coefficient Monte
+/// Carlo, 2e-14 lbf apart), which "2.364e-14" would make look like a finding. sweep.json keeps
+/// the number itself.
+std::string spreadForPeople(const ColumnStatistics& c) {
+  return c.standardDeviation <= 1e-12 * std::abs(c.mean) ? "0" : formatForPeople(c.standardDeviation, 4);
+}
+
 nlohmann::ordered_json optionalNumber(const std::optional<double>& value) {
   return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
 }
@@ -302,7 +310,7 @@ SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan&
   for (const auto& [name, c] : s.metrics)
     if (c.count > 0)
       statistics.rows.push_back({summaryLabel(name), std::to_string(c.count), formatForPeople(c.mean, 5),
-                                 formatForPeople(c.standardDeviation, 4), formatForPeople(c.minimum, 5),
+                                 spreadForPeople(c), formatForPeople(c.minimum, 5),
                                  formatForPeople(c.p05, 5), formatForPeople(c.p50, 5), formatForPeople(c.p95, 5),
                                  formatForPeople(c.maximum, 5)});
   ReportTable sensitivity{"What the impact speed follows (Spearman's rank correlation)", {"impact speed", "varied key", "ρ"}, {}};
