@@ -76,10 +76,7 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   const auto runFigures =
       drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", folder.path() + "/descent", report, io);
   report.figures.insert(report.figures.end(), runFigures.begin(), runFigures.end());
-  writeReport(directory, report);
-  folder.commit();
-  io.out << activationTable(study, scenario.name);
-  io.out << "  wrote " << folder.path() << "/activation.csv, activation.json, report.html\n";
+  publish(folder, report, io, "activation.csv, activation.json, report.html", activationTable(study, scenario.name));
   return kSuccess;
 }
 

@@ -97,9 +97,7 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
   }
   io.out << comparisonTable(comparison);
   report.figures = drawPlots(runPlots(tables), directory, folder.path(), report, io);
-  writeReport(directory, report);
-  folder.commit();
-  io.out << "  wrote " << folder.path() << "/comparison.json, report.html and a folder per engine\n";
+  publish(folder, report, io, "comparison.json, report.html and a folder per engine");
   return kSuccess;
 }
 

@@ -167,4 +167,11 @@ std::vector<ReportFigure> drawPlots(const std::vector<PlotSpec>& plots, const st
   return figures;
 }
 
+void publish(OutputFolder& folder, const ReportContent& report, const Invocation& io, const std::string& files,
+             const std::string& summary) {
+  writeReport(folder.staging(), report);
+  folder.commit();
+  io.out << summary << "  wrote " << folder.path() << "/" << files << "\n";
+}
+
 }  // namespace prsls::cli

@@ -11,6 +11,7 @@
 
 #include "prsls/cli/command.hpp"
 #include "prsls/engines/run_engine.hpp"
+#include "prsls/output/output_folder.hpp"
 #include "prsls/output/plots.hpp"
 #include "prsls/output/report.hpp"
 #include "prsls/results/summary.hpp"
@@ -71,5 +72,11 @@ std::vector<std::string> warningsOf(const Summary& summary);
 /// it); the PNGs to embed, or a note in the report on why there are none.
 std::vector<ReportFigure> drawPlots(const std::vector<PlotSpec>& plots, const std::string& directory,
                                     const std::string& shown, ReportContent& report, const Invocation& io);
+
+/// A command's last step: its report into the folder, the folder committed (every file
+/// appears at once, whole), then `summary` (a table for the terminal, or nothing) and the line
+/// "  wrote OUT/<files>".
+void publish(OutputFolder& folder, const ReportContent& report, const Invocation& io, const std::string& files,
+             const std::string& summary = "");
 
 }  // namespace prsls::cli

@@ -37,9 +37,7 @@ int plotResults(const PlotOptions& options, const Invocation& io) {
   report.tables = {runs};
   // The plots go to OUT/plots, as every command's do.
   report.figures = drawPlots(runPlots(tables), folder.staging(), folder.path(), report, io);
-  writeReport(folder.staging(), report);
-  folder.commit();
-  io.out << "  wrote " << folder.path() << "/report.html\n";
+  publish(folder, report, io, "report.html");
   return kSuccess;
 }
 

@@ -37,10 +37,7 @@ int runScenario(const RunOptions& options, const Invocation& io) {
   report.tables = {summaryTableOf(summary)};
   report.appendix = {inputsTable(scenario)};
   if (options.plots) report.figures = drawPlots(runPlots({tableFromRun(run, summary)}), directory, folder.path(), report, io);
-  writeReport(directory, report);
-  folder.commit();
-  io.out << summaryTable(summary);
-  io.out << "  wrote " << folder.path() << "/history.csv, summary.json, report.html\n";
+  publish(folder, report, io, "history.csv, summary.json, report.html", summaryTable(summary));
   return kSuccess;
 }
 

@@ -83,9 +83,7 @@ int validateModel(const ValidateOptions& options, const Invocation& io) {
     for (PlotSpec& plot : runPlots(tables)) drawn.push_back(std::move(plot));
     report.figures = drawPlots(drawn, folder.staging(), folder.path(), report, io);
   }
-  writeReport(folder.staging(), report);
-  folder.commit();
-  io.out << "  wrote " << folder.path() << "/validation.json, report.html\n";
+  publish(folder, report, io, "validation.json, report.html");
   return kSuccess;
 }
 
