@@ -90,8 +90,7 @@ std::vector<double> readColumn(const fs::path& file) {
 std::pair<std::vector<double>, std::vector<double>> readPairs(const fs::path& first, const fs::path& second) {
   std::ifstream a(first, std::ios::binary), b(second, std::ios::binary);
   std::pair<std::vector<double>, std::vector<double>> pairs;
-  // Room for every case at once: grown by doubling, a million pairs would pass through twice
-  // their size (and a copy) on the way.
+  // Room for every case at once, so the columns are not copied as they grow.
   const auto cases = static_cast<std::size_t>(std::min(fs::file_size(first), fs::file_size(second)) / sizeof(double));
   pairs.first.reserve(cases);
   pairs.second.reserve(cases);
