@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/sweep/sorted_runs.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
 #include "prsls/sweep/sweep_statistics.hpp"
 #include "test_support.hpp"
@@ -56,6 +58,149 @@ TEST(SweepStatistics, SpearmanRanksTiesByTheirMeanRank) {
   EXPECT_DOUBLE_EQ(*spearman({1, 2, 3}, {30, 20, 10}), -1.0);
   EXPECT_FALSE(spearman({1, 2, 3}, {4, 4, 4}).has_value());  // a constant side has no ranks
   EXPECT_FALSE(spearman({1, 2}, {3, 4}).has_value());
+}
+
+TEST(SweepStatistics, SpearmanWithoutTiesIsOneLessSixTimesTheSquaredRankDifferences) {
+  // Without ties ρ = 1 − 6 Σ d² / (n (n² − 1)), d the difference of a pair's ranks: the
+  // textbook form, in integers here, against the rank sums.
+  std::mt19937_64 draw(5);
+  const long n = 2001;
+  std::vector<long> permutation(static_cast<std::size_t>(n));
+  std::iota(permutation.begin(), permutation.end(), 0L);
+  std::shuffle(permutation.begin(), permutation.end(), draw);
+  std::vector<double> x, y;
+  long long squares = 0;
+  for (long i = 0; i < n; ++i) {
+    const long j = permutation[static_cast<std::size_t>(i)];
+    x.push_back(std::exp(0.001 * static_cast<double>(i)));  // ranks, not values, count
+    y.push_back(static_cast<double>(j) + 0.5 * static_cast<double>(j % 3) / 3);
+    squares += (i - j) * (i - j);
+  }
+  const double expected = 1 - 6.0 * static_cast<double>(squares) / (static_cast<double>(n) * (static_cast<double>(n) * n - 1));
+  EXPECT_NEAR(*spearman(x, y), expected, 1e-15);
+}
+
+TEST(SweepStatistics, SpearmanDoesNotDependOnTheOrderOfThePairs) {
+  std::mt19937_64 draw(9);
+  std::uniform_int_distribution<int> level(0, 7);  // many ties
+  std::vector<std::pair<double, double>> pairs;
+  for (int i = 0; i < 5000; ++i) pairs.emplace_back(level(draw), level(draw) + 0.1 * level(draw) + (i % 5 == 0 ? 3 : 0));
+  const auto rho = [&] {
+    std::vector<double> x, y;
+    for (const auto& [a, b] : pairs) x.push_back(a), y.push_back(b);
+    return *spearman(x, y);
+  };
+  const double first = rho();
+  std::shuffle(pairs.begin(), pairs.end(), draw);
+  EXPECT_EQ(rho(), first);  // the rank sums are exact integers
+  EXPECT_GT(first, 0.0);
+}
+
+TEST(SortedRuns, RunsMergedFromDiskAreTheSortOfEverythingAdded) {
+  const fs::path dir = test::scratchFolder("prsls-sorted-runs-");
+  std::mt19937_64 draw(21);
+  std::uniform_int_distribution<int> value(-500, 500);  // ties across runs
+  std::vector<double> all;
+  {
+    // 128 a run (the least), 150 runs: more than merge at once, so one pass merges first.
+    SortedRuns<double> sorted(dir, "values", 128);
+    for (int i = 0; i < 128 * 150 + 37; ++i) {
+      all.push_back(value(draw) * 0.25);
+      sorted.add(all.back());
+    }
+    sorted.seal();
+    EXPECT_FALSE(fs::is_empty(dir));
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(sorted.size(), all.size());
+    auto first = sorted.read(), second = sorted.read();  // two passes at once, as ranks walk them
+    std::size_t i = 0;
+    for (double a, b; first.next(a); ++i) {
+      ASSERT_TRUE(second.next(b));
+      ASSERT_EQ(a, all[i]) << i;
+      ASSERT_EQ(b, all[i]) << i;
+    }
+    EXPECT_EQ(i, all.size());
+  }
+  EXPECT_TRUE(fs::is_empty(dir));  // its runs go with it
+  SortedRuns<double> small(dir, "small", 1000);
+  for (int i = 0; i < 1000; ++i) small.add(value(draw));
+  small.seal();
+  EXPECT_TRUE(fs::is_empty(dir));  // a single run stays in memory
+}
+
+/// A sweep.csv with `rows` rows in the shape sweepStatistics reads: two varied keys with ties,
+/// impact speeds with missing cells, invalid rows among them.
+std::string syntheticSweep(const fs::path& dir, int rows, unsigned seed) {
+  std::mt19937_64 draw(seed);
+  std::uniform_int_distribution<int> weight(0, 9);
+  std::normal_distribution<double> noise(0, 1);
+  std::ofstream out(dir / "sweep.csv");
+  out << "case,payload.weight [lbf],retractor.initial_pressure [psi],impact_speed_in_s,impact_phase,"
+         "min_impact_speed_in_s,peak_line_tension_lbf,verdict\n";
+  out.precision(17);
+  for (int i = 0; i < rows; ++i) {
+    const double w = 40 + 5 * weight(draw), p = 200 + 10 * noise(draw);
+    const double speed = 0.5 * w + 0.1 * (220 - p) + noise(draw);
+    out << i << "," << w << "," << p << ",";
+    if (i % 17 != 0) out << speed;  // some never land
+    out << "," << (i % 17 == 0 ? "none" : speed > 44 ? "after_stroke" : "retracting") << "," << speed - 1 << ","
+        << std::round(4 * p) / 4 << "," << (i % 101 == 0 ? "invalid: no" : "touchdown") << "\n";
+  }
+  return (dir / "sweep.csv").string();
+}
+
+TEST(SweepStatistics, ColumnsSortedOnDiskGiveTheFiguresOfColumnsSortedInMemory) {
+  const fs::path dir = test::scratchFolder("prsls-statistics-on-disk-");
+  const std::string csv = syntheticSweep(dir, 9000, 4);
+  const SweepStatistics inMemory = sweepStatistics(csv, 2, 44.0, (dir / "a").string(), 1);
+  const SweepStatistics onDisk = sweepStatistics(csv, 2, 44.0, (dir / "b").string(), 2, 128);  // 70 runs a column
+  EXPECT_EQ(inMemory.valid, 9000 - 90);
+  ASSERT_EQ(onDisk.metrics.size(), inMemory.metrics.size());
+  for (std::size_t i = 0; i < inMemory.metrics.size(); ++i) {
+    const ColumnStatistics &a = inMemory.metrics[i].second, &b = onDisk.metrics[i].second;
+    SCOPED_TRACE(inMemory.metrics[i].first);
+    EXPECT_EQ(a.count, b.count);
+    for (auto field : {&ColumnStatistics::mean, &ColumnStatistics::standardDeviation, &ColumnStatistics::minimum,
+                       &ColumnStatistics::maximum, &ColumnStatistics::p01, &ColumnStatistics::p05,
+                       &ColumnStatistics::p50, &ColumnStatistics::p95, &ColumnStatistics::p99})
+      EXPECT_EQ(a.*field, b.*field);  // the same sorted sequence: the same bits
+    EXPECT_EQ(a.distribution, b.distribution);
+  }
+  EXPECT_EQ(onDisk.sensitivity, inMemory.sensitivity);
+  ASSERT_TRUE(inMemory.sensitivity.at("impact_speed_in_s").at(0).second.has_value());
+  EXPECT_GT(*inMemory.sensitivity.at("impact_speed_in_s").at(0).second, 0.5);  // the weight sets the speed
+  EXPECT_FALSE(fs::exists(dir / "b"));  // the scratch folder and its runs are removed
+}
+
+TEST(SweepStatistics, FiguresFromTheSortedStreamAreThoseOfTheWholeColumn) {
+  // Against the column read whole and sorted: percentiles by the public percentile(), the mean
+  // and count directly, Spearman's ρ by spearman() on the valid rows' pairs.
+  const fs::path dir = test::scratchFolder("prsls-statistics-whole-");
+  const std::string csv = syntheticSweep(dir, 3000, 8);
+  const SweepStatistics s = sweepStatistics(csv, 2, 44.0, (dir / "scratch").string(), 2, 200);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> speeds, weights, pairedSpeeds;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = splitCsv(line);
+    if (cells[7].rfind("invalid", 0) == 0 || cells[3].empty()) continue;
+    speeds.push_back(std::stod(cells[3]));
+    weights.push_back(std::stod(cells[1]));
+  }
+  const std::vector<double> unsorted = speeds;
+  std::sort(speeds.begin(), speeds.end());
+  const ColumnStatistics& c = s.metrics.at(0).second;
+  ASSERT_EQ(s.metrics.at(0).first, "impact_speed_in_s");
+  EXPECT_EQ(c.count, static_cast<long>(speeds.size()));
+  EXPECT_EQ(c.p05, percentile(speeds, 0.05));
+  EXPECT_EQ(c.p50, percentile(speeds, 0.50));
+  EXPECT_EQ(c.p99, percentile(speeds, 0.99));
+  EXPECT_NEAR(c.mean, std::accumulate(speeds.begin(), speeds.end(), 0.0) / static_cast<double>(speeds.size()), 1e-12);
+  ASSERT_EQ(c.distributionStep, 1u);  // under 2000 points a point per case
+  EXPECT_EQ(c.distribution.size(), speeds.size() + 1);
+  EXPECT_TRUE(std::equal(speeds.begin(), speeds.end(), c.distribution.begin()));
+  EXPECT_EQ(*s.sensitivity.at("impact_speed_in_s").at(0).second, *spearman(weights, unsorted));
 }
 
 TEST(SweepStatistics, SweepJsonAgreesWithTheRowsOfSweepCsv) {

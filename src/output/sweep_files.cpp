@@ -17,8 +17,6 @@ namespace fs = std::filesystem;
 
 /// Cases shown as dots in a scatter plot, at most: every k-th of a larger sweep.
 constexpr std::size_t kMaxDots = 20000;
-/// Points of the distribution's curve, at most.
-constexpr std::size_t kMaxCdfPoints = 2000;
 
 std::string percent(double fraction) { return formatForPeople(100 * fraction, 3) + " %"; }
 
@@ -37,8 +35,12 @@ nlohmann::ordered_json optionalNumber(const std::optional<double>& value) {
 /// What a sweep's pictures are drawn from, read in one pass over sweep.csv.
 struct Cases {
   std::string impactColumn;  ///< impact_speed_in_s when cases land, else the best (min_impact_speed_in_s)
-  std::vector<double> impact;
-  std::vector<char> afterStroke;                 ///< per impact
+  ColumnStatistics impact;   ///< its statistics (extremes, count, distribution)
+  /// The histogram of impact speeds: `bins` bins of `binWidth` from impact.minimum, the cases
+  /// landing during the retraction and after the stroke counted apart.
+  int bins = 0;
+  double binWidth = 1;
+  std::vector<double> retractingBins, afterStrokeBins;
   std::vector<std::vector<double>> keyValues;    ///< per varied key, per impact (every k-th: dots)
   std::vector<double> dotImpact;
   std::vector<char> dotAfterStroke;
@@ -58,6 +60,12 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
   });
   cases.impactColumn = impactStats != s.metrics.end() && impactStats->second.count > 0 ? "impact_speed_in_s"
                                                                                        : "min_impact_speed_in_s";
+  for (const auto& [name, c] : s.metrics)
+    if (name == cases.impactColumn) cases.impact = c;
+  cases.bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cases.impact.count))), 10, 60);
+  if (cases.impact.maximum > cases.impact.minimum) cases.binWidth = (cases.impact.maximum - cases.impact.minimum) / cases.bins;
+  cases.retractingBins.assign(static_cast<std::size_t>(cases.bins), 0);
+  cases.afterStrokeBins.assign(static_cast<std::size_t>(cases.bins), 0);
   std::ifstream in(csv, std::ios::binary);
   std::string line;
   std::getline(in, line);
@@ -93,8 +101,8 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
       }
     }
     if (std::isnan(v)) continue;
-    cases.impact.push_back(v);
-    cases.afterStroke.push_back(after ? 1 : 0);
+    const int bin = std::clamp(static_cast<int>((v - cases.impact.minimum) / cases.binWidth), 0, cases.bins - 1);
+    (after ? cases.afterStrokeBins : cases.retractingBins)[static_cast<std::size_t>(bin)] += 1;
     if (seen++ % every == 0) {
       cases.dotImpact.push_back(v);
       cases.dotAfterStroke.push_back(after ? 1 : 0);
@@ -109,19 +117,14 @@ const char* kAfterStroke = "#c0392b";
 
 std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s, Cases cases) {
   std::vector<PlotSpec> plots;
-  if (cases.impact.empty()) return plots;
+  if (cases.impact.count == 0) return plots;
   const double target = s.targetSpeedInS;
   const std::string what = cases.impactColumn == "impact_speed_in_s" ? "impact speed" : "impact speed at the best height";
   const std::string axis = what + " (in/s)";
   // Histogram, the two landing phases stacked.
-  const auto [lo, hi] = std::minmax_element(cases.impact.begin(), cases.impact.end());
-  const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(cases.impact.size()))), 10, 60);
-  const double width = *hi > *lo ? (*hi - *lo) / bins : 1.0;
-  std::vector<double> retracting(static_cast<std::size_t>(bins), 0), after(static_cast<std::size_t>(bins), 0);
-  for (std::size_t i = 0; i < cases.impact.size(); ++i) {
-    const auto bin = static_cast<std::size_t>(std::clamp(static_cast<int>((cases.impact[i] - *lo) / width), 0, bins - 1));
-    (cases.afterStroke[i] ? after : retracting)[bin] += 1;
-  }
+  const int bins = cases.bins;
+  const double lowest = cases.impact.minimum, width = cases.binWidth;
+  const std::vector<double>&retracting = cases.retractingBins, &after = cases.afterStrokeBins;
   PlotSpec histogram{"Impact speed histogram", axis, "cases", {}};
   Series total{"lands after the stroke (piston locked)", {}, {}}, during{"lands during the retraction", {}, {}};
   total.style = during.style = Series::Style::Boxes;
@@ -129,7 +132,7 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
   during.color = kRetracting;
   double tallest = 0;
   for (int b = 0; b < bins; ++b) {
-    const double centre = *lo + (b + 0.5) * width;
+    const double centre = lowest + (b + 0.5) * width;
     const auto k = static_cast<std::size_t>(b);
     total.x.push_back(centre);
     total.y.push_back(retracting[k] + after[k]);
@@ -143,16 +146,15 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
                       "piston locks stacked apart; the vertical line is the target.";
   plots.push_back(histogram);
   // The distribution, as the share of cases at or under each speed.
-  std::vector<double>& sorted = cases.impact;  // the histogram is drawn: sorted in place
-  std::sort(sorted.begin(), sorted.end());
   PlotSpec cdf{"Impact speed CDF", axis, "share of cases at or under it", {}};
   Series curve{"all cases", {}, {}};
-  const std::size_t step = std::max<std::size_t>(1, sorted.size() / kMaxCdfPoints);
-  for (std::size_t i = 0; i < sorted.size(); i += step) {
-    curve.x.push_back(sorted[i]);
-    curve.y.push_back(static_cast<double>(i + 1) / static_cast<double>(sorted.size()));
+  const std::vector<double>& points = cases.impact.distribution;  // ranks 0, step, 2 step, …, then the largest
+  const auto n = static_cast<double>(cases.impact.count);
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    curve.x.push_back(points[i]);
+    curve.y.push_back(static_cast<double>(i * cases.impact.distributionStep + 1) / n);
   }
-  curve.x.push_back(sorted.back());
+  curve.x.push_back(points.back());
   curve.y.push_back(1);
   cdf.series = {curve, {"target " + formatForPeople(target, 4) + " in/s", {target, target}, {0, 1}}};
   cdf.series.back().color = "#111111";
@@ -176,8 +178,8 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
     scatter.series.push_back({"target " + formatForPeople(target, 4) + " in/s", {*kmin, *kmax}, {target, target}});
     scatter.series.back().color = "#111111";
     scatter.caption = what + " of each case against " + columns[k] +
-                      (cases.dotImpact.size() < cases.impact.size() ? " (every " +
-                                                                          std::to_string(cases.impact.size() / cases.dotImpact.size()) +
+                      (cases.dotImpact.size() < static_cast<std::size_t>(cases.impact.count) ? " (every " +
+                                                                          std::to_string(static_cast<std::size_t>(cases.impact.count) / cases.dotImpact.size()) +
                                                                           "th case)"
                                                                     : "") +
                       ", coloured by when it lands; the horizontal line is the target.";

@@ -1,12 +1,13 @@
 #include "prsls/sweep/sweep_statistics.hpp"
 
-#include "prsls/sweep/sweep_runner.hpp"
+#include "prsls/sweep/sorted_runs.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <cmath>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <stdexcept>
 
 namespace prsls {
@@ -25,115 +25,197 @@ namespace fs = std::filesystem;
 
 const double kMissing = std::numeric_limits<double>::quiet_NaN();
 
-/// The mean ranks of `values` (1-based, ties sharing their mean), as `Rank`: a rank is a whole
-/// or half number, exact in a float up to 2^23 cases (half the memory of a double).
-template <typename Rank>
-std::vector<Rank> ranks(const std::vector<double>& values) {
-  // 32-bit indices (a sweep has at most 1e8 cases), ties in case order without stable_sort's
-  // buffer.
-  std::vector<std::uint32_t> order(values.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return values[a] < values[b] || (values[a] == values[b] && a < b);
-  });
-  std::vector<Rank> rank(values.size());
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i;
-    while (j + 1 < order.size() && values[order[j + 1]] == values[order[i]]) ++j;
-    const double mean = (static_cast<double>(i) + static_cast<double>(j)) / 2 + 1;
-    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = static_cast<Rank>(mean);
-    i = j + 1;
+/// Where percentile p of n sorted values lies: between ranks `lower` and lower + 1, `fraction`
+/// of the way (numpy's "type 7"); at the largest when lower is the last rank.
+struct PercentilePlace {
+  std::size_t lower;
+  double fraction;
+  bool largest;
+};
+PercentilePlace percentilePlace(std::size_t n, double p) {
+  const double h = (static_cast<double>(n) - 1) * p;
+  const auto lower = static_cast<std::size_t>(std::floor(h));
+  if (lower + 1 >= n) return {n - 1, 0.0, true};
+  return {lower, h - static_cast<double>(lower), false};
+}
+template <typename ValueAt>
+double percentileOf(std::size_t n, double p, ValueAt at) {
+  const PercentilePlace place = percentilePlace(n, p);
+  if (place.largest) return at(n - 1);
+  return at(place.lower) + place.fraction * (at(place.lower + 1) - at(place.lower));
+}
+
+constexpr double kPercentiles[] = {0.01, 0.05, 0.50, 0.95, 0.99};
+
+/// The statistics of sorted values, in one pass over them.
+ColumnStatistics describeSorted(const SortedRuns<double>& sorted) {
+  ColumnStatistics c;
+  const std::size_t n = sorted.size();
+  c.count = static_cast<long>(n);
+  if (n == 0) return c;
+  // The ranks whose values the percentiles and the distribution need, in order.
+  c.distributionStep = std::max<std::size_t>(1, n / kDistributionPoints);
+  std::vector<std::size_t> wanted;
+  for (std::size_t i = 0; i < n; i += c.distributionStep) wanted.push_back(i);
+  for (double p : kPercentiles) {
+    const PercentilePlace place = percentilePlace(n, p);
+    wanted.push_back(place.lower);
+    if (!place.largest) wanted.push_back(place.lower + 1);
   }
-  return rank;
-}
-
-/// Pearson's correlation of two rankings of n values (their mean is (n + 1)/2).
-template <typename Rank>
-std::optional<double> rankCorrelation(const std::vector<Rank>& rx, const std::vector<Rank>& ry) {
-  const double n = static_cast<double>(rx.size());
-  const double mean = (n + 1) / 2;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < rx.size(); ++i) {
-    const double dx = static_cast<double>(rx[i]) - mean, dy = static_cast<double>(ry[i]) - mean;
-    sxy += dx * dy;
-    sxx += dx * dx;
-    syy += dy * dy;
+  wanted.push_back(n - 1);
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  std::vector<double> atWanted(wanted.size());
+  // Mean and spread by Welford's recurrence over the sorted values: stable for a million values.
+  double mean = 0, squares = 0;
+  std::size_t rank = 0, w = 0;
+  auto reader = sorted.read();
+  for (double v; reader.next(v); ++rank) {
+    if (rank == 0) c.minimum = v;
+    c.maximum = v;
+    const double delta = v - mean;
+    mean += delta / static_cast<double>(rank + 1);
+    squares += delta * (v - mean);
+    if (w < wanted.size() && wanted[w] == rank) atWanted[w++] = v;
   }
-  if (!(sxx > 0) || !(syy > 0)) return std::nullopt;
-  return sxy / std::sqrt(sxx * syy);
+  c.mean = mean;
+  c.standardDeviation = n > 1 ? std::sqrt(squares / static_cast<double>(n - 1)) : 0.0;
+  const auto at = [&](std::size_t r) {
+    return atWanted[static_cast<std::size_t>(std::lower_bound(wanted.begin(), wanted.end(), r) - wanted.begin())];
+  };
+  c.p01 = percentileOf(n, 0.01, at);
+  c.p05 = percentileOf(n, 0.05, at);
+  c.p50 = percentileOf(n, 0.50, at);
+  c.p95 = percentileOf(n, 0.95, at);
+  c.p99 = percentileOf(n, 0.99, at);
+  for (std::size_t i = 0; i < n; i += c.distributionStep) c.distribution.push_back(at(i));
+  c.distribution.push_back(c.maximum);
+  return c;
 }
 
-/// Each variable's ranks replace its values as soon as they are formed: a million pairs peak at
-/// about 24 MB.
-template <typename Rank>
-std::optional<double> spearmanAs(std::vector<double> x, std::vector<double> y) {
-  const std::vector<Rank> rx = ranks<Rank>(x);
-  std::vector<double>().swap(x);
-  const std::vector<Rank> ry = ranks<Rank>(y);
-  std::vector<double>().swap(y);
-  return rankCorrelation(rx, ry);
-}
-
-/// Reads back a spilled column.
-std::vector<double> readColumn(const fs::path& file) {
+/// Each value of a spilled column, read a block at a time.
+template <typename Visit>
+void forEachValue(const fs::path& file, Visit visit) {
   std::ifstream in(file, std::ios::binary);
-  in.seekg(0, std::ios::end);
-  const auto bytes = static_cast<std::size_t>(in.tellg());
-  in.seekg(0);
-  std::vector<double> values(bytes / sizeof(double));
-  in.read(reinterpret_cast<char*>(values.data()), static_cast<std::streamsize>(values.size() * sizeof(double)));
-  return values;
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  constexpr std::size_t kBlock = 8192;
+  std::vector<double> block(kBlock);
+  for (;;) {
+    in.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(kBlock * sizeof(double)));
+    const auto count = static_cast<std::size_t>(in.gcount()) / sizeof(double);
+    for (std::size_t i = 0; i < count; ++i) visit(block[i]);
+    if (count < kBlock) return;
+  }
 }
 
-/// The pairs of two spilled columns where neither is missing, read a block at a time (what
-/// Spearman's ρ ranks, without both whole columns beside it).
-std::pair<std::vector<double>, std::vector<double>> readPairs(const fs::path& first, const fs::path& second) {
+/// Each case's values of two spilled columns, side by side.
+template <typename Visit>
+void forEachPair(const fs::path& first, const fs::path& second, Visit visit) {
   std::ifstream a(first, std::ios::binary), b(second, std::ios::binary);
-  std::pair<std::vector<double>, std::vector<double>> pairs;
-  // Room for every case at once, so the columns are not copied as they grow.
-  const auto cases = static_cast<std::size_t>(std::min(fs::file_size(first), fs::file_size(second)) / sizeof(double));
-  pairs.first.reserve(cases);
-  pairs.second.reserve(cases);
+  if (!a || !b) throw std::runtime_error("cannot read " + (a ? second : first).string());
   constexpr std::size_t kBlock = 8192;
   std::vector<double> x(kBlock), y(kBlock);
   for (;;) {
     a.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(kBlock * sizeof(double)));
     b.read(reinterpret_cast<char*>(y.data()), static_cast<std::streamsize>(kBlock * sizeof(double)));
     const auto count = static_cast<std::size_t>(std::min(a.gcount(), b.gcount())) / sizeof(double);
-    for (std::size_t i = 0; i < count; ++i)
-      if (!std::isnan(x[i]) && !std::isnan(y[i])) {
-        pairs.first.push_back(x[i]);
-        pairs.second.push_back(y[i]);
-      }
-    if (count < kBlock) return pairs;
+    for (std::size_t i = 0; i < count; ++i) visit(x[i], y[i]);
+    if (count < kBlock) return;
   }
 }
 
-ColumnStatistics describe(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
-  ColumnStatistics c;
-  c.count = static_cast<long>(values.size());
-  if (values.empty()) return c;
-  std::sort(values.begin(), values.end());
-  // Mean and spread by Welford's recurrence: stable for a million values.
-  double mean = 0, squares = 0;
-  long n = 0;
-  for (double v : values) {
-    ++n;
-    const double delta = v - mean;
-    mean += delta / static_cast<double>(n);
-    squares += delta * (v - mean);
+/// Calls visit(record, centredRank) for the records of `sorted` in order, where centredRank is
+/// twice the record's rank less (n + 1), ranks counted from 1 and ties sharing their mean: an
+/// integer in [1 − n, n − 1] that sums of ranks' products keep exact. Two readers walk the
+/// runs: one ahead to find where a tie ends, one behind to hand out its records.
+template <typename Record, typename Less, typename Visit>
+void forEachCentredRank(const SortedRuns<Record, Less>& sorted, Less less, Visit visit) {
+  const auto n = static_cast<std::int64_t>(sorted.size());
+  auto ahead = sorted.read(), behind = sorted.read();
+  Record first{}, next{}, record{};
+  bool more = ahead.next(first);
+  std::int64_t rank = 0;  // of the tie's first record, from 0
+  while (more) {
+    std::int64_t tie = 1;
+    while ((more = ahead.next(next)) && !less(first, next)) ++tie;  // sorted: not less is equal
+    const std::int64_t centred = 2 * rank + tie - n;
+    for (std::int64_t k = 0; k < tie; ++k)
+      if (behind.next(record)) visit(record, centred);
+    rank += tie;
+    first = next;
   }
-  c.mean = mean;
-  c.standardDeviation = n > 1 ? std::sqrt(squares / static_cast<double>(n - 1)) : 0.0;
-  c.minimum = values.front();
-  c.maximum = values.back();
-  c.p01 = percentile(values, 0.01);
-  c.p05 = percentile(values, 0.05);
-  c.p50 = percentile(values, 0.50);
-  c.p95 = percentile(values, 0.95);
-  c.p99 = percentile(values, 0.99);
-  return c;
+}
+
+/// Spearman's ρ of pairs added one at a time, by two external sorts.
+class RankCorrelation {
+ public:
+  RankCorrelation(const fs::path& scratch, const std::string& stem, std::size_t pairsPerRun)
+      : scratch_(scratch), stem_(stem), pairsPerRun_(pairsPerRun), byFirst_(scratch, stem + ".x", pairsPerRun) {}
+
+  void add(double x, double y) {
+    if (!std::isnan(x) && !std::isnan(y)) byFirst_.add({x, y});
+  }
+
+  std::optional<double> value() {
+    byFirst_.seal();
+    const auto n = byFirst_.size();
+    if (n < 3) return std::nullopt;
+    // The sums are of products of integers under 2n in size: exact in 128 bits for any sweep.
+    __extension__ using Exact = __int128;
+    Exact sxx = 0, syy = 0, sxy = 0;
+    SortedRuns<Ranked, BySecond> bySecond(scratch_, stem_ + ".y", pairsPerRun_);
+    forEachCentredRank(byFirst_, ByFirst{}, [&](const Pair& p, std::int64_t rx) {
+      sxx += static_cast<Exact>(rx) * rx;
+      bySecond.add({p.y, rx});
+    });
+    bySecond.seal();
+    forEachCentredRank(bySecond, BySecond{}, [&](const Ranked& r, std::int64_t ry) {
+      syy += static_cast<Exact>(ry) * ry;
+      sxy += static_cast<Exact>(r.rankOfFirst) * ry;
+    });
+    if (sxx <= 0 || syy <= 0) return std::nullopt;
+    return static_cast<double>(sxy) / std::sqrt(static_cast<double>(sxx) * static_cast<double>(syy));
+  }
+
+ private:
+  struct Pair {
+    double x, y;
+  };
+  struct ByFirst {
+    bool operator()(const Pair& a, const Pair& b) const { return a.x < b.x; }
+  };
+  struct Ranked {
+    double y;
+    std::int64_t rankOfFirst;  ///< the pair's centred rank by x
+  };
+  struct BySecond {
+    bool operator()(const Ranked& a, const Ranked& b) const { return a.y < b.y; }
+  };
+  fs::path scratch_;
+  std::string stem_;
+  std::size_t pairsPerRun_;
+  SortedRuns<Pair, ByFirst> byFirst_;
+};
+
+/// Runs `tasks` on `threads` threads (the caller's among them), the first failure rethrown.
+void sideBySide(const std::vector<std::function<void()>>& tasks, int threads) {
+  std::atomic<std::size_t> next{0};
+  std::mutex failure;
+  std::exception_ptr failed;
+  const auto work = [&] {
+    try {
+      for (std::size_t i; (i = next++) < tasks.size();) tasks[i]();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure);
+      if (!failed) failed = std::current_exception();
+      next = tasks.size();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads && static_cast<std::size_t>(t) < tasks.size(); ++t) helpers.emplace_back(work);
+  work();
+  for (auto& helper : helpers) helper.join();
+  if (failed) std::rethrow_exception(failed);
 }
 
 }  // namespace
@@ -164,10 +246,7 @@ double cellValue(std::string_view cell) {
 
 double percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return kMissing;
-  const double h = (static_cast<double>(sorted.size()) - 1) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= sorted.size()) return sorted.back();
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+  return percentileOf(sorted.size(), p, [&](std::size_t rank) { return sorted[rank]; });
 }
 
 std::pair<double, double> wilsonInterval(long successes, long trials, double z) {
@@ -177,14 +256,16 @@ std::pair<double, double> wilsonInterval(long successes, long trials, double z) 
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-std::optional<double> spearman(std::vector<double> x, std::vector<double> y) {
-  if (x.size() != y.size() || x.size() < 3) return std::nullopt;
-  if (x.size() <= (std::size_t{1} << 23)) return spearmanAs<float>(std::move(x), std::move(y));
-  return spearmanAs<double>(std::move(x), std::move(y));
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) return std::nullopt;
+  // Runs as long as the pairs: all in memory, the folder never written.
+  RankCorrelation rho(fs::temp_directory_path(), "spearman", x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) rho.add(x[i], y[i]);
+  return rho.value();
 }
 
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
-                                const std::string& scratch, int threads) {
+                                const std::string& scratch, int threads, std::size_t valuesPerRun) {
   std::ifstream in(csvPath, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + csvPath);
   std::string line;
@@ -252,56 +333,57 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     if (std::fclose(file.release()) != 0) throw std::runtime_error("cannot write the sweep's statistics in " + scratch);
 
   const auto spillOf = [&](std::size_t c) { return fs::path(scratch) / (std::to_string(c) + ".bin"); };
-  const auto column = [&](std::size_t c) { return readColumn(spillOf(c)); };
-  // The results' columns (the varied keys are the plan's), described side by side: a column
-  // and its sort at a time per thread.
+  // The results' columns (the varied keys are the plan's) described and the varied keys' rank
+  // correlations with the impact speeds, side by side: each an external sort or two.
   std::vector<std::size_t> results;
   for (std::size_t c : numeric)
     if (c > variedColumns) results.push_back(c);
   std::vector<ColumnStatistics> described(results.size());
-  {
-    std::atomic<std::size_t> next{0};
-    std::mutex failure;
-    std::exception_ptr failed;
-    const auto work = [&] {
-      try {
-        for (std::size_t i; (i = next++) < results.size();) described[i] = describe(column(results[i]));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure);
-        failed = std::current_exception();
-        next = results.size();
-      }
-    };
-    std::vector<std::thread> helpers;
-    for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
-    work();
-    for (auto& helper : helpers) helper.join();
-    if (failed) std::rethrow_exception(failed);
-  }
-  // The threads' sorted columns went back to their malloc arenas, which keep them: handed back
-  // now, before the rankings take as much again (a million cases: 32 → 24 MB resident here).
-  releaseFreedMemory();
+  std::vector<std::function<void()>> tasks;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    tasks.emplace_back([&, i] {
+      SortedRuns<double> sorted(scratch, "c" + std::to_string(results[i]), valuesPerRun);
+      forEachValue(spillOf(results[i]), [&](double v) {
+        if (!std::isnan(v)) sorted.add(v);
+      });
+      sorted.seal();
+      described[i] = describeSorted(sorted);
+    });
+  struct Correlation {
+    std::size_t metric, key;
+    std::optional<double> rho;
+  };
+  std::vector<Correlation> correlations;
+  for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"})
+    if (const std::size_t m = indexOf(metric); m < header.size())
+      for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) correlations.push_back({m, c, std::nullopt});
+  for (Correlation& r : correlations)
+    tasks.emplace_back([&] {
+      RankCorrelation rho(scratch, "r" + std::to_string(r.key) + "-" + std::to_string(r.metric), valuesPerRun);
+      forEachPair(spillOf(r.key), spillOf(r.metric), [&](double key, double metric) { rho.add(key, metric); });
+      r.rho = rho.value();
+    });
+  sideBySide(tasks, threads);
   for (std::size_t i = 0; i < results.size(); ++i) s.metrics.emplace_back(header[results[i]], described[i]);
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"}) {
     const std::size_t m = indexOf(metric);
     if (m >= header.size()) continue;
     Exceedance e;
     e.limit = targetSpeedInS;
-    for (double v : column(m))
+    forEachValue(spillOf(m), [&](double v) {
       if (!std::isnan(v)) {
         ++e.of;
         e.count += v > targetSpeedInS ? 1 : 0;
       }
+    });
     if (e.of > 0) {
       e.probability = static_cast<double>(e.count) / static_cast<double>(e.of);
       e.ci95 = wilsonInterval(e.count, e.of);
     }
     s.exceedance[metric] = e;
-    auto& correlations = s.sensitivity[metric];
-    for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) {
-      auto [x, y] = readPairs(spillOf(c), spillOf(m));
-      correlations.emplace_back(header[c], spearman(std::move(x), std::move(y)));
-    }
+    auto& sensitivity = s.sensitivity[metric];
+    for (const Correlation& r : correlations)
+      if (r.metric == m) sensitivity.emplace_back(header[r.key], r.rho);
   }
   std::error_code ignored;
   fs::remove_all(scratch, ignored);

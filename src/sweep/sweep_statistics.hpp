@@ -8,7 +8,11 @@
 /// key with the impact speeds.
 ///
 /// Memory stays flat in the number of cases: one pass over the file spills each numeric column
-/// into a file of its own (binary doubles), and each is then read back alone, sorted, and let go.
+/// into a file of its own (binary doubles); each is then sorted by an external merge sort
+/// (SortedRuns: runs of kStatisticsRunValues values on disk, merged as they are read) and its
+/// statistics taken from the sorted stream in one pass. Spearman's ρ sorts the pairs by one
+/// side, then by the other carrying the first side's rank, and sums the products of the ranks
+/// as it goes: no column is ever held whole.
 
 #include <map>
 #include <optional>
@@ -18,10 +22,21 @@
 
 namespace prsls {
 
+/// Values an external sort holds in memory at once, per column being described (runs of this
+/// many go to disk): 1 MB of doubles, so a sweep of any size describes its columns in a few MB.
+constexpr std::size_t kStatisticsRunValues = std::size_t{1} << 17;
+/// Points a column keeps of its distribution (for its CDF), at most, besides its largest value.
+constexpr std::size_t kDistributionPoints = 2000;
+
 struct ColumnStatistics {
   long count = 0;
   double mean = 0, standardDeviation = 0, minimum = 0, maximum = 0;
   double p01 = 0, p05 = 0, p50 = 0, p95 = 0, p99 = 0;
+  /// The sorted values at ranks 0, k, 2k, … below count, k = distributionStep =
+  /// max(1, count / kDistributionPoints), then the largest: the column's distribution curve
+  /// without the column.
+  std::vector<double> distribution;
+  std::size_t distributionStep = 1;
 };
 
 struct Exceedance {
@@ -56,15 +71,18 @@ double cellValue(std::string_view cell);
 double percentile(const std::vector<double>& sorted, double p);
 /// The Wilson score interval for k successes in n trials at z (1.96: 95 %).
 std::pair<double, double> wilsonInterval(long successes, long trials, double z = 1.959963984540054);
-/// Spearman's rank correlation of paired values (ties take their mean rank); none when either
-/// side is constant or there are fewer than three pairs.
-std::optional<double> spearman(std::vector<double> x, std::vector<double> y);
+/// Spearman's rank correlation of paired values (ties take their mean rank), pairs with a NaN
+/// left out; none when either side is constant or there are fewer than three pairs. The rank
+/// sums are exact integers, so the figure does not depend on the order of the pairs.
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y);
 
 /// The statistics of `csvPath` (a sweep.csv whose first `variedColumns` columns after `case` are
 /// the varied keys), landings counted above `targetSpeedInS`. `scratch` is a folder for the
-/// spilled columns (emptied afterwards); `threads` describe columns side by side. Throws
-/// std::runtime_error when the file cannot be read.
+/// spilled columns and the sorts' runs (removed afterwards); `threads` describe columns side by
+/// side, each sort holding `valuesPerRun` values in memory. Throws std::runtime_error when the
+/// file cannot be read or the scratch folder written.
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
-                                const std::string& scratch, int threads = 1);
+                                const std::string& scratch, int threads = 1,
+                                std::size_t valuesPerRun = kStatisticsRunValues);
 
 }  // namespace prsls

@@ -4,10 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
-
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
@@ -16,6 +18,7 @@
 #include "prsls/sweep/case_study.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
 #include "prsls/sweep/sweep_runner.hpp"
+#include "prsls/sweep/sweep_statistics.hpp"
 
 namespace {
 
@@ -157,6 +160,46 @@ void SweepMemory(benchmark::State& state) {
   }
 }
 BENCHMARK(SweepMemory)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+/// The statistics of a finished sweep of N cases (a synthetic sweep.csv: three varied keys, ten
+/// results, a few hundred bytes a row, written once per size) on two threads, in a child
+/// process whose peak resident set is reported (max_rss_kB): flat in N means no column is ever
+/// held whole.
+void SweepStatisticsMemory(benchmark::State& state) {
+  const std::filesystem::path folder = "/tmp/prsls-bench-statistics-" + std::to_string(state.range(0));
+  std::filesystem::create_directories(folder);
+  const std::string csv = (folder / "sweep.csv").string();
+  {
+    std::mt19937_64 draw(1);
+    std::normal_distribution<double> noise(0, 1);
+    std::FILE* out = std::fopen(csv.c_str(), "w");
+    std::fputs("case,payload.weight [lbf],retractor.initial_pressure [psi],simulation.activation_height [ft],"
+               "peak_line_tension_lbf,min_payload_speed_in_s,stroke_time_s,end_time_s,gas_work_at_end_inlbf,"
+               "impact_speed_in_s,impact_phase,peak_payload_deceleration_g,optimal_activation_height_in,"
+               "min_impact_speed_in_s,robust_activation_height_in,verdict\n", out);
+    for (long i = 0; i < state.range(0); ++i) {
+      std::fprintf(out, "%ld,%.17g,%.17g,%.17g", i, 60 + 5 * noise(draw), 220 + 11 * noise(draw), 13 + noise(draw));
+      for (int k = 0; k < 5; ++k) std::fprintf(out, ",%.17g", 100 + noise(draw));
+      std::fprintf(out, ",%.17g,%s", 80 + 5 * noise(draw), i % 3 ? "retracting" : "after_stroke");
+      for (int k = 0; k < 4; ++k) std::fprintf(out, ",%.17g", 100 + noise(draw));
+      std::fputs(",touchdown\n", out);
+    }
+    std::fclose(out);
+  }
+  for (auto _ : state) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      prsls::sweepStatistics(csv, 3, 84.0, (folder / "scratch").string(), 2);
+      std::_Exit(0);
+    }
+    int status = 0;
+    struct rusage usage {};
+    ::wait4(child, &status, 0, &usage);
+    state.counters["max_rss_kB"] = static_cast<double>(usage.ru_maxrss);
+  }
+  std::filesystem::remove_all(folder);
+}
+BENCHMARK(SweepStatisticsMemory)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 /// The system built once and reused, as in a sweep. First argument: history rows every
 /// millisecond (1) or one per integrator step (0, what a sweep needs); second: the pulleys as
