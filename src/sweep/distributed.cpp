@@ -226,6 +226,11 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   const long span = expectedSize > 0 ? std::min(4096L, total / expectedSize) : 0;
   std::optional<EarlyRows> early;
   if (span > 0 && expectedRank < expectedSize) early.emplace(plan, expectedRank, span);
+  // OpenMPI's default point-to-point layer here, UCX, spends 0.2 s of every start probing its
+  // transports; a sweep sends a few hundred bytes a block, which OpenMPI's own ob1 (shared
+  // memory on a node, TCP between nodes) carries as fast. Only where nobody chose: mpirun's
+  // `--mca pml ucx` (or an exported OMPI_MCA_pml) is this variable, and wins.
+  ::setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
   int threading = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &threading);  // only this thread calls MPI
   int rank = 0, size = 1;
