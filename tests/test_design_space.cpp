@@ -13,6 +13,7 @@
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/results/history_columns.hpp"
 #include "design_space.hpp"
+#include "test_support.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/results/summary.hpp"
 #include "prsls/sweep/case_study.hpp"
@@ -384,7 +385,14 @@ void expectSameRun(const RunResult& a, const RunResult& b, const std::string& wh
     EXPECT_EQ(a.leastPayloadSpeed->time, b.leastPayloadSpeed->time) << what;
     EXPECT_EQ(a.leastPayloadSpeed->speed, b.leastPayloadSpeed->speed) << what;
   }
-  EXPECT_EQ(summaryFields(summarize(a)).size(), summaryFields(summarize(b)).size());
+  const std::vector<SummaryField> x = summaryFields(summarize(a)), y = summaryFields(summarize(b));
+  ASSERT_EQ(x.size(), y.size()) << what;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double* u = x[i].number();
+    const double* v = y[i].number();
+    const bool sameNaN = u && v && std::isnan(*u) && std::isnan(*v);
+    EXPECT_TRUE(x[i].value == y[i].value || sameNaN) << what << ": summary " << x[i].key;  // steps among them
+  }
 }
 
 /// For `draws` design-space draws on `schemeOf(i)`, an activation height drawn on either side
@@ -429,6 +437,33 @@ TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
                                 runStationsToGroundAndPast, 4);
 }
 
+
+// A multibody sweep case without an activation height runs once: its own run (to full stroke)
+// is forked from the study's run past the stroke, where that run locks the piston. Both must be
+// the dedicated runs to the last bit, for design-space draws and for the shipped models beyond
+// three masses (the elastic lines' on the implicit integrator).
+TEST(SimbodyRuns, TheRunPastTheStrokeForkedAtFullStrokeIsTheRunWithoutAnActivationHeightToTheLastBit) {
+  std::vector<std::pair<std::string, Scenario>> cases;
+  for (long i = 0; i < 12; ++i) {
+    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
+    s.simulation.activationHeight.reset();
+    cases.emplace_back(describe(test::plausibleRetractor(kSeed, i)), s);
+  }
+  for (const char* shipped : {"tustin-1994-04-20-friction.yaml", "tustin-1994-04-20-elastic.yaml", "tustin-1994-04-20-pod.yaml"})
+    cases.emplace_back(shipped, loadScenarioFile(test::sourcePath(std::string("assets/scenarios/") + shipped)));
+  int forked = 0;
+  for (const auto& [what, s] : cases) {
+    SimbodySettings settings;
+    settings.outputInterval = 0;  // as a sweep runs it
+    Scenario past = s;
+    past.simulation.activationHeight = 1e9;
+    const CaseRuns runs = caseRuns("simbody", s);
+    expectSameRun(runs.ownRun(), runSimbody(s, settings), what + " (to full stroke)");
+    expectSameRun(runs.descent.run, runSimbody(past, settings), what + " (past the stroke)");
+    forked += runs.own ? 1 : 0;
+  }
+  EXPECT_GE(forked, 8);  // most reach the stroke
+}
 }  // namespace
 }  // namespace prsls
 

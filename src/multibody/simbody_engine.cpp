@@ -33,7 +33,7 @@ SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& m
 
 SimbodyEngine::~SimbodyEngine() = default;
 
-RunResult SimbodyEngine::run() const {
+RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
   const AssembledSystem& sys = system_->assembled;
   const Sampler& sampler = system_->sampler;
   RunResult run = beginRun(sys.scenario, sys.physics, "simbody", Formulation::Consistent);
@@ -197,6 +197,11 @@ RunResult SimbodyEngine::run() const {
       sampleUpTo(advanced, event.time);
       add(event);
       const bool lockAtStroke = first == Crossing::FullStroke && activationHeight;
+      if (lockAtStroke && atFullStroke) {  // where the run without a ground ends
+        *atFullStroke = run;
+        atFullStroke->endReason = EndReason::FullStroke;
+        atFullStroke->integratorSteps = pass;
+      }
       if (lockAtStroke || first == Crossing::BottomStop) {
         const double speedBefore = -sys.payload.getOneU(atEvent, MobilizerUIndex(0));
         const double energyBefore = sys.system.calcKineticEnergy(atEvent);
@@ -314,8 +319,8 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
   return extensions;
 }
 
-RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings) {
-  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run();
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings, RunResult* atFullStroke) {
+  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run(atFullStroke);
 }
 
 }  // namespace prsls

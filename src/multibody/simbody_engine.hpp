@@ -54,7 +54,12 @@ public:
   SimbodyEngine& operator=(const SimbodyEngine&) = delete;
 
   /// From valve opening to full stroke or max_time, sampled every outputInterval and at the end.
-  RunResult run() const;
+  /// With an activation height the piston locks at full stroke and the run goes on to the
+  /// ground. Then, when `atFullStroke` is given, it also receives the run as it would have
+  /// ended at full stroke without an activation height (the history to that instant): the same
+  /// steps, as long as the ground's event witness has not changed sign by then, which a ground
+  /// beyond the descent (the activation study's run past the stroke) never does.
+  RunResult run(RunResult* atFullStroke = nullptr) const;
 
 private:
   struct System;
@@ -66,7 +71,7 @@ private:
 /// and drag, a canopy weight, a valve opening time, an orifice valve.
 std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model);
 
-/// Loads the scenario's model file and runs it once.
-RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {});
+/// Loads the scenario's model file and runs it once (atFullStroke: as for SimbodyEngine::run).
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {}, RunResult* atFullStroke = nullptr);
 
 }  // namespace prsls

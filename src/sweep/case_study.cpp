@@ -29,6 +29,9 @@ std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& cur
 
 namespace {
 
+/// m: an activation height whose ground no descent reaches, for the multibody run past the stroke.
+constexpr double kBeyondAnyGround = 1e9;
+
 /// An analytic run to full stroke (or its other end) of `scenario`, with the lock and the
 /// locked descent after it in closed form.
 CaseDescent withLockedTail(RunResult run, const Scenario& scenario) {
@@ -47,12 +50,25 @@ CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
     return withLockedTail(caseRun(engine, toStroke), toStroke);
   }
   Scenario unlimited = scenario;
-  unlimited.simulation.activationHeight = 1e9;  // never meets the ground: one run, every height
+  unlimited.simulation.activationHeight = kBeyondAnyGround;  // one run, every height
   return CaseDescent{caseRun(engine, unlimited), std::nullopt};
 }
 
 CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
-  if (engine == "simbody") return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
+  if (engine == "simbody") {
+    if (scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
+    // Without an activation height the case's own run ends at full stroke, where the study's
+    // run past it locks the piston: one run, forked there, gives both (the same steps: its
+    // ground is never reached). A run that never reaches the stroke is the case's own.
+    Scenario unlimited = scenario;
+    unlimited.simulation.activationHeight = kBeyondAnyGround;
+    SimbodySettings settings;
+    settings.outputInterval = 0;
+    RunResult toStroke;
+    RunResult pastStroke = runSimbody(unlimited, settings, &toStroke);
+    const bool forked = pastStroke.lock.has_value();
+    return CaseRuns{CaseDescent{std::move(pastStroke), std::nullopt}, forked ? std::optional<RunResult>(std::move(toStroke)) : std::nullopt};
+  }
   if (!scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
   // One pass serves both: the run past the ground (the study's) and the run to it.
   requireThreeMassScenario(scenario);
