@@ -274,6 +274,35 @@ TEST(Report, ASpreadOfRoundOffIsShownAsZero) {
   EXPECT_NE(varying[2], "0");
 }
 
+TEST(Report, OrdinalsAreEnglish) {
+  EXPECT_EQ(ordinal(1), "1st");
+  EXPECT_EQ(ordinal(2), "2nd");
+  EXPECT_EQ(ordinal(3), "3rd");
+  EXPECT_EQ(ordinal(4), "4th");
+  EXPECT_EQ(ordinal(11), "11th");
+  EXPECT_EQ(ordinal(12), "12th");
+  EXPECT_EQ(ordinal(13), "13th");
+  EXPECT_EQ(ordinal(22), "22nd");
+  EXPECT_EQ(ordinal(101), "101st");
+  EXPECT_EQ(ordinal(112), "112th");
+}
+
+// Found in a 40,000-case Monte Carlo's report: its scatter plots showed every 3rd case (the
+// stride is the cases over the 20,000 dots at most, plus one) and the caption said "every 2th
+// case", the cases over the dots shown, with an English slip.
+TEST(Report, AScatterOfEveryKthCaseSaysWhichK) {
+  const fs::path dir = scratch() / "every-kth";
+  fs::create_directories(dir);
+  std::ofstream(dir / "sweep.yaml") << "base: " << test::sourcePath("tests/data/tustin-adaptive.yaml")
+                                    << "\nmonte_carlo:\n  samples: 20001\n  seed: 3\n  vary:\n"
+                                       "    simulation.activation_height: {uniform: [10 ft, 16 ft]}\n";
+  const auto o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string(), "--threads", "2"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string html = test::slurp(dir / "out" / "report.html");
+  EXPECT_NE(html.find("simulation.activation_height [ft] (every 2nd case)"), std::string::npos);
+  EXPECT_EQ(html.find("th case"), std::string::npos);
+}
+
 TEST(ReportText, OverPreciseNumbersAreFoundAndPathsSpared) {
   const auto found = overPrecise(visibleText("<p>peak <b>107.87663545772078</b> lbf</p><script>var x=1.23456789012;</script>"
                                              "<p>/tmp/run-123456789012/a, 83.19 in/s, 0.000012345 s</p>"),

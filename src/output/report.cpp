@@ -121,6 +121,12 @@ std::string quantityText(double si, const std::string& unit, units::Dimension di
 
 }  // namespace
 
+std::string ordinal(long n) {
+  const long lastTwo = std::abs(n) % 100, last = std::abs(n) % 10;
+  const char* suffix = lastTwo >= 11 && lastTwo <= 13 ? "th" : last == 1 ? "st" : last == 2 ? "nd" : last == 3 ? "rd" : "th";
+  return std::to_string(n) + suffix;
+}
+
 std::string formatForPeople(double value, int digits) {
   if (!std::isfinite(value)) return "not a number";
   if (value == 0) return "0";

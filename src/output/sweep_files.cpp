@@ -44,6 +44,7 @@ struct Cases {
   std::vector<std::vector<double>> keyValues;    ///< per varied key, per impact (every k-th: dots)
   std::vector<double> dotImpact;
   std::vector<char> dotAfterStroke;
+  std::size_t dotStride = 1;  ///< the dots are every dotStride-th landing case
   /// A grid over two keys: per grid point (first key's value, second key's), the sums of the
   /// impact speeds and of the optimal heights over its cases and their counts, in case order.
   struct GridPoint {
@@ -79,7 +80,7 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
   cases.keyValues.assign(keys, {});
   const bool maps = plan.grid.size() == 2;
   if (maps) cases.gridPoints.assign(plan.grid[0].values.size(), std::vector<Cases::GridPoint>(plan.grid[1].values.size()));
-  const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(s.valid) / kMaxDots + 1);
+  const std::size_t every = cases.dotStride = std::max<std::size_t>(1, static_cast<std::size_t>(s.valid) / kMaxDots + 1);
   std::size_t seen = 0;
   std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
@@ -178,10 +179,7 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
     scatter.series.push_back({"target " + formatForPeople(target, 4) + " in/s", {*kmin, *kmax}, {target, target}});
     scatter.series.back().color = "#111111";
     scatter.caption = what + " of each case against " + columns[k] +
-                      (cases.dotImpact.size() < static_cast<std::size_t>(cases.impact.count) ? " (every " +
-                                                                          std::to_string(static_cast<std::size_t>(cases.impact.count) / cases.dotImpact.size()) +
-                                                                          "th case)"
-                                                                    : "") +
+                      (cases.dotImpact.size() < static_cast<std::size_t>(cases.impact.count) ? " (every " + ordinal(static_cast<long>(cases.dotStride)) + " case)" : "") +
                       ", coloured by when it lands; the horizontal line is the target.";
     plots.push_back(scatter);
   }
