@@ -438,11 +438,47 @@ TEST(StationRuns, OnePassGivesTheRunToTheGroundAndTheRunPastItToTheLastBit) {
 }
 
 
+// A multibody sweep case with an activation height runs once on Runge–Kutta–Fehlberg: its own
+// run (to the ground) is forked from the study's run past it in the step where the payload
+// reaches the ground. Both must be the dedicated runs to the last bit, however the case lands.
+TEST(SimbodyRuns, TheRunToTheGroundForkedFromTheRunPastItIsTheDedicatedRunToTheLastBit) {
+  std::vector<std::pair<std::string, Scenario>> cases;
+  SimbodySettings settings;
+  settings.outputInterval = 0;  // as a sweep runs it
+  for (long i = 0; i < 24; ++i) {
+    Scenario s = test::plausibleRetractor(kSeed, i).scenario;
+    s.simulation.activationHeight = 1e9;
+    const double reach = -runSimbody(s, settings).history.back().motion.payloadDisplacement;
+    test::DrawStream draw(kSeed + 2, i);
+    s.simulation.activationHeight = draw.uniform(0.02, 1.6) * reach;
+    cases.emplace_back(describe(test::plausibleRetractor(kSeed, i)) + ", activation at " +
+                           std::to_string(*s.simulation.activationHeight / reach) + " of the reach",
+                       s);
+  }
+  for (const char* shipped : {"tustin-1994-04-20-friction.yaml", "tustin-1994-04-20-pod.yaml", "tustin-1994-04-20.yaml"}) {
+    Scenario s = loadScenarioFile(test::sourcePath(std::string("assets/scenarios/") + shipped));
+    s.simulation.activationHeight = 14 * 0.3048;
+    cases.emplace_back(shipped, s);
+  }
+  std::map<std::string, int> endings;
+  for (const auto& [what, s] : cases) {
+    Scenario past = s;
+    past.simulation.activationHeight = 1e9;
+    const CaseRuns runs = caseRuns("simbody", s);
+    const RunResult dedicated = runSimbody(s, settings);
+    expectSameRun(runs.ownRun(), dedicated, what + " (to the ground)");
+    expectSameRun(runs.descent.run, runSimbody(past, settings), what + " (past the ground)");
+    ++endings[dedicated.impact ? toString(dedicated.impact->phase) : toString(dedicated.endReason)];
+  }
+  EXPECT_GE(endings[toString(ImpactPhase::Retracting)], 3);
+  EXPECT_GE(endings[toString(ImpactPhase::AfterStroke)], 3);
+}
+
 // A multibody sweep case without an activation height runs once: its own run (to full stroke)
 // is forked from the study's run past the stroke, where that run locks the piston. Both must be
 // the dedicated runs to the last bit, for design-space draws and for the shipped models beyond
 // three masses (the elastic lines' on the implicit integrator).
-TEST(SimbodyRuns, TheRunPastTheStrokeForkedAtFullStrokeIsTheRunWithoutAnActivationHeightToTheLastBit) {
+TEST(SimbodyRuns, TheRunToFullStrokeForkedFromTheRunPastItIsTheRunWithoutAnActivationHeightToTheLastBit) {
   std::vector<std::pair<std::string, Scenario>> cases;
   for (long i = 0; i < 12; ++i) {
     Scenario s = test::plausibleRetractor(kSeed, i).scenario;

@@ -33,7 +33,7 @@ SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& m
 
 SimbodyEngine::~SimbodyEngine() = default;
 
-RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
+RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
   const AssembledSystem& sys = system_->assembled;
   const Sampler& sampler = system_->sampler;
   RunResult run = beginRun(sys.scenario, sys.physics, "simbody", Formulation::Consistent);
@@ -86,18 +86,24 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
   // history is not copied as it grows: reallocation was an eighth of a 1 ms-row run.
   if (interval > 0) run.history.reserve(static_cast<std::size_t>(std::min(maxTime / interval, 2.0e4)) + 64);
   run.history.push_back(sampler.toStation(previous, 0, 0.0, initialKineticEnergy));
-  long nextSample = 1;
-  int step = 0;
-  const auto add = [&](const Snapshot& snap) {
-    run.history.push_back(sampler.toStation(snap, ++step, run.history.back().time, initialKineticEnergy));
+  // A run being recorded: its rows, their numbering and the next sample time. The run and the
+  // runs forked from it (SimbodyForks) each have one.
+  struct Recording {
+    RunResult* run;
+    int step = 0;
+    long nextSample = 1;
+  };
+  Recording recording{&run};
+  const auto add = [&](Recording& r, const Snapshot& snap) {
+    r.run->history.push_back(sampler.toStation(snap, ++r.step, r.run->history.back().time, initialKineticEnergy));
   };
   Snapshot sample;
-  const auto sampleUpTo = [&](const Snapshot& next, double until) {
+  const auto sampleUpTo = [&](Recording& r, const Snapshot& next, double until) {
     if (interval <= 0) return;
-    for (double t = static_cast<double>(nextSample) * interval; t < until - 1e-12 && t <= maxTime;
-         t = static_cast<double>(++nextSample) * interval) {
+    for (double t = static_cast<double>(r.nextSample) * interval; t < until - 1e-12 && t <= maxTime;
+         t = static_cast<double>(++r.nextSample) * interval) {
       sampler.interpolateInto(previous, next, t, integrator.getAdvancedState(), sample);
-      add(sample);
+      add(r, sample);
     }
   };
 
@@ -137,6 +143,86 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
     if (const auto least = numerics::timeOfLeastSpeed(from.time, a, to.time, b, at))
       run.noteLeastPayloadSpeed({*least, std::abs(at(*least).rate), -at(*least).value});
   };
+  // Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
+  // never left its bottom stop once the valve was open), else still on its way at max_time.
+  const auto conclude = [&](RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) {
+    if (r.endReason == EndReason::FullStroke || r.lock) return;
+    if (!turned && bottomStop) {
+      // The evidence from when the valve was fully open (valve opening, if instantaneous): from
+      // then on the piston had the whole gas force and still did not move.
+      const double open = sys.scenario.retractor.valveOpeningTime;
+      const auto row = std::find_if(r.history.begin(), r.history.end(), [&](const Station& s) { return s.time >= open; });
+      const Station& at = row == r.history.end() ? r.history.back() : *row;
+      RunResult::Stall stall;
+      stall.time = at.time;
+      stall.pistonDisplacement = 0;
+      stall.targetDisplacement = stroke;
+      stall.pistonForce = at.gasForce;
+      stall.lineTension = at.lineTension;
+      stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
+                            "the line's pull and its own weight";
+      turned = stall;
+    }
+    if (turned) {
+      turned->iterations = passes;
+      r.stall = turned;
+      if (r.endReason == EndReason::MaxTime) r.endReason = EndReason::Stalled;
+    }
+  };
+  // The first crossing in the step from `previous` to `advanced`, located on the dense output to
+  // double precision in time: the stroke and the bottom stop of a free piston, the ground at
+  // payload coordinate *ground if there is one (kind None: a witness changed sign and back).
+  struct Crossing {
+    enum Kind { None, FullStroke, BottomStop, Ground } kind = None;
+    double time = 0;
+  };
+  const auto firstCrossing = [&](const Snapshot& advanced, const double* ground) {
+    struct Candidate {
+      Crossing::Kind kind;
+      std::size_t coordinate;
+      double level, sign;
+    };
+    std::vector<Candidate> candidates;
+    const bool pistonFree = !sys.piston.isLocked(integrator.getAdvancedState());
+    const double pistonAtEnd = advanced.coordinates[pistonCoordinate].value;
+    if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, pistonCoordinate, stroke, 1});
+    if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, pistonCoordinate, 0, -1});
+    if (ground && advanced.coordinates[payloadCoordinate].value <= *ground)
+      candidates.push_back({Crossing::Ground, payloadCoordinate, *ground, -1});
+    Crossing first;
+    if (candidates.empty()) return first;
+    first = {candidates.front().kind, advanced.time};
+    for (const Candidate& c : candidates) {
+      double lo = previous.time, hi = advanced.time;
+      for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
+        const double mid = (lo + hi) / 2;
+        const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[c.coordinate], advanced.time,
+                                                       advanced.coordinates[c.coordinate], mid)
+                             .value;
+        (c.sign * (q - c.level) < 0 ? lo : hi) = mid;
+      }
+      if (hi <= first.time) first = {c.kind, hi};
+    }
+    return first;
+  };
+  // The event's state from the dense output, realized: its accelerations and line tension are
+  // then the equations' own at that state, not the interpolant's, whose accelerations are the
+  // least accurate thing it carries.
+  const auto stateAt = [&](const Snapshot& advanced, double time) {
+    return sampler.stateFrom(sampler.interpolate(previous, advanced, time, integrator.getAdvancedState()),
+                             integrator.getAdvancedState());
+  };
+  const auto eventAt = [&](const Snapshot& advanced, double time) {
+    Snapshot event = sampler.capture(stateAt(advanced, time));
+    event.impactWork = impactWork;
+    return event;
+  };
+  const double groundLevel = activationHeight ? -*activationHeight : 0.0;
+  const double* ground = activationHeight ? &groundLevel : nullptr;
+  const double forkedGroundLevel = forks.groundHeight ? -*forks.groundHeight : 0.0;
+  // CPodes (BDF) finds a witness's root itself and ends the step there, so on it the run with
+  // the ground takes a shorter last step than the run past it: no fork to the last bit.
+  bool forkPending = forks.atGround && forks.groundHeight && !implicit;
   // Each pass is one internal step; the budget guards against an integrator held to tiny
   // steps (a model too stiff for it), which would otherwise run for hours.
   bool finished = false;
@@ -149,58 +235,47 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
     advanced.impactWork = impactWork;
     noteTurnBack(previous, advanced);
     noteLeastSpeed(previous, advanced);
+    // A forked run to the ground ends in this step if the payload reaches it first: as the run
+    // with that ground would, whose witness would have stopped the integrator here.
+    if (forkPending && previous.coordinates[payloadCoordinate].value > forkedGroundLevel &&
+        advanced.coordinates[payloadCoordinate].value <= forkedGroundLevel) {
+      const Crossing first = firstCrossing(advanced, &forkedGroundLevel);
+      if (first.kind == Crossing::Ground) {
+        RunResult own = run;
+        Recording forked = recording;
+        forked.run = &own;
+        const Snapshot event = eventAt(advanced, first.time);
+        sampleUpTo(forked, advanced, event.time);
+        add(forked, event);
+        own.impact = RunResult::Impact{event.time, std::abs(event.coordinates[payloadCoordinate].rate),
+                                       own.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
+        own.endReason = EndReason::Touchdown;
+        own.integratorSteps = pass;
+        conclude(own, turnedBack, onBottomStop, pass);
+        *forks.atGround = std::move(own);
+        forkPending = false;
+      }
+    }
     if (status == Integrator::ReachedEventTrigger) {
       // The step from `previous` to `advanced` holds a crossing; find which, and locate it on
       // the dense output to double precision in time.
-      enum class Crossing { FullStroke, BottomStop, Ground };
-      struct Candidate {
-        Crossing kind;
-        std::size_t coordinate;
-        double level, sign;
-      };
-      std::vector<Candidate> candidates;
-      const bool pistonFree = !sys.piston.isLocked(integrator.getAdvancedState());
-      const double pistonAtEnd = advanced.coordinates[sys.indexOfBody(sys.piston)].value;
-      if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, sys.indexOfBody(sys.piston), stroke, 1});
-      if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, sys.indexOfBody(sys.piston), 0, -1});
-      if (activationHeight && advanced.coordinates[sys.indexOfBody(sys.payload)].value <= -*activationHeight)
-        candidates.push_back({Crossing::Ground, sys.indexOfBody(sys.payload), -*activationHeight, -1});
-      if (candidates.empty()) {  // a witness changed sign and back within the step: nothing to do
-        sampleUpTo(advanced, advanced.time);
+      const Crossing crossing = firstCrossing(advanced, ground);
+      if (crossing.kind == Crossing::None) {  // a witness changed sign and back within the step: nothing to do
+        sampleUpTo(recording, advanced, advanced.time);
         previous = advanced;
         continue;
       }
-      Crossing first = candidates.front().kind;
-      double firstTime = advanced.time;
-      for (const Candidate& c : candidates) {
-        double lo = previous.time, hi = advanced.time;
-        for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
-          const double mid = (lo + hi) / 2;
-          const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[c.coordinate],
-                                                         advanced.time, advanced.coordinates[c.coordinate], mid)
-                               .value;
-          (c.sign * (q - c.level) < 0 ? lo : hi) = mid;
-        }
-        if (hi <= firstTime) {
-          firstTime = hi;
-          first = c.kind;
-        }
-      }
-      // The event's state from the dense output, realized: its accelerations and line tension
-      // are then the equations' own at that state, not the interpolant's, whose accelerations
-      // are the least accurate thing it carries.
-      const State atEvent =
-          sampler.stateFrom(sampler.interpolate(previous, advanced, firstTime, integrator.getAdvancedState()),
-                        integrator.getAdvancedState());
+      const Crossing::Kind first = crossing.kind;
+      const State atEvent = stateAt(advanced, crossing.time);
       Snapshot event = sampler.capture(atEvent);
       event.impactWork = impactWork;
-      sampleUpTo(advanced, event.time);
-      add(event);
+      sampleUpTo(recording, advanced, event.time);
+      add(recording, event);
       const bool lockAtStroke = first == Crossing::FullStroke && activationHeight;
-      if (lockAtStroke && atFullStroke) {  // where the run without a ground ends
-        *atFullStroke = run;
-        atFullStroke->endReason = EndReason::FullStroke;
-        atFullStroke->integratorSteps = pass;
+      if (lockAtStroke && forks.atFullStroke) {  // where the run without a ground ends
+        *forks.atFullStroke = run;
+        forks.atFullStroke->endReason = EndReason::FullStroke;
+        forks.atFullStroke->integratorSteps = pass;
       }
       if (lockAtStroke || first == Crossing::BottomStop) {
         const double speedBefore = -sys.payload.getOneU(atEvent, MobilizerUIndex(0));
@@ -215,13 +290,13 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
         integrator.initialize(locked);
         previous = sampler.capture(locked);
         previous.impactWork = impactWork;
-        add(previous);
+        add(recording, previous);
         continue;
       }
       if (first == Crossing::FullStroke) {
         run.endReason = EndReason::FullStroke;
       } else {
-        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[sys.indexOfBody(sys.payload)].rate),
+        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[payloadCoordinate].rate),
                                        run.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
         run.endReason = EndReason::Touchdown;
       }
@@ -244,7 +319,7 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
         }
         const double release = hi;
         const Snapshot atRelease = sampler.interpolate(previous, advanced, release, integrator.getAdvancedState());
-        sampleUpTo(advanced, release);
+        sampleUpTo(recording, advanced, release);
         State freed = sampler.stateFrom(atRelease, integrator.getAdvancedState());
         sys.piston.unlock(freed);
         sys.system.realize(freed, Stage::Velocity);
@@ -255,9 +330,9 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
         continue;
       }
     }
-    sampleUpTo(advanced, advanced.time);
+    sampleUpTo(recording, advanced, advanced.time);
     const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;
-    if ((interval <= 0 || last) && advanced.time > run.history.back().time) add(advanced);
+    if ((interval <= 0 || last) && advanced.time > run.history.back().time) add(recording, advanced);
     if (last) finished = true;
     previous = advanced;
   }
@@ -273,30 +348,7 @@ RunResult SimbodyEngine::run(RunResult* atFullStroke) const {
                                                    last.time, last.motion.pistonDisplacement, why.str()};
     return run;
   }
-  if (run.endReason == EndReason::FullStroke || run.lock) return run;
-  // Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
-  // never left its bottom stop once the valve was open), else still on its way at max_time.
-  if (!turnedBack && onBottomStop) {
-    // The evidence from when the valve was fully open (valve opening, if instantaneous): from
-    // then on the piston had the whole gas force and still did not move.
-    const double open = sys.scenario.retractor.valveOpeningTime;
-    const auto row = std::find_if(run.history.begin(), run.history.end(), [&](const Station& s) { return s.time >= open; });
-    const Station& at = row == run.history.end() ? run.history.back() : *row;
-    RunResult::Stall stall;
-    stall.time = at.time;
-    stall.pistonDisplacement = 0;
-    stall.targetDisplacement = stroke;
-    stall.pistonForce = at.gasForce;
-    stall.lineTension = at.lineTension;
-    stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
-                          "the line's pull and its own weight";
-    turnedBack = stall;
-  }
-  if (turnedBack) {
-    turnedBack->iterations = pass;
-    run.stall = turnedBack;
-    if (run.endReason == EndReason::MaxTime) run.endReason = EndReason::Stalled;
-  }
+  conclude(run, turnedBack, onBottomStop, pass);
   return run;
 }
 
@@ -319,8 +371,8 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
   return extensions;
 }
 
-RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings, RunResult* atFullStroke) {
-  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run(atFullStroke);
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings, const SimbodyForks& forks) {
+  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run(forks);
 }
 
 }  // namespace prsls

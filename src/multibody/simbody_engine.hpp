@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,22 @@ struct SimbodySettings {
   std::function<void(double simulatedTime, double maxTime)> progress;
 };
 
+/// Runs forked from a run where they would end, so that one integration gives several. A run's
+/// steps do not depend on an event witness that has not changed sign, so the run with an
+/// activation height h is the run with a ground beyond reach up to the step where the payload
+/// reaches h, and the run without one is it up to full stroke: both bit for bit (tested).
+struct SimbodyForks {
+  /// Receives the run as it would have ended at full stroke without an activation height
+  /// (when the run, which must have one, reaches full stroke).
+  RunResult* atFullStroke = nullptr;
+  /// With groundHeight (m, below the activation point; it must be less than the run's own
+  /// activation height): receives the run as it would have ended on that ground, if the run
+  /// reaches it on Runge–Kutta–Fehlberg. Not on BDF: CPodes ends a step at any witness's root
+  /// itself, so there the run with the ground takes a shorter last step; run it apart.
+  RunResult* atGround = nullptr;
+  std::optional<double> groundHeight;
+};
+
 class SimbodyEngine {
 public:
   /// Binds `model` to `scenario` (masses, N, gas, parachute). Throws InputError naming the
@@ -55,11 +72,8 @@ public:
 
   /// From valve opening to full stroke or max_time, sampled every outputInterval and at the end.
   /// With an activation height the piston locks at full stroke and the run goes on to the
-  /// ground. Then, when `atFullStroke` is given, it also receives the run as it would have
-  /// ended at full stroke without an activation height (the history to that instant): the same
-  /// steps, as long as the ground's event witness has not changed sign by then, which a ground
-  /// beyond the descent (the activation study's run past the stroke) never does.
-  RunResult run(RunResult* atFullStroke = nullptr) const;
+  /// ground. `forks` asks for runs that end earlier, copied from this one where they end.
+  RunResult run(const SimbodyForks& forks = {}) const;
 
 private:
   struct System;
@@ -71,7 +85,7 @@ private:
 /// and drag, a canopy weight, a valve opening time, an orifice valve.
 std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model);
 
-/// Loads the scenario's model file and runs it once (atFullStroke: as for SimbodyEngine::run).
-RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {}, RunResult* atFullStroke = nullptr);
+/// Loads the scenario's model file and runs it once (forks: as for SimbodyEngine::run).
+RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {}, const SimbodyForks& forks = {});
 
 }  // namespace prsls

@@ -1,5 +1,6 @@
 #include "prsls/sweep/case_study.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -32,6 +33,13 @@ namespace {
 /// m: an activation height whose ground no descent reaches, for the multibody run past the stroke.
 constexpr double kBeyondAnyGround = 1e9;
 
+/// Whether a step of `run` ends with the payload `height` or more below the activation point:
+/// where a ground that far below would have stopped it.
+bool reaches(const RunResult& run, double height) {
+  return std::any_of(run.history.begin(), run.history.end(),
+                     [&](const Station& s) { return s.motion.payloadDisplacement <= -height; });
+}
+
 /// An analytic run to full stroke (or its other end) of `scenario`, with the lock and the
 /// locked descent after it in closed form.
 CaseDescent withLockedTail(RunResult run, const Scenario& scenario) {
@@ -56,18 +64,22 @@ CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
 
 CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
   if (engine == "simbody") {
-    if (scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), caseRun(engine, scenario)};
-    // Without an activation height the case's own run ends at full stroke, where the study's
-    // run past it locks the piston: one run, forked there, gives both (the same steps: its
-    // ground is never reached). A run that never reaches the stroke is the case's own.
+    // One run past the ground gives the study's run and, forked where it ends, the case's own:
+    // at the case's ground, or at full stroke without an activation height (the same steps up
+    // to there: SimbodyForks). A run that never gets there is the case's own too.
     Scenario unlimited = scenario;
     unlimited.simulation.activationHeight = kBeyondAnyGround;
     SimbodySettings settings;
     settings.outputInterval = 0;
-    RunResult toStroke;
-    RunResult pastStroke = runSimbody(unlimited, settings, &toStroke);
-    const bool forked = pastStroke.lock.has_value();
-    return CaseRuns{CaseDescent{std::move(pastStroke), std::nullopt}, forked ? std::optional<RunResult>(std::move(toStroke)) : std::nullopt};
+    RunResult own;
+    SimbodyForks forks;
+    (scenario.simulation.activationHeight ? forks.atGround : forks.atFullStroke) = &own;
+    forks.groundHeight = scenario.simulation.activationHeight;
+    RunResult past = runSimbody(unlimited, settings, forks);
+    const std::optional<double>& height = scenario.simulation.activationHeight;
+    if (own.history.empty() && height && reaches(past, *height)) own = caseRun(engine, scenario);  // on BDF
+    const bool apart = !own.history.empty();
+    return CaseRuns{CaseDescent{std::move(past), std::nullopt}, apart ? std::optional<RunResult>(std::move(own)) : std::nullopt};
   }
   if (!scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
   // One pass serves both: the run past the ground (the study's) and the run to it.
