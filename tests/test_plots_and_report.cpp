@@ -255,17 +255,23 @@ std::vector<std::string> rowCells(const std::string& html, const std::string& la
   return cells;
 }
 
+/// The report.html of a sweep over `base` (a path in the source tree) with `plan` (the sweep
+/// file's lines after its base), run on two threads in a scratch folder of its own.
+std::string sweepReport(const std::string& name, const std::string& base, const std::string& plan) {
+  const fs::path dir = scratch() / name;
+  fs::create_directories(dir);
+  std::ofstream(dir / "sweep.yaml") << "base: " << test::sourcePath(base) << "\n" << plan;
+  const auto o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string(), "--threads", "2"});
+  EXPECT_EQ(o.code, 0) << o.err;
+  return test::slurp(dir / "out" / "report.html");
+}
+
 // Found in the shipped Monte Carlo's report: the line tension at valve opening, the same in
 // every case but for round-off, had a standard deviation of "2.364e-14" lbf.
 TEST(Report, ASpreadOfRoundOffIsShownAsZero) {
-  const fs::path dir = scratch() / "round-off";
-  fs::create_directories(dir);
-  std::ofstream(dir / "sweep.yaml") << "base: " << test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml")
-                                    << "\nmonte_carlo:\n  samples: 12\n  seed: 3\n  vary:\n"
-                                       "    parachute.drag_coefficient: {normal: [0.75, 0.0375]}\n";
-  const auto o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string()});
-  ASSERT_EQ(o.code, 0) << o.err;
-  const std::string html = test::slurp(dir / "out" / "report.html");
+  const std::string html = sweepReport("round-off", "assets/scenarios/tustin-1994-04-20.yaml",
+                                       "monte_carlo:\n  samples: 12\n  seed: 3\n  vary:\n"
+                                       "    parachute.drag_coefficient: {normal: [0.75, 0.0375]}\n");
   const auto constant = rowCells(html, "line tension at valve opening (lbf)");
   const auto varying = rowCells(html, "terminal velocity (in/s)");
   ASSERT_EQ(constant.size(), 8u);  // cases, mean, std, min, percentiles, max
@@ -291,14 +297,9 @@ TEST(Report, OrdinalsAreEnglish) {
 // stride is the cases over the 20,000 dots at most, plus one) and the caption said "every 2th
 // case", the cases over the dots shown, with an English slip.
 TEST(Report, AScatterOfEveryKthCaseSaysWhichK) {
-  const fs::path dir = scratch() / "every-kth";
-  fs::create_directories(dir);
-  std::ofstream(dir / "sweep.yaml") << "base: " << test::sourcePath("tests/data/tustin-adaptive.yaml")
-                                    << "\nmonte_carlo:\n  samples: 20001\n  seed: 3\n  vary:\n"
-                                       "    simulation.activation_height: {uniform: [10 ft, 16 ft]}\n";
-  const auto o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string(), "--threads", "2"});
-  ASSERT_EQ(o.code, 0) << o.err;
-  const std::string html = test::slurp(dir / "out" / "report.html");
+  const std::string html = sweepReport("every-kth", "tests/data/tustin-adaptive.yaml",
+                                       "monte_carlo:\n  samples: 20001\n  seed: 3\n  vary:\n"
+                                       "    simulation.activation_height: {uniform: [10 ft, 16 ft]}\n");
   EXPECT_NE(html.find("simulation.activation_height [ft] (every 2nd case)"), std::string::npos);
   EXPECT_EQ(html.find("th case"), std::string::npos);
 }

@@ -21,6 +21,23 @@ using multibody::AssembledSystem;
 using multibody::Sampler;
 using multibody::Snapshot;
 
+namespace {
+
+/// A stall's evidence from the row `at` where it was established: the piston `reached` (m) of
+/// its `stroke`, the forces there, and how the engine knows.
+RunResult::Stall stallAt(const Station& at, double reached, double stroke, const char* establishedBy) {
+  RunResult::Stall stall;
+  stall.time = at.time;
+  stall.pistonDisplacement = reached;
+  stall.targetDisplacement = stroke;
+  stall.pistonForce = at.gasForce;
+  stall.lineTension = at.lineTension;
+  stall.establishedBy = establishedBy;
+  return stall;
+}
+
+}  // namespace
+
 struct SimbodyEngine::System {
   System(const Scenario& scenario, const ModelDescription& model, const SimbodySettings& settings)
       : assembled(scenario, model, settings), sampler(assembled) {}
@@ -124,15 +141,9 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
       (numerics::interpolateQuintic(from.time, a, to.time, b, mid).rate > 0 ? lo : hi) = mid;
     }
     const Station at = sampler.toStation(sampler.interpolate(from, to, hi, integrator.getAdvancedState()), 0, 0.0, 0.0);
-    RunResult::Stall stall;
-    stall.time = at.time;
-    stall.pistonDisplacement = at.motion.pistonDisplacement;
-    stall.targetDisplacement = stroke;
-    stall.pistonForce = at.gasForce;
-    stall.lineTension = at.lineTension;
-    stall.establishedBy = "the piston's velocity relative to the cylinder turned back into the cylinder short of "
-                          "the stroke, and the piston did not reach the stroke afterwards";
-    turnedBack = stall;
+    turnedBack = stallAt(at, at.motion.pistonDisplacement, stroke,
+                         "the piston's velocity relative to the cylinder turned back into the cylinder short of "
+                         "the stroke, and the piston did not reach the stroke afterwards");
   };
   // The payload's least speed inside each step, on the dense output.
   const std::size_t payloadCoordinate = sys.indexOfBody(sys.payload);
@@ -152,16 +163,9 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
       // then on the piston had the whole gas force and still did not move.
       const double open = sys.scenario.retractor.valveOpeningTime;
       const auto row = std::find_if(r.history.begin(), r.history.end(), [&](const Station& s) { return s.time >= open; });
-      const Station& at = row == r.history.end() ? r.history.back() : *row;
-      RunResult::Stall stall;
-      stall.time = at.time;
-      stall.pistonDisplacement = 0;
-      stall.targetDisplacement = stroke;
-      stall.pistonForce = at.gasForce;
-      stall.lineTension = at.lineTension;
-      stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
-                            "the line's pull and its own weight";
-      turned = stall;
+      turned = stallAt(row == r.history.end() ? r.history.back() : *row, 0, stroke,
+                       "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
+                       "the line's pull and its own weight");
     }
     if (turned) {
       turned->iterations = passes;

@@ -96,6 +96,26 @@ void SweepCaseMonteCarlo(benchmark::State& state) {
 }
 BENCHMARK(SweepCaseMonteCarlo)->Unit(benchmark::kMicrosecond);
 
+/// The runs of a multibody sweep case (Tustin on Simbody, one row per step): state.range(0)
+/// 1 with the Monte Carlo's activation height (14 ft), 0 without; state.range(1) 1 as a sweep
+/// does it (one run past the ground, the case's own forked from it), 0 as before (the study's
+/// run and the case's own integrated apart).
+void SweepCaseSimbody(benchmark::State& state) {
+  prsls::Scenario scenario = tustin();
+  if (state.range(0)) scenario.simulation.activationHeight = 14 * 0.3048;
+  prsls::SimbodySettings settings;
+  settings.outputInterval = 0;
+  for (auto _ : state) {
+    if (state.range(1)) {
+      benchmark::DoNotOptimize(prsls::caseRuns("simbody", scenario));
+    } else {
+      benchmark::DoNotOptimize(prsls::caseDescent("simbody", scenario));
+      benchmark::DoNotOptimize(prsls::runSimbody(scenario, settings));
+    }
+  }
+}
+BENCHMARK(SweepCaseSimbody)->Args({1, 0})->Args({1, 1})->Args({0, 0})->Args({0, 1})->Unit(benchmark::kMillisecond);
+
 /// The adaptive case's parts: the case's scenario read from the plan, its run (with the locked
 /// descent in closed form), the activation study and the summary.
 void SweepCaseScenario(benchmark::State& state) {
