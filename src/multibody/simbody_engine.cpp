@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "prsls/multibody/assembled_system.hpp"
 #include "prsls/multibody/force_registry.hpp"
@@ -223,6 +224,8 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
   };
   const double groundLevel = activationHeight ? -*activationHeight : 0.0;
   const double* ground = activationHeight ? &groundLevel : nullptr;
+  if (forks.atGround && forks.groundHeight && !(activationHeight && *activationHeight > *forks.groundHeight))
+    throw std::invalid_argument("a run forked at a ground needs an activation height beyond that ground");
   const double forkedGroundLevel = forks.groundHeight ? -*forks.groundHeight : 0.0;
   // CPodes (BDF) finds a witness's root itself and ends the step there, so on it the run with
   // the ground takes a shorter last step than the run past it: no fork to the last bit.

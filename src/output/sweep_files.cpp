@@ -178,8 +178,9 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
     const auto [kmin, kmax] = std::minmax_element(cases.keyValues[k].begin(), cases.keyValues[k].end());
     scatter.series.push_back({"target " + formatForPeople(target, 4) + " in/s", {*kmin, *kmax}, {target, target}});
     scatter.series.back().color = "#111111";
+    const bool thinned = cases.dotImpact.size() < static_cast<std::size_t>(cases.impact.count);
     scatter.caption = what + " of each case against " + columns[k] +
-                      (cases.dotImpact.size() < static_cast<std::size_t>(cases.impact.count) ? " (every " + ordinal(static_cast<long>(cases.dotStride)) + " case)" : "") +
+                      (thinned ? " (every " + ordinal(static_cast<long>(cases.dotStride)) + " case)" : "") +
                       ", coloured by when it lands; the horizontal line is the target.";
     plots.push_back(scatter);
   }

@@ -78,8 +78,9 @@ CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
     RunResult past = runSimbody(unlimited, settings, forks);
     const std::optional<double>& height = scenario.simulation.activationHeight;
     if (own.history.empty() && height && reaches(past, *height)) own = caseRun(engine, scenario);  // on BDF
-    const bool apart = !own.history.empty();
-    return CaseRuns{CaseDescent{std::move(past), std::nullopt}, apart ? std::optional<RunResult>(std::move(own)) : std::nullopt};
+    std::optional<RunResult> ownRun;
+    if (!own.history.empty()) ownRun = std::move(own);
+    return CaseRuns{CaseDescent{std::move(past), std::nullopt}, std::move(ownRun)};
   }
   if (!scenario.simulation.activationHeight) return CaseRuns{caseDescent(engine, scenario), {}};
   // One pass serves both: the run past the ground (the study's) and the run to it.

@@ -36,7 +36,9 @@ class SortedRuns {
   /// Run files go to `folder` (which must exist) as "<stem>.<k>.run" and are removed with this
   /// object; `stem` must be unique among the SortedRuns using the folder at the same time.
   SortedRuns(std::filesystem::path folder, std::string stem, std::size_t recordsPerRun, Less less = {})
-      : folder_(std::move(folder)), stem_(std::move(stem)), recordsPerRun_(std::max<std::size_t>(recordsPerRun, 2 * kMaxFanIn)),
+      : folder_(std::move(folder)),
+        stem_(std::move(stem)),
+        recordsPerRun_(std::max<std::size_t>(recordsPerRun, 2 * kMaxFanIn)),
         less_(less) {}
   SortedRuns(const SortedRuns&) = delete;
   SortedRuns& operator=(const SortedRuns&) = delete;
