@@ -84,7 +84,12 @@ TEST(SweepStatistics, SpearmanDoesNotDependOnTheOrderOfThePairs) {
   std::mt19937_64 draw(9);
   std::uniform_int_distribution<int> level(0, 7);  // many ties
   std::vector<std::pair<double, double>> pairs;
-  for (int i = 0; i < 5000; ++i) pairs.emplace_back(level(draw), level(draw) + 0.1 * level(draw) + (i % 5 == 0 ? 3 : 0));
+  for (int i = 0; i < 5000; ++i) {
+    // One draw a statement: the order in which a call's arguments are drawn is the compiler's.
+    const double x = level(draw);
+    const double noise = level(draw);
+    pairs.emplace_back(x, x + 0.5 * noise + (i % 5 == 0 ? 3 : 0));
+  }
   const auto rho = [&] {
     std::vector<double> x, y;
     for (const auto& [a, b] : pairs) x.push_back(a), y.push_back(b);
