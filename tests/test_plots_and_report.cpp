@@ -109,10 +109,25 @@ TEST(Plots, AKeyOfLongModelNamesIsDrawnInOneColumnOnATallerCanvas) {
   ASSERT_TRUE(renderPlots({plot}, dir.string(), &problem)) << problem;
   const std::string svg = slurp(dir / "long-names.svg");
   for (int i = 0; i < 8; ++i)
-    EXPECT_NE(svg.find(">model " + std::to_string(i) + std::string(130, 'n') + "</tspan>"), std::string::npos) << i;
+    EXPECT_NE(svg.find("<text>model " + std::to_string(i) + std::string(130, 'n') + "</text>"), std::string::npos) << i;
   const auto [width, height] = pngSize(slurp(dir / "long-names.png"));
   EXPECT_EQ(width, kPlotWidth);
   EXPECT_GT(height, kPlotHeight);
+}
+
+// Found in the shipped Monte Carlo's pictures: "simulation.activation_height" was drawn as
+// "simulation.activation" with a subscript h (gnuplot's enhanced text). Keys, units and model
+// names are written as they are.
+TEST(Plots, TitlesAxesAndKeysAreDrawnAsWrittenUnderscoresAndCaretsIncluded) {
+  const fs::path dir = scratch();
+  PlotSpec plot{"Impact vs simulation.activation_height", "simulation.activation_height [ft]", "volume [in^3]", {}};
+  plot.series.push_back({"model_a@b~c{d}", {0, 1}, {0, 1}});
+  std::string problem;
+  ASSERT_TRUE(renderPlots({plot}, dir.string(), &problem)) << problem;
+  const std::string svg = slurp(dir / "impact-vs-simulation-activation-height.svg");
+  for (const char* text : {"Impact vs simulation.activation_height", "simulation.activation_height [ft]",
+                           "volume [in^3]", "model_a@b~c{d}"})
+    EXPECT_NE(svg.find("<text>" + std::string(text) + "</text>"), std::string::npos) << text;  // one piece of drawn text
 }
 
 TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {

@@ -106,7 +106,9 @@ std::string styleOf(const Series& series) {
   const std::string color = series.color.empty() ? "" : " lc rgb " + quoted(series.color);
   switch (series.style) {
     case Series::Style::Boxes: return "boxes fs solid 0.65 noborder" + color;
-    case Series::Style::Dots: return "points pt 7 ps 0.35" + color;
+    // Small filled squares: two pixels across, a square looks as an antialiased disc does, and
+    // cairo draws 13,000 of them in under half the time (a 40,000-case sweep's scatters).
+    case Series::Style::Dots: return "points pt 5 ps 0.3" + color;
     case Series::Style::Band:
       return "filledcurves y1=" + formatRoundTrip(series.bandFrom, "band") + " fs transparent solid 0.18 noborder" + color;
     case Series::Style::Default: break;
@@ -316,8 +318,8 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   for (const PlotSpec& plot : plots) stems.push_back(kebabCase(plot.title));
   // Each picture (a plot in one of its two formats) starts from gnuplot's defaults (reset), so
   // the pictures split into scripts that run side by side. Drawing costs about a point of data
-  // each, four times that in PNG (cairo antialiases every marker), so the pictures go, the
-  // costliest first, to the script with the least so far.
+  // each, three times that in PNG (cairo antialiases every marker: 13,000 dots 0.10 s in PNG,
+  // 0.03 s in SVG), so the pictures go, the costliest first, to the script with the least so far.
   struct Picture {
     std::size_t plot;
     bool png;
@@ -328,7 +330,7 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
     double points = 1000;  // gnuplot's start and the axes
     for (const Series& series : plots[p].series) points += static_cast<double>(series.x.size());
     if (plots[p].heatMap) points += static_cast<double>(plots[p].heatMap->x.size() * plots[p].heatMap->y.size());
-    pictures.push_back({p, true, 4 * points});
+    pictures.push_back({p, true, 3 * points});
     pictures.push_back({p, false, points});
   }
   std::stable_sort(pictures.begin(), pictures.end(), [](const Picture& a, const Picture& b) { return a.cost > b.cost; });
@@ -382,7 +384,10 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";
       const std::string size = " size " + std::to_string(kPlotWidth) + "," + std::to_string(height);
-      const std::string terminal = picture.png ? "pngcairo" + size + " font \"DejaVu Sans,11\"" : "svg" + size + " dynamic";
+      // Text as written: gnuplot's enhanced mode would take the "_" of a key such as
+      // simulation.activation_height for a subscript (and ^, @, ~, braces alike).
+      const std::string terminal = picture.png ? "pngcairo noenhanced" + size + " font \"DejaVu Sans,11\""
+                                               : "svg noenhanced" + size + " dynamic";
       const std::string extension = picture.png ? ".png" : ".svg";
       out << "set terminal " << terminal << "\nset output "
           << quoted((fs::path(directory) / ("." + stems[p] + extension + suffix)).string()) << "\n"
