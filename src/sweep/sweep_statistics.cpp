@@ -258,8 +258,8 @@ std::pair<double, double> wilsonInterval(long successes, long trials, double z) 
 
 std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) return std::nullopt;
-  // Runs as long as the pairs: all in memory, the folder never written.
-  RankCorrelation rho(fs::temp_directory_path(), "spearman", x.size());
+  // Runs as long as the pairs: all in memory, so no folder is ever written.
+  RankCorrelation rho(fs::path(), "spearman", x.size());
   for (std::size_t i = 0; i < x.size(); ++i) rho.add(x[i], y[i]);
   return rho.value();
 }
