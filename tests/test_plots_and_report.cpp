@@ -3,6 +3,7 @@
 #include <vector>
 
 #include <cctype>
+#include <cmath>
 
 #include <cstring>
 
@@ -128,6 +129,27 @@ TEST(Plots, TitlesAxesAndKeysAreDrawnAsWrittenUnderscoresAndCaretsIncluded) {
   for (const char* text : {"Impact vs simulation.activation_height", "simulation.activation_height [ft]",
                            "volume [in^3]", "model_a@b~c{d}"})
     EXPECT_NE(svg.find("<text>" + std::string(text) + "</text>"), std::string::npos) << text;  // one piece of drawn text
+}
+
+// Found in the shipped grid's report: both heat maps were empty frames with a colour bar (gnuplot
+// drew no pm3d under `set pm3d map` and `unset surface` beside the contour's series). A map with
+// values must draw a filled cell per square of its grid more than the same map without any.
+TEST(Plots, AHeatMapFillsItsCells) {
+  const fs::path dir = scratch();
+  const auto filledPolygons = [&](const std::vector<std::vector<double>>& z, const std::string& title) {
+    PlotSpec plot{title, "x (-)", "y (-)", {}};
+    plot.heatMap = HeatMap{{1, 2, 3}, {10, 20, 30}, z, "z (-)", 100.0, "target"};
+    std::string problem;
+    EXPECT_TRUE(renderPlots({plot}, dir.string(), &problem)) << problem;
+    const std::string svg = slurp(dir / (kebabCase(title) + ".svg"));
+    std::size_t count = 0;
+    for (std::size_t at = 0; (at = svg.find("<polygon fill = 'rgb", at)) != std::string::npos; ++at) ++count;
+    return count;
+  };
+  const double nan = std::nan("");
+  const std::size_t none = filledPolygons({{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}}, "Empty map");
+  const std::size_t full = filledPolygons({{50, 100, 150}, {60, 110, 160}, {70, 120, 170}}, "Full map");
+  EXPECT_GE(full, none + 4);  // 2 x 2 squares between the 3 x 3 values
 }
 
 TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {

@@ -130,13 +130,16 @@ std::string heatMapCommand(std::ostream& out, const std::string& name, const Hea
     }
     out << '\n';
   }
-  out << "EOD\nset view map\nset pm3d map interpolate 0,0\nset palette defined (0 '#1f5fa8', 1 '#f2f2f2', 2 '#c0392b')\n"
-         "set cblabel " << quoted(map.zLabel) << "\nunset surface\nset datafile missing 'NaN'\n";
+  // The cells as pm3d quadrangles at the base, only for the series that asks (explicit), and the
+  // contour series without its surface. gnuplot 5.4 draws no pm3d at all under `set pm3d map`
+  // with `unset surface` once a second series is there: every map was an empty frame.
+  out << "EOD\nset view map\nset pm3d explicit at b\nset palette defined (0 '#1f5fa8', 1 '#f2f2f2', 2 '#c0392b')\n"
+         "set cblabel " << quoted(map.zLabel) << "\nset datafile missing 'NaN'\n";
   std::string command = "splot $" + name + " nonuniform matrix using 1:2:3 with pm3d notitle";
   if (map.contour) {
     out << "set contour base\nset cntrparam levels discrete " << formatRoundTrip(*map.contour, "contour")
         << "\nunset clabel\n";
-    command += ", $" + name + " nonuniform matrix using 1:2:3 with lines lw 3 lc rgb '#111111' title " +
+    command += ", $" + name + " nonuniform matrix using 1:2:3 nosurface with lines lw 3 lc rgb '#111111' title " +
                quoted(map.contourLabel);
   }
   return command;
