@@ -22,6 +22,7 @@ add_executable(prsls_tests
   test_design_space.cpp
   test_data_safety.cpp
   test_sweep_statistics.cpp
+  test_hostile_input.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")

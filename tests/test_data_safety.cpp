@@ -61,8 +61,8 @@ TEST(SweepFolder, ASweepReplacesItsOwnEarlierResultWhole) {
 
 TEST(SweepFolder, TwoSweepsCannotWriteOneFolderAtOnce) {
   const fs::path dir = test::scratchFolder("prsls-safety-");
-  const OutputFolder first((dir / "out").string(), OutputFolder::Options{false, true, false});
-  EXPECT_THROW(OutputFolder((dir / "out").string(), OutputFolder::Options{false, true, false}), InputError);
+  const OutputFolder first((dir / "out").string(), OutputFolder::Options{false, true, false, {}});
+  EXPECT_THROW(OutputFolder((dir / "out").string(), OutputFolder::Options{false, true, false, {}}), InputError);
 }
 
 TEST(SweepFolder, AFullDiskIsExitThreeAndNoSweepCsv) {

@@ -170,7 +170,7 @@ TEST(OutputFolder, TheCurrentFolderAndAnEmptyPathAreRefusedBeforeAnyRun) {
   }
 }
 
-TEST(OutputFolder, AFolderOfOtherFilesIsRefusedWithoutForce) {
+TEST(OutputFolder, AFolderOfOtherFilesIsRefusedWithoutForceAndKeptWithIt) {
   const fs::path dir = scratch() / "thesis";
   fs::create_directories(dir);
   std::ofstream(dir / "chapter1.tex") << "precious\n";
@@ -182,7 +182,7 @@ TEST(OutputFolder, AFolderOfOtherFilesIsRefusedWithoutForce) {
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   ASSERT_EQ(prsls({"run", tustin, "--force", "--out", dir.string()}).code, 0);
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
-  EXPECT_FALSE(fs::exists(dir / "chapter1.tex"));
+  EXPECT_EQ(slurp(dir / "chapter1.tex"), "precious\n") << "--force writes beside a user's files, never over them";
 }
 
 /// Starts the prsls executable; returns its pid.

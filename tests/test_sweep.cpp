@@ -272,8 +272,21 @@ void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeC
   ASSERT_EQ(before.size(), now.size());
   ASSERT_EQ(before[0], now[0]);
   const auto& header = before[0];
+  const auto columnOf = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
   for (std::size_t r = 1; r < before.size(); ++r) {
     ASSERT_EQ(before[r].size(), now[r].size()) << r;
+    // A piston the gas could not lift at all: the analytic engine now holds it on its bottom
+    // stop as the multibody engine does, so the line carries the whole weight (it gave less
+    // before, from a piston accelerating into its cylinder). Checked against that instead.
+    if (before[r].back() == "stalled" && before[r][columnOf("max_piston_disp_in")] == "0") {
+      const double weight = std::stod(now[r][columnOf("payload.weight [lbf]")]);
+      for (const char* tension : {"initial_line_tension_lbf", "peak_line_tension_lbf", "final_line_tension_lbf"})
+        EXPECT_NEAR(std::stod(now[r][columnOf(tension)]), weight, 1e-12 * weight) << "case " << r - 1 << ", " << tension;
+      EXPECT_EQ(now[r].back(), "stalled") << "case " << r - 1;
+      continue;
+    }
     for (std::size_t c = 0; c < header.size(); ++c) {
       const std::string& name = header[c];
       const bool optimum = name == "min_impact_speed_in_s", speed = optimum || name == "robust_worst_impact_speed_in_s";
@@ -337,30 +350,37 @@ std::string everythingOf(Scenario s) {
   return out.str();
 }
 
-/// The scenario of every case, or the loader's refusal (its key and reason): scenarioOf (the
-/// values set into the base read once, where it can) against the loader on the case's YAML.
-/// Keys are reported at the base's lines, a varied key at none.
+/// The scenario of every case, or the loader's refusal: scenarioOf (the values set into the
+/// base read once, where it can) against the loader on the case's YAML. Keys are reported at
+/// the base's lines, a varied key at none; a refused case is blamed on a varied key, at its line
+/// in the sweep file, with the loader's reason.
 void expectCasesAsTheLoaderReadsThem(const SweepPlan& plan, const std::string& what, int& cases, int& refused) {
   std::set<std::string> varied;
   for (const auto& axis : plan.grid) varied.insert(axis.key);
   for (const auto& axis : plan.random) varied.insert(axis.key);
   const auto expectedLine = [&](const std::string& key) { return varied.count(key) ? 0 : plan.baseScenario->lineOf(key); };
   for (long i = 0; i < plan.caseCount(); ++i) {
-    std::string fast, loader;
+    std::string fast, loader, fastReason;
     try {
       const Scenario scenario = plan.scenarioOf(i);
       fast = everythingOf(scenario);
       for (const QuantityDeclaration& d : quantityDeclarations())
         ASSERT_EQ(scenario.lineOf(d.key), expectedLine(d.key)) << what << ", case " << i << ", " << d.key;
     } catch (const InputError& error) {
-      fast = "refused: " + error.key() + ": " + error.reason();
-      ASSERT_EQ(error.line(), expectedLine(error.key())) << what << ", case " << i << ": " << error.what();
+      fast = "refused";
+      fastReason = error.reason();
+      ASSERT_EQ(error.file(), plan.file) << what << ", case " << i << ": " << error.what();
+      bool atAVariedKeysLine = false;
+      for (const auto& [key, at] : plan.variedAt)
+        if (error.line() == at.first && error.key() == at.second) atAVariedKeysLine = true;
+      ASSERT_TRUE(atAVariedKeysLine) << what << ", case " << i << ": " << error.what();
     }
     try {
       loader = everythingOf(scenarioFromYaml(plan.documentOf(i), plan.baseFile, plan.baseDirectory));
     } catch (const InputError& error) {
-      loader = "refused: " + error.key() + ": " + error.reason();
+      loader = "refused";
       ++refused;
+      ASSERT_NE(fastReason.find(error.reason()), std::string::npos) << what << ", case " << i << ": " << fastReason;
     }
     ++cases;
     ASSERT_EQ(fast, loader) << what << ", case " << i;
@@ -380,7 +400,7 @@ std::string valueText(double value, const QuantityDeclaration& d) {
 // the base read once is the loader's, field for field, or the loader's own refusal.
 TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
   const fs::path dir = scratch();
-  int plans = 0, cases = 0, refused = 0, fast = 0;
+  int plans = 0, cases = 0, refused = 0, fast = 0, refusedAtLoad = 0;
   for (const char* base : {"tustin-1994-04-20", "tustin-1994-04-20-friction", "tustin-1994-04-20-elastic",
                            "tustin-1994-04-20-isothermal", "tustin-1994-04-20-pod", "heavy-pallet-2000lbf"}) {
     const std::string basePath = test::sourcePath("assets/scenarios/" + std::string(base) + ".yaml");
@@ -391,15 +411,33 @@ TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
       // The base's own value in the declared unit (a mid-range one where it has none).
       const double perUnit = d.dimension ? units::siPerUnit(d.unit, *d.dimension) : 1.0;
       const double own = field ? *field / perUnit : std::min(d.upperInclusive, std::max(1.0, d.lowerExclusive * 2));
+      // Values the key takes go into one plan, each value it refuses into a plan of its own,
+      // refused when read, at the value's line of the sweep file.
       std::string values = valueText(own, d);
-      for (double v : {own * 0.5, own * 2, own * 40, d.upperInclusive, d.upperInclusive * 1.5, d.lowerExclusive, -own})
-        values += ", " + valueText(v, d);
+      for (double v : {own * 0.5, own * 2, own * 40, d.upperInclusive, d.upperInclusive * 1.5, d.lowerExclusive, -own}) {
+        const bool inRange = (d.lowerExclusive < 0 && d.lowerExclusive > -1e-200 ? v >= 0 : v > d.lowerExclusive) &&
+                             v <= d.upperInclusive;
+        if (inRange) {
+          values += ", " + valueText(v, d);
+          continue;
+        }
+        std::ofstream(dir / "sweep.yaml") << "base: " << basePath << "\ngrid:\n  " << d.key << ":\n    - "
+                                          << valueText(own, d) << "\n    - " << valueText(v, d) << "\n";
+        try {
+          loadSweepPlan((dir / "sweep.yaml").string());
+          ADD_FAILURE() << base << ", " << d.key << " = " << v << " was not refused";
+        } catch (const InputError& error) {
+          EXPECT_GE(error.line(), 3) << error.what();  // the key's line, or a value's
+          EXPECT_EQ(error.file(), (dir / "sweep.yaml").string()) << error.what();
+          ++refusedAtLoad;
+        }
+      }
       std::ofstream(dir / "sweep.yaml") << "base: " << basePath << "\ngrid:\n  " << d.key << ": [" << values << "]\n";
       SweepPlan plan;
       try {
         plan = loadSweepPlan((dir / "sweep.yaml").string());
       } catch (const InputError&) {
-        continue;  // a key this base does not take at its first value
+        continue;  // a key this base does not take
       }
       ++plans;
       if (!plan.directKeys.empty()) ++fast;
@@ -409,7 +447,7 @@ TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
   // Across keys: the piston against the payload, the piston step against the stroke.
   for (const std::string grid : {"  retractor.piston_weight: [1 lbf, 62 lbf, 62.5 lbf, 70 lbf]\n"
                                  "  payload.weight: [62.5 lbf, 1.5 lbf, 80 lbf]\n",
-                                 "  retractor.stroke: [24 in, 0.05 in, 1e-5 in, 2e-5 in]\n",
+                                 "  retractor.stroke: [24 in, 0.05 in, 0.02 in, 2e-5 in]\n",
                                  "  retractor.stroke: [24 in, 0.05 in]\n  simulation.piston_step: [0.1 in, 1e-7 in]\n"}) {
     const std::string path = writeSweep(dir, "grid:\n" + grid);
     const SweepPlan plan = loadSweepPlan(path);
@@ -419,7 +457,8 @@ TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
   }
   EXPECT_GT(plans, 60);
   EXPECT_GT(fast, 40);  // most keys take the fast path
-  EXPECT_GT(refused, 100);
+  EXPECT_GT(refusedAtLoad, 200);
+  EXPECT_GT(refused, 5);  // across keys
   EXPECT_GT(cases - refused, 100);
 }
 

@@ -28,11 +28,13 @@ TEST(Validation, TustinMatchesTheDropButForThePeakTensionOfItsInstantaneousStart
   }
 }
 
-TEST(Validation, AReferenceNamingAnUnknownQuantityIsRefused) {
+TEST(Validation, AReferenceNamingAnUnknownQuantityIsRefusedWhenRead) {
   const auto dir = test::scratchFolder("prsls-validation-");
   std::ofstream(dir / "ref.yaml") << "name: x\npoints:\n  - {quantity: peak_tension, value: 1, uncertainty: 1, source: s}\n";
-  const Reference reference = loadReference((dir / "ref.yaml").string());
-  EXPECT_THROW(comparePoints(reference, summarize(runAnalytic(test::tustin()))), InputError);
+  EXPECT_THROW(loadReference((dir / "ref.yaml").string()), InputError);
+  // A quantity this run does not have (no ground, no impact) is refused when compared.
+  std::ofstream(dir / "impact.yaml") << "name: x\npoints:\n  - {quantity: impact_speed_in_s, value: 1, uncertainty: 1, source: s}\n";
+  EXPECT_THROW(comparePoints(loadReference((dir / "impact.yaml").string()), summarize(runAnalytic(test::tustin()))), InputError);
   std::ofstream(dir / "bad.yaml") << "name: x\npoints:\n  - {quantity: stroke_time_s, value: 1, uncertainty: 0, source: s}\n";
   EXPECT_THROW(loadReference((dir / "bad.yaml").string()), InputError);
 }

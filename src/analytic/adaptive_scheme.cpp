@@ -268,6 +268,8 @@ private:
 }  // namespace
 
 RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings) {
+  if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation))
+    return runOnBottomStop(scenario, system, true, kLockedOutputInterval);
   AdaptiveIntegration integration(scenario, settings);
   RunResult run = beginRun(scenario, integration.system(), "analytic", scenario.simulation.formulation);
   integration.integrate(run, true, nullptr);
@@ -277,8 +279,13 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
 AdaptiveRuns runAdaptiveToGroundAndPast(const Scenario& scenario, const AdaptiveSettings& settings) {
   if (!scenario.simulation.activationHeight)
     throw std::invalid_argument("runAdaptiveToGroundAndPast needs an activation height");
-  AdaptiveIntegration integration(scenario, settings);
   AdaptiveRuns runs;
+  if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation)) {
+    runs.toGround = runOnBottomStop(scenario, system, true, kLockedOutputInterval);
+    runs.pastGround = runOnBottomStop(scenario, system, false, kLockedOutputInterval);
+    return runs;
+  }
+  AdaptiveIntegration integration(scenario, settings);
   runs.pastGround = beginRun(scenario, integration.system(), "analytic", scenario.simulation.formulation);
   integration.integrate(runs.pastGround, false, &runs.toGround);
   return runs;

@@ -2,6 +2,7 @@
 #include "prsls/analytic/descent.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/physics/locked_descent.hpp"
@@ -111,35 +112,26 @@ LockedDescent lockedDescentOf(const ThreeMassSystem& system, const ThreeMassMoti
                        -velocityUpAfterLock(system, m));
 }
 
-}  // namespace
+/// The most rows a locked descent writes: its interval widens past a thousand seconds.
+constexpr double kMaxLockedRows = 1e6;
 
-LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, double maxTime) {
-  return LockedTail{atStroke.time, -atStroke.motion.payloadDisplacement, maxTime, lockedDescentOf(system, atStroke.motion)};
-}
-
-void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
-                    RunResult& run) {
-  const Station atStroke = run.history.back();
-  const ThreeMassMotion& m = atStroke.motion;
+/// Follows the locked body from `from` (a row whose velocities are the common ones, its works
+/// those the descent adds to) a row every `outputInterval` to the ground at `activationHeight`
+/// or to `maxTime`, its own instant first when `startRow`; the impact's phase is `phase`. Sets
+/// run.impact and run.endReason.
+void followLockedDescent(const ThreeMassSystem& system, const Station& from, const LockedDescent& descent,
+                         std::optional<double> activationHeight, double maxTime, double outputInterval,
+                         ImpactPhase phase, bool startRow, RunResult& run) {
+  const ThreeMassMotion& m = from.motion;
   const double totalMass = lockedMass(system);
-  const double commonVelocityUp = velocityUpAfterLock(system, m);
+  const double speedAtStart = m.confluenceVelocity;
   const double initialKineticEnergy = initialKineticEnergyOf(system, run);
-
-  Station locked = atStroke;
-  locked.pistonLocked = true;
-  locked.motion.pistonVelocity = 0;
-  locked.motion.payloadVelocity = commonVelocityUp;
-  locked.motion.confluenceVelocity = -commonVelocityUp;
-  const double lossOfKineticEnergy = atStroke.kineticEnergy - system.kineticEnergy(locked.motion);
-  run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
-
-  const LockedDescent descent = lockedDescentOf(system, m);
   const GasState lockedGas = system.gas().stateAt(m.pistonDisplacement);  // the piston stays there
-  const double remaining = activationHeight + m.payloadDisplacement;  // height left at the lock
-  const double touchdown = atStroke.time + descent.timeToDrop(remaining);
+  const double touchdown = activationHeight ? from.time + descent.timeToDrop(*activationHeight + m.payloadDisplacement)
+                                            : std::numeric_limits<double>::infinity();
   const auto stateAt = [&](double t) {
-    const double since = t - atStroke.time;
-    Station s = locked;
+    const double since = t - from.time;
+    Station s = from;
     s.step = run.history.back().step + 1;
     s.time = t;
     s.timeStep = t - run.history.back().time;
@@ -152,31 +144,21 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
     s.motion.confluenceVelocity = v;
     s.motion.confluenceAcceleration = a;
     // Energy of the locked body: its drag work is what the weight's work does not account for.
-    s.dragWork = atStroke.dragWork +
-                 0.5 * totalMass * (v * v - commonVelocityUp * commonVelocityUp) - system.suspendedWeight() * x;
-    s.impactWork = atStroke.impactWork - lossOfKineticEnergy;
+    s.dragWork = from.dragWork + 0.5 * totalMass * (v * v - speedAtStart * speedAtStart) - system.suspendedWeight() * x;
     completeFromMotion(system, lockedGas, initialKineticEnergy, s);
     return s;
   };
-  // The lock itself: same instant, velocities after the impulse.
-  Station first = stateAt(atStroke.time);
-  first.step = atStroke.step;
-  run.history.back() = first;
-  run.history.back().pistonLocked = true;
-  // Keep the pre-lock row too, so the jump in speed shows: it precedes the locked one.
-  run.history.insert(run.history.end() - 1, atStroke);
-  run.history.back().step = atStroke.step + 1;
-  run.history.back().timeStep = 0;
-
-  const long maxRows = static_cast<long>(std::ceil((maxTime - atStroke.time) / outputInterval)) + 2;
+  if (startRow) run.history.push_back(stateAt(from.time));
+  const double interval = std::max(outputInterval, (maxTime - from.time) / kMaxLockedRows);
+  const long maxRows = static_cast<long>(std::ceil((maxTime - from.time) / interval)) + 2;
   // The rows to come, at once (a row every millisecond of a descent that may last seconds).
-  const double rowsUntil = std::min(touchdown, maxTime) - atStroke.time;
-  if (rowsUntil > 0) run.history.reserve(run.history.size() + static_cast<std::size_t>(std::min(rowsUntil / outputInterval, 1e6)) + 4);
+  const double rowsUntil = std::min(touchdown, maxTime) - from.time;
+  if (rowsUntil > 0) run.history.reserve(run.history.size() + static_cast<std::size_t>(std::min(rowsUntil / interval, kMaxLockedRows)) + 4);
   for (long k = 1; k <= maxRows; ++k) {
-    const double t = atStroke.time + static_cast<double>(k) * outputInterval;
+    const double t = from.time + static_cast<double>(k) * interval;
     if (t >= touchdown && touchdown <= maxTime) {
       run.history.push_back(stateAt(touchdown));
-      run.impact = RunResult::Impact{touchdown, descent.speed(touchdown - atStroke.time), ImpactPhase::AfterStroke};
+      run.impact = RunResult::Impact{touchdown, descent.speed(touchdown - from.time), phase};
       run.endReason = EndReason::Touchdown;
       return;
     }
@@ -188,6 +170,64 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
     run.history.push_back(stateAt(t));
   }
   run.endReason = EndReason::MaxTime;
+}
+
+}  // namespace
+
+LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, double maxTime) {
+  return LockedTail{atStroke.time, -atStroke.motion.payloadDisplacement, maxTime, lockedDescentOf(system, atStroke.motion)};
+}
+
+void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
+                    RunResult& run) {
+  const Station atStroke = run.history.back();
+  const ThreeMassMotion& m = atStroke.motion;
+  const double commonVelocityUp = velocityUpAfterLock(system, m);
+
+  Station locked = atStroke;
+  locked.pistonLocked = true;
+  locked.motion.pistonVelocity = 0;
+  locked.motion.payloadVelocity = commonVelocityUp;
+  locked.motion.confluenceVelocity = -commonVelocityUp;
+  const double lossOfKineticEnergy = atStroke.kineticEnergy - system.kineticEnergy(locked.motion);
+  run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
+  locked.impactWork = atStroke.impactWork - lossOfKineticEnergy;
+  // The lock itself: a row at the same instant with the velocities after the impulse, after the
+  // pre-lock row, so the jump in speed shows.
+  followLockedDescent(system, locked, lockedDescentOf(system, m), activationHeight, maxTime, outputInterval,
+                      ImpactPhase::AfterStroke, true, run);
+}
+
+bool pistonStaysOnBottomStop(const ThreeMassSystem& system, Formulation formulation) {
+  const ThreeMassDynamics dynamics(system, formulation);
+  const double vt = system.terminalVelocity(), gas = system.gas().force(0);
+  return dynamics.pistonAcceleration(gas, vt, dynamics.confluenceAcceleration(gas, vt)) < 0;
+}
+
+RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& system, bool stopsAtGround,
+                          double outputInterval) {
+  RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
+  const double vt = system.terminalVelocity();
+  Station start;
+  start.motion.payloadVelocity = -vt;
+  start.motion.confluenceVelocity = vt;
+  completeFromMotion(system, system.gas().stateAt(0), system.kineticEnergy(start.motion), start);
+  run.history.push_back(start);
+  const LockedDescent descent(lockedMass(system), system.suspendedWeight(), system.parachute().dragConstant(), vt);
+  std::optional<double> ground;
+  if (stopsAtGround && scenario.simulation.activationHeight) ground.emplace(*scenario.simulation.activationHeight);
+  followLockedDescent(system, start, descent, ground, scenario.simulation.maxTime, outputInterval,
+                      ImpactPhase::Retracting, false, run);
+  if (run.endReason != EndReason::Touchdown) run.endReason = EndReason::Stalled;
+  RunResult::Stall stall;
+  stall.targetDisplacement = system.stroke();
+  stall.pistonForce = start.gasForce;
+  stall.lineTension = start.lineTension;
+  stall.iterations = static_cast<long>(run.history.size()) - 1;
+  stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed the "
+                        "line's pull and its own weight";
+  run.stall = stall;
+  return run;
 }
 
 }  // namespace prsls

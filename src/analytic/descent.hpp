@@ -43,4 +43,18 @@ LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, 
 void lockAndDescend(const ThreeMassSystem& system, double activationHeight, double maxTime, double outputInterval,
                     RunResult& run);
 
+/// Whether the gas cannot lift the piston off its bottom stop at valve opening: with the whole
+/// system descending steadily, the piston's acceleration relative to the cylinder is negative
+/// (the gas's driving force short of N line tensions and the piston's weight). The multibody
+/// engine's criterion, on this formulation's equations.
+bool pistonStaysOnBottomStop(const ThreeMassSystem& system, Formulation formulation);
+
+/// The run of a piston the gas cannot lift: it stays on its bottom stop, the line keeps its
+/// length, and the system descends as one body at terminal velocity under its steady load (the
+/// line tension is the suspended weight), a row every `outputInterval`, to the ground at the
+/// scenario's activation height when `stopsAtGround` or to max_time. The verdict is a stall
+/// (touchdown when the ground comes first) with its evidence, as the multibody engine gives it.
+RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& system, bool stopsAtGround,
+                          double outputInterval);
+
 }  // namespace prsls

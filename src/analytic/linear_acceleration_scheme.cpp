@@ -517,6 +517,9 @@ RunResult runStations(const Scenario& scenario, const SchemeSettings& settings, 
 }  // namespace
 
 RunResult runAnalytic(const Scenario& scenario, const SchemeSettings& settings) {
+  const ThreeMassSystem system(scenario);
+  if (pistonStaysOnBottomStop(system, scenario.simulation.formulation))
+    return runOnBottomStop(scenario, system, true, kLockedOutputInterval);
   return runStations(scenario, settings, true, nullptr);
 }
 
@@ -525,6 +528,11 @@ StationRuns runStationsToGroundAndPast(const Scenario& scenario) {
     throw std::invalid_argument("runStationsToGroundAndPast needs an activation height");
   requireThreeMassScenario(scenario);
   StationRuns runs;
+  if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation)) {
+    runs.toGround = runOnBottomStop(scenario, system, true, kLockedOutputInterval);
+    runs.pastGround = runOnBottomStop(scenario, system, false, kLockedOutputInterval);
+    return runs;
+  }
   runs.pastGround = runStations(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)), false,
                                 &runs.toGround);
   return runs;

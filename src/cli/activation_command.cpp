@@ -29,7 +29,7 @@ struct ActivationOptions {
 
 int studyActivationHeights(const ActivationOptions& options, const Invocation& io) {
   Scenario scenario = options.scenario.load();
-  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   // Heights in inches when bare, as every output gives them; speeds in ft/s, as the goal is set.
   const auto height = [&](const std::string& text, const char* option, bool zero) {
     return quantityOption(text, option, Dimension::Length, "in", zero ? -1e-300 : 0.0, 1.2e5, io);

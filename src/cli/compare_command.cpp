@@ -36,7 +36,7 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
   if (!options.scenario.formulation.empty())
     io.err << "prsls: warning: --formulation does not apply to compare, which runs both formulations; ignored\n";
   const Scenario scenario = options.scenario.load();
-  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   // The analytic engines solve the three-mass model: they run the scenario without what only
   // the multibody model has, and the comparison says what that is.
   Scenario threeMass = threeMassReduction(scenario);

@@ -55,7 +55,7 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
     throw InputError("", 0, "--out", "expected a folder, got an empty path");
   OutputFolder folder(options.out.empty() ? (fs::path("results") / (fs::path(options.scenario).stem().string() + "-design")).string()
                                           : options.out,
-                      options.force);
+                      options.force, inputsOf(scenario));
   const YAML::Node base = YAML::LoadFile(options.scenario);
   DesignRequest request;
   request.key = options.key;

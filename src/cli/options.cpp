@@ -1,6 +1,8 @@
 #include "prsls/cli/options.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <chrono>
 
@@ -28,6 +30,27 @@ double quantityOption(const std::string& text, const std::string& option, units:
     io.err << "prsls: " << option << " " << text << " is " << text << " " << unit << " (a bare number is in " << unit
            << ")\n";
   return value;
+}
+
+CLI::Validator finiteNumberIn(double lowest, double highest) {
+  return CLI::Validator(
+      [lowest, highest](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value))
+          return "expected a finite number, got '" + text + "'";
+        if (value < lowest || value > highest)
+          return "expected a number from " + formatForPeople(lowest) + " to " + formatForPeople(highest) + ", got '" + text + "'";
+        return "";
+      },
+      "NUMBER");
+}
+
+std::vector<std::string> inputsOf(const Scenario& scenario) {
+  std::vector<std::string> inputs;
+  if (!scenario.sourceFile.empty()) inputs.push_back(scenario.sourceFile);
+  if (!scenario.modelFile.empty()) inputs.push_back(scenario.modelFile);
+  return inputs;
 }
 
 void ScenarioOptions::addTo(CLI::App& command, const std::string& folderSuffix) {
@@ -74,7 +97,7 @@ void EngineOptions::addTo(CLI::App& command, bool choosesEngine) {
                      "Simbody engine: time between history rows, e.g. '1 ms' (default; bare: s); 0 = one per step");
   command.add_option("--accuracy", accuracy,
                      "Simbody engine: integrator's relative accuracy (default 1e-6 for rkf, 1e-8 for bdf)")
-      ->check(CLI::Range(1e-12, 1e-2));
+      ->check(finiteNumberIn(1e-12, 1e-2));
   command.add_option("--integrator", integrator,
                      "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
                      "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
@@ -133,6 +156,18 @@ RunResult EngineOptions::run(const Scenario& scenario, const ScenarioOptions& ov
                     std::chrono::duration<double>(now - started).count());
       io.err << text << std::flush;
     };
+  }
+  // The rows a run writes are bounded: an interval asked for must keep them to a million; the
+  // default one widens for a long max_time.
+  const double rows = scenario.simulation.maxTime / simbody.outputInterval;
+  if (chosen == Engine::Simbody && simbody.outputInterval > 0 && rows > kMaxHistoryRows) {
+    const double least = scenario.simulation.maxTime / kMaxHistoryRows;
+    if (!outputInterval.empty())
+      throw InputError("", 0, "--output-interval",
+                       "gives " + formatForPeople(rows, 3) + " history rows over max_time " +
+                           formatForPeople(scenario.simulation.maxTime, 4) + " s; a run writes at most 1e6 rows: "
+                           "expected at least " + formatForPeople(least, 3) + " s (or 0, a row per integrator step)");
+    simbody.outputInterval = least;
   }
   RunResult run = runEngine(chosen, scenario, simbody);
   if (shown) io.err << "\r" << std::string(60, ' ') << "\r" << std::flush;

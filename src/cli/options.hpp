@@ -29,6 +29,13 @@ std::string plural(long count, const std::string& one, const std::string& many =
 double quantityOption(const std::string& text, const std::string& option, units::Dimension dimension,
                       const std::string& unit, double lowerExclusive, double upperInclusive, const Invocation& io);
 
+/// A validator of a number CLI11 parses itself, in [lowest, highest]: NaN passes CLI::Range
+/// (every comparison with NaN is false), so this refuses it, and the infinities, by name.
+CLI::Validator finiteNumberIn(double lowest, double highest);
+
+/// A scenario's input files (the scenario and its model), which its result folder may not hold.
+std::vector<std::string> inputsOf(const Scenario& scenario);
+
 /// The scenario a command simulates, and the keys its options override.
 struct ScenarioOptions {
   std::string scenarioPath, formulation, pistonStep, scheme, outDirectory;

@@ -27,7 +27,7 @@ int plotResults(const PlotOptions& options, const Invocation& io) {
     throw InputError("", 0, "--out", "expected a folder, got an empty path");
   std::vector<RunTable> tables;
   for (const auto& directory : options.directories) tables.push_back(readRunTable(directory));
-  OutputFolder folder(options.out, options.force);
+  OutputFolder folder(options.out, options.force, options.directories);
   ReportContent report;
   report.title = "PRSLS overlay of " + plural(static_cast<long>(tables.size()), "run");
   report.command = io.commandText;

@@ -24,7 +24,7 @@ struct RunOptions {
 int runScenario(const RunOptions& options, const Invocation& io) {
   const Scenario scenario = options.scenario.load();
   // The folder is checked before the run: a refusal costs nothing.
-  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   const RunResult run = options.engine.run(scenario, options.scenario, io);
   const Summary summary = summarize(run);
   const std::string& directory = folder.staging();

@@ -60,19 +60,29 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   // The writer's folder: resumable, so that an interrupted sweep's rows wait for --resume.
   std::unique_ptr<OutputFolder> folder;
   if (writer) {
-    folder = std::make_unique<OutputFolder>(directory, OutputFolder::Options{options.force, true, options.resume});
-    // Nothing interrupted to resume: the folder may hold this plan's finished sweep already.
-    const fs::path finished = fs::path(directory) / "sweep.csv";
-    if (options.resume && !folder->resumed() && fs::exists(finished)) {
-      std::ifstream planFile(fs::path(directory) / "sweep.plan");
-      std::string line;
-      std::getline(planFile, line);
-      if (line != "prsls sweep plan " + plan.fingerprint)
-        throw InputError(finished.string(), 0, "--resume",
-                         "the finished result of another plan (the sweep file, its base scenario, the model or prsls "
-                         "changed); run without --resume to replace it");
-      io.out << "  " << finished.string() << " is this plan's finished sweep already; nothing to do\n";
-      return kSuccess;
+    // Under mpirun the other ranks are already waiting in the sweep: whatever ends it here
+    // must tell them, or they wait for ever.
+    try {
+      folder = std::make_unique<OutputFolder>(
+          directory, OutputFolder::Options{options.force, true, options.resume,
+                                           {options.file, plan.baseFile, plan.baseScenario->modelFile}});
+      // Nothing interrupted to resume: the folder may hold this plan's finished sweep already.
+      const fs::path finished = fs::path(directory) / "sweep.csv";
+      if (options.resume && !folder->resumed() && fs::exists(finished)) {
+        std::ifstream planFile(fs::path(directory) / "sweep.plan");
+        std::string line;
+        std::getline(planFile, line);
+        if (line != "prsls sweep plan " + plan.fingerprint)
+          throw InputError(finished.string(), 0, "--resume",
+                           "the finished result of another plan (the sweep file, its base scenario, the model or prsls "
+                           "changed); run without --resume to replace it");
+        if (distributed) endDistributedSweepBeforeItStarts();
+        io.out << "  " << finished.string() << " is this plan's finished sweep already; nothing to do\n";
+        return kSuccess;
+      }
+    } catch (...) {
+      if (distributed) endDistributedSweepBeforeItStarts();
+      throw;
     }
   }
   if (writer && !options.quiet) {

@@ -31,7 +31,10 @@ int validateModel(const ValidateOptions& options, const Invocation& io) {
   std::vector<Scenario> scenarios{options.scenario.load()};
   for (const auto& path : options.also) scenarios.push_back(loadScenarioFile(path));
   const Reference reference = loadReference(options.reference);
-  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force);
+  std::vector<std::string> inputs{options.reference};
+  for (const Scenario& scenario : scenarios)
+    for (const std::string& input : inputsOf(scenario)) inputs.push_back(input);
+  OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputs);
   ReportContent report;
   report.title = "PRSLS validation against " + reference.name;
   report.command = io.commandText;

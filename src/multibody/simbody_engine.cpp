@@ -59,6 +59,9 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
   run.extensionChannels = sys.extensionChannels;
 
   const double maxTime = sys.scenario.simulation.maxTime;
+  if (sys.settings.outputInterval > 0 && maxTime / sys.settings.outputInterval > kMaxHistoryRows)
+    throw std::invalid_argument("an output interval of " + std::to_string(sys.settings.outputInterval) +
+                                " s over max_time would write more than a million history rows");
   // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
   // realizations are what a run costs.
   using Choice = SimbodySettings::Integrator;

@@ -20,9 +20,15 @@
 
 namespace prsls {
 
+/// The most history rows a sampled run writes: max_time / outputInterval may be at most this (a
+/// row is a few hundred bytes in memory and in history.csv).
+constexpr double kMaxHistoryRows = 1e6;
+
 struct SimbodySettings {
   double accuracy = 1e-6;             ///< relative accuracy of Runge–Kutta–Fehlberg
-  double outputInterval = 1e-3;       ///< s between history rows; 0: one row per integrator step
+  /// s between history rows; 0: one row per integrator step. At least max_time / kMaxHistoryRows
+  /// (the engine refuses a finer one).
+  double outputInterval = 1e-3;
   double maxStepWhenSampling = 0.05;  ///< s; integrator step cap when rows are interpolated
   /// The pulleys' constraint: the same equation either way (tested); ours is faster.
   enum class Coupling { LinearCoupling, SimbodyCoordinateCoupler };

@@ -12,12 +12,24 @@
 /// of the folder; a folder whose files are all in its manifest is ours. Anything else (a user's
 /// file added to a result folder, a folder prsls never wrote) is refused, naming the first
 /// foreign file, unless `force`. The check is made when the folder is opened, before any work,
-/// and again at commit, so that a file added meanwhile is not lost either.
+/// and again at commit, so that a file added meanwhile is not lost either. With `force` such a
+/// folder is updated in place instead: the files its manifest lists are removed, the new ones
+/// moved in, and every other file stays as it was (a user's file that a new result would
+/// overwrite is refused even then). prsls never deletes a file it did not write.
+///
+/// A command's inputs (its scenario, model, sweep file, the result folders `plot` reads) never
+/// lie inside its target: such a target is refused whatever the flags, since replacing the
+/// folder would delete them.
+///
+/// One command at a time per target: a lock (`.NAME.lock` beside it, removed when done) is held
+/// from opening to the end; a second command on the same target is refused while the first
+/// runs, and only then are staging folders that dead commands left behind removed.
 ///
 /// `--out` through a symbolic link writes where the link points and leaves the link alone. The
 /// current folder, a folder holding it and the file system's root are refused.
 
 #include <string>
+#include <vector>
 
 namespace prsls {
 
@@ -31,10 +43,13 @@ public:
     bool resumable = false;
     /// With `resumable`: keep what an interrupted run left in the staging folder.
     bool resume = false;
+    /// The command's input files and folders, none of which may lie inside the target.
+    std::vector<std::string> inputs;
   };
   /// Throws InputError (key "--out") when the target may not be replaced.
   OutputFolder(std::string path, Options options);
-  OutputFolder(std::string path, bool force) : OutputFolder(std::move(path), Options{force, false, false}) {}
+  OutputFolder(std::string path, bool force, std::vector<std::string> inputs = {})
+      : OutputFolder(std::move(path), Options{force, false, false, std::move(inputs)}) {}
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -60,7 +75,11 @@ private:
   bool resumable_ = false;
   bool resumed_ = false;
   bool committed_ = false;
-  int lock_ = -1;  ///< the resumable staging folder's lock file descriptor
+  bool keepStaging_ = false;  ///< a refused commit leaves the new results where it says they are
+  std::string lockPath_;
+  int lock_ = -1;  ///< the target's lock file descriptor
+  /// commit() with `force` on a folder holding files prsls did not write: in place.
+  void mergeInto();
 };
 
 }  // namespace prsls

@@ -13,11 +13,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <thread>
 
 #include "prsls/output/number_format.hpp"
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/output_units.hpp"
+#include "prsls/scenario/text.hpp"
 
 extern char** environ;
 
@@ -74,14 +77,25 @@ std::string capitalised(std::string text) {
   return text;
 }
 
-/// A gnuplot string literal.
+/// A gnuplot string literal, safe by construction for any text: single-quoted, where gnuplot
+/// expands nothing (a double-quoted string takes backslash escapes, and gnuplot substitutes
+/// `backquoted` shell commands even inside it), its quote doubled, and every control
+/// character a space, so that no line break can end the command and start another.
 std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\'') {
+      out += "''";
+    } else if (const auto bad = firstControlCharacter(text.substr(i, 3)); bad && *bad == 0) {
+      out += ' ';
+      const unsigned char lead = static_cast<unsigned char>(c);
+      i += lead == 0xC2 ? 1 : lead == 0xE2 ? 2 : 0;  // the rest of a multi-byte control character
+    } else {
+      out += c;
+    }
   }
-  return out + "\"";
+  return out + "'";
 }
 
 int runGnuplot(const std::string& script) {
@@ -93,10 +107,10 @@ int runGnuplot(const std::string& script) {
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, const_cast<char**>(argv), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return -1;
+  if (spawned != 0) return -1;  // not found
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (waitpid(pid, &status, 0) < 0) return 255;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 /// The palette: distinct on white, none of them pale (no yellow).
@@ -143,6 +157,20 @@ std::string heatMapCommand(std::ostream& out, const std::string& name, const Hea
                quoted(map.contourLabel);
   }
   return command;
+}
+
+/// Whether a picture gnuplot wrote is whole: a PNG from its signature to its IEND chunk, an SVG
+/// to its closing tag.
+bool isWholePicture(const fs::path& path, bool png) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  if (png) {
+    static const std::string signature("\x89PNG\r\n\x1a\n", 8);
+    return bytes.size() > 8 + 12 && bytes.compare(0, 8, signature) == 0 &&
+           bytes.compare(bytes.size() - 8, 4, "IEND") == 0;
+  }
+  const std::size_t end = bytes.rfind("</svg>");
+  return end != std::string::npos && bytes.find_first_not_of(" \n\r\t", end + 6) == std::string::npos;
 }
 
 void writeDataBlock(std::ostream& out, const std::string& name, const Series& series) {
@@ -389,13 +417,15 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       const std::string size = " size " + std::to_string(kPlotWidth) + "," + std::to_string(height);
       // Text as written: gnuplot's enhanced mode would take the "_" of a key such as
       // simulation.activation_height for a subscript (and ^, @, ~, braces alike).
-      const std::string terminal = picture.png ? "pngcairo noenhanced" + size + " font \"DejaVu Sans,11\""
+      const std::string terminal = picture.png ? "pngcairo noenhanced" + size + " font 'DejaVu Sans,11'"
                                                : "svg noenhanced" + size + " dynamic";
       const std::string extension = picture.png ? ".png" : ".svg";
       out << "set terminal " << terminal << "\nset output "
           << quoted((fs::path(directory) / ("." + stems[p] + extension + suffix)).string()) << "\n"
           << command << "\nunset output\n";
     }
+    out.close();
+    if (!out) throw std::runtime_error("cannot write the plots' script " + script.string() + " (a full disk?)");
   }
   std::vector<int> statuses(scripts, 0);
   {
@@ -412,10 +442,22 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
   if (status != 0) {
     for (const auto& stem : stems)
       for (const char* extension : {".png", ".svg"}) fs::remove(fs::path(directory) / ("." + stem + extension + suffix));
-    if (problem)
-      *problem = status < 0 ? "gnuplot not found (apt-get install gnuplot-nox); plots skipped, numbers written"
-                            : "gnuplot failed (exit " + std::to_string(status) + "); plots skipped, numbers written";
+    // Without gnuplot the numbers stand alone, and the report says why; gnuplot failing on
+    // what it was given (a full disk among the causes) is a failure to write.
+    if (status > 0) throw std::runtime_error("gnuplot failed (exit " + std::to_string(status) + "); no plot kept");
+    if (problem) *problem = "gnuplot not found (apt-get install gnuplot-nox); plots skipped, numbers written";
     return std::nullopt;
+  }
+  // gnuplot exits 0 with a picture cut short when the disk fills: each must be whole.
+  std::string broken;
+  for (const auto& stem : stems)
+    for (const char* extension : {".png", ".svg"})
+      if (broken.empty() && !isWholePicture(fs::path(directory) / ("." + stem + extension + suffix), extension[1] == 'p'))
+        broken = stem + extension;
+  if (!broken.empty()) {
+    for (const auto& stem : stems)
+      for (const char* extension : {".png", ".svg"}) fs::remove(fs::path(directory) / ("." + stem + extension + suffix));
+    throw std::runtime_error("gnuplot wrote " + broken + " empty or cut short (is the disk full?); no plot kept");
   }
   for (const auto& stem : stems)
     for (const char* extension : {".png", ".svg"})

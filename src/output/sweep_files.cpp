@@ -25,6 +25,7 @@ std::string percent(double fraction) { return formatForPeople(100 * fraction, 3)
 /// Carlo, 2e-14 lbf apart), which "2.364e-14" would make look like a finding. sweep.json keeps
 /// the number itself.
 std::string spreadForPeople(const ColumnStatistics& c) {
+  if (c.count < 2) return "undefined (one case)";
   return c.standardDeviation <= 1e-12 * std::abs(c.mean) ? "0" : formatForPeople(c.standardDeviation, 4);
 }
 
@@ -226,6 +227,11 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
              {"mean", c.mean}, {"std", c.standardDeviation}, {"min", c.minimum}, {"max", c.maximum}, {"p01", c.p01},
              {"p05", c.p05}, {"p50", c.p50}, {"p95", c.p95}, {"p99", c.p99}})
       m[key] = any ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+    // The sample standard deviation divides by n − 1: undefined for a single case.
+    if (c.count < 2) {
+      m["std"] = nullptr;
+      if (any) m["std_note"] = "undefined: the sample standard deviation needs at least two cases";
+    }
     metrics[name] = m;
   }
   j["metrics"] = metrics;

@@ -106,6 +106,18 @@ std::vector<SummaryField> summaryFields(const Summary& s) {
   };
 }
 
+std::vector<std::string> numericSummaryKeys() {
+  Summary every;  // with every optional quantity present
+  every.strokeTime = 0;
+  every.lock = RunResult::Lock{};
+  every.impact = RunResult::Impact{};
+  every.impactEnergy = 0;
+  std::vector<std::string> keys;
+  for (const SummaryField& field : summaryFields(every))
+    if (field.number()) keys.push_back(field.key);
+  return keys;
+}
+
 std::string summaryLabel(const std::string& key) {
   static const std::vector<std::pair<std::string, std::string>> labels = {
       {"terminal_velocity_in_s", "terminal velocity (in/s)"},

@@ -49,6 +49,8 @@ struct SummaryField {
 /// nested stall and iteration limit excepted): what summary.json, a sweep's columns and the
 /// comparisons read, declared once.
 std::vector<SummaryField> summaryFields(const Summary& summary);
+/// The keys of summary.json whose values are numbers (when the run has them), in its order.
+std::vector<std::string> numericSummaryKeys();
 /// A summary.json key in words, with its unit: "minimum payload speed (in/s)".
 std::string summaryLabel(const std::string& key);
 

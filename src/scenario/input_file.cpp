@@ -35,26 +35,41 @@ std::string whatIsAt(const std::string& path) {
 /// Tags yaml-cpp reports for untagged nodes: "?" (plain) and "!" (quoted).
 bool untagged(const YAML::Node& node) { return node.Tag() == "?" || node.Tag() == "!" || node.Tag().empty(); }
 
-void refuseTags(const YAML::Node& node, const std::string& path) {
+/// Refuses what no prsls file needs and a node could carry into a script or a terminal: a tag,
+/// and a control character (a line break above all) in a key or a value.
+void refuseTagsAndControls(const YAML::Node& node, const std::string& path, const std::string& key) {
   if (!untagged(node))
-    throw InputError(path, node.Mark().line + 1, "",
+    throw InputError(path, node.Mark().line + 1, key,
                      "a YAML tag ('" + shortened(node.Tag(), 40) + "') is not allowed; write the value alone");
-  if (node.IsMap())
+  if (node.IsScalar())
+    if (const auto bad = firstControlCharacter(node.Scalar()))
+      throw InputError(path, node.Mark().line + 1, key,
+                       describeControlCharacter(node.Scalar(), *bad) + " after '" +
+                           shortened(node.Scalar().substr(0, *bad), 40) + "' is not allowed; a value is one line of "
+                           "printable text");
+  if (node.IsMap()) {
     for (const auto& entry : node) {
-      refuseTags(entry.first, path);
-      refuseTags(entry.second, path);
+      refuseTagsAndControls(entry.first, path, key);
+      const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : "?";
+      refuseTagsAndControls(entry.second, path, key.empty() ? name : key + "." + name);
     }
-  else if (node.IsSequence())
-    for (const auto& item : node) refuseTags(item, path);
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) refuseTagsAndControls(item, path, key);
+  }
 }
 
 /// Counts the documents a parse meets, with the line each starts on.
 struct DocumentCounter : YAML::EventHandler {
   std::vector<int> starts;
+  /// The line of the first alias (*name): a few lines of aliases of aliases expand to billions
+  /// of nodes for whoever walks the tree, so none is accepted.
+  int firstAlias = 0;
   void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark.is_null() ? 0 : mark.line + 1); }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    if (firstAlias == 0) firstAlias = mark.is_null() ? 1 : mark.line + 1;
+  }
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
@@ -84,11 +99,13 @@ std::string readInputFile(const std::string& path, const std::string& kind, std:
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot be read");
   std::string text;
-  text.resize(maxBytes + 1);
+  // Room for what stat says and one byte more, which tells a file that grew since (a buffer of
+  // the limit itself would cost a gigabyte of zeros for a history).
+  text.resize(std::min<std::size_t>(maxBytes, static_cast<std::size_t>(info.st_size)) + 1);
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > maxBytes)  // grew since stat
-    throw InputError(path, 0, "", "a " + kind + " file may have at most " + std::to_string(maxBytes) + " bytes");
+  if (text.size() > static_cast<std::size_t>(info.st_size))  // grew since stat
+    throw InputError(path, 0, "", "changed while it was read; expected a " + kind + " file at rest");
   return text;
 }
 
@@ -125,6 +142,9 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& path, c
     std::stringstream in(text);
     YAML::Parser parser(in);
     for (int documents = 0; documents < 2 && parser.HandleNextDocument(counter);) ++documents;
+    if (counter.firstAlias > 0)
+      throw InputError(path, counter.firstAlias, "",
+                       "a YAML alias (*name) is not allowed; write the value out where it is used");
     root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     int line = error.mark.is_null() ? 0 : error.mark.line + 1;
@@ -150,7 +170,7 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& path, c
       }
     throw InputError(path, line, "", "a second YAML document (after '---' or '...', or text after the first); expected one " + kind);
   }
-  refuseTags(root, path);
+  refuseTagsAndControls(root, path, "");
   return root;
 }
 

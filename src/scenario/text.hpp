@@ -15,6 +15,15 @@ namespace prsls {
 /// overlong forms, no surrogates, nothing above U+10FFFF), or nullopt.
 std::optional<std::size_t> firstInvalidUtf8(const std::string& text);
 
+/// The byte offset of the first control character in UTF-8 `text` (C0 controls, DEL, C1
+/// controls U+0080–U+009F, and the Unicode line and paragraph separators), or nullopt. No
+/// value of a prsls file needs one, and text that reaches a gnuplot script or a terminal must
+/// not carry a line break: a newline would start a command of its own there.
+std::optional<std::size_t> firstControlCharacter(const std::string& text);
+
+/// A control character at `offset` of `text` in words: "a line break (U+000A)".
+std::string describeControlCharacter(const std::string& text, std::size_t offset);
+
 /// The 1-based line of a byte offset.
 int lineAt(const std::string& text, std::size_t offset);
 

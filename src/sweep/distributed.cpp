@@ -53,11 +53,28 @@ SweepOutcome runDistributedSweep(const SweepPlan&, const SweepOptions&, bool*) {
   throw std::runtime_error("this prsls was built without MPI (install libopenmpi-dev and rebuild)");
 }
 
+void endDistributedSweepBeforeItStarts() {}
+
 #else
 
 bool builtWithMpi() { return true; }
 
 namespace {
+
+/// What rank 0 broadcasts first instead of the case to start from: the resume is refused, or
+/// there is nothing to do.
+constexpr long kRefused = -1, kNothingToDo = -2;
+
+/// MPI_Init as every rank starts it: OpenMPI's default point-to-point layer here, UCX, spends
+/// 0.2 s of every start probing its transports; a sweep sends a few hundred bytes a block,
+/// which OpenMPI's own ob1 (shared memory on a node, TCP between nodes) carries as fast. Only
+/// where nobody chose: mpirun's `--mca pml ucx` (or an exported OMPI_MCA_pml) is this
+/// variable, and wins.
+void startMpi() {
+  ::setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
+  int threading = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &threading);  // only this thread calls MPI
+}
 
 constexpr int kRowTag = 1;    // worker -> writer: the rows of a finished block
 constexpr int kBlockTag = 2;  // writer -> worker: the first case of its next block, or -1
@@ -226,13 +243,7 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   const long span = expectedSize > 0 ? std::min(4096L, total / expectedSize) : 0;
   std::optional<EarlyRows> early;
   if (span > 0 && expectedRank < expectedSize) early.emplace(plan, expectedRank, span);
-  // OpenMPI's default point-to-point layer here, UCX, spends 0.2 s of every start probing its
-  // transports; a sweep sends a few hundred bytes a block, which OpenMPI's own ob1 (shared
-  // memory on a node, TCP between nodes) carries as fast. Only where nobody chose: mpirun's
-  // `--mca pml ucx` (or an exported OMPI_MCA_pml) is this variable, and wins.
-  ::setenv("OMPI_MCA_pml", "ob1", /*overwrite=*/0);
-  int threading = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &threading);  // only this thread calls MPI
+  startMpi();
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -260,10 +271,15 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
       start = csv->finished() ? total : csv->kept();
     } catch (const std::exception& error) {
       refusal = error.what();
-      start = -1;
+      start = kRefused;
     }
   }
   MPI_Bcast(&start, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  if (start == kNothingToDo) {  // rank 0 ended before the sweep (endDistributedSweepBeforeItStarts)
+    *isWriter = false;
+    MPI_Finalize();
+    return outcome;
+  }
   if (start < 0) {
     MPI_Finalize();
     if (rank == 0) throw InputError("", 0, "--resume", refusal);
@@ -359,6 +375,13 @@ SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& opti
   MPI_Barrier(MPI_COMM_WORLD);
   MPI_Finalize();
   return outcome;
+}
+
+void endDistributedSweepBeforeItStarts() {
+  startMpi();
+  long start = kNothingToDo;
+  MPI_Bcast(&start, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  MPI_Finalize();
 }
 
 #endif

@@ -24,4 +24,10 @@ bool builtWithMpi();
 /// than 0, `*isWriter` is set false and nothing is written.
 SweepOutcome runDistributedSweep(const SweepPlan& plan, const SweepOptions& options, bool* isWriter);
 
+/// For rank 0 when it ends a distributed sweep before starting it (the plan's sweep is finished
+/// already, or its folder is refused): initializes MPI, tells the other ranks, which are in
+/// runDistributedSweep, that there is nothing to do, and finalizes, so that no rank waits for
+/// ever and every one ends having finalized.
+void endDistributedSweepBeforeItStarts();
+
 }  // namespace prsls

@@ -1,11 +1,17 @@
 #include "prsls/sweep/sweep_plan.hpp"
 
+#include <cerrno>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
+
+#include <boost/math/special_functions/erf.hpp>
+#include <iomanip>
 #include <sstream>
 
 #include "prsls/output/number_format.hpp"
@@ -22,6 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr long kMaxCases = 100000000;
+/// A truncated law is drawn by rejection while a draw of the untruncated law lands inside at
+/// least this often (the draws are then those of the untruncated law that land inside, the same
+/// as ever), and by the inverse of its CDF below it.
+constexpr double kLeastAcceptance = 1e-3;
+constexpr long kRejectionAttempts = 100000;
 
 int lineOf(const YAML::Node& node) { return node.Mark().is_null() ? 0 : node.Mark().line + 1; }
 
@@ -45,6 +56,65 @@ std::pair<std::pair<double, double>, std::string> pairOf(const YAML::Node& node,
   return {{a.first, b.first}, a.second};
 }
 
+/// A whole number written as digits (or in exponent notation, 1e3) from lowest to highest.
+long wholeNumber(const YAML::Node& node, const std::string& file, const std::string& key, long lowest, long highest) {
+  const std::string expected = "expected a whole number from " + std::to_string(lowest) + " to " +
+                               std::to_string(highest);
+  if (!node.IsScalar()) throw InputError(file, lineOf(node), key, expected);
+  const std::string& text = node.Scalar();
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || value != std::floor(value) ||
+      value < static_cast<double>(lowest) || value > static_cast<double>(highest))
+    throw InputError(file, lineOf(node), key, expected + ", got '" + text + "'");
+  return static_cast<long>(value);
+}
+
+/// A seed: digits only, 0 to 2^64 − 1 (every draw is a function of it and the case).
+std::uint64_t seedOf(const YAML::Node& node, const std::string& file) {
+  const std::string expected = "expected a whole number from 0 to 18446744073709551615";
+  if (!node.IsScalar() || node.Scalar().empty() || node.Scalar().size() > 20 ||
+      node.Scalar().find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(file, lineOf(node), "monte_carlo.seed",
+                     expected + (node.IsScalar() ? ", got '" + node.Scalar() + "'" : std::string()));
+  errno = 0;
+  const unsigned long long value = std::strtoull(node.Scalar().c_str(), nullptr, 10);
+  if (errno == ERANGE) throw InputError(file, lineOf(node), "monte_carlo.seed", expected + ", got '" + node.Scalar() + "'");
+  return value;
+}
+
+/// Keys the loader reads as numbers without a declaration of their own (whole numbers).
+bool isWholeNumberKey(const std::string& key) {
+  return key == "retractor.mechanical_advantage" || key == "suspension_lines.segments" || key == "risers.segments";
+}
+
+/// A key a sweep may vary: a declared quantity or one of the loader's whole-number keys.
+void checkVariedKey(const std::string& key, const std::string& file, int line, const std::string& where) {
+  if (findQuantity(key) || isWholeNumberKey(key)) return;
+  throw InputError(file, line, where,
+                   "not a scenario key a sweep can vary; expected a numeric key of the scenario's table (README), "
+                   "e.g. retractor.initial_pressure");
+}
+
+/// `value` in `unit` checked as the loader checks its key alone (its range), at the sweep file's line.
+void checkVariedValue(const std::string& key, double value, const std::string& unit, const std::string& file, int line,
+                      const std::string& where) {
+  const QuantityDeclaration* declaration = findQuantity(key);
+  if (!declaration) return;  // a whole-number key: the loader decides, case by case
+  const std::string number = formatRoundTrip(value, key.c_str());
+  try {
+    declaredValueFromText(*declaration, unit.empty() ? number : number + " " + unit, file, line);
+  } catch (const InputError& error) {
+    throw InputError(file, line, where, error.reason());
+  }
+}
+
+/// count × factor, or nullopt past kMaxCases (no overflow on the way).
+std::optional<long> timesWithin(long count, long factor) {
+  if (factor <= 0 || count > kMaxCases / factor) return std::nullopt;
+  return count * factor;
+}
+
 /// SplitMix64: a counter-based generator, so draw k of case i needs no history.
 std::uint64_t splitMix(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -65,11 +135,51 @@ double unitDraw(std::uint64_t seed, long index, std::size_t axis, int which) {
 /// a law can leave a key's range is decided exactly, not by a tail probability.
 const double kFarthestNormalDraw = std::sqrt(-2 * std::log(0.5 / 9007199254740992.0));
 
-/// One draw of `axis` for case `index` (attempt 0; a truncated law draws again on attempts 1, 2, …).
+/// The standard normal's probability below z, and its inverse, from the complementary error
+/// function (Boost.Math) so that tails keep their digits: Φ(z) = erfc(−z/√2)/2.
+double normalBelow(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+/// A draw of the standard normal truncated to [lo, hi] by the inverse of its CDF, from u in
+/// (0, 1). Far in a tail the side's own tail probability is used (Φ(−z) for an interval above
+/// the mean), where Φ itself would round to 1.
+double truncatedStandardNormal(double lo, double hi, double u) {
+  if (lo > 0) return -truncatedStandardNormal(-hi, -lo, 1 - u);  // the upper tail, mirrored
+  // Here lo ≤ 0: Φ(lo) keeps its digits; Φ(hi) may be near 1 only if the interval is wide.
+  const double plo = normalBelow(lo), phi = normalBelow(hi);
+  const double p = std::clamp(plo + u * (phi - plo), std::numeric_limits<double>::min(), 1.0);
+  const double z = -std::sqrt(2.0) * boost::math::erfc_inv(2 * p);
+  return std::clamp(z, lo, hi);
+}
+
+/// The law's standardised truncation bounds (of z, or of the logarithm's z for a lognormal).
+std::pair<double, double> standardBounds(const RandomAxis& axis) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool log = axis.law == RandomAxis::Law::Lognormal;
+  const auto z = [&](std::optional<double> bound, double otherwise) {
+    if (!bound) return otherwise;
+    if (log) return *bound > 0 ? (std::log(*bound) - std::log(axis.a)) / axis.b : -inf;
+    return (*bound - axis.a) / axis.b;
+  };
+  return {z(axis.min, -inf), z(axis.max, inf)};
+}
+
+/// One draw of `axis` for case `index`.
 double drawOf(const RandomAxis& axis, std::uint64_t seed, long index, std::size_t r) {
-  // Attempt k uses the axis's streams 2·(r + 1000·k) and 2·(r + 1000·k) + 1: attempt 0 is the
-  // first draw of the untruncated law, whatever the truncation.
-  for (int attempt = 0; attempt < 1000; ++attempt) {
+  const bool truncatable = axis.law == RandomAxis::Law::Normal || axis.law == RandomAxis::Law::Lognormal;
+  const auto fromStandard = [&](double z) {
+    return axis.law == RandomAxis::Law::Normal ? axis.a + axis.b * z : axis.a * std::exp(axis.b * z);
+  };
+  if (truncatable && axis.inverseCdf) {
+    const auto [lo, hi] = standardBounds(axis);
+    return std::clamp(fromStandard(truncatedStandardNormal(lo, hi, unitDraw(seed, index, r, 0))),
+                      axis.min.value_or(-std::numeric_limits<double>::infinity()),
+                      axis.max.value_or(std::numeric_limits<double>::infinity()));
+  }
+  // Rejection: attempt k uses the axis's streams 2·(r + 1000·k) and 2·(r + 1000·k) + 1, so
+  // attempt 0 is the first draw of the untruncated law, whatever the truncation. The plan
+  // draws this way only while a draw lands inside at least once in kLeastAcceptance, so the
+  // budget fails once in e^100.
+  for (long attempt = 0; attempt < kRejectionAttempts; ++attempt) {
     const std::size_t stream = r + 1000 * static_cast<std::size_t>(attempt);
     const double u1 = unitDraw(seed, index, stream, 0);
     double value = 0;
@@ -84,15 +194,14 @@ double drawOf(const RandomAxis& axis, std::uint64_t seed, long index, std::size_
       case RandomAxis::Law::Normal:
       case RandomAxis::Law::Lognormal: {
         const double u2 = unitDraw(seed, index, stream, 1);  // Box–Muller
-        const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-        value = axis.law == RandomAxis::Law::Normal ? axis.a + axis.b * z : axis.a * std::exp(axis.b * z);
+        value = fromStandard(std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2));
         break;
       }
     }
     if ((!axis.min || value >= *axis.min) && (!axis.max || value <= *axis.max)) return value;
   }
-  // A truncation that keeps almost nothing: the bound nearest the law's centre.
-  return axis.min ? *axis.min : *axis.max;
+  const auto [lo, hi] = standardBounds(axis);
+  return fromStandard(truncatedStandardNormal(lo, hi, unitDraw(seed, index, r, 0)));
 }
 
 }  // namespace
@@ -117,6 +226,9 @@ std::string describeLaw(const RandomAxis& axis) {
     text << ", ";
     if (axis.max) text << *axis.max; else text << "inf";
     text << "]" << unit;
+    if (axis.inverseCdf)
+      text << " (drawn by the inverse of its CDF: only " << std::setprecision(2) << axis.acceptance * 100
+           << " % of the untruncated law lies inside)";
   }
   return text.str();
 }
@@ -205,7 +317,17 @@ Scenario SweepPlan::scenarioOf(long index) const {
     }
     return scenario;
   } catch (const InputError& error) {
-    throw InputError(error.file(), lineOfKey(error.key()), error.key(), error.reason());
+    // One rule for every case: a varied key's value is the sweep file's, at its line there; a
+    // check across keys that refuses the case is blamed on the varied key it names (else the
+    // first), since the base alone passed it.
+    auto blamed = variedAt.find(error.key());
+    if (blamed == variedAt.end())
+      for (auto it = variedAt.begin(); it != variedAt.end(); ++it)
+        if (error.reason().find(it->first) != std::string::npos) blamed = it;
+    if (blamed == variedAt.end()) blamed = variedAt.begin();
+    if (blamed == variedAt.end()) throw InputError(error.file(), lineOfKey(error.key()), error.key(), error.reason());
+    const std::string reason = blamed->first == error.key() ? error.reason() : error.key() + " " + error.reason();
+    throw InputError(file, blamed->second.first, blamed->second.second, reason);
   }
 }
 
@@ -265,32 +387,52 @@ SweepPlan loadSweepPlan(const std::string& path) {
   std::map<std::string, std::pair<int, std::string>> varied;  // key -> its line and section in the sweep file
   if (const YAML::Node grid = root["grid"]) {
     if (!grid.IsMap()) throw InputError(path, lineOf(grid), "grid", "expected a mapping of dotted keys to values");
+    // Keys and counts are checked before any axis is expanded: a plan of a billion cases is
+    // refused from its numbers, not after it has filled the memory.
+    long count = 1;
+    for (const auto& entry : grid) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+      const std::string where = "grid." + key;
+      checkVariedKey(key, path, lineOf(entry.first), where);
+      if (!varied.emplace(key, std::make_pair(lineOf(entry.first), where)).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
+      const YAML::Node spec = entry.second;
+      long values = 0;
+      if (spec.IsSequence()) {
+        values = static_cast<long>(spec.size());
+      } else if (spec.IsMap() && spec["from"] && spec["to"] && spec["steps"] && spec.size() == 3) {
+        values = wholeNumber(spec["steps"], path, where + ".steps", 1, 1000000);
+      } else {
+        throw InputError(path, lineOf(spec), where, "expected a list of values or {from, to, steps}");
+      }
+      if (values == 0) throw InputError(path, lineOf(spec), where, "expected at least one value");
+      const auto grown = timesWithin(count, values);
+      if (!grown) throw InputError(path, lineOf(entry.first), where, "the grid has more than 1e8 cases; a sweep may have at most 1e8");
+      count = *grown;
+    }
     for (const auto& entry : grid) {
       const std::string key = entry.first.Scalar();
       const std::string where = "grid." + key;
-      if (!varied.emplace(key, std::make_pair(lineOf(entry.first), where)).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
       GridAxis axis{key, "", {}};
       const YAML::Node spec = entry.second;
       if (spec.IsSequence()) {
-        if (spec.size() == 0) throw InputError(path, lineOf(spec), where, "expected at least one value");
         for (std::size_t i = 0; i < spec.size(); ++i) {
           const auto [value, unit] = quantity(spec[i], path, where);
           if (i > 0 && unit != axis.unit) throw InputError(path, lineOf(spec[i]), where, "expected every value in one unit");
           axis.unit = unit;
+          checkVariedValue(key, value, unit, path, lineOf(spec[i]), where);
           axis.values.push_back(value);
         }
-      } else if (spec.IsMap() && spec["from"] && spec["to"] && spec["steps"] && spec.size() == 3) {
+      } else {
         const auto from = quantity(spec["from"], path, where), to = quantity(spec["to"], path, where);
         if (to.second != from.second) throw InputError(path, lineOf(spec), where, "expected from and to in one unit");
-        const long steps = spec["steps"].as<long>(0);
-        if (steps < 1 || steps > 1000000) throw InputError(path, lineOf(spec["steps"]), where + ".steps", "expected 1 to 1000000");
+        const long steps = wholeNumber(spec["steps"], path, where + ".steps", 1, 1000000);
         axis.unit = from.second;
+        checkVariedValue(key, from.first, axis.unit, path, lineOf(spec["from"]), where);
+        checkVariedValue(key, to.first, axis.unit, path, lineOf(spec["to"]), where);
         for (long i = 0; i < steps; ++i)
           axis.values.push_back(steps == 1 ? from.first
                                            : from.first + (to.first - from.first) * static_cast<double>(i) /
                                                               static_cast<double>(steps - 1));
-      } else {
-        throw InputError(path, lineOf(spec), where, "expected a list of values or {from, to, steps}");
       }
       plan.grid.push_back(axis);
     }
@@ -298,13 +440,17 @@ SweepPlan loadSweepPlan(const std::string& path) {
   if (const YAML::Node mc = root["monte_carlo"]) {
     if (!mc.IsMap() || !mc["samples"] || !mc["vary"] || !mc["vary"].IsMap())
       throw InputError(path, lineOf(mc), "monte_carlo", "expected samples, seed and vary");
-    plan.samples = mc["samples"].as<long>(0);
-    if (plan.samples < 1 || plan.samples > kMaxCases)
-      throw InputError(path, lineOf(mc["samples"]), "monte_carlo.samples", "expected 1 to 1e8");
-    plan.seed = mc["seed"] ? mc["seed"].as<std::uint64_t>(0) : 0;
+    for (const auto& entry : mc) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("?");
+      if (key != "samples" && key != "seed" && key != "vary")
+        throw InputError(path, lineOf(entry.first), "monte_carlo." + key, "unknown key; expected samples, seed, vary");
+    }
+    plan.samples = wholeNumber(mc["samples"], path, "monte_carlo.samples", 1, kMaxCases);
+    plan.seed = mc["seed"] ? seedOf(mc["seed"], path) : 0;
     for (const auto& entry : mc["vary"]) {
-      const std::string key = entry.first.Scalar();
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
       const std::string where = "monte_carlo.vary." + key;
+      checkVariedKey(key, path, lineOf(entry.first), where);
       if (!varied.emplace(key, std::make_pair(lineOf(entry.first), where)).second) throw InputError(path, lineOf(entry.first), where, "varied twice");
       RandomAxis axis;
       axis.key = key;
@@ -353,6 +499,16 @@ SweepPlan loadSweepPlan(const std::string& path) {
         }
       if (axis.min && axis.max && !(*axis.max > *axis.min))
         throw InputError(path, lineOf(spec), where, "expected min < max");
+      if (truncatable && (axis.min || axis.max)) {
+        if (!(axis.b > 0))
+          throw InputError(path, lineOf(spec), where, "expected a positive standard deviation for a truncated law");
+        const auto [lo, hi] = standardBounds(axis);
+        axis.acceptance = std::max(0.0, normalBelow(hi) - normalBelow(lo));
+        if (lo > 0) axis.acceptance = normalBelow(-lo) - normalBelow(-hi);  // the upper tail's own digits
+        if (!(hi > lo))
+          throw InputError(path, lineOf(spec), where, describeLaw(axis) + " has no room between min and max");
+        axis.inverseCdf = axis.acceptance < kLeastAcceptance;
+      }
       // Whatever the law can draw must be a value the key accepts, or the plan is refused now
       // rather than its cases one by one later.
       if (const QuantityDeclaration* declared = findQuantity(key)) {
@@ -380,7 +536,16 @@ SweepPlan loadSweepPlan(const std::string& path) {
       plan.random.push_back(axis);
     }
   }
-  if (plan.caseCount() > kMaxCases) throw InputError(path, 0, "grid", "more than 1e8 cases");
+  {
+    long count = plan.samples;
+    for (const GridAxis& axis : plan.grid) {
+      const auto grown = timesWithin(count, static_cast<long>(axis.values.size()));
+      if (!grown)
+        throw InputError(path, lineOf(root["monte_carlo"]["samples"]), "monte_carlo.samples",
+                         "the grid's points times the draws are more than 1e8 cases; a sweep may have at most 1e8");
+      count = *grown;
+    }
+  }
   {
     std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
     const auto add = [&hash](const std::string& bytes) {
@@ -418,15 +583,19 @@ SweepPlan loadSweepPlan(const std::string& path) {
     }
     plan.directKeys.push_back(declaration);
   }
-  // Every varied key must be one the loader accepts: try the first case.
+  plan.variedAt = varied;
+  // Every varied key must be one the loader accepts for this base whatever its value (a key of
+  // the orifice valve in a scenario without one is not, nor a line's length without the rest
+  // of its section): try the first case. A refusal of its values across keys (a payload lighter
+  // than the piston) is that case's alone, a row like any other's.
   try {
-    scenarioFromYaml(plan.documentOf(0), plan.baseFile, plan.baseDirectory);
+    plan.scenarioOf(0);
   } catch (const InputError& error) {
-    // A varied key the scenario does not have, or a value it refuses: the sweep file's fault,
-    // at the key's own line there.
-    const auto key = varied.find(error.key());
-    if (key == varied.end()) throw;
-    throw InputError(path, key->second.first, key->second.second, error.reason());
+    const std::string& reason = error.reason();
+    const bool structural = reason.find("applies to") != std::string::npos ||
+                            reason.find("missing required key") != std::string::npos ||
+                            reason.find("unknown key") != std::string::npos;
+    if (structural) throw;
   }
   return plan;
 }

@@ -19,6 +19,7 @@
 ///       simulation.activation_height: {uniform: [13 ft, 15 ft]}
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,8 +41,9 @@ struct GridAxis {
 /// A key drawn at random. Laws and their parameters (in the axis's unit):
 ///   normal [mean, sd], lognormal [median, sd of the logarithm], uniform [low, high],
 ///   triangular [low, mode, high];
-/// normal and lognormal may be truncated to [min, max]: a draw outside is drawn again (up to
-/// 1000 times, each a draw of its own), so draws inside are those of the untruncated law.
+/// normal and lognormal may be truncated to [min, max]: a draw outside is drawn again, so draws
+/// inside are those of the untruncated law, while at least one draw in a thousand lands inside;
+/// a narrower truncation is drawn by the inverse of its CDF (and the plan says so).
 /// A plan is refused when a law can draw a value its key does not accept: a normal draw
 /// reaches 8.65 standard deviations at most (the generator's resolution), so 0.75 ± 0.0375 for
 /// a drag coefficient needs no truncation and 60 ± 15 lbf for a weight does.
@@ -50,6 +52,10 @@ struct RandomAxis {
   std::string key, unit;
   double a = 0, b = 0, c = 0;  ///< the law's parameters, as above
   std::optional<double> min, max;  ///< truncation
+  /// The share of the untruncated law inside [min, max]; below 1e-3 the truncated law is drawn
+  /// by the inverse of its CDF instead of by rejection (which would draw a thousand times a case).
+  double acceptance = 1;
+  bool inverseCdf = false;
 };
 /// The law in words: "normal, mean 0.75, sd 0.0375, truncated to [0.5, 1]".
 std::string describeLaw(const RandomAxis& axis);
@@ -89,6 +95,9 @@ struct SweepPlan {
   /// straight into baseScenario; empty when some key must go through the loader.
   std::vector<const QuantityDeclaration*> directKeys;
   bool basePistonStepGiven = false;  ///< else a varied stroke changes the default piston step
+  /// Each varied key's line in the sweep file and its place there ("grid.payload.weight"): a
+  /// case the loader refuses is blamed there.
+  std::map<std::string, std::pair<int, std::string>> variedAt;
 };
 
 /// The plan in words: "retractor.initial_pressure over 8 values from 160 to 300 psi; ...".
