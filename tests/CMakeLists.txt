@@ -42,7 +42,7 @@ endif()
 
 # libFuzzer targets (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DPRSLS_FUZZ=ON
 if(PRSLS_FUZZ)
-  foreach(target fuzz_scenario fuzz_model)
+  foreach(target fuzz_scenario fuzz_model fuzz_sweep fuzz_reference)
     add_executable(${target} fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

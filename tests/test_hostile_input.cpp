@@ -23,6 +23,7 @@
 #include "prsls/output/plots.hpp"
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/results/summary.hpp"
+#include "prsls/scenario/quantities.hpp"
 #include "prsls/sweep/distributed.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
 #include "prsls/validation/validation.hpp"
@@ -516,6 +517,49 @@ TEST(ValidationReference, IsCheckedWhenReadWithTheLineOfWhatIsWrong) {
                 .find(":3: points[0].quantity: 'peak_tension' is not a numeric quantity of summary.json"),
             std::string::npos);
   EXPECT_EQ(refusal("name: drop\npoints:\n" + point), "");
+}
+
+// Item 12: inputs beyond the physics ran for minutes and said nothing (air of 1e-20 lb/ft³: a
+// residual of 2.3e14 in·lbf against 1.8e4 of gas work, exit 0, no warning). Their ranges now
+// refuse them (the corpus); a ledger that does not close is flagged, in summary.json and on the
+// terminal: here the seed formulation's own defect with a heavy piston, which the consistent
+// formulation does not have.
+TEST(LedgerWarning, ARunWhoseLedgerDoesNotCloseSaysSoAndOneThatClosesDoesNot) {
+  const fs::path dir = scratch();
+  std::string text = std::regex_replace(slurp(tustinPath()), std::regex("piston_weight: 1 lbf"), "piston_weight: 30 lbf");
+  write(dir / "heavy-piston.yaml", text);
+  const Outcome seed = prsls({"run", (dir / "heavy-piston.yaml").string(), "--out", (dir / "seed").string()});
+  ASSERT_EQ(seed.code, 0) << seed.err;
+  EXPECT_NE(seed.out.find("warning: the energy ledger does not close"), std::string::npos) << seed.out;
+  EXPECT_NE(slurp(dir / "seed/summary.json").find("the energy ledger does not close"), std::string::npos);
+  const Outcome consistent = prsls({"run", (dir / "heavy-piston.yaml").string(), "--formulation", "consistent", "--out",
+                                    (dir / "consistent").string()});
+  ASSERT_EQ(consistent.code, 0) << consistent.err;
+  EXPECT_EQ(consistent.out.find("energy ledger does not close"), std::string::npos) << consistent.out;
+  EXPECT_NE(slurp(dir / "consistent/summary.json").find("\"warnings\": []"), std::string::npos);
+}
+
+// Item 15: `design --range -5 100` searched from a pressure no scenario may have.
+TEST(DesignRange, BoundsOutsideTheKeysRangeAreRefusedBeforeTheSearch) {
+  const fs::path dir = scratch();
+  const Outcome o = prsls({"design", tustinPath(), "--target-speed", "10", "--range", "-5", "100", "--out",
+                           (dir / "d").string()});
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("--range: expected values above 0.01 and at most 10000 psi"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "d"));
+}
+
+// Item 12's other half: the ranges are stated where a user looks, the README's table of keys,
+// and stated as the loader checks them.
+TEST(StatedRanges, TheReadmesTableOfKeysGivesEveryDeclaredRange) {
+  const std::string readme = slurp(test::sourcePath("README.md"));
+  for (const QuantityDeclaration& d : quantityDeclarations()) {
+    if (d.key.rfind("risers.", 0) == 0) continue;  // "as for suspension_lines"
+    const std::size_t row = readme.find("\n| `" + d.key + "` |");
+    ASSERT_NE(row, std::string::npos) << d.key;
+    const std::string line = readme.substr(row + 1, readme.find('\n', row + 1) - row - 1);
+    EXPECT_NE(line.find("| " + rangeText(d) + " |"), std::string::npos) << line << "\n  expected: " << rangeText(d);
+  }
 }
 
 // Item 20: a Monte Carlo of one case wrote "std": 0.0, which the sample standard deviation (n − 1)

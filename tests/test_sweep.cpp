@@ -270,17 +270,25 @@ void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeC
   const auto before = csvRows(slurp(test::sourcePath(beforeCsv)));
   const auto now = csvRows(slurp(dir / "now/sweep.csv"));
   ASSERT_EQ(before.size(), now.size());
-  ASSERT_EQ(before[0], now[0]);
+  // Columns added since (the ledger's residual share, ...) are checked elsewhere; every column of
+  // then is still there, with its values.
   const auto& header = before[0];
+  std::vector<std::size_t> nowColumn;
+  for (const std::string& name : header) {
+    const auto found = std::find(now[0].begin(), now[0].end(), name);
+    ASSERT_NE(found, now[0].end()) << "column " << name << " is gone";
+    nowColumn.push_back(static_cast<std::size_t>(found - now[0].begin()));
+  }
   const auto columnOf = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    return nowColumn[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin())];
   };
   for (std::size_t r = 1; r < before.size(); ++r) {
-    ASSERT_EQ(before[r].size(), now[r].size()) << r;
+    ASSERT_EQ(now[0].size(), now[r].size()) << r;
     // A piston the gas could not lift at all: the analytic engine now holds it on its bottom
     // stop as the multibody engine does, so the line carries the whole weight (it gave less
     // before, from a piston accelerating into its cylinder). Checked against that instead.
-    if (before[r].back() == "stalled" && before[r][columnOf("max_piston_disp_in")] == "0") {
+    const auto beforeColumn = static_cast<std::size_t>(std::find(header.begin(), header.end(), "max_piston_disp_in") - header.begin());
+    if (before[r].back() == "stalled" && before[r][beforeColumn] == "0") {
       const double weight = std::stod(now[r][columnOf("payload.weight [lbf]")]);
       for (const char* tension : {"initial_line_tension_lbf", "peak_line_tension_lbf", "final_line_tension_lbf"})
         EXPECT_NEAR(std::stod(now[r][columnOf(tension)]), weight, 1e-12 * weight) << "case " << r - 1 << ", " << tension;
@@ -291,11 +299,12 @@ void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeC
       const std::string& name = header[c];
       const bool optimum = name == "min_impact_speed_in_s", speed = optimum || name == "robust_worst_impact_speed_in_s";
       const bool height = name == "optimal_activation_height_in";
+      const std::string& cell = now[r][nowColumn[c]];
       if (!(speed || height) || before[r][c].empty()) {
-        EXPECT_EQ(before[r][c], now[r][c]) << "case " << r - 1 << ", " << name;
+        EXPECT_EQ(before[r][c], cell) << "case " << r - 1 << ", " << name;
         continue;
       }
-      const double was = std::stod(before[r][c]), is = std::stod(now[r][c]);
+      const double was = std::stod(before[r][c]), is = std::stod(cell);
       const double tolerance = speed ? (optimum ? optimumTolerance : speedTolerance) * (std::abs(was) + 1) : 1e-4;
       EXPECT_NEAR(is, was, tolerance) << "case " << r - 1 << ", " << name;
     }
@@ -447,8 +456,8 @@ TEST(SweepPlan, ACaseSetIntoTheBaseReadOnceIsTheScenarioTheLoaderReads) {
   // Across keys: the piston against the payload, the piston step against the stroke.
   for (const std::string grid : {"  retractor.piston_weight: [1 lbf, 62 lbf, 62.5 lbf, 70 lbf]\n"
                                  "  payload.weight: [62.5 lbf, 1.5 lbf, 80 lbf]\n",
-                                 "  retractor.stroke: [24 in, 0.05 in, 0.02 in, 2e-5 in]\n",
-                                 "  retractor.stroke: [24 in, 0.05 in]\n  simulation.piston_step: [0.1 in, 1e-7 in]\n"}) {
+                                 "  retractor.stroke: [24 in, 0.5 in, 0.12 in]\n  simulation.piston_step: [0.1 in, 0.3 in]\n",
+                                 "  retractor.stroke: [24 in, 0.5 in]\n  simulation.piston_step: [0.1 in, 1 in, 1e-7 in]\n"}) {
     const std::string path = writeSweep(dir, "grid:\n" + grid);
     const SweepPlan plan = loadSweepPlan(path);
     ++plans;

@@ -11,6 +11,7 @@
 #include "prsls/cli/command.hpp"
 #include "prsls/cli/options.hpp"
 #include "prsls/output/design_files.hpp"
+#include "prsls/output/number_format.hpp"
 #include "prsls/output/output_folder.hpp"
 #include "prsls/output/report.hpp"
 #include "prsls/scenario/input_error.hpp"
@@ -84,6 +85,21 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
           throw InputError("", 0, "--range", "expected plain numbers for " + options.key + ", got '" +
                                                  options.range[static_cast<std::size_t>(i)] + "'");
         bounds[i] = parts->first;
+      }
+    }
+    // Each bound within what the key accepts at all: a search may not start from a value no
+    // scenario could have (a negative pressure).
+    for (int i = 0; i < 2; ++i) {
+      const std::string text = formatRoundTrip(bounds[i], "range") + (unit.empty() ? "" : " " + unit);
+      if (declaration) {
+        try {
+          declaredValueFromText(*declaration, text, "", 0);
+        } catch (const InputError&) {
+          throw InputError("", 0, "--range", "expected values " + rangeText(*declaration) + " (" + options.key +
+                                                 "'s range), got " + text);
+        }
+      } else if (!(bounds[i] >= 2 && bounds[i] <= 1000)) {
+        throw InputError("", 0, "--range", "expected values from 2 to 1000 for " + options.key + ", got " + text);
       }
     }
     if (!(bounds[1] > bounds[0]))

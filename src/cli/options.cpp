@@ -176,13 +176,7 @@ RunResult EngineOptions::run(const Scenario& scenario, const ScenarioOptions& ov
 
 std::vector<std::string> warningsOf(const Summary& s) {
   std::vector<std::string> warnings;
-  const std::string who = s.engine + " " + s.formulation + ": ";
-  if (s.stall) warnings.push_back(who + stallDescription(s));
-  if (s.iterationLimit) warnings.push_back(who + iterationLimitDescription(s));
-  if (s.payloadThrownUpward) warnings.push_back(who + "the payload is thrown upward (over-pressure)");
-  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
-    warnings.push_back(who + "landed after the piston locked at full stroke");
-  if (s.endReason == EndReason::MaxTime && !s.fullStroke) warnings.push_back(who + "max_time came before full stroke");
+  for (const std::string& warning : summaryWarnings(s)) warnings.push_back(s.engine + " " + s.formulation + ": " + warning);
   return warnings;
 }
 

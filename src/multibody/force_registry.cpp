@@ -99,8 +99,9 @@ void buildSpringDamper(ForceBuild& build) {
   SpringDamper::Properties properties;
   properties.stiffness = build.number("stiffness");
   properties.damping = build.number("damping");
-  if (!(properties.stiffness > 0) || !(properties.damping >= 0))
-    build.refuse("expected stiffness > 0 (N/m) and damping ≥ 0 (N·s/m)");
+  // A stiffer mount rings too fast to follow in minutes (1e8 N/m on 2 kg: 7 kHz).
+  if (!(properties.stiffness > 0 && properties.stiffness <= 1e8) || !(properties.damping >= 0 && properties.damping <= 1e6))
+    build.refuse("expected stiffness above 0 and at most 1e8 N/m, damping from 0 to 1e6 N·s/m");
   properties.initialStretch = build.weightHangingBelow(lower, upper) / properties.stiffness;
   auto* spring = new SpringDamper({build.body(lower), build.body(upper)}, properties,
                                   build.heightAtStart(upper) - build.heightAtStart(lower));

@@ -17,7 +17,7 @@ constexpr std::size_t kSeed = 0, kConsistent = 1, kSimbody = 2;
 /// Metrics and columns that measure the integration itself, not the physics: excluded from
 /// the verdicts (the seed's energy residual is its defect; the others' are round-off).
 bool isDiagnostic(const std::string& name) {
-  return name == "max_abs_energy_residual_inlbf" || name == "energy_residual_inlbf";
+  return name == "max_abs_energy_residual_inlbf" || name == "energy_residual_inlbf" || name == "energy_residual_share";
 }
 
 struct Largest {

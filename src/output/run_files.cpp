@@ -68,6 +68,7 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
   } else {
     j["stall"] = nullptr;
   }
+  j["warnings"] = summaryWarnings(s);
   if (s.iterationLimit) {
     j["iteration_limit"] = {{"iteration", s.iterationLimit->iteration},
                             {"budget", s.iterationLimit->budget},
@@ -95,6 +96,22 @@ std::string iterationLimitDescription(const Summary& s) {
   return s.iterationLimit->iteration + " gave up at t = " + formatFixed(s.iterationLimit->time, 4) +
          " s, piston at " + formatFixed(inches(s.iterationLimit->pistonDisplacement), 3) + " in: " +
          s.iterationLimit->why + " (budget " + std::to_string(s.iterationLimit->budget) + ")";
+}
+
+std::vector<std::string> summaryWarnings(const Summary& s) {
+  std::vector<std::string> warnings;
+  if (s.stall) warnings.push_back(stallDescription(s));
+  if (s.iterationLimit) warnings.push_back(iterationLimitDescription(s));
+  if (s.payloadThrownUpward) warnings.push_back("the payload is thrown upward (over-pressure)");
+  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
+    warnings.push_back("landed after the piston locked at full stroke; fire lower to land during the retraction");
+  if (s.endReason == EndReason::MaxTime && !s.fullStroke) warnings.push_back("max_time came before full stroke");
+  if (s.energyResidualShare > kLedgerWarningShare)
+    warnings.push_back("the energy ledger does not close: its residual reaches " +
+                       formatFixed(100 * s.energyResidualShare, 2) + " % of its largest term (" +
+                       (s.formulation == "seed" ? "the seed formulation's piston-inertia defect, or " : "") +
+                       "inputs beyond what the integration resolves)");
+  return warnings;
 }
 
 std::string summaryTable(const Summary& s) {
@@ -131,11 +148,7 @@ std::string summaryTable(const Summary& s) {
   row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
   row("energy residual (max)", formatFixed(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
                                    formatFixed(inchPounds(s.finalGasWork), 1) + " in-lbf gas work");
-  if (s.payloadThrownUpward) out << "  warning: the payload is thrown upward (over-pressure)\n";
-  if (s.stall) out << "  warning: " << stallDescription(s) << '\n';
-  if (s.iterationLimit) out << "  warning: " << iterationLimitDescription(s) << '\n';
-  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
-    out << "  warning: landed after the piston locked at full stroke; fire lower to land during the retraction\n";
+  for (const std::string& warning : summaryWarnings(s)) out << "  warning: " << warning << '\n';
   return out.str();
 }
 

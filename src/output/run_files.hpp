@@ -25,6 +25,8 @@ std::string summaryTable(const Summary& summary);
 std::string stallDescription(const Summary& summary);
 /// The iteration limit, if one ended the run, in words.
 std::string iterationLimitDescription(const Summary& summary);
+/// What a reader of the run should not miss, in words (summary.json's `warnings`, the report).
+std::vector<std::string> summaryWarnings(const Summary& summary);
 
 /// Writes history.csv and summary.json into `directory`, each atomically.
 void writeRunFiles(const std::string& directory, const RunResult& run, const Summary& summary);

@@ -39,6 +39,7 @@ Summary summarize(const RunResult& run) {
   s.peakLineTension = first.lineTension;
   s.peakSuspensionTension = first.suspensionLoad();
   s.minPayloadSpeed = std::abs(first.motion.payloadVelocity);
+  double ledgerScale = 0;
   for (const Station& station : run.history) {
     s.peakLineTension = std::max(s.peakLineTension, station.lineTension);
     s.peakSuspensionTension = std::max(s.peakSuspensionTension, station.suspensionLoad());
@@ -52,8 +53,12 @@ Summary summarize(const RunResult& run) {
     // Payload velocity is positive up.
     if (station.motion.payloadVelocity > 0) s.payloadThrownUpward = true;
     s.maxEnergyResidual = std::max(s.maxEnergyResidual, std::abs(station.energyResidual));
+    for (double term : {station.gasWork, station.gravityWork, station.dragWork, station.elasticWork, station.dampingWork,
+                        station.frictionWork, station.impactWork, station.kineticEnergy - first.kineticEnergy})
+      ledgerScale = std::max(ledgerScale, std::abs(term));
     s.peakPayloadDeceleration = std::max(s.peakPayloadDeceleration, station.motion.payloadAcceleration);
   }
+  s.energyResidualShare = ledgerScale > 0 ? s.maxEnergyResidual / ledgerScale : 0;
   if (run.impact) s.impactEnergy = 0.5 * run.suspendedMass * run.impact->speed * run.impact->speed;
   if (run.leastPayloadSpeed && run.leastPayloadSpeed->speed < s.minPayloadSpeed) {
     s.minPayloadSpeed = run.leastPayloadSpeed->speed;
@@ -95,6 +100,7 @@ std::vector<SummaryField> summaryFields(const Summary& s) {
       {"payload_thrown_upward", s.payloadThrownUpward},
       {"gas_work_at_end_inlbf", inchPounds(s.finalGasWork)},
       {"max_abs_energy_residual_inlbf", inchPounds(s.maxEnergyResidual)},
+      {"energy_residual_share", s.energyResidualShare},
       {"impact_speed_in_s", optional(s.impact, s.impact ? inches(s.impact->speed) : 0)},
       {"impact_time_s", optional(s.impact, s.impact ? s.impact->time : 0)},
       {"impact_phase", s.impact ? SummaryField{"", std::string(toString(s.impact->phase))}.value : std::monostate{}},
@@ -135,6 +141,7 @@ std::string summaryLabel(const std::string& key) {
       {"max_piston_disp_in", "farthest piston travel (in)"},
       {"gas_work_at_end_inlbf", "gas work (in·lbf)"},
       {"max_abs_energy_residual_inlbf", "largest energy residual (in·lbf)"},
+      {"energy_residual_share", "largest energy residual over the ledger's largest term (-)"},
       {"impact_speed_in_s", "impact speed (in/s)"},
       {"impact_time_s", "time of impact (s)"},
       {"speed_after_lock_in_s", "payload speed after the lock (in/s)"},

@@ -29,6 +29,9 @@ struct Summary {
   double maxPistonDisplacement = 0;  ///< how far the piston got
   bool payloadThrownUpward = false;  ///< the payload moved upward at some point
   double maxEnergyResidual = 0;      ///< largest |residual| over the run
+  /// maxEnergyResidual over the ledger's largest term (a work or the kinetic energy's change):
+  /// what share of the energy the bookkeeping cannot account for (0 when nothing moved).
+  double energyResidualShare = 0;
   double finalGasWork = 0;
   int steps = 0;
   std::optional<RunResult::Lock> lock;
@@ -36,6 +39,11 @@ struct Summary {
   double peakPayloadDeceleration = 0;  ///< m/s², the payload's largest upward acceleration
   std::optional<double> impactEnergy;  ///< J, the suspended mass's kinetic energy at ground contact
 };
+
+/// A ledger whose residual exceeds this share of its largest term is flagged (summary.json's
+/// warnings, the report): the consistent formulation closes to 1e-6 and less, the seed's defect
+/// shows a few tenths of a per cent, and an input beyond the physics shows as much as it is.
+constexpr double kLedgerWarningShare = 0.01;
 
 Summary summarize(const RunResult& run);
 

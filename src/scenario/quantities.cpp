@@ -1,5 +1,6 @@
 #include "prsls/scenario/quantities.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace prsls {
@@ -23,79 +24,80 @@ void addLineSection(std::vector<QuantityDeclaration>& d, const std::string& sect
   const auto of = [line](double Scenario::ElasticLine::*member) {
     return [line, member](Scenario& s) { return (s.*line) ? &((*(s.*line)).*member) : nullptr; };
   };
-  d.push_back(quantity(section + ".length", what + " length (unstretched)", Dimension::Length, "ft", 0, 1000, 5,
+  d.push_back(quantity(section + ".length", what + " length (unstretched)", Dimension::Length, "ft", 0.01, 1000, 5,
                        of(&Scenario::ElasticLine::length), has));
-  d.push_back(quantity(section + ".rated_load", what + " rated load", Dimension::Force, "lbf", 0, 1e7, 5,
+  d.push_back(quantity(section + ".rated_load", what + " rated load", Dimension::Force, "lbf", 1, 1e7, 5,
                        of(&Scenario::ElasticLine::ratedLoad), has));
-  d.push_back(quantity(section + ".elongation_at_rated_load", what + " elongation at rated load", std::nullopt, "", 0, 1,
-                       4, of(&Scenario::ElasticLine::elongationAtRatedLoad), has));
+  d.push_back(quantity(section + ".elongation_at_rated_load", what + " elongation at rated load", std::nullopt, "", 1e-3,
+                       1, 4, of(&Scenario::ElasticLine::elongationAtRatedLoad), has));
   d.push_back(quantity(section + ".damping_ratio", what + " damping ratio", std::nullopt, "", kZero, 10, 4,
                        of(&Scenario::ElasticLine::dampingRatio), has));
-  d.push_back(quantity(section + ".weight", what + " weight", Dimension::Force, "lbf", kZero, 1e7, 4,
+  d.push_back(quantity(section + ".weight", what + " weight", Dimension::Force, "lbf", kZero, 1e5, 4,
                        of(&Scenario::ElasticLine::weight), has));
 }
 
 std::vector<QuantityDeclaration> declare() {
   std::vector<QuantityDeclaration> d;
   const auto orifice = [](const Scenario& s) { return s.retractor.valveModel == ValveModel::Orifice; };
-  d.push_back(quantity("retractor.initial_pressure", "tank pressure (gauge)", Dimension::Pressure, "psi", 0, 1e4, 5,
+  d.push_back(quantity("retractor.initial_pressure", "tank pressure (gauge)", Dimension::Pressure, "psi", 0.01, 1e4, 5,
                        [](Scenario& s) { return &s.retractor.initialGaugePressure; }));
-  d.push_back(quantity("retractor.tank_volume", "tank volume", Dimension::Volume, "in^3", 0, 1e7, 5,
+  d.push_back(quantity("retractor.tank_volume", "tank volume", Dimension::Volume, "in^3", 0.01, 1e6, 5,
                        [](Scenario& s) { return &s.retractor.tankVolume; }));
-  d.push_back(quantity("retractor.piston_radius", "piston radius", Dimension::Length, "in", 0, 120, 5,
+  d.push_back(quantity("retractor.piston_radius", "piston radius", Dimension::Length, "in", 0.01, 60, 5,
                        [](Scenario& s) { return &s.retractor.pistonRadius; }));
-  d.push_back(quantity("retractor.stroke", "stroke", Dimension::Length, "in", 0, 1e4, 5,
+  d.push_back(quantity("retractor.stroke", "stroke", Dimension::Length, "in", 0.1, 360, 5,
                        [](Scenario& s) { return &s.retractor.stroke; }));
-  d.push_back(quantity("retractor.piston_weight", "piston, cross member and top pulleys", Dimension::Force, "lbf", 0, 1e7,
+  d.push_back(quantity("retractor.piston_weight", "piston, cross member and top pulleys", Dimension::Force, "lbf", 1e-3, 1e5,
                        5, [](Scenario& s) { return &s.retractor.pistonWeight; }));
   d.push_back(quantity("retractor.valve_opening_time", "valve opening time", Dimension::Time, "s", kZero, 10, 4,
                        [](Scenario& s) { return &s.retractor.valveOpeningTime; },
                        [](const Scenario& s) { return s.retractor.valveOpeningTime > 0; }));
-  d.push_back(quantity("retractor.valve_flow_diameter", "valve passage diameter", Dimension::Length, "in", 0, 120, 4,
+  d.push_back(quantity("retractor.valve_flow_diameter", "valve passage diameter", Dimension::Length, "in", 1e-3, 12, 4,
                        [](Scenario& s) { return &s.retractor.valveFlowDiameter; }, orifice));
   d.push_back(quantity("retractor.valve_discharge_coefficient", "valve discharge coefficient", std::nullopt, "", 0, 1, 3,
                        [](Scenario& s) { return &s.retractor.valveDischargeCoefficient; }, orifice));
-  d.push_back(quantity("retractor.cylinder_dead_volume", "cylinder dead volume", Dimension::Volume, "in^3", 0, 1e7, 4,
+  d.push_back(quantity("retractor.cylinder_dead_volume", "cylinder dead volume", Dimension::Volume, "in^3", 1e-3, 1e6, 4,
                        [](Scenario& s) { return &s.retractor.cylinderDeadVolume; }, orifice));
   d.push_back(quantity("retractor.sheave_efficiency", "sheave efficiency", std::nullopt, "", 0.5, 1, 4,
                        [](Scenario& s) { return &s.retractor.sheaveEfficiency; },
                        [](const Scenario& s) { return s.retractor.sheaveEfficiency < 1; }));
-  d.push_back(quantity("retractor.seal_friction", "seal friction", Dimension::Force, "lbf", kZero, 1e7, 4,
+  d.push_back(quantity("retractor.seal_friction", "seal friction", Dimension::Force, "lbf", kZero, 1e5, 4,
                        [](Scenario& s) { return &s.retractor.sealFriction; },
                        [](const Scenario& s) { return s.retractor.sealFriction > 0; }));
-  d.push_back(quantity("payload.weight", "suspended weight (payload and retractor)", Dimension::Force, "lbf", 0, 1e7, 5,
+  d.push_back(quantity("payload.weight", "suspended weight (payload and retractor)", Dimension::Force, "lbf", 0.1, 1e5, 5,
                        [](Scenario& s) { return &s.payload.suspendedWeight; }));
-  // A canopy below a thousandth of a foot across, or a drag coefficient below 1e-12, is no
-  // canopy: their drag constant underflows towards zero and the terminal velocity to infinity.
-  d.push_back(quantity("parachute.diameter", "canopy diameter (nominal)", Dimension::Length, "ft", 1e-3, 1000, 5,
+  // Physical ranges: what a retractor, a cargo and a canopy can be, with room on both sides (a
+  // 45 g payload, a 100,000 lbf platform, a 500 ft canopy, Mars's gravity and air). Beyond
+  // them a run only takes minutes to say nothing (a weight of 1e-300 lbf, air of 1e-20 lb/ft³).
+  d.push_back(quantity("parachute.diameter", "canopy diameter (nominal)", Dimension::Length, "ft", 0.1, 500, 5,
                        [](Scenario& s) { return &s.parachute.diameter; }));
-  d.push_back(quantity("parachute.drag_coefficient", "drag coefficient", std::nullopt, "", 1e-12, 5, 4,
+  d.push_back(quantity("parachute.drag_coefficient", "drag coefficient", std::nullopt, "", 0.01, 3, 4,
                        [](Scenario& s) { return &s.parachute.dragCoefficient; }));
   d.push_back(quantity("parachute.porosity", "canopy porosity", std::nullopt, "", kZero, 0.5, 4,
                        [](Scenario& s) { return &s.parachute.porosity; },
                        [](const Scenario& s) { return s.parachute.apparentMass == ApparentMassModel::PorosityCorrected; }));
-  d.push_back(quantity("parachute.canopy_weight", "canopy weight", Dimension::Force, "lbf", kZero, 1e7, 4,
+  d.push_back(quantity("parachute.canopy_weight", "canopy weight", Dimension::Force, "lbf", kZero, 1e5, 4,
                        [](Scenario& s) { return &s.parachute.canopyWeight; },
                        [](const Scenario& s) { return s.parachute.canopyWeight > 0; }));
   addLineSection(d, "suspension_lines", "suspension lines", &Scenario::suspensionLines);
   addLineSection(d, "risers", "riser", &Scenario::risers);
-  d.push_back(quantity("gas.specific_heat_ratio", "ratio of specific heats k", std::nullopt, "", 1, 3, 4,
+  d.push_back(quantity("gas.specific_heat_ratio", "ratio of specific heats k", std::nullopt, "", 1, 1.7, 4,
                        [](Scenario& s) { return &s.gas.specificHeatRatio; },
                        [](const Scenario& s) { return s.gas.process != GasProcess::Isothermal || s.retractor.valveModel == ValveModel::Orifice; }));
-  d.push_back(quantity("gas.polytropic_exponent", "polytropic exponent n", std::nullopt, "", 1, 3, 4,
+  d.push_back(quantity("gas.polytropic_exponent", "polytropic exponent n", std::nullopt, "", 1, 1.7, 4,
                        [](Scenario& s) { return &s.gas.polytropicExponent; },
                        [](const Scenario& s) { return s.gas.process == GasProcess::Polytropic; }));
-  d.push_back(quantity("gas.initial_temperature", "charge temperature", Dimension::Temperature, "K", 0, 2000, 5,
+  d.push_back(quantity("gas.initial_temperature", "charge temperature", Dimension::Temperature, "K", 100, 1000, 5,
                        [](Scenario& s) { return &s.gas.initialTemperature; }, orifice));
-  d.push_back(quantity("gas.gas_constant", "specific gas constant", Dimension::GasConstant, "J/kg/K", 0, 1e5, 5,
+  d.push_back(quantity("gas.gas_constant", "specific gas constant", Dimension::GasConstant, "J/kg/K", 100, 5000, 5,
                        [](Scenario& s) { return &s.gas.gasConstant; }, orifice));
-  d.push_back(quantity("environment.ambient_pressure", "ambient pressure (absolute)", Dimension::Pressure, "psi", 0, 1e3,
+  d.push_back(quantity("environment.ambient_pressure", "ambient pressure (absolute)", Dimension::Pressure, "psi", 0.05, 30,
                        5, [](Scenario& s) { return &s.environment.ambientPressure; }));
-  d.push_back(quantity("environment.air_density", "air density", Dimension::Density, "lb/ft^3", 0, 10, 5,
+  d.push_back(quantity("environment.air_density", "air density", Dimension::Density, "lb/ft^3", 1e-4, 0.5, 5,
                        [](Scenario& s) { return &s.environment.airDensity; }));
-  d.push_back(quantity("environment.gravity", "gravity", Dimension::Acceleration, "ft/s^2", 0, 1e3, 5,
+  d.push_back(quantity("environment.gravity", "gravity", Dimension::Acceleration, "ft/s^2", 1, 100, 5,
                        [](Scenario& s) { return &s.environment.gravity; }));
-  d.push_back(quantity("simulation.piston_step", "piston step between stations", Dimension::Length, "in", 0, 1e4, 4,
+  d.push_back(quantity("simulation.piston_step", "piston step between stations", Dimension::Length, "in", 0, 360, 4,
                        [](Scenario& s) { return &s.simulation.pistonStep; },
                        [](const Scenario& s) { return s.simulation.scheme != Scheme::Adaptive; }));
   d.push_back(quantity("simulation.max_time", "longest time simulated", Dimension::Time, "s", 0, 3600, 4,
@@ -119,17 +121,29 @@ const QuantityDeclaration* findQuantity(const std::string& key) {
   return nullptr;
 }
 
-std::string rangeText(const QuantityDeclaration& d) {
+std::string compactNumber(double value) {
+  if (value != 0 && std::abs(value) >= 1e5) {
+    const double exponent = std::round(std::log10(std::abs(value)));
+    if (std::abs(value - std::copysign(std::pow(10.0, exponent), value)) <= 1e-12 * std::abs(value))
+      return std::string(value < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(exponent));
+  }
   std::ostringstream text;
   text.precision(6);
+  text << value;
+  std::string out = text.str();
+  for (const char* from : {"e+0", "e+", "e-0"}) {
+    const std::size_t at = out.find(from);
+    if (at != std::string::npos) out.replace(at, std::string(from).size(), std::string(from) == "e-0" ? "e-" : "e");
+  }
+  return out;
+}
+
+std::string rangeText(const QuantityDeclaration& d) {
   const bool zero = d.lowerExclusive < 0 && d.lowerExclusive > -1e-200;
-  if (zero)
-    text << "from 0";
-  else
-    text << "above " << d.lowerExclusive;
-  text << (zero ? " to " : " and at most ") << d.upperInclusive;
-  if (!d.unit.empty()) text << " " << d.unit;
-  return text.str();
+  std::string text = zero ? "from 0 to " : "above " + compactNumber(d.lowerExclusive) + " and at most ";
+  text += compactNumber(d.upperInclusive);
+  if (!d.unit.empty()) text += " " + d.unit;
+  return text;
 }
 
 }  // namespace prsls

@@ -35,6 +35,8 @@ struct QuantityDeclaration {
 const std::vector<QuantityDeclaration>& quantityDeclarations();
 /// The declaration of `key`, or nullptr.
 const QuantityDeclaration* findQuantity(const std::string& key);
+/// A bound as people write it: six significant digits, powers of ten from 1e5 up as "1e6".
+std::string compactNumber(double value);
 /// The range of a declaration in words: "above 0 and at most 120 in", "from 0 to 10 s".
 std::string rangeText(const QuantityDeclaration& declaration);
 

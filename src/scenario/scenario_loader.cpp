@@ -146,12 +146,7 @@ std::optional<NumberAndUnit> splitQuantity(const std::string& text) {
   return NumberAndUnit{std::strtod(number.c_str(), nullptr), text.substr(i, end - i)};
 }
 
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
+std::string formatNumber(double value) { return compactNumber(value); }
 
 /// "above L", or "of at least 0" for the ranges that admit zero (their bound is −1e-300).
 std::string lowerBoundText(double lowerExclusive) {

@@ -1,0 +1,68 @@
+<?xml version="1.0"?>
+<!--
+  The README's worked example of adding a body: the three-mass model of prsls.urdf with an
+  instrument pod hung 1 m below the payload on a coil-spring mount (a `spring_damper` force
+  element). The pod rides its own slider from the world, so the mount is its only link to the
+  rest: the engine reads the mount's static deflection from the weight hanging on it.
+  The pod adds its weight to what the parachute carries. URDF frames, z up, SI units.
+-->
+<robot name="prsls-payload-pod" xmlns:prsls="urn:prsls:urdf-extensions">
+  <link name="world"/>
+
+  <!-- Payload, cylinder, tank and lower pulleys. -->
+  <link name="payload"/>
+  <joint name="payload_slide" type="prismatic">
+    <parent link="world"/>
+    <child link="payload"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-10000" upper="10000" effort="0" velocity="0"/>
+  </joint>
+
+  <!-- Piston, cross member and top pulleys: slides on the cylinder. The limit bounds the
+       travel the cylinder allows; the scenario's stroke must lie within it. -->
+  <link name="piston"/>
+  <joint name="piston_slide" type="prismatic">
+    <parent link="payload"/>
+    <child link="piston"/>
+    <origin xyz="0 0 0.5" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="0" upper="10" effort="0" velocity="0"/>
+  </joint>
+
+  <!-- The parachute lumped at the confluence point: its mass is the air it carries along. -->
+  <link name="parachute"/>
+  <joint name="parachute_slide" type="prismatic">
+    <parent link="world"/>
+    <child link="parachute"/>
+    <origin xyz="0 0 8" rpy="0 0 0"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="-10000" upper="10000" effort="0" velocity="0"/>
+  </joint>
+
+  <!-- The instrument pod: 2 kg on a slider from the world, 1 m below the payload. -->
+  <link name="pod">
+    <inertial>
+      <mass value="2"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+    </inertial>
+  </link>
+  <joint name="pod_slide" type="prismatic">
+    <parent link="world"/>
+    <child link="pod"/>
+    <origin xyz="0 0 -1" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-10000" upper="10000" effort="0" velocity="0"/>
+  </joint>
+
+  <prsls:coupling name="pulleys">
+    <prsls:term joint="piston_slide" coefficient="mechanical_advantage"/>
+    <prsls:term joint="payload_slide" coefficient="-1"/>
+    <prsls:term joint="parachute_slide" coefficient="-1"/>
+  </prsls:coupling>
+
+  <prsls:force type="gas_pressure" joint="piston_slide"/>
+  <prsls:force type="parachute_drag" link="parachute"/>
+  <prsls:apparent_mass link="parachute" model="hemisphere"/>
+  <!-- The pod's mount: 2000 N/m, 20 N s/m (a damping ratio of 0.16 on the 2 kg pod). -->
+  <prsls:force type="spring_damper" link="pod" to="payload" stiffness="1e12" damping="20"/>
+</robot>
