@@ -19,6 +19,7 @@ add_library(prsls_core
   physics/valve_flow.cpp
   numerics/dense_output.cpp
   results/run_result.cpp
+  results/outcome.cpp
   results/summary.cpp
   results/history_columns.cpp
   analytic/linear_acceleration_scheme.cpp

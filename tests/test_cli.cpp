@@ -39,10 +39,10 @@ protected:
 TEST_F(Cli, RunWritesHistoryAndSummaryAndPrintsTheReportNumbers) {
   const Outcome o = prsls({"run", tustin_, "--out", (dir_ / "out").string()});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_NE(o.out.find("256.1 in/s"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("21.34 ft/s (256.1 in/s)"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("107.9 lbf"), std::string::npos);
-  EXPECT_NE(o.out.find("81.3 in/s"), std::string::npos);
-  EXPECT_NE(o.out.find("54.7 lbf"), std::string::npos);
+  EXPECT_NE(o.out.find("6.779 ft/s (81.34 in/s)"), std::string::npos);
+  EXPECT_NE(o.out.find("54.74 lbf"), std::string::npos);
   EXPECT_NE(o.out.find("1.468 s"), std::string::npos);
   const auto summary = nlohmann::json::parse(slurp(dir_ / "out/summary.json"));
   EXPECT_EQ(summary["end_reason"], "full_stroke");

@@ -166,9 +166,10 @@ Scenario tustinAt(double psi) {
 
 TEST(SimbodyHardPhysics, WeakGasLeavesThePistonOnItsBottomStop) {
   const RunResult r = runSimbody(tustinAt(20));
+  // On its bottom stop: piston_locked is the top stop's (full stroke), so it stays 0 here.
   for (const Station& s : r.history) {
     EXPECT_EQ(s.motion.pistonDisplacement, 0.0);
-    EXPECT_TRUE(s.pistonLocked);
+    EXPECT_FALSE(s.pistonLocked);
   }
   // Nothing retracts: the system goes on at terminal velocity, and the verdict says why.
   EXPECT_NEAR(-r.history.back().motion.payloadVelocity, r.terminalVelocity, 1e-6 * r.terminalVelocity);

@@ -93,7 +93,12 @@ TEST(SweepPlan, AnUnknownScenarioKeyIsAnInputErrorNamingIt) {
     EXPECT_NE(std::string(error.what()).find("retractor.bogus"), std::string::npos) << error.what();
   }
   EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grids:\n  a: [1]\n")), InputError);
-  EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [40 lbf, 50 N]\n")), InputError);
+  // Mixed units are converted into the first value's.
+  const SweepPlan mixed = loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [40 lbf, 50 N]\n"));
+  ASSERT_EQ(mixed.grid[0].values.size(), 2u);
+  EXPECT_EQ(mixed.grid[0].unit, "lbf");
+  EXPECT_NEAR(mixed.grid[0].values[1], 50 / 4.4482216152605, 1e-12);
+  EXPECT_THROW(loadSweepPlan(writeSweep(dir, "grid:\n  payload.weight: [40 lbf, 50 s]\n")), InputError);
 }
 
 // The issue's probe: a typo in a sweep file's key was reported against the base scenario.
@@ -182,34 +187,61 @@ TEST(Sweep, TheShippedFrictionGridRetractsFullyInEveryCase) {
 namespace prsls {
 namespace {
 
-double bestImpactAt(double psi) {
+/// Tustin at `psi`: whether its study's robust height (±`error`, its band 1 ft below the cliff)
+/// lands at or under 10 ft/s.
+bool landsAt(double psi, double error = 0) {
   Scenario s = test::tustin();
   s.retractor.initialGaugePressure = psi * 6894.757293168361;
-  return activationStudyOf("analytic", s)->optimal.speed;
+  const auto study = activationStudyOf("analytic", s, {error, 10 * 0.3048, 0.3048, {}});
+  return study && study->robustFound && study->robust.speed <= 10 * 0.3048;
 }
 
-TEST(Design, FindsTheSmallestPressureThatSoftLands) {
+TEST(Design, TheSmallestCriterionFindsTheLowerEdgeOfTheFirstBand) {
   const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
   DesignRequest request;
   request.targetSpeed = 10 * 0.3048;
+  request.criterion = DesignCriterion::Smallest;
   const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
   ASSERT_TRUE(answer.value.has_value());
   EXPECT_EQ(answer.unit, "psi");
-  EXPECT_LE(bestImpactAt(*answer.value), request.targetSpeed);
-  EXPECT_GT(bestImpactAt(*answer.value * (1 - 1e-4)), request.targetSpeed);
+  EXPECT_TRUE(landsAt(*answer.value));
+  ASSERT_FALSE(answer.bands.empty());
+  EXPECT_FALSE(landsAt(answer.bands.front().first - answer.resolution / 100));
+  EXPECT_NEAR(*answer.value, answer.bands.front().first, 0.1);  // rounded up to a tenth of a psi
   EXPECT_LT(*answer.value, 220.0);  // Tustin itself lands at 6.9 ft/s
   ASSERT_TRUE(answer.study.has_value());
-  EXPECT_NEAR(answer.study->optimal.speed, request.targetSpeed, 1e-3 * request.targetSpeed);
+  EXPECT_LE(answer.study->robust.speed, request.targetSpeed);
 }
 
-TEST(Design, SaysSoWhenNoValueInTheRangeWorks) {
+TEST(Design, TheMarginCriterionLandsWithMarginAndKeepsItsBandBelowTheCliff) {
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
+  DesignRequest request;
+  request.targetSpeed = 10 * 0.3048;
+  request.altimeterError = 0.3048;
+  const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
+  ASSERT_TRUE(answer.value && answer.study);
+  EXPECT_EQ(answer.criterion, DesignCriterion::Margin);
+  EXPECT_GT(answer.study->speedMargin, 0.3048);  // more than a foot per second below the goal
+  ASSERT_TRUE(answer.study->cliffMargin.has_value());
+  EXPECT_GE(*answer.study->cliffMargin, request.cliffMargin - 1e-9);
+  // No value that lands scanned a margin better than the answer's (to a resolution's change).
+  for (const DesignEvaluation& e : answer.tried) {
+    if (e.lands) {
+      EXPECT_LE(e.speedMargin, answer.study->speedMargin + 0.01 * 0.3048) << e.value;
+    }
+  }
+}
+
+TEST(Design, SaysSoWhenNoValueInTheRangeWorksAndGivesTheNearest) {
   const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml");
   DesignRequest request;
   request.targetSpeed = 1 * 0.3048;
   request.range = std::make_pair(100.0, 160.0);  // too weak: higher ones can stop the payload dead
   const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
   EXPECT_FALSE(answer.value.has_value());
-  EXPECT_EQ(answer.tried.size(), 17u);
+  EXPECT_TRUE(answer.bands.empty());
+  EXPECT_GE(answer.tried.size(), 1001u);  // the whole scan
+  ASSERT_TRUE(answer.nearest.has_value());
 }
 
 TEST(Design, CommandWritesDesignJson) {
@@ -295,8 +327,16 @@ void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeC
       EXPECT_EQ(now[r].back(), "stalled") << "case " << r - 1;
       continue;
     }
+    // The robust height now keeps its ±1 ft band a foot below the cliff (issue 23: a band that
+    // touched the cliff was called robust); its columns are checked against that rule instead.
+    const std::string& robustCell = now[r][columnOf("robust_activation_height_in")];
+    if (!robustCell.empty()) {
+      EXPECT_LE(std::stod(robustCell) + 12, std::stod(now[r][columnOf("drop_at_full_stroke_in")]) - 12 + 1e-6)
+          << "case " << r - 1;
+    }
     for (std::size_t c = 0; c < header.size(); ++c) {
       const std::string& name = header[c];
+      if (name == "robust_activation_height_in" || name == "robust_worst_impact_speed_in_s") continue;
       const bool optimum = name == "min_impact_speed_in_s", speed = optimum || name == "robust_worst_impact_speed_in_s";
       const bool height = name == "optimal_activation_height_in";
       const std::string& cell = now[r][nowColumn[c]];

@@ -267,9 +267,12 @@ TEST(LockedDescent, SpeedAtADropIsTheSpeedAtTheTimeOfThatDrop) {
 }
 
 // The robust search fills only the band of the fine grid where a candidate can win; against a
-// brute-force search over every 0.1 in height (each window's maximum taken in full), it must
-// pick the same height with the same worst impact, light payloads that rise and heavy ones.
+// brute-force search over every 0.1 in height (each window's maximum taken in full, the band's
+// top at least the cliff margin below the cliff), it must pick the same height with the same
+// worst impact, light payloads that rise and heavy ones, or find none where the brute force does.
 TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights) {
+  int found = 0, none = 0;
+  for (double margin : {0.0, 0.3048})
   for (double psi : {160.0, 220.0, 300.0})
     for (double lbf : {40.0, 62.5, 90.0}) {
       Scenario s = tustinConsistent();
@@ -278,8 +281,9 @@ TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights
       const RunResult run = unlimitedDescent(s, false);
       const ImpactCurve curve(run);
       if (!curve.dropAtFullStroke()) continue;
-      ActivationRequest request{12 * 0.0254, *curve.dropAtFullStroke() + 60 * 0.0254, 0.0254, 12 * 0.0254, 10 * 0.3048};
+      ActivationRequest request{12 * 0.0254, *curve.dropAtFullStroke() + 60 * 0.0254, 0.0254, 12 * 0.0254, 10 * 0.3048, margin, 0};
       const ActivationStudy study = studyActivation(curve, request);
+      const double highest = *curve.dropAtFullStroke() - margin - request.altimeterError;
       const double d = 0.1 * 0.0254, e = request.altimeterError;
       const double fineFrom = std::max(0.0, request.from - e), fineTo = std::min(curve.reach(), study.request.to + e);
       const long n = static_cast<long>((fineTo - fineFrom) / d) + 1;
@@ -287,7 +291,7 @@ TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights
       double best = std::numeric_limits<double>::infinity(), bestHeight = 0;
       for (long k = 0; k < n; ++k) {
         const double h = fineFrom + static_cast<double>(k) * d;
-        if (h < request.from - 1e-12 || h > study.request.to + 1e-12) continue;
+        if (h < request.from - 1e-12 || h > study.request.to + 1e-12 || h > highest + 1e-12) continue;
         double worst = -std::numeric_limits<double>::infinity();
         for (long i = 0; i < n; ++i) {
           const double hi = fineFrom + static_cast<double>(i) * d;
@@ -295,9 +299,19 @@ TEST(ActivationStudy, TheRobustHeightIsTheBruteForceOneAcrossPressuresAndWeights
         }
         if (worst < best) best = worst, bestHeight = h;
       }
+      if (!std::isfinite(best)) {
+        EXPECT_FALSE(study.robustFound) << psi << " psi, " << lbf << " lbf";
+        ++none;
+        continue;
+      }
+      ASSERT_TRUE(study.robustFound) << psi << " psi, " << lbf << " lbf";
+      ++found;
       EXPECT_NEAR(study.robust.activationHeight, bestHeight, 1e-9) << psi << " psi, " << lbf << " lbf";  // the same grid point
       EXPECT_NEAR(study.robust.speed, best, 1e-12 * best) << psi << " psi, " << lbf << " lbf";
+      EXPECT_LE(study.robust.activationHeight + request.altimeterError, *curve.dropAtFullStroke() - margin + 1e-9);
     }
+  EXPECT_GE(found, 6);
+  EXPECT_GE(none, 1);
 }
 
 // Found reading the adaptive scheme: in the step where a run ends (ground contact, full stroke,

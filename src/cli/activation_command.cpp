@@ -24,15 +24,16 @@ using units::Dimension;
 struct ActivationOptions {
   ScenarioOptions scenario;
   EngineOptions engine;
-  std::string from, to, step, altimeterError, targetSpeed;
+  std::string from, to, step, altimeterError, targetSpeed, cliffMargin, altimeterSd;
+  bool noPlots = false;
 };
 
 int studyActivationHeights(const ActivationOptions& options, const Invocation& io) {
   Scenario scenario = options.scenario.load();
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
-  // Heights in inches when bare, as every output gives them; speeds in ft/s, as the goal is set.
+  // One rule for bare numbers: heights in ft, speeds in ft/s, wherever they appear.
   const auto height = [&](const std::string& text, const char* option, bool zero) {
-    return quantityOption(text, option, Dimension::Length, "in", zero ? -1e-300 : 0.0, 1.2e5, io);
+    return quantityOption(text, option, Dimension::Length, "ft", zero ? -1e-300 : 0.0, 1e4, io);
   };
   ActivationRequest request;
   request.from = options.from.empty() ? report_units::fromFeet(1) : height(options.from, "--from", true);
@@ -42,6 +43,8 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   request.targetSpeed = options.targetSpeed.empty()
                             ? report_units::fromFeet(10)
                             : quantityOption(options.targetSpeed, "--target-speed", Dimension::Velocity, "ft/s", 0, 1e4, io);
+  request.cliffMargin = options.cliffMargin.empty() ? report_units::fromFeet(1) : height(options.cliffMargin, "--cliff-margin", true);
+  if (!options.altimeterSd.empty()) request.altimeterSd = height(options.altimeterSd, "--altimeter-sd", false);
   // One run that never meets the ground serves every height (touchdown/impact_curve.hpp).
   scenario.simulation.activationHeight = 1e9;
   const Engine engine = options.engine.engineFor(scenario);
@@ -61,6 +64,7 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   const std::string& directory = folder.staging();
   const std::string formulation = engine == Engine::Simbody ? "consistent" : toString(scenario.simulation.formulation);
   writeActivationFiles(directory, study, scenario.name, toString(engine), formulation);
+  const Summary summary = summarize(run, request.targetSpeed);
 
   ReportContent report;
   report.title = "PRSLS activation height: " + scenario.name;
@@ -71,11 +75,12 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   if (const std::string warning = retractionWarning(study); !warning.empty()) report.warnings.push_back(warning);
   report.tables = {activationResultsTable(study)};
   report.appendix = {inputsTable(scenario)};
-  const Summary summary = summarize(run);
-  report.figures = drawPlots({activationPlot(study)}, directory, folder.path(), report, io);
-  const auto runFigures =
-      drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", folder.path() + "/descent", report, io);
-  report.figures.insert(report.figures.end(), runFigures.begin(), runFigures.end());
+  if (!options.noPlots) {
+    report.figures = drawPlots({activationPlot(study)}, directory, folder.path(), report, io);
+    const auto runFigures =
+        drawPlots(runPlots({tableFromRun(run, summary)}), directory + "/descent", folder.path() + "/descent", report, io);
+    report.figures.insert(report.figures.end(), runFigures.begin(), runFigures.end());
+  }
   publish(folder, report, io, "activation.csv, activation.json, report.html", activationTable(study, scenario.name));
   return kSuccess;
 }
@@ -89,11 +94,16 @@ Command activationCommand() {
             auto o = std::make_shared<ActivationOptions>();
             o->scenario.addTo(command, "-activation");
             o->engine.addTo(command);
-            command.add_option("--from", o->from, "Lowest activation height, e.g. '1 ft' (default 1 ft; bare: in)");
-            command.add_option("--to", o->to, "Highest activation height (default: drop at full stroke + 5 ft; bare: in)");
-            command.add_option("--step", o->step, "Grid step (default 1 in; bare: in)");
-            command.add_option("--altimeter-error", o->altimeterError, "± error of the height reading (default 1 ft; bare: in)");
+            command.add_option("--from", o->from, "Lowest activation height, e.g. '12 in' (default 1 ft; bare: ft)");
+            command.add_option("--to", o->to, "Highest activation height (default: drop at full stroke + 5 ft; bare: ft)");
+            command.add_option("--step", o->step, "Grid step, e.g. '1 in' (default 1 in; bare: ft)");
+            command.add_option("--altimeter-error", o->altimeterError, "± error of the height reading (default 1 ft; bare: ft)");
+            command.add_option("--altimeter-sd", o->altimeterSd,
+                               "σ of a normal altimeter error: the probability of a soft landing at each height (bare: ft)");
+            command.add_option("--cliff-margin", o->cliffMargin,
+                               "The robust band's top stays this far below the cliff (default 1 ft; bare: ft)");
             command.add_option("--target-speed", o->targetSpeed, "Soft-landing goal (default 10 ft/s; bare: ft/s)");
+            command.add_flag("--no-plots", o->noPlots, "Write the numbers and the report without drawing plots");
             return Action([o](const Invocation& io) { return studyActivationHeights(*o, io); });
           }};
 }

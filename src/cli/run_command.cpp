@@ -18,6 +18,7 @@ namespace {
 struct RunOptions {
   ScenarioOptions scenario;
   EngineOptions engine;
+  std::string targetSpeed;
   bool plots = false;
 };
 
@@ -25,8 +26,11 @@ int runScenario(const RunOptions& options, const Invocation& io) {
   const Scenario scenario = options.scenario.load();
   // The folder is checked before the run: a refusal costs nothing.
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
+  const double target = options.targetSpeed.empty()
+                            ? kDefaultTargetSpeed
+                            : quantityOption(options.targetSpeed, "--target-speed", units::Dimension::Velocity, "ft/s", 0, 1e4, io);
   const RunResult run = options.engine.run(scenario, options.scenario, io);
-  const Summary summary = summarize(run);
+  const Summary summary = summarize(run, target);
   const std::string& directory = folder.staging();
   writeRunFiles(directory, run, summary);
   ReportContent report;
@@ -49,6 +53,8 @@ Command runCommand() {
             options->scenario.addTo(command, "");
             options->engine.addTo(command);
             command.add_flag("--plots", options->plots, "Draw the plots into DIR/plots (and the report)");
+            command.add_option("--target-speed", options->targetSpeed,
+                               "Soft-landing goal the outcome judges the impact by (default 10 ft/s; bare: ft/s)");
             return Action([options](const Invocation& io) { return runScenario(*options, io); });
           }};
 }

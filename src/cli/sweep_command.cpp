@@ -1,7 +1,11 @@
 // prsls sweep SWEEP.yaml: every case of a grid or Monte Carlo plan, one row each in sweep.csv,
 // with the statistics (sweep.json), the pictures and a report; across MPI ranks under mpirun.
 
+#include <sched.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <thread>
 
 #include <chrono>
 #include <filesystem>
@@ -26,11 +30,20 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepCommandOptions {
-  std::string file, out, targetSpeed;
-  int threads = 1;
+  std::string file, out, targetSpeed, engine, formulation, scheme, altimeterError, cliffMargin;
+  int threads = 0;  // 0: the cores this process may use
   bool resume = false, force = false, quiet = false;
   CLI::Option* outOption = nullptr;
 };
+
+/// The cores this process may run on (its affinity mask): the default thread count. Under
+/// mpirun, which binds each rank to a core of its own, one.
+int coresAvailable() {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof mask, &mask) == 0 && CPU_COUNT(&mask) > 0) return std::min(256, CPU_COUNT(&mask));
+  return static_cast<int>(std::max(1u, std::min(256u, std::thread::hardware_concurrency())));
+}
 
 /// "12 s", "4 min 10 s", "2 h 05 min".
 std::string duration(double seconds) {
@@ -48,13 +61,22 @@ std::string duration(double seconds) {
 int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   if (options.outOption->count() > 0 && options.out.empty())
     throw InputError("", 0, "--out", "expected a folder, got an empty path");
-  const SweepPlan plan = loadSweepPlan(options.file);
+  SweepOverrides overrides;
+  if (!options.engine.empty()) overrides.engine = options.engine;
+  if (!options.formulation.empty())
+    overrides.formulation = options.formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+  if (!options.scheme.empty())
+    overrides.scheme = options.scheme == "listing" ? Scheme::Listing : options.scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
+  if (!options.targetSpeed.empty())
+    overrides.targetSpeed = quantityOption(options.targetSpeed, "--target-speed", units::Dimension::Velocity, "ft/s", 0, 1e4, io);
+  if (!options.altimeterError.empty())
+    overrides.altimeterError =
+        quantityOption(options.altimeterError, "--altimeter-error", units::Dimension::Length, "ft", -1e-300, 1000, io);
+  if (!options.cliffMargin.empty())
+    overrides.cliffMargin = quantityOption(options.cliffMargin, "--cliff-margin", units::Dimension::Length, "ft", -1e-300, 1000, io);
+  const SweepPlan plan = loadSweepPlan(options.file, overrides);
   const std::string directory =
       options.out.empty() ? (fs::path("results") / fs::path(options.file).stem()).string() : options.out;
-  const double targetSpeed = options.targetSpeed.empty()
-                                 ? report_units::fromFeet(10)
-                                 : quantityOption(options.targetSpeed, "--target-speed", units::Dimension::Velocity,
-                                                  "ft/s", 0, 1e4, io);
   const bool distributed = launchedByMpi();
   const bool writer = !distributed || mpiRankFromEnvironment() == 0;
   // The writer's folder: resumable, so that an interrupted sweep's rows wait for --resume.
@@ -85,15 +107,18 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
       throw;
     }
   }
-  if (writer && !options.quiet) {
-    io.out << "  " << plural(plan.caseCount(), "case") << " of " << plan.baseFile << " on the " << plan.engine
-           << " engine: " << describePlan(plan) << "\n  "
-           << (distributed ? std::string("across MPI ranks") : "on " + plural(options.threads, "thread")) << ", into "
-           << directory << "\n";
-  }
   SweepOptions run;
   run.directory = writer ? folder->staging() : std::string();
-  run.threads = options.threads;
+  run.threads = options.threads > 0 ? options.threads : distributed ? 1 : coresAvailable();
+  if (writer && !options.quiet) {
+    const std::string formulation = plan.settings.formulation
+                                        ? std::string(toString(*plan.settings.formulation))
+                                        : std::string(toString(plan.baseScenario->simulation.formulation)) + " (the base scenario's)";
+    io.out << "  " << plural(plan.caseCount(), "case") << " of " << plan.baseFile << " on the " << plan.settings.engine
+           << " engine, " << formulation << " formulation: " << describePlan(plan) << "\n  "
+           << (distributed ? std::string("across MPI ranks") : "on " + plural(run.threads, "thread")) << ", into "
+           << directory << "\n";
+  }
   run.resume = options.resume;
   const auto started = std::chrono::steady_clock::now();
   // Progress with an estimate of the time left, on a terminal only: a pipe gets nothing extra.
@@ -112,14 +137,16 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   if (!isWriter) return kSuccess;  // another MPI rank reports
   SweepFigures figures;
   // The statistics on this process's threads, or under MPI on the cores this machine's ranks had.
-  const int statisticsThreads = distributed ? mpiLocalRanksFromEnvironment() : options.threads;
-  const SweepStatistics statistics =
-      writeSweepResults(folder->staging(), plan, targetSpeed, io.commandText, &figures, statisticsThreads);
+  const int statisticsThreads = distributed ? mpiLocalRanksFromEnvironment() : run.threads;
+  const SweepStatistics statistics = writeSweepResults(folder->staging(), plan, io.commandText, &figures, statisticsThreads);
   folder->commit();
-  io.out << "  " << plural(outcome.cases, "case");
-  if (outcome.resumedFrom > 0) io.out << ", " << outcome.resumedFrom << " kept from the interrupted run";
-  if (outcome.failed > 0) io.out << ", " << outcome.failed << " failed (see their verdicts)";
-  io.out << "\n" << sweepStatisticsText(statistics);
+  if (!options.quiet) {
+    io.out << "  " << plural(outcome.cases, "case");
+    if (outcome.resumedFrom > 0) io.out << ", " << outcome.resumedFrom << " kept from the interrupted run";
+    if (outcome.failed > 0) io.out << ", " << outcome.failed << " failed (see their verdicts)";
+    io.out << "\n";
+  }
+  io.out << sweepStatisticsText(statistics, plan);
   if (!figures.problem.empty()) io.out << "  " << figures.problem << "\n";
   io.out << "  wrote " << folder->path() << "/sweep.csv, sweep.json, report.html"
          << (figures.count > 0 ? " and " + plural(figures.count, "plot") : std::string()) << "\n";
@@ -134,12 +161,26 @@ Command sweepCommand() {
             auto o = std::make_shared<SweepCommandOptions>();
             command.add_option("sweep", o->file, "Sweep file (YAML)")->required();
             o->outOption = command.add_option("--out", o->out, "Output folder (default results/<sweep file stem>/)");
-            command.add_option("--threads", o->threads, "Worker threads (default 1)")->check(CLI::Range(1, 256));
+            command.add_option("--threads", o->threads,
+                               "Worker threads (default: the cores this process may use; one a rank under mpirun); the "
+                               "same bytes for any count")
+                ->check(CLI::Range(1, 256));
             command.add_flag("--resume", o->resume, "Continue an interrupted sweep without recomputing its rows");
             command.add_flag("--force", o->force, "Replace --out even if it holds files that are not prsls results");
             command.add_flag("--quiet", o->quiet, "Print neither the plan nor the progress");
             command.add_option("--target-speed", o->targetSpeed,
-                               "Impact speed the statistics count landings above (default 10 ft/s; bare: ft/s)");
+                               "Soft-landing goal the outcomes and statistics judge by (default 10 ft/s; bare: ft/s)");
+            command.add_option("--engine", o->engine, "auto (default: each case as prsls run chooses), analytic or simbody; "
+                                                      "overrides the sweep file's")
+                ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
+            command.add_option("--formulation", o->formulation, "Every case in this formulation: consistent or seed")
+                ->check(CLI::IsMember({"consistent", "seed"}));
+            command.add_option("--scheme", o->scheme, "Every case on this analytic scheme: adaptive, listing or refined")
+                ->check(CLI::IsMember({"adaptive", "listing", "refined"}));
+            command.add_option("--altimeter-error", o->altimeterError,
+                               "± error the activation study's robust height allows for (default 1 ft; bare: ft)");
+            command.add_option("--cliff-margin", o->cliffMargin,
+                               "How far below the cliff the robust band must stay (default 1 ft; bare: ft)");
             return Action([o](const Invocation& io) { return sweepCases(*o, io); });
           }};
 }

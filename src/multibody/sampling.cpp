@@ -38,6 +38,7 @@ Snapshot Sampler::capture(const State& state) const {
     snap.work[c] = {system_.workMeter->work(state, c), system_.workMeter->power(state, c), system_.workMeter->powerRate(state, c)};
   snap.lineTension = tensionFromMultiplier(state);
   snap.pistonLocked = system_.piston.isLocked(state);
+  snap.onTopStop = snap.pistonLocked && system_.piston.getOneQ(state, MobilizerQIndex(0)) > 0.5 * system_.scenario.retractor.stroke;
   if (system_.chargedCylinder) {
     snap.charge = system_.chargedCylinder->charge(state);
     snap.chargeRate = system_.chargedCylinder->chargeRate(state);
@@ -66,6 +67,7 @@ void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, co
     snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
   snap.impactWork = b.impactWork;
   snap.pistonLocked = b.pistonLocked;
+  snap.onTopStop = b.onTopStop;
   if (system_.chargedCylinder) {
     // Known with their rates only: cubic, like the works were before they had power rates.
     const auto cubic = [&](double GasCharge::*member) {
@@ -166,7 +168,7 @@ Station Sampler::toStation(const Snapshot& snap, int step, double previousTime, 
   for (std::size_t k = 0; k < system_.extensionChannels.size(); ++k)
     s.extensionWork[k] = snap.work[kStandardWork + k].value;
   s.impactWork = snap.impactWork;
-  s.pistonLocked = snap.pistonLocked;
+  s.pistonLocked = snap.onTopStop;
   s.energyResidual = (s.kineticEnergy - initialKineticEnergy) - totalWork(s);
   return s;
 }

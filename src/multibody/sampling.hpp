@@ -28,7 +28,11 @@ struct Snapshot {
   numerics::Kinematic work[kMaxWorkChannels];    ///< StandardWork order, then the extensions
   double lineTension = 0;
   double impactWork = 0;  ///< kinetic energy taken by the piston's lock (≤ 0)
-  bool pistonLocked = false;
+  bool pistonLocked = false;  ///< on either stop (its slider locked)
+  /// On its top stop at full stroke, which is what the history's piston_locked and a landing's
+  /// phase (after the stroke) mean; the bottom stop (a valve still opening, a gas too weak to lift
+  /// it) is not.
+  bool onTopStop = false;
   GasCharge charge, chargeRate;  ///< an orifice-fed cylinder's gas, when the model has one
 };
 

@@ -12,8 +12,9 @@
 namespace prsls {
 
 nlohmann::ordered_json designJson(const DesignAnswer& answer, const DesignRequest& request);
-/// The designed scenario as YAML, its model path absolute (`modelFile`) so that it runs from the
-/// result folder; a comment says how it was designed.
+/// The designed scenario as YAML, its model path `modelFile` (relative to the result folder, so
+/// that the folder can move; none for the bundled default model); a comment says how it was
+/// designed. Values are as the design chose them, rounded as a person sets them.
 std::string designYaml(const DesignAnswer& answer, const DesignRequest& request, const std::string& modelFile);
 /// DIR/design.json and, when a value was found, DIR/design.yaml, each atomically.
 void writeDesignFiles(const std::string& directory, const DesignAnswer& answer, const DesignRequest& request,

@@ -20,4 +20,12 @@ std::string formatRoundTrip(double value, const char* what);
 /// `value` with `decimals` digits after the point, for tables people read.
 std::string formatFixed(double value, int decimals);
 
+/// A value at a sensible precision for people: `digits` significant figures, no exponent for
+/// ordinary magnitudes, no trailing zeros after the point ("107.88", "0.5", "1.2e-07").
+std::string formatForPeople(double value, int digits = 5);
+
+/// A speed as people read one here, ft/s first (the goal's unit) with in/s beside:
+/// "6.778 ft/s (81.33 in/s)".
+std::string speedForPeople(double metersPerSecond);
+
 }  // namespace prsls

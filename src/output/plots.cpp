@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <iterator>
 #include <stdexcept>
 #include <thread>
@@ -130,32 +132,74 @@ std::string styleOf(const Series& series) {
   return (series.points ? "points pt 7 ps 1.5" : "lines lw 2") + color;
 }
 
-/// Writes the heat map's data block and returns its plot command (a colour map and a contour).
+/// The cell edges of increasing values: half way to each neighbour, and as far beyond the first
+/// and the last as half way to the next (a single value gets a cell of ±0.5 of itself, or ±0.5).
+std::vector<double> cellEdges(const std::vector<double>& values) {
+  std::vector<double> edges;
+  if (values.empty()) return edges;
+  if (values.size() == 1) {
+    const double half = values[0] != 0 ? 0.05 * std::abs(values[0]) : 0.5;
+    return {values[0] - half, values[0] + half};
+  }
+  edges.push_back(values[0] - (values[1] - values[0]) / 2);
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) edges.push_back((values[i] + values[i + 1]) / 2);
+  edges.push_back(values.back() + (values.back() - values[values.size() - 2]) / 2);
+  return edges;
+}
+
+std::string hexColour(unsigned rgb) {
+  char text[8];
+  std::snprintf(text, sizeof text, "#%06x", rgb & 0xffffffu);
+  return text;
+}
+
+/// The outcomes a cell without a value may show, in the order the key lists them.
+const std::vector<std::pair<std::string, std::string>>& categoryNames() {
+  static const std::vector<std::pair<std::string, std::string>> names = {
+      {"stalled", "stalled"}, {"thrown_up", "thrown upward"}, {"hover", "hovers (no landing)"},
+      {"not_landed", "never lands"}, {"invalid", "invalid"}};
+  return names;
+}
+
+/// Writes the heat map's data blocks and returns its plot command: one rectangle a cell (with the
+/// colour computed here, so that the picture shows exactly the case's colour), the palette's
+/// colour box, and a key entry per category present.
 std::string heatMapCommand(std::ostream& out, const std::string& name, const HeatMap& map) {
-  // gnuplot's nonuniform matrix: first row the x values (after a count), each next row y then z.
-  out << "$" << name << " << EOD\n" << map.x.size();
-  for (double x : map.x) out << ' ' << formatRoundTrip(x, "map x");
-  out << '\n';
-  for (std::size_t j = 0; j < map.y.size(); ++j) {
-    out << formatRoundTrip(map.y[j], "map y");
+  const std::vector<double> xs = cellEdges(map.x), ys = cellEdges(map.y);
+  std::map<std::string, std::string> blocks;  // category -> rows
+  std::string valued;
+  const auto categoryAt = [&](std::size_t j, std::size_t i) {
+    return j < map.category.size() && i < map.category[j].size() ? map.category[j][i] : std::string();
+  };
+  for (std::size_t j = 0; j < map.y.size(); ++j)
     for (std::size_t i = 0; i < map.x.size(); ++i) {
       const double z = j < map.z.size() && i < map.z[j].size() ? map.z[j][i] : std::nan("");
-      out << ' ' << (std::isfinite(z) ? formatRoundTrip(z, "map z") : std::string("NaN"));
+      const std::string cell = formatRoundTrip(map.x[i], "map x") + ' ' + formatRoundTrip(map.y[j], "map y") + ' ' +
+                               formatRoundTrip(xs[i], "cell") + ' ' + formatRoundTrip(xs[i + 1], "cell") + ' ' +
+                               formatRoundTrip(ys[j], "cell") + ' ' + formatRoundTrip(ys[j + 1], "cell");
+      if (std::isfinite(z))
+        valued += cell + ' ' + std::to_string(heatMapColour(map, z)) + ' ' + formatRoundTrip(z, "map z") + '\n';
+      else if (const std::string category = categoryAt(j, i); !category.empty())
+        blocks[category] += cell + '\n';
     }
-    out << '\n';
-  }
-  // The cells as pm3d quadrangles at the base, only for the series that asks (explicit), and the
-  // contour series without its surface. gnuplot 5.4 draws no pm3d at all under `set pm3d map`
-  // with `unset surface` once a second series is there: every map was an empty frame.
-  out << "EOD\nset view map\nset pm3d explicit at b\nset palette defined (0 '#1f5fa8', 1 '#f2f2f2', 2 '#c0392b')\n"
-         "set cblabel " << quoted(map.zLabel) << "\nset datafile missing 'NaN'\n";
-  std::string command = "splot $" + name + " nonuniform matrix using 1:2:3 with pm3d notitle";
-  if (map.contour) {
-    out << "set contour base\nset cntrparam levels discrete " << formatRoundTrip(*map.contour, "contour")
-        << "\nunset clabel\n";
-    command += ", $" + name + " nonuniform matrix using 1:2:3 nosurface with lines lw 3 lc rgb '#111111' title " +
-               quoted(map.contourLabel);
-  }
+  out << "$" << name << " << EOD\n" << valued << "EOD\n";
+  for (const auto& [category, rows] : blocks) out << "$" << name << "_" << category << " << EOD\n" << rows << "EOD\n";
+  const auto [low, high] = map.paletteRange();
+  out << "set lmargin at screen " << kHeatMapLeft << "\nset rmargin at screen " << kHeatMapRight
+      << "\nset bmargin at screen " << kHeatMapBottom << "\nset tmargin at screen " << kHeatMapTop << "\n";
+  out << "set xrange [" << formatRoundTrip(xs.front(), "range") << ":" << formatRoundTrip(xs.back(), "range") << "]\n";
+  out << "set yrange [" << formatRoundTrip(ys.front(), "range") << ":" << formatRoundTrip(ys.back(), "range") << "]\n";
+  out << "set palette defined (0 " << quoted(hexColour(kHeatMapLow)) << ", 1 " << quoted(hexColour(kHeatMapCentre))
+      << ", 2 " << quoted(hexColour(kHeatMapHigh)) << ")\nset cbrange [" << formatRoundTrip(low, "cb") << ":"
+      << formatRoundTrip(high, "cb") << "]\nset cblabel " << quoted(map.zLabel) << "\nset style fill solid 1.0 noborder\n";
+  if (map.centre && !map.centreLabel.empty())
+    out << "set cbtics add (" << quoted(map.centreLabel) << " " << formatRoundTrip(*map.centre, "centre") << ")\n";
+  std::string command = "plot $" + name + " using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable notitle, $" + name +
+                        " using 1:2:(NaN):8 with points pt 5 ps 0 lc palette notitle";
+  for (const auto& [category, label] : categoryNames())
+    if (blocks.count(category))
+      command += ", $" + name + "_" + category + " using 1:2:3:4:5:6 with boxxyerror lc rgb " +
+                 quoted(hexColour(categoryColour(category))) + " title " + quoted(label);
   return command;
 }
 
@@ -181,6 +225,39 @@ void writeDataBlock(std::ostream& out, const std::string& name, const Series& se
 }
 
 }  // namespace
+
+std::pair<double, double> HeatMap::paletteRange() const {
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (const auto& row : z)
+    for (double v : row)
+      if (std::isfinite(v)) lowest = std::min(lowest, v), highest = std::max(highest, v);
+  if (!std::isfinite(lowest)) return {0, 1};
+  const double middle = centre.value_or((lowest + highest) / 2);
+  double reach = std::max(highest - middle, middle - lowest);
+  if (!(reach > 0)) reach = std::max(1e-9, 0.01 * std::abs(middle));
+  return {middle - reach, middle + reach};
+}
+
+unsigned categoryColour(const std::string& category) {
+  if (category == "stalled") return 0x555555;
+  if (category == "thrown_up") return 0x8e44ad;
+  if (category == "hover") return 0xd4a017;
+  if (category == "not_landed") return 0x111111;
+  return 0xbbbbbb;  // invalid
+}
+
+unsigned heatMapColour(const HeatMap& map, double value) {
+  const auto [low, high] = map.paletteRange();
+  const double t = std::clamp((value - low) / (high - low), 0.0, 1.0);
+  const unsigned from = t <= 0.5 ? kHeatMapLow : kHeatMapCentre, to = t <= 0.5 ? kHeatMapCentre : kHeatMapHigh;
+  const double u = t <= 0.5 ? 2 * t : 2 * t - 1;
+  unsigned rgb = 0;
+  for (int shift : {16, 8, 0}) {
+    const double a = (from >> shift) & 0xff, b = (to >> shift) & 0xff;
+    rgb |= static_cast<unsigned>(std::lround(a + (b - a) * u)) << shift;
+  }
+  return rgb;
+}
 
 std::string captionOf(const PlotSpec& plot) {
   if (!plot.caption.empty()) return plot.caption;
@@ -406,7 +483,9 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       // The key below the plot, in as many columns as its longest entry allows: gnuplot draws
       // an empty key when an entry is wider than a column, as several models' names are. The
       // canvas grows by a line for every row of the key beyond three.
-      if (plot.keyInside)
+      if (plot.heatMap)  // its margins are fixed (heatMapCommand): the key goes under the plot area
+        out << "set key at screen 0.45, 0.07 center horizontal box\n";
+      else if (plot.keyInside)
         out << "set key inside top right box opaque\nset bmargin " << (plot.xTicks.empty() ? 4 : 7) << "\n";
       else
         out << "set key below box maxcols " << key.columns << " Left reverse\nset bmargin "

@@ -29,19 +29,36 @@ struct Series {
   double bandFrom = 0;  ///< the band's other edge
 };
 
-/// A quantity over two keys (a two-key grid), drawn as a colour map with one contour.
+/// A quantity over two keys (a two-key grid), drawn as one cell per grid point, centred on its
+/// values and reaching half way to its neighbours, coloured on a diverging palette whose white is
+/// `centre` (the target speed) and whose ends are the farthest values either side of it. A
+/// cell without a value shows its category in a colour of its own, named in the key.
 struct HeatMap {
   HeatMap() = default;
   HeatMap(std::vector<double> xs, std::vector<double> ys, std::vector<std::vector<double>> zs, std::string label,
-          std::optional<double> level, std::string levelLabel)
-      : x(std::move(xs)), y(std::move(ys)), z(std::move(zs)), zLabel(std::move(label)), contour(level),
-        contourLabel(std::move(levelLabel)) {}
+          std::optional<double> middle, std::string middleLabel)
+      : x(std::move(xs)), y(std::move(ys)), z(std::move(zs)), zLabel(std::move(label)), centre(middle),
+        centreLabel(std::move(middleLabel)) {}
   std::vector<double> x, y;            ///< the keys' values, increasing
   std::vector<std::vector<double>> z;  ///< z[j][i] at (x[i], y[j]); NaN where there is none
+  /// category[j][i]: why a cell has no value ("stalled", "not_landed", "thrown_up", "hover",
+  /// "invalid"), or "" (empty: none has a category).
+  std::vector<std::vector<std::string>> category;
   std::string zLabel;
-  std::optional<double> contour;       ///< drawn as a line, e.g. the target speed
-  std::string contourLabel;
+  std::optional<double> centre;  ///< the palette's white (the target); else the values' middle
+  std::string centreLabel;
+  /// The palette's range [low, high], symmetric about the centre; the values' own when all agree.
+  std::pair<double, double> paletteRange() const;
 };
+
+/// The heat map palette's three stops (low, centre, high), linear in RGB between them.
+constexpr unsigned kHeatMapLow = 0x1f5fa8, kHeatMapCentre = 0xf7f7f7, kHeatMapHigh = 0xc0392b;
+/// The colour of a category's cells (0xRRGGBB), and of a value's cell on `map`'s palette.
+unsigned categoryColour(const std::string& category);
+unsigned heatMapColour(const HeatMap& map, double value);
+/// The plot area's place on the canvas of a heat map, as fractions of its width and height from
+/// the left and the bottom (fixed, so that a cell's pixel follows from its values).
+constexpr double kHeatMapLeft = 0.1, kHeatMapRight = 0.78, kHeatMapBottom = 0.22, kHeatMapTop = 0.9;
 
 struct PlotSpec {
   PlotSpec() = default;

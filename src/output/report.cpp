@@ -23,8 +23,6 @@ namespace {
 using report_units::inches;
 using report_units::poundsForce;
 
-/// The soft-landing goal of the Army programme the report belongs to, for the headline.
-double goalSpeed() { return report_units::fromFeet(10); }
 
 std::string escaped(const std::string& text) {
   std::string out;
@@ -127,31 +125,6 @@ std::string ordinal(long n) {
   return std::to_string(n) + suffix;
 }
 
-std::string formatForPeople(double value, int digits) {
-  if (!std::isfinite(value)) return "not a number";
-  if (value == 0) return "0";
-  const double magnitude = std::abs(value);
-  char buffer[64];
-  if (magnitude >= 1e-4 && magnitude < 1e9) {
-    const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
-    const int decimals = std::max(0, digits - 1 - exponent);
-    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-    std::string text = buffer;
-    if (text.find('.') != std::string::npos) {
-      while (text.back() == '0') text.pop_back();
-      if (text.back() == '.') text.pop_back();
-    }
-    return text == "-0" ? "0" : text;
-  }
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
-}
-
-std::string speedForPeople(double metersPerSecond) {
-  return formatForPeople(inches(metersPerSecond), 4) + " in/s (" + formatForPeople(report_units::feet(metersPerSecond), 4) +
-         " ft/s)";
-}
-
 ReportTable inputsTable(const Scenario& scenario) {
   ReportTable t{"Inputs", {"input", "value", "key"}, {}};
   const auto add = [&t](const std::string& label, const std::string& value, const std::string& key) {
@@ -212,12 +185,15 @@ Headline runHeadline(const Summary& s) {
   Headline h;
   h.subject = s.scenario + ": " + s.engine + " engine, " + s.formulation + " formulation, " + s.gasProcess + " gas";
   h.verdict = verdictInWords(s);
-  const bool met = s.impact ? s.impact->speed <= goalSpeed() : s.minPayloadSpeed <= goalSpeed();
-  const std::string goal = met ? " — at or under the 10 ft/s goal" : " — above the 10 ft/s goal";
+  // Only an impact is judged against the goal: without a ground the least speed is no landing.
+  h.numbers.push_back({"outcome", std::string(toString(s.outcome)) +
+                                      (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
+                                                : s.outcome == Outcome::NotLanded
+                                                    ? " (no ground: give simulation.activation_height, or run prsls activation)"
+                                                    : "")});
   if (s.impact)
-    h.numbers.push_back({"impact speed", speedForPeople(s.impact->speed) + goal});
-  else
-    h.numbers.push_back({"minimum payload speed", speedForPeople(s.minPayloadSpeed) + goal});
+    h.numbers.push_back({"impact speed", speedForPeople(s.impact->speed)});
+  h.numbers.push_back({"minimum payload speed", speedForPeople(s.minPayloadSpeed)});
   if (s.strokeTime) h.numbers.push_back({"stroke time", formatForPeople(*s.strokeTime, 4) + " s"});
   h.numbers.push_back({"peak line tension", formatForPeople(poundsForce(s.peakLineTension), 4) + " lbf"});
   h.numbers.push_back({"peak payload deceleration", formatForPeople(report_units::gees(s.peakPayloadDeceleration), 3) + " g"});
@@ -228,8 +204,9 @@ Headline runHeadline(const Summary& s) {
 ReportTable summaryTableOf(const Summary& s) {
   ReportTable t{"Results", {"result", "value"}, {}};
   const auto add = [&t](const std::string& label, const std::string& value) { t.rows.push_back({label, value}); };
-  const auto force = [](double newtons) { return formatForPeople(poundsForce(newtons), 5) + " lbf"; };
+  const auto force = [](double newtons) { return formatForPeople(poundsForce(newtons), 4) + " lbf"; };
   add("how it ended", verdictInWords(s));
+  add("outcome", toString(s.outcome));
   add("terminal velocity before valve opening", speedForPeople(s.terminalVelocity));
   add("line tension at valve opening", force(s.initialLineTension));
   add("peak line tension", force(s.peakLineTension));
@@ -239,7 +216,7 @@ ReportTable summaryTableOf(const Summary& s) {
   add("minimum payload speed", speedForPeople(s.minPayloadSpeed) + " at " + formatForPeople(s.timeOfMinPayloadSpeed, 4) +
                                    " s, after a drop of " + formatForPeople(inches(s.payloadDropAtMinSpeed), 4) + " in");
   add("payload speed at the end", speedForPeople(s.payloadSpeedAtEnd));
-  if (s.strokeTime) add("stroke time", formatForPeople(*s.strokeTime, 5) + " s");
+  if (s.strokeTime) add("stroke time", formatForPeople(*s.strokeTime, 4) + " s");
   if (!s.fullStroke) add("farthest piston travel", formatForPeople(inches(s.maxPistonDisplacement), 4) + " in");
   add("peak payload deceleration", formatForPeople(report_units::gees(s.peakPayloadDeceleration), 4) + " g");
   if (s.lock)

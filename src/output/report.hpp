@@ -9,6 +9,8 @@
 /// stylesheet gives a clean document from a browser's print-to-PDF.
 
 #include <string>
+
+#include "prsls/output/number_format.hpp"
 #include <vector>
 
 #include "prsls/results/summary.hpp"
@@ -51,13 +53,9 @@ struct ReportContent {
   std::vector<ReportTable> appendix;
 };
 
-/// A value at a sensible precision for people: `digits` significant figures, no exponent for
-/// ordinary magnitudes, no trailing zeros after the point ("107.88", "0.5", "1.2e-07").
-std::string formatForPeople(double value, int digits = 5);
 /// An ordinal number in English: "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st".
 std::string ordinal(long n);
-/// A speed in in/s with its ft/s: "81.33 in/s (6.778 ft/s)".
-std::string speedForPeople(double metersPerSecond);
+
 
 /// The scenario's inputs, from the quantity declarations: labels, values in their units.
 ReportTable inputsTable(const Scenario& scenario);

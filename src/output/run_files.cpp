@@ -121,33 +121,36 @@ std::string summaryTable(const Summary& s) {
   };
   out << s.scenario << '\n';
   out << "  engine " << s.engine << ", formulation " << s.formulation << ", gas " << s.gasProcess << "\n";
-  row("terminal velocity", formatFixed(inches(s.terminalVelocity), 1) + " in/s (" +
-                               formatFixed(report_units::feet(s.terminalVelocity), 2) + " ft/s)");
-  row("initial line tension", formatFixed(poundsForce(s.initialLineTension), 1) + " lbf");
-  row("peak line tension", formatFixed(poundsForce(s.peakLineTension), 1) + " lbf");
+  // The report's numbers, as the report writes them: four significant digits, speeds in ft/s
+  // (the goal's unit) with in/s beside.
+  const auto force = [](double newtons) { return formatForPeople(poundsForce(newtons), 4) + " lbf"; };
+  const auto seconds = [](double t) { return formatForPeople(t, 4) + " s"; };
+  const auto length = [](double meters) { return formatForPeople(inches(meters), 4) + " in"; };
+  row("terminal velocity", speedForPeople(s.terminalVelocity));
+  row("initial line tension", force(s.initialLineTension));
+  row("peak line tension", force(s.peakLineTension));
   if (std::abs(s.peakSuspensionTension - s.peakLineTension) > 1e-9 * s.peakLineTension)
-    row("peak suspension line load", formatFixed(poundsForce(s.peakSuspensionTension), 1) + " lbf");
-  row("minimum payload speed", formatFixed(inches(s.minPayloadSpeed), 1) + " in/s at " +
-                                   formatFixed(s.timeOfMinPayloadSpeed, 3) + " s, after a drop of " +
-                                   formatFixed(inches(s.payloadDropAtMinSpeed), 1) + " in");
-  row("final line tension", formatFixed(poundsForce(s.finalLineTension), 1) + " lbf");
-  row("payload speed at end", formatFixed(inches(s.payloadSpeedAtEnd), 1) + " in/s");
+    row("peak suspension line load", force(s.peakSuspensionTension));
+  row("minimum payload speed", speedForPeople(s.minPayloadSpeed) + " at " + seconds(s.timeOfMinPayloadSpeed) +
+                                   ", after a drop of " + length(s.payloadDropAtMinSpeed));
+  row("final line tension", force(s.finalLineTension));
+  row("payload speed at end", speedForPeople(s.payloadSpeedAtEnd));
   if (s.fullStroke)
-    row("full stroke at", formatFixed(*s.strokeTime, 3) + " s");
+    row("full stroke at", seconds(*s.strokeTime));
   else
-    row("piston travel", "at most " + formatFixed(inches(s.maxPistonDisplacement), 2) + " in; " +
-                             formatFixed(inches(s.finalPistonDisplacement), 2) + " in at " + formatFixed(s.endTime, 3) +
-                             " s (no full stroke)");
+    row("piston travel", "at most " + length(s.maxPistonDisplacement) + "; " + length(s.finalPistonDisplacement) + " at " +
+                             seconds(s.endTime) + " (no full stroke)");
   if (s.lock)
-    row("piston locks at full stroke", "payload " + formatFixed(inches(s.lock->payloadSpeedBefore), 1) + " -> " +
-                                           formatFixed(inches(s.lock->payloadSpeedAfter), 1) + " in/s");
+    row("piston locks at full stroke", "payload " + speedForPeople(s.lock->payloadSpeedBefore) + " -> " +
+                                           speedForPeople(s.lock->payloadSpeedAfter));
   if (s.impact)
-    row("ground impact", formatFixed(inches(s.impact->speed), 1) + " in/s (" +
-                             formatFixed(report_units::feet(s.impact->speed), 2) + " ft/s) at " +
-                             formatFixed(s.impact->time, 3) + " s, " + toString(s.impact->phase));
+    row("ground impact", speedForPeople(s.impact->speed) + " at " + seconds(s.impact->time) + ", " + toString(s.impact->phase));
+  row("outcome", std::string(toString(s.outcome)) +
+                     (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
+                               : s.outcome == Outcome::NotLanded ? " (no ground: no activation height)" : ""));
   row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
-  row("energy residual (max)", formatFixed(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
-                                   formatFixed(inchPounds(s.finalGasWork), 1) + " in-lbf gas work");
+  row("energy residual (max)", formatForPeople(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
+                                   formatForPeople(inchPounds(s.finalGasWork), 5) + " in-lbf gas work");
   for (const std::string& warning : summaryWarnings(s)) out << "  warning: " << warning << '\n';
   return out.str();
 }

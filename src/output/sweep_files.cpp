@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "prsls/output/atomic_file.hpp"
@@ -18,7 +19,13 @@ namespace fs = std::filesystem;
 /// Cases shown as dots in a scatter plot, at most: every k-th of a larger sweep.
 constexpr std::size_t kMaxDots = 20000;
 
-std::string percent(double fraction) { return formatForPeople(100 * fraction, 3) + " %"; }
+/// A share in per cent, three significant digits; round-off of an exact 0 or 1 (a Wilson bound
+/// of 6.9e-16) shown as what it is.
+std::string percent(double fraction) {
+  if (std::abs(fraction) < 1e-12) fraction = 0;
+  if (std::abs(fraction - 1) < 1e-12) fraction = 1;
+  return formatForPeople(100 * fraction, 3) + " %";
+}
 
 /// A column's standard deviation as the report shows it: 0 where the values differ only by
 /// round-off (the line tension at valve opening of every case of a drag-coefficient Monte
@@ -47,10 +54,13 @@ struct Cases {
   std::vector<char> dotAfterStroke;
   std::size_t dotStride = 1;  ///< the dots are every dotStride-th landing case
   /// A grid over two keys: per grid point (first key's value, second key's), the sums of the
-  /// impact speeds and of the optimal heights over its cases and their counts, in case order.
+  /// mapped impact speeds (mapColumn) and of the optimal heights over its cases and their
+  /// counts, in case order, and its cases' outcomes.
+  std::string mapColumn;  ///< impact_speed_in_s when cases land, else robust_worst_impact_speed_in_s
   struct GridPoint {
     double impact = 0, optimalHeight = 0;
     int impacts = 0, optimalHeights = 0;
+    std::map<std::string, int> outcomes;
   };
   std::vector<std::vector<GridPoint>> gridPoints;
 };
@@ -75,8 +85,10 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
   const auto indexOf = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
+  cases.mapColumn = cases.impactColumn == "impact_speed_in_s" ? "impact_speed_in_s" : "robust_worst_impact_speed_in_s";
   const std::size_t impact = indexOf(cases.impactColumn), phase = indexOf("impact_phase"),
-                    verdict = indexOf("verdict"), optimal = indexOf("optimal_activation_height_in");
+                    verdict = indexOf("verdict"), optimal = indexOf("optimal_activation_height_in"),
+                    mapped = indexOf(cases.mapColumn), outcome = indexOf("outcome");
   const std::size_t keys = plan.columns().size();
   cases.keyValues.assign(keys, {});
   const bool maps = plan.grid.size() == 2;
@@ -86,10 +98,7 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
   std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
     splitCsv(line, cells);
-    if (cells.size() != header.size() || cells[verdict].rfind("invalid", 0) == 0 || cells[verdict].rfind("failed", 0) == 0)
-      continue;
-    const double v = impact < cells.size() ? cellValue(cells[impact]) : std::nan("");
-    const bool after = phase < cells.size() && cells[phase] == "after_stroke";
+    if (cells.size() != header.size()) continue;
     if (maps) {
       const auto& a = plan.grid[0].values;
       const auto& b = plan.grid[1].values;
@@ -98,10 +107,15 @@ Cases readCases(const std::string& csv, const SweepPlan& plan, const SweepStatis
       if (ia < a.size() && ib < b.size()) {
         Cases::GridPoint& point = cases.gridPoints[ia][ib];
         const double height = optimal < cells.size() ? cellValue(cells[optimal]) : std::nan("");
-        if (!std::isnan(v)) point.impact += v, ++point.impacts;
+        const double speed = mapped < cells.size() ? cellValue(cells[mapped]) : std::nan("");
+        if (!std::isnan(speed)) point.impact += speed, ++point.impacts;
         if (!std::isnan(height)) point.optimalHeight += height, ++point.optimalHeights;
+        if (outcome < cells.size()) ++point.outcomes[std::string(cells[outcome])];
       }
     }
+    if (cells[verdict].rfind("invalid", 0) == 0 || cells[verdict].rfind("failed", 0) == 0) continue;
+    const double v = impact < cells.size() ? cellValue(cells[impact]) : std::nan("");
+    const bool after = phase < cells.size() && cells[phase] == "after_stroke";
     if (std::isnan(v)) continue;
     const int bin = std::clamp(static_cast<int>((v - cases.impact.minimum) / cases.binWidth), 0, cases.bins - 1);
     (after ? cases.afterStrokeBins : cases.retractingBins)[static_cast<std::size_t>(bin)] += 1;
@@ -185,27 +199,38 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
                       ", coloured by when it lands; the horizontal line is the target.";
     plots.push_back(scatter);
   }
-  // A grid over two keys: maps over them, each grid point's mean over its draws.
-  if (plan.grid.size() == 2) {
+  // A grid over two numeric keys: maps over them, a cell per grid point (its cases' mean over
+  // their draws), a cell without a value in its outcome's colour (the most common of its cases').
+  if (plan.grid.size() == 2 && plan.grid[0].words.empty() && plan.grid[1].words.empty()) {
     const GridAxis &a = plan.grid[0], &b = plan.grid[1];
     const auto map = [&](double Cases::GridPoint::*sum, int Cases::GridPoint::*count, const std::string& title,
-                         const std::string& zLabel, std::optional<double> contour, const std::string& caption) {
-      HeatMap heat{b.values, a.values, {}, zLabel, contour, contour ? "target " + formatForPeople(*contour, 4) + " in/s" : ""};
+                         const std::string& zLabel, std::optional<double> centre, const std::string& caption) {
+      HeatMap heat{b.values, a.values, {}, zLabel, centre, centre ? "target " + formatForPeople(*centre, 4) : ""};
       heat.z.assign(a.values.size(), std::vector<double>(b.values.size(), 0.0));
+      heat.category.assign(a.values.size(), std::vector<std::string>(b.values.size()));
       for (std::size_t i = 0; i < a.values.size(); ++i)
         for (std::size_t j = 0; j < b.values.size(); ++j) {
           const Cases::GridPoint& point = cases.gridPoints[i][j];
           heat.z[i][j] = point.*count ? point.*sum / point.*count : std::nan("");
+          if (point.*count) continue;
+          int most = 0;
+          for (const auto& [name, howMany] : point.outcomes)
+            if (howMany > most && name != "soft" && name != "hard") most = howMany, heat.category[i][j] = name;
+          if (heat.category[i][j].empty()) heat.category[i][j] = "not_landed";
         }
       PlotSpec plot{title, columns[1], columns[0], {}};
       plot.heatMap = heat;
       plot.caption = caption;
       plots.push_back(plot);
     };
-    map(&Cases::GridPoint::impact, &Cases::GridPoint::impacts, "Impact speed map", axis, target,
-        what + " over the two keys of the grid; the black line is the target: cases on its blue side land soft enough.");
+    const bool own = cases.mapColumn == "impact_speed_in_s";
+    const std::string mapped = own ? "impact speed" : "worst impact at the robust height";
+    map(&Cases::GridPoint::impact, &Cases::GridPoint::impacts, "Impact speed map", mapped + " (in/s)", target,
+        "The " + mapped + " of each case, a cell per case centred on its two values, white at the target (blue "
+        "lands under it, red over it); stalled, thrown-up, hovering and never-landing cases in their own colours.");
     map(&Cases::GridPoint::optimalHeight, &Cases::GridPoint::optimalHeights, "Optimal activation height map",
-        "optimal activation height (in)", std::nullopt, "The best height to fire the retractor at over the two keys of the grid.");
+        "optimal activation height (in)", std::nullopt,
+        "The best height to fire the retractor at, a cell per case centred on its two values.");
   }
   return plots;
 }
@@ -244,6 +269,10 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
                         {"ci95", e.ci95 ? nlohmann::ordered_json({e.ci95->first, e.ci95->second}) : nlohmann::ordered_json(nullptr)}};
   j["exceedance"] = exceedance;
   j["impact_phase"] = {{"retracting", s.retracting}, {"after_stroke", s.afterStroke}, {"none", s.noImpact}};
+  nlohmann::ordered_json outcomes = nlohmann::ordered_json::object();
+  for (const char* name : {"soft", "hard", "hover", "stalled", "thrown_up", "not_landed", "invalid"})
+    outcomes[name] = s.outcomes.count(name) ? s.outcomes.at(name) : 0;
+  j["outcomes"] = outcomes;
   nlohmann::ordered_json sensitivity = nlohmann::ordered_json::object();
   for (const auto& [metric, correlations] : s.sensitivity) {
     nlohmann::ordered_json m = nlohmann::ordered_json::object();
@@ -252,6 +281,30 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
   }
   j["sensitivity"] = sensitivity;
   return j;
+}
+
+std::string outcomesInWords(const SweepStatistics& s) {
+  std::string text;
+  for (const char* name : {"soft", "hard", "hover", "stalled", "thrown_up", "not_landed", "invalid"}) {
+    const auto found = s.outcomes.find(name);
+    if (found == s.outcomes.end() || found->second == 0) continue;
+    const std::string word = std::string(name) == "thrown_up" ? "thrown up" : std::string(name) == "not_landed" ? "never land" : name;
+    text += (text.empty() ? "" : ", ") + std::to_string(found->second) + " " + word;
+  }
+  return text.empty() ? "no case" : text;
+}
+
+std::string sweepVerdict(const SweepStatistics& s, const SweepPlan& plan) {
+  if (!plan.random.empty()) return exceedanceInWords(s) + "; outcomes: " + outcomesInWords(s);
+  // A grid is a set of designs, not a sample: counts, no interval.
+  const double feetPerSecond = report_units::feetFromInches(s.targetSpeedInS);
+  return "of " + std::to_string(s.cases) + (s.cases == 1 ? " design: " : " designs: ") + outcomesInWords(s) + " (soft: at or under " +
+         formatForPeople(feetPerSecond, 3) + " ft/s" +
+         (s.exceedance.count("impact_speed_in_s") && s.exceedance.at("impact_speed_in_s").of > 0
+              ? ""
+              : " anywhere within ±" + formatForPeople(report_units::feet(plan.settings.altimeterError), 3) +
+                    " ft of the robust height") +
+         ")";
 }
 
 std::string exceedanceInWords(const SweepStatistics& s) {
@@ -272,9 +325,9 @@ std::string exceedanceInWords(const SweepStatistics& s) {
   return "no case reaches the ground or full stroke, so none lands";
 }
 
-std::string sweepStatisticsText(const SweepStatistics& s) {
+std::string sweepStatisticsText(const SweepStatistics& s, const SweepPlan& plan) {
   std::ostringstream out;
-  out << "  " << s.valid << " valid, " << s.invalid << " invalid; " << exceedanceInWords(s) << "\n";
+  out << "  " << s.valid << " valid, " << s.invalid << " invalid; " << sweepVerdict(s, plan) << "\n";
   for (const auto& [name, c] : s.metrics)
     if ((name == "impact_speed_in_s" || name == "min_impact_speed_in_s") && c.count > 0)
       out << "  " << name << ": mean " << formatForPeople(c.mean, 4) << ", 5th to 95th percentile "
@@ -282,18 +335,19 @@ std::string sweepStatisticsText(const SweepStatistics& s) {
   return out.str();
 }
 
-SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
-                                  const std::string& command, SweepFigures* figures, int threads) {
+SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, const std::string& command,
+                                  SweepFigures* figures, int threads) {
   const std::string csv = (fs::path(directory) / "sweep.csv").string();
-  const SweepStatistics s = sweepStatistics(csv, plan.columns().size(), report_units::asEntered(report_units::inches(targetSpeed)),
-                                            (fs::path(directory) / ".statistics").string(), threads);
+  const SweepStatistics s =
+      sweepStatistics(csv, plan.columns().size(), report_units::asEntered(report_units::inches(plan.settings.targetSpeed)),
+                      (fs::path(directory) / ".statistics").string(), threads, kStatisticsRunValues, plan.wordColumns());
   writeFileAtomically((fs::path(directory) / "sweep.json").string(), sweepJson(s).dump(2) + "\n");
 
   ReportContent report;
   report.title = "PRSLS sweep: " + fs::path(plan.file).filename().string();
   report.command = command;
-  report.headline.subject = std::to_string(s.cases) + " cases of " + plan.baseFile + " on the " + plan.engine + " engine";
-  report.headline.verdict = exceedanceInWords(s);
+  report.headline.subject = std::to_string(s.cases) + " cases of " + plan.baseFile + " on the " + plan.settings.engine + " engine";
+  report.headline.verdict = sweepVerdict(s, plan);
   for (const auto& [name, c] : s.metrics)
     if ((name == "impact_speed_in_s" || name == "min_impact_speed_in_s") && c.count > 0) {
       report.headline.numbers.push_back({summaryLabel(name) + ", mean", formatForPeople(c.mean, 4)});
@@ -305,7 +359,16 @@ SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan&
   if (s.invalid > 0) report.warnings.push_back(std::to_string(s.invalid) + " cases are invalid (see their verdicts in sweep.csv)");
   ReportTable planTable{"The plan", {"what", "how"}, {}};
   planTable.rows.push_back({"base scenario", plan.baseFile});
-  planTable.rows.push_back({"engine", plan.engine});
+  planTable.rows.push_back({"engine", plan.settings.engine == "auto" ? "auto (each case on the engine prsls run chooses)"
+                                                                     : plan.settings.engine});
+  if (plan.settings.formulation) planTable.rows.push_back({"formulation", toString(*plan.settings.formulation)});
+  if (plan.settings.scheme) planTable.rows.push_back({"scheme", toString(*plan.settings.scheme)});
+  planTable.rows.push_back({"soft landing", "at or under " + speedForPeople(plan.settings.targetSpeed)});
+  planTable.rows.push_back({"activation study", "robust height for ±" +
+                                                    formatForPeople(report_units::feet(plan.settings.altimeterError), 3) +
+                                                    " ft of altimeter error, its band " +
+                                                    formatForPeople(report_units::feet(plan.settings.cliffMargin), 3) +
+                                                    " ft or more below the cliff"});
   for (const auto& [key, how] : describeAxes(plan)) planTable.rows.push_back({key, how});
   if (!plan.random.empty()) {
     planTable.rows.push_back({"draws", std::to_string(plan.samples) + (plan.grid.empty() ? "" : " per grid point")});

@@ -19,7 +19,12 @@ namespace prsls {
 /// sweep.json's content: exactly the keys the README lists, and a few more.
 nlohmann::ordered_json sweepJson(const SweepStatistics& statistics);
 /// The statistics in a few lines for the terminal.
-std::string sweepStatisticsText(const SweepStatistics& statistics);
+std::string sweepStatisticsText(const SweepStatistics& statistics, const SweepPlan& plan);
+/// The sweep's answer in words: a Monte Carlo's share of drops above the target with its
+/// interval, and the outcomes; a grid's designs counted by outcome (no interval on a grid).
+std::string sweepVerdict(const SweepStatistics& statistics, const SweepPlan& plan);
+/// "940 soft, 55 hard, 5 stalled": every case by outcome.
+std::string outcomesInWords(const SweepStatistics& statistics);
 /// "5.5 % of drops land above 10 ft/s (95 % CI 4.2 to 7.1 %); all of them after the stroke ends".
 std::string exceedanceInWords(const SweepStatistics& statistics);
 
@@ -29,9 +34,9 @@ struct SweepFigures {
   std::string problem;  ///< why there are none, when gnuplot could not draw
 };
 
-/// Reads DIR/sweep.csv and writes DIR/sweep.json, DIR/plots/ and DIR/report.html. `targetSpeed`
-/// is in m/s; `threads` share the statistics. Returns the statistics.
-SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, double targetSpeed,
-                                  const std::string& command, SweepFigures* figures, int threads = 1);
+/// Reads DIR/sweep.csv and writes DIR/sweep.json, DIR/plots/ and DIR/report.html, judged by the
+/// plan's target speed; `threads` share the statistics. Returns the statistics.
+SweepStatistics writeSweepResults(const std::string& directory, const SweepPlan& plan, const std::string& command,
+                                  SweepFigures* figures, int threads = 1);
 
 }  // namespace prsls

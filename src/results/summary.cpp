@@ -7,8 +7,27 @@
 
 namespace prsls {
 
-Summary summarize(const RunResult& run) {
+namespace {
+
+/// The time the payload spent within kHoverHeight of where it touched down (the last row)
+/// under kHoverSpeed, from the rows before it.
+double slowTimeInLastFoot(const std::vector<Station>& rows) {
+  const double ground = rows.back().motion.payloadDisplacement;
+  double time = 0;
+  for (std::size_t i = rows.size() - 1; i > 0; --i) {
+    const Station &later = rows[i], &earlier = rows[i - 1];
+    if (earlier.motion.payloadDisplacement - ground > kHoverHeight) break;
+    if (std::abs(later.motion.payloadVelocity) < kHoverSpeed && std::abs(earlier.motion.payloadVelocity) < kHoverSpeed)
+      time += later.time - earlier.time;
+  }
+  return time;
+}
+
+}  // namespace
+
+Summary summarize(const RunResult& run, double targetSpeed) {
   Summary s;
+  s.targetSpeed = targetSpeed;
   s.scenario = run.scenarioName;
   s.engine = run.engine;
   s.formulation = toString(run.formulation);
@@ -20,7 +39,10 @@ Summary summarize(const RunResult& run) {
   s.fullStroke = run.endReason == EndReason::FullStroke || run.lock.has_value();
   s.lock = run.lock;
   s.impact = run.impact;
-  if (run.history.empty()) return s;
+  if (run.history.empty()) {
+    s.outcome = landingOutcome(s.stall && !s.fullStroke, false, std::nullopt, 0, targetSpeed);
+    return s;
+  }
 
   const Station& first = run.history.front();
   const Station& last = run.history.back();
@@ -65,6 +87,10 @@ Summary summarize(const RunResult& run) {
     s.timeOfMinPayloadSpeed = run.leastPayloadSpeed->time;
     s.payloadDropAtMinSpeed = run.leastPayloadSpeed->drop;
   }
+  if (run.impact) s.slowTimeInLastFoot = slowTimeInLastFoot(run.history);
+  s.outcome = landingOutcome(s.stall.has_value() && !s.fullStroke, s.payloadThrownUpward,
+                             run.impact ? std::optional<double>(run.impact->speed) : std::nullopt, s.slowTimeInLastFoot,
+                             targetSpeed);
   return s;
 }
 
@@ -109,6 +135,8 @@ std::vector<SummaryField> summaryFields(const Summary& s) {
       {"lock_energy_loss_inlbf", optional(s.lock, s.lock ? inchPounds(s.lock->energyLoss) : 0)},
       {"peak_payload_deceleration_g", report_units::gees(s.peakPayloadDeceleration)},
       {"impact_energy_ftlbf", optional(s.impactEnergy, s.impactEnergy.value_or(0) / footPound)},
+      {"target_speed_in_s", report_units::asEntered(inches(s.targetSpeed))},
+      {"outcome", std::string(toString(s.outcome))},
   };
 }
 
@@ -149,6 +177,7 @@ std::string summaryLabel(const std::string& key) {
       {"lock_energy_loss_inlbf", "energy the lock takes (in·lbf)"},
       {"peak_payload_deceleration_g", "peak payload deceleration (g)"},
       {"impact_energy_ftlbf", "impact energy (ft·lbf)"},
+      {"target_speed_in_s", "soft-landing goal (in/s)"},
       // A trade study's columns beside the summary's (sweep.csv, design.json).
       {"optimal_activation_height_in", "optimal activation height (in)"},
       {"min_impact_speed_in_s", "impact speed at the optimal height (in/s)"},

@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "prsls/results/outcome.hpp"
 #include "prsls/results/run_result.hpp"
 
 namespace prsls {
@@ -38,6 +39,11 @@ struct Summary {
   std::optional<RunResult::Impact> impact;
   double peakPayloadDeceleration = 0;  ///< m/s², the payload's largest upward acceleration
   std::optional<double> impactEnergy;  ///< J, the suspended mass's kinetic energy at ground contact
+  /// s: how long the payload was within a foot of the ground under 1 ft/s before it touched
+  /// down (the hover rule's measure, results/outcome.hpp); 0 without an impact.
+  double slowTimeInLastFoot = 0;
+  double targetSpeed = 0;  ///< m/s, the soft-landing goal the outcome is judged against
+  Outcome outcome = Outcome::NotLanded;
 };
 
 /// A ledger whose residual exceeds this share of its largest term is flagged (summary.json's
@@ -45,7 +51,10 @@ struct Summary {
 /// shows a few tenths of a per cent, and an input beyond the physics shows as much as it is.
 constexpr double kLedgerWarningShare = 0.01;
 
-Summary summarize(const RunResult& run);
+/// The soft-landing goal unless one is given: the Army programme's 10 ft/s, m/s.
+constexpr double kDefaultTargetSpeed = 3.048;
+
+Summary summarize(const RunResult& run, double targetSpeed = kDefaultTargetSpeed);
 
 /// A summary.json entry: its key and its value in the outputs' units, or none (null).
 struct SummaryField {

@@ -14,18 +14,28 @@
 
 namespace prsls {
 
+std::string caseEngine(const std::string& engine, const Scenario& scenario) {
+  return engine == "auto" ? toString(automaticEngine(scenario)) : engine;
+}
+
 RunResult caseRun(const std::string& engine, const Scenario& scenario) {
   SimbodySettings settings;
   settings.outputInterval = 0;  // a row per step: what the summary and the curve need
-  return runEngine(engine == "simbody" ? Engine::Simbody : Engine::Analytic, scenario, settings);
+  return runEngine(caseEngine(engine, scenario) == "simbody" ? Engine::Simbody : Engine::Analytic, scenario, settings);
 }
 
 std::optional<ActivationRequest> defaultActivationRequest(const ImpactCurve& curve) {
   if (!curve.dropAtFullStroke()) return std::nullopt;
   using report_units::fromFeet;
   using report_units::fromInches;
-  return ActivationRequest{fromFeet(1), *curve.dropAtFullStroke() + fromFeet(5), fromInches(1), fromFeet(1),
-                           fromFeet(10)};
+  ActivationRequest request;
+  request.from = fromFeet(1);
+  request.to = *curve.dropAtFullStroke() + fromFeet(5);
+  request.step = fromInches(1);
+  request.altimeterError = fromFeet(1);
+  request.targetSpeed = fromFeet(10);
+  request.cliffMargin = fromFeet(1);
+  return request;
 }
 
 namespace {
@@ -51,7 +61,8 @@ CaseDescent withLockedTail(RunResult run, const Scenario& scenario) {
 
 }  // namespace
 
-CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
+CaseDescent caseDescent(const std::string& requested, const Scenario& scenario) {
+  const std::string engine = caseEngine(requested, scenario);
   if (engine != "simbody") {
     Scenario toStroke = scenario;
     toStroke.simulation.activationHeight.reset();
@@ -62,7 +73,8 @@ CaseDescent caseDescent(const std::string& engine, const Scenario& scenario) {
   return CaseDescent{caseRun(engine, unlimited), std::nullopt};
 }
 
-CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
+CaseRuns caseRuns(const std::string& requested, const Scenario& scenario) {
+  const std::string engine = caseEngine(requested, scenario);
   if (engine == "simbody") {
     // One run past the ground gives the study's run and, forked where it ends, the case's own:
     // at the case's ground, or at full stroke without an activation height (the same steps up
@@ -92,13 +104,14 @@ CaseRuns caseRuns(const std::string& engine, const Scenario& scenario) {
                                                         : both(runStationsToGroundAndPast(scenario));
 }
 
-std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std::optional<double> altimeterError,
-                                                 std::optional<double> targetSpeed) {
+std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, const StudySettings& settings) {
   const ImpactCurve curve(descent.run, descent.tail);
   auto request = defaultActivationRequest(curve);
   if (!request) return std::nullopt;
-  if (altimeterError) request->altimeterError = *altimeterError;
-  if (targetSpeed) request->targetSpeed = *targetSpeed;
+  if (settings.altimeterError) request->altimeterError = *settings.altimeterError;
+  if (settings.targetSpeed) request->targetSpeed = *settings.targetSpeed;
+  if (settings.cliffMargin) request->cliffMargin = *settings.cliffMargin;
+  if (settings.altimeterSd) request->altimeterSd = *settings.altimeterSd;
   try {
     return studyActivation(curve, *request);
   } catch (const std::invalid_argument&) {
@@ -107,8 +120,8 @@ std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, std
 }
 
 std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
-                                                 std::optional<double> altimeterError, std::optional<double> targetSpeed) {
-  return activationStudyOf(caseDescent(engine, scenario), altimeterError, targetSpeed);
+                                                 const StudySettings& settings) {
+  return activationStudyOf(caseDescent(engine, scenario), settings);
 }
 
 void setDottedKey(YAML::Node root, const std::string& dotted, const std::string& text) {

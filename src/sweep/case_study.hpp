@@ -2,7 +2,8 @@
 /// @file
 /// One case of a trade study: the scenario's own run (its summary) and, from one run that goes
 /// on past full stroke, its activation study with the default request (1 ft to 5 ft above the
-/// cliff, 1 in steps, ±1 ft altimeter error, 10 ft/s). Shared by `sweep` and `design`.
+/// cliff, 1 in steps, ±1 ft altimeter error, 1 ft below the cliff, 10 ft/s) or the study's
+/// settings given. Shared by `sweep` and `design`.
 
 #include <optional>
 #include <string>
@@ -13,6 +14,15 @@
 #include "prsls/touchdown/activation_study.hpp"
 
 namespace prsls {
+
+/// What a case's activation study asks, where it departs from the default request.
+struct StudySettings {
+  std::optional<double> altimeterError, targetSpeed, cliffMargin, altimeterSd;
+};
+
+/// The engine a case runs on: "analytic" or "simbody" as given, or for "auto" the one `prsls
+/// run` chooses for the scenario (engines/run_engine.hpp).
+std::string caseEngine(const std::string& engine, const Scenario& scenario);
 
 /// Runs a case of `scenario` on "analytic" or "simbody" (the latter with one row per step: what
 /// a summary and an impact curve need).
@@ -45,15 +55,12 @@ CaseRuns caseRuns(const std::string& engine, const Scenario& scenario);
 
 /// The activation study of a case's descent with the default request (its altimeter error and
 /// target speed overridden when given), or nullopt when there is none to make.
-std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent,
-                                                 std::optional<double> altimeterError = std::nullopt,
-                                                 std::optional<double> targetSpeed = std::nullopt);
+std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, const StudySettings& settings = {});
 
 /// The activation study of `scenario` with the default request (its altimeter error and target
 /// speed overridden when given), or nullopt when there is none to make.
 std::optional<ActivationStudy> activationStudyOf(const std::string& engine, const Scenario& scenario,
-                                                 std::optional<double> altimeterError = std::nullopt,
-                                                 std::optional<double> targetSpeed = std::nullopt);
+                                                 const StudySettings& settings = {});
 
 /// Sets a dotted key of a scenario document to `text` (creating mappings on the way).
 void setDottedKey(YAML::Node document, const std::string& dotted, const std::string& text);

@@ -45,15 +45,32 @@ std::pair<double, std::string> quantity(const YAML::Node& node, const std::strin
   return *parts;
 }
 
-/// The two values of a [a, b] list, in one unit.
+/// `value` given in `unit` expressed in `into`, for the varied key `key` ("" is the key's
+/// default unit: a bare number means it, as in a scenario file). Mixed units in a law or a grid
+/// ([164.3 in, 1 ft]) are converted so; a key without a dimension takes no unit.
+double convertedInto(double value, const std::string& unit, const std::string& into, const std::string& key,
+                     const std::string& file, int line, const std::string& where) {
+  if (unit == into) return value;
+  const QuantityDeclaration* declaration = findQuantity(key);
+  if (!declaration || !declaration->dimension)
+    throw InputError(file, line, where, key + " is a plain number; expected no unit, got '" + (unit.empty() ? into : unit) + "'");
+  const auto perUnit = [&](const std::string& name) {
+    try {
+      return units::siPerUnit(name.empty() ? declaration->unit : name, *declaration->dimension);
+    } catch (const units::UnitError& error) {
+      throw InputError(file, line, where, error.what());
+    }
+  };
+  return value * perUnit(unit) / perUnit(into);
+}
+
+/// The two values of a [a, b] list, in the first's unit.
 std::pair<std::pair<double, double>, std::string> pairOf(const YAML::Node& node, const std::string& file,
-                                                         const std::string& key) {
+                                                         const std::string& key, const std::string& variedKey) {
   if (!node.IsSequence() || node.size() != 2)
     throw InputError(file, lineOf(node), key, "expected a list of two values, e.g. [13 ft, 15 ft]");
   const auto a = quantity(node[0], file, key), b = quantity(node[1], file, key);
-  if (!b.second.empty() && b.second != a.second)
-    throw InputError(file, lineOf(node), key, "expected both values in one unit, got '" + a.second + "' and '" + b.second + "'");
-  return {{a.first, b.first}, a.second};
+  return {{a.first, convertedInto(b.first, b.second, a.second, variedKey, file, lineOf(node[1]), key)}, a.second};
 }
 
 /// A whole number written as digits (or in exponent notation, 1e3) from lowest to highest.
@@ -88,9 +105,16 @@ bool isWholeNumberKey(const std::string& key) {
   return key == "retractor.mechanical_advantage" || key == "suspension_lines.segments" || key == "risers.segments";
 }
 
-/// A key a sweep may vary: a declared quantity or one of the loader's whole-number keys.
+/// The words of a word key, or nullptr.
+const std::vector<std::string>* wordsOf(const std::string& key) {
+  for (const auto& [name, words] : wordKeys())
+    if (name == key) return &words;
+  return nullptr;
+}
+
+/// A key a sweep may vary: a declared quantity, one of the loader's whole-number keys or a word key.
 void checkVariedKey(const std::string& key, const std::string& file, int line, const std::string& where) {
-  if (findQuantity(key) || isWholeNumberKey(key)) return;
+  if (findQuantity(key) || isWholeNumberKey(key) || wordsOf(key)) return;
   throw InputError(file, line, where,
                    "not a scenario key a sweep can vary; expected a numeric key of the scenario's table (README), "
                    "e.g. retractor.initial_pressure");
@@ -206,6 +230,26 @@ double drawOf(const RandomAxis& axis, std::uint64_t seed, long index, std::size_
 
 }  // namespace
 
+const std::vector<std::pair<std::string, std::vector<std::string>>>& wordKeys() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> keys = {
+      {"simulation.formulation", {"consistent", "seed"}},
+      {"simulation.scheme", {"adaptive", "listing", "refined"}},
+      {"gas.process", {"adiabatic", "isothermal", "polytropic"}},
+      {"retractor.valve_model", {"pressure_ramp", "orifice"}},
+      {"parachute.apparent_mass", {"hemisphere", "porosity_corrected"}},
+  };
+  return keys;
+}
+
+std::string CaseSettings::describe() const {
+  std::ostringstream text;
+  text.precision(17);
+  text << "engine " << engine << "; formulation " << (formulation ? toString(*formulation) : "the base's") << "; scheme "
+       << (scheme ? toString(*scheme) : "the base's") << "; target " << targetSpeed << " m/s; altimeter error "
+       << altimeterError << " m; cliff margin " << cliffMargin << " m";
+  return text.str();
+}
+
 std::string describeLaw(const RandomAxis& axis) {
   std::ostringstream text;
   text.precision(6);
@@ -259,14 +303,37 @@ std::vector<std::string> SweepPlan::columns() const {
   return names;
 }
 
+std::vector<std::string> SweepPlan::valueTexts(long index) const {
+  const std::vector<double> values = valuesOf(index);
+  std::vector<std::string> texts;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    texts.push_back(i < grid.size() && !grid[i].words.empty() ? grid[i].words[static_cast<std::size_t>(values[i])]
+                                                               : formatRoundTrip(values[i], "varied value"));
+  return texts;
+}
+
+std::vector<std::string> SweepPlan::wordColumns() const {
+  std::vector<std::string> names;
+  const std::vector<std::string> all = columns();
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (!grid[i].words.empty()) names.push_back(all[i]);
+  return names;
+}
+
 YAML::Node SweepPlan::documentOf(long index) const {
   YAML::Node document = YAML::Clone(base);
   const std::vector<double> values = valuesOf(index);
   std::size_t i = 0;
   for (const auto& axis : grid) {
+    if (!axis.words.empty()) {
+      setDottedKey(document, axis.key, axis.words[static_cast<std::size_t>(values[i++])]);
+      continue;
+    }
     const std::string number = formatRoundTrip(values[i++], axis.key.c_str());
     setDottedKey(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
   }
+  if (settings.formulation) setDottedKey(document, "simulation.formulation", toString(*settings.formulation));
+  if (settings.scheme) setDottedKey(document, "simulation.scheme", toString(*settings.scheme));
   for (const auto& axis : random) {
     const std::string number = formatRoundTrip(values[i++], axis.key.c_str());
     setDottedKey(document, axis.key, axis.unit.empty() ? number : number + " " + axis.unit);
@@ -293,6 +360,16 @@ Scenario SweepPlan::scenarioOf(long index) const {
       const std::vector<double> values = valuesOf(index);
       std::size_t i = 0;
       const auto set = [&](const std::string& key, const std::string& unit) {
+        if (!directKeys[i]) {  // simulation.formulation or simulation.scheme, in words
+          const std::string& word = grid[i].words[static_cast<std::size_t>(values[i])];
+          ++i;
+          if (key == "simulation.formulation")
+            scenario.simulation.formulation = word == "seed" ? Formulation::Seed : Formulation::Consistent;
+          else
+            scenario.simulation.scheme = word == "listing" ? Scheme::Listing : word == "refined" ? Scheme::Refined : Scheme::Adaptive;
+          scenario.keyLines.erase(key);
+          return;
+        }
         const QuantityDeclaration& declaration = *directKeys[i];
         const std::string number = formatRoundTrip(values[i++], key.c_str());
         const double si = declaredValueFromText(declaration, unit.empty() ? number : number + " " + unit, baseFile, 0);
@@ -302,6 +379,8 @@ Scenario SweepPlan::scenarioOf(long index) const {
       };
       for (const auto& axis : grid) set(axis.key, axis.unit);
       for (const auto& axis : random) set(axis.key, axis.unit);
+      if (settings.formulation) scenario.simulation.formulation = *settings.formulation;
+      if (settings.scheme) scenario.simulation.scheme = *settings.scheme;
       if (!basePistonStepGiven) scenario.simulation.pistonStep = defaultPistonStep(scenario.retractor.stroke);
       if (pistonLighterThanPayload(scenario) && pistonStepWithinStroke(scenario) && atMostAMillionStations(scenario))
         return scenario;
@@ -357,7 +436,7 @@ std::string describePlan(const SweepPlan& plan) {
   return text.empty() ? "the base scenario alone" : text;
 }
 
-SweepPlan loadSweepPlan(const std::string& path) {
+SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides) {
   std::error_code ignored;
   const YAML::Node root = parseYamlDocument(readInputFile(path, "sweep", kMaxYamlInputBytes), path, "sweep");
   if (!root.IsMap()) throw InputError(path, 0, "", "expected a mapping with base, grid and/or monte_carlo");
@@ -379,10 +458,16 @@ SweepPlan loadSweepPlan(const std::string& path) {
   plan.base = parseYamlDocument(readInputFile(plan.baseFile, "scenario", kMaxYamlInputBytes), plan.baseFile, "scenario");
   const Scenario baseScenario = scenarioFromYaml(plan.base, plan.baseFile, plan.baseDirectory);  // must be valid
   if (root["engine"]) {
-    plan.engine = root["engine"].as<std::string>("");
-    if (plan.engine != "analytic" && plan.engine != "simbody")
-      throw InputError(path, lineOf(root["engine"]), "engine", "expected analytic or simbody");
+    plan.settings.engine = root["engine"].IsScalar() ? root["engine"].Scalar() : std::string();
+    if (plan.settings.engine != "auto" && plan.settings.engine != "analytic" && plan.settings.engine != "simbody")
+      throw InputError(path, lineOf(root["engine"]), "engine", "expected auto, analytic or simbody");
   }
+  if (overrides.engine) plan.settings.engine = *overrides.engine;
+  plan.settings.formulation = overrides.formulation;
+  plan.settings.scheme = overrides.scheme;
+  if (overrides.targetSpeed) plan.settings.targetSpeed = *overrides.targetSpeed;
+  if (overrides.altimeterError) plan.settings.altimeterError = *overrides.altimeterError;
+  if (overrides.cliffMargin) plan.settings.cliffMargin = *overrides.cliffMargin;
 
   std::map<std::string, std::pair<int, std::string>> varied;  // key -> its line and section in the sweep file
   if (const YAML::Node grid = root["grid"]) {
@@ -412,26 +497,44 @@ SweepPlan loadSweepPlan(const std::string& path) {
     for (const auto& entry : grid) {
       const std::string key = entry.first.Scalar();
       const std::string where = "grid." + key;
-      GridAxis axis{key, "", {}};
+      GridAxis axis{key, "", {}, {}};
       const YAML::Node spec = entry.second;
-      if (spec.IsSequence()) {
+      if ((key == "simulation.formulation" && overrides.formulation) || (key == "simulation.scheme" && overrides.scheme))
+        throw InputError(path, lineOf(entry.first), where, "the command line sets it for every case too; expected one of the two");
+      if (const std::vector<std::string>* words = wordsOf(key)) {
+        if (!spec.IsSequence())
+          throw InputError(path, lineOf(spec), where, "expected a list of words, e.g. [" + words->front() + ", " + words->back() + "]");
         for (std::size_t i = 0; i < spec.size(); ++i) {
-          const auto [value, unit] = quantity(spec[i], path, where);
-          if (i > 0 && unit != axis.unit) throw InputError(path, lineOf(spec[i]), where, "expected every value in one unit");
-          axis.unit = unit;
-          checkVariedValue(key, value, unit, path, lineOf(spec[i]), where);
+          const std::string word = spec[i].IsScalar() ? spec[i].Scalar() : std::string();
+          const auto found = std::find(words->begin(), words->end(), word);
+          if (found == words->end()) {
+            std::string list;
+            for (const std::string& w : *words) list += (list.empty() ? "" : ", ") + w;
+            throw InputError(path, lineOf(spec[i]), where, "expected one of " + list + ", got '" + word + "'");
+          }
+          if (std::find(axis.words.begin(), axis.words.end(), word) != axis.words.end())
+            throw InputError(path, lineOf(spec[i]), where, "'" + word + "' is given twice");
+          axis.values.push_back(static_cast<double>(axis.words.size()));
+          axis.words.push_back(word);
+        }
+      } else if (spec.IsSequence()) {
+        for (std::size_t i = 0; i < spec.size(); ++i) {
+          const auto [given, unit] = quantity(spec[i], path, where);
+          if (i == 0) axis.unit = unit;
+          const double value = convertedInto(given, unit, axis.unit, key, path, lineOf(spec[i]), where);
+          checkVariedValue(key, value, axis.unit, path, lineOf(spec[i]), where);
           axis.values.push_back(value);
         }
       } else {
-        const auto from = quantity(spec["from"], path, where), to = quantity(spec["to"], path, where);
-        if (to.second != from.second) throw InputError(path, lineOf(spec), where, "expected from and to in one unit");
+        const auto from = quantity(spec["from"], path, where), toGiven = quantity(spec["to"], path, where);
         const long steps = wholeNumber(spec["steps"], path, where + ".steps", 1, 1000000);
         axis.unit = from.second;
+        const double to = convertedInto(toGiven.first, toGiven.second, axis.unit, key, path, lineOf(spec["to"]), where);
         checkVariedValue(key, from.first, axis.unit, path, lineOf(spec["from"]), where);
-        checkVariedValue(key, to.first, axis.unit, path, lineOf(spec["to"]), where);
+        checkVariedValue(key, to, axis.unit, path, lineOf(spec["to"]), where);
         for (long i = 0; i < steps; ++i)
           axis.values.push_back(steps == 1 ? from.first
-                                           : from.first + (to.first - from.first) * static_cast<double>(i) /
+                                           : from.first + (to - from.first) * static_cast<double>(i) /
                                                               static_cast<double>(steps - 1));
       }
       plan.grid.push_back(axis);
@@ -472,17 +575,24 @@ SweepPlan loadSweepPlan(const std::string& path) {
       if (axis.law == RandomAxis::Law::Triangular) {
         if (!parameters.IsSequence() || parameters.size() != 3)
           throw InputError(path, lineOf(spec), where, "expected [low, mode, high]");
-        const auto lo = quantity(parameters[0], path, where), mode = quantity(parameters[1], path, where),
-                   hi = quantity(parameters[2], path, where);
-        if (mode.second != lo.second || hi.second != lo.second)
-          throw InputError(path, lineOf(spec), where, "expected low, mode and high in one unit");
-        if (!(lo.first <= mode.first && mode.first <= hi.first && lo.first < hi.first))
+        const auto lo = quantity(parameters[0], path, where), modeGiven = quantity(parameters[1], path, where),
+                   hiGiven = quantity(parameters[2], path, where);
+        const double mode = convertedInto(modeGiven.first, modeGiven.second, lo.second, key, path, lineOf(parameters[1]), where);
+        const double hi = convertedInto(hiGiven.first, hiGiven.second, lo.second, key, path, lineOf(parameters[2]), where);
+        if (!(lo.first <= mode && mode <= hi && lo.first < hi))
           throw InputError(path, lineOf(spec), where, "expected low <= mode <= high, low < high");
-        axis.a = lo.first, axis.b = mode.first, axis.c = hi.first, axis.unit = lo.second;
+        axis.a = lo.first, axis.b = mode, axis.c = hi, axis.unit = lo.second;
       } else {
-        const auto [ab, unit] = pairOf(parameters, path, where);
+        const auto [ab, unit] = pairOf(parameters, path, where, key);
         std::tie(axis.a, axis.b) = ab;
         axis.unit = unit;
+        // A lognormal's second parameter is the logarithm's sd, a plain number: convert back.
+        if (axis.law == RandomAxis::Law::Lognormal && parameters[1].IsScalar()) {
+          const auto sd = quantity(parameters[1], path, where);
+          if (!sd.second.empty())
+            throw InputError(path, lineOf(parameters[1]), where, "the sd of the logarithm is a plain number; expected no unit");
+          axis.b = sd.first;
+        }
         if (axis.law == RandomAxis::Law::Uniform && !(axis.b >= axis.a))
           throw InputError(path, lineOf(spec), where, "expected lower <= upper");
         if (truncatable && !(axis.b >= 0))
@@ -492,9 +602,8 @@ SweepPlan loadSweepPlan(const std::string& path) {
       }
       for (const char* bound : {"min", "max"})
         if (spec[bound]) {
-          const auto [value, unit] = quantity(spec[bound], path, where + "." + bound);
-          if (!unit.empty() && unit != axis.unit)
-            throw InputError(path, lineOf(spec[bound]), where + "." + bound, "expected the law's unit '" + axis.unit + "'");
+          const auto [given, unit] = quantity(spec[bound], path, where + "." + bound);
+          const double value = convertedInto(given, unit, axis.unit, key, path, lineOf(spec[bound]), where + "." + bound);
           (std::string(bound) == "min" ? axis.min : axis.max) = value;
         }
       if (axis.min && axis.max && !(*axis.max > *axis.min))
@@ -556,7 +665,7 @@ SweepPlan loadSweepPlan(const std::string& path) {
       std::ifstream in(file, std::ios::binary);
       add(std::string((std::istreambuf_iterator<char>(in)), {}));
     }
-    add(plan.engine);
+    add(plan.settings.describe());
     add(PRSLS_VERSION);
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
@@ -573,6 +682,10 @@ SweepPlan loadSweepPlan(const std::string& path) {
   for (const GridAxis& axis : plan.grid) keys.push_back(axis.key);
   for (const RandomAxis& axis : plan.random) keys.push_back(axis.key);
   for (const std::string& key : keys) {
+    if (key == "simulation.formulation" || key == "simulation.scheme") {
+      plan.directKeys.push_back(nullptr);  // set as words (scenarioOf)
+      continue;
+    }
     const QuantityDeclaration* declaration = findQuantity(key);
     const bool direct = declaration && key != "gas.polytropic_exponent" && key != "gas.specific_heat_ratio" &&
                         key.rfind("suspension_lines.", 0) != 0 && key.rfind("risers.", 0) != 0 &&

@@ -7,7 +7,7 @@
 /// any case can be computed alone: results do not depend on threads, ranks or resuming.
 ///
 ///   base: ../scenarios/tustin-1994-04-20.yaml      # relative to the sweep file
-///   engine: analytic                               # or simbody (optional)
+///   engine: auto                                   # the default; or analytic, simbody
 ///   grid:
 ///     retractor.initial_pressure: [180 psi, 220 psi, 260 psi]
 ///     payload.weight: {from: 40 lbf, to: 80 lbf, steps: 5}
@@ -34,8 +34,34 @@ namespace prsls {
 
 struct GridAxis {
   std::string key;   ///< dotted scenario key
-  std::string unit;  ///< "" for a plain number
-  std::vector<double> values;
+  std::string unit;  ///< "" for a plain number (and for words)
+  std::vector<double> values;  ///< the values, or 0, 1, … indices into `words`
+  /// A key whose values are words (simulation.formulation: [consistent, seed]): its values.
+  std::vector<std::string> words;
+};
+
+/// Keys a grid may give words for, and the words each takes.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& wordKeys();
+
+/// How every case runs and is judged: the sweep file's engine and what the command line asks.
+struct CaseSettings {
+  /// auto (each case on the engine `prsls run` would choose for it), analytic or simbody.
+  std::string engine = "auto";
+  std::optional<Formulation> formulation;  ///< overrides the base's simulation.formulation
+  std::optional<Scheme> scheme;            ///< overrides the base's simulation.scheme
+  double targetSpeed = 3.048;              ///< m/s, the soft-landing goal (10 ft/s)
+  double altimeterError = 0.3048;          ///< m, ± of the activation study's robust height (1 ft)
+  double cliffMargin = 0.3048;             ///< m, below the cliff for the robust band (1 ft)
+  /// What the rows depend on, in words (part of the plan's fingerprint).
+  std::string describe() const;
+};
+
+/// What the command line sets of a sweep (each unset leaves the sweep file's or the default).
+struct SweepOverrides {
+  std::optional<std::string> engine;
+  std::optional<Formulation> formulation;
+  std::optional<Scheme> scheme;
+  std::optional<double> targetSpeed, altimeterError, cliffMargin;
 };
 
 /// A key drawn at random. Laws and their parameters (in the axis's unit):
@@ -62,7 +88,7 @@ std::string describeLaw(const RandomAxis& axis);
 
 struct SweepPlan {
   std::string file;
-  std::string engine = "analytic";
+  CaseSettings settings;
   YAML::Node base;  ///< the base scenario's document
   std::string baseFile, baseDirectory;
   std::vector<GridAxis> grid;
@@ -75,8 +101,13 @@ struct SweepPlan {
   std::string fingerprint;
 
   long caseCount() const;
-  /// The varied keys' values of case `index` (grid axes first, then random), in their units.
+  /// The varied keys' values of case `index` (grid axes first, then random), in their units
+  /// (a word axis's: the word's index).
   std::vector<double> valuesOf(long index) const;
+  /// The same as sweep.csv writes them: shortest round-trip numbers, words as words.
+  std::vector<std::string> valueTexts(long index) const;
+  /// The columns of word axes ("simulation.formulation [-]"): not numbers.
+  std::vector<std::string> wordColumns() const;
   /// Column names: "<dotted key> [<unit>]".
   std::vector<std::string> columns() const;
   /// The case's scenario document (a deep copy of the base with the values set).
@@ -105,7 +136,8 @@ std::string describePlan(const SweepPlan& plan);
 /// Each varied key and how it varies, in words, one per key.
 std::vector<std::pair<std::string, std::string>> describeAxes(const SweepPlan& plan);
 
-/// Reads and checks a sweep file; throws InputError naming file, line and key.
-SweepPlan loadSweepPlan(const std::string& path);
+/// Reads and checks a sweep file, with what the command line sets; throws InputError naming
+/// file, line and key.
+SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides = {});
 
 }  // namespace prsls

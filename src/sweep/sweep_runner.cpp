@@ -43,7 +43,18 @@ const std::vector<std::string>& summaryColumns() {
 }
 
 const char* kStudyColumns[] = {"optimal_activation_height_in", "min_impact_speed_in_s", "robust_activation_height_in",
-                               "robust_worst_impact_speed_in_s", "drop_at_full_stroke_in"};
+                               "robust_worst_impact_speed_in_s", "drop_at_full_stroke_in", "speed_margin_ft_s",
+                               "cliff_margin_ft"};
+
+/// A case's landing in one word: its own run's where it meets the ground (an activation height),
+/// else the activation study's at its robust height (the optimum's hover where no height is
+/// robust), or the run's failure (a stall, the payload thrown upward).
+Outcome caseOutcome(const Summary& summary, const std::optional<ActivationStudy>& study, double targetSpeed) {
+  if (summary.impact || summary.outcome == Outcome::Stalled || summary.outcome == Outcome::ThrownUp || !study)
+    return summary.outcome;
+  if (study->robustFound) return study->robust.speed <= targetSpeed ? Outcome::Soft : Outcome::Hard;
+  return study->optimal.hover ? Outcome::Hover : Outcome::Hard;
+}
 
 /// A summary field as a sweep.csv cell: empty where absent, round-trip decimals.
 std::string cell(const SummaryField& field) {
@@ -95,29 +106,42 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   static const bool tuned = keepFreedMemoryForTheNextCase();
   (void)tuned;
   std::string row = std::to_string(index);
-  for (double value : plan.valuesOf(index)) row += "," + formatRoundTrip(value, "varied value");
-  const std::size_t blanks = summaryColumns().size() + std::size(kStudyColumns);
+  for (const std::string& value : plan.valueTexts(index)) row += "," + value;
+  // A row the case never got to: its outcome says why, every other result is empty.
+  const auto failedRow = [&](Outcome outcome, const std::string& verdict) {
+    std::string cells;
+    for (const std::string& key : summaryColumns()) cells += "," + (key == "outcome" ? std::string(toString(outcome)) : "");
+    return row + cells + std::string(std::size(kStudyColumns), ',') + "," + verdict;
+  };
   try {
     const Scenario scenario = plan.scenarioOf(index);
-    const CaseRuns runs = caseRuns(plan.engine, scenario);
+    const CaseSettings& settings = plan.settings;
+    const CaseRuns runs = caseRuns(settings.engine, scenario);
     const CaseDescent& descent = runs.descent;
-    const Summary summary = summarize(runs.ownRun());
+    const Summary summary = summarize(runs.ownRun(), settings.targetSpeed);
+    const auto s = activationStudyOf(descent, {settings.altimeterError, settings.targetSpeed, settings.cliffMargin, {}});
+    const Outcome outcome = caseOutcome(summary, s, settings.targetSpeed);
     for (const SummaryField& field : summaryFields(summary))
-      if (inSweep(field.key)) row += "," + cell(field);
+      if (inSweep(field.key)) row += "," + (field.key == "outcome" ? std::string(toString(outcome)) : cell(field));
     std::string study(std::size(kStudyColumns), ',');
-    if (const auto s = activationStudyOf(descent)) {
+    if (s) {
+      using report_units::feet;
       using report_units::inches;
+      const auto robust = [&](double value, const char* what) {
+        return s->robustFound ? formatRoundTrip(value, what) : std::string();
+      };
       study = "," + formatRoundTrip(inches(s->optimal.activationHeight), "optimal") + "," +
               formatRoundTrip(inches(s->optimal.speed), "min impact") + "," +
-              formatRoundTrip(inches(s->robust.activationHeight), "robust") + "," +
-              formatRoundTrip(inches(s->robust.speed), "robust worst") + "," +
-              formatRoundTrip(inches(*s->dropAtFullStroke), "cliff");
+              robust(inches(s->robust.activationHeight), "robust") + "," + robust(inches(s->robust.speed), "robust worst") +
+              "," + formatRoundTrip(inches(*s->dropAtFullStroke), "cliff") + "," +
+              robust(feet(s->speedMargin), "speed margin") + "," +
+              (s->cliffMargin ? formatRoundTrip(feet(*s->cliffMargin), "cliff margin") : std::string());
     }
     return row + study + "," + toString(summary.endReason);
   } catch (const InputError& error) {
-    return row + std::string(blanks, ',') + ",invalid: " + clean(error.what());
+    return failedRow(Outcome::Invalid, "invalid: " + clean(error.what()));
   } catch (const std::exception& error) {
-    return row + std::string(blanks, ',') + ",failed: " + clean(error.what());
+    return failedRow(Outcome::Invalid, "failed: " + clean(error.what()));
   }
 }
 

@@ -265,7 +265,8 @@ std::optional<double> spearman(const std::vector<double>& x, const std::vector<d
 }
 
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
-                                const std::string& scratch, int threads, std::size_t valuesPerRun) {
+                                const std::string& scratch, int threads, std::size_t valuesPerRun,
+                                const std::vector<std::string>& wordColumns) {
   std::ifstream in(csvPath, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + csvPath);
   std::string line;
@@ -275,11 +276,16 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   const std::size_t verdict = indexOf("verdict"), phase = indexOf("impact_phase"), impact = indexOf("impact_speed_in_s");
+  const std::size_t outcome = indexOf("outcome");
   // The numeric columns: all but the case number, the verdict and the text ones.
+  const auto isWord = [&](std::size_t c) {
+    return std::find(wordColumns.begin(), wordColumns.end(), header[c]) != wordColumns.end();
+  };
   std::vector<std::size_t> numeric;
   for (std::size_t c = 1; c < header.size(); ++c)
-    if (c != verdict && c != phase && header[c] != "formulation" && header[c] != "gas_process" &&
-        header[c] != "end_reason" && header[c] != "full_stroke" && header[c] != "payload_thrown_upward")
+    if (c != verdict && c != phase && c != outcome && !isWord(c) && header[c] != "formulation" &&
+        header[c] != "gas_process" && header[c] != "end_reason" && header[c] != "full_stroke" &&
+        header[c] != "payload_thrown_upward")
       numeric.push_back(c);
 
   fs::create_directories(scratch);
@@ -306,6 +312,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
     if (line.empty()) continue;
     ++s.cases;
     splitCsv(line, cells);
+    if (outcome < cells.size()) ++s.outcomes[std::string(cells[outcome])];
     const bool valid = cells.size() == header.size() && verdict < cells.size() &&
                        cells[verdict].rfind("invalid", 0) != 0 && cells[verdict].rfind("failed", 0) != 0;
     if (!valid) {
@@ -356,7 +363,8 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   std::vector<Correlation> correlations;
   for (const char* metric : {"impact_speed_in_s", "min_impact_speed_in_s"})
     if (const std::size_t m = indexOf(metric); m < header.size())
-      for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) correlations.push_back({m, c, std::nullopt});
+      for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c)
+        if (!isWord(c)) correlations.push_back({m, c, std::nullopt});
   for (Correlation& r : correlations)
     tasks.emplace_back([&] {
       RankCorrelation rho(scratch, "r" + std::to_string(r.key) + "-" + std::to_string(r.metric), valuesPerRun);

@@ -53,6 +53,8 @@ struct SweepStatistics {
   std::vector<std::pair<std::string, ColumnStatistics>> metrics;  ///< sweep.csv's order
   std::map<std::string, Exceedance> exceedance;  ///< by metric (impact_speed_in_s, min_impact_speed_in_s)
   long retracting = 0, afterStroke = 0, noImpact = 0;
+  /// Cases by outcome (soft, hard, hover, stalled, thrown_up, not_landed, invalid), every case.
+  std::map<std::string, long> outcomes;
   /// Of the cases that land above the target, how many after the stroke ended.
   long exceedingAfterStroke = 0;
   /// By metric, then varied column: Spearman's ρ (none when undefined).
@@ -81,8 +83,10 @@ std::optional<double> spearman(const std::vector<double>& x, const std::vector<d
 /// spilled columns and the sorts' runs (removed afterwards); `threads` describe columns side by
 /// side, each sort holding `valuesPerRun` values in memory. Throws std::runtime_error when the
 /// file cannot be read or the scratch folder written.
+/// `wordColumns`: varied columns whose values are words (not described, not correlated).
 SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedColumns, double targetSpeedInS,
                                 const std::string& scratch, int threads = 1,
-                                std::size_t valuesPerRun = kStatisticsRunValues);
+                                std::size_t valuesPerRun = kStatisticsRunValues,
+                                const std::vector<std::string>& wordColumns = {});
 
 }  // namespace prsls

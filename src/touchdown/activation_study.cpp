@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "prsls/results/outcome.hpp"
 #include "prsls/scenario/output_units.hpp"
 
 namespace prsls {
@@ -18,6 +19,28 @@ double speedAt(const ImpactCurve& curve, double height) {
   const auto point = curve.at(height);
   return point ? point->speed : std::numeric_limits<double>::infinity();
 }
+
+/// The time the payload spends within kHoverHeight above the ground under kHoverSpeed before
+/// it lands from `height`: the last foot of its drop, sampled at 24 heights.
+double slowTimeInLastFoot(const ImpactCurve& curve, double height) {
+  constexpr int kSamples = 24;
+  double time = 0;
+  std::optional<ImpactPoint> previous;
+  for (int k = 0; k <= kSamples; ++k) {
+    const auto point = curve.at(std::max(0.0, height - kHoverHeight * (1 - static_cast<double>(k) / kSamples)));
+    if (!point) return time;
+    if (previous && previous->speed < kHoverSpeed && point->speed < kHoverSpeed) time += point->time - previous->time;
+    previous = point;
+  }
+  return time;
+}
+
+/// Whether a landing from `height` at `speed` hovers (only a landing under 1 ft/s may).
+bool hoversAt(const ImpactCurve& curve, double height, double speed) {
+  return speed < kHoverSpeed && isHover(speed, slowTimeInLastFoot(curve, height));
+}
+
+bool softLanding(const ImpactPoint& p, double target) { return p.speed <= target && !p.hover; }
 
 /// Golden-section search for the minimum of the curve's speed on [a, b].
 double goldenMinimum(const ImpactCurve& curve, double a, double b, double tolerance) {
@@ -92,12 +115,14 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
                             double e, double optimum) {
   const std::size_t n = heights.size();
   RobustGrid grid{std::vector<double>(n, -std::numeric_limits<double>::infinity()), 1, 0};
+  // A hover is no landing: it counts as the worst impact there is.
   const auto fill = [&](const std::vector<std::size_t>& indices) {
     std::vector<double> at;
     at.reserve(indices.size());
     for (std::size_t i : indices) at.push_back(heights[i]);
     const std::vector<double> values = curve.speedsAt(at);
-    for (std::size_t k = 0; k < indices.size(); ++k) grid.speeds[indices[k]] = values[k];
+    for (std::size_t k = 0; k < indices.size(); ++k)
+      grid.speeds[indices[k]] = hoversAt(curve, at[k], values[k]) ? std::numeric_limits<double>::infinity() : values[k];
   };
   // Heights are increasing: windows and the candidates' range by bisection, with the sliding
   // maximum's own tolerance.
@@ -172,6 +197,45 @@ RobustGrid robustGridSpeeds(const ImpactCurve& curve, const std::vector<double>&
   return grid;
 }
 
+/// P(soft landing) for a normal altimeter error of σ at each grid height, and its best height:
+/// the valve opens at a true height H + x, x ~ N(0, σ²), so P(H) = ∫ soft(H + x) φ(x/σ)/σ dx,
+/// by quadrature over the fine grid's cells (0.1 in) out to 6σ either side. A true height at or
+/// below the ground, or beyond what the run reaches, is no soft landing.
+void landingProbabilities(const ImpactCurve& curve, const ActivationRequest& request, ActivationStudy& study) {
+  const double sigma = request.altimeterSd, cell = 0.1 * inch(), reach = 6 * sigma;
+  const double lowest = std::max(cell / 2, study.request.from - reach), highest = std::min(curve.reach(), study.request.to + reach);
+  if (!(highest > lowest)) return;
+  const long count = std::min<long>(static_cast<long>((highest - lowest) / cell) + 1, 4000000);
+  std::vector<double> heights(static_cast<std::size_t>(count));
+  for (long i = 0; i < count; ++i) heights[static_cast<std::size_t>(i)] = lowest + static_cast<double>(i) * cell;
+  const std::vector<double> speeds = curve.speedsAt(heights);
+  std::vector<char> soft(heights.size());
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    soft[i] = speeds[i] <= request.targetSpeed && !hoversAt(curve, heights[i], speeds[i]);
+  const auto normalBelow = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  const auto probabilityAt = [&](double h) {
+    const auto first = std::lower_bound(heights.begin(), heights.end(), h - reach - cell) - heights.begin();
+    double p = 0;
+    for (auto i = static_cast<std::size_t>(first); i < heights.size() && heights[i] <= h + reach + cell; ++i)
+      if (soft[i]) p += normalBelow((heights[i] + cell / 2 - h) / sigma) - normalBelow((heights[i] - cell / 2 - h) / sigma);
+    return std::clamp(p, 0.0, 1.0);
+  };
+  study.probability.clear();
+  for (const ImpactPoint& p : study.grid) study.probability.push_back(probabilityAt(p.activationHeight));
+  double bestHeight = study.request.from;
+  study.bestProbability = -1;
+  for (double h : heights) {
+    if (h < study.request.from || h > study.request.to) continue;
+    const double p = probabilityAt(h);
+    if (p > study.bestProbability) study.bestProbability = p, bestHeight = h;
+  }
+  if (study.bestProbability < 0) return;
+  if (auto point = curve.at(bestHeight)) {
+    point->hover = hoversAt(curve, bestHeight, point->speed);
+    study.mostProbable = *point;
+  }
+}
+
 }  // namespace
 
 ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationRequest& request) {
@@ -194,25 +258,40 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   const auto points = curve.pointsOnGrid(from, request.step, std::min(count, 1000000L) + 1);
   study.grid.reserve(points.size());
   for (const auto& point : points)
-    if (point) study.grid.push_back(*point);
+    if (point) {
+      study.grid.push_back(*point);
+      study.grid.back().hover = hoversAt(curve, point->activationHeight, point->speed);
+    }
   if (study.grid.empty()) throw std::invalid_argument("no activation height in the range reaches the ground");
 
-  // Optimum: the best grid point, then golden section within a grid step either side.
-  const auto best = std::min_element(study.grid.begin(), study.grid.end(),
-                                     [](const ImpactPoint& a, const ImpactPoint& b) { return a.speed < b.speed; });
-  const double refined = goldenMinimum(curve, std::max(from, best->activationHeight - request.step),
-                                       std::min(to, best->activationHeight + request.step), 1e-4 * inch());
-  study.optimal = *curve.at(refined);
-  if (best->speed < study.optimal.speed) study.optimal = *best;
+  // Optimum: the best grid point that does not hover (a knife-edge hover of 0.09 in/s is no
+  // landing), then golden section within a grid step either side; the refined point is kept
+  // only if it lands lower and does not hover either.
+  const auto landingSpeed = [](const ImpactPoint& p) { return p.hover ? std::numeric_limits<double>::infinity() : p.speed; };
+  const auto best = std::min_element(study.grid.begin(), study.grid.end(), [&](const ImpactPoint& a, const ImpactPoint& b) {
+    return landingSpeed(a) < landingSpeed(b);
+  });
+  study.optimal = *best;
+  if (!best->hover) {
+    const double refined = goldenMinimum(curve, std::max(from, best->activationHeight - request.step),
+                                         std::min(to, best->activationHeight + request.step), 1e-4 * inch());
+    if (auto point = curve.at(refined); point && point->speed < best->speed) {
+      point->hover = hoversAt(curve, refined, point->speed);
+      if (!point->hover) study.optimal = *point;
+    }
+  }
 
-  // Window: runs of grid points at or under the target, edges refined by bisection.
+  // Window: runs of grid points landing softly, edges refined by bisection where the speed
+  // crosses the target (a hover's edge stays on the grid).
   for (std::size_t i = 0; i < study.grid.size(); ++i) {
-    if (study.grid[i].speed > request.targetSpeed) continue;
+    if (!softLanding(study.grid[i], request.targetSpeed)) continue;
     std::size_t j = i;
-    while (j + 1 < study.grid.size() && study.grid[j + 1].speed <= request.targetSpeed) ++j;
+    while (j + 1 < study.grid.size() && softLanding(study.grid[j + 1], request.targetSpeed)) ++j;
     double lo = study.grid[i].activationHeight, hi = study.grid[j].activationHeight;
-    if (i > 0) lo = crossing(curve, lo, study.grid[i - 1].activationHeight, request.targetSpeed);
-    if (j + 1 < study.grid.size()) hi = crossing(curve, hi, study.grid[j + 1].activationHeight, request.targetSpeed);
+    if (i > 0 && !study.grid[i - 1].hover)
+      lo = crossing(curve, lo, study.grid[i - 1].activationHeight, request.targetSpeed);
+    if (j + 1 < study.grid.size() && !study.grid[j + 1].hover)
+      hi = crossing(curve, hi, study.grid[j + 1].activationHeight, request.targetSpeed);
     study.window.emplace_back(lo, hi);
     i = j;
   }
@@ -227,7 +306,12 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
   std::vector<double> heights(static_cast<std::size_t>(std::max(fineCount, -1L) + 1));
   const int fineHeights = static_cast<int>(heights.size());
   for (int i = 0; i < fineHeights; ++i) heights[static_cast<std::size_t>(i)] = fineFrom + static_cast<double>(i) * tenth;
-  const RobustGrid grid = robustGridSpeeds(curve, heights, from, to, e, study.optimal.activationHeight);
+  // Candidates whose band stays the cliff margin below the cliff.
+  const double highestCandidate =
+      study.dropAtFullStroke ? std::min(to, *study.dropAtFullStroke - request.cliffMargin - e) : to;
+  const RobustGrid grid = highestCandidate >= from
+                              ? robustGridSpeeds(curve, heights, from, highestCandidate, e, study.optimal.activationHeight)
+                              : RobustGrid{std::vector<double>(heights.size(), 0), 1, 0};
   const std::vector<double>& speeds = grid.speeds;
   study.robust = study.optimal;
   double bestWorst = std::numeric_limits<double>::infinity();
@@ -248,10 +332,16 @@ ActivationStudy studyActivation(const ImpactCurve& curve, const ActivationReques
       }
     }
   }
-  if (bestHeight) {
+  if (bestHeight && std::isfinite(bestWorst)) {
     study.robust = *curve.at(*bestHeight);
     study.robust.speed = bestWorst;
+    study.robustFound = true;
+  } else {
+    study.robust.speed = std::numeric_limits<double>::infinity();
   }
+  study.speedMargin = request.targetSpeed - study.robust.speed;
+  if (study.dropAtFullStroke && study.robustFound) study.cliffMargin = *study.dropAtFullStroke - (study.robust.activationHeight + e);
+  if (request.altimeterSd > 0) landingProbabilities(curve, request, study);
   return study;
 }
 

@@ -16,6 +16,12 @@ struct ActivationRequest {
   double from = 0, to = 0, step = 0;  ///< heights of the grid
   double altimeterError = 0;          ///< E, ± about the chosen height
   double targetSpeed = 0;             ///< V
+  /// The robust height's band [H − E, H + E] keeps at least this below the cliff (the drop at
+  /// full stroke, where the impact jumps): the model's own uncertainty near it.
+  double cliffMargin = 0;
+  /// σ of a normal altimeter error; above zero, the probability of landing at or under V at
+  /// each height and the height that maximises it.
+  double altimeterSd = 0;
 };
 
 struct ActivationStudy {
@@ -25,6 +31,18 @@ struct ActivationStudy {
   std::vector<std::pair<double, double>> window;       ///< heights with impact ≤ V, [lo, hi] each
   ImpactPoint robust;                                  ///< its speed: the worst over ±E
   double robustWorstHeight = 0;                        ///< where in ±E that worst impact is
+  /// Whether any height keeps its ±E band the cliff margin below the cliff (and lands): else
+  /// there is no robust height, and `robust` is the optimum's, its speed infinite.
+  bool robustFound = false;
+  /// V − the robust height's worst impact (negative: it lands harder than the goal), m/s.
+  double speedMargin = 0;
+  /// From the top of the robust height's band, H + E, down to the cliff, m; none without one.
+  std::optional<double> cliffMargin;
+  /// With an altimeter σ: P(impact ≤ V and no hover) at each grid height, the height that
+  /// maximises it (on the study's 0.1 in fine grid) and that probability.
+  std::vector<double> probability;
+  std::optional<ImpactPoint> mostProbable;
+  double bestProbability = 0;
   std::optional<double> dropAtFullStroke;
   double reach = 0;
   /// How the retraction ended: FullStroke when the piston reached its stroke (and locked), else

@@ -21,6 +21,9 @@ struct ImpactPoint {
   double speed = 0;  ///< payload speed at ground contact, positive
   double time = 0;   ///< from valve opening
   ImpactPhase phase = ImpactPhase::Retracting;
+  /// A hover (results/outcome.hpp): under 1 ft/s after more than 0.5 s in the last foot under
+  /// 1 ft/s; set by the activation study, which never calls one a soft landing.
+  bool hover = false;
 };
 
 class ImpactCurve {
