@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(ZLIB REQUIRED)  # the tests read PNG pictures back
 include(GoogleTest)
 
 add_executable(prsls_tests
@@ -23,12 +24,13 @@ add_executable(prsls_tests
   test_data_safety.cpp
   test_sweep_statistics.cpp
   test_hostile_input.cpp
+  test_trustworthy_answers.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")
 add_dependencies(prsls_tests prsls)
 # The library and GoogleTest only: the command line is tested as a user runs it, as a program.
-target_link_libraries(prsls_tests PRIVATE prsls::core GTest::gtest_main)
+target_link_libraries(prsls_tests PRIVATE prsls::core GTest::gtest_main ZLIB::ZLIB)
 # A bound on every test, so that a run that never ends fails instead of holding CI.
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

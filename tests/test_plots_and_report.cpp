@@ -101,16 +101,23 @@ TEST(Plots, AnOverlayOfTwoRunsHasTwoLabelledSeries) {
 
 TEST(Plots, AKeyOfLongModelNamesIsDrawnInOneColumnOnATallerCanvas) {
   // Several models named at length: gnuplot leaves the key empty when an entry outgrows its
-  // column, so each name must appear as drawn text, not only as the series' SVG title.
+  // column, and cuts a key wider than the canvas, so each name is drawn, shortened about an
+  // ellipsis to its start and its end (where the engine is), as text of its own.
   const fs::path dir = scratch();
   PlotSpec plot{"Long names", "x (-)", "y (-)", {}};
   for (int i = 0; i < 8; ++i)
-    plot.series.push_back({"model " + std::to_string(i) + std::string(130, 'n'), {0, 1}, {0, double(i)}});
+    plot.series.push_back({"model " + std::to_string(i) + " " + std::string(130, 'n') + " (simbody, consistent)", {0, 1}, {0, double(i)}});
   std::string problem;
   ASSERT_TRUE(renderPlots({plot}, dir.string(), &problem)) << problem;
   const std::string svg = slurp(dir / "long-names.svg");
-  for (int i = 0; i < 8; ++i)
-    EXPECT_NE(svg.find("<text>model " + std::to_string(i) + std::string(130, 'n') + "</text>"), std::string::npos) << i;
+  for (int i = 0; i < 8; ++i) {
+    const std::size_t at = svg.find("<text>model " + std::to_string(i) + " ");
+    ASSERT_NE(at, std::string::npos) << i;
+    const std::string drawn = svg.substr(at + 6, svg.find("</text>", at) - at - 6);
+    EXPECT_NE(drawn.find(" … "), std::string::npos) << drawn;
+    EXPECT_NE(drawn.find("(simbody, consistent)"), std::string::npos) << drawn;
+    EXPECT_LE(drawn.size(), 84u + 4) << drawn;  // characters, the ellipsis three bytes
+  }
   const auto [width, height] = pngSize(slurp(dir / "long-names.png"));
   EXPECT_EQ(width, kPlotWidth);
   EXPECT_GT(height, kPlotHeight);

@@ -62,7 +62,7 @@ TEST(Validation, SeveralModelsAreComparedAndPlottedTogether) {
   ASSERT_EQ(j["models"].size(), 2u);
   EXPECT_EQ(j["models"][0]["engine"], "analytic");  // the three-mass scenario: auto picks analytic
   EXPECT_EQ(j["models"][1]["engine"], "simbody");   // its own model and a valve opening time
-  EXPECT_TRUE(std::filesystem::exists(dir / "v/model-2/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "v/tustin-1994-04-20-elastic/summary.json"));  // named after its scenario
   EXPECT_TRUE(std::filesystem::exists(dir / "v/plots/deviation-from-the-measured-points.svg"));
   // The plot shows each model's deviations in units of the uncertainty: the three-mass
   // model's peak tension is 1.58 uncertainties high (107.9 lbf against 100 +- 5).

@@ -6,7 +6,7 @@
 #  - retractor scaled from the Tustin unit: N = 8 (two banks of four), a 36 in stroke (24 ft
 #    of line taken in), a 2.0 in piston radius, a 900 in^3 tank, a 10 lbf piston;
 #  - the pressure is what `prsls design heavy-pallet-2000lbf.yaml --target-speed "10 ft/s"
-#    --altimeter-error "1 ft"` finds (the smallest that keeps the worst impact within +-1 ft
+#    --altimeter-error "1 ft" --criterion smallest` finds (the smallest that keeps the worst impact within +-1 ft
 #    of the robust activation height at or under 10 ft/s), rounded up to 50 psi.
 name: Heavy pallet, 2000 lbf, 64 ft canopy
 retractor:

@@ -244,6 +244,7 @@ private:
       stall.targetDisplacement = scenario_.retractor.stroke;
       stall.pistonForce = last.gasForce;
       stall.lineTension = last.lineTension;
+      stall.holdingForce = system_.mechanicalAdvantage() * last.lineTension + system_.pistonWeight();
       stall.iterations = step.pass + 1;
       stall.establishedBy = "the piston's velocity relative to the cylinder reaches zero short of the stroke, "
                             "its acceleration pointing back into the cylinder";

@@ -223,6 +223,7 @@ RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& syste
   stall.targetDisplacement = system.stroke();
   stall.pistonForce = start.gasForce;
   stall.lineTension = start.lineTension;
+  stall.holdingForce = system.mechanicalAdvantage() * start.lineTension + system.pistonWeight();
   stall.iterations = static_cast<long>(run.history.size()) - 1;
   stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed the "
                         "line's pull and its own weight";

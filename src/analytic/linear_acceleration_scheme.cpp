@@ -377,6 +377,7 @@ LinearAccelerationScheme::Failure LinearAccelerationScheme::diagnose(const Stati
   stall.pistonForce = system_.gas().force(stall.pistonDisplacement);
   stall.lineTension =
       advanced ? dynamics_.lineTension(atPeak.confluenceVelocity, atPeak.confluenceAcceleration) : previous.lineTension;
+  stall.holdingForce = system_.mechanicalAdvantage() * stall.lineTension + system_.pistonWeight();
   stall.establishedBy = "over every time step from the station at " + inches(previous.motion.pistonDisplacement) +
                         " (t = " + std::to_string(previous.time) + " s) up to max_time, the scheme's piston "
                         "displacement peaks at " + inches(stall.pistonDisplacement) +

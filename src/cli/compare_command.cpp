@@ -26,12 +26,6 @@ struct CompareOptions {
   EngineOptions engine;
 };
 
-std::string signedScientific(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%+.2e", value);
-  return text;
-}
-
 int compareEngines(const CompareOptions& options, const Invocation& io) {
   if (!options.scenario.formulation.empty())
     io.err << "prsls: warning: --formulation does not apply to compare, which runs both formulations; ignored\n";
@@ -57,29 +51,35 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
   report.command = io.commandText;
   const Summary consistent = summarize(comparison.runs[1].run);
   report.headline.subject = scenario.name + ": the analytic engine (seed and consistent formulations) and the Simbody engine";
+  // The same end, each at its own time (the seed's defect moves it).
+  std::string ends;
+  for (const auto& r : comparison.runs) ends += (ends.empty() ? "" : "; ") + r.label + ": " + verdictInWords(summarize(r.run));
   report.headline.verdict = comparison.physicsDifference.empty()
-                                ? "Same verdict in all three: " + verdictInWords(consistent)
+                                ? "The same end in all three (" + std::string(toString(consistent.endReason)) + "): " + ends
                                 : "The engines differ in what happens: " + comparison.physicsDifference;
   const std::string kind = !comparison.physicsDifference.empty() ? "physics"
                            : comparison.modelExtensions.empty()  ? "numerical"
                                                                  : "model and numerical";
   ReportTable metrics{"Engines side by side",
-                      {"result", "analytic seed", "analytic consistent", "simbody", kind + " (consistent vs simbody)",
-                       "seed defect (seed vs consistent)"},
+                      {"result", "analytic seed", "analytic consistent", "simbody",
+                       kind + " difference (simbody relative to consistent)", "seed defect (seed relative to consistent)"},
                       {}};
   double largestNumerical = 0, largestDefect = 0;
   for (const auto& m : comparison.metrics) {
     if (!std::isfinite(m.values[0]) || !std::isfinite(m.values[1]) || !std::isfinite(m.values[2])) continue;
     const double numerical = relativeDifference(m.values[1], m.values[2]), defect = relativeDifference(m.values[1], m.values[0]);
-    if (m.name != "max_abs_energy_residual_inlbf") {
+    // The ledger's residual measures the integration, not the physics: its relative change says nothing.
+    const bool diagnostic = m.name == "max_abs_energy_residual_inlbf" || m.name == "energy_residual_share";
+    if (!diagnostic) {
       largestNumerical = std::max(largestNumerical, std::abs(numerical));
       largestDefect = std::max(largestDefect, std::abs(defect));
     }
     metrics.rows.push_back({summaryLabel(m.name), formatForPeople(m.values[0], 6), formatForPeople(m.values[1], 6),
-                            formatForPeople(m.values[2], 6), signedScientific(numerical), signedScientific(defect)});
+                            formatForPeople(m.values[2], 6), diagnostic ? "—" : relativeForPeople(numerical),
+                            diagnostic ? "—" : relativeForPeople(defect)});
   }
-  report.headline.numbers = {{"largest " + kind + " difference", signedScientific(largestNumerical)},
-                             {"largest seed-defect difference", signedScientific(largestDefect)}};
+  report.headline.numbers = {{"largest " + kind + " difference (relative)", relativeForPeople(largestNumerical)},
+                             {"largest seed-defect difference (relative)", relativeForPeople(largestDefect)}};
   ReportTable verdicts{"How each engine ended", {"engine", "verdict"}, {}};
   for (const auto& r : comparison.runs) verdicts.rows.push_back({r.label, verdictInWords(summarize(r.run))});
   report.tables = {verdicts, metrics};

@@ -33,7 +33,7 @@ using report_units::inches;
 
 struct DesignOptions {
   std::string scenario, targetSpeed, key = "retractor.initial_pressure", engine = "auto", out, formulation,
-                                     altimeterError, cliffMargin, criterion, resolution, maximum;
+                                     altimeterError, cliffMargin, criterion, resolution, maximum, scheme;
   std::vector<std::string> range;
   bool force = false;
   CLI::Option* outOption = nullptr;
@@ -111,6 +111,8 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
     request.cliffMargin = quantityOption(options.cliffMargin, "--cliff-margin", units::Dimension::Length, "ft", -1e-300, 1000, io);
   if (!options.formulation.empty())
     request.formulation = options.formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+  if (!options.scheme.empty())
+    request.scheme = options.scheme == "listing" ? Scheme::Listing : options.scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
   if (!options.criterion.empty())
     request.criterion = options.criterion == "smallest" ? DesignCriterion::Smallest
                         : options.criterion == "largest" ? DesignCriterion::Largest
@@ -234,6 +236,8 @@ Command designCommand() {
                                "The robust band's top stays this far below the cliff (default 1 ft; bare: ft)");
             command.add_option("--formulation", o->formulation, "Override simulation.formulation: seed or consistent")
                 ->check(CLI::IsMember({"seed", "consistent"}));
+            command.add_option("--scheme", o->scheme, "Override simulation.scheme: adaptive, listing or refined")
+                ->check(CLI::IsMember({"adaptive", "listing", "refined"}));
             command.add_option("--engine", o->engine, "auto (default: as prsls run chooses), analytic or simbody")
                 ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
             o->outOption = command.add_option("--out", o->out, "Output folder (default results/<scenario stem>-design/)");

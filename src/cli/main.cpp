@@ -79,6 +79,36 @@ std::string suggestion(const CLI::App& app, const std::vector<std::string>& args
   return "";
 }
 
+/// A bash completion script for `app`: subcommands, then each one's options, else file names.
+/// `source <(prsls completion)`, or save it under /etc/bash_completion.d/.
+std::string bashCompletion(const CLI::App& app) {
+  std::string commands = "help completion", cases;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    commands += " " + sub->get_name();
+    std::string options = "--help";
+    for (const CLI::Option* option : sub->get_options())
+      for (const auto& name : option->get_lnames()) options += " --" + name;
+    cases += "    " + sub->get_name() + ") options=\"" + options + "\" ;;\n";
+  }
+  return "# bash completion for prsls: source <(prsls completion)\n"
+         "_prsls() {\n"
+         "  local current=${COMP_WORDS[COMP_CWORD]} options=\"\"\n"
+         "  if [ \"$COMP_CWORD\" -eq 1 ]; then\n"
+         "    COMPREPLY=($(compgen -W \"" + commands + " --help --version\" -- \"$current\"))\n"
+         "    return\n"
+         "  fi\n"
+         "  case \"${COMP_WORDS[1]}\" in\n" + cases +
+         "    help) options=\"" + commands + "\" ;;\n"
+         "  esac\n"
+         "  if [[ \"$current\" == -* || \"${COMP_WORDS[1]}\" == help ]]; then\n"
+         "    COMPREPLY=($(compgen -W \"$options\" -- \"$current\"))\n"
+         "  else\n"
+         "    COMPREPLY=($(compgen -f -- \"$current\"))\n"
+         "  fi\n"
+         "}\n"
+         "complete -o filenames -F _prsls prsls\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,10 +116,29 @@ int main(int argc, char** argv) {
   CLI::App app{"prsls: parachute retraction soft landing simulator", "prsls"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("prsls ") + PRSLS_VERSION);
+  app.footer("Also: prsls help [COMMAND] (a command's options), prsls completion (bash: source <(prsls completion))");
   std::vector<std::pair<CLI::App*, Action>> actions;
   for (const Command& command : commandTable()) {
     CLI::App* sub = app.add_subcommand(command.name, command.help);
     actions.emplace_back(sub, command.define(*sub));
+  }
+  // `prsls help [COMMAND]` and `prsls completion`: what a user types before reading --help.
+  if (!args.empty() && args.front() == "help") {
+    if (args.size() == 1) {
+      std::cout << app.help();
+      return kSuccess;
+    }
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (sub->get_name() == args[1]) {
+        std::cout << sub->help();
+        return kSuccess;
+      }
+    std::cerr << "prsls: help: no command '" << args[1] << "'" << suggestion(app, {args[1]}) << " (see prsls --help)\n";
+    return kBadInput;
+  }
+  if (args.size() == 1 && args.front() == "completion") {
+    std::cout << bashCompletion(app);
+    return kSuccess;
   }
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());

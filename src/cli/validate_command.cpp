@@ -2,6 +2,7 @@
 // source and uncertainty; --also adds more models, compared and drawn with the first.
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 
@@ -24,8 +25,17 @@ struct ValidateOptions {
   EngineOptions engine;
   std::string reference;
   std::vector<std::string> also;
-  bool plots = true;
+  bool noPlots = false;
 };
+
+/// The folder of the m-th model's run files: its scenario file's stem ("tustin-1994-04-20-elastic"),
+/// with its place in the list added when two scenarios share a stem.
+std::string folderOfModel(const std::vector<Scenario>& scenarios, std::size_t m) {
+  const auto stem = [&](std::size_t i) { return std::filesystem::path(scenarios[i].sourceFile).stem().string(); };
+  for (std::size_t i = 0; i < scenarios.size(); ++i)
+    if (i != m && stem(i) == stem(m)) return stem(m) + "-" + std::to_string(m + 1);
+  return stem(m);
+}
 
 int validateModel(const ValidateOptions& options, const Invocation& io) {
   std::vector<Scenario> scenarios{options.scenario.load()};
@@ -48,7 +58,7 @@ int validateModel(const ValidateOptions& options, const Invocation& io) {
     const Summary summary = summarize(run);
     const ValidatedModel model{scenario.name, scenario.sourceFile, summary, comparePoints(reference, summary)};
     // One folder of run files per model; the first model's are also at the top.
-    writeRunFiles(folder.staging() + (m == 0 ? "" : "/model-" + std::to_string(m + 1)), run, summary);
+    writeRunFiles(folder.staging() + (m == 0 ? "" : "/" + folderOfModel(scenarios, m)), run, summary);
     ReportTable table{"Model against measurement: " + scenario.name + " (" + summary.engine + ")",
                       {"quantity", "measured", "±", "model", "model − measured", "in units of ±", "within", "source"},
                       {}};
@@ -81,9 +91,11 @@ int validateModel(const ValidateOptions& options, const Invocation& io) {
                             plural(static_cast<long>(models.front().points.size()), "measured point") + " within their "
                             "uncertainty for " + models.front().scenario;
   writeValidationFile(folder.staging(), reference, models);
-  if (options.plots) {
+  if (!options.noPlots) {
     std::vector<PlotSpec> drawn{validationPlot(compared, tables)};
-    for (PlotSpec& plot : runPlots(tables)) drawn.push_back(std::move(plot));
+    std::vector<PlotSpec> histories = runPlots(tables);
+    addMeasuredPoints(histories, reference.points);
+    for (PlotSpec& plot : histories) drawn.push_back(std::move(plot));
     report.figures = drawPlots(drawn, folder.staging(), folder.path(), report, io);
   }
   publish(folder, report, io, "validation.json, report.html");
@@ -99,7 +111,7 @@ Command validateCommand() {
             o->engine.addTo(command);
             command.add_option("reference", o->reference, "Reference file of measured points (YAML)")->required();
             command.add_option("--also", o->also, "Another scenario to validate alongside (repeatable), e.g. a richer model");
-            command.add_flag("!--no-plots", o->plots, "Skip the plots");
+            command.add_flag("--no-plots", o->noPlots, "Write the numbers and the report without drawing plots");
             return Action([o](const Invocation& io) { return validateModel(*o, io); });
           }};
 }

@@ -8,6 +8,7 @@
 
 #include "prsls/multibody/spring_damper.hpp"
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
 
 namespace prsls::multibody {
 namespace {
@@ -97,8 +98,8 @@ void buildSpringDamper(ForceBuild& build) {
   const std::string lower = build.attribute("link");
   const std::string upper = build.attribute("to");
   SpringDamper::Properties properties;
-  properties.stiffness = build.number("stiffness");
-  properties.damping = build.number("damping");
+  properties.stiffness = build.quantity("stiffness", units::Dimension::Stiffness);  // N/m when bare
+  properties.damping = build.quantity("damping", units::Dimension::Damping);        // N·s/m when bare
   // A stiffer mount rings too fast to follow in minutes (1e8 N/m on 2 kg: 7 kHz).
   if (!(properties.stiffness > 0 && properties.stiffness <= 1e8) || !(properties.damping >= 0 && properties.damping <= 1e6))
     build.refuse("expected stiffness above 0 and at most 1e8 N/m, damping from 0 to 1e6 N·s/m");
@@ -297,6 +298,22 @@ double ForceBuild::number(const std::string& name) const {
   const double value = std::strtod(text.c_str(), &end);
   if (*end != '\0' || !std::isfinite(value)) refuse(name + "=\"" + text + "\": expected a number (SI units)");
   return value;
+}
+
+double ForceBuild::quantity(const std::string& name, units::Dimension dimension) const {
+  const std::string text = attribute(name);
+  const auto parts = splitNumberAndUnit(text);
+  if (!parts || !std::isfinite(parts->first))
+    refuse(name + "=\"" + text + "\": expected a " + units::dimensionName(dimension) + ", a number in " +
+           units::siUnit(dimension) + " or with a unit such as \"1 " + units::siUnit(dimension) + "\"");
+  if (parts->second.empty()) return parts->first;
+  try {
+    const double value = parts->first * units::siPerUnit(parts->second, dimension);
+    if (!std::isfinite(value)) refuse(name + "=\"" + text + "\": expected a finite value");
+    return value;
+  } catch (const units::UnitError& error) {
+    refuse(name + "=\"" + text + "\": " + error.what());
+  }
 }
 
 void ForceBuild::refuse(const std::string& what) const { throw InputError(model.file, element.line, where(), what); }

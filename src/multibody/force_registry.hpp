@@ -21,6 +21,7 @@
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/results/run_result.hpp"
 #include "prsls/scenario/scenario.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls::multibody {
 
@@ -104,6 +105,9 @@ public:
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.
   double number(const std::string& name) const;
+  /// The element's attribute as a quantity of `dimension`, in SI: a bare number is SI (as URDF
+  /// is), or a number with any unit of the dimension ("11.4 lbf/in"). Refuses naming it.
+  double quantity(const std::string& name, units::Dimension dimension) const;
   [[noreturn]] void refuse(const std::string& what) const;
   /// "prsls:force 'TYPE'", as errors name the element.
   std::string where() const { return "prsls:force '" + element.type + "'"; }

@@ -25,14 +25,15 @@ using multibody::Snapshot;
 namespace {
 
 /// A stall's evidence from the row `at` where it was established: the piston `reached` (m) of
-/// its `stroke`, the forces there, and how the engine knows.
-RunResult::Stall stallAt(const Station& at, double reached, double stroke, const char* establishedBy) {
+/// the scenario's stroke, the forces there, and how the engine knows.
+RunResult::Stall stallAt(const Station& at, double reached, const Scenario& scenario, const char* establishedBy) {
   RunResult::Stall stall;
   stall.time = at.time;
   stall.pistonDisplacement = reached;
-  stall.targetDisplacement = stroke;
+  stall.targetDisplacement = scenario.retractor.stroke;
   stall.pistonForce = at.gasForce;
   stall.lineTension = at.lineTension;
+  stall.holdingForce = scenario.retractor.mechanicalAdvantage * at.lineTension + scenario.retractor.pistonWeight;
   stall.establishedBy = establishedBy;
   return stall;
 }
@@ -145,7 +146,7 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
       (numerics::interpolateQuintic(from.time, a, to.time, b, mid).rate > 0 ? lo : hi) = mid;
     }
     const Station at = sampler.toStation(sampler.interpolate(from, to, hi, integrator.getAdvancedState()), 0, 0.0, 0.0);
-    turnedBack = stallAt(at, at.motion.pistonDisplacement, stroke,
+    turnedBack = stallAt(at, at.motion.pistonDisplacement, sys.scenario,
                          "the piston's velocity relative to the cylinder turned back into the cylinder short of "
                          "the stroke, and the piston did not reach the stroke afterwards");
   };
@@ -167,7 +168,7 @@ RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
       // then on the piston had the whole gas force and still did not move.
       const double open = sys.scenario.retractor.valveOpeningTime;
       const auto row = std::find_if(r.history.begin(), r.history.end(), [&](const Station& s) { return s.time >= open; });
-      turned = stallAt(row == r.history.end() ? r.history.back() : *row, 0, stroke,
+      turned = stallAt(row == r.history.end() ? r.history.back() : *row, 0, sys.scenario,
                        "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
                        "the line's pull and its own weight");
     }

@@ -131,16 +131,19 @@ std::string comparisonTable(const Comparison& c) {
   for (std::size_t i = 0; i < c.runs.size() && i < c.endReasons.size(); ++i)
     out << (i ? ", " : " ") << c.runs[i].label << " " << c.endReasons[i];
   out << "\n";
-  std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %11s %11s\n", "metric", "seed", "consistent", "simbody",
+  std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %13s %13s\n", "metric", "seed", "consistent", "simbody",
                 physics ? "physics" : extended ? "model+num." : "numerical", "seed defect");
+  out << line;
+  std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %13s %13s\n", "", "", "", "", "(relative)", "(relative)");
   out << line;
   for (const auto& m : c.metrics) {
     if (!std::isfinite(m.values[kSeed]) || !std::isfinite(m.values[kConsistent]) || !std::isfinite(m.values[kSimbody]))
       continue;
-    std::snprintf(line, sizeof line, "  %-32s %13.6g %13.6g %13.6g %11s %11s\n", m.name.c_str(), m.values[kSeed],
+    const bool diagnostic = isDiagnostic(m.name);
+    std::snprintf(line, sizeof line, "  %-32s %13.6g %13.6g %13.6g %13s %13s\n", m.name.c_str(), m.values[kSeed],
                   m.values[kConsistent], m.values[kSimbody],
-                  scientific(relativeDifference(m.values[kConsistent], m.values[kSimbody])).c_str(),
-                  scientific(relativeDifference(m.values[kConsistent], m.values[kSeed])).c_str());
+                  diagnostic ? "-" : relativeForPeople(relativeDifference(m.values[kConsistent], m.values[kSimbody])).c_str(),
+                  diagnostic ? "-" : relativeForPeople(relativeDifference(m.values[kConsistent], m.values[kSeed])).c_str());
     out << line;
   }
   const Largest numerical = largestDifference(c, kConsistent, kSimbody);

@@ -43,6 +43,12 @@ std::string formatForPeople(double value, int digits) {
   return buffer;
 }
 
+std::string relativeForPeople(double fraction) {
+  if (!std::isfinite(fraction)) return "n/a";
+  if (fraction == 0) return "0 %";
+  return (fraction > 0 ? "+" : "") + formatForPeople(100 * fraction, 3) + " %";
+}
+
 std::string speedForPeople(double metersPerSecond) {
   return formatForPeople(report_units::feet(metersPerSecond), 4) + " ft/s (" +
          formatForPeople(report_units::inches(metersPerSecond), 4) + " in/s)";

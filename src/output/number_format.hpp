@@ -24,6 +24,10 @@ std::string formatFixed(double value, int decimals);
 /// ordinary magnitudes, no trailing zeros after the point ("107.88", "0.5", "1.2e-07").
 std::string formatForPeople(double value, int digits = 5);
 
+/// A relative difference as people read one: signed per cent, three significant digits
+/// ("+2.23 %", "-7.03e-05 %", "0 %").
+std::string relativeForPeople(double fraction);
+
 /// A speed as people read one here, ft/s first (the goal's unit) with in/s beside:
 /// "6.778 ft/s (81.33 in/s)".
 std::string speedForPeople(double metersPerSecond);

@@ -116,7 +116,8 @@ int runGnuplot(const std::string& script) {
 }
 
 /// The palette: distinct on white, none of them pale (no yellow).
-const char* kPalette[] = {"#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#17808a", "#5d4037", "#34495e"};
+const char* kPalette[] = {"#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#17808a",
+                          "#5d4037", "#34495e", "#b7950b", "#e84393", "#7f8c8d", "#00a86b"};
 
 std::string styleOf(const Series& series) {
   const std::string color = series.color.empty() ? "" : " lc rgb " + quoted(series.color);
@@ -301,10 +302,14 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
                     "lines ring when the valve opens.";
     plots.push_back(lines);
   }
-  // The energy ledger of each run: every term since valve opening and what does not close.
-  PlotSpec ledger{"Energy ledger vs time", kTime.label, "energy since valve opening (in-lbf)", {}};
-  for (const RunTable& run : runs) {
-    const std::string prefix = runs.size() > 1 ? run.label + ": " : "";
+  // The energy ledger of each run: every term since valve opening and what does not close. Several
+  // runs get a plot each (three runs' terms in one key were 22 entries, colours going round).
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const RunTable& run = runs[r];
+    PlotSpec ledger{runs.size() > 1 ? "Energy ledger vs time, run " + std::to_string(r + 1) : "Energy ledger vs time",
+                    kTime.label, "energy since valve opening (in-lbf)", {}};
+    if (runs.size() > 1) ledger.caption = "The energy ledger of " + run.label + ": every term since valve opening.";
+    const std::string prefix;
     const auto& time = run.column("time_s");
     std::vector<double> kinetic = run.column("kinetic_energy_inlbf");
     for (double& k : kinetic) k -= run.column("kinetic_energy_inlbf").front();
@@ -324,23 +329,22 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
       if (optionalTerm && std::all_of(values.begin(), values.end(), [](double v) { return v == 0; })) continue;
       ledger.series.push_back({prefix + name, time, values});
     }
-  }
-  // Extension elements' own channels.
-  for (const RunTable& run : runs)
+    // Extension elements' own channels.
     for (const auto& [name, values] : run.columns)
       if (name.size() > 11 && name.compare(name.size() - 11, 11, "_work_inlbf") == 0 && name != "piston_work_inlbf" &&
           name != "gas_work_inlbf" && name != "gravity_work_inlbf" && name != "drag_work_inlbf" &&
           name != "line_elastic_work_inlbf" && name != "line_damping_work_inlbf" &&
           name != "retractor_friction_work_inlbf" && name != "impact_work_inlbf")
-        ledger.series.push_back({(runs.size() > 1 ? run.label + ": " : "") + name.substr(0, name.size() - 11) + " work",
-                                 run.column("time_s"), values});
-  plots.push_back(ledger);
+        ledger.series.push_back({name.substr(0, name.size() - 11) + " work", run.column("time_s"), values});
+    for (std::size_t s = 0; s < ledger.series.size(); ++s) ledger.series[s].color = kPalette[s % std::size(kPalette)];
+    plots.push_back(ledger);
+  }
   return plots;
 }
 
 PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models, const std::vector<RunTable>& runs) {
   PlotSpec plot{"Deviation from the measured points", "measured quantity", "(model - measured) / uncertainty", {}};
-  plot.keyInside = true;
+  plot.keyInside = false;  // below the plot: inside, it covered the points beyond 1.5 σ
   std::size_t count = 0;
   for (const auto& points : models) count = std::max(count, points.size());
   const double right = static_cast<double>(count) + 0.5;
@@ -366,6 +370,71 @@ PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models,
       plot.xTicks.emplace_back(static_cast<double>(i + 1), summaryLabel(models.front()[i].measured.quantity));
   plot.caption = "Each model's deviation from each measured point of the drop, in units of the point's uncertainty; "
                  "inside the band the model agrees with the measurement as well as the measurement can say.";
+  return plot;
+}
+
+void addMeasuredPoints(std::vector<PlotSpec>& plots, const std::vector<MeasuredPoint>& reference) {
+  const auto plotTitled = [&](const std::string& title) -> PlotSpec* {
+    for (PlotSpec& plot : plots)
+      if (plot.title == title) return &plot;
+    return nullptr;
+  };
+  // Each plot's extent along x, from its runs' series.
+  const auto xRange = [](const PlotSpec& plot) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Series& s : plot.series)
+      for (double x : s.x) lo = std::min(lo, x), hi = std::max(hi, x);
+    return std::make_pair(std::isfinite(lo) ? lo : 0.0, std::isfinite(hi) ? hi : 1.0);
+  };
+  struct Placement {
+    const char* quantity;
+    const char* plot;
+    double sign;          ///< the plot's sign for the quantity (payload velocity is up positive)
+    bool vertical;        ///< a time: a band across x
+    const char* label;
+  };
+  const Placement placements[] = {
+      {"peak_line_tension_lbf", "Line tension vs time", 1, false, "measured peak"},
+      {"final_line_tension_lbf", "Line tension vs time", 1, false, "measured final"},
+      {"terminal_velocity_in_s", "Payload velocity vs time", -1, false, "measured terminal velocity"},
+      {"payload_speed_at_end_in_s", "Payload velocity vs time", -1, false, "measured end speed"},
+      {"stroke_time_s", "Piston displacement vs time", 1, true, "measured stroke time"},
+  };
+  for (const MeasuredPoint& m : reference)
+    for (const Placement& p : placements) {
+      if (m.quantity != p.quantity) continue;
+      PlotSpec* plot = plotTitled(p.plot);
+      if (!plot) continue;
+      const auto [x0, x1] = xRange(*plot);
+      const std::string label = std::string(p.label) + " " + formatForPeople(m.value, 4) + " ± " + formatForPeople(m.uncertainty, 3);
+      if (p.vertical) {
+        double y0 = std::numeric_limits<double>::infinity(), y1 = -y0;
+        for (const Series& s : plot->series)
+          for (double y : s.y) y0 = std::min(y0, y), y1 = std::max(y1, y);
+        if (!std::isfinite(y0)) continue;
+        Series band{label, {m.value - m.uncertainty, m.value - m.uncertainty, m.value + m.uncertainty, m.value + m.uncertainty, m.value - m.uncertainty},
+                    {y0, y1, y1, y0, y0}};
+        band.color = "#2e8b57";
+        plot->series.push_back(band);
+      } else {
+        Series band{label, {x0, x1}, {p.sign * (m.value + m.uncertainty), p.sign * (m.value + m.uncertainty)}};
+        band.style = Series::Style::Band;
+        band.bandFrom = p.sign * (m.value - m.uncertainty);
+        band.color = "#2e8b57";
+        plot->series.push_back(band);
+      }
+      plot->caption = captionOf(PlotSpec{plot->title, plot->xLabel, plot->yLabel, {}}) +
+                      " The green bands are the drop's measured values with their reading uncertainty.";
+    }
+}
+
+PlotSpec activationOverlay(const std::vector<ActivationTable>& studies) {
+  PlotSpec plot{"Impact speed vs activation height", "activation height (in)", "impact speed (in/s)", {}};
+  for (std::size_t i = 0; i < studies.size(); ++i) {
+    plot.series.push_back({studies[i].label, studies[i].heightsIn, studies[i].speedsInS});
+    plot.series.back().color = kPalette[i % std::size(kPalette)];
+  }
+  plot.caption = "Impact speed against the height the retractor is fired at, one curve per study.";
   return plot;
 }
 
@@ -400,6 +469,33 @@ PlotSpec activationPlot(const ActivationStudy& study) {
   return plot;
 }
 
+/// A series' entry in the key, at most kKeyCharacters long: a longer one (a scenario named at
+/// length, with its engine) keeps its start and its end around an ellipsis, cut between words,
+/// so that gnuplot's key fits the canvas.
+constexpr std::size_t kKeyCharacters = 84;
+std::string keyLabel(const std::string& label) {
+  const auto length = [](const std::string& text) {
+    return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+  };
+  if (length(label) <= kKeyCharacters) return label;
+  // Byte offsets of whole characters: the first ~55 and the last ~26.
+  std::size_t head = 0, chars = 0;
+  while (head < label.size() && chars < 55) {
+    ++head;
+    while (head < label.size() && (static_cast<unsigned char>(label[head]) & 0xC0) == 0x80) ++head;
+    ++chars;
+  }
+  if (const std::size_t space = label.rfind(' ', head); space != std::string::npos && space > head / 2) head = space;
+  std::size_t tail = label.size(), back = 0;
+  while (tail > head && back < 26) {
+    --tail;
+    while (tail > head && (static_cast<unsigned char>(label[tail]) & 0xC0) == 0x80) --tail;
+    ++back;
+  }
+  if (const std::size_t space = label.find(' ', tail); space != std::string::npos && space < label.size()) tail = space + 1;
+  return label.substr(0, head) + " … " + label.substr(tail);
+}
+
 /// The key's columns and rows for a plot's series. Widths are estimated from the longest
 /// label at the 11 pt font's average character width, plus the sample line.
 struct KeyLayout {
@@ -411,7 +507,7 @@ std::size_t utf8Length(const std::string& text) {  // characters: bytes that do 
 }
 KeyLayout keyLayout(const std::vector<Series>& series) {
   std::size_t longest = 1;
-  for (const Series& s : series) longest = std::max(longest, utf8Length(s.label));
+  for (const Series& s : series) longest = std::max(longest, utf8Length(keyLabel(s.label)));
   const int entryWidth = static_cast<int>(longest) * 7 + 70;
   const int count = std::max<int>(1, static_cast<int>(series.size()));
   const int columns = std::clamp((kPlotWidth - 40) / entryWidth, 1, std::min(count, 4));
@@ -472,8 +568,11 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       } else {
         for (std::size_t s = 0; s < plot.series.size(); ++s)
           command += (s ? ", " : "") + std::string("$D") + std::to_string(p) + "_" + std::to_string(s) + " using 1:2 with " +
-                     styleOf(plot.series[s]) + " title " + quoted(plot.series[s].label);
+                     styleOf(plot.series[s]) + " title " + quoted(keyLabel(plot.series[s].label));
       }
+      if (plot.xRange)
+        out << "set xrange [" << formatRoundTrip(plot.xRange->first, "x range") << ":"
+            << formatRoundTrip(plot.xRange->second, "x range") << "]\n";
       if (!plot.xTicks.empty()) {
         out << "set xtics (";
         for (std::size_t t = 0; t < plot.xTicks.size(); ++t)
@@ -488,8 +587,8 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
       else if (plot.keyInside)
         out << "set key inside top right box opaque\nset bmargin " << (plot.xTicks.empty() ? 4 : 7) << "\n";
       else
-        out << "set key below box maxcols " << key.columns << " Left reverse\nset bmargin "
-            << 4 + key.rows + (plot.xTicks.empty() ? 0 : 3) << "\n";
+        out << "set key below center box maxcols " << key.columns << " Left reverse\nset bmargin "
+            << 4 + key.rows + (plot.xTicks.empty() ? 0 : 5) << "\n";
       const int height = kPlotHeight + (plot.keyInside ? 0 : kKeyLineHeight * std::max(0, key.rows - 3));
       out << "set title " << quoted(plot.title) << "\nset xlabel " << quoted(plot.xLabel) << "\nset ylabel "
           << quoted(plot.yLabel) << "\n";

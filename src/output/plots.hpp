@@ -69,6 +69,9 @@ struct PlotSpec {
   std::string caption;  ///< what it shows, in words; captionOf() makes one from the axes when empty
   std::vector<std::pair<double, std::string>> xTicks;  ///< labelled ticks in place of numbers
   bool keyInside = false;                             ///< the key inside the canvas, top right
+  /// The x axis's range when autoscaling would cut something (a histogram's outer bins, which
+  /// gnuplot scales to their centres).
+  std::optional<std::pair<double, double>> xRange;
   std::optional<HeatMap> heatMap;                     ///< drawn instead of the series
 };
 
@@ -82,11 +85,19 @@ std::string kebabCase(const std::string& title);
 std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs);
 /// Impact speed against activation height, with the target, the optimum and the robust height.
 PlotSpec activationPlot(const ActivationStudy& study);
+/// Several activation studies' curves overlaid (`prsls plot` of activation folders).
+PlotSpec activationOverlay(const std::vector<ActivationTable>& studies);
 
 /// Each model's deviation from each measured point in units of the point's uncertainty
 /// (points 1, 2, … in the reference's order), with the ±1 band: inside it, the model agrees
 /// with the measurement as well as the measurement can say. `runs` label the models.
 PlotSpec validationPlot(const std::vector<std::vector<PointComparison>>& models, const std::vector<RunTable>& runs);
+
+/// Draws the measured points of `reference` where the run plots show their quantities, as a
+/// band of the value ± its uncertainty across the plot (the drop's figure gives values, not the
+/// times they were read at): the peak and final line tension on the tension plot, the terminal
+/// and end speeds on the payload's velocity (up positive), the stroke time on the piston's travel.
+void addMeasuredPoints(std::vector<PlotSpec>& runPlots, const std::vector<MeasuredPoint>& reference);
 
 /// The PNG width and height, px.
 constexpr int kPlotWidth = 1000, kPlotHeight = 650;

@@ -126,7 +126,7 @@ std::string ordinal(long n) {
 }
 
 ReportTable inputsTable(const Scenario& scenario) {
-  ReportTable t{"Inputs", {"input", "value", "key"}, {}};
+  ReportTable t{"Inputs: " + scenario.name, {"input", "value", "key"}, {}};
   const auto add = [&t](const std::string& label, const std::string& value, const std::string& key) {
     t.rows.push_back({label, value, key});
   };

@@ -63,6 +63,7 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
                   {"target_piston_disp_in", checked(inches(s.stall->targetDisplacement), "stall.target")},
                   {"piston_force_lbf", checked(poundsForce(s.stall->pistonForce), "stall.piston_force_lbf")},
                   {"line_tension_lbf", checked(poundsForce(s.stall->lineTension), "stall.line_tension_lbf")},
+                  {"holding_force_lbf", checked(poundsForce(s.stall->holdingForce), "stall.holding_force_lbf")},
                   {"time_step_trials", s.stall->iterations},
                   {"established_by", s.stall->establishedBy}};
   } else {
@@ -86,9 +87,10 @@ std::string stallDescription(const Summary& s) {
   if (!s.stall) return "";
   return "piston stalled at " + formatFixed(inches(s.stall->pistonDisplacement), 3) + " in (t = " +
          formatFixed(s.stall->time, 4) + " s), short of " + formatFixed(inches(s.stall->targetDisplacement), 3) +
-         " in: the gas pushes with " + formatFixed(poundsForce(s.stall->pistonForce), 1) +
-         " lbf there against a line load of " + formatFixed(poundsForce(s.stall->lineTension), 1) + " lbf (" +
-         s.stall->establishedBy + ")";
+         " in: the gas pushes the piston with " + formatFixed(poundsForce(s.stall->pistonForce), 1) +
+         " lbf there, against " + formatFixed(poundsForce(s.stall->holdingForce), 1) +
+         " lbf holding it back (the pulleys' N times the line's " + formatFixed(poundsForce(s.stall->lineTension), 1) +
+         " lbf, and its own weight) (" + s.stall->establishedBy + ")";
 }
 
 std::string iterationLimitDescription(const Summary& s) {

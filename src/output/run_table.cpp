@@ -1,6 +1,8 @@
 #include "prsls/output/run_table.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 #include <cstdlib>
 #include <set>
 #include <stdexcept>
@@ -144,6 +146,41 @@ RunTable readRunTable(const std::string& directory) {
       throw InputError(historyPath, static_cast<int>(row), "", "more values than the header's " + std::to_string(names.size()) + " columns");
   }
   if (row < 2) throw InputError(historyPath, 2, "", "expected at least one row");
+  return table;
+}
+
+bool isActivationFolder(const std::string& directory) {
+  std::error_code error;
+  return std::filesystem::exists(std::filesystem::path(directory) / "activation.json", error);
+}
+
+ActivationTable readActivationTable(const std::string& directory) {
+  ActivationTable table;
+  const std::string jsonPath = directory + "/activation.json";
+  const nlohmann::ordered_json json = readSummary(jsonPath);  // the same checks: an object with its labels
+  table.label = json.value("scenario", std::string("study")) + " (" + json.value("engine", std::string("?")) + ", " +
+                json.value("formulation", std::string("?")) + ")";
+  const std::string csvPath = directory + "/activation.csv";
+  const std::string text = readInputFile(csvPath, "activation curve", kMaxHistoryBytes);
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("activation_height_in,impact_speed_in_s,", 0) != 0)
+    throw InputError(csvPath, 1, "", "expected activation.csv's header (activation_height_in,impact_speed_in_s,...)");
+  for (int row = 2; std::getline(in, line) && row <= kMaxHistoryRowsRead; ++row) {
+    if (line.empty()) continue;
+    std::istringstream cells(line);
+    std::string height, speed;
+    std::getline(cells, height, ',');
+    std::getline(cells, speed, ',');
+    char *endHeight = nullptr, *endSpeed = nullptr;
+    const double h = std::strtod(height.c_str(), &endHeight), v = std::strtod(speed.c_str(), &endSpeed);
+    if (height.empty() || speed.empty() || *endHeight != '\0' || *endSpeed != '\0' || !std::isfinite(h) || !std::isfinite(v))
+      throw InputError(csvPath, row, "", "expected a height and a speed, finite numbers");
+    table.heightsIn.push_back(h);
+    table.speedsInS.push_back(v);
+  }
+  if (table.heightsIn.empty()) throw InputError(csvPath, 2, "", "expected at least one row");
   return table;
 }
 

@@ -26,4 +26,15 @@ RunTable tableFromRun(const RunResult& run, const Summary& summary);
 /// Reads DIR/history.csv and DIR/summary.json. Throws InputError naming the file.
 RunTable readRunTable(const std::string& directory);
 
+/// An activation study read back from its folder (`prsls activation`): its label and its curve,
+/// impact speed (in/s) against activation height (in).
+struct ActivationTable {
+  std::string label;
+  std::vector<double> heightsIn, speedsInS;
+};
+/// Whether DIR holds an activation study (activation.json).
+bool isActivationFolder(const std::string& directory);
+/// Reads DIR/activation.json and DIR/activation.csv, checked as inputs. Throws InputError.
+ActivationTable readActivationTable(const std::string& directory);
+
 }  // namespace prsls

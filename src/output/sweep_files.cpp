@@ -157,6 +157,8 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
     tallest = std::max(tallest, retracting[k] + after[k]);
   }
   histogram.series = {total, during, {"target " + formatForPeople(target, 4) + " in/s", {target, target}, {0, tallest}}};
+  // The bins whole, from the lowest case to the highest, and the target in view.
+  histogram.xRange = std::make_pair(std::min(lowest, target) - width / 2, std::max(lowest + bins * width, target) + width / 2);
   histogram.series.back().color = "#111111";
   histogram.caption = "How many cases land at each " + what + ", those landing during the retraction and after the "
                       "piston locks stacked apart; the vertical line is the target.";

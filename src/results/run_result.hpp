@@ -94,6 +94,9 @@ struct RunResult {
     double targetDisplacement = 0;  ///< m, the station (or the stroke) it could not reach
     double pistonForce = 0;         ///< N, the gas's net force on the piston there
     double lineTension = 0;         ///< N, the line's load at the confluence point there
+    /// N, what holds the piston back along its travel there: N times the line tension (the
+    /// pulleys) and its own weight; the gas force must exceed it for the piston to advance.
+    double holdingForce = 0;
     long iterations = 0;            ///< time-step trials (station schemes) or steps spent on it
     std::string establishedBy;      ///< how the engine knows, e.g. "the piston's velocity reaches zero"
   };

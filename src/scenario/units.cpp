@@ -100,6 +100,10 @@ const char* siUnit(Dimension dimension) {
     case Dimension::Velocity: return "m/s";
     case Dimension::Temperature: return "K";
     case Dimension::GasConstant: return "J/kg/K";
+    case Dimension::Mass: return "kg";
+    case Dimension::Area: return "m^2";
+    case Dimension::Stiffness: return "N/m";
+    case Dimension::Damping: return "N.s/m";
   }
   return "";
 }
@@ -116,6 +120,10 @@ const char* dimensionName(Dimension dimension) {
     case Dimension::Velocity: return "velocity";
     case Dimension::Temperature: return "absolute temperature";
     case Dimension::GasConstant: return "specific gas constant";
+    case Dimension::Mass: return "mass";
+    case Dimension::Area: return "area";
+    case Dimension::Stiffness: return "stiffness (force per length)";
+    case Dimension::Damping: return "damping (force per speed)";
   }
   return "";
 }

@@ -11,7 +11,10 @@
 namespace prsls::units {
 
 /// The dimensions a scenario value can have, each with its SI unit.
-enum class Dimension { Length, Volume, Force, Pressure, Time, Density, Acceleration, Velocity, Temperature, GasConstant };
+enum class Dimension {
+  Length, Volume, Force, Pressure, Time, Density, Acceleration, Velocity, Temperature, GasConstant,
+  Mass, Area, Stiffness, Damping
+};
 
 /// The SI unit of a dimension, as udunits spells it ("m", "m^3", ...).
 const char* siUnit(Dimension dimension);

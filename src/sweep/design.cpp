@@ -48,6 +48,7 @@ public:
          DesignAnswer& answer)
       : file_(file), baseDirectory_(baseDirectory), request_(request), answer_(answer), prepared_(YAML::Clone(base)) {
     if (request.formulation) setDottedKey(prepared_, "simulation.formulation", toString(*request.formulation));
+    if (request.scheme) setDottedKey(prepared_, "simulation.scheme", toString(*request.scheme));
   }
 
   YAML::Node documentWith(double value) const {
@@ -99,6 +100,9 @@ private:
     const std::string speed = study && study->robustFound ? speedForPeople(study->robust.speed) : "";
     if (run.stall && !run.fullStroke)
       e.verdict = "stalls: the piston does not reach its stroke";
+    else if (run.iterationLimit)
+      e.verdict = "not judged: " + run.iterationLimit->iteration + " gave up (an iteration limit; --scheme adaptive "
+                  "integrates in time instead)";
     else if (run.payloadThrownUpward)
       e.verdict = "thrown upward: the retractor lifts the payload (over-pressure)";
     else if (!study)
@@ -155,10 +159,13 @@ double goldenLeast(F f, double a, double b) {
 /// A value as a person sets it: to a tenth of the resolution's decade, rounded `direction`
 /// (−1 down, +1 up, 0 to nearest).
 double settable(double value, double resolution, int direction) {
-  const double step = std::pow(10.0, std::floor(std::log10(resolution))) / 10;
-  const double steps = value / step;
+  // The step as a power of ten: divided by an exact 10^d (or multiplied by one), the value is
+  // the double nearest its decimal (249.7, not 249.70000000000002).
+  const int decimals = 1 - static_cast<int>(std::floor(std::log10(resolution)));
+  const double scale = std::pow(10.0, std::abs(decimals));
+  const double steps = decimals >= 0 ? value * scale : value / scale;
   const double rounded = direction < 0 ? std::floor(steps + 1e-9) : direction > 0 ? std::ceil(steps - 1e-9) : std::round(steps);
-  return std::stod(formatRoundTrip(rounded * step, "design value"));
+  return decimals >= 0 ? rounded / scale : rounded * scale;
 }
 
 }  // namespace
@@ -283,7 +290,7 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   const double step = std::pow(10.0, std::floor(std::log10(answer.resolution))) / 10;
   for (int k = 0; k < 10 && !answer.discrete && !search.lands(value); ++k) {
     const double inward = direction > 0 ? +step : direction < 0 ? -step : (chosen > value ? +step : -step);
-    value = std::stod(formatRoundTrip(value + inward, "design value"));
+    value = settable(value + inward, answer.resolution, 0);
   }
   if (!search.lands(value)) value = chosen;  // the unrounded value lands by construction
   answer.value = value;

@@ -43,8 +43,9 @@ struct DesignRequest {
   double altimeterError = 0;
   /// m; the robust band's top stays this far below the cliff.
   double cliffMargin = 0.3048;
-  /// Overrides the scenario's simulation.formulation.
+  /// Override the scenario's simulation.formulation and simulation.scheme.
   std::optional<Formulation> formulation;
+  std::optional<Scheme> scheme;
   /// The scan's spacing in the key's unit (default the range / 1000).
   std::optional<double> resolution;
   /// Default: Largest for payload.weight, Margin otherwise.
