@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(prsls VERSION 0.2.0 DESCRIPTION "Parachute retraction soft landing simulator" LANGUAGES CXX)
+project(prsls VERSION 0.3.0 DESCRIPTION "Parachute retraction soft landing simulator" LANGUAGES CXX)
 
 # Simbody 3.7's headers do not compile as C++20.
 set(CMAKE_CXX_STANDARD 17)

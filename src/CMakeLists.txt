@@ -1,70 +1,71 @@
-# prsls::core, the library: everything but the command line. Its headers are included as
-# "prsls/<concern>/<header>.hpp", in the source tree through a link of the build tree's
-# include/prsls to this folder, once installed from <prefix>/include/prsls.
+# prsls::core, the library: everything but the command line. Its headers live under src/prsls/
+# and are included as "prsls/<concern>/<header>.hpp", in the source tree and once installed.
 add_library(prsls_core
-  scenario/input_error.cpp
-  scenario/units.cpp
-  scenario/output_units.cpp
-  scenario/text.cpp
-  scenario/input_file.cpp
-  scenario/data_directory.cpp
-  scenario/scenario.cpp
-  scenario/quantities.cpp
-  scenario/scenario_loader.cpp
-  physics/gas_law.cpp
-  physics/parachute.cpp
-  physics/three_mass_system.cpp
-  physics/three_mass_rows.cpp
-  physics/locked_descent.cpp
-  physics/valve_flow.cpp
-  numerics/dense_output.cpp
-  results/run_result.cpp
-  results/outcome.cpp
-  results/summary.cpp
-  results/history_columns.cpp
-  analytic/linear_acceleration_scheme.cpp
-  analytic/descent.cpp
-  analytic/adaptive_scheme.cpp
-  multibody/model_description.cpp
-  multibody/force_elements.cpp
-  multibody/force_registry.cpp
-  multibody/assembled_system.cpp
-  multibody/sampling.cpp
-  multibody/piston_stops.cpp
-  multibody/simbody_engine.cpp
-  engines/run_engine.cpp
-  touchdown/impact_curve.cpp
-  touchdown/activation_study.cpp
-  compare/comparison.cpp
-  validation/validation.cpp
-  output/number_format.cpp
-  output/atomic_file.cpp
-  output/output_folder.cpp
-  output/run_files.cpp
-  output/comparison_files.cpp
-  output/activation_files.cpp
-  output/design_files.cpp
-  output/validation_files.cpp
-  output/sweep_files.cpp
-  output/run_table.cpp
-  output/plots.cpp
-  output/report.cpp
-  sweep/sweep_plan.cpp
-  sweep/case_study.cpp
-  sweep/design.cpp
-  sweep/distributed.cpp
-  sweep/sweep_csv.cpp
-  sweep/sweep_statistics.cpp
-  sweep/sweep_runner.cpp
+  prsls/scenario/input_error.cpp
+  prsls/scenario/units.cpp
+  prsls/scenario/output_units.cpp
+  prsls/scenario/text.cpp
+  prsls/scenario/input_file.cpp
+  prsls/scenario/data_directory.cpp
+  prsls/scenario/scenario.cpp
+  prsls/scenario/quantities.cpp
+  prsls/scenario/scenario_loader.cpp
+  prsls/physics/gas_law.cpp
+  prsls/physics/parachute.cpp
+  prsls/physics/three_mass_system.cpp
+  prsls/results/three_mass_rows.cpp
+  prsls/physics/locked_descent.cpp
+  prsls/physics/valve_flow.cpp
+  prsls/numerics/dense_output.cpp
+  prsls/results/run_result.cpp
+  prsls/results/outcome.cpp
+  prsls/results/summary.cpp
+  prsls/results/history_columns.cpp
+  prsls/analytic/linear_acceleration_scheme.cpp
+  prsls/analytic/descent.cpp
+  prsls/analytic/adaptive_scheme.cpp
+  prsls/multibody/model_description.cpp
+  prsls/multibody/force_elements.cpp
+  prsls/multibody/force_registry.cpp
+  prsls/multibody/plugins.cpp
+  prsls/multibody/assembled_system.cpp
+  prsls/multibody/sampling.cpp
+  prsls/multibody/piston_stops.cpp
+  prsls/multibody/simbody_engine.cpp
+  prsls/engines/run_engine.cpp
+  prsls/touchdown/impact_curve.cpp
+  prsls/touchdown/activation_study.cpp
+  prsls/compare/comparison.cpp
+  prsls/validation/validation.cpp
+  prsls/util/number_format.cpp
+  prsls/util/atomic_file.cpp
+  prsls/output/output_folder.cpp
+  prsls/output/run_files.cpp
+  prsls/output/comparison_files.cpp
+  prsls/output/activation_files.cpp
+  prsls/output/design_files.cpp
+  prsls/output/validation_files.cpp
+  prsls/output/sweep_files.cpp
+  prsls/output/run_table.cpp
+  prsls/output/plots.cpp
+  prsls/output/report.cpp
+  prsls/sweep/sweep_plan.cpp
+  prsls/sweep/case_study.cpp
+  prsls/sweep/design.cpp
+  prsls/sweep/distributed.cpp
+  prsls/sweep/sweep_csv.cpp
+  prsls/sweep/sweep_statistics.cpp
+  prsls/sweep/sweep_runner.cpp
 )
 add_library(prsls::core ALIAS prsls_core)
 set_target_properties(prsls_core PROPERTIES OUTPUT_NAME prsls EXPORT_NAME core VERSION ${PROJECT_VERSION}
                                             SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
-set(PRSLS_BUILD_INCLUDEDIR ${PROJECT_BINARY_DIR}/include)
-file(MAKE_DIRECTORY ${PRSLS_BUILD_INCLUDEDIR})
-file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${PRSLS_BUILD_INCLUDEDIR}/prsls SYMBOLIC)
-target_include_directories(prsls_core PUBLIC $<BUILD_INTERFACE:${PRSLS_BUILD_INCLUDEDIR}>
+# The generated header, prsls/version.hpp, lives in the build tree beside nothing else.
+set(PRSLS_GENERATED_INCLUDEDIR ${PROJECT_BINARY_DIR}/generated)
+configure_file(package/version.hpp.in ${PRSLS_GENERATED_INCLUDEDIR}/prsls/version.hpp @ONLY)
+target_include_directories(prsls_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                             $<BUILD_INTERFACE:${PRSLS_GENERATED_INCLUDEDIR}>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(prsls_core SYSTEM PRIVATE ${UDUNITS2_INCLUDE_DIR})
 target_compile_options(prsls_core PRIVATE ${PRSLS_WARNINGS})
@@ -79,14 +80,19 @@ if(PRSLS_HAS_NO_SEMANTIC_INTERPOSITION)
 endif()
 # Debian builds Simbody without NDEBUG, and some of its inline header code differs with it (its
 # State's cache bookkeeping): objects compiled with NDEBUG against its headers crashed inside
-# realizeTopology. So whatever the build type, code that includes them keeps asserts: this
-# library and, through its interface, whoever builds on it.
-target_compile_options(prsls_core PUBLIC -UNDEBUG)
+# realizeTopology. So whatever the build type, the library's own code keeps asserts.
+target_compile_options(prsls_core PRIVATE -UNDEBUG)
+# prsls::plugin: for code that touches Simbody's State itself (a force element, a plugin, the
+# tests): the library and the same rule. prsls::core alone does not impose it on its users.
+add_library(prsls_plugin INTERFACE)
+add_library(prsls::plugin ALIAS prsls_plugin)
+set_target_properties(prsls_plugin PROPERTIES EXPORT_NAME plugin)
+target_link_libraries(prsls_plugin INTERFACE prsls_core)
+target_compile_options(prsls_plugin INTERFACE -UNDEBUG)
 # Where the bundled models and scenarios are, relative to the library itself (as installed, and
 # in the build tree, which mirrors the installation).
 file(RELATIVE_PATH PRSLS_DATA_FROM_LIBRARY ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/prsls)
-target_compile_definitions(prsls_core PRIVATE PRSLS_VERSION="${PROJECT_VERSION}"
-                                              PRSLS_DATA_FROM_LIBRARY="${PRSLS_DATA_FROM_LIBRARY}")
+target_compile_definitions(prsls_core PRIVATE PRSLS_DATA_FROM_LIBRARY="${PRSLS_DATA_FROM_LIBRARY}")
 # PUBLIC: what the public headers include (Simbody in multibody/, yaml-cpp in sweep/, JSON in
 # output/); PRIVATE: what only the sources use.
 target_link_libraries(prsls_core
@@ -105,19 +111,18 @@ endif()
 
 # The command line: its own target, thin over the library.
 add_executable(prsls
-  cli/main.cpp
-  cli/options.cpp
-  cli/run_command.cpp
-  cli/compare_command.cpp
-  cli/activation_command.cpp
-  cli/plot_command.cpp
-  cli/sweep_command.cpp
-  cli/design_command.cpp
-  cli/validate_command.cpp
+  prsls/cli/main.cpp
+  prsls/cli/options.cpp
+  prsls/cli/run_command.cpp
+  prsls/cli/compare_command.cpp
+  prsls/cli/activation_command.cpp
+  prsls/cli/plot_command.cpp
+  prsls/cli/sweep_command.cpp
+  prsls/cli/design_command.cpp
+  prsls/cli/validate_command.cpp
 )
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})
-target_compile_definitions(prsls PRIVATE PRSLS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(prsls PRIVATE prsls::core CLI11::CLI11)
+target_link_libraries(prsls PRIVATE prsls::plugin CLI11::CLI11)
 file(RELATIVE_PATH PRSLS_LIBRARY_FROM_BINARY ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(prsls PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                                        INSTALL_RPATH "$ORIGIN/${PRSLS_LIBRARY_FROM_BINARY}")
@@ -125,12 +130,14 @@ set_target_properties(prsls PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY
 # Installation: the program, the library and its headers, a CMake package
 # (find_package(prsls CONFIG) gives prsls::core), and the bundled data under share/prsls.
 include(CMakePackageConfigHelpers)
-install(TARGETS prsls_core EXPORT prslsTargets
+install(TARGETS prsls_core prsls_plugin EXPORT prslsTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Runtime NAMELINK_COMPONENT Development
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT Development)
-install(TARGETS prsls RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/prsls COMPONENT Development
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "package" EXCLUDE)
+install(TARGETS prsls EXPORT prslsTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT Runtime)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/prsls DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT Development
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE)
+install(FILES ${PRSLS_GENERATED_INCLUDEDIR}/prsls/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/prsls
+        COMPONENT Development)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models DESTINATION ${CMAKE_INSTALL_DATADIR}/prsls COMPONENT Runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/scenarios ${PROJECT_SOURCE_DIR}/assets/sweeps
                   ${PROJECT_SOURCE_DIR}/assets/reference

@@ -25,12 +25,22 @@ add_executable(prsls_tests
   test_sweep_statistics.cpp
   test_hostile_input.cpp
   test_trustworthy_answers.cpp
+  test_plugins.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>")
+# Libraries the plugin tests load into the program: one that provides a force type, one built
+# for another ABI, one that is no plugin.
+foreach(plugin constant_lift wrong_abi no_entry_point)
+  add_library(test_plugin_${plugin} MODULE plugins/${plugin}.cpp)
+  target_link_libraries(test_plugin_${plugin} PRIVATE prsls::plugin)
+  target_compile_options(test_plugin_${plugin} PRIVATE ${PRSLS_WARNINGS})
+  target_compile_definitions(prsls_tests PRIVATE PRSLS_TEST_PLUGIN_${plugin}="$<TARGET_FILE:test_plugin_${plugin}>")
+  add_dependencies(prsls_tests test_plugin_${plugin})
+endforeach()
 add_dependencies(prsls_tests prsls)
 # The library and GoogleTest only: the command line is tested as a user runs it, as a program.
-target_link_libraries(prsls_tests PRIVATE prsls::core GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(prsls_tests PRIVATE prsls::plugin GTest::gtest_main ZLIB::ZLIB)
 # A bound on every test, so that a run that never ends fails instead of holding CI.
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
@@ -39,7 +49,7 @@ if(PRSLS_BUILD_BENCHMARKS)
   add_executable(prsls_benchmarks benchmarks/bench_engines.cpp)
   target_compile_options(prsls_benchmarks PRIVATE ${PRSLS_WARNINGS})
   target_compile_definitions(prsls_benchmarks PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(prsls_benchmarks PRIVATE prsls::core benchmark::benchmark)
+  target_link_libraries(prsls_benchmarks PRIVATE prsls::plugin benchmark::benchmark)
 endif()
 
 # libFuzzer targets (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DPRSLS_FUZZ=ON
@@ -49,6 +59,6 @@ if(PRSLS_FUZZ)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(${target} PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(${target} PRIVATE prsls::core)
+    target_link_libraries(${target} PRIVATE prsls::plugin)
   endforeach()
 endif()

@@ -1,44 +1,24 @@
-// Registers the payload_drag force type, runs a scenario whose model uses it on the multibody
-// engine, and prints what the drag did. With --check, exits 1 unless the drag's ledger channel
-// equals the integral of its power over the history and the energy ledger closes.
+// prsls as a library: loads the payload_drag plugin, runs a scenario whose model uses it on the
+// multibody engine, and prints what the drag did. With --check, exits 1 unless the drag's ledger
+// channel equals the integral of its power over the history and the energy ledger closes.
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include <prsls/multibody/plugins.hpp>
 #include <prsls/prsls.hpp>
 
-#include "payload_drag.hpp"
-
-namespace {
-
-void buildPayloadDrag(prsls::multibody::ForceBuild& build) {
-  const double area = build.number("area");                  // m²
-  const double coefficient = build.number("drag_coefficient");
-  if (!(area > 0) || !(coefficient > 0)) build.refuse("expected area > 0 (m^2) and drag_coefficient > 0");
-  const double c = 0.5 * build.scenario.environment.airDensity * coefficient * area;
-  auto* drag = new example::PayloadDrag(build.body(build.attribute("link")), c);
-  SimTK::Force::Custom(build.forces, drag);  // the subsystem owns the element
-  build.ledger["payload_drag"].add(drag);
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO [--check]\n", argv[0]);
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s PLUGIN SCENARIO [--check]\n", argv[0]);
     return 2;
   }
-  const bool check = argc > 2 && std::string(argv[2]) == "--check";
+  const bool check = argc > 3 && std::string(argv[3]) == "--check";
   try {
-    prsls::multibody::ForceType drag;
-    drag.name = "payload_drag";
-    drag.build = buildPayloadDrag;
-    drag.channels = {"payload_drag"};
-    drag.describe = [](const auto&, const auto&, const auto&) { return std::string("aerodynamic drag on the payload"); };
-    prsls::multibody::registerForceType(drag);
+    prsls::loadPlugin(argv[1]);
 
-    const prsls::Scenario scenario = prsls::loadScenarioFile(argv[1]);
+    const prsls::Scenario scenario = prsls::loadScenarioFile(argv[2]);
     const prsls::RunResult run = prsls::runSimbody(scenario);
     const prsls::Summary summary = prsls::summarize(run);
     std::size_t channel = 0;

@@ -1,5 +1,6 @@
 # The Tustin drop (docs/theory.md §11 of prsls) with one addition: aerodynamic drag on the
-# payload, a force type this example defines and registers (payload_drag.hpp, main.cpp).
+# payload, a force type this example defines (payload_drag.hpp, payload_drag.cpp), which the
+# library libpayload_drag.so registers: prsls --plugin libpayload_drag.so run this-file.
 name: Tustin drop with drag on the payload
 model: models/payload-drag.urdf
 retractor:

@@ -1,0 +1,335 @@
+#include "prsls/multibody/force_elements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace prsls::multibody {
+
+using SimTK::MobilizerQIndex;
+using SimTK::MobilizerUIndex;
+
+double GasForceSource::gasPower(const SimTK::MobilizedBody& piston, const SimTK::State& state) const {
+  return calcGasForce(state) * piston.getOneU(state, MobilizerUIndex(0));
+}
+
+double GasForceSource::gasPowerRate(const SimTK::MobilizedBody& piston, const SimTK::State& state) const {
+  return calcGasForceRate(state) * piston.getOneU(state, MobilizerUIndex(0)) +
+         calcGasForce(state) * piston.getOneUDot(state, MobilizerUIndex(0));
+}
+
+double GasPressureForce::calcGasForce(const SimTK::State& state) const {
+  return valve_.fraction(state.getTime()) * gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
+}
+
+void GasPressureForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcGasForce(state), mobilityForces);
+}
+
+SimTK::Real GasPressureForce::calcPotentialEnergy(const SimTK::State& state) const {
+  // With a finite opening the force depends on time and has no potential.
+  return valve_.instantaneous() ? -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0))) : 0.0;
+}
+
+double GasPressureForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
+
+double GasPressureForce::calcGasForceRate(const SimTK::State& state) const {
+  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ.
+  const double t = state.getTime();
+  const double q = piston_.getOneQ(state, MobilizerQIndex(0));
+  return valve_.fractionRate(t) * gas_.force(q) +
+         valve_.fraction(t) * gas_.stiffness(q) * piston_.getOneU(state, MobilizerUIndex(0));
+}
+
+double GasPressureForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
+
+void ChargedCylinderForce::realizeTopology(SimTK::State& state) const {
+  const GasCharge initial = valve_.initialCharge();
+  SimTK::Vector z(3);
+  z[0] = initial.tankMass;
+  z[1] = initial.cylinderMass;
+  z[2] = initial.cylinderPressure;
+  firstZ_ = state.allocateZ(forces_, z);
+}
+
+GasCharge ChargedCylinderForce::charge(const SimTK::State& state) const {
+  const SimTK::Vector& z = state.getZ(forces_);
+  return {z[firstZ_], z[firstZ_ + 1], z[firstZ_ + 2]};
+}
+
+void ChargedCylinderForce::setCharge(SimTK::State& state, const GasCharge& charge) const {
+  SimTK::Vector& z = state.updZ(forces_);
+  z[firstZ_] = charge.tankMass;
+  z[firstZ_ + 1] = charge.cylinderMass;
+  z[firstZ_ + 2] = charge.cylinderPressure;
+}
+
+GasCharge ChargedCylinderForce::chargeRate(const SimTK::State& state) const {
+  return valve_.rates(charge(state), state.getTime(), piston_.getOneQ(state, MobilizerQIndex(0)),
+                      piston_.getOneU(state, MobilizerUIndex(0)));
+}
+
+void ChargedCylinderForce::readStates(const SimTK::State& state, double* values) const {
+  const GasCharge c = charge(state);
+  values[0] = c.tankMass, values[1] = c.cylinderMass, values[2] = c.cylinderPressure;
+}
+
+void ChargedCylinderForce::readStateRates(const SimTK::State& state, double* rates) const {
+  const GasCharge r = chargeRate(state);
+  rates[0] = r.tankMass, rates[1] = r.cylinderMass, rates[2] = r.cylinderPressure;
+}
+
+void ChargedCylinderForce::writeStates(SimTK::State& state, const double* values) const { setCharge(state, chargeOf(values)); }
+
+void ChargedCylinderForce::realizeAcceleration(const SimTK::State& state) const {
+  const GasCharge rate = chargeRate(state);
+  SimTK::Vector& zdot = state.updZDot(forces_);
+  zdot[firstZ_] = rate.tankMass;
+  zdot[firstZ_ + 1] = rate.cylinderMass;
+  zdot[firstZ_ + 2] = rate.cylinderPressure;
+}
+
+double ChargedCylinderForce::calcGasForce(const SimTK::State& state) const { return valve_.force(charge(state)); }
+
+double ChargedCylinderForce::calcGasForceRate(const SimTK::State& state) const {
+  // F = A·(p_c − p_a), so Ḟ = A·ṗ_c.
+  return valve_.pistonArea() * chargeRate(state).cylinderPressure;
+}
+
+void ChargedCylinderForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                                     SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcGasForce(state), mobilityForces);
+}
+
+double ChargedCylinderForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
+
+double ChargedCylinderForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
+
+double RetractorFrictionForce::calcFriction(const SimTK::State& state) const {
+  return -friction_.magnitude(gas_.calcGasForce(state)) *
+         friction_.opposedDirection(piston_.getOneU(state, MobilizerUIndex(0)));
+}
+
+void RetractorFrictionForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                                       SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  piston_.applyOneMobilityForce(state, MobilizerUIndex(0), calcFriction(state), mobilityForces);
+}
+
+double RetractorFrictionForce::calcPower(const SimTK::State& state) const {
+  return calcFriction(state) * piston_.getOneU(state, MobilizerUIndex(0));
+}
+
+double RetractorFrictionForce::calcPowerRate(const SimTK::State& state) const {
+  // P = −f·σ(ẏ)·ẏ, so dP/dt = −(ḟ·σ·ẏ + f·σ'·ÿ·ẏ + f·σ·ÿ).
+  const double u = piston_.getOneU(state, MobilizerUIndex(0));
+  const double udot = piston_.getOneUDot(state, MobilizerUIndex(0));
+  const double gas = gas_.calcGasForce(state);
+  const double f = friction_.magnitude(gas);
+  const double fRate = friction_.magnitudeRate(gas, gas_.calcGasForceRate(state));
+  const double sigma = friction_.opposedDirection(u);
+  return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
+}
+
+SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
+  const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
+  return -dragConstant_ * velocity.norm() * velocity;
+}
+
+void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                   SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  body_.applyForceToBodyPoint(state, SimTK::Vec3(0), calcDrag(state), bodyForces);
+}
+
+double QuadraticDragForce::calcPower(const SimTK::State& state) const {
+  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state));
+}
+
+double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
+  // P = −C1·|v|³, so dP/dt = −3·C1·|v|·(v·a).
+  const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
+  return -3 * dragConstant_ * velocity.norm() * SimTK::dot(velocity, body_.getBodyOriginAcceleration(state));
+}
+
+void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                               SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  for (const Weighed& w : bodies_)
+    w.body.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, -w.ownMass * gravity_), bodyForces);
+}
+
+SimTK::Real WeightOfMatter::calcPotentialEnergy(const SimTK::State& state) const {
+  double energy = 0;
+  for (const Weighed& w : bodies_) energy += w.ownMass * gravity_ * w.body.getBodyOriginLocation(state)[2];
+  return energy;
+}
+
+double WeightOfMatter::calcPower(const SimTK::State& state) const {
+  double power = 0;
+  // Each body's mass centre is its origin (the engine builds them so).
+  for (const Weighed& w : bodies_) power -= w.ownMass * gravity_ * w.body.getBodyOriginVelocity(state)[2];
+  return power;
+}
+
+double WeightOfMatter::calcPowerRate(const SimTK::State& state) const {
+  double rate = 0;
+  for (const Weighed& w : bodies_) rate -= w.ownMass * gravity_ * w.body.getBodyOriginAcceleration(state)[2];
+  return rate;
+}
+
+double SumOfPowers::calcPower(const SimTK::State& state) const {
+  double power = 0;
+  for (const PowerSource* source : sources_) power += source->calcPower(state);
+  return power;
+}
+
+double SumOfPowers::calcPowerRate(const SimTK::State& state) const {
+  double rate = 0;
+  for (const PowerSource* source : sources_) rate += source->calcPowerRate(state);
+  return rate;
+}
+
+double VerticalSpan::length(const SimTK::State& state) const {
+  return upper.getBodyOriginLocation(state)[2] - lower.getBodyOriginLocation(state)[2];
+}
+
+double VerticalSpan::rate(const SimTK::State& state) const {
+  return upper.getBodyOriginVelocity(state)[2] - lower.getBodyOriginVelocity(state)[2];
+}
+
+double VerticalSpan::acceleration(const SimTK::State& state) const {
+  return upper.getBodyOriginAcceleration(state)[2] - lower.getBodyOriginAcceleration(state)[2];
+}
+
+TensionLine::TensionLine(VerticalSpan span, Properties properties, double initialLength)
+    : span_(span), properties_(properties), initialLength_(initialLength) {
+  if (!(properties.stiffness > 0) || !(properties.damping >= 0) || !std::isfinite(properties.initialStretch))
+    throw std::invalid_argument("TensionLine: stiffness must be positive, damping not negative");
+}
+
+double TensionLine::stretch(const SimTK::State& state) const {
+  return properties_.initialStretch + span_.length(state) - initialLength_;
+}
+
+double TensionLine::tension(const SimTK::State& state) const { return tensionAt(span_.length(state), span_.rate(state)); }
+
+double TensionLine::tensionAt(double length, double lengthRate) const {
+  const double s = properties_.initialStretch + length - initialLength_;
+  if (!(s > 0)) return 0;
+  return std::max(0.0, properties_.stiffness * s + properties_.damping * lengthRate);
+}
+
+void TensionLine::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                            SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  const double t = tension(state);
+  if (t == 0) return;
+  span_.lower.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, t), bodyForces);
+  span_.upper.applyForceToBodyPoint(state, SimTK::Vec3(0), SimTK::Vec3(0, 0, -t), bodyForces);
+}
+
+SimTK::Real TensionLine::calcPotentialEnergy(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return 0.5 * properties_.stiffness * s * s;
+}
+
+double TensionLine::springPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return -properties_.stiffness * s * span_.rate(state);
+}
+
+double TensionLine::springPowerRate(const SimTK::State& state) const {
+  const double s = stretch(state);
+  if (!(s > 0)) return 0;
+  const double rate = span_.rate(state);
+  return -properties_.stiffness * (rate * rate + s * span_.acceleration(state));
+}
+
+double TensionLine::damperPower(const SimTK::State& state) const {
+  const double s = std::max(0.0, stretch(state));
+  return -(tension(state) - properties_.stiffness * s) * span_.rate(state);
+}
+
+double TensionLine::damperPowerRate(const SimTK::State& state) const {
+  const double s = stretch(state);
+  if (!(s > 0)) return 0;
+  const double rate = span_.rate(state);
+  const double acceleration = span_.acceleration(state);
+  const Properties& p = properties_;
+  if (tension(state) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
+  return p.stiffness * (rate * rate + s * acceleration);                      // +k·s·ṡ while it recoils slack
+}
+
+WorkMeter::WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources,
+                     std::vector<bool> metered)
+    : forces_(forces), sources_(std::move(sources)), offsets_(sources_.size(), -1) {
+  int next = 0;
+  for (std::size_t i = 0; i < sources_.size(); ++i)
+    if (metered.empty() || metered[i]) offsets_[i] = next++;
+}
+
+void WorkMeter::realizeTopology(SimTK::State& state) const {
+  const auto count = std::count_if(offsets_.begin(), offsets_.end(), [](int offset) { return offset >= 0; });
+  firstZ_ = state.allocateZ(forces_, SimTK::Vector(static_cast<int>(count), 0.0));
+}
+
+void WorkMeter::realizeAcceleration(const SimTK::State& state) const {
+  SimTK::Vector& zdot = state.updZDot(forces_);
+  for (std::size_t i = 0; i < sources_.size(); ++i)
+    if (offsets_[i] >= 0) zdot[firstZ_ + offsets_[i]] = sources_[i]->calcPower(state);
+}
+
+double WorkMeter::power(const SimTK::State& state, std::size_t source) const {
+  return offsets_[source] >= 0 ? state.getZDot(forces_)[firstZ_ + offsets_[source]] : 0.0;
+}
+
+double WorkMeter::powerRate(const SimTK::State& state, std::size_t source) const {
+  return offsets_[source] >= 0 ? sources_[source]->calcPowerRate(state) : 0.0;
+}
+
+void WorkMeter::setWork(SimTK::State& state, std::size_t source, double work) const {
+  if (offsets_[source] >= 0) state.updZ(forces_)[firstZ_ + offsets_[source]] = work;
+}
+
+double WorkMeter::work(const SimTK::State& state, std::size_t source) const {
+  return offsets_[source] >= 0 ? state.getZ(forces_)[firstZ_ + offsets_[source]] : 0.0;
+}
+
+using SimTK::ConstrainedMobilizerIndex;
+
+LinearCoordinateCoupling::LinearCoordinateCoupling(SimTK::SimbodyMatterSubsystem& matter,
+                                                   const std::vector<SimTK::MobilizedBody>& sliders,
+                                                   std::vector<double> coefficients)
+    : Implementation(matter, 1, 0, 0), coefficients_(std::move(coefficients)) {
+  for (const auto& slider : sliders) addConstrainedMobilizer(slider);
+}
+
+void LinearCoordinateCoupling::calcPositionErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQ, SimTK::Array_<SimTK::Real>& perr) const {
+  perr[0] = combine([&](ConstrainedMobilizerIndex m) { return getOneQ(state, constrainedQ, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::calcPositionDotErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDot, SimTK::Array_<SimTK::Real>& pverr) const {
+  pverr[0] =
+      combine([&](ConstrainedMobilizerIndex m) { return getOneQDot(state, constrainedQDot, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::calcPositionDotDotErrors(
+    const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& constrainedQDotDot,
+    SimTK::Array_<SimTK::Real>& paerr) const {
+  paerr[0] = combine(
+      [&](ConstrainedMobilizerIndex m) { return getOneQDotDot(state, constrainedQDotDot, m, MobilizerQIndex(0)); });
+}
+
+void LinearCoordinateCoupling::addInPositionConstraintForces(
+    const SimTK::State& state, const SimTK::Array_<SimTK::Real>& multipliers,
+    SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+    SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const {
+  for (std::size_t i = 0; i < coefficients_.size(); ++i)
+    addInOneQForce(state, ConstrainedMobilizerIndex(static_cast<int>(i)), MobilizerQIndex(0),
+                   coefficients_[i] * multipliers[0], qForces);
+}
+
+}  // namespace prsls::multibody

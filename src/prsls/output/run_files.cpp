@@ -1,0 +1,168 @@
+#include "prsls/output/run_files.hpp"
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <type_traits>
+#include <variant>
+
+#include "prsls/util/atomic_file.hpp"
+#include "prsls/util/number_format.hpp"
+#include "prsls/scenario/output_units.hpp"
+
+namespace prsls {
+namespace {
+
+using report_units::inches;
+using report_units::inchPounds;
+using report_units::poundsForce;
+
+std::string finite(double value, const std::string& what) { return formatRoundTrip(value, what.c_str()); }
+
+}  // namespace
+
+std::string historyCsv(const RunResult& run) {
+  const std::vector<std::string> names = historyColumns(run);
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) text += (i ? "," : "") + names[i];
+  text += '\n';
+  for (const Station& station : run.history) {
+    text += std::to_string(station.step);
+    for (std::size_t i = 1; i < names.size(); ++i) {
+      text += ',';
+      text += finite(historyValue(run, station, i), names[i] + " at step " + std::to_string(station.step));
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+nlohmann::ordered_json summaryJson(const Summary& s) {
+  const auto checked = [](double value, const std::string& what) {
+    if (!std::isfinite(value)) throw NonFiniteOutput("non-finite value for " + what);
+    return value;
+  };
+  nlohmann::ordered_json j;
+  for (const SummaryField& field : summaryFields(s)) {
+    nlohmann::ordered_json& entry = j[field.key];
+    std::visit(
+        [&](const auto& value) {
+          using T = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, std::monostate>)
+            entry = nullptr;
+          else if constexpr (std::is_same_v<T, double>)
+            entry = checked(value, field.key);
+          else
+            entry = value;
+        },
+        field.value);
+  }
+  if (s.stall) {
+    j["stall"] = {{"time_s", checked(s.stall->time, "stall.time_s")},
+                  {"piston_disp_in", checked(inches(s.stall->pistonDisplacement), "stall.piston_disp_in")},
+                  {"target_piston_disp_in", checked(inches(s.stall->targetDisplacement), "stall.target")},
+                  {"piston_force_lbf", checked(poundsForce(s.stall->pistonForce), "stall.piston_force_lbf")},
+                  {"line_tension_lbf", checked(poundsForce(s.stall->lineTension), "stall.line_tension_lbf")},
+                  {"holding_force_lbf", checked(poundsForce(s.stall->holdingForce), "stall.holding_force_lbf")},
+                  {"time_step_trials", s.stall->iterations},
+                  {"established_by", s.stall->establishedBy}};
+  } else {
+    j["stall"] = nullptr;
+  }
+  j["warnings"] = summaryWarnings(s);
+  if (s.iterationLimit) {
+    j["iteration_limit"] = {{"iteration", s.iterationLimit->iteration},
+                            {"budget", s.iterationLimit->budget},
+                            {"time_s", checked(s.iterationLimit->time, "iteration_limit.time_s")},
+                            {"piston_disp_in", checked(inches(s.iterationLimit->pistonDisplacement),
+                                                       "iteration_limit.piston_disp_in")},
+                            {"why", s.iterationLimit->why}};
+  } else {
+    j["iteration_limit"] = nullptr;
+  }
+  return j;
+}
+
+std::string stallDescription(const Summary& s) {
+  if (!s.stall) return "";
+  return "piston stalled at " + formatFixed(inches(s.stall->pistonDisplacement), 3) + " in (t = " +
+         formatFixed(s.stall->time, 4) + " s), short of " + formatFixed(inches(s.stall->targetDisplacement), 3) +
+         " in: the gas pushes the piston with " + formatFixed(poundsForce(s.stall->pistonForce), 1) +
+         " lbf there, against " + formatFixed(poundsForce(s.stall->holdingForce), 1) +
+         " lbf holding it back (the pulleys' N times the line's " + formatFixed(poundsForce(s.stall->lineTension), 1) +
+         " lbf, and its own weight) (" + s.stall->establishedBy + ")";
+}
+
+std::string iterationLimitDescription(const Summary& s) {
+  if (!s.iterationLimit) return "";
+  return s.iterationLimit->iteration + " gave up at t = " + formatFixed(s.iterationLimit->time, 4) +
+         " s, piston at " + formatFixed(inches(s.iterationLimit->pistonDisplacement), 3) + " in: " +
+         s.iterationLimit->why + " (budget " + std::to_string(s.iterationLimit->budget) + ")";
+}
+
+std::vector<std::string> summaryWarnings(const Summary& s) {
+  std::vector<std::string> warnings;
+  if (s.stall) warnings.push_back(stallDescription(s));
+  if (s.iterationLimit) warnings.push_back(iterationLimitDescription(s));
+  if (s.payloadThrownUpward) warnings.push_back("the payload is thrown upward (over-pressure)");
+  if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
+    warnings.push_back("landed after the piston locked at full stroke; fire lower to land during the retraction");
+  if (s.endReason == EndReason::MaxTime && !s.fullStroke) warnings.push_back("max_time came before full stroke");
+  if (s.energyResidualShare > kLedgerWarningShare)
+    warnings.push_back("the energy ledger does not close: its residual reaches " +
+                       formatFixed(100 * s.energyResidualShare, 2) + " % of its largest term (" +
+                       (s.formulation == "seed" ? "the seed formulation's piston-inertia defect, or " : "") +
+                       "inputs beyond what the integration resolves)");
+  return warnings;
+}
+
+std::string summaryTable(const Summary& s) {
+  std::ostringstream out;
+  const auto row = [&out](const std::string& label, const std::string& value) {
+    out << "  " << label << std::string(label.size() < 30 ? 30 - label.size() : 1, ' ') << value << '\n';
+  };
+  out << s.scenario << '\n';
+  out << "  engine " << s.engine << ", formulation " << s.formulation << ", gas " << s.gasProcess << "\n";
+  // The report's numbers, as the report writes them: four significant digits, speeds in ft/s
+  // (the goal's unit) with in/s beside.
+  const auto force = [](double newtons) { return formatForPeople(poundsForce(newtons), 4) + " lbf"; };
+  const auto seconds = [](double t) { return formatForPeople(t, 4) + " s"; };
+  const auto length = [](double meters) { return formatForPeople(inches(meters), 4) + " in"; };
+  row("terminal velocity", speedForPeople(s.terminalVelocity));
+  row("initial line tension", force(s.initialLineTension));
+  row("peak line tension", force(s.peakLineTension));
+  if (std::abs(s.peakSuspensionTension - s.peakLineTension) > 1e-9 * s.peakLineTension)
+    row("peak suspension line load", force(s.peakSuspensionTension));
+  row("minimum payload speed", speedForPeople(s.minPayloadSpeed) + " at " + seconds(s.timeOfMinPayloadSpeed) +
+                                   ", after a drop of " + length(s.payloadDropAtMinSpeed));
+  row("final line tension", force(s.finalLineTension));
+  row("payload speed at end", speedForPeople(s.payloadSpeedAtEnd));
+  if (s.fullStroke)
+    row("full stroke at", seconds(*s.strokeTime));
+  else
+    row("piston travel", "at most " + length(s.maxPistonDisplacement) + "; " + length(s.finalPistonDisplacement) + " at " +
+                             seconds(s.endTime) + " (no full stroke)");
+  if (s.lock)
+    row("piston locks at full stroke", "payload " + speedForPeople(s.lock->payloadSpeedBefore) + " -> " +
+                                           speedForPeople(s.lock->payloadSpeedAfter));
+  if (s.impact)
+    row("ground impact", speedForPeople(s.impact->speed) + " at " + seconds(s.impact->time) + ", " + toString(s.impact->phase));
+  row("outcome", std::string(toString(s.outcome)) +
+                     (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
+                               : s.outcome == Outcome::NotLanded ? " (no ground: no activation height)" : ""));
+  row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
+  row("energy residual (max)", formatForPeople(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
+                                   formatForPeople(inchPounds(s.finalGasWork), 5) + " in-lbf gas work");
+  for (const std::string& warning : summaryWarnings(s)) out << "  warning: " << warning << '\n';
+  return out.str();
+}
+
+void writeRunFiles(const std::string& directory, const RunResult& run, const Summary& summary) {
+  // Format everything first: a non-finite value stops the run before any file is touched.
+  const std::string history = historyCsv(run);
+  const std::string json = summaryJson(summary).dump(2) + "\n";
+  writeFileAtomically(directory + "/history.csv", history);
+  writeFileAtomically(directory + "/summary.json", json);
+}
+
+}  // namespace prsls
