@@ -83,7 +83,7 @@ inline RetractorDraw plausibleRetractor(std::uint64_t seed, long index) {
   s.gas.specificHeatRatio = 1.4;
   s.simulation.pistonStep = s.retractor.stroke / stationCount;
   s.simulation.maxTime = 10;
-  s.simulation.formulation = Formulation::Seed;
+  s.simulation.formulation = Formulation::Report;
   s.simulation.scheme = Scheme::Listing;
   s.modelFile = std::string(PRSLS_SOURCE_DIR) + "/models/prsls.urdf";
   return result;

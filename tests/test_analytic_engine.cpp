@@ -56,12 +56,12 @@ TEST_P(TightTolerance, FineStepMatchesTheContinuousSolution) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tustin, TightTolerance,
-                         ::testing::Values(TightSolution{Formulation::Seed, 1.4682, 81.33, 54.74, 88.99},
+                         ::testing::Values(TightSolution{Formulation::Report, 1.4682, 81.33, 54.74, 88.99},
                                            TightSolution{Formulation::Consistent, 1.4810, 83.19, 54.76, 90.80}),
                          [](const auto& testInfo) { return std::string(toString(testInfo.param.formulation)); });
 
 TEST(AnalyticEngine, PistonInertiaDefectLowersTheMinimumSpeedByAboutTwoPercent) {
-  const Summary seed = run(test::tustin(), Formulation::Seed, 0.1);
+  const Summary seed = run(test::tustin(), Formulation::Report, 0.1);
   const Summary consistent = run(test::tustin(), Formulation::Consistent, 0.1);
   const double relative = (consistent.minPayloadSpeed - seed.minPayloadSpeed) / consistent.minPayloadSpeed;
   EXPECT_NEAR(relative, 0.0224, 0.002);
@@ -99,7 +99,7 @@ double strokeTime(const Summary& s) { return *s.strokeTime; }
 double endSpeed(const Summary& s) { return s.payloadSpeedAtEnd; }
 
 TEST(AnalyticEngine, RefinedSchemeIsSecondOrderInThePistonStep) {
-  for (Formulation formulation : {Formulation::Seed, Formulation::Consistent}) {
+  for (Formulation formulation : {Formulation::Report, Formulation::Consistent}) {
     for (auto metric : {strokeTime, endSpeed}) {
       const double ratio = convergenceRatio(formulation, Scheme::Refined, metric);
       EXPECT_GT(ratio, 3.5) << toString(formulation);
@@ -111,7 +111,7 @@ TEST(AnalyticEngine, RefinedSchemeIsSecondOrderInThePistonStep) {
 // The listing's first station starts from rest, so its time step goes as √Δy and its local
 // error as Δy^1.5: the listing converges at order 1.5 (ratio 2^1.5 ≈ 2.8), not 2.
 TEST(AnalyticEngine, ListingSchemeConvergesAtOrderOneAndAHalf) {
-  for (Formulation formulation : {Formulation::Seed, Formulation::Consistent}) {
+  for (Formulation formulation : {Formulation::Report, Formulation::Consistent}) {
     const double ratio = convergenceRatio(formulation, Scheme::Listing, strokeTime);
     EXPECT_GT(ratio, 2.3) << toString(formulation);
     EXPECT_LT(ratio, 3.3) << toString(formulation);
@@ -141,8 +141,8 @@ TEST(AnalyticEngine, ConsistentEnergyResidualFallsFourfoldWhenTheStepIsHalved) {
 }
 
 TEST(AnalyticEngine, SeedEnergyResidualDoesNotVanishWithTheStep) {
-  const Summary coarse = run(test::tustin(), Formulation::Seed, 0.1, Scheme::Refined);
-  const Summary fine = run(test::tustin(), Formulation::Seed, 0.05, Scheme::Refined);
+  const Summary coarse = run(test::tustin(), Formulation::Report, 0.1, Scheme::Refined);
+  const Summary fine = run(test::tustin(), Formulation::Report, 0.05, Scheme::Refined);
   // The piston-inertia defect is in the equations, not the steps: the residual stays.
   EXPECT_GT(fine.maxEnergyResidual, 0.9 * coarse.maxEnergyResidual);
   EXPECT_GT(coarse.maxEnergyResidual, 1e-3 * coarse.finalGasWork);
@@ -220,7 +220,7 @@ Summary adaptive(Formulation formulation, Scenario s = test::tustin()) {
 }
 
 TEST(AdaptiveScheme, AgreesWithTheStationSchemeAtAFineStepToAMillionth) {
-  for (Formulation formulation : {Formulation::Seed, Formulation::Consistent}) {
+  for (Formulation formulation : {Formulation::Report, Formulation::Consistent}) {
     const Summary fast = adaptive(formulation);
     const Summary fine = run(test::tustin(), formulation, 0.002, Scheme::Refined);
     EXPECT_NEAR(*fast.strokeTime / *fine.strokeTime, 1, 1e-6) << toString(formulation);
@@ -247,7 +247,7 @@ TEST(AdaptiveScheme, LandsAndStallsLikeTheOtherSchemes) {
   EXPECT_NEAR(inches(adaptive(Formulation::Consistent, s).impact->speed), 108.6, 0.05);
   Scenario weak = test::tustin();
   weak.retractor.initialGaugePressure = 140 * 6894.757293168361;
-  EXPECT_EQ(adaptive(Formulation::Seed, weak).endReason, EndReason::Stalled);
+  EXPECT_EQ(adaptive(Formulation::Report, weak).endReason, EndReason::Stalled);
 }
 
 }  // namespace

@@ -73,6 +73,24 @@ TEST_F(Cli, FormulationAndPistonStepOverrideTheScenario) {
   EXPECT_EQ(summary["steps"], 120);
 }
 
+TEST_F(Cli, TheOldWordSeedStillNamesTheReportFormulationWithAWarning) {
+  std::string text = slurp(tustin_);
+  const auto at = text.find("formulation: report");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 19, "formulation: seed");
+  const Outcome o = prsls({"run", writeScenario(text), "--out", (dir_ / "old").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.err.find("scenario.yaml:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("simulation.formulation: 'seed' is deprecated"), std::string::npos) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "old/summary.json"))["formulation"], "report");
+  // The same run as the bundled scenario's, which says report.
+  ASSERT_EQ(prsls({"run", tustin_, "--out", (dir_ / "new").string()}).code, 0);
+  EXPECT_EQ(slurp(dir_ / "old/history.csv"), slurp(dir_ / "new/history.csv"));
+  const Outcome option = prsls({"run", tustin_, "--formulation", "seed", "--out", (dir_ / "option").string()});
+  ASSERT_EQ(option.code, 0) << option.err;
+  EXPECT_NE(option.err.find("--formulation: 'seed' is deprecated"), std::string::npos) << option.err;
+}
+
 TEST_F(Cli, BadScenarioExitsTwoWithOneLineAndWritesNothing) {
   std::string text = slurp(tustin_);
   text.replace(text.find("stroke: 24 in"), 13, "stroke: 24 psi");
@@ -131,12 +149,12 @@ TEST_F(Cli, SimbodyRunWritesTheSameColumnsAndKeys) {
   EXPECT_EQ(b["end_reason"], "full_stroke");
 }
 
-TEST_F(Cli, CompareSeparatesNumericalDifferencesFromTheSeedDefect) {
+TEST_F(Cli, CompareSeparatesNumericalDifferencesFromTheReportFormulationsDefect) {
   const Outcome o = prsls({"compare", tustin_, "--piston-step", "0.02 in", "--out", (dir_ / "c").string()});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("numerical"), std::string::npos);
-  EXPECT_NE(o.out.find("seed defect"), std::string::npos);
-  for (const char* engine : {"analytic-seed", "analytic-consistent", "simbody"}) {
+  EXPECT_NE(o.out.find("report defect"), std::string::npos);
+  for (const char* engine : {"analytic-report", "analytic-consistent", "simbody"}) {
     EXPECT_TRUE(fs::exists(dir_ / "c" / engine / "history.csv")) << engine;
     EXPECT_TRUE(fs::exists(dir_ / "c" / engine / "summary.json")) << engine;
   }
@@ -152,7 +170,7 @@ TEST_F(Cli, CompareSeparatesNumericalDifferencesFromTheSeedDefect) {
 
 TEST_F(Cli, RunWithActivationHeightFollowsTheDropToTheGround) {
   std::string text = slurp(tustin_);
-  const std::string seed = "  formulation: seed";
+  const std::string seed = "  formulation: report";
   text.replace(text.find(seed), seed.size(), "  formulation: consistent\n  activation_height: 200 in");
   const Outcome o = prsls({"run", writeScenario(text), "--out", (dir_ / "t").string()});
   ASSERT_EQ(o.code, 0) << o.err;

@@ -78,9 +78,9 @@ TEST(DesignSpace, EveryEngineReachesTheSameVerdict) {
           << describe(draw);
     }
     // The seed formulation's schemes reach their own common verdict.
-    const Summary seedAdaptive = analytic(s, Formulation::Seed, Scheme::Adaptive);
-    const Summary seedRefined = analytic(s, Formulation::Seed, Scheme::Refined);
-    const Summary seedListing = analytic(s, Formulation::Seed, Scheme::Listing);
+    const Summary seedAdaptive = analytic(s, Formulation::Report, Scheme::Adaptive);
+    const Summary seedRefined = analytic(s, Formulation::Report, Scheme::Refined);
+    const Summary seedListing = analytic(s, Formulation::Report, Scheme::Listing);
     EXPECT_EQ(toString(seedRefined.endReason), std::string(toString(seedAdaptive.endReason))) << describe(draw);
     if (seedListing.endReason == EndReason::IterationLimit)
       ++listingFailures;
@@ -162,12 +162,12 @@ TEST(DesignSpace, SeedStationSchemesConvergeAsTheStepHalves) {
     std::vector<double> ratios;
     for (long i = 0; i < kDraws; ++i) {
       const test::RetractorDraw draw = test::plausibleRetractor(kSeed, i);
-      const Summary reference = analytic(draw.scenario, Formulation::Seed, Scheme::Adaptive);
+      const Summary reference = analytic(draw.scenario, Formulation::Report, Scheme::Adaptive);
       if (reference.endReason != EndReason::FullStroke) continue;
       double error[3];
       bool complete = true;
       for (int k = 0; k < 3; ++k) {
-        const Summary s = analytic(draw.scenario, Formulation::Seed, e.scheme, std::pow(2.0, k - 2));
+        const Summary s = analytic(draw.scenario, Formulation::Report, e.scheme, std::pow(2.0, k - 2));
         complete = complete && s.endReason == EndReason::FullStroke;
         error[k] = complete ? std::abs(*s.strokeTime - *reference.strokeTime) / *reference.strokeTime : 0;
       }
@@ -220,8 +220,8 @@ Scenario heavyRetractor() {
 /// The listing scheme reaches full stroke where the listing itself does, at the stroke time of
 /// the same equations solved tightly (its own error: order 1.5 in the step and 1e-5 in).
 void expectListingFullStroke(const Scenario& s, double tolerance) {
-  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
-  const Summary tight = analytic(s, Formulation::Seed, Scheme::Adaptive);
+  const Summary listing = analytic(s, Formulation::Report, Scheme::Listing);
+  const Summary tight = analytic(s, Formulation::Report, Scheme::Adaptive);
   ASSERT_EQ(listing.endReason, EndReason::FullStroke) << s.name;
   ASSERT_EQ(tight.endReason, EndReason::FullStroke) << s.name;
   EXPECT_NEAR(*listing.strokeTime / *tight.strokeTime, 1, tolerance) << s.name;
@@ -230,11 +230,11 @@ void expectListingFullStroke(const Scenario& s, double tolerance) {
 /// Where the listing's own procedure cannot go on (it would loop for ever), the verdict says
 /// so; the refined and adaptive schemes and the Simbody engine finish the stroke.
 void expectListingIterationLimitAndFullStrokeElsewhere(const Scenario& s) {
-  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  const Summary listing = analytic(s, Formulation::Report, Scheme::Listing);
   EXPECT_EQ(listing.endReason, EndReason::IterationLimit) << s.name;
   ASSERT_TRUE(listing.iterationLimit.has_value());
   EXPECT_NE(listing.iterationLimit->why.find("within reach"), std::string::npos) << listing.iterationLimit->why;
-  EXPECT_EQ(analytic(s, Formulation::Seed, Scheme::Refined).endReason, EndReason::FullStroke) << s.name;
+  EXPECT_EQ(analytic(s, Formulation::Report, Scheme::Refined).endReason, EndReason::FullStroke) << s.name;
   EXPECT_EQ(analytic(s, Formulation::Consistent, Scheme::Adaptive).endReason, EndReason::FullStroke) << s.name;
   EXPECT_EQ(simbody(s).endReason, EndReason::FullStroke) << s.name;
 }
@@ -278,7 +278,7 @@ TEST(HeavyPallet, TheBundledScenarioSoftLandsWithinTheAltimeterErrorOnBothEngine
   EXPECT_NEAR(analytic->optimal.speed / simbody->optimal.speed, 1, 1e-5);
   // The listing scheme (the report's method, seed formulation) finishes its stroke too.
   Scenario listing = s;
-  listing.simulation.formulation = Formulation::Seed;
+  listing.simulation.formulation = Formulation::Report;
   listing.simulation.scheme = Scheme::Listing;
   EXPECT_EQ(runAnalytic(listing).endReason, EndReason::FullStroke);
 }
@@ -300,8 +300,8 @@ TEST(StallRegression, ThousandFootCanopyOnWhichTheListingIteratesTwentyFiveMilli
 TEST(StallRegression, FeatherweightPiston) {
   const Scenario s =
       tustinWith("a 1e-9 lbf piston", [](Scenario& t) { t.retractor.pistonWeight = toSI(1e-9, "lbf", Dimension::Force); });
-  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
-  const Summary refined = analytic(s, Formulation::Seed, Scheme::Refined, 8);
+  const Summary listing = analytic(s, Formulation::Report, Scheme::Listing);
+  const Summary refined = analytic(s, Formulation::Report, Scheme::Refined, 8);
   ASSERT_EQ(listing.endReason, EndReason::FullStroke);
   ASSERT_EQ(refined.endReason, EndReason::FullStroke);
   EXPECT_NEAR(*listing.strokeTime / *refined.strokeTime, 1, 2e-3);
@@ -341,16 +341,16 @@ TEST(StallRegression, ARepeatingTimeStepIsDetectedAtOnce) {
   s.parachute.diameter = toSI(12.628534940506128, "ft", Dimension::Length);
   s.retractor.mechanicalAdvantage = 8;
   s.parachute.dragCoefficient = 0.8154793285936928;
-  const Summary listing = analytic(s, Formulation::Seed, Scheme::Listing);
+  const Summary listing = analytic(s, Formulation::Report, Scheme::Listing);
   ASSERT_EQ(listing.endReason, EndReason::IterationLimit);
   EXPECT_NE(listing.iterationLimit->why.find("repeats"), std::string::npos) << listing.iterationLimit->why;
   EXPECT_LT(listing.iterationLimit->time, 1e-12);  // at station 1
   // The physics goes on: the piston stalls near its equilibrium, stations later.
-  const Summary refined = analytic(s, Formulation::Seed, Scheme::Refined);
+  const Summary refined = analytic(s, Formulation::Report, Scheme::Refined);
   EXPECT_EQ(refined.endReason, EndReason::Stalled);
   ASSERT_TRUE(refined.stall.has_value());
   EXPECT_GT(refined.stall->pistonDisplacement, 3 * s.simulation.pistonStep);
-  const Summary adaptive = analytic(s, Formulation::Seed, Scheme::Adaptive);
+  const Summary adaptive = analytic(s, Formulation::Report, Scheme::Adaptive);
   ASSERT_TRUE(adaptive.stall.has_value());
   EXPECT_NEAR(refined.stall->pistonDisplacement / adaptive.stall->pistonDisplacement, 1, 1e-2);
 }
@@ -404,7 +404,7 @@ void expectBothRunsAsDedicatedOnes(long draws, SchemeOf schemeOf, Both both, int
   std::map<std::string, int> endings;
   for (long i = 0; i < draws; ++i) {
     Scenario s = test::plausibleRetractor(kSeed, i).scenario;
-    s.simulation.formulation = i % 3 == 0 ? Formulation::Seed : Formulation::Consistent;
+    s.simulation.formulation = i % 3 == 0 ? Formulation::Report : Formulation::Consistent;
     s.simulation.scheme = schemeOf(i);
     const RunResult past = runAnalytic(s);
     const double reach = -past.history.back().motion.payloadDisplacement;

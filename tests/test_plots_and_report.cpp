@@ -51,7 +51,7 @@ TEST(Plots, FileNamesAreTheTitlesInKebabCase) {
 }
 
 TEST(Plots, CatalogueHoldsTheTwentyPlotsOfAppendixB) {
-  const auto plots = runPlots({tustinTable(Formulation::Seed)});
+  const auto plots = runPlots({tustinTable(Formulation::Report)});
   std::vector<std::string> names;
   for (const auto& p : plots) names.push_back(kebabCase(p.title));
   for (const char* expected :
@@ -72,7 +72,7 @@ TEST(Plots, CatalogueHoldsTheTwentyPlotsOfAppendixB) {
 TEST(Plots, EveryPlotIsAValidPngAndSvgWithItsTitle) {
   const fs::path dir = scratch();
   std::string problem;
-  const auto stems = renderPlots(runPlots({tustinTable(Formulation::Seed)}), dir.string(), &problem);
+  const auto stems = renderPlots(runPlots({tustinTable(Formulation::Report)}), dir.string(), &problem);
   ASSERT_TRUE(stems.has_value()) << problem;
   EXPECT_GE(stems->size(), 20u);
   for (const auto& stem : *stems) {
@@ -91,11 +91,11 @@ TEST(Plots, EveryPlotIsAValidPngAndSvgWithItsTitle) {
 TEST(Plots, AnOverlayOfTwoRunsHasTwoLabelledSeries) {
   const fs::path dir = scratch();
   std::string problem;
-  ASSERT_TRUE(renderPlots(runPlots({tustinTable(Formulation::Seed), tustinTable(Formulation::Consistent)}),
+  ASSERT_TRUE(renderPlots(runPlots({tustinTable(Formulation::Report), tustinTable(Formulation::Consistent)}),
                           dir.string(), &problem))
       << problem;
   const std::string svg = slurp(dir / "payload-velocity-vs-time.svg");
-  EXPECT_NE(svg.find("(analytic, seed)"), std::string::npos);
+  EXPECT_NE(svg.find("(analytic, report)"), std::string::npos);
   EXPECT_NE(svg.find("(analytic, consistent)"), std::string::npos);
 }
 
@@ -168,7 +168,7 @@ TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {
   ::setenv("PATH", "/nonexistent", 1);
   const fs::path dir = scratch();
   std::string problem;
-  EXPECT_FALSE(renderPlots(runPlots({tustinTable(Formulation::Seed)}), dir.string(), &problem).has_value());
+  EXPECT_FALSE(renderPlots(runPlots({tustinTable(Formulation::Report)}), dir.string(), &problem).has_value());
   EXPECT_NE(problem.find("gnuplot"), std::string::npos);
   EXPECT_EQ(problem.find('\n'), std::string::npos);
   EXPECT_TRUE(fs::is_empty(dir));

@@ -125,7 +125,7 @@ TEST(ScenarioLoader, ReadsTustinInSIUnits) {
   EXPECT_DOUBLE_EQ(s.payload.suspendedWeight, 62.5 * 4.4482216152605);
   EXPECT_DOUBLE_EQ(s.parachute.diameter, 14 * 0.3048);
   EXPECT_EQ(s.gas.process, GasProcess::Adiabatic);
-  EXPECT_EQ(s.simulation.formulation, Formulation::Seed);
+  EXPECT_EQ(s.simulation.formulation, Formulation::Report);
   EXPECT_DOUBLE_EQ(s.environment.gravity, 32.174 * 0.3048);
 }
 

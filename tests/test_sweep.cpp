@@ -340,6 +340,11 @@ void expectRowsAsBefore(const std::string& sweepFile, const std::string& beforeC
       const bool optimum = name == "min_impact_speed_in_s", speed = optimum || name == "robust_worst_impact_speed_in_s";
       const bool height = name == "optimal_activation_height_in";
       const std::string& cell = now[r][nowColumn[c]];
+      // The report's formulation was called "seed" then (issue 24).
+      if (name == "formulation" && before[r][c] == "seed") {
+        EXPECT_EQ(cell, "report") << "case " << r - 1;
+        continue;
+      }
       if (!(speed || height) || before[r][c].empty()) {
         EXPECT_EQ(before[r][c], cell) << "case " << r - 1 << ", " << name;
         continue;

@@ -81,7 +81,7 @@ TEST_P(ClosedForms, MatchTheDirectSolutionOfTheEquationsOfMotion) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formulations, ClosedForms, ::testing::Values(Formulation::Seed, Formulation::Consistent),
+INSTANTIATE_TEST_SUITE_P(Formulations, ClosedForms, ::testing::Values(Formulation::Report, Formulation::Consistent),
                          [](const auto& testInfo) { return std::string(toString(testInfo.param)); });
 
 TEST(ThreeMassSystem, TerminalVelocityBalancesWeightWithDrag) {

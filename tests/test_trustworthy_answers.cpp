@@ -439,7 +439,7 @@ TEST(SweepOptions, WordsAreSweepValues) {
   ASSERT_EQ(plan.caseCount(), 2);
   EXPECT_EQ(plan.valueTexts(0)[0], "consistent");
   EXPECT_EQ(plan.scenarioOf(0).simulation.formulation, Formulation::Consistent);
-  EXPECT_EQ(plan.scenarioOf(1).simulation.formulation, Formulation::Seed);
+  EXPECT_EQ(plan.scenarioOf(1).simulation.formulation, Formulation::Report);
   write(dir / "bad.yaml", "base: " + tustinPath() + "\ngrid:\n  simulation.formulation: [consistent, exact]\n");
   EXPECT_THROW(loadSweepPlan((dir / "bad.yaml").string()), InputError);
 }
@@ -501,7 +501,7 @@ TEST(ComparisonText, GivesEachEngineItsEndAndLabelsRelativeDifferences) {
   const Outcome o = prsls({"compare", tustinPath(), "--out", (dir / "c").string()});
   ASSERT_EQ(o.code, 0) << o.err;
   const std::string html = slurp(dir / "c/report.html");
-  EXPECT_NE(html.find("analytic-seed: Full stroke at 1.468 s"), std::string::npos);
+  EXPECT_NE(html.find("analytic-report: Full stroke at 1.468 s"), std::string::npos);
   EXPECT_NE(html.find("analytic-consistent: Full stroke at 1.481 s"), std::string::npos);
   EXPECT_NE(html.find("relative to consistent"), std::string::npos);
   EXPECT_EQ(html.find("e+02"), std::string::npos);

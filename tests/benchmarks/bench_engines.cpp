@@ -31,7 +31,7 @@ void AnalyticListing(benchmark::State& state, prsls::Formulation formulation) {
   scenario.simulation.formulation = formulation;
   for (auto _ : state) benchmark::DoNotOptimize(prsls::runAnalytic(scenario));
 }
-BENCHMARK_CAPTURE(AnalyticListing, seed, prsls::Formulation::Seed)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(AnalyticListing, seed, prsls::Formulation::Report)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(AnalyticListing, consistent, prsls::Formulation::Consistent)->Unit(benchmark::kMicrosecond);
 
 void AnalyticRefined(benchmark::State& state) {
@@ -48,7 +48,7 @@ void AnalyticAdaptive(benchmark::State& state, prsls::Formulation formulation) {
   scenario.simulation.scheme = prsls::Scheme::Adaptive;
   for (auto _ : state) benchmark::DoNotOptimize(prsls::runAnalytic(scenario));
 }
-BENCHMARK_CAPTURE(AnalyticAdaptive, seed, prsls::Formulation::Seed)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(AnalyticAdaptive, seed, prsls::Formulation::Report)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(AnalyticAdaptive, consistent, prsls::Formulation::Consistent)->Unit(benchmark::kMicrosecond);
 
 /// One case of a sweep, as `prsls sweep` computes it (its run, summary and activation study,

@@ -23,5 +23,5 @@ environment:
 simulation:
   piston_step: 2.54 mm
   max_time: 4000 ms
-  formulation: seed
+  formulation: report
   scheme: listing

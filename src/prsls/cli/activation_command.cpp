@@ -29,7 +29,7 @@ struct ActivationOptions {
 };
 
 int studyActivationHeights(const ActivationOptions& options, const Invocation& io) {
-  Scenario scenario = options.scenario.load();
+  Scenario scenario = options.scenario.load(io.err);
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   // One rule for bare numbers: heights in ft, speeds in ft/s, wherever they appear.
   const auto height = [&](const std::string& text, const char* option, bool zero) {

@@ -29,14 +29,14 @@ struct CompareOptions {
 int compareEngines(const CompareOptions& options, const Invocation& io) {
   if (!options.scenario.formulation.empty())
     io.err << "prsls: warning: --formulation does not apply to compare, which runs both formulations; ignored\n";
-  const Scenario scenario = options.scenario.load();
+  const Scenario scenario = options.scenario.load(io.err);
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   // The analytic engines solve the three-mass model: they run the scenario without what only
   // the multibody model has, and the comparison says what that is.
   Scenario threeMass = threeMassReduction(scenario);
   std::vector<EngineRun> runs;
-  threeMass.simulation.formulation = Formulation::Seed;
-  runs.push_back({"analytic-seed", runAnalytic(threeMass)});
+  threeMass.simulation.formulation = Formulation::Report;
+  runs.push_back({"analytic-report", runAnalytic(threeMass)});
   threeMass.simulation.formulation = Formulation::Consistent;
   runs.push_back({"analytic-consistent", runAnalytic(threeMass)});
   const ModelDescription model = loadModelDescription(scenario.modelFile);
@@ -50,8 +50,8 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
   report.title = "PRSLS comparison: " + scenario.name;
   report.command = io.commandText;
   const Summary consistent = summarize(comparison.runs[1].run);
-  report.headline.subject = scenario.name + ": the analytic engine (seed and consistent formulations) and the Simbody engine";
-  // The same end, each at its own time (the seed's defect moves it).
+  report.headline.subject = scenario.name + ": the analytic engine (report and consistent formulations) and the Simbody engine";
+  // The same end, each at its own time (the report formulation's defect moves it).
   std::string ends;
   for (const auto& r : comparison.runs) ends += (ends.empty() ? "" : "; ") + r.label + ": " + verdictInWords(summarize(r.run));
   report.headline.verdict = comparison.physicsDifference.empty()
@@ -61,8 +61,8 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
                            : comparison.modelExtensions.empty()  ? "numerical"
                                                                  : "model and numerical";
   ReportTable metrics{"Engines side by side",
-                      {"result", "analytic seed", "analytic consistent", "simbody",
-                       kind + " difference (simbody relative to consistent)", "seed defect (seed relative to consistent)"},
+                      {"result", "analytic report", "analytic consistent", "simbody",
+                       kind + " difference (simbody relative to consistent)", "report's defect (report relative to consistent)"},
                       {}};
   double largestNumerical = 0, largestDefect = 0;
   for (const auto& m : comparison.metrics) {
@@ -79,7 +79,7 @@ int compareEngines(const CompareOptions& options, const Invocation& io) {
                             diagnostic ? "—" : relativeForPeople(defect)});
   }
   report.headline.numbers = {{"largest " + kind + " difference (relative)", relativeForPeople(largestNumerical)},
-                             {"largest seed-defect difference (relative)", relativeForPeople(largestDefect)}};
+                             {"largest difference from the report's defect (relative)", relativeForPeople(largestDefect)}};
   ReportTable verdicts{"How each engine ended", {"engine", "verdict"}, {}};
   for (const auto& r : comparison.runs) verdicts.rows.push_back({r.label, verdictInWords(summarize(r.run))});
   report.tables = {verdicts, metrics};

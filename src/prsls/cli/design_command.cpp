@@ -95,6 +95,7 @@ std::string modelForDesign(const YAML::Node& base, const Scenario& scenario, con
 
 int designRetractor(const DesignOptions& options, const Invocation& io) {
   const Scenario scenario = loadScenarioFile(options.scenario);  // a bad scenario is refused before any search
+  warnDeprecations(scenario, io.err);
   if (options.outOption->count() > 0 && options.out.empty())
     throw InputError("", 0, "--out", "expected a folder, got an empty path");
   const std::string folderName =
@@ -110,15 +111,15 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
   if (!options.cliffMargin.empty())
     request.cliffMargin = quantityOption(options.cliffMargin, "--cliff-margin", units::Dimension::Length, "ft", -1e-300, 1000, io);
   if (!options.formulation.empty())
-    request.formulation = options.formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+    request.formulation = formulationOptionValue(options.formulation, io.err);
   if (!options.scheme.empty())
     request.scheme = options.scheme == "listing" ? Scheme::Listing : options.scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
   if (!options.criterion.empty())
     request.criterion = options.criterion == "smallest" ? DesignCriterion::Smallest
                         : options.criterion == "largest" ? DesignCriterion::Largest
                                                           : DesignCriterion::Margin;
-  if (request.engine == "simbody" && request.formulation == Formulation::Seed)
-    io.err << "prsls: warning: --formulation seed does not apply to the simbody engine (its model is consistent); ignored\n";
+  if (request.engine == "simbody" && request.formulation == Formulation::Report)
+    io.err << "prsls: warning: --formulation report does not apply to the simbody engine (its model is consistent); ignored\n";
   const std::string unit = unitOfKey(base, options.key);
   if (!options.range.empty()) {
     const double lo = keyValue(options.range[0], "--range", options.key, unit);
@@ -234,8 +235,8 @@ Command designCommand() {
                                "Design for the robust height: the worst impact within ± this stays under the target (default 0; bare: ft)");
             command.add_option("--cliff-margin", o->cliffMargin,
                                "The robust band's top stays this far below the cliff (default 1 ft; bare: ft)");
-            command.add_option("--formulation", o->formulation, "Override simulation.formulation: seed or consistent")
-                ->check(CLI::IsMember({"seed", "consistent"}));
+            command.add_option("--formulation", o->formulation, "Override simulation.formulation: report or consistent")
+                ->check(CLI::IsMember(formulationWords()));
             command.add_option("--scheme", o->scheme, "Override simulation.scheme: adaptive, listing or refined")
                 ->check(CLI::IsMember({"adaptive", "listing", "refined"}));
             command.add_option("--engine", o->engine, "auto (default: as prsls run chooses), analytic or simbody")

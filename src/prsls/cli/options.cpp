@@ -53,12 +53,24 @@ std::vector<std::string> inputsOf(const Scenario& scenario) {
   return inputs;
 }
 
+Formulation formulationOptionValue(const std::string& word, std::ostream& warnings) {
+  if (const std::string notice = formulationWordNotice(word); !notice.empty())
+    warnings << "prsls: warning: --formulation: " << notice << '\n';
+  const std::optional<Formulation> named = formulationNamed(word);
+  if (!named) throw InputError("", 0, "--formulation", "expected report or consistent, got '" + word + "'");
+  return *named;
+}
+
+void warnDeprecations(const Scenario& scenario, std::ostream& warnings) {
+  for (const std::string& line : scenario.deprecations) warnings << "prsls: warning: " << line << '\n';
+}
+
 void ScenarioOptions::addTo(CLI::App& command, const std::string& folderSuffix) {
   folderSuffix_ = folderSuffix;
   command.add_flag("--force", force, "Replace --out even if it holds files that are not prsls results");
   command.add_option("scenario", scenarioPath, "Scenario file (YAML)")->required();
-  formulationOption = command.add_option("--formulation", formulation, "Override simulation.formulation: seed or consistent")
-                          ->check(CLI::IsMember({"seed", "consistent"}));
+  formulationOption = command.add_option("--formulation", formulation, "Override simulation.formulation: report or consistent")
+                          ->check(CLI::IsMember(formulationWords()));
   command.add_option("--scheme", scheme, "Override simulation.scheme: listing, refined or adaptive")
       ->check(CLI::IsMember({"listing", "refined", "adaptive"}));
   command.add_option("--piston-step", pistonStep, "Override simulation.piston_step, e.g. '0.01 in' (bare: in)");
@@ -66,10 +78,10 @@ void ScenarioOptions::addTo(CLI::App& command, const std::string& folderSuffix) 
                                  "Output folder (default results/<scenario file stem>" + folderSuffix + "/)");
 }
 
-Scenario ScenarioOptions::load() const {
+Scenario ScenarioOptions::load(std::ostream& warnings) const {
   Scenario scenario = loadScenarioFile(scenarioPath);
-  if (!formulation.empty())
-    scenario.simulation.formulation = formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+  warnDeprecations(scenario, warnings);
+  if (!formulation.empty()) scenario.simulation.formulation = formulationOptionValue(formulation, warnings);
   if (!scheme.empty())
     scenario.simulation.scheme =
         scheme == "listing" ? Scheme::Listing : scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
@@ -126,7 +138,8 @@ std::string EngineOptions::unusedOptions(Engine chosen, const ScenarioOptions& o
     if (accuracy) unused.push_back("--accuracy");
     if (!integrator.empty()) unused.push_back("--integrator");
   } else {
-    if (overrides.formulation == "seed") unused.push_back("--formulation seed (the multibody model is consistent)");
+    if (formulationNamed(overrides.formulation) == Formulation::Report)
+      unused.push_back("--formulation report (the multibody model is consistent)");
     if (!overrides.scheme.empty()) unused.push_back("--scheme");
     if (!overrides.pistonStep.empty()) unused.push_back("--piston-step");
   }

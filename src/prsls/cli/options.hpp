@@ -33,6 +33,11 @@ double quantityOption(const std::string& text, const std::string& option, units:
 /// (every comparison with NaN is false), so this refuses it, and the infinities, by name.
 CLI::Validator finiteNumberIn(double lowest, double highest);
 
+/// The formulation a --formulation word names; a deprecated word ("seed") works, with a warning.
+Formulation formulationOptionValue(const std::string& word, std::ostream& warnings);
+/// Prints the scenario file's deprecated words as warnings.
+void warnDeprecations(const Scenario& scenario, std::ostream& warnings);
+
 /// A scenario's input files (the scenario and its model), which its result folder may not hold.
 std::vector<std::string> inputsOf(const Scenario& scenario);
 
@@ -45,8 +50,8 @@ struct ScenarioOptions {
 
   /// `folderSuffix` names the default result folder: results/<scenario stem><suffix>/.
   void addTo(CLI::App& command, const std::string& folderSuffix);
-  /// Reads the scenario and applies the overrides. Throws InputError.
-  Scenario load() const;
+  /// Reads the scenario and applies the overrides, deprecated words told to `warnings`. Throws InputError.
+  Scenario load(std::ostream& warnings) const;
   /// --out, or the command's default folder; an empty --out is refused.
   std::string outputDirectory() const;
 

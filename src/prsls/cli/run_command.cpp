@@ -23,7 +23,7 @@ struct RunOptions {
 };
 
 int runScenario(const RunOptions& options, const Invocation& io) {
-  const Scenario scenario = options.scenario.load();
+  const Scenario scenario = options.scenario.load(io.err);
   // The folder is checked before the run: a refusal costs nothing.
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   const double target = options.targetSpeed.empty()

@@ -64,7 +64,7 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   SweepOverrides overrides;
   if (!options.engine.empty()) overrides.engine = options.engine;
   if (!options.formulation.empty())
-    overrides.formulation = options.formulation == "seed" ? Formulation::Seed : Formulation::Consistent;
+    overrides.formulation = formulationOptionValue(options.formulation, io.err);
   if (!options.scheme.empty())
     overrides.scheme = options.scheme == "listing" ? Scheme::Listing : options.scheme == "refined" ? Scheme::Refined : Scheme::Adaptive;
   if (!options.targetSpeed.empty())
@@ -173,8 +173,8 @@ Command sweepCommand() {
             command.add_option("--engine", o->engine, "auto (default: each case as prsls run chooses), analytic or simbody; "
                                                       "overrides the sweep file's")
                 ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
-            command.add_option("--formulation", o->formulation, "Every case in this formulation: consistent or seed")
-                ->check(CLI::IsMember({"consistent", "seed"}));
+            command.add_option("--formulation", o->formulation, "Every case in this formulation: consistent or report")
+                ->check(CLI::IsMember(formulationWords()));
             command.add_option("--scheme", o->scheme, "Every case on this analytic scheme: adaptive, listing or refined")
                 ->check(CLI::IsMember({"adaptive", "listing", "refined"}));
             command.add_option("--altimeter-error", o->altimeterError,

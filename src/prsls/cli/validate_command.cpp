@@ -38,8 +38,11 @@ std::string folderOfModel(const std::vector<Scenario>& scenarios, std::size_t m)
 }
 
 int validateModel(const ValidateOptions& options, const Invocation& io) {
-  std::vector<Scenario> scenarios{options.scenario.load()};
-  for (const auto& path : options.also) scenarios.push_back(loadScenarioFile(path));
+  std::vector<Scenario> scenarios{options.scenario.load(io.err)};
+  for (const auto& path : options.also) {
+    scenarios.push_back(loadScenarioFile(path));
+    warnDeprecations(scenarios.back(), io.err);
+  }
   const Reference reference = loadReference(options.reference);
   std::vector<std::string> inputs{options.reference};
   for (const Scenario& scenario : scenarios)

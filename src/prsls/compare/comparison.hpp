@@ -15,7 +15,7 @@
 namespace prsls {
 
 struct EngineRun {
-  std::string label;  ///< "analytic-seed", "analytic-consistent", "simbody"
+  std::string label;  ///< "analytic-report", "analytic-consistent", "simbody"
   RunResult run;
 };
 
@@ -51,7 +51,7 @@ struct Comparison {
 /// Relative difference (b − a)/|a|, or b − a when a is zero.
 double relativeDifference(double a, double b);
 
-/// Compares the three runs, in this order: analytic seed, analytic consistent, Simbody.
+/// Compares the three runs, in this order: analytic report, analytic consistent, Simbody.
 Comparison compareRuns(std::vector<EngineRun> runs);
 
 /// Columns of `run` linearly interpolated at piston displacement `y` (output units), or

@@ -42,7 +42,7 @@ std::string scientific(double value) {
 }
 
 const char* kDefectExplanation =
-    "the seed formulation takes the piston's acceleration relative to the cylinder as if it were\n"
+    "the report formulation takes the piston's acceleration relative to the cylinder as if it were\n"
     "    absolute, so it leaves out Mpist*yp'', the piston's share of the cylinder's (payload's)\n"
     "    deceleration (docs/theory.md §5); the consistent formulation and the multibody\n"
     "    model, where the piston slides on the cylinder, include it";
@@ -131,8 +131,8 @@ std::string comparisonTable(const Comparison& c) {
   for (std::size_t i = 0; i < c.runs.size() && i < c.endReasons.size(); ++i)
     out << (i ? ", " : " ") << c.runs[i].label << " " << c.endReasons[i];
   out << "\n";
-  std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %13s %13s\n", "metric", "seed", "consistent", "simbody",
-                physics ? "physics" : extended ? "model+num." : "numerical", "seed defect");
+  std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %13s %13s\n", "metric", "report", "consistent", "simbody",
+                physics ? "physics" : extended ? "model+num." : "numerical", "report defect");
   out << line;
   std::snprintf(line, sizeof line, "  %-32s %13s %13s %13s %13s %13s\n", "", "", "", "", "(relative)", "(relative)");
   out << line;
@@ -159,7 +159,7 @@ std::string comparisonTable(const Comparison& c) {
         << numerical.name << "); the Simbody model adds what the three-mass runs leave out:\n";
     for (const auto& extension : c.modelExtensions) out << "    - " << extension << "\n";
   }
-  out << "  seed defect (seed vs consistent): largest " << scientific(defect.relative) << " (" << defect.name
+  out << "  report defect (report vs consistent): largest " << scientific(defect.relative) << " (" << defect.name
       << "):\n    " << kDefectExplanation << "\n";
   double worstColumn = 0;
   std::string worstName;

@@ -111,7 +111,7 @@ std::vector<std::string> summaryWarnings(const Summary& s) {
   if (s.energyResidualShare > kLedgerWarningShare)
     warnings.push_back("the energy ledger does not close: its residual reaches " +
                        formatFixed(100 * s.energyResidualShare, 2) + " % of its largest term (" +
-                       (s.formulation == "seed" ? "the seed formulation's piston-inertia defect, or " : "") +
+                       (s.formulation == "report" ? "the report formulation's piston-inertia defect, or " : "") +
                        "inputs beyond what the integration resolves)");
   return warnings;
 }

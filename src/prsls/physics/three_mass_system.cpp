@@ -34,7 +34,7 @@ ThreeMassDynamics::ThreeMassDynamics(const ThreeMassSystem& system, Formulation 
   const double mp = system.payloadMass();
   const double mpist = system.pistonMass();
   const double g = system.gravity();
-  if (formulation == Formulation::Seed) {
+  if (formulation == Formulation::Report) {
     c2_ = n * n * c1 * mp + (n + 1) * c1 * mpist;
     c3_ = (n + 1) * mc * mpist + mp * mpist + n * n * mc * mp;
     c4_ = -(n - 1) * g * mpist * mp;

@@ -132,7 +132,7 @@ inline double ThreeMassDynamics::pistonAcceleration(double gasForce, double conf
       system_.drivingForce(gasForce) - n * lineTension(confluenceVelocity, confluenceAcceleration) -
       system_.pistonWeight();
   const double absoluteAcceleration = netPistonForce / system_.pistonMass();
-  if (formulation_ == Formulation::Seed) return absoluteAcceleration;
+  if (formulation_ == Formulation::Report) return absoluteAcceleration;
   return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);
 }
 

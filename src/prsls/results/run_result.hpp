@@ -75,7 +75,7 @@ const char* toString(EndReason reason);
 struct RunResult {
   std::string scenarioName;
   std::string engine;  ///< "analytic" or "simbody"
-  Formulation formulation = Formulation::Seed;
+  Formulation formulation = Formulation::Report;
   GasProcess gasProcess = GasProcess::Adiabatic;
   double terminalVelocity = 0;
   double suspendedMass = 0;  ///< kg, payload and retractor (what lands)

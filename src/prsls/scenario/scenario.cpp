@@ -35,7 +35,17 @@ const char* toString(ApparentMassModel model) {
 }
 
 const char* toString(Formulation formulation) {
-  return formulation == Formulation::Seed ? "seed" : "consistent";
+  return formulation == Formulation::Report ? "report" : "consistent";
+}
+
+std::optional<Formulation> formulationNamed(const std::string& word) {
+  if (word == "report" || word == "seed") return Formulation::Report;
+  if (word == "consistent") return Formulation::Consistent;
+  return std::nullopt;
+}
+
+std::string formulationWordNotice(const std::string& word) {
+  return word == "seed" ? "'seed' is deprecated: it names the report's formulation, now 'report'" : "";
 }
 
 const char* toString(Scheme scheme) {

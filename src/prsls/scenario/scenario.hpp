@@ -25,9 +25,10 @@ enum class ValveModel { PressureRamp, Orifice };
 /// The canopy's apparent mass: the report's hemisphere of air, or that scaled by a porosity
 /// factor (physics/parachute.hpp names its source).
 enum class ApparentMassModel { Hemisphere, PorosityCorrected };
-/// Seed: the report's equations (7a) with the piston's relative acceleration as if absolute.
+/// Report: the report's equations (7a), with the piston's relative acceleration as if absolute
+/// (scenario files and the command line say `report`; `seed`, the old word, is still read).
 /// Consistent: the piston's absolute acceleration ÿp + ÿ (docs/theory.md §5).
-enum class Formulation { Seed, Consistent };
+enum class Formulation { Report, Consistent };
 /// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
 /// about 1.5 in the piston step, because the first station starts from rest). Refined: the
 /// same method with sub-stations wherever a station's time step would exceed the run's
@@ -39,6 +40,16 @@ const char* toString(GasProcess process);
 const char* toString(ApparentMassModel model);
 const char* toString(ValveModel model);
 const char* toString(Formulation formulation);
+/// The formulation a word names: "report", "consistent", or "seed" (the report's formulation by
+/// its old name, deprecated); none for another word.
+std::optional<Formulation> formulationNamed(const std::string& word);
+/// The words formulationNamed() takes, the deprecated one last.
+inline const std::vector<std::string>& formulationWords() {
+  static const std::vector<std::string> words{"report", "consistent", "seed"};
+  return words;
+}
+/// What to tell a user who said `word` for a formulation, "" unless it is a deprecated word.
+std::string formulationWordNotice(const std::string& word);
 const char* toString(Scheme scheme);
 
 struct Scenario {
@@ -47,6 +58,9 @@ struct Scenario {
   std::string modelFile;   ///< URDF model of the multibody engine, resolved path
   /// The line of each dotted key in the file it was read from (for errors found after loading).
   std::map<std::string, int> keyLines;
+  /// What the file says in words prsls still reads but no longer prefers, one line each
+  /// ("FILE:LINE: key: ..."), for the program to pass on as warnings.
+  std::vector<std::string> deprecations;
   int lineOf(const std::string& dottedKey) const {
     const auto found = keyLines.find(dottedKey);
     return found == keyLines.end() ? 0 : found->second;

@@ -421,9 +421,14 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   // The station schemes' spacing; the report's ratio (0.1 in of a 24 in stroke) when absent.
   scenario.simulation.pistonStep = readOptionalDeclared(simulation, "piston_step", defaultPistonStep(r.stroke));
   scenario.simulation.maxTime = readDeclared(simulation, "max_time");
-  if (simulation.has("formulation"))
+  if (simulation.has("formulation")) {
     scenario.simulation.formulation = readChoice<Formulation>(
-        simulation, "formulation", {{"seed", Formulation::Seed}, {"consistent", Formulation::Consistent}});
+        simulation, "formulation",
+        {{"report", Formulation::Report}, {"consistent", Formulation::Consistent}, {"seed", Formulation::Report}});
+    if (const std::string notice = formulationWordNotice(readString(simulation, "formulation")); !notice.empty())
+      scenario.deprecations.push_back(file + ":" + std::to_string(lineOf(simulation.required("formulation"))) +
+                                      ": simulation.formulation: " + notice);
+  }
   if (simulation.has("activation_height"))
     scenario.simulation.activationHeight = readDeclared(simulation, "activation_height");
   if (simulation.has("scheme"))

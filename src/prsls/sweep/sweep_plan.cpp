@@ -233,7 +233,7 @@ double drawOf(const RandomAxis& axis, std::uint64_t seed, long index, std::size_
 
 const std::vector<std::pair<std::string, std::vector<std::string>>>& wordKeys() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> keys = {
-      {"simulation.formulation", {"consistent", "seed"}},
+      {"simulation.formulation", formulationWords()},
       {"simulation.scheme", {"adaptive", "listing", "refined"}},
       {"gas.process", {"adiabatic", "isothermal", "polytropic"}},
       {"retractor.valve_model", {"pressure_ramp", "orifice"}},
@@ -365,7 +365,7 @@ Scenario SweepPlan::scenarioOf(long index) const {
           const std::string& word = grid[i].words[static_cast<std::size_t>(values[i])];
           ++i;
           if (key == "simulation.formulation")
-            scenario.simulation.formulation = word == "seed" ? Formulation::Seed : Formulation::Consistent;
+            scenario.simulation.formulation = *formulationNamed(word);
           else
             scenario.simulation.scheme = word == "listing" ? Scheme::Listing : word == "refined" ? Scheme::Refined : Scheme::Adaptive;
           scenario.keyLines.erase(key);

@@ -21,4 +21,4 @@ gas:
 simulation:
   piston_step: 0.1 in
   max_time: 3 days
-  formulation: seed
+  formulation: report

@@ -24,5 +24,5 @@ simulation:
   # The report's equations and its FORTRAN's integration scheme, so that this file reproduces
   # the report's numbers; a scenario that names neither gets the consistent formulation and
   # the adaptive scheme.
-  formulation: seed
+  formulation: report
   scheme: listing

@@ -21,4 +21,4 @@ gas:
 simulation:
   piston_step: 0.1 in
   max_time: 4 s
-  formulation: seed
+  formulation: report

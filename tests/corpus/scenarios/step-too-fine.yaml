@@ -21,4 +21,4 @@ gas:
 simulation:
   piston_step: 1e-8 in
   max_time: 4 s
-  formulation: seed
+  formulation: report

@@ -21,5 +21,5 @@ gas:
 simulation:
   piston_step: 0.1 in
   max_time: 4 s
-  formulation: seed
+  formulation: report
   scheme: rk4

@@ -21,6 +21,6 @@ gas:
 simulation:
   piston_step: 0.1 in
   max_time: 4 s
-  formulation: seed
+  formulation: report
 canopy:
   diameter: 3 ft
