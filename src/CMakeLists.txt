@@ -28,6 +28,7 @@ add_library(prsls_core
   prsls/multibody/force_elements.cpp
   prsls/multibody/force_registry.cpp
   prsls/multibody/plugins.cpp
+  prsls/multibody/ground_contact.cpp
   prsls/multibody/assembled_system.cpp
   prsls/multibody/sampling.cpp
   prsls/multibody/piston_stops.cpp

@@ -1,4 +1,3 @@
-#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/analytic/adaptive_scheme.hpp"
 
 #include <array>
@@ -8,6 +7,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "prsls/results/three_mass_rows.hpp"
+#include "prsls/util/bracket.hpp"
 #include "prsls/analytic/descent.hpp"
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/physics/three_mass_system.hpp"
@@ -130,11 +131,8 @@ public:
     stepper_.initialize(x, 0.0, std::min(1e-3, maxTime));
     /// The time in [lo, hi] where `value` (of the dense state) crosses zero going from ≤ 0 to > 0.
     const auto locate = [&](double lo, double hi, auto value) {
-      for (int i = 0; i < 100 && hi - lo > 1e-15 * (1 + hi); ++i) {
-        const double mid = (lo + hi) / 2;
-        (value(stateAt(mid)) > 0 ? hi : lo) = mid;
-      }
-      return hi;
+      return util::bisectBracket(lo, hi, [&](double t) { return !(value(stateAt(t)) > 0); }, 100,
+                                 [](double t) { return 1e-15 * (1 + t); });
     };
     StateVector previousEnd = x, previousRate = rate;
     bool forked = toGround == nullptr;
@@ -251,7 +249,8 @@ private:
       run.stall = stall;
     }
     if (end.reason == EndReason::Touchdown)
-      run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting};
+      run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting, "payload",
+                                     std::abs(last.motion.payloadVelocity)};
     if (end.reason == EndReason::FullStroke && toGround && ground)
       lockAndDescend(system_, *ground, maxTime, kLockedOutputInterval, run);
     return true;

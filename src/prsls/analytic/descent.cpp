@@ -1,9 +1,10 @@
-#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/analytic/descent.hpp"
 
 #include <cmath>
 #include <limits>
 
+#include "prsls/results/three_mass_rows.hpp"
+#include "prsls/util/bracket.hpp"
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/physics/locked_descent.hpp"
 
@@ -83,11 +84,9 @@ std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, co
   const double dt = next.time - previous.time;
   // The crossing by bisection on the step's cubic: the height is continuous, positive at the
   // start, non-positive at the end; 60 halvings reach double precision in time.
-  double lo = 0, hi = dt;
-  for (int i = 0; i < 60 && hi - lo > 1e-15 * (1 + next.time); ++i) {
-    const double mid = (lo + hi) / 2;
-    (height(interpolateWithinStep(system, previous, next, mid)) > 0 ? lo : hi) = mid;
-  }
+  const double hi = util::bisectBracket(
+      0, dt, [&](double t) { return height(interpolateWithinStep(system, previous, next, t)) > 0; }, 60,
+      [&](double) { return 1e-15 * (1 + next.time); });
   return interpolateWithinStep(system, previous, next, hi);
 }
 
@@ -158,7 +157,8 @@ void followLockedDescent(const ThreeMassSystem& system, const Station& from, con
     const double t = from.time + static_cast<double>(k) * interval;
     if (t >= touchdown && touchdown <= maxTime) {
       run.history.push_back(stateAt(touchdown));
-      run.impact = RunResult::Impact{touchdown, descent.speed(touchdown - from.time), phase};
+      const double speed = descent.speed(touchdown - from.time);
+      run.impact = RunResult::Impact{touchdown, speed, phase, "payload", speed};
       run.endReason = EndReason::Touchdown;
       return;
     }

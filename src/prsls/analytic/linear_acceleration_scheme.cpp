@@ -1,6 +1,6 @@
-#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 
+#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/output_units.hpp"
 
@@ -494,7 +494,8 @@ RunResult runStations(const Scenario& scenario, const SchemeSettings& settings, 
         RunResult& landed = stopsAtGround ? run : *toGround;
         if (!stopsAtGround) landed = run;
         landed.history.push_back(*contact);
-        landed.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting};
+        landed.impact = RunResult::Impact{contact->time, std::abs(contact->motion.payloadVelocity), ImpactPhase::Retracting,
+                                          "payload", std::abs(contact->motion.payloadVelocity)};
         landed.endReason = EndReason::Touchdown;
         if (stopsAtGround) return run;
         forked = true;

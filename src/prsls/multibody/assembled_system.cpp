@@ -6,17 +6,13 @@
 #include <optional>
 
 #include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/units.hpp"
 
 namespace prsls::multibody {
 
 using namespace SimTK;
 
 namespace {
-
-/// The links the history's columns speak of, by the names the model must use. The confluence
-/// point is the pulleys' third body; the canopy is the body that carries the drag.
-constexpr const char* kPayload = "payload";
-constexpr const char* kPiston = "piston";
 
 /// Masses agree when equal to this relative tolerance (the model may repeat the scenario).
 constexpr double kAgreement = 1e-9;
@@ -27,11 +23,11 @@ constexpr double kAgreement = 1e-9;
 class AssembledSystem::Build : public ForceBuild {
 public:
   Build(AssembledSystem& system, const ModelDescription& description, const ForceDescription& force)
-      : ForceBuild(force, description, system.scenario, system.physics, system.forces, system.ledger),
+      : ForceBuild(force, description, system.scenario_, system.physics_, system.forces_, system.ledger_),
         system_(system) {}
-  MobilizedBody body(const std::string& link) const override { return system_.bodies[find(link)].mobilizedBody; }
-  double mass(const std::string& link) const override { return system_.bodies[find(link)].mass; }
-  double heightAtStart(const std::string& link) const override { return system_.bodies[find(link)].startHeight; }
+  MobilizedBody body(const std::string& link) const override { return system_.bodies_[find(link)].mobilizedBody; }
+  double mass(const std::string& link) const override { return system_.bodies_[find(link)].mass; }
+  double heightAtStart(const std::string& link) const override { return system_.bodies_[find(link)].startHeight; }
   double weightHangingBelow(const std::string& lower, const std::string& upper) const override {
     return system_.sideOf(model, element, find(lower), find(upper)).weight;
   }
@@ -40,57 +36,72 @@ public:
     const Side above = system_.sideOf(model, element, find(upper), find(lower), false);
     return below.mass * above.mass / (below.mass + above.mass);
   }
-  void useChargedCylinder(const ChargedCylinderForce* gas) override { system_.chargedCylinder = gas; }
+  const Parachute& canopy(const std::string& link) const override {
+    const std::size_t index = find(link);
+    for (const CanopyRecord& canopy : system_.canopies_)
+      if (canopy.body == index) return canopy.parachute;
+    refuse("link '" + link + "' is no canopy (a canopy is the link of a parachute_drag element)");
+  }
+  void reportCanopyDrag(const std::string& link, const QuadraticDragForce* drag) override {
+    const std::size_t index = find(link);
+    for (CanopyRecord& canopy : system_.canopies_)
+      if (canopy.body == index) canopy.drag = drag;
+  }
+  void useChargedCylinder(const ChargedCylinderForce* gas) override { system_.chargedCylinder_ = gas; }
   void declareStates(const ContinuousStates* states) override {
-    if (states == static_cast<const ContinuousStates*>(system_.chargedCylinder)) system_.chargeOffset = system_.stateCount;
-    system_.stateOwners.push_back(states);
-    system_.stateOffsets.push_back(system_.stateCount);
-    system_.stateCount += states->stateCount();
+    if (states == static_cast<const ContinuousStates*>(system_.chargedCylinder_)) system_.chargeOffset_ = system_.stateCount_;
+    system_.stateOwners_.push_back(states);
+    system_.stateOffsets_.push_back(system_.stateCount_);
+    system_.stateCount_ += states->stateCount();
   }
   void declareColumn(DeclaredColumn column, std::function<double(const State&)> value,
                      std::function<double(const State&)> rate) override {
-    if (column.name.empty() || column.name.size() > 48 ||
-        column.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
-      refuse("declares a column '" + column.name + "': expected a column name (lower case, digits, _)");
-    for (const ColumnSource& known : system_.columns)
-      if (known.column.name == column.name) refuse("declares the column '" + column.name + "', which another element has");
-    if (!value) refuse("declares the column '" + column.name + "' without a way to read it");
-    system_.columns.push_back({std::move(column), std::move(value), std::move(rate)});
+    if (const std::string problem = system_.columnProblem(column.name, static_cast<bool>(value)); !problem.empty())
+      refuse(problem);
+    system_.columns_.push_back({std::move(column), std::move(value), std::move(rate)});
   }
-  void useGasForce(const GasForceSource* gas) override { system_.gasForce = gas; }
+  void useGasForce(const GasForceSource* gas) override { system_.gasForce_ = gas; }
   const GasForceSource& gasForce() const override {
-    if (!system_.gasForce) refuse("needs the model's gas_pressure force");
-    return *system_.gasForce;
+    if (!system_.gasForce_) refuse("needs the model's gas_pressure force");
+    return *system_.gasForce_;
   }
   void reportSuspensionLine(const TensionLine* lowest) override {
-    system_.suspensionLine = lowest;
-    system_.suspensionLower = system_.indexOfBody(lowest->span().lower);
-    system_.suspensionUpper = system_.indexOfBody(lowest->span().upper);
+    system_.suspensionLine_ = lowest;
+    system_.suspensionLower_ = system_.indexOfBody(lowest->span().lower);
+    system_.suspensionUpper_ = system_.indexOfBody(lowest->span().upper);
   }
-  void reportConfluencePoint(const std::string& link) override { system_.confluenceIndex = find(link); }
-  void markStiff() override { system_.stiff = true; }
+  void reportConfluencePoint(const std::string& link) override { system_.confluenceIndex_ = find(link); }
+  void markStiff() override { system_.stiff_ = true; }
   MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
-    MobilizedBody ground = system_.matter.Ground();
-    return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass, height);
+    MobilizedBody ground = system_.matter_.Ground();
+    return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass, height, false);
   }
 
 private:
   std::size_t find(const std::string& link) const {
     const std::size_t index = system_.indexOfLink(link);
-    if (index == system_.bodies.size()) refuse("unknown link '" + link + "'");
+    if (index == system_.bodies_.size()) refuse("unknown link '" + link + "'");
     return index;
   }
   AssembledSystem& system_;
 };
 
 AssembledSystem::AssembledSystem(const Scenario& s, const ModelDescription& model, const SimbodySettings& st)
-    : scenario(s), settings(st), physics(s), valve(s.retractor.valveOpeningTime) {
+    : scenario_(s), settings_(st), physics_(s), valve_(s.retractor.valveOpeningTime) {
+  payloadLink_ = model.roleLink(Role::Payload);
+  pistonLink_ = model.roleLink(Role::Piston);
+  groundReferenceLink_ = model.roleLink(Role::GroundReference);
+  for (const ForceDescription& force : model.forces)
+    if (const ForceType* type = findForceType(force.type); type && type->actsOnCanopy && !force.link.empty())
+      canopyLinks_.push_back(force.link);
   checkModel(model);
   addBodies(model);
-  addPulleys(model);
+  addCouplings(model);
   addForces(model);
-  addWeightMeterAndEvents();
-  system.realizeTopology();
+  addCanopyTensionColumns();
+  addWeightAndMeter();
+  addGroundContactAndEvents();
+  system_.realizeTopology();
 }
 
 void AssembledSystem::refuse(const ModelDescription& model, int line, const std::string& element,
@@ -98,31 +109,52 @@ void AssembledSystem::refuse(const ModelDescription& model, int line, const std:
   throw InputError(model.file, line, element, what);
 }
 
+std::string AssembledSystem::columnProblem(const std::string& name, bool readable) const {
+  if (name.empty() || name.size() > 48 || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+    return "declares a column '" + name + "': expected a column name (lower case, digits, _)";
+  for (const ColumnSource& known : columns_)
+    if (known.column.name == name) return "declares the column '" + name + "', which another element has";
+  if (!readable) return "declares the column '" + name + "' without a way to read it";
+  return "";
+}
+
 std::size_t AssembledSystem::indexOfLink(const std::string& name) const {
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    if (bodies[i].name == name) return i;
-  return bodies.size();
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (bodies_[i].name == name) return i;
+  return bodies_.size();
 }
 
 std::size_t AssembledSystem::indexOfBody(const MobilizedBody& body) const {
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    if (bodies[i].mobilizedBody.getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) return i;
-  return bodies.size();
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (bodies_[i].mobilizedBody.getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) return i;
+  return bodies_.size();
+}
+
+bool AssembledSystem::isCanopy(std::size_t body) const {
+  for (const CanopyRecord& canopy : canopies_)
+    if (canopy.body == body) return true;
+  return false;
+}
+
+const Scenario::Parachute& AssembledSystem::parachuteOf(const std::string& link) const {
+  for (const Scenario::Canopy& canopy : scenario_.cluster)
+    if (canopy.link == link) return canopy.parachute;
+  return scenario_.parachute;
 }
 
 double AssembledSystem::ownMassOf(const ModelDescription& model, const LinkDescription& link, bool apparent) const {
-  // The scenario's where it says (payload, piston, the canopy), else the model's <inertial>;
+  // The scenario's where it says (payload, piston, a canopy), else the model's <inertial>;
   // the model may repeat the scenario's only if equal.
   std::optional<double> scenarioMass;
   std::string source;
-  if (link.name == kPayload) {
-    scenarioMass = physics.payloadMass();
+  if (link.name == payloadLink_) {
+    scenarioMass = physics_.payloadMass();
     source = "payload.weight − retractor.piston_weight";
-  } else if (link.name == kPiston) {
-    scenarioMass = physics.pistonMass();
+  } else if (link.name == pistonLink_) {
+    scenarioMass = physics_.pistonMass();
     source = "retractor.piston_weight";
   } else if (apparent) {
-    scenarioMass = scenario.parachute.canopyWeight / scenario.environment.gravity;
+    scenarioMass = parachuteOf(link.name).canopyWeight / scenario_.environment.gravity;
     source = "parachute.canopy_weight";
   }
   if (scenarioMass) {
@@ -137,23 +169,23 @@ double AssembledSystem::ownMassOf(const ModelDescription& model, const LinkDescr
 
 MobilizedBody AssembledSystem::addSlider(MobilizedBody& parent, int parentIndex, const std::string& name,
                                          const Vec3& axis, const Vec3& origin, double ownMass, double mass,
-                                         double startHeight) {
+                                         double startHeight, bool isLink) {
   // A slider moves along the common x axis of its F and M frames; turn x onto the joint axis.
   const Rotation toAxis(UnitVec3(axis), XAxis);
   const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia(1)));
   MobilizedBody::Slider slider(parent, Transform(toAxis, origin), body, Transform(toAxis, Vec3(0)));
-  bodies.push_back({name, slider, parentIndex, axis, mass, ownMass, startHeight});
+  bodies_.push_back({name, slider, parentIndex, axis, mass, ownMass, startHeight, isLink});
   return slider;
 }
 
 /// The side of an element from `lower` to `upper` that holds `end` (one of the two): every
-/// body still connected to `end` by joints, the pulleys and the other elements once the
+/// body still connected to `end` by joints, the couplings and the other elements once the
 /// element is cut, with the nodes of the other lumped lines among them. The side below is
 /// the element's static load (the system descends steadily). When `isBelow`, the element must
-/// be the only path from `end` up to the canopy.
+/// be the only path from `end` up to the canopies.
 AssembledSystem::Side AssembledSystem::sideOf(const ModelDescription& model, const ForceDescription& element,
                                               std::size_t end, std::size_t other, bool isBelow) const {
-  const std::size_t n = bodies.size();
+  const std::size_t n = bodies_.size();
   std::vector<std::vector<std::size_t>> adjacent(n);
   const auto join = [&](std::size_t a, std::size_t b) {
     if (a < n && b < n) {
@@ -162,8 +194,9 @@ AssembledSystem::Side AssembledSystem::sideOf(const ModelDescription& model, con
     }
   };
   for (std::size_t i = 0; i < n; ++i)
-    if (bodies[i].parent >= 0) join(i, static_cast<std::size_t>(bodies[i].parent));
-  for (std::size_t i = 1; i < coupledBodies.size(); ++i) join(indexOfBody(coupledBodies[0]), indexOfBody(coupledBodies[i]));
+    if (bodies_[i].parent >= 0) join(i, static_cast<std::size_t>(bodies_[i].parent));
+  for (const CouplingRecord& coupling : couplings_)
+    for (std::size_t i = 1; i < coupling.bodies.size(); ++i) join(indexOfBody(coupling.bodies[0]), indexOfBody(coupling.bodies[i]));
   std::vector<const ForceDescription*> joiningElements;
   for (const ForceDescription& joining : model.forces) {
     if (&joining == &element) continue;
@@ -180,8 +213,8 @@ AssembledSystem::Side AssembledSystem::sideOf(const ModelDescription& model, con
   while (!pending.empty()) {
     const std::size_t i = pending.back();
     pending.pop_back();
-    side.weight += bodies[i].ownMass * scenario.environment.gravity;
-    side.mass += bodies[i].mass;
+    side.weight += bodies_[i].ownMass * scenario_.environment.gravity;
+    side.mass += bodies_[i].mass;
     for (std::size_t j : adjacent[i])
       if (!reached[j]) reached[j] = reached[j] || (pending.push_back(j), true);
   }
@@ -189,38 +222,35 @@ AssembledSystem::Side AssembledSystem::sideOf(const ModelDescription& model, con
   // above (and perhaps not yet added): count them with the element they belong to.
   for (const ForceDescription* joining : joiningElements)
     if (reached[indexOfLink(linksActedOn(*joining)[0])]) {
-      const double nodes = interiorMassOf(scenario, model, *joining);
-      side.weight += nodes * scenario.environment.gravity;
+      const double nodes = interiorMassOf(scenario_, model, *joining);
+      side.weight += nodes * scenario_.environment.gravity;
       side.mass += nodes;
     }
-  if (reached[other] || (isBelow && reached[canopyIndex]))
+  bool reachesCanopy = false;
+  for (const std::string& link : canopyLinks_) reachesCanopy = reachesCanopy || reached[indexOfLink(link)];
+  if (reached[other] || (isBelow && reachesCanopy))
     refuse(model, element.line, "prsls:force '" + element.type + "'",
-           "must be the only path from link '" + bodies[end].name + "' up to the canopy (its static load is "
+           "must be the only path from link '" + bodies_[end].name + "' up to the canopy (its static load is "
            "what hangs below it)");
   return side;
 }
 
 void AssembledSystem::checkModel(const ModelDescription& model) const {
-  for (const char* required : {kPayload, kPiston})
+  for (const std::string& required : {payloadLink_, pistonLink_})
     if (!model.findLink(required))
-      refuse(model, 0, std::string("link '") + required + "'", "required link missing from the model");
-  const JointDescription& pistonJoint = *model.jointCarrying(kPiston);
-  if (pistonJoint.parent != kPayload)
+      refuse(model, 0, "link '" + required + "'",
+             "required link missing from the model (or name the link that plays its role: <prsls:role name=\"" +
+                 std::string(required == payloadLink_ ? "payload" : "piston") + "\" link=\"…\"/>)");
+  const JointDescription& pistonJoint = *model.jointCarrying(pistonLink_);
+  if (pistonJoint.parent != payloadLink_)
     refuse(model, pistonJoint.line, "joint '" + pistonJoint.name + "'",
-           "the piston must slide on the payload (parent link 'payload')");
-  if (pistonJoint.lower > 0 || pistonJoint.upper < scenario.retractor.stroke)
+           "the piston must slide on the payload (parent link '" + payloadLink_ + "')");
+  if (pistonJoint.lower > 0 || pistonJoint.upper < scenario_.retractor.stroke)
     refuse(model, pistonJoint.line, "joint '" + pistonJoint.name + "'",
            "limit [" + std::to_string(pistonJoint.lower) + ", " + std::to_string(pistonJoint.upper) +
-               "] m must contain the scenario's stroke [0, " + std::to_string(scenario.retractor.stroke) + "] m");
+               "] m must contain the scenario's stroke [0, " + std::to_string(scenario_.retractor.stroke) + "] m");
   if (model.couplings.empty())
     refuse(model, 0, "prsls:coupling", "the model has no coupling; the pulleys need one (N·y = yc + yp)");
-  if (model.apparentMasses.size() > 1)
-    refuse(model, model.apparentMasses[1].line, "prsls:apparent_mass", "only one link (the canopy) carries air");
-  for (const auto& added : model.apparentMasses)
-    if (!added.model.empty() && added.model != toString(scenario.parachute.apparentMass))
-      refuse(model, added.line, "prsls:apparent_mass",
-             "model '" + added.model + "' contradicts the scenario's parachute.apparent_mass (" +
-                 toString(scenario.parachute.apparentMass) + "); remove it or make them agree");
   // Every element's type is registered, and each type has as many elements as it must.
   std::map<std::string, int> counts;
   for (const ForceDescription& force : model.forces) {
@@ -243,7 +273,43 @@ void AssembledSystem::checkModel(const ModelDescription& model) const {
                                                : "at least " + std::to_string(type.minimum)) +
                  " such element(s), found " + std::to_string(count));
     if (count == 0 && type.neededBy)
-      if (const std::string why = type.neededBy(scenario); !why.empty()) refuse(model, 0, "prsls:force '" + name + "'", why);
+      if (const std::string why = type.neededBy(scenario_); !why.empty()) refuse(model, 0, "prsls:force '" + name + "'", why);
+  }
+  checkCanopies(model);
+}
+
+/// One canopy and the scenario's `parachute:`, or a canopy per entry of its `parachutes:`, each
+/// entry's link a canopy of the model; air carried only by canopies, each its own.
+void AssembledSystem::checkCanopies(const ModelDescription& model) const {
+  const std::string where = scenario_.sourceFile.empty() ? "the scenario" : scenario_.sourceFile;
+  if (scenario_.cluster.empty() && canopyLinks_.size() > 1)
+    refuse(model, 0, "prsls:force 'parachute_drag'",
+           "the model has " + std::to_string(canopyLinks_.size()) +
+               " canopies; the scenario describes them in a list parachutes: (one entry per link), not parachute:");
+  for (const Scenario::Canopy& canopy : scenario_.cluster)
+    if (std::find(canopyLinks_.begin(), canopyLinks_.end(), canopy.link) == canopyLinks_.end())
+      throw InputError(where, 0, "parachutes: link '" + canopy.link + "'",
+                       "the model (" + model.file + ") has no parachute_drag element on that link");
+  for (const std::string& link : canopyLinks_) {
+    if (std::count(canopyLinks_.begin(), canopyLinks_.end(), link) > 1)
+      refuse(model, 0, "prsls:force 'parachute_drag'", "link '" + link + "' carries two canopies");
+    if (!scenario_.cluster.empty() &&
+        std::none_of(scenario_.cluster.begin(), scenario_.cluster.end(),
+                     [&](const Scenario::Canopy& c) { return c.link == link; }))
+      throw InputError(where, 0, "parachutes", "no entry for the model's canopy on link '" + link + "' (" + model.file + ")");
+  }
+  std::vector<std::string> carrying;
+  for (const auto& added : model.apparentMasses) {
+    if (std::find(canopyLinks_.begin(), canopyLinks_.end(), added.link) == canopyLinks_.end())
+      refuse(model, added.line, "prsls:apparent_mass", "link '" + added.link + "' is no canopy; only canopies carry air");
+    if (std::find(carrying.begin(), carrying.end(), added.link) != carrying.end())
+      refuse(model, added.line, "prsls:apparent_mass", "link '" + added.link + "' carries air twice");
+    carrying.push_back(added.link);
+    const Scenario::Parachute& parachute = parachuteOf(added.link);
+    if (!added.model.empty() && !parachute.apparentMassGiven && added.model != toString(parachute.apparentMass))
+      refuse(model, added.line, "prsls:apparent_mass",
+             "model '" + added.model + "' contradicts the scenario's parachute.apparent_mass (" +
+                 toString(parachute.apparentMass) + "); remove it or make them agree");
   }
 }
 
@@ -251,60 +317,34 @@ void AssembledSystem::addBodies(const ModelDescription& model) {
   // A lumped line puts half a segment's mass on each of its ends.
   std::map<std::string, double> lineEnds;
   for (const ForceDescription& force : model.forces)
-    for (const auto& link : linksActedOn(force)) lineEnds[link] += endMassOf(scenario, model, force);
+    for (const auto& link : linksActedOn(force)) lineEnds[link] += endMassOf(scenario_, model, force);
 
   // One walk of the tree: a slider per link, parents first.
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const LinkDescription& link = model.links[i];
     const JointDescription& joint = model.joints[i];
-    const bool apparent = !model.apparentMasses.empty() && model.apparentMasses.front().link == link.name;
+    const bool apparent = std::any_of(model.apparentMasses.begin(), model.apparentMasses.end(),
+                                      [&](const ApparentMassDescription& a) { return a.link == link.name; });
     const double own = ownMassOf(model, link, apparent) + (lineEnds.count(link.name) ? lineEnds[link.name] : 0.0);
-    const double mass = own + (apparent ? physics.parachute().apparentMass() : 0.0);
+    const double air = apparent ? Parachute(parachuteOf(link.name), scenario_.environment.airDensity).apparentMass() : 0.0;
+    const double mass = own + air;
     if (!(mass > 0))
       refuse(model, link.line, "link '" + link.name + "'",
              "has no mass (give it an <inertial>, or the scenario's weight it stands for)");
     const int parentIndex = joint.parent == model.rootLink ? -1 : static_cast<int>(indexOfLink(joint.parent));
-    MobilizedBody parent = parentIndex < 0 ? matter.Ground() : bodies[static_cast<std::size_t>(parentIndex)].mobilizedBody;
-    const double parentHeight = parentIndex < 0 ? 0.0 : bodies[static_cast<std::size_t>(parentIndex)].startHeight;
+    MobilizedBody parent = parentIndex < 0 ? matter_.Ground() : bodies_[static_cast<std::size_t>(parentIndex)].mobilizedBody;
+    const double parentHeight = parentIndex < 0 ? 0.0 : bodies_[static_cast<std::size_t>(parentIndex)].startHeight;
     addSlider(parent, parentIndex, link.name, Vec3(joint.axis[0], joint.axis[1], joint.axis[2]),
-              Vec3(joint.origin[0], joint.origin[1], joint.origin[2]), own, mass, parentHeight + joint.origin[2]);
+              Vec3(joint.origin[0], joint.origin[1], joint.origin[2]), own, mass, parentHeight + joint.origin[2], true);
   }
-  payloadIndex = indexOfLink(kPayload);
-  pistonIndex = indexOfLink(kPiston);
-  payload = bodies[payloadIndex].mobilizedBody;
-  piston = bodies[pistonIndex].mobilizedBody;
+  payloadIndex_ = indexOfLink(payloadLink_);
+  pistonIndex_ = indexOfLink(pistonLink_);
+  for (const std::string& link : canopyLinks_)
+    canopies_.push_back({indexOfLink(link), Parachute(parachuteOf(link), scenario_.environment.airDensity), nullptr});
 }
 
-void AssembledSystem::addPulleys(const ModelDescription& model) {
-  const CouplingDescription& coupling = model.couplings.front();
-  if (model.couplings.size() > 1)
-    refuse(model, model.couplings[1].line, "prsls:coupling '" + model.couplings[1].name + "'",
-           "only one coupling is supported");
-  std::vector<double> coefficients;
-  std::vector<MobilizedBody> coupled;
-  for (std::size_t i = 0; i < coupling.terms.size(); ++i) {
-    const CouplingTerm& term = coupling.terms[i];
-    coefficients.push_back(term.coefficient * (term.timesMechanicalAdvantage ? scenario.retractor.mechanicalAdvantage : 1));
-    const std::string& child = model.findJoint(term.joint)->child;
-    const std::size_t index = indexOfLink(child);
-    coupled.push_back(bodies[index].mobilizedBody);
-    if (child == kPayload) payloadCoefficient = coefficients.back();
-    if (child != kPayload && child != kPiston) {
-      if (confluenceTermInPulleys >= 0)
-        refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
-               "couples two bodies besides payload and piston; expected one (the confluence point)");
-      confluenceTermInPulleys = static_cast<int>(i);
-      confluenceCoefficient = coefficients.back();
-      lineEndIndex = index;
-    }
-  }
-  coupledBodies = coupled;
-  couplingCoefficients = coefficients;
-  if (confluenceTermInPulleys < 0 || !(confluenceCoefficient != 0) || !(payloadCoefficient != 0))
-    refuse(model, coupling.line, "prsls:coupling '" + coupling.name + "'",
-           "must couple the payload's and the confluence point's joints (the line tension is their force)");
-  confluenceIndex = lineEndIndex;
-  if (settings.coupling == SimbodySettings::Coupling::SimbodyCoordinateCoupler) {
+Constraint AssembledSystem::addCoupling(const std::vector<MobilizedBody>& coupled, const std::vector<double>& coefficients) {
+  if (settings_.coupling == SimbodySettings::Coupling::SimbodyCoordinateCoupler) {
     // Simbody's CoordinateCoupler keeps f(q) = 0; Function::Linear's last coefficient is
     // the constant term (zero: all coordinates start at zero).
     Vector linear(static_cast<int>(coefficients.size()) + 1, 0.0);
@@ -315,17 +355,57 @@ void AssembledSystem::addPulleys(const ModelDescription& model) {
       coupledIndices.push_back(coupled[i].getMobilizedBodyIndex());
       coordinates.push_back(MobilizerQIndex(0));
     }
-    pulleys = Constraint::CoordinateCoupler(matter, new Function::Linear(linear), coupledIndices, coordinates);
-  } else {
-    pulleys = Constraint::Custom(new LinearCoordinateCoupling(matter, coupled, coefficients));
+    return Constraint::CoordinateCoupler(matter_, new Function::Linear(linear), coupledIndices, coordinates);
   }
+  return Constraint::Custom(new LinearCoordinateCoupling(matter_, coupled, coefficients));
+}
+
+/// The pulleys (the coupling with the piston's joint) first, then every other coupling as a
+/// rigid tie (the canopies of a cluster tied to one another, say).
+void AssembledSystem::addCouplings(const ModelDescription& model) {
+  const std::string pistonJoint = model.jointCarrying(pistonLink_)->name;
+  std::vector<const CouplingDescription*> order;
+  for (const CouplingDescription& coupling : model.couplings)
+    if (std::any_of(coupling.terms.begin(), coupling.terms.end(), [&](const CouplingTerm& t) { return t.joint == pistonJoint; }))
+      order.push_back(&coupling);
+  if (order.size() != 1)
+    refuse(model, model.couplings.front().line, "prsls:coupling",
+           order.empty() ? "no coupling has the piston's joint '" + pistonJoint + "' (the pulleys: N·y = yc + yp)"
+                         : "two couplings have the piston's joint '" + pistonJoint + "'; the pulleys are one");
+  for (const CouplingDescription& coupling : model.couplings)
+    if (&coupling != order.front()) order.push_back(&coupling);
+
+  for (const CouplingDescription* description : order) {
+    CouplingRecord record;
+    const bool pulleys = description == order.front();
+    for (std::size_t i = 0; i < description->terms.size(); ++i) {
+      const CouplingTerm& term = description->terms[i];
+      record.coefficients.push_back(term.coefficient *
+                                    (term.timesMechanicalAdvantage ? scenario_.retractor.mechanicalAdvantage : 1));
+      const std::string& child = model.findJoint(term.joint)->child;
+      const std::size_t index = indexOfLink(child);
+      record.bodies.push_back(bodies_[index].mobilizedBody);
+      if (!pulleys) continue;
+      if (child == payloadLink_) payloadCoefficient_ = record.coefficients.back();
+      if (child != payloadLink_ && child != pistonLink_) {
+        if (confluenceTermInPulleys_ >= 0)
+          refuse(model, description->line, "prsls:coupling '" + description->name + "'",
+                 "couples two bodies besides payload and piston; expected one (the confluence point)");
+        confluenceTermInPulleys_ = static_cast<int>(i);
+        confluenceCoefficient_ = record.coefficients.back();
+        lineEndIndex_ = index;
+      }
+    }
+    if (pulleys && (confluenceTermInPulleys_ < 0 || !(confluenceCoefficient_ != 0) || !(payloadCoefficient_ != 0)))
+      refuse(model, description->line, "prsls:coupling '" + description->name + "'",
+             "must couple the payload's and the confluence point's joints (the line tension is their force)");
+    record.constraint = addCoupling(record.bodies, record.coefficients);
+    couplings_.push_back(std::move(record));
+  }
+  confluenceIndex_ = lineEndIndex_;
 }
 
 void AssembledSystem::addForces(const ModelDescription& model) {
-  // The canopy first: lines measure their static load against it.
-  canopyIndex = lineEndIndex;
-  for (const ForceDescription& force : model.forces)
-    if (findForceType(force.type)->actsOnCanopy && !force.link.empty()) canopyIndex = indexOfLink(force.link);
   // By build order (the gas before what follows its force), ties in the model's order.
   std::vector<const ForceDescription*> order;
   for (const ForceDescription& force : model.forces) order.push_back(&force);
@@ -336,61 +416,102 @@ void AssembledSystem::addForces(const ModelDescription& model) {
     Build context(*this, model, *force);
     findForceType(force->type)->build(context);
   }
-  extensionChannels = ledger.extensionNames();
+  extensionChannels_ = ledger_.extensionNames();
 
   // Which bodies are the payload's side: the payload and what rides on it.
-  onPayloadSide.assign(bodies.size(), false);
-  for (std::size_t i = 0; i < bodies.size(); ++i)
-    onPayloadSide[i] = i == payloadIndex || (bodies[i].parent >= 0 && onPayloadSide[static_cast<std::size_t>(bodies[i].parent)]);
+  onPayloadSide_.assign(bodies_.size(), false);
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    onPayloadSide_[i] = i == payloadIndex_ || (bodies_[i].parent >= 0 && onPayloadSide_[static_cast<std::size_t>(bodies_[i].parent)]);
   for (const ForceDescription& force : model.forces)
     for (const auto& link : linksActedOn(force))
-      if (onPayloadSide[indexOfLink(link)]) payloadSideClosed = false;
+      if (onPayloadSide_[indexOfLink(link)]) payloadSideClosed_ = false;
 }
 
-void AssembledSystem::addWeightMeterAndEvents() {
+/// A cluster's canopies each report the load on their own lines: what holds the canopy back
+/// besides its drag and its weight, from its equation of motion along the vertical,
+///   T = D − W − m·a   (N; m with the air it carries, a its acceleration, z up),
+/// whatever holds it (a tie, the pulleys, an elastic line). One canopy reports none: the
+/// history's line_tension is its load.
+void AssembledSystem::addCanopyTensionColumns() {
+  if (canopies_.size() < 2) return;
+  const double gravity = scenario_.environment.gravity;
+  for (const CanopyRecord& canopy : canopies_) {
+    const BodyRecord& body = bodies_[canopy.body];
+    const QuadraticDragForce* drag = canopy.drag;
+    const std::string name = body.name + "_line_tension";
+    if (const std::string problem = columnProblem(name, drag != nullptr); !problem.empty())
+      throw InputError(scenario_.modelFile, 0, "link '" + body.name + "'", problem);
+    const MobilizedBody mobilized = body.mobilizedBody;
+    const double weight = body.ownMass * gravity, mass = body.mass;
+    ColumnSource source;
+    source.column = DeclaredColumn{name, units::Dimension::Force};
+    source.value = [drag, mobilized, weight, mass](const State& state) {
+      return drag->calcDrag(state)[2] - weight - mass * mobilized.getBodyOriginAcceleration(state)[2];
+    };
+    columns_.push_back(std::move(source));
+  }
+}
+
+void AssembledSystem::addWeightAndMeter() {
   std::vector<WeightOfMatter::Weighed> weighed;
   double totalWeight = 0;
-  for (const BodyRecord& body : bodies)
+  for (const BodyRecord& body : bodies_)
     if (body.ownMass > 0) {
       weighed.push_back({body.mobilizedBody, body.ownMass});
-      totalWeight += body.ownMass * scenario.environment.gravity;
+      totalWeight += body.ownMass * scenario_.environment.gravity;
     }
-  auto* weight = new WeightOfMatter(weighed, scenario.environment.gravity);
-  Force::Custom(forces, weight);
-  // Steady descent before valve opening: the canopy's drag carries everything that weighs.
-  terminalVelocity = physics.parachute().terminalVelocity(totalWeight);
+  auto* weight = new WeightOfMatter(weighed, scenario_.environment.gravity);
+  Force::Custom(forces_, weight);
+  // Steady descent before valve opening: the canopies' drag carries everything that weighs.
+  terminalVelocity_ = physics_.parachute().terminalVelocity(totalWeight);
 
   // The meter's order is StandardWork's, then the extensions. The friction channel is metered
   // only when there is friction: a channel of zeros would still count in the integrator's RMS
   // error norm and so change a frictionless run's steps.
-  const SumOfPowers& friction = *ledger.find(LedgerChannels::kRetractorFriction);
-  std::vector<const PowerSource*> sources{ledger.find(LedgerChannels::kGas),         weight,
-                                          ledger.find(LedgerChannels::kDrag),        ledger.find(LedgerChannels::kLineElastic),
-                                          ledger.find(LedgerChannels::kLineDamping), &friction};
+  const SumOfPowers& friction = *ledger_.find(LedgerChannels::kRetractorFriction);
+  std::vector<const PowerSource*> sources{ledger_.find(LedgerChannels::kGas),         weight,
+                                          ledger_.find(LedgerChannels::kDrag),        ledger_.find(LedgerChannels::kLineElastic),
+                                          ledger_.find(LedgerChannels::kLineDamping), &friction};
   std::vector<bool> metered{true, true, true, true, true, !friction.empty()};
-  for (const std::string& name : extensionChannels) {
-    sources.push_back(ledger.find(name));
+  for (const std::string& name : extensionChannels_) {
+    sources.push_back(ledger_.find(name));
     metered.push_back(true);
   }
-  auto* meter = new WorkMeter(forces.getMySubsystemIndex(), sources, metered);
-  Force::Custom(forces, meter);
-  workMeter = meter;
+  auto* meter = new WorkMeter(forces_.getMySubsystemIndex(), sources, metered);
+  Force::Custom(forces_, meter);
+  workMeter_ = meter;
+}
 
-  system.addEventHandler(new SliderCrossesEvent(piston, scenario.retractor.stroke, +1));
+/// The piston's stops, and with an activation height the ground: a rigid contact for the
+/// origin of every link, the ground reference's first (its event the one the ground's always
+/// was: the payload's slider at its ground coordinate).
+void AssembledSystem::addGroundContactAndEvents() {
+  const double stroke = scenario_.retractor.stroke;
+  system_.addEventHandler(new SliderCrossesEvent(piston(), stroke, +1));
   // The piston's bottom stop: it cannot go back into the cylinder.
-  system.addEventHandler(new SliderCrossesEvent(piston, 0.0, -1));
-  // Ground: the payload's height above it is activation height + yp.
-  if (scenario.simulation.activationHeight)
-    system.addEventHandler(new SliderCrossesEvent(payload, -*scenario.simulation.activationHeight, -1));
+  system_.addEventHandler(new SliderCrossesEvent(piston(), 0.0, -1));
+  groundReferenceIndex_ = indexOfLink(groundReferenceLink_);
+  if (!scenario_.simulation.activationHeight) return;
+  const double plane = planeBelowReference(*scenario_.simulation.activationHeight);
+  const auto rigid = std::make_shared<RigidStop>();
+  std::vector<std::size_t> order{groundReferenceIndex_};
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (bodies_[i].isLink && i != groundReferenceIndex_) order.push_back(i);
+  for (std::size_t i : order) {
+    auto* contact = new GroundContactForce(bodies_[i].name, bodies_[i].mobilizedBody, 0.0, plane, rigid);
+    Force::Custom(forces_, contact);
+    contacts_.push_back(contact);
+    system_.addEventHandler(new ContactEvent(*contact));
+  }
 }
 
 State AssembledSystem::initialState() const {
-  State state = system.getDefaultState();
+  State state = system_.getDefaultState();
   // Everything descends at terminal velocity: a body on the world moves at −VT·ẑ, so its
   // slider speed is −VT·(axis·ẑ); a body on a moving body has no relative speed.
-  for (const BodyRecord& body : bodies)
-    if (body.parent < 0) body.mobilizedBody.setOneU(state, MobilizerUIndex(0), -terminalVelocity * body.axis[2]);
-  system.realize(state, Stage::Velocity);
+  for (const BodyRecord& body : bodies_)
+    if (body.parent < 0) body.mobilizedBody.setOneU(state, MobilizerUIndex(0), -terminalVelocity_ * body.axis[2]);
+  system_.realize(state, Stage::Velocity);
   return state;
 }
 

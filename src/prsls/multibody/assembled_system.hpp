@@ -1,10 +1,15 @@
 #pragma once
 /// @file
 /// The Simbody system the multibody engine integrates, built once from a model description and
-/// a scenario: a slider per link (one walk of the URDF tree, parents first), the pulleys'
-/// coupling constraint, the force elements by their registered types, the weight of matter,
-/// the work meter, and the events (full stroke, bottom stop, ground). Immutable once built;
-/// every run integrates a fresh state of it.
+/// a scenario: a slider per link (one walk of the URDF tree, parents first), the couplings (the
+/// pulleys, and any rigid ties), the force elements by their registered types, the weight of
+/// matter, the work meter, ground contact for every link, and the events (full stroke, bottom
+/// stop, first contact). Immutable once built; every run integrates a fresh state of it.
+///
+/// The engine finds what it needs by the roles the model declares (model_description.hpp):
+/// the payload and the piston, the canopies (the links of `parachute_drag` elements), the
+/// pulleys (the coupling with the piston's joint, whose third body is the retractor line's
+/// end), the ground reference. No link name is written into the engine.
 ///
 /// Frames: URDF's, z up; no body rotates, so each body's motion in Ground is its parents'
 /// slides plus its own along its joint's axis.
@@ -14,13 +19,16 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "prsls/multibody/force_elements.hpp"
 #include "prsls/multibody/force_registry.hpp"
+#include "prsls/multibody/ground_contact.hpp"
 #include "prsls/multibody/model_description.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/physics/parachute.hpp"
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/physics/valve_opening.hpp"
 #include "prsls/scenario/scenario.hpp"
@@ -31,24 +39,40 @@ namespace prsls::multibody {
 struct BodyRecord {
   std::string name;
   SimTK::MobilizedBody mobilizedBody;
-  int parent = -1;        ///< index in AssembledSystem::bodies; −1 for the world
+  int parent = -1;        ///< index in bodies(); −1 for the world
   SimTK::Vec3 axis;       ///< the slider's axis in Ground
   double mass = 0;        ///< kg, own and apparent
   double ownMass = 0;     ///< kg, what weighs
   double startHeight = 0; ///< m, of its origin at valve opening
+  bool isLink = true;     ///< a link of the model (not a node the engine added)
+};
+
+/// A canopy: the body that carries a parachute's drag, and that parachute.
+struct CanopyRecord {
+  std::size_t body = 0;  ///< index in bodies()
+  Parachute parachute;
+  const QuadraticDragForce* drag = nullptr;
+};
+
+/// A linear coupling Σ cᵢ·qᵢ = 0 between slider coordinates: the pulleys, or a rigid tie.
+struct CouplingRecord {
+  std::vector<SimTK::MobilizedBody> bodies;
+  std::vector<double> coefficients;
+  SimTK::Constraint constraint;
 };
 
 /// The work channels, as the WorkMeter integrates them: the standard ones in this order, then
-/// the model's extension channels (AssembledSystem::extensionChannels).
+/// the model's extension channels (extensionChannels()).
 enum StandardWork : std::size_t { kGasWork, kGravityWork, kDragWork, kElasticWork, kDampingWork, kFrictionWork, kStandardWork };
 
-/// A history column an element declared, with how to read it off a realized state.
+/// A history column an element (or the engine) declared, with how to read it off a realized state.
 struct ColumnSource {
   DeclaredColumn column;
   std::function<double(const SimTK::State&)> value, rate;  ///< rate may be empty
 };
 
-struct AssembledSystem {
+class AssembledSystem {
+public:
   /// Throws InputError naming the model element when the model lacks what the scenario needs
   /// or contradicts it.
   AssembledSystem(const Scenario& scenario, const ModelDescription& model, const SimbodySettings& settings);
@@ -57,54 +81,70 @@ struct AssembledSystem {
 
   /// The state at valve opening: everything descends at terminal velocity.
   SimTK::State initialState() const;
+  /// The index of a link's or a body's record, bodies().size() when there is none.
   std::size_t indexOfLink(const std::string& name) const;
   std::size_t indexOfBody(const SimTK::MobilizedBody& body) const;
-  /// Work channels metered: the standard ones and the extensions.
-  std::size_t workChannels() const { return kStandardWork + extensionChannels.size(); }
 
-  Scenario scenario;
-  SimbodySettings settings;
-  ThreeMassSystem physics;
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter{system};
-  SimTK::GeneralForceSubsystem forces{system};
-  std::vector<BodyRecord> bodies;
-  SimTK::MobilizedBody payload, piston;
-  std::size_t payloadIndex = 0, pistonIndex = 0;
-  /// The body that carries the canopy's drag.
-  std::size_t canopyIndex = 0;
+  const Scenario& scenario() const { return scenario_; }
+  const SimbodySettings& settings() const { return settings_; }
+  const ThreeMassSystem& physics() const { return physics_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const std::vector<BodyRecord>& bodies() const { return bodies_; }
+
+  const SimTK::MobilizedBody& payload() const { return bodies_[payloadIndex_].mobilizedBody; }
+  const SimTK::MobilizedBody& piston() const { return bodies_[pistonIndex_].mobilizedBody; }
+  std::size_t payloadIndex() const { return payloadIndex_; }
+  std::size_t pistonIndex() const { return pistonIndex_; }
+  /// The canopies, in the model's order of their drag elements.
+  const std::vector<CanopyRecord>& canopies() const { return canopies_; }
   /// The pulleys' third body, whose coupling force is the line tension: the retractor line's
   /// end. It is the confluence point itself unless an elastic riser joins the two, and then
   /// the confluence point (the motion columns' yc) is the riser's upper end.
-  std::size_t lineEndIndex = 0, confluenceIndex = 0;
-  SimTK::Constraint pulleys;
-  int confluenceTermInPulleys = -1;
-  double confluenceCoefficient = -1, payloadCoefficient = -1;
-  std::vector<SimTK::MobilizedBody> coupledBodies;
-  std::vector<double> couplingCoefficients;
-  LedgerChannels ledger;
-  std::vector<std::string> extensionChannels;
-  const WorkMeter* workMeter = nullptr;
-  const ChargedCylinderForce* chargedCylinder = nullptr;
+  std::size_t lineEndIndex() const { return lineEndIndex_; }
+  std::size_t confluenceIndex() const { return confluenceIndex_; }
+  /// The couplings: the pulleys first, then the rigid ties.
+  const std::vector<CouplingRecord>& couplings() const { return couplings_; }
+  /// The line end's term in the pulleys, and the pulleys' coefficients of the line end and of
+  /// the payload.
+  int confluenceTermInPulleys() const { return confluenceTermInPulleys_; }
+  double confluenceCoefficient() const { return confluenceCoefficient_; }
+  double payloadCoefficient() const { return payloadCoefficient_; }
+
+  /// Work channels metered: the standard ones and the extensions.
+  std::size_t workChannels() const { return kStandardWork + extensionChannels_.size(); }
+  const std::vector<std::string>& extensionChannels() const { return extensionChannels_; }
+  const WorkMeter& workMeter() const { return *workMeter_; }
+  /// The orifice-fed cylinder's gas, when the valve is an orifice; else null.
+  const ChargedCylinderForce* chargedCylinder() const { return chargedCylinder_; }
   /// Elements with continuous states of their own, and where each one's begin among them all.
-  std::vector<const ContinuousStates*> stateOwners;
-  std::vector<std::size_t> stateOffsets;
-  std::size_t stateCount = 0;
-  std::size_t chargeOffset = 0;  ///< the charged cylinder's, when there is one
-  /// The columns the elements declared, in their order.
-  std::vector<ColumnSource> columns;
-  const GasForceSource* gasForce = nullptr;
-  const TensionLine* suspensionLine = nullptr;
-  std::size_t suspensionLower = 0, suspensionUpper = 0;  ///< its bodies
-  ValveOpening valve{0};
-  double terminalVelocity = 0;
+  const std::vector<const ContinuousStates*>& stateOwners() const { return stateOwners_; }
+  const std::vector<std::size_t>& stateOffsets() const { return stateOffsets_; }
+  std::size_t stateCount() const { return stateCount_; }
+  std::size_t chargeOffset() const { return chargeOffset_; }  ///< the charged cylinder's
+  /// The columns the elements and the engine declared, in their order.
+  const std::vector<ColumnSource>& columns() const { return columns_; }
+  /// The suspension lines' segment at the confluence point, and its two bodies; null without.
+  const TensionLine* suspensionLine() const { return suspensionLine_; }
+  std::size_t suspensionLower() const { return suspensionLower_; }
+  std::size_t suspensionUpper() const { return suspensionUpper_; }
+  const ValveOpening& valve() const { return valve_; }
+  double terminalVelocity() const { return terminalVelocity_; }
   /// The payload's side (payload, piston and their children) carries no force but gravity,
   /// the gas and the stops: the line tension then follows from the payload's equation of
   /// motion at interpolated instants, without realizing a state.
-  bool payloadSideClosed = true;
-  std::vector<bool> onPayloadSide;  ///< per body
+  bool payloadSideClosed() const { return payloadSideClosed_; }
+  const std::vector<bool>& onPayloadSide() const { return onPayloadSide_; }
   /// Springs, lines or an orifice: stiff, for an explicit integrator.
-  bool stiff = false;
+  bool stiff() const { return stiff_; }
+
+  /// Ground contact, one per link, the ground reference's first; empty without an activation
+  /// height (there is no ground to reach).
+  const std::vector<const GroundContactForce*>& contacts() const { return contacts_; }
+  /// The body the activation height and the impact refer to (the ground_reference role).
+  std::size_t groundReferenceIndex() const { return groundReferenceIndex_; }
+  /// z in Ground of a plane `height` m below the ground reference's origin at valve opening.
+  double planeBelowReference(double height) const { return bodies_[groundReferenceIndex_].startHeight - height; }
 
 private:
   class Build;
@@ -113,17 +153,60 @@ private:
   };
   [[noreturn]] void refuse(const ModelDescription& model, int line, const std::string& element,
                            const std::string& what) const;
+  /// Why a column called `name` cannot be declared ("" if it can).
+  std::string columnProblem(const std::string& name, bool readable) const;
+  /// The parachute of a canopy link (the scenario's cluster entry, or its one parachute).
+  const Scenario::Parachute& parachuteOf(const std::string& link) const;
   double ownMassOf(const ModelDescription& model, const LinkDescription& link, bool apparent) const;
   SimTK::MobilizedBody addSlider(SimTK::MobilizedBody& parent, int parentIndex, const std::string& name,
                                  const SimTK::Vec3& axis, const SimTK::Vec3& origin, double ownMass, double mass,
-                                 double startHeight);
+                                 double startHeight, bool isLink);
   Side sideOf(const ModelDescription& model, const ForceDescription& element, std::size_t end, std::size_t other,
               bool isBelow = true) const;
+  bool isCanopy(std::size_t body) const;
   void checkModel(const ModelDescription& model) const;
+  void checkCanopies(const ModelDescription& model) const;
   void addBodies(const ModelDescription& model);
-  void addPulleys(const ModelDescription& model);
+  void addCouplings(const ModelDescription& model);
+  SimTK::Constraint addCoupling(const std::vector<SimTK::MobilizedBody>& coupled, const std::vector<double>& coefficients);
   void addForces(const ModelDescription& model);
-  void addWeightMeterAndEvents();
+  void addCanopyTensionColumns();
+  void addWeightAndMeter();
+  void addGroundContactAndEvents();
+
+  Scenario scenario_;
+  SimbodySettings settings_;
+  ThreeMassSystem physics_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_{system_};
+  SimTK::GeneralForceSubsystem forces_{system_};
+  std::vector<BodyRecord> bodies_;
+  std::string payloadLink_, pistonLink_, groundReferenceLink_;
+  std::size_t payloadIndex_ = 0, pistonIndex_ = 0, groundReferenceIndex_ = 0;
+  std::vector<std::string> canopyLinks_;
+  std::vector<CanopyRecord> canopies_;
+  std::size_t lineEndIndex_ = 0, confluenceIndex_ = 0;
+  std::vector<CouplingRecord> couplings_;
+  int confluenceTermInPulleys_ = -1;
+  double confluenceCoefficient_ = -1, payloadCoefficient_ = -1;
+  LedgerChannels ledger_;
+  std::vector<std::string> extensionChannels_;
+  const WorkMeter* workMeter_ = nullptr;
+  const ChargedCylinderForce* chargedCylinder_ = nullptr;
+  std::vector<const ContinuousStates*> stateOwners_;
+  std::vector<std::size_t> stateOffsets_;
+  std::size_t stateCount_ = 0;
+  std::size_t chargeOffset_ = 0;
+  std::vector<ColumnSource> columns_;
+  const GasForceSource* gasForce_ = nullptr;
+  const TensionLine* suspensionLine_ = nullptr;
+  std::size_t suspensionLower_ = 0, suspensionUpper_ = 0;
+  ValveOpening valve_{0};
+  double terminalVelocity_ = 0;
+  bool payloadSideClosed_ = true;
+  std::vector<bool> onPayloadSide_;
+  bool stiff_ = false;
+  std::vector<const GroundContactForce*> contacts_;
 };
 
 }  // namespace prsls::multibody

@@ -53,9 +53,10 @@ void buildRetractorFriction(ForceBuild& build) {
 
 void buildParachuteDrag(ForceBuild& build) {
   if (build.element.link.empty()) build.refuse("needs link=\"…\" (the body that carries the canopy's drag)");
-  auto* drag = new QuadraticDragForce(build.body(build.element.link), build.physics.parachute().dragConstant());
+  auto* drag = new QuadraticDragForce(build.body(build.element.link), build.canopy(build.element.link).dragConstant());
   SimTK::Force::Custom(build.forces, drag);
   build.ledger[LedgerChannels::kDrag].add(drag);
+  build.reportCanopyDrag(build.element.link, drag);
 }
 
 /// A line from `link` (below) to `to` (above) as the scenario's section says: M tension-only
@@ -129,7 +130,7 @@ std::vector<ForceType> builtInTypes() {
   ForceType drag;
   drag.name = "parachute_drag";
   drag.build = buildParachuteDrag;
-  drag.minimum = drag.maximum = 1;
+  drag.minimum = 1;  // one per canopy
   drag.threeMassModel = true;
   drag.actsOnCanopy = true;
   drag.channels = {LedgerChannels::kDrag};

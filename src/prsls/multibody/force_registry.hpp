@@ -18,6 +18,7 @@
 
 #include "prsls/multibody/force_elements.hpp"
 #include "prsls/multibody/model_description.hpp"
+#include "prsls/physics/parachute.hpp"
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/results/run_result.hpp"
 #include "prsls/scenario/scenario.hpp"
@@ -87,6 +88,12 @@ public:
   /// Adds a point mass on a vertical slider from the world (positive down, like a canopy),
   /// at `height` m, weighing `ownMass` kg: the nodes of a lumped line.
   virtual SimTK::MobilizedBody addNode(const std::string& name, double height, double ownMass) = 0;
+  /// The parachute of a canopy (the link of a parachute_drag element): the scenario's
+  /// `parachute`, or the cluster's entry for the link. Refuses another link.
+  virtual const Parachute& canopy(const std::string& link) const = 0;
+  /// The canopy's drag element, which the history (its parachute force) and a cluster's line
+  /// loads read.
+  virtual void reportCanopyDrag(const std::string& link, const QuadraticDragForce* drag) = 0;
   /// The piston's gas is an orifice-fed cylinder with a charge of its own: the history's gas
   /// columns read it (its states are declared as any element's are, declareStates).
   virtual void useChargedCylinder(const ChargedCylinderForce* gas) = 0;
@@ -95,8 +102,8 @@ public:
   virtual void declareStates(const ContinuousStates* states) = 0;
   /// The element adds a history column: `value` of a realized state (through Acceleration), SI,
   /// and its time derivative `rate` where it has one, so that rows between integrator steps
-  /// follow it to third order (without one, linearly). Refuses a name that is not a column
-  /// name (lower case, digits, _), or one taken.
+  /// follow it to third order (without one, rows realize their state to read it: exact, slower).
+  /// Refuses a name that is not a column name (lower case, digits, _), or one taken.
   virtual void declareColumn(DeclaredColumn column, std::function<double(const SimTK::State&)> value,
                              std::function<double(const SimTK::State&)> rate = {}) = 0;
   /// The gas element already built (the gas is built before the elements that follow its
@@ -141,8 +148,8 @@ struct ForceType {
   /// Part of the report's three-mass model, which the analytic engines solve too; other types
   /// are extensions of it (listed by `compare` as the model's additions).
   bool threeMassModel = false;
-  /// The link the element acts on is the canopy (the body that carries its drag): a model has
-  /// exactly one element of such a type.
+  /// The link the element acts on is a canopy (the body that carries its drag): one per canopy,
+  /// and the scenario's `parachute` (one) or its `parachutes` entry for that link (a cluster).
   bool actsOnCanopy = false;
   /// The ledger channels its power goes to (LedgerChannels' names).
   std::vector<std::string> channels;

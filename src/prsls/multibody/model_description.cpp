@@ -153,6 +153,19 @@ void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
         throw InputError(file, e->Row(), "prsls:apparent_mass",
                          "model '" + added.model + "': expected hemisphere or porosity_corrected");
       model.apparentMasses.push_back(added);
+    } else if (tag == "prsls:role") {
+      const std::string name = attribute(*e, "name");
+      RoleDescription role{Role::Payload, attribute(*e, "link"), e->Row()};
+      const std::vector<Role> known{Role::Payload, Role::Piston, Role::GroundReference};
+      const auto found = std::find_if(known.begin(), known.end(), [&](Role r) { return name == toString(r); });
+      if (found == known.end())
+        throw InputError(file, e->Row(), "prsls:role '" + name + "'", "unknown role; expected payload, piston or ground_reference");
+      role.role = *found;
+      if (!model.findLink(role.link))
+        throw InputError(file, e->Row(), "prsls:role '" + name + "'", "unknown link '" + role.link + "'");
+      for (const RoleDescription& other : model.roles)
+        if (other.role == role.role) throw InputError(file, e->Row(), "prsls:role '" + name + "'", "declared twice");
+      model.roles.push_back(role);
     } else if (tag.rfind("prsls:", 0) == 0) {
       throw InputError(file, e->Row(), tag, "unknown extension element");
     }
@@ -171,6 +184,21 @@ const JointDescription* ModelDescription::findJoint(const std::string& jointName
   for (const auto& joint : joints)
     if (joint.name == jointName) return &joint;
   return nullptr;
+}
+
+const char* toString(Role role) {
+  switch (role) {
+    case Role::Payload: return "payload";
+    case Role::Piston: return "piston";
+    case Role::GroundReference: return "ground_reference";
+  }
+  return "?";
+}
+
+std::string ModelDescription::roleLink(Role role) const {
+  for (const RoleDescription& declared : roles)
+    if (declared.role == role) return declared.link;
+  return role == Role::GroundReference ? roleLink(Role::Payload) : toString(role);
 }
 
 const JointDescription* ModelDescription::jointCarrying(const std::string& link) const {

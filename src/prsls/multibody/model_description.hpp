@@ -21,6 +21,10 @@
 ///       given, must repeat.
 ///   <prsls:force type="tension_line" link="LOWER" to="UPPER"/>   elements joining two links
 ///       name the second with `to`.
+///   <prsls:role name="ROLE" link="…"/>   which link plays a role the engine needs (Role):
+///       the payload, the piston, the ground reference; a link called as the role is by
+///       default (`payload`, `piston`; the ground reference is the payload). Canopies are the
+///       links of `parachute_drag` elements; the pulleys' coupling is the one with the piston.
 
 #include <array>
 #include <map>
@@ -72,6 +76,17 @@ struct ApparentMassDescription {
   int line = 0;
 };
 
+/// The roles a link can play, by the names `<prsls:role name=…>` gives them.
+enum class Role { Payload, Piston, GroundReference };
+/// "payload", "piston", "ground_reference".
+const char* toString(Role role);
+
+struct RoleDescription {
+  Role role;
+  std::string link;
+  int line = 0;
+};
+
 struct ModelDescription {
   std::string file;
   std::string name;
@@ -81,11 +96,15 @@ struct ModelDescription {
   std::vector<CouplingDescription> couplings;
   std::vector<ForceDescription> forces;
   std::vector<ApparentMassDescription> apparentMasses;
+  std::vector<RoleDescription> roles;  ///< as declared; roleLink() applies the defaults
 
   const LinkDescription* findLink(const std::string& name) const;
   const JointDescription* findJoint(const std::string& name) const;
   /// The joint whose child is `link`, or null for the root.
   const JointDescription* jointCarrying(const std::string& link) const;
+  /// The link that plays `role`: the declared one, else the default (payload: "payload",
+  /// piston: "piston", ground reference: the payload's link).
+  std::string roleLink(Role role) const;
 };
 
 /// Reads a URDF model. Throws InputError naming the file, line and element when the file is

@@ -41,7 +41,7 @@ struct Snapshot {
 
 class Sampler {
 public:
-  explicit Sampler(const AssembledSystem& system) : system_(system) {}
+  explicit Sampler(const AssembledSystem& system);
 
   /// Reads a snapshot off a state, realizing it through Acceleration if needed.
   Snapshot capture(const SimTK::State& state) const;
@@ -67,6 +67,9 @@ private:
   void forEachGroundMotion(const Snapshot& snap, Visit visit) const;
 
   const AssembledSystem& system_;
+  /// A declared column without a rate: samples then realize their state to read it exactly (a
+  /// line between steps tens of milliseconds apart is not the column).
+  bool hasRatelessColumns_ = false;
 };
 
 }  // namespace prsls::multibody

@@ -1,4 +1,3 @@
-#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 
 #include <Simbody.h>
@@ -9,17 +8,20 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "prsls/results/three_mass_rows.hpp"
 #include "prsls/multibody/assembled_system.hpp"
 #include "prsls/multibody/force_registry.hpp"
 #include "prsls/multibody/piston_stops.hpp"
 #include "prsls/multibody/sampling.hpp"
 #include "prsls/numerics/dense_output.hpp"
+#include "prsls/util/bracket.hpp"
 
 namespace prsls {
 
 using namespace SimTK;
 using multibody::AssembledSystem;
 using multibody::Sampler;
+using multibody::GroundContactForce;
 using multibody::Snapshot;
 
 namespace {
@@ -52,326 +54,461 @@ SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& m
 
 SimbodyEngine::~SimbodyEngine() = default;
 
-RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
-  const AssembledSystem& sys = system_->assembled;
-  const Sampler& sampler = system_->sampler;
-  RunResult run = beginRun(sys.scenario, sys.physics, "simbody", Formulation::Consistent);
-  run.terminalVelocity = sys.terminalVelocity;
-  run.extensionChannels = sys.extensionChannels;
-  for (const multibody::ColumnSource& column : sys.columns) run.declaredColumns.push_back(column.column);
+namespace {
 
-  const double maxTime = sys.scenario.simulation.maxTime;
-  if (sys.settings.outputInterval > 0 && maxTime / sys.settings.outputInterval > kMaxHistoryRows)
-    throw std::invalid_argument("an output interval of " + std::to_string(sys.settings.outputInterval) +
-                                " s over max_time would write more than a million history rows");
-  // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
-  // realizations are what a run costs.
-  using Choice = SimbodySettings::Integrator;
-  const bool implicit = sys.settings.integrator == Choice::CPodesBdf ||
-                        (sys.settings.integrator == Choice::Automatic && sys.stiff);
-  std::unique_ptr<Integrator> chosen;
-  if (implicit)
-    chosen = std::make_unique<CPodesIntegrator>(sys.system, CPodes::BDF, CPodes::Newton);
-  else
-    chosen = std::make_unique<RungeKuttaFeldbergIntegrator>(sys.system);
-  Integrator& integrator = *chosen;
-  const double accuracy = implicit ? sys.settings.bdfAccuracy : sys.settings.accuracy;
-  integrator.setAccuracy(accuracy);
-  integrator.setConstraintTolerance(accuracy);
-  integrator.setFinalTime(maxTime);
-  // Sampled rows are interpolated within steps (numerics/dense_output.hpp); the velocities' quintic
-  // error grows as the fifth power of the step, so capping it keeps the rows' energy ledger
-  // within 4e-7 of the gas work at Tustin (uncapped: 2e-6). Unsampled runs need no cap.
-  if (sys.settings.outputInterval > 0 && sys.settings.maxStepWhenSampling > 0)
-    integrator.setMaximumStepSize(sys.settings.maxStepWhenSampling);
-  // Control comes back after every internal step; output samples in between come from the
-  // dense output (a TimeStepper would cut every step at every sample time, and the
-  // integrator's own interpolation copies a whole State per sample).
-  integrator.setReturnEveryInternalStep(true);
-  State start = sys.initialState();
-  sys.system.realize(start, Stage::Acceleration);
-  // A gas too weak to lift the piston leaves it on its bottom stop from the start.
-  const bool startsOnStop = sys.piston.getOneUDot(start, MobilizerUIndex(0)) < 0;
-  if (startsOnStop) {
-    sys.piston.lockAt(start, 0.0, Motion::Position);
-    sys.system.realize(start, Stage::Velocity);
-  }
-  integrator.initialize(start);
+/// One run of the assembled system: the integrator's steps, the rows sampled between them,
+/// and the events located on the dense output (full stroke, the piston's stops, the first
+/// ground contact, a stall), with the runs forked where they would end (SimbodyForks).
+class Integration {
+public:
+  Integration(const AssembledSystem& system, const Sampler& sampler, const SimbodyForks& forks);
+  RunResult run();
 
-  const double stroke = sys.scenario.retractor.stroke;
-  const std::optional<double>& activationHeight = sys.scenario.simulation.activationHeight;
-  double impactWork = 0;
-  bool onBottomStop = startsOnStop;
-  Snapshot previous = sampler.capture(integrator.getState());
-  const double initialKineticEnergy = sampler.kineticEnergy(previous);
-  const double interval = sys.settings.outputInterval;
-  // The sampled rows up to max_time, bounded (a row is a few hundred bytes), so that the
-  // history is not copied as it grows: reallocation was an eighth of a 1 ms-row run.
-  if (interval > 0) run.history.reserve(static_cast<std::size_t>(std::min(maxTime / interval, 2.0e4)) + 64);
-  run.history.push_back(sampler.toStation(previous, 0, 0.0, initialKineticEnergy));
-  // A run being recorded: its rows, their numbering and the next sample time. The run and the
-  // runs forked from it (SimbodyForks) each have one.
+private:
+  /// A run being recorded: its rows, their numbering and the next sample time. The run and the
+  /// runs forked from it each have one.
   struct Recording {
     RunResult* run;
     int step = 0;
     long nextSample = 1;
   };
-  Recording recording{&run};
-  const auto add = [&](Recording& r, const Snapshot& snap) {
-    r.run->history.push_back(sampler.toStation(snap, ++r.step, r.run->history.back().time, initialKineticEnergy));
-  };
-  Snapshot sample;
-  const auto sampleUpTo = [&](Recording& r, const Snapshot& next, double until) {
-    if (interval <= 0) return;
-    for (double t = static_cast<double>(r.nextSample) * interval; t < until - 1e-12 && t <= maxTime;
-         t = static_cast<double>(++r.nextSample) * interval) {
-      sampler.interpolateInto(previous, next, t, integrator.getAdvancedState(), sample);
-      add(r, sample);
-    }
-  };
-
-  run.endReason = EndReason::MaxTime;
-  // The piston stalls when it stops advancing short of the stroke: the first time its velocity
-  // relative to the cylinder turns from retraction back into the cylinder, located on the dense
-  // output. The run goes on (the piston falls back); if it never reaches the stroke after that,
-  // that is the verdict, with this instant's evidence.
-  const std::size_t pistonCoordinate = sys.indexOfBody(sys.piston);
-  std::optional<RunResult::Stall> turnedBack;
-  const auto noteTurnBack = [&](const Snapshot& from, const Snapshot& to) {
-    const numerics::Kinematic& a = from.coordinates[pistonCoordinate];
-    const numerics::Kinematic& b = to.coordinates[pistonCoordinate];
-    if (turnedBack || from.pistonLocked || to.pistonLocked || !(a.rate > 0 && b.rate <= 0) || b.value >= stroke) return;
-    double lo = from.time, hi = to.time;
-    for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
-      const double mid = (lo + hi) / 2;
-      (numerics::interpolateQuintic(from.time, a, to.time, b, mid).rate > 0 ? lo : hi) = mid;
-    }
-    const Station at = sampler.toStation(sampler.interpolate(from, to, hi, integrator.getAdvancedState()), 0, 0.0, 0.0);
-    turnedBack = stallAt(at, at.motion.pistonDisplacement, sys.scenario,
-                         "the piston's velocity relative to the cylinder turned back into the cylinder short of "
-                         "the stroke, and the piston did not reach the stroke afterwards");
-  };
-  // The payload's least speed inside each step, on the dense output.
-  const std::size_t payloadCoordinate = sys.indexOfBody(sys.payload);
-  const auto noteLeastSpeed = [&](const Snapshot& from, const Snapshot& to) {
-    const numerics::Kinematic& a = from.coordinates[payloadCoordinate];
-    const numerics::Kinematic& b = to.coordinates[payloadCoordinate];
-    const auto at = [&](double t) { return numerics::interpolateQuintic(from.time, a, to.time, b, t); };
-    if (const auto least = numerics::timeOfLeastSpeed(from.time, a, to.time, b, at))
-      run.noteLeastPayloadSpeed({*least, std::abs(at(*least).rate), -at(*least).value});
-  };
-  // Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
-  // never left its bottom stop once the valve was open), else still on its way at max_time.
-  const auto conclude = [&](RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) {
-    if (r.endReason == EndReason::FullStroke || r.lock) return;
-    if (!turned && bottomStop) {
-      // The evidence from when the valve was fully open (valve opening, if instantaneous): from
-      // then on the piston had the whole gas force and still did not move.
-      const double open = sys.scenario.retractor.valveOpeningTime;
-      const auto row = std::find_if(r.history.begin(), r.history.end(), [&](const Station& s) { return s.time >= open; });
-      turned = stallAt(row == r.history.end() ? r.history.back() : *row, 0, sys.scenario,
-                       "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
-                       "the line's pull and its own weight");
-    }
-    if (turned) {
-      turned->iterations = passes;
-      r.stall = turned;
-      if (r.endReason == EndReason::MaxTime) r.endReason = EndReason::Stalled;
-    }
-  };
-  // The first crossing in the step from `previous` to `advanced`, located on the dense output to
-  // double precision in time: the stroke and the bottom stop of a free piston, the ground at
-  // payload coordinate *ground if there is one (kind None: a witness changed sign and back).
+  /// The first crossing in a step: the stroke or the bottom stop of a free piston, a body's
+  /// contact with the ground (kind None: a witness changed sign and back within the step).
   struct Crossing {
     enum Kind { None, FullStroke, BottomStop, Ground } kind = None;
     double time = 0;
+    std::size_t contact = 0;  ///< which, for Ground (AssembledSystem::contacts)
   };
-  const auto firstCrossing = [&](const Snapshot& advanced, const double* ground) {
-    struct Candidate {
-      Crossing::Kind kind;
-      std::size_t coordinate;
-      double level, sign;
-    };
-    std::vector<Candidate> candidates;
-    const bool pistonFree = !sys.piston.isLocked(integrator.getAdvancedState());
-    const double pistonAtEnd = advanced.coordinates[pistonCoordinate].value;
-    if (pistonFree && pistonAtEnd >= stroke) candidates.push_back({Crossing::FullStroke, pistonCoordinate, stroke, 1});
-    if (pistonFree && pistonAtEnd < 0) candidates.push_back({Crossing::BottomStop, pistonCoordinate, 0, -1});
-    if (ground && advanced.coordinates[payloadCoordinate].value <= *ground)
-      candidates.push_back({Crossing::Ground, payloadCoordinate, *ground, -1});
-    Crossing first;
-    if (candidates.empty()) return first;
-    first = {candidates.front().kind, advanced.time};
-    for (const Candidate& c : candidates) {
-      double lo = previous.time, hi = advanced.time;
-      for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + hi); ++i) {
-        const double mid = (lo + hi) / 2;
-        const double q = numerics::interpolateQuintic(previous.time, previous.coordinates[c.coordinate], advanced.time,
-                                                       advanced.coordinates[c.coordinate], mid)
-                             .value;
-        (c.sign * (q - c.level) < 0 ? lo : hi) = mid;
-      }
-      if (hi <= first.time) first = {c.kind, hi};
-    }
-    return first;
-  };
-  // The event's state from the dense output, realized: its accelerations and line tension are
-  // then the equations' own at that state, not the interpolant's, whose accelerations are the
-  // least accurate thing it carries.
-  const auto stateAt = [&](const Snapshot& advanced, double time) {
-    return sampler.stateFrom(sampler.interpolate(previous, advanced, time, integrator.getAdvancedState()),
-                             integrator.getAdvancedState());
-  };
-  const auto eventAt = [&](const Snapshot& advanced, double time) {
-    Snapshot event = sampler.capture(stateAt(advanced, time));
-    event.impactWork = impactWork;
-    return event;
-  };
-  const double groundLevel = activationHeight ? -*activationHeight : 0.0;
-  const double* ground = activationHeight ? &groundLevel : nullptr;
-  if (forks.atGround && forks.groundHeight && !(activationHeight && *activationHeight > *forks.groundHeight))
+
+  void chooseIntegrator();
+  void start();
+  void add(Recording& r, const Snapshot& snap) const;
+  void sampleUpTo(Recording& r, const Snapshot& next, double until);
+  void noteTurnBack(const Snapshot& from, const Snapshot& to);
+  void noteLeastSpeed(const Snapshot& from, const Snapshot& to);
+  /// A body's origin height in Ground, m, and its vertical velocity, m/s: its slide and its parents'.
+  double originHeight(const Snapshot& snap, std::size_t body) const;
+  double originHeightBetween(const Snapshot& from, const Snapshot& to, std::size_t body, double t) const;
+  double verticalVelocity(const Snapshot& snap, std::size_t body) const;
+  /// A contact point's height above the plane at z = plane, m.
+  double clearance(const Snapshot& snap, std::size_t contact, double plane) const;
+  Crossing firstCrossing(const Snapshot& advanced, std::optional<double> plane) const;
+  State stateAt(const Snapshot& advanced, double time) const;
+  Snapshot eventAt(const Snapshot& advanced, double time) const;
+  void forkAtGround(const Snapshot& advanced, long pass);
+  /// Handles the step's event; true when the run ends there.
+  bool handleEvent(const Snapshot& advanced, long pass);
+  void lockAt(const Snapshot& event, const State& atEvent, bool atStroke);
+  /// Frees a piston on its bottom stop once the gas would lift it; true when it did.
+  bool releaseFromBottomStop(const Snapshot& advanced);
+  void recordImpact(RunResult& r, const Snapshot& event, const Crossing& crossing) const;
+  void conclude(RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) const;
+  void reportIterationLimit();
+
+  const AssembledSystem& sys_;
+  const Sampler& sampler_;
+  const SimbodyForks& forks_;
+  RunResult run_;
+  std::unique_ptr<Integrator> integrator_;
+  bool implicit_ = false;
+  const double maxTime_, stroke_, interval_;
+  const std::optional<double> plane_;  ///< z of the ground in Ground, m, with an activation height
+  std::optional<double> forkedPlane_;  ///< the forked run's ground
+  bool forkPending_ = false;
+  Recording recording_{&run_};
+  Snapshot previous_, sample_;
+  double initialKineticEnergy_ = 0, impactWork_ = 0;
+  bool onBottomStop_ = false;
+  std::optional<RunResult::Stall> turnedBack_;
+  std::size_t pistonCoordinate_, payloadCoordinate_;
+  long pass_ = 0;
+};
+
+Integration::Integration(const AssembledSystem& system, const Sampler& sampler, const SimbodyForks& forks)
+    : sys_(system), sampler_(sampler), forks_(forks),
+      run_(beginRun(system.scenario(), system.physics(), "simbody", Formulation::Consistent)),
+      maxTime_(system.scenario().simulation.maxTime), stroke_(system.scenario().retractor.stroke),
+      interval_(system.settings().outputInterval),
+      plane_(system.scenario().simulation.activationHeight
+                 ? std::optional<double>(system.planeBelowReference(*system.scenario().simulation.activationHeight))
+                 : std::nullopt),
+      pistonCoordinate_(system.pistonIndex()), payloadCoordinate_(system.payloadIndex()) {
+  run_.terminalVelocity = sys_.terminalVelocity();
+  run_.extensionChannels = sys_.extensionChannels();
+  for (const multibody::ColumnSource& column : sys_.columns()) run_.declaredColumns.push_back(column.column);
+  if (interval_ > 0 && maxTime_ / interval_ > kMaxHistoryRows)
+    throw std::invalid_argument("an output interval of " + std::to_string(interval_) +
+                                " s over max_time would write more than a million history rows");
+  const std::optional<double>& activationHeight = sys_.scenario().simulation.activationHeight;
+  if (forks_.atGround && forks_.groundHeight && !(activationHeight && *activationHeight > *forks_.groundHeight))
     throw std::invalid_argument("a run forked at a ground needs an activation height beyond that ground");
-  const double forkedGroundLevel = forks.groundHeight ? -*forks.groundHeight : 0.0;
+  if (forks_.groundHeight) forkedPlane_ = sys_.planeBelowReference(*forks_.groundHeight);
+}
+
+void Integration::chooseIntegrator() {
+  // Runge–Kutta–Fehlberg (order 5) takes the fewest realizations on this smooth problem, and
+  // realizations are what a run costs.
+  using Choice = SimbodySettings::Integrator;
+  const SimbodySettings& settings = sys_.settings();
+  implicit_ = settings.integrator == Choice::CPodesBdf || (settings.integrator == Choice::Automatic && sys_.stiff());
+  if (implicit_)
+    integrator_ = std::make_unique<CPodesIntegrator>(sys_.system(), CPodes::BDF, CPodes::Newton);
+  else
+    integrator_ = std::make_unique<RungeKuttaFeldbergIntegrator>(sys_.system());
+  const double accuracy = implicit_ ? settings.bdfAccuracy : settings.accuracy;
+  integrator_->setAccuracy(accuracy);
+  integrator_->setConstraintTolerance(accuracy);
+  integrator_->setFinalTime(maxTime_);
+  // Sampled rows are interpolated within steps (numerics/dense_output.hpp); the velocities' quintic
+  // error grows as the fifth power of the step, so capping it keeps the rows' energy ledger
+  // within 4e-7 of the gas work at Tustin (uncapped: 2e-6). Unsampled runs need no cap.
+  if (interval_ > 0 && settings.maxStepWhenSampling > 0) integrator_->setMaximumStepSize(settings.maxStepWhenSampling);
+  // Control comes back after every internal step; output samples in between come from the
+  // dense output (a TimeStepper would cut every step at every sample time, and the
+  // integrator's own interpolation copies a whole State per sample).
+  integrator_->setReturnEveryInternalStep(true);
   // CPodes (BDF) finds a witness's root itself and ends the step there, so on it the run with
   // the ground takes a shorter last step than the run past it: no fork to the last bit.
-  bool forkPending = forks.atGround && forks.groundHeight && !implicit;
-  // Each pass is one internal step; the budget guards against an integrator held to tiny
-  // steps (a model too stiff for it), which would otherwise run for hours.
+  forkPending_ = forks_.atGround && forks_.groundHeight && !implicit_;
+}
+
+void Integration::start() {
+  State start = sys_.initialState();
+  sys_.system().realize(start, Stage::Acceleration);
+  // A gas too weak to lift the piston leaves it on its bottom stop from the start.
+  onBottomStop_ = sys_.piston().getOneUDot(start, MobilizerUIndex(0)) < 0;
+  if (onBottomStop_) {
+    sys_.piston().lockAt(start, 0.0, Motion::Position);
+    sys_.system().realize(start, Stage::Velocity);
+  }
+  integrator_->initialize(start);
+  previous_ = sampler_.capture(integrator_->getState());
+  initialKineticEnergy_ = sampler_.kineticEnergy(previous_);
+  // The sampled rows up to max_time, bounded (a row is a few hundred bytes), so that the
+  // history is not copied as it grows: reallocation was an eighth of a 1 ms-row run.
+  if (interval_ > 0) run_.history.reserve(static_cast<std::size_t>(std::min(maxTime_ / interval_, 2.0e4)) + 64);
+  run_.history.push_back(sampler_.toStation(previous_, 0, 0.0, initialKineticEnergy_));
+  run_.endReason = EndReason::MaxTime;
+}
+
+void Integration::add(Recording& r, const Snapshot& snap) const {
+  r.run->history.push_back(sampler_.toStation(snap, ++r.step, r.run->history.back().time, initialKineticEnergy_));
+}
+
+void Integration::sampleUpTo(Recording& r, const Snapshot& next, double until) {
+  if (interval_ <= 0) return;
+  for (double t = static_cast<double>(r.nextSample) * interval_; t < until - 1e-12 && t <= maxTime_;
+       t = static_cast<double>(++r.nextSample) * interval_) {
+    sampler_.interpolateInto(previous_, next, t, integrator_->getAdvancedState(), sample_);
+    add(r, sample_);
+  }
+}
+
+/// The piston stalls when it stops advancing short of the stroke: the first time its velocity
+/// relative to the cylinder turns from retraction back into the cylinder, located on the dense
+/// output. The run goes on (the piston falls back); if it never reaches the stroke after that,
+/// that is the verdict, with this instant's evidence.
+void Integration::noteTurnBack(const Snapshot& from, const Snapshot& to) {
+  const numerics::Kinematic& a = from.coordinates[pistonCoordinate_];
+  const numerics::Kinematic& b = to.coordinates[pistonCoordinate_];
+  if (turnedBack_ || from.pistonLocked || to.pistonLocked || !(a.rate > 0 && b.rate <= 0) || b.value >= stroke_) return;
+  const double at = util::bisectTime(from.time, to.time, [&](double t) {
+    return numerics::interpolateQuintic(from.time, a, to.time, b, t).rate > 0;
+  });
+  const Station row = sampler_.toStation(sampler_.interpolate(from, to, at, integrator_->getAdvancedState()), 0, 0.0, 0.0);
+  turnedBack_ = stallAt(row, row.motion.pistonDisplacement, sys_.scenario(),
+                        "the piston's velocity relative to the cylinder turned back into the cylinder short of "
+                        "the stroke, and the piston did not reach the stroke afterwards");
+}
+
+/// The payload's least speed inside each step, on the dense output.
+void Integration::noteLeastSpeed(const Snapshot& from, const Snapshot& to) {
+  const numerics::Kinematic& a = from.coordinates[payloadCoordinate_];
+  const numerics::Kinematic& b = to.coordinates[payloadCoordinate_];
+  const auto at = [&](double t) { return numerics::interpolateQuintic(from.time, a, to.time, b, t); };
+  if (const auto least = numerics::timeOfLeastSpeed(from.time, a, to.time, b, at))
+    run_.noteLeastPayloadSpeed({*least, std::abs(at(*least).rate), -at(*least).value});
+}
+
+double Integration::originHeight(const Snapshot& snap, std::size_t body) const {
+  const auto& bodies = sys_.bodies();
+  double height = bodies[body].startHeight;
+  for (int i = static_cast<int>(body); i >= 0; i = bodies[static_cast<std::size_t>(i)].parent)
+    height += snap.coordinates[static_cast<std::size_t>(i)].value * bodies[static_cast<std::size_t>(i)].axis[2];
+  return height;
+}
+
+double Integration::originHeightBetween(const Snapshot& from, const Snapshot& to, std::size_t body, double t) const {
+  const auto& bodies = sys_.bodies();
+  double height = bodies[body].startHeight;
+  for (int i = static_cast<int>(body); i >= 0; i = bodies[static_cast<std::size_t>(i)].parent) {
+    const auto k = static_cast<std::size_t>(i);
+    height += numerics::interpolateQuintic(from.time, from.coordinates[k], to.time, to.coordinates[k], t).value *
+              bodies[k].axis[2];
+  }
+  return height;
+}
+
+double Integration::verticalVelocity(const Snapshot& snap, std::size_t body) const {
+  const auto& bodies = sys_.bodies();
+  double velocity = 0;
+  for (int i = static_cast<int>(body); i >= 0; i = bodies[static_cast<std::size_t>(i)].parent)
+    velocity += snap.coordinates[static_cast<std::size_t>(i)].rate * bodies[static_cast<std::size_t>(i)].axis[2];
+  return velocity;
+}
+
+double Integration::clearance(const Snapshot& snap, std::size_t contact, double plane) const {
+  const GroundContactForce& c = *sys_.contacts()[contact];
+  return c.pointHeight(originHeight(snap, sys_.indexOfBody(c.body()))) - plane;
+}
+
+/// The first crossing in the step from previous_ to `advanced`, located on the dense output to
+/// double precision in time: the stroke and the bottom stop of a free piston, and a contact
+/// point's reaching the plane at z = *plane if there is one.
+Integration::Crossing Integration::firstCrossing(const Snapshot& advanced, std::optional<double> plane) const {
+  std::vector<std::pair<Crossing, std::function<bool(double)>>> candidates;  // with "not yet" at t
+  const bool pistonFree = !sys_.piston().isLocked(integrator_->getAdvancedState());
+  const double pistonAtEnd = advanced.coordinates[pistonCoordinate_].value;
+  const auto piston = [&](double t) {
+    return numerics::interpolateQuintic(previous_.time, previous_.coordinates[pistonCoordinate_], advanced.time,
+                                        advanced.coordinates[pistonCoordinate_], t)
+        .value;
+  };
+  if (pistonFree && pistonAtEnd >= stroke_)
+    candidates.push_back({{Crossing::FullStroke, 0, 0}, [&](double t) { return piston(t) - stroke_ < 0; }});
+  if (pistonFree && pistonAtEnd < 0)
+    candidates.push_back({{Crossing::BottomStop, 0, 0}, [&](double t) { return -(piston(t) - 0) < 0; }});
+  for (std::size_t c = 0; plane && c < sys_.contacts().size(); ++c) {
+    if (clearance(advanced, c, *plane) > 0) continue;
+    const GroundContactForce* contact = sys_.contacts()[c];
+    const std::size_t body = sys_.indexOfBody(contact->body());
+    candidates.push_back({{Crossing::Ground, 0, c}, [this, &advanced, contact, body, p = *plane](double t) {
+                            return contact->pointHeight(originHeightBetween(previous_, advanced, body, t)) - p > 0;
+                          }});
+  }
+  Crossing first;
+  if (candidates.empty()) return first;
+  first = {candidates.front().first.kind, advanced.time, candidates.front().first.contact};
+  for (const auto& [crossing, notYet] : candidates) {
+    const double at = util::bisectTime(previous_.time, advanced.time, notYet);
+    if (at <= first.time) first = {crossing.kind, at, crossing.contact};
+  }
+  return first;
+}
+
+/// The event's state from the dense output, realized: its accelerations and line tension are
+/// then the equations' own at that state, not the interpolant's, whose accelerations are the
+/// least accurate thing it carries.
+State Integration::stateAt(const Snapshot& advanced, double time) const {
+  return sampler_.stateFrom(sampler_.interpolate(previous_, advanced, time, integrator_->getAdvancedState()),
+                            integrator_->getAdvancedState());
+}
+
+Snapshot Integration::eventAt(const Snapshot& advanced, double time) const {
+  Snapshot event = sampler_.capture(stateAt(advanced, time));
+  event.impactWork = impactWork_;
+  return event;
+}
+
+/// The impact: the ground reference's speed at the first contact, and which body made it.
+void Integration::recordImpact(RunResult& r, const Snapshot& event, const Crossing& crossing) const {
+  const GroundContactForce& contact = *sys_.contacts()[crossing.contact];
+  const std::size_t body = sys_.indexOfBody(contact.body());
+  r.impact = RunResult::Impact{event.time, std::abs(verticalVelocity(event, sys_.groundReferenceIndex())),
+                               r.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting, contact.bodyName(),
+                               std::abs(verticalVelocity(event, body)), sys_.bodies()[sys_.groundReferenceIndex()].name};
+  r.endReason = EndReason::Touchdown;
+}
+
+/// A forked run to its ground ends in this step if a body reaches that ground first: as the
+/// run with that ground would, whose witness would have stopped the integrator here.
+void Integration::forkAtGround(const Snapshot& advanced, long pass) {
+  bool reaches = false;
+  for (std::size_t c = 0; c < sys_.contacts().size(); ++c)
+    reaches = reaches || (clearance(previous_, c, *forkedPlane_) > 0 && clearance(advanced, c, *forkedPlane_) <= 0);
+  if (!reaches) return;
+  const Crossing first = firstCrossing(advanced, forkedPlane_);
+  if (first.kind != Crossing::Ground) return;
+  RunResult own = run_;
+  Recording forked = recording_;
+  forked.run = &own;
+  const Snapshot event = eventAt(advanced, first.time);
+  sampleUpTo(forked, advanced, event.time);
+  add(forked, event);
+  recordImpact(own, event, first);
+  own.integratorSteps = pass;
+  conclude(own, turnedBack_, onBottomStop_, pass);
+  *forks_.atGround = std::move(own);
+  forkPending_ = false;
+}
+
+/// The piston hits a stop: locked there by an inelastic impulse (piston_stops.hpp), the run
+/// goes on from the locked state.
+void Integration::lockAt(const Snapshot& event, const State& atEvent, bool atStroke) {
+  const double speedBefore = -sys_.payload().getOneU(atEvent, MobilizerUIndex(0));
+  const double energyBefore = sys_.system().calcKineticEnergy(atEvent);
+  const State locked = lockPiston(sys_, atEvent, atStroke ? stroke_ : 0.0);
+  const double energyLoss = energyBefore - sys_.system().calcKineticEnergy(locked);
+  impactWork_ -= energyLoss;
+  if (atStroke)
+    run_.lock = RunResult::Lock{event.time, speedBefore, -sys_.payload().getOneU(locked, MobilizerUIndex(0)), energyLoss};
+  else
+    onBottomStop_ = true;
+  integrator_->initialize(locked);
+  previous_ = sampler_.capture(locked);
+  previous_.impactWork = impactWork_;
+  add(recording_, previous_);
+}
+
+bool Integration::handleEvent(const Snapshot& advanced, long pass) {
+  const Crossing crossing = firstCrossing(advanced, plane_);
+  if (crossing.kind == Crossing::None) {  // a witness changed sign and back within the step: nothing to do
+    sampleUpTo(recording_, advanced, advanced.time);
+    previous_ = advanced;
+    return false;
+  }
+  const State atEvent = stateAt(advanced, crossing.time);
+  Snapshot event = sampler_.capture(atEvent);
+  event.impactWork = impactWork_;
+  sampleUpTo(recording_, advanced, event.time);
+  add(recording_, event);
+  const bool lockAtStroke = crossing.kind == Crossing::FullStroke && plane_;
+  if (lockAtStroke && forks_.atFullStroke) {  // where the run without a ground ends
+    *forks_.atFullStroke = run_;
+    forks_.atFullStroke->endReason = EndReason::FullStroke;
+    forks_.atFullStroke->integratorSteps = pass;
+  }
+  if (lockAtStroke || crossing.kind == Crossing::BottomStop) {
+    lockAt(event, atEvent, lockAtStroke);
+    return false;
+  }
+  if (crossing.kind == Crossing::FullStroke)
+    run_.endReason = EndReason::FullStroke;
+  else
+    recordImpact(run_, event, crossing);
+  return true;
+}
+
+/// On its bottom stop the piston stays while the stop pushes; once the gas would lift it (the
+/// stop would have to pull), it is released, at the reaction's zero between steps, found by
+/// bisection on states from the dense output (the reaction is not linear in time: a valve
+/// still opening makes it fall as a cubic).
+bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
+  if (!onBottomStop_ || !(stopReaction(sys_, integrator_->getAdvancedState()) < 0)) return false;
+  const State& pattern = integrator_->getAdvancedState();
+  const double release = util::bisectBracket(
+      previous_.time, advanced.time,
+      [&](double t) { return stopReaction(sys_, sampler_.stateFrom(sampler_.interpolate(previous_, advanced, t, pattern), pattern)) > 0; },
+      60, [](double t) { return 1e-14 * (1 + t); });
+  const Snapshot atRelease = sampler_.interpolate(previous_, advanced, release, pattern);
+  sampleUpTo(recording_, advanced, release);
+  State freed = sampler_.stateFrom(atRelease, pattern);
+  sys_.piston().unlock(freed);
+  sys_.system().realize(freed, Stage::Velocity);
+  integrator_->initialize(freed);
+  onBottomStop_ = false;
+  previous_ = sampler_.capture(freed);
+  previous_.impactWork = impactWork_;
+  return true;
+}
+
+/// Short of the stroke at the end: stalled if the piston stopped advancing (it turned back, or
+/// never left its bottom stop once the valve was open), else still on its way at max_time.
+void Integration::conclude(RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) const {
+  if (r.endReason == EndReason::FullStroke || r.lock) return;
+  if (!turned && bottomStop) {
+    // The evidence from when the valve was fully open (valve opening, if instantaneous): from
+    // then on the piston had the whole gas force and still did not move.
+    const double open = sys_.scenario().retractor.valveOpeningTime;
+    const auto row = std::find_if(r.history.begin(), r.history.end(), [&](const Station& s) { return s.time >= open; });
+    turned = stallAt(row == r.history.end() ? r.history.back() : *row, 0, sys_.scenario(),
+                     "the piston stayed on its bottom stop to the end of the run: the gas never outweighed "
+                     "the line's pull and its own weight");
+  }
+  if (turned) {
+    turned->iterations = passes;
+    r.stall = turned;
+    if (r.endReason == EndReason::MaxTime) r.endReason = EndReason::Stalled;
+  }
+}
+
+void Integration::reportIterationLimit() {
+  const Station& last = run_.history.back();
+  std::ostringstream why;
+  why << "the " << (implicit_ ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator reached only t = " << last.time
+      << " s of max_time " << maxTime_ << " s: the model is too stiff or too fast for it"
+      << (implicit_ ? "" : " (try --integrator bdf)");
+  run_.endReason = EndReason::IterationLimit;
+  run_.iterationLimit = RunResult::IterationLimit{"the Simbody engine's integrator steps", sys_.settings().maxSteps,
+                                                  last.time, last.motion.pistonDisplacement, why.str()};
+}
+
+/// Each pass is one internal step; the budget guards against an integrator held to tiny steps
+/// (a model too stiff for it), which would otherwise run for hours.
+RunResult Integration::run() {
+  chooseIntegrator();
+  start();
   bool finished = false;
-  long pass = 0;
-  for (; pass < sys.settings.maxSteps && !finished; ++pass) {
-    const Integrator::SuccessfulStepStatus status = integrator.stepTo(maxTime, Infinity);
+  for (; pass_ < sys_.settings().maxSteps && !finished; ++pass_) {
+    const Integrator::SuccessfulStepStatus status = integrator_->stepTo(maxTime_, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
-    if (sys.settings.progress) sys.settings.progress(integrator.getTime(), maxTime);
-    Snapshot advanced = sampler.capture(integrator.getAdvancedState());
-    advanced.impactWork = impactWork;
-    noteTurnBack(previous, advanced);
-    noteLeastSpeed(previous, advanced);
-    // A forked run to the ground ends in this step if the payload reaches it first: as the run
-    // with that ground would, whose witness would have stopped the integrator here.
-    if (forkPending && previous.coordinates[payloadCoordinate].value > forkedGroundLevel &&
-        advanced.coordinates[payloadCoordinate].value <= forkedGroundLevel) {
-      const Crossing first = firstCrossing(advanced, &forkedGroundLevel);
-      if (first.kind == Crossing::Ground) {
-        RunResult own = run;
-        Recording forked = recording;
-        forked.run = &own;
-        const Snapshot event = eventAt(advanced, first.time);
-        sampleUpTo(forked, advanced, event.time);
-        add(forked, event);
-        own.impact = RunResult::Impact{event.time, std::abs(event.coordinates[payloadCoordinate].rate),
-                                       own.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
-        own.endReason = EndReason::Touchdown;
-        own.integratorSteps = pass;
-        conclude(own, turnedBack, onBottomStop, pass);
-        *forks.atGround = std::move(own);
-        forkPending = false;
-      }
-    }
+    if (sys_.settings().progress) sys_.settings().progress(integrator_->getTime(), maxTime_);
+    Snapshot advanced = sampler_.capture(integrator_->getAdvancedState());
+    advanced.impactWork = impactWork_;
+    noteTurnBack(previous_, advanced);
+    noteLeastSpeed(previous_, advanced);
+    if (forkPending_) forkAtGround(advanced, pass_);
     if (status == Integrator::ReachedEventTrigger) {
-      // The step from `previous` to `advanced` holds a crossing; find which, and locate it on
-      // the dense output to double precision in time.
-      const Crossing crossing = firstCrossing(advanced, ground);
-      if (crossing.kind == Crossing::None) {  // a witness changed sign and back within the step: nothing to do
-        sampleUpTo(recording, advanced, advanced.time);
-        previous = advanced;
-        continue;
+      if (handleEvent(advanced, pass_)) {
+        finished = true;
+        break;
       }
-      const Crossing::Kind first = crossing.kind;
-      const State atEvent = stateAt(advanced, crossing.time);
-      Snapshot event = sampler.capture(atEvent);
-      event.impactWork = impactWork;
-      sampleUpTo(recording, advanced, event.time);
-      add(recording, event);
-      const bool lockAtStroke = first == Crossing::FullStroke && activationHeight;
-      if (lockAtStroke && forks.atFullStroke) {  // where the run without a ground ends
-        *forks.atFullStroke = run;
-        forks.atFullStroke->endReason = EndReason::FullStroke;
-        forks.atFullStroke->integratorSteps = pass;
-      }
-      if (lockAtStroke || first == Crossing::BottomStop) {
-        const double speedBefore = -sys.payload.getOneU(atEvent, MobilizerUIndex(0));
-        const double energyBefore = sys.system.calcKineticEnergy(atEvent);
-        const State locked = lockPiston(sys, atEvent, lockAtStroke ? stroke : 0.0);
-        const double energyLoss = energyBefore - sys.system.calcKineticEnergy(locked);
-        impactWork -= energyLoss;
-        if (lockAtStroke)
-          run.lock = RunResult::Lock{event.time, speedBefore, -sys.payload.getOneU(locked, MobilizerUIndex(0)), energyLoss};
-        else
-          onBottomStop = true;
-        integrator.initialize(locked);
-        previous = sampler.capture(locked);
-        previous.impactWork = impactWork;
-        add(recording, previous);
-        continue;
-      }
-      if (first == Crossing::FullStroke) {
-        run.endReason = EndReason::FullStroke;
-      } else {
-        run.impact = RunResult::Impact{event.time, std::abs(event.coordinates[payloadCoordinate].rate),
-                                       run.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting};
-        run.endReason = EndReason::Touchdown;
-      }
-      finished = true;
-      break;
+      continue;
     }
-    if (onBottomStop) {
-      // On its bottom stop the piston stays while the stop pushes; once the gas would lift it
-      // (the stop would have to pull), it is released, at the reaction's zero between steps,
-      // found by bisection on states from the dense output (the reaction is not linear in
-      // time: a valve still opening makes it fall as a cubic).
-      const double reaction = stopReaction(sys, integrator.getAdvancedState());
-      if (reaction < 0) {
-        double lo = previous.time, hi = advanced.time;
-        for (int i = 0; i < 60 && hi - lo > 1e-14 * (1 + hi); ++i) {
-          const double mid = (lo + hi) / 2;
-          const State at = sampler.stateFrom(sampler.interpolate(previous, advanced, mid, integrator.getAdvancedState()),
-                                         integrator.getAdvancedState());
-          (stopReaction(sys, at) > 0 ? lo : hi) = mid;
-        }
-        const double release = hi;
-        const Snapshot atRelease = sampler.interpolate(previous, advanced, release, integrator.getAdvancedState());
-        sampleUpTo(recording, advanced, release);
-        State freed = sampler.stateFrom(atRelease, integrator.getAdvancedState());
-        sys.piston.unlock(freed);
-        sys.system.realize(freed, Stage::Velocity);
-        integrator.initialize(freed);
-        onBottomStop = false;
-        previous = sampler.capture(freed);
-        previous.impactWork = impactWork;
-        continue;
-      }
-    }
-    sampleUpTo(recording, advanced, advanced.time);
-    const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime;
-    if ((interval <= 0 || last) && advanced.time > run.history.back().time) add(recording, advanced);
+    if (releaseFromBottomStop(advanced)) continue;
+    sampleUpTo(recording_, advanced, advanced.time);
+    const bool last = status == Integrator::EndOfSimulation || advanced.time >= maxTime_;
+    if ((interval_ <= 0 || last) && advanced.time > run_.history.back().time) add(recording_, advanced);
     if (last) finished = true;
-    previous = advanced;
+    previous_ = advanced;
   }
-  run.integratorSteps = pass;
+  run_.integratorSteps = pass_;
   if (!finished) {
-    const Station& last = run.history.back();
-    std::ostringstream why;
-    why << "the " << (implicit ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator reached only t = " << last.time
-        << " s of max_time " << maxTime << " s: the model is too stiff or too fast for it"
-        << (implicit ? "" : " (try --integrator bdf)");
-    run.endReason = EndReason::IterationLimit;
-    run.iterationLimit = RunResult::IterationLimit{"the Simbody engine's integrator steps", sys.settings.maxSteps,
-                                                   last.time, last.motion.pistonDisplacement, why.str()};
-    return run;
+    reportIterationLimit();
+    return std::move(run_);
   }
-  conclude(run, turnedBack, onBottomStop, pass);
-  return run;
+  conclude(run_, turnedBack_, onBottomStop_, pass_);
+  return std::move(run_);
+}
+
+}  // namespace
+
+RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
+  return Integration(system_->assembled, system_->sampler, forks).run();
 }
 
 std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model) {
   std::vector<std::string> extensions;
-  if (model.links.size() > 3) {
-    std::string names;
-    for (const auto& link : model.links)
-      if (link.name != "payload" && link.name != "piston") names += (names.empty() ? "" : ", ") + link.name;
-    extensions.push_back(std::to_string(model.links.size()) + " bodies instead of three (" + names + ")");
-  }
+  // By role: the payload, the piston and one canopy are the three masses; more canopies are a
+  // cluster, any other link a body of its own.
+  std::vector<std::string> canopies, others;
+  for (const auto& force : model.forces)
+    if (const multibody::ForceType* type = multibody::findForceType(force.type); type && type->actsOnCanopy)
+      canopies.push_back(force.link);
+  for (const auto& link : model.links)
+    if (link.name != model.roleLink(Role::Payload) && link.name != model.roleLink(Role::Piston) &&
+        std::find(canopies.begin(), canopies.end(), link.name) == canopies.end())
+      others.push_back(link.name);
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+    return text;
+  };
+  if (canopies.size() > 1)
+    extensions.push_back("a cluster of " + std::to_string(canopies.size()) + " canopies (" + listed(canopies) + ")");
+  if (!others.empty())
+    extensions.push_back(std::to_string(others.size()) + (others.size() == 1 ? " body" : " bodies") +
+                         " besides the three masses (" + listed(others) + ")");
   // Each type says whether it belongs to the three-mass model (the analytic engines have those
   // too) and, if not, what it adds.
   for (const auto& force : model.forces) {

@@ -9,6 +9,8 @@
 
 #include <optional>
 
+#include "prsls/util/bracket.hpp"
+
 namespace prsls::numerics {
 
 /// A coordinate and its first two time derivatives.
@@ -87,12 +89,7 @@ private:
 template <typename At>
 std::optional<double> timeOfLeastSpeed(double t0, const Kinematic& start, double t1, const Kinematic& end, At at) {
   const auto bisect = [&](auto positiveBefore) {
-    double lo = t0, hi = t1;
-    for (int i = 0; i < 80 && hi - lo > 1e-15 * (1 + (hi < 0 ? -hi : hi)); ++i) {
-      const double mid = (lo + hi) / 2;
-      (positiveBefore(at(mid)) ? lo : hi) = mid;
-    }
-    return hi;
+    return util::bisectTime(t0, t1, [&](double t) { return positiveBefore(at(t)); });
   };
   if ((start.rate > 0) != (end.rate > 0)) {
     const bool upward = start.rate > 0;

@@ -70,6 +70,11 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
     j["stall"] = nullptr;
   }
   j["warnings"] = summaryWarnings(s);
+  // Which body touched the ground first, and its own speed then (impact_speed_in_s is the
+  // ground reference's): present when the run touched down.
+  if (s.impact)
+    j["first_contact"] = {{"body", s.impact->body},
+                          {"speed_in_s", checked(inches(s.impact->bodySpeed), "first_contact.speed_in_s")}};
   if (s.iterationLimit) {
     j["iteration_limit"] = {{"iteration", s.iterationLimit->iteration},
                             {"budget", s.iterationLimit->budget},
@@ -147,6 +152,9 @@ std::string summaryTable(const Summary& s) {
                                            speedForPeople(s.lock->payloadSpeedAfter));
   if (s.impact)
     row("ground impact", speedForPeople(s.impact->speed) + " at " + seconds(s.impact->time) + ", " + toString(s.impact->phase));
+  if (s.impact && s.impact->body != s.impact->reference)
+    row("first contact", s.impact->body + " at " + speedForPeople(s.impact->bodySpeed) + ", before the " +
+                             s.impact->reference + " (the impact speed is the " + s.impact->reference + "'s)");
   row("outcome", std::string(toString(s.outcome)) +
                      (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
                                : s.outcome == Outcome::NotLanded ? " (no ground: no activation height)" : ""));

@@ -9,6 +9,15 @@ Parachute::Parachute(const Scenario::Parachute& parachute, double airDensity) {
   dragConstant_ = airDensity * M_PI * radius * radius * parachute.dragCoefficient / 2.0;
   apparentMass_ = 2.0 / 3.0 * M_PI * airDensity * radius * radius * radius;
   if (parachute.apparentMass == ApparentMassModel::PorosityCorrected) apparentMass_ *= porosityFactor(parachute.porosity);
+  if (parachute.apparentMassGiven) apparentMass_ = *parachute.apparentMassGiven;
+}
+
+Parachute::Parachute(const std::vector<Scenario::Canopy>& cluster, double airDensity) : dragConstant_(0), apparentMass_(0) {
+  for (const Scenario::Canopy& canopy : cluster) {
+    const Parachute one(canopy.parachute, airDensity);
+    dragConstant_ += one.dragConstant_;
+    apparentMass_ += one.apparentMass_;
+  }
 }
 
 double Parachute::porosityFactor(double p) {

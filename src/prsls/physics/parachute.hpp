@@ -16,6 +16,7 @@
 ///    hemisphere (a 30 % porous canopy carries 57 % of its air), it does not replace it.
 
 #include <cmath>
+#include <vector>
 
 #include "prsls/scenario/scenario.hpp"
 
@@ -24,6 +25,9 @@ namespace prsls {
 class Parachute {
 public:
   Parachute(const Scenario::Parachute& parachute, double airDensity);
+  /// A cluster's canopies as one, moving together: the sum of their drag constants and of
+  /// their apparent masses.
+  Parachute(const std::vector<Scenario::Canopy>& cluster, double airDensity);
 
   /// Drag force opposing a velocity: C1·v·|v|, positive (upward) for a descending canopy.
   double drag(double downwardVelocity) const { return dragConstant_ * downwardVelocity * std::abs(downwardVelocity); }
@@ -34,7 +38,7 @@ public:
 
   /// C1 = ρ·π·rp²·CD/2, N per (m/s)².
   double dragConstant() const { return dragConstant_; }
-  /// Mc, kg: (2/3)·π·ρ·rp³ times the porosity factor when porosity-corrected.
+  /// Mc, kg: (2/3)·π·ρ·rp³ times the porosity factor when porosity-corrected, or as stated.
   double apparentMass() const { return apparentMass_; }
   /// The factor f(p) = ka(p)/ka(0) above; 1 at zero porosity.
   static double porosityFactor(double porosity);

@@ -4,7 +4,8 @@ namespace prsls {
 
 ThreeMassSystem::ThreeMassSystem(const Scenario& scenario)
     : gas_(scenario.retractor, scenario.gas, scenario.environment.ambientPressure),
-      parachute_(scenario.parachute, scenario.environment.airDensity),
+      parachute_(scenario.cluster.empty() ? Parachute(scenario.parachute, scenario.environment.airDensity)
+                                          : Parachute(scenario.cluster, scenario.environment.airDensity)),
       friction_(scenario.retractor.sealFriction, scenario.retractor.sheaveEfficiency,
                 scenario.retractor.mechanicalAdvantage),
       mechanicalAdvantage_(scenario.retractor.mechanicalAdvantage),

@@ -139,11 +139,15 @@ struct RunResult {
     if (!leastPayloadSpeed || candidate.speed < leastPayloadSpeed->speed) leastPayloadSpeed = candidate;
   }
 
-  /// Ground contact, located within the step that crosses it.
+  /// Ground contact, located within the step that crosses it: the first body's to reach the
+  /// ground (the multibody engine watches every link; the analytic engines, the payload).
   struct Impact {
     double time = 0;
-    double speed = 0;  ///< payload speed, positive
+    double speed = 0;  ///< the ground reference's (the payload's) speed then, positive
     ImpactPhase phase = ImpactPhase::Retracting;
+    std::string body = "payload";  ///< the body that touched first
+    double bodySpeed = 0;          ///< its own speed, positive (the payload's: `speed`)
+    std::string reference = "payload";  ///< the ground reference, whose speed `speed` is
   };
   std::optional<Impact> impact;
 };

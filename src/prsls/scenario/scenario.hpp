@@ -96,7 +96,20 @@ struct Scenario {
     ApparentMassModel apparentMass = ApparentMassModel::Hemisphere;
     double porosity = 0;      ///< effective porosity (fraction), for PorosityCorrected
     double canopyWeight = 0;  ///< the canopy's own weight (fabric); 0 in the report's model
+    /// kg: the air carried along, stated explicitly (`apparent_mass: 12 lb`), which overrides
+    /// the model (hemisphere or porosity-corrected); none when the model gives it.
+    std::optional<double> apparentMassGiven;
   } parachute;
+  /// A canopy of a cluster (`parachutes:`), on the model's link of that name.
+  struct Canopy {
+    std::string link;
+    Parachute parachute;
+  };
+  /// The canopies of a cluster, each on its own link, from `parachutes:`; empty when the
+  /// scenario has one canopy (`parachute:`). For a cluster, `parachute` is its equivalent single
+  /// canopy as far as the scenario's words go: the same drag area (Σ CD·S, at the first canopy's
+  /// CD) and the canopies' weight; its apparent mass is the canopies' sum (physics/parachute.hpp).
+  std::vector<Canopy> cluster;
 
   /// An elastic line, for models that have a `tension_line` force element naming its section:
   /// one tension-only spring-damper, or M in series with the line's mass lumped at the nodes

@@ -229,12 +229,20 @@ const QuantityDeclaration& declared(const Mapping& mapping, const std::string& k
   return *declaration;
 }
 
-/// A declared quantity, its dimension, unit and range from its declaration.
-double readDeclared(const Mapping& mapping, const std::string& key) {
-  const QuantityDeclaration& d = declared(mapping, key);
+/// A declared quantity read under the declaration of `declarationKey` (a cluster's canopies are
+/// read as parachute's keys are), its dimension, unit and range from that declaration.
+double readDeclaredAs(const Mapping& mapping, const std::string& key, const std::string& declarationKey) {
+  const QuantityDeclaration* found = findQuantity(declarationKey);
+  if (!found) throw std::logic_error("no declaration for " + declarationKey);
+  const QuantityDeclaration& d = *found;
   if (d.dimension)
     return readQuantity(mapping, key, QuantitySpec{*d.dimension, d.unit.c_str(), d.lowerExclusive, d.upperInclusive});
   return readNumber(mapping, key, d.lowerExclusive, d.upperInclusive);
+}
+
+/// A declared quantity, its dimension, unit and range from its declaration.
+double readDeclared(const Mapping& mapping, const std::string& key) {
+  return readDeclaredAs(mapping, key, declared(mapping, key).key);
 }
 
 double readOptionalDeclared(const Mapping& mapping, const std::string& key, double fallback) {
@@ -316,11 +324,83 @@ static void recordKeyLines(const YAML::Node& node, const std::string& prefix, st
   }
 }
 
+std::vector<std::string> parachuteKeys() {
+  return {"diameter", "drag_coefficient", "apparent_mass", "porosity", "canopy_weight"};
+}
+
+/// A canopy's keys, the `parachute` section's or an entry of `parachutes` (read under the
+/// section's declarations). apparent_mass is a model's word or a mass.
+Scenario::Parachute readParachute(const Mapping& section) {
+  Scenario::Parachute p;
+  const auto read = [&](const std::string& key) { return readDeclaredAs(section, key, "parachute." + key); };
+  p.diameter = read("diameter");
+  p.dragCoefficient = read("drag_coefficient");
+  if (section.has("apparent_mass")) {
+    const YAML::Node node = section.required("apparent_mass");
+    const std::string text = node.IsScalar() ? node.Scalar() : "";
+    if (text == "hemisphere") {
+      p.apparentMass = ApparentMassModel::Hemisphere;
+    } else if (text == "porosity_corrected") {
+      p.apparentMass = ApparentMassModel::PorosityCorrected;
+    } else if (splitQuantity(text)) {
+      // A mass from a gram to a thousand tonnes of air; a bare number is in pounds (mass).
+      p.apparentMassGiven = quantityFromText(text, QuantitySpec{Dimension::Mass, "lb", 2e-3, 2e6}, section.file(),
+                                             lineOf(node), section.dotted("apparent_mass"));
+    } else {
+      throw InputError(section.file(), lineOf(node), section.dotted("apparent_mass"),
+                       "expected hemisphere, porosity_corrected or a mass such as '12 lb', got " +
+                           (node.IsScalar() ? "'" + text + "'" : describe(node)));
+    }
+  }
+  if (p.apparentMass == ApparentMassModel::PorosityCorrected || section.has("porosity")) p.porosity = read("porosity");
+  p.canopyWeight = section.has("canopy_weight") ? read("canopy_weight") : 0.0;
+  return p;
+}
+
+/// `parachutes:`, a list of canopies, each on the model's link it names.
+std::vector<Scenario::Canopy> readCluster(const Mapping& top) {
+  const YAML::Node list = top.required("parachutes");
+  constexpr std::size_t kMostCanopies = 64;  // clusters of airdrop fly up to eight
+  if (!list.IsSequence() || list.size() == 0 || list.size() > kMostCanopies)
+    throw InputError(top.file(), lineOf(list), "parachutes",
+                     "expected a list of 1 to " + std::to_string(kMostCanopies) +
+                         " canopies, each a mapping of link, diameter, drag_coefficient, ...");
+  std::vector<std::string> keys = parachuteKeys();
+  keys.insert(keys.begin(), "link");
+  std::vector<Scenario::Canopy> cluster;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Mapping entry(list[i], "parachutes[" + std::to_string(i) + "]", top.file(), keys);
+    Scenario::Canopy canopy{readString(entry, "link"), readParachute(entry)};
+    for (const Scenario::Canopy& other : cluster)
+      if (other.link == canopy.link)
+        throw InputError(top.file(), lineOf(entry.required("link")), entry.dotted("link"),
+                         "link '" + canopy.link + "' has a canopy already");
+    cluster.push_back(canopy);
+  }
+  return cluster;
+}
+
+/// The single canopy a cluster is, in the scenario's words: the same drag area Σ CD·S at the
+/// first canopy's drag coefficient, and the canopies' weight (their apparent mass is summed
+/// where it is computed, physics/parachute.hpp).
+Scenario::Parachute clusterEquivalent(const std::vector<Scenario::Canopy>& cluster) {
+  Scenario::Parachute equivalent = cluster.front().parachute;
+  double dragArea = 0, weight = 0;  // Σ CD·D², Σ W
+  for (const Scenario::Canopy& canopy : cluster) {
+    dragArea += canopy.parachute.dragCoefficient * canopy.parachute.diameter * canopy.parachute.diameter;
+    weight += canopy.parachute.canopyWeight;
+  }
+  equivalent.diameter = std::sqrt(dragArea / equivalent.dragCoefficient);
+  equivalent.canopyWeight = weight;
+  equivalent.apparentMassGiven.reset();
+  return equivalent;
+}
+
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const std::string& baseDirectory) {
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
   const Mapping top(root, "", file,
-                    {"name", "model", "retractor", "payload", "parachute", "suspension_lines", "risers", "gas", "environment",
+                    {"name", "model", "retractor", "payload", "parachute", "parachutes", "suspension_lines", "risers", "gas", "environment",
                      "simulation"});
   Scenario scenario;
   recordKeyLines(root, "", scenario.keyLines);
@@ -373,18 +453,15 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
                      "expected less than payload.weight (the suspended weight includes the piston)");
 
-  const Mapping parachute =
-      top.child("parachute", {"diameter", "drag_coefficient", "apparent_mass", "porosity", "canopy_weight"});
-  auto& p = scenario.parachute;
-  p.diameter = readDeclared(parachute, "diameter");
-  p.dragCoefficient = readDeclared(parachute, "drag_coefficient");
-  if (parachute.has("apparent_mass"))
-    p.apparentMass = readChoice<ApparentMassModel>(
-        parachute, "apparent_mass",
-        {{"hemisphere", ApparentMassModel::Hemisphere}, {"porosity_corrected", ApparentMassModel::PorosityCorrected}});
-  if (p.apparentMass == ApparentMassModel::PorosityCorrected || parachute.has("porosity"))
-    p.porosity = readDeclared(parachute, "porosity");
-  p.canopyWeight = readOptionalDeclared(parachute, "canopy_weight", 0.0);
+  if (top.has("parachutes")) {
+    if (top.has("parachute"))
+      throw InputError(file, lineOf(top.required("parachutes")), "parachutes",
+                       "a scenario gives parachute (one canopy) or parachutes (a cluster), not both");
+    scenario.cluster = readCluster(top);
+    scenario.parachute = clusterEquivalent(scenario.cluster);
+  } else {
+    scenario.parachute = readParachute(top.child("parachute", parachuteKeys()));
+  }
 
   scenario.suspensionLines = readElasticLine(file, top, "suspension_lines");
   scenario.risers = readElasticLine(file, top, "risers");

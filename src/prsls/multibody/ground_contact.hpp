@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// Ground contact: a force element between a point of a body and the ground, with the contact
+/// law behind an interface. Every body of a model can touch the ground; one body is the ground
+/// reference (the model's `ground_reference` role, by default the payload), whose height above
+/// the ground at valve opening is the scenario's activation height, so that the ground plane
+/// lies at z = z_reference(0) − h in Ground (z up) for every body.
+///
+/// A rigid stop (the law here) is an event, not a force: the first body whose contact point
+/// reaches the plane ends the run there, located on the dense output. A compliant law (a pad,
+/// an airbag) pushes with push(penetration, rate) and reports its power to the ledger.
+
+#include <Simbody.h>
+
+#include <memory>
+#include <string>
+
+#include "prsls/multibody/force_elements.hpp"
+
+namespace prsls::multibody {
+
+/// How a body meets the ground. Penetration d ≥ 0 below the plane, m; its rate, m/s.
+class ContactLaw {
+public:
+  virtual ~ContactLaw() = default;
+  /// The law's name, as a model or a report gives it ("rigid").
+  virtual const char* name() const = 0;
+  /// A rigid law stops the run at first contact (an event); others push.
+  virtual bool rigid() const = 0;
+  /// The ground's push on the body, N, up; zero out of contact (and always, for a rigid law).
+  virtual double push(double penetration, double penetrationRate) const = 0;
+};
+
+/// A rigid ground: the run ends where a body first reaches it (today's touchdown).
+class RigidStop final : public ContactLaw {
+public:
+  const char* name() const override { return "rigid"; }
+  bool rigid() const override { return true; }
+  double push(double, double) const override { return 0; }
+};
+
+/// One body's contact point (its origin, or `depthBelowOrigin` m below it) against the ground
+/// plane at `groundLevel` (m, z in Ground). As a Simbody force, the law's push on the body at
+/// that point; its power push·ż goes to the ledger channel "ground_contact" when the law pushes.
+class GroundContactForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+public:
+  GroundContactForce(std::string bodyName, SimTK::MobilizedBody body, double depthBelowOrigin, double groundLevel,
+                     std::shared_ptr<const ContactLaw> law)
+      : bodyName_(std::move(bodyName)), body_(body), depth_(depthBelowOrigin), groundLevel_(groundLevel),
+        law_(std::move(law)) {}
+
+  const std::string& bodyName() const { return bodyName_; }
+  const SimTK::MobilizedBody& body() const { return body_; }
+  const ContactLaw& law() const { return *law_; }
+  /// Height of the contact point above the plane, m (negative: below it); state at Position.
+  double clearance(const SimTK::State& state) const;
+  /// The contact point's height in Ground from its body's origin height, m.
+  double pointHeight(double originHeight) const { return originHeight - depth_; }
+  /// Its clearance from the body's origin height (m, in Ground): for interpolated instants.
+  double clearanceAt(double originHeight) const { return pointHeight(originHeight) - groundLevel_; }
+  /// Its vertical velocity, m/s (up positive); state at Velocity.
+  double verticalVelocity(const SimTK::State& state) const { return body_.getBodyOriginVelocity(state)[2]; }
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
+
+private:
+  double pushNow(const SimTK::State& state) const;
+  std::string bodyName_;
+  SimTK::MobilizedBody body_;
+  double depth_;        ///< m, of the contact point below the body's origin
+  double groundLevel_;  ///< m, z of the ground plane in Ground
+  std::shared_ptr<const ContactLaw> law_;
+};
+
+/// Fires when a contact point reaches the ground plane (its clearance falls through zero); the
+/// engine acts on it. The witness of the payload's origin is the payload slider's coordinate
+/// above its ground level, as the ground event always was.
+class ContactEvent : public SimTK::TriggeredEventHandler {
+public:
+  explicit ContactEvent(const GroundContactForce& contact);
+  SimTK::Real getValue(const SimTK::State& state) const override { return contact_.clearance(state); }
+  void handleEvent(SimTK::State&, SimTK::Real, bool& shouldTerminate) const override { shouldTerminate = true; }
+
+private:
+  const GroundContactForce& contact_;
+};
+
+}  // namespace prsls::multibody
