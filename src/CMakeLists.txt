@@ -16,6 +16,8 @@ add_library(prsls_objects OBJECT
   prsls/results/three_mass_rows.cpp
   prsls/physics/locked_descent.cpp
   prsls/physics/valve_flow.cpp
+  prsls/physics/landing_pad.cpp
+  prsls/results/landing_recorder.cpp
   prsls/numerics/dense_output.cpp
   prsls/results/run_result.cpp
   prsls/results/outcome.cpp
@@ -24,6 +26,7 @@ add_library(prsls_objects OBJECT
   prsls/analytic/linear_acceleration_scheme.cpp
   prsls/analytic/descent.cpp
   prsls/analytic/adaptive_scheme.cpp
+  prsls/analytic/landing.cpp
   prsls/multibody/model_description.cpp
   prsls/multibody/force_elements.cpp
   prsls/multibody/force_registry.cpp

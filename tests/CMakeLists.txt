@@ -29,6 +29,7 @@ add_executable(prsls_tests
   test_any_model.cpp
   test_drop_zone.cpp
   test_trigger.cpp
+  test_landing.cpp
   test_field_chart.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})

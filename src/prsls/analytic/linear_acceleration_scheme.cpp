@@ -1,5 +1,7 @@
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 
+#include "prsls/analytic/detail/landing.hpp"
+
 #include "prsls/results/detail/three_mass_rows.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -437,8 +439,12 @@ Scenario threeMassReduction(Scenario scenario) {
 
 RunResult runAnalytic(const Scenario& scenario) {
   requireThreeMassScenario(scenario);
-  if (scenario.simulation.scheme == Scheme::Adaptive) return runAdaptive(scenario);
-  return runAnalytic(scenario, SchemeSettings::forScenario(scenario, ThreeMassSystem(scenario)));
+  const ThreeMassSystem system(scenario);
+  RunResult run = scenario.simulation.scheme == Scheme::Adaptive
+                      ? runAdaptive(scenario)
+                      : runAnalytic(scenario, SchemeSettings::forScenario(scenario, system));
+  followLanding(scenario, system, run);
+  return run;
 }
 
 namespace {

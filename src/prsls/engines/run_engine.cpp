@@ -53,6 +53,7 @@ Scenario triggered(Engine engine, const Scenario& scenario, const SimbodySetting
   Scenario fired = scenario;
   // A trigger that never fired lands under the canopy as it falls: the ground at once.
   fired.simulation.activationHeight = firing->fired ? firing->openingHeight : kNeverFiredHeight;
+  fired.simulation.valveOpens = firing->fired;
   return fired;
 }
 

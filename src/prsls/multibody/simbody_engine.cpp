@@ -15,6 +15,7 @@
 #include "prsls/multibody/detail/sampling.hpp"
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/util/bracket.hpp"
+#include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
 
@@ -49,8 +50,19 @@ struct SimbodyEngine::System {
   Sampler sampler;
 };
 
+namespace {
+/// The landing on a pad is the analytic engine's so far: refused by name, not run without it.
+const Scenario& withoutLanding(const Scenario& scenario) {
+  if (scenario.landing.followed())
+    throw InputError(scenario.sourceFile, scenario.lineOf("landing.pad"), "landing.pad",
+                     "the landing on a pad is followed by the analytic engine only so far; expected --engine analytic "
+                     "(or auto) with it");
+  return scenario;
+}
+}  // namespace
+
 SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& model, SimbodySettings settings)
-    : system_(std::make_unique<System>(scenario, model, settings)) {}
+    : system_(std::make_unique<System>(withoutLanding(scenario), model, settings)) {}
 
 SimbodyEngine::~SimbodyEngine() = default;
 

@@ -77,6 +77,24 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
                           {"speed_in_s", checked(inches(s.impact->bodySpeed), "first_contact.speed_in_s")}};
   // Where the sensor opened the valve (the activation height of the run), when the decision
   // was, relative to valve opening (negative), and the reading it took: with a sensor only.
+  if (s.landing) {
+    const RunResult::Landing& l = *s.landing;
+    const double footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
+    j["landing_peak_deceleration_g"] = checked(report_units::gees(l.peakDeceleration), "landing_peak_deceleration_g");
+    j["landing_peak_load_factor"] = checked(l.peakLoadFactor, "landing_peak_load_factor");
+    j["landing_peak_load_factor_filtered"] = checked(l.peakLoadFactorFiltered, "landing_peak_load_factor_filtered");
+    j["landing_mean_deceleration_g"] = checked(report_units::gees(l.meanDeceleration), "landing_mean_deceleration_g");
+    j["landing_contact_speed_ft_s"] = checked(report_units::feet(l.contactSpeed), "landing_contact_speed_ft_s");
+    j["pad_stroke_used_in"] = checked(inches(l.strokeUsed), "pad_stroke_used_in");
+    j["pad_bottomed_out"] = l.bottomedOut;
+    j["rebound_height_in"] = checked(inches(l.reboundHeight), "rebound_height_in");
+    if (l.timeToRest)
+      j["landing_time_to_rest_s"] = checked(*l.timeToRest, "landing_time_to_rest_s");
+    else
+      j["landing_time_to_rest_s"] = nullptr;
+    j["landing_energy_absorbed_ftlbf"] = checked(l.energyAbsorbed / footPound, "landing_energy_absorbed_ftlbf");
+    j["landing_ended_by"] = l.endedBy;
+  }
   if (s.trigger) {
     j["trigger_fired"] = s.trigger->fired;
     j["activation_height_ft"] = checked(report_units::feet(s.trigger->openingHeight), "activation_height_ft");

@@ -29,8 +29,7 @@ double ValveFlow::tankPressure(const GasCharge& charge) const {
   return initialTankPressure_ * std::pow(charge.tankMass / initialTankMass_, exponent_);
 }
 
-double ValveFlow::flowFunction(double r) const {
-  const double k = specificHeatRatio_;
+double isentropicFlowFunction(double r, double k) {
   const double critical = std::pow(2 / (k + 1), k / (k - 1));
   if (r <= critical) return std::sqrt(k * std::pow(2 / (k + 1), (k + 1) / (k - 1)));
   const auto subsonic = [k](double ratio) {
@@ -39,9 +38,11 @@ double ValveFlow::flowFunction(double r) const {
   // The square-root law's slope is infinite at equal pressures, which no implicit integrator
   // can take (its Newton iteration needs the Jacobian); near equalization the flow is taken
   // linear in the pressure difference, continuous with the law at kLinearFrom.
-  if (r > kLinearFrom) return subsonic(kLinearFrom) * (1 - r) / (1 - kLinearFrom);
+  if (r > ValveFlow::kLinearFrom) return subsonic(ValveFlow::kLinearFrom) * (1 - r) / (1 - ValveFlow::kLinearFrom);
   return subsonic(r);
 }
+
+double ValveFlow::flowFunction(double r) const { return isentropicFlowFunction(r, specificHeatRatio_); }
 
 double ValveFlow::massFlow(const GasCharge& charge, double time, double y) const {
   const double area = fullArea_ * opening_.fraction(time);

@@ -37,6 +37,11 @@ PRSLS_PUBLIC_BEGIN
 
 namespace prsls {
 
+/// Ψ(r) of the isentropic nozzle for r = p_down/p_up in (0, 1] and ratio of specific heats k:
+/// choked below the critical ratio, subsonic above it, and linear in 1 − r within 0.5 % of equal
+/// pressures (ValveFlow::kLinearFrom), continuous with the law there.
+double isentropicFlowFunction(double pressureRatio, double specificHeatRatio);
+
 struct GasCharge {
   double tankMass = 0;           ///< kg
   double cylinderMass = 0;       ///< kg

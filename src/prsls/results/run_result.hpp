@@ -167,6 +167,28 @@ struct RunResult {
     std::string reference = "payload";  ///< the ground reference, whose speed `speed` is
   };
   std::optional<Impact> impact;
+
+  /// The landing after first contact, followed when the scenario has a pad
+  /// (physics/landing_pad.hpp); its rows follow the contact's in `history`.
+  struct Landing {
+    double contactTime = 0;         ///< s from valve opening
+    double contactSpeed = 0;        ///< m/s, the payload's, positive down
+    double peakDeceleration = 0;    ///< m/s², the payload's greatest upward acceleration after contact
+    double peakTime = 0;            ///< s from valve opening, when it was
+    double peakLoadFactor = 0;      ///< (peak deceleration + g)/g0: what an accelerometer on the cargo reads
+    /// The greatest of (acceleration + g)/g0 after SAE J211's CFC 60 filter: what a filtered
+    /// accelerometer on the cargo reads.
+    double peakLoadFactorFiltered = 0;
+    double meanDeceleration = 0;    ///< m/s²: the contact speed over the time to the first stop
+    std::optional<double> firstStopTime;  ///< s from valve opening: the payload's speed first zero
+    double strokeUsed = 0;          ///< m, the pad's greatest crush
+    bool bottomedOut = false;       ///< the crush went past the pad's usable stroke
+    double reboundHeight = 0;       ///< m, the pad's bottom's highest above the ground after leaving it
+    std::optional<double> timeToRest;  ///< s from contact: speed under 0.1 ft/s from then on for 0.1 s
+    double energyAbsorbed = 0;      ///< J, taken by the pad (minus its work on the payload)
+    std::string endedBy;            ///< "rest" or "follow_for"
+  };
+  std::optional<Landing> landing;
 };
 
 /// Two runs from one integration (the steps do not depend on where the ground is): the run that

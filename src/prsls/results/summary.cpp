@@ -11,10 +11,10 @@ namespace {
 
 /// The time the payload spent within kHoverHeight of where it touched down (the last row)
 /// under kHoverSpeed, from the rows before it.
-double slowTimeInLastFoot(const std::vector<Station>& rows) {
-  const double ground = rows.back().motion.payloadDisplacement;
+double slowTimeInLastFoot(const std::vector<Station>& rows, std::size_t flightRows) {
+  const double ground = rows[flightRows - 1].motion.payloadDisplacement;
   double time = 0;
-  for (std::size_t i = rows.size() - 1; i > 0; --i) {
+  for (std::size_t i = flightRows - 1; i > 0; --i) {
     const Station &later = rows[i], &earlier = rows[i - 1];
     if (earlier.motion.payloadDisplacement - ground > kHoverHeight) break;
     if (std::abs(later.motion.payloadVelocity) < kHoverSpeed && std::abs(earlier.motion.payloadVelocity) < kHoverSpeed)
@@ -41,17 +41,23 @@ Summary summarize(const RunResult& run, double targetSpeed) {
   s.fullStroke = run.endReason == EndReason::FullStroke || run.lock.has_value();
   s.lock = run.lock;
   s.impact = run.impact;
+  s.landing = run.landing;
   if (run.history.empty()) {
     s.outcome = landingOutcome(s.stall && !s.fullStroke, false, std::nullopt, 0, targetSpeed);
     return s;
   }
 
+  // The flight's rows: up to first contact, where a landing follows (its own outputs are
+  // RunResult::Landing's).
+  std::size_t flightRows = run.history.size();
+  if (run.landing)
+    while (flightRows > 1 && run.history[flightRows - 1].time > run.landing->contactTime) --flightRows;
   const Station& first = run.history.front();
-  const Station& last = run.history.back();
+  const Station& last = run.history[flightRows - 1];
   s.initialLineTension = first.lineTension;
   s.finalLineTension = last.lineTension;
   s.payloadSpeedAtEnd = std::abs(last.motion.payloadVelocity);
-  s.endTime = last.time;
+  s.endTime = run.history.back().time;
   s.finalPistonDisplacement = last.motion.pistonDisplacement;
   s.finalGasWork = last.gasWork;
   s.steps = static_cast<int>(run.integratorSteps.value_or(last.step));
@@ -64,7 +70,8 @@ Summary summarize(const RunResult& run, double targetSpeed) {
   s.peakSuspensionTension = first.suspensionLoad();
   s.minPayloadSpeed = std::abs(first.motion.payloadVelocity);
   double ledgerScale = 0;
-  for (const Station& station : run.history) {
+  for (std::size_t row = 0; row < flightRows; ++row) {
+    const Station& station = run.history[row];
     s.peakLineTension = std::max(s.peakLineTension, station.lineTension);
     s.peakSuspensionTension = std::max(s.peakSuspensionTension, station.suspensionLoad());
     s.maxPistonDisplacement = std::max(s.maxPistonDisplacement, station.motion.pistonDisplacement);
@@ -76,11 +83,15 @@ Summary summarize(const RunResult& run, double targetSpeed) {
     }
     // Payload velocity is positive up.
     if (station.motion.payloadVelocity > 0) s.payloadThrownUpward = true;
+    s.peakPayloadDeceleration = std::max(s.peakPayloadDeceleration, station.motion.payloadAcceleration);
+  }
+  // The ledger runs through the landing too.
+  for (const Station& station : run.history) {
     s.maxEnergyResidual = std::max(s.maxEnergyResidual, std::abs(station.energyResidual));
     for (double term : {station.gasWork, station.gravityWork, station.dragWork, station.elasticWork, station.dampingWork,
                         station.frictionWork, station.impactWork, station.kineticEnergy - first.kineticEnergy})
       ledgerScale = std::max(ledgerScale, std::abs(term));
-    s.peakPayloadDeceleration = std::max(s.peakPayloadDeceleration, station.motion.payloadAcceleration);
+    for (double term : station.extensionWork) ledgerScale = std::max(ledgerScale, std::abs(term));
   }
   s.energyResidualShare = ledgerScale > 0 ? s.maxEnergyResidual / ledgerScale : 0;
   if (run.impact) s.impactEnergy = 0.5 * run.suspendedMass * run.impact->speed * run.impact->speed;
@@ -89,7 +100,7 @@ Summary summarize(const RunResult& run, double targetSpeed) {
     s.timeOfMinPayloadSpeed = run.leastPayloadSpeed->time;
     s.payloadDropAtMinSpeed = run.leastPayloadSpeed->drop;
   }
-  if (run.impact) s.slowTimeInLastFoot = slowTimeInLastFoot(run.history);
+  if (run.impact) s.slowTimeInLastFoot = slowTimeInLastFoot(run.history, flightRows);
   s.outcome = landingOutcome(s.stall.has_value() && !s.fullStroke, s.payloadThrownUpward,
                              run.impact ? std::optional<double>(run.impact->speed) : std::nullopt, s.slowTimeInLastFoot,
                              targetSpeed);

@@ -76,6 +76,37 @@ void addTriggerKeys(std::vector<QuantityDeclaration>& d) {
                        sensor));
 }
 
+/// The landing's quantities (physics/landing_pad.hpp): each pad's keys are present with it.
+void addLandingKeys(std::vector<QuantityDeclaration>& d) {
+  using L = Scenario::Landing;
+  const auto padIs = [](LandingPad pad) { return [pad](const Scenario& s) { return s.landing.pad == pad; }; };
+  const auto honeycomb = padIs(LandingPad::Honeycomb), airbag = padIs(LandingPad::Airbag);
+  const auto followed = [](const Scenario& s) { return s.landing.followed(); };
+  const auto field = [](double L::*member) { return [member](Scenario& s) { return &(s.landing.*member); }; };
+  d.push_back(quantity("landing.pad_area", "honeycomb area", Dimension::Area, "ft^2", 1e-3, 1000, 5, field(&L::padArea), honeycomb));
+  d.push_back(quantity("landing.pad_thickness", "honeycomb thickness", Dimension::Length, "in", 0.01, 240, 5,
+                       field(&L::padThickness), honeycomb));
+  d.push_back(quantity("landing.crush_stress", "honeycomb crush (plateau) stress", Dimension::Pressure, "psi", 0.01, 1e4, 5,
+                       field(&L::crushStress), honeycomb));
+  d.push_back(quantity("landing.usable_stroke_fraction", "usable stroke (fraction of the pad)", std::nullopt, "", 0.01, 1, 4,
+                       field(&L::usableStrokeFraction), followed));
+  d.push_back(quantity("landing.densified_stiffness", "bottomed-out pad stiffness", Dimension::Stiffness, "lbf/in", 1, 1e9,
+                       4, field(&L::densifiedStiffness), followed));
+  d.push_back(quantity("landing.bag_area", "airbag footprint", Dimension::Area, "ft^2", 1e-3, 1000, 5, field(&L::bagArea), airbag));
+  d.push_back(quantity("landing.bag_height", "airbag height", Dimension::Length, "in", 0.1, 240, 5, field(&L::bagHeight), airbag));
+  d.push_back(quantity("landing.bag_initial_pressure", "airbag pressure at contact (gauge)", Dimension::Pressure, "psi", kZero,
+                       100, 4, field(&L::bagInitialPressure), airbag));
+  d.push_back(quantity("landing.vent_area", "airbag vent area", Dimension::Area, "in^2", kZero, 1e5, 4, field(&L::ventArea), airbag));
+  d.push_back(quantity("landing.vent_discharge_coefficient", "airbag vent discharge coefficient", std::nullopt, "", 0, 1, 3,
+                       field(&L::ventDischargeCoefficient), airbag));
+  d.push_back(quantity("landing.vent_burst_pressure", "airbag vent burst pressure (gauge)", Dimension::Pressure, "psi", kZero,
+                       100, 4, field(&L::ventBurstPressure), airbag));
+  d.push_back(quantity("landing.bag_specific_heat_ratio", "airbag gas ratio of specific heats", std::nullopt, "", 1, 1.7, 4,
+                       field(&L::bagSpecificHeatRatio), airbag));
+  d.push_back(quantity("landing.follow_for", "landing followed for (after contact)", Dimension::Time, "s", 1e-3, 60, 4,
+                       field(&L::followFor), followed));
+}
+
 std::vector<QuantityDeclaration> declare() {
   std::vector<QuantityDeclaration> d;
   const auto orifice = [](const Scenario& s) { return s.retractor.valveModel == ValveModel::Orifice; };
@@ -156,6 +187,7 @@ std::vector<QuantityDeclaration> declare() {
                        0, 1e4, 5, [](Scenario& s) { return s.simulation.startHeight ? &*s.simulation.startHeight : nullptr; },
                        [](const Scenario& s) { return s.simulation.startHeight.has_value(); }));
   addTriggerKeys(d);
+  addLandingKeys(d);
   return d;
 }
 

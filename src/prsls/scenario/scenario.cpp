@@ -29,6 +29,15 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
   return extensions;
 }
 
+const char* toString(LandingPad pad) {
+  switch (pad) {
+    case LandingPad::None: return "none";
+    case LandingPad::Honeycomb: return "honeycomb";
+    case LandingPad::Airbag: return "airbag";
+  }
+  return "";
+}
+
 const char* toString(ValveModel model) { return model == ValveModel::PressureRamp ? "pressure_ramp" : "orifice"; }
 
 const char* toString(ApparentMassModel model) {

@@ -40,6 +40,12 @@ enum class Atmosphere { Report, Standard };
 /// What decides to open the valve (touchdown/trigger.hpp).
 enum class TriggerSensor { Ideal, Probe, Altimeter, None };
 const char* toString(TriggerSensor sensor);
+/// What the payload lands on (physics/landing_pad.hpp): nothing (the run ends at first contact,
+/// as the report's does), a paper honeycomb that crushes at a plateau stress, or a vented airbag.
+enum class LandingPad { None, Honeycomb, Airbag };
+const char* toString(LandingPad pad);
+/// What becomes of the canopy when the payload touches down.
+enum class CanopyRelease { AtTouchdown };
 /// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
 /// about 1.5 in the piston step, because the first station starts from rest). Refined: the
 /// same method with sub-stations wherever a station's time step would exceed the run's
@@ -200,6 +206,32 @@ struct Scenario {
     double seed = 1;                     ///< a whole number: the draws' generator
   } trigger;
 
+  /// The landing after first contact (physics/landing_pad.hpp), followed when there is a pad;
+  /// heights are then of the pad's bottom. Both pads bottom out on a stiff spring past their
+  /// usable stroke.
+  struct Landing {
+    LandingPad pad = LandingPad::None;
+    double padArea = 0;               ///< m², honeycomb: its loaded area
+    double padThickness = 0;          ///< m, honeycomb
+    double crushStress = 0;           ///< Pa, honeycomb's plateau stress
+    double usableStrokeFraction = 0.7;///< of the pad's thickness (or the bag's height) before it bottoms out
+    double densifiedStiffness = 3.5e7;///< N/m (2e5 lbf/in): the bottomed-out pad's spring
+    double bagArea = 0;               ///< m², airbag footprint (constant)
+    double bagHeight = 0;             ///< m, airbag's height uncompressed
+    double bagInitialPressure = 0;    ///< Pa, gauge, at contact
+    double ventArea = 0;              ///< m², 0: unvented
+    double ventDischargeCoefficient = 0.6;
+    double ventBurstPressure = 0;     ///< Pa, gauge: the vent opens once the bag reaches it
+    double bagSpecificHeatRatio = 1.4;
+    CanopyRelease canopyRelease = CanopyRelease::AtTouchdown;
+    double followFor = 2;             ///< s after contact, unless the payload comes to rest first
+    bool followed() const { return pad != LandingPad::None; }
+    /// m, the crush at which the pad bottoms out.
+    double usableStroke() const {
+      return usableStrokeFraction * (pad == LandingPad::Airbag ? bagHeight : padThickness);
+    }
+  } landing;
+
   struct Simulation {
     double pistonStep = 0;  ///< m, Δy between stations of the station schemes
     double maxTime = 0;     ///< s, from valve opening
@@ -214,6 +246,10 @@ struct Scenario {
     /// m, the payload's height at the run's start in steady descent, for a sensor's trigger;
     /// absent: the trigger's reach plus 3 s of descent (touchdown/trigger.hpp).
     std::optional<double> startHeight;
+    /// False when a sensor's trigger never fired: the valve stays shut, and a landing that
+    /// follows has the piston where it is, locked (the run itself starts the valve opening a
+    /// micrometre above the ground so that it touches down at once).
+    bool valveOpens = true;
   } simulation;
 };
 

@@ -492,12 +492,58 @@ void readTrigger(Scenario& scenario, const Mapping& top, const Mapping& simulati
   t.terrainOffset = optional("terrain_offset", 0.0);
 }
 
+/// `landing`: the pad and its keys (physics/landing_pad.hpp). Each pad takes its own keys only.
+void readLanding(Scenario& scenario, const Mapping& top) {
+  const std::vector<std::string> shared = {"usable_stroke_fraction", "densified_stiffness", "canopy_release", "follow_for"};
+  const std::vector<std::string> honeycombKeys = {"pad_area", "pad_thickness", "crush_stress"};
+  const std::vector<std::string> airbagKeys = {"bag_area", "bag_height", "bag_initial_pressure", "vent_area",
+                                               "vent_discharge_coefficient", "vent_burst_pressure", "bag_specific_heat_ratio"};
+  std::vector<std::string> keys = {"pad"};
+  for (const auto* group : {&shared, &honeycombKeys, &airbagKeys}) keys.insert(keys.end(), group->begin(), group->end());
+  const Mapping landing = top.child("landing", keys, /*isRequired=*/false);
+  Scenario::Landing& l = scenario.landing;
+  if (landing.has("pad"))
+    l.pad = readChoice<LandingPad>(landing, "pad",
+                                   {{"none", LandingPad::None}, {"honeycomb", LandingPad::Honeycomb}, {"airbag", LandingPad::Airbag}});
+  std::vector<std::string> allowed;
+  if (l.followed()) allowed = shared;
+  const auto& own = l.pad == LandingPad::Honeycomb ? honeycombKeys : airbagKeys;
+  if (l.followed()) allowed.insert(allowed.end(), own.begin(), own.end());
+  for (const std::string& key : keys)
+    if (key != "pad" && landing.has(key) && std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw InputError(landing.file(), lineOf(landing.required(key)), landing.dotted(key),
+                       std::string("does not apply to pad ") + toString(l.pad) + "; expected no such key with it");
+  if (!l.followed()) return;
+  if (landing.has("canopy_release")) {
+    const std::string word = readString(landing, "canopy_release");
+    if (word != "at_touchdown")
+      throw InputError(landing.file(), lineOf(landing.required("canopy_release")), landing.dotted("canopy_release"),
+                       "expected at_touchdown (a canopy kept on slack lines is not modelled yet), got '" + word + "'");
+  }
+  l.usableStrokeFraction = readOptionalDeclared(landing, "usable_stroke_fraction", l.usableStrokeFraction);
+  l.densifiedStiffness = readOptionalDeclared(landing, "densified_stiffness", l.densifiedStiffness);
+  l.followFor = readOptionalDeclared(landing, "follow_for", l.followFor);
+  if (l.pad == LandingPad::Honeycomb) {
+    l.padArea = readDeclared(landing, "pad_area");
+    l.padThickness = readDeclared(landing, "pad_thickness");
+    l.crushStress = readDeclared(landing, "crush_stress");
+    return;
+  }
+  l.bagArea = readDeclared(landing, "bag_area");
+  l.bagHeight = readDeclared(landing, "bag_height");
+  l.bagInitialPressure = readOptionalDeclared(landing, "bag_initial_pressure", 0.0);
+  l.ventArea = readOptionalDeclared(landing, "vent_area", 0.0);
+  l.ventDischargeCoefficient = readOptionalDeclared(landing, "vent_discharge_coefficient", l.ventDischargeCoefficient);
+  l.ventBurstPressure = readOptionalDeclared(landing, "vent_burst_pressure", 0.0);
+  l.bagSpecificHeatRatio = readOptionalDeclared(landing, "bag_specific_heat_ratio", l.bagSpecificHeatRatio);
+}
+
 Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const std::string& baseDirectory) {
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
   const Mapping top(root, "", file,
                     {"name", "model", "retractor", "payload", "parachute", "parachutes", "suspension_lines", "risers", "gas", "environment", "trigger",
-                     "simulation"});
+                     "landing", "simulation"});
   Scenario scenario;
   recordKeyLines(root, "", scenario.keyLines);
   scenario.sourceFile = file;
@@ -584,6 +630,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   }
 
   readEnvironment(scenario, top);
+  readLanding(scenario, top);
 
   const Mapping simulation =
       top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height", "start_height"});

@@ -1,0 +1,173 @@
+// The landing on a pad: a honeycomb's crush and deceleration are the closed form's, a pad too
+// thin bottoms out and says so, an unvented airbag stops where its adiabatic gas has taken the
+// payload's energy, and the ledger closes with the pad's work as its own channel for any pad.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "prsls/engines/run_engine.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/detail/landing_recorder.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+constexpr double kInch = 0.0254, kPsi = 6894.757293168361, kSquareFoot = 0.09290304;
+
+/// The Tustin retractor and canopy (consistent, adaptive) with `landing` and `trigger` sections.
+Scenario tustinLanding(const std::string& landing, const std::string& trigger,
+                       const std::string& simulation = "  max_time: 4 s\n") {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  return loadScenarioText(text + "landing:\n" + landing + (trigger.empty() ? "" : "trigger:\n" + trigger) +
+                              "simulation:\n" + simulation,
+                          "t.yaml");
+}
+
+/// The valve never fires: payload and piston land locked together at the terminal velocity.
+Scenario lockedOnHoneycomb(double thicknessInches) {
+  std::ostringstream pad;
+  pad << "  pad: honeycomb\n  pad_area: 0.25 ft^2\n  pad_thickness: " << thicknessInches << " in\n  crush_stress: 10 psi\n";
+  return tustinLanding(pad.str(), "  sensor: none\n");
+}
+
+TEST(HoneycombLanding, MatchesTheClosedFormWithThePistonLockedAndTheCanopyReleased) {
+  const Scenario s = lockedOnHoneycomb(30);
+  const ThreeMassSystem system(s);
+  const RunResult run = runEngine(Engine::Analytic, s);
+  ASSERT_TRUE(run.landing.has_value());
+  const RunResult::Landing& l = *run.landing;
+  const double mass = system.payloadMass() + system.pistonMass();
+  const double deceleration = 10 * kPsi * 0.25 * kSquareFoot / mass - system.gravity();
+  const double v = l.contactSpeed;
+  EXPECT_NEAR(l.strokeUsed, v * v / (2 * deceleration), 1e-9 * l.strokeUsed);
+  EXPECT_NEAR(l.peakDeceleration, deceleration, 1e-9 * deceleration);
+  EXPECT_NEAR(l.meanDeceleration, deceleration, 1e-9 * deceleration);
+  EXPECT_NEAR(*l.firstStopTime - l.contactTime, v / deceleration, 1e-9);
+  EXPECT_FALSE(l.bottomedOut);
+  EXPECT_EQ(l.endedBy, "rest");  // it stops on a honeycomb that holds it
+  EXPECT_NEAR(l.energyAbsorbed, 10 * kPsi * 0.25 * kSquareFoot * l.strokeUsed, 1e-9 * l.energyAbsorbed);
+  EXPECT_NEAR(v, system.terminalVelocity(), 1e-4);  // the drop without retraction
+}
+
+TEST(HoneycombLanding, APadTooThinBottomsOutAndSaysSo) {
+  const RunResult thin = runEngine(Engine::Analytic, lockedOnHoneycomb(6));
+  ASSERT_TRUE(thin.landing.has_value());
+  EXPECT_TRUE(thin.landing->bottomedOut);
+  EXPECT_GT(thin.landing->strokeUsed, 0.7 * 6 * kInch);
+  EXPECT_GT(thin.landing->peakDeceleration, 10 * 9.80665);  // the densified pad's spike
+  const Summary summary = summarize(thin);
+  ASSERT_TRUE(summary.landing.has_value());
+  EXPECT_TRUE(summary.landing->bottomedOut);
+}
+
+TEST(HoneycombLanding, TheFlightsOutputsStayTheFlights) {
+  const Scenario s = tustinLanding("  pad: honeycomb\n  pad_area: 0.25 ft^2\n  pad_thickness: 30 in\n  crush_stress: 10 psi\n", "",
+                                   "  max_time: 4 s\n  activation_height: 14 ft\n");
+  Scenario bare = s;
+  bare.landing = Scenario::Landing{};
+  const Summary landed = summarize(runEngine(Engine::Analytic, s)), flown = summarize(runEngine(Engine::Analytic, bare));
+  EXPECT_EQ(landed.peakPayloadDeceleration, flown.peakPayloadDeceleration);
+  EXPECT_EQ(landed.impact->speed, flown.impact->speed);
+  EXPECT_EQ(landed.minPayloadSpeed, flown.minPayloadSpeed);
+  EXPECT_EQ(landed.outcome, flown.outcome);
+  EXPECT_GT(landed.endTime, flown.endTime);  // the landing's rows follow
+}
+
+TEST(AirbagLanding, UnventedGreatestCompressionMatchesTheEnergyBalanceOfItsAdiabaticGas) {
+  const Scenario s = tustinLanding("  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 18 in\n  usable_stroke_fraction: 0.95\n"
+                                   "  bag_initial_pressure: 0.5 psi\n  follow_for: 0.3 s\n",
+                                   "  sensor: none\n");
+  const ThreeMassSystem system(s);
+  const RunResult run = runEngine(Engine::Analytic, s);
+  ASSERT_TRUE(run.landing.has_value());
+  const double mass = system.payloadMass() + system.pistonMass(), weight = system.suspendedWeight();
+  const double area = kSquareFoot, height = 18 * kInch, gamma = 1.4, ambient = s.environment.ambientPressure;
+  const double p0 = ambient + 0.5 * kPsi, kinetic = 0.5 * mass * run.landing->contactSpeed * run.landing->contactSpeed;
+  // The gas's work on the payload over a crush d: A·∫(p − p_amb), p = p0·(h/(h − d))^γ.
+  const auto padWork = [&](double d) {
+    return area * (p0 * height / (gamma - 1) * (std::pow(height / (height - d), gamma - 1) - 1) - ambient * d);
+  };
+  double lo = 0, hi = 0.95 * height;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = (lo + hi) / 2;
+    (padWork(mid) < kinetic + weight * mid ? lo : hi) = mid;
+  }
+  EXPECT_NEAR(run.landing->strokeUsed, lo, 1e-9 * lo);
+  EXPECT_GT(run.landing->reboundHeight, 0);  // an unvented bag gives the energy back
+  EXPECT_FALSE(run.landing->bottomedOut);
+}
+
+TEST(AirbagLanding, AVentThatBurstsTakesEnergyAndTheBagBouncesLess) {
+  const std::string bag = "  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 18 in\n  usable_stroke_fraction: 0.95\n  follow_for: 1 s\n";
+  const RunResult shut = runEngine(Engine::Analytic, tustinLanding(bag, "  sensor: none\n"));
+  const RunResult vented =
+      runEngine(Engine::Analytic, tustinLanding(bag + "  vent_area: 1 in^2\n  vent_burst_pressure: 0.5 psi\n", "  sensor: none\n"));
+  ASSERT_TRUE(shut.landing && vented.landing);
+  EXPECT_NEAR(shut.landing->energyAbsorbed, 0, 1e-6);  // the gas gives back what it takes
+  EXPECT_GT(vented.landing->energyAbsorbed, 10);
+  EXPECT_LT(vented.landing->reboundHeight, shut.landing->reboundHeight);
+}
+
+// Any pad, any height: the ledger's residual stays a rounding error of its largest term.
+TEST(LandingLedger, ClosesWithThePadsWorkAsItsOwnChannelForEveryDraw) {
+  std::mt19937_64 draws(20261218);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int draw = 0; draw < 24; ++draw) {
+    std::ostringstream pad, simulation;
+    if (draw % 2 == 0)
+      pad << "  pad: honeycomb\n  pad_area: " << 0.1 + 0.4 * unit(draws) << " ft^2\n  pad_thickness: " << 3 + 20 * unit(draws)
+          << " in\n  crush_stress: " << 5 + 20 * unit(draws) << " psi\n";
+    else
+      pad << "  pad: airbag\n  bag_area: " << 0.5 + unit(draws) << " ft^2\n  bag_height: " << 8 + 20 * unit(draws)
+          << " in\n  vent_area: " << 2 * unit(draws) << " in^2\n  vent_burst_pressure: " << unit(draws) << " psi\n";
+    pad << "  follow_for: 0.5 s\n";
+    simulation << "  max_time: 4 s\n  activation_height: " << 4 + 20 * unit(draws) << " ft\n";
+    const RunResult run = runEngine(Engine::Analytic, tustinLanding(pad.str(), "", simulation.str()));
+    SCOPED_TRACE(pad.str() + simulation.str());
+    ASSERT_TRUE(run.landing.has_value());
+    const Summary summary = summarize(run);
+    EXPECT_LT(summary.energyResidualShare, 1e-8);
+    EXPECT_EQ(run.extensionChannels.back(), "pad");
+    EXPECT_NEAR(-run.history.back().extensionWork.back(), run.landing->energyAbsorbed, 1e-12);
+    // The filter smooths the peak but rings over a plateau's edges (a Butterworth's few per cent).
+    EXPECT_LT(run.landing->peakLoadFactorFiltered, 1.1 * run.landing->peakLoadFactor);
+  }
+}
+
+TEST(CfcFilter, PassesAConstantAndHalvesThePowerAtItsCornerOf100Hz) {
+  const double interval = LandingRecorder::kSampleInterval;
+  const std::vector<double> flat(2000, 3.5);
+  for (double value : cfcFilter(flat, interval, 60, 3.5)) EXPECT_NEAR(value, 3.5, 1e-12);
+  std::vector<double> sine(20000);
+  for (std::size_t k = 0; k < sine.size(); ++k) sine[k] = std::sin(2 * M_PI * 100 * interval * static_cast<double>(k));
+  const std::vector<double> filtered = cfcFilter(sine, interval, 60, 0);
+  double amplitude = 0;
+  for (std::size_t k = 5000; k < 15000; ++k) amplitude = std::max(amplitude, std::abs(filtered[k]));
+  EXPECT_NEAR(amplitude, 1 / std::sqrt(2.0), 0.01);  // CFC 60 is −3 dB at 100 Hz
+}
+
+TEST(LandingKeys, AnotherPadsKeyAndAKeptCanopyAreRefusedByName) {
+  try {
+    tustinLanding("  pad: honeycomb\n  pad_area: 1 ft^2\n  pad_thickness: 6 in\n  crush_stress: 40 psi\n  bag_height: 8 in\n", "");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "landing.bag_height");
+  }
+  try {
+    tustinLanding("  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 8 in\n  canopy_release: none\n", "");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "landing.canopy_release");
+  }
+}
+
+}  // namespace
+}  // namespace prsls
