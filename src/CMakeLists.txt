@@ -50,6 +50,7 @@ add_library(prsls_objects OBJECT
   prsls/output/comparison_files.cpp
   prsls/output/activation_files.cpp
   prsls/output/design_files.cpp
+  prsls/output/cushion_files.cpp
   prsls/output/validation_files.cpp
   prsls/output/sweep_files.cpp
   prsls/output/run_table.cpp
@@ -59,6 +60,7 @@ add_library(prsls_objects OBJECT
   prsls/sweep/case_study.cpp
   prsls/sweep/design.cpp
   prsls/sweep/field_chart.cpp
+  prsls/sweep/cushion.cpp
   prsls/sweep/distributed.cpp
   prsls/sweep/sweep_csv.cpp
   prsls/sweep/sweep_statistics.cpp
@@ -146,6 +148,7 @@ add_executable(prsls
   prsls/cli/design_command.cpp
   prsls/cli/validate_command.cpp
   prsls/cli/chart_command.cpp
+  prsls/cli/cushion_command.cpp
 )
 target_compile_options(prsls PRIVATE ${PRSLS_WARNINGS})
 target_link_libraries(prsls PRIVATE prsls::plugin CLI11::CLI11)

@@ -14,6 +14,7 @@
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/cushion.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -167,6 +168,52 @@ TEST(LandingKeys, AnotherPadsKeyAndAKeptCanopyAreRefusedByName) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "landing.canopy_release");
   }
+}
+
+Scenario honeycombPallet() {
+  return loadScenarioFile(test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-honeycomb.yaml"));
+}
+
+TEST(Cushion, OnTheBundledPalletEachThicknessIsTheLeastThatDoesNotBottomOut) {
+  const Scenario s = honeycombPallet();
+  const CushionStudy study = studyCushion(s, 10);
+  const ThreeMassSystem system(s);
+  EXPECT_NEAR(study.crushStress * study.area, 10 * (system.payloadMass() + system.pistonMass()) * 9.80665, 1e-6);
+  for (const CushionLanding* l : {&study.withRetraction, &study.withoutRetraction}) {
+    EXPECT_FALSE(l->bottomedOut);
+    EXPECT_LE(l->peakLoadFactor, 10 * (1 + 1e-9));
+    Scenario thinner = s;
+    thinner.landing.padArea = study.area;
+    thinner.landing.padThickness = 0.999 * l->thickness;
+    if (l->activationHeight) {
+      thinner.simulation.activationHeight = l->activationHeight;
+    } else {
+      thinner.simulation.activationHeight.reset();
+      thinner.trigger.sensor = TriggerSensor::None;
+    }
+    EXPECT_TRUE(runEngine(Engine::Analytic, thinner).landing->bottomedOut);  // a hair thinner bottoms out
+  }
+  // Without retraction: the locked pallet at its terminal velocity, the closed form's crush.
+  const double v = study.withoutRetraction.contactSpeed;
+  const double deceleration = study.crushStress * study.area / (system.payloadMass() + system.pistonMass()) - system.gravity();
+  EXPECT_NEAR(study.withoutRetraction.thickness, v * v / (2 * deceleration) / 0.7, 1e-7);
+  EXPECT_GT(study.thicknessSaved(), 0.5 * study.withoutRetraction.thickness);  // the retractor's point
+}
+
+TEST(Cushion, TheCommandWritesTheThicknessesAndRefusesAnotherPad) {
+  const auto dir = test::scratchFolder("cushion-");
+  const test::Outcome o = test::runPrsls({"cushion", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-honeycomb.yaml"),
+                                          "--g-limit", "10", "--out", (dir / "c").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string json = test::slurp(dir / "c/cushion.json");
+  for (const char* key : {"thickness_with_retraction_in", "thickness_without_retraction_in", "pad_area_ft2", "share_saved"})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  EXPECT_NE(o.out.find("the retractor saves"), std::string::npos);
+  const test::Outcome refused = test::runPrsls({"cushion", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--out",
+                                                (dir / "t").string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("landing.pad: expected honeycomb"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t"));
 }
 
 }  // namespace

@@ -40,11 +40,12 @@ Command sweepCommand();
 Command designCommand();
 Command validateCommand();
 Command chartCommand();
+Command cushionCommand();
 
 /// Every subcommand, in the order `prsls --help` lists them.
 inline std::vector<Command> commandTable() {
   return {runCommand(),    compareCommand(), activationCommand(), plotCommand(),
-          sweepCommand(),  designCommand(),  chartCommand(),      validateCommand()};
+          sweepCommand(),  designCommand(),  chartCommand(),  cushionCommand(),      validateCommand()};
 }
 
 }  // namespace prsls::cli

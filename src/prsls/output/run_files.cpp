@@ -181,6 +181,14 @@ std::string summaryTable(const Summary& s) {
   if (s.impact && s.impact->body != s.impact->reference)
     row("first contact", s.impact->body + " at " + speedForPeople(s.impact->bodySpeed) + ", before the " +
                              s.impact->reference + " (the impact speed is the " + s.impact->reference + "'s)");
+  if (s.landing) {
+    const RunResult::Landing& l = *s.landing;
+    row("landing", "peak load factor " + formatForPeople(l.peakLoadFactor, 4) + " g (CFC 60: " +
+                       formatForPeople(l.peakLoadFactorFiltered, 4) + " g), pad crushed " + length(l.strokeUsed) +
+                       (l.bottomedOut ? ", bottomed out" : "") +
+                       (l.reboundHeight > 0 ? ", rebound " + length(l.reboundHeight) : "") +
+                       (l.timeToRest ? ", at rest after " + seconds(*l.timeToRest) : ", not at rest by the end"));
+  }
   row("outcome", std::string(toString(s.outcome)) +
                      (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
                                : s.outcome == Outcome::NotLanded ? " (no ground: no activation height)" : ""));
