@@ -38,6 +38,7 @@ struct Axis {
 };
 
 const Axis kTime{"time_s", "time", "time (s)"};
+constexpr double kStandardGravityInches = 9.80665 / 0.0254;  ///< g0 in in/s²
 
 /// The report's Appendix B menu, in its order, with the names.
 struct Catalogue {
@@ -301,6 +302,32 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
     lines.caption = "The suspension lines' load at the confluence point, beside the retractor's line tension: elastic "
                     "lines ring when the valve opens.";
     plots.push_back(lines);
+  }
+  // A landing on a pad: the g the cargo feels, and the pad's force against its crush, from contact on.
+  bool landed = false;
+  for (const RunTable& run : runs) landed = landed || run.columns.count("pad_force_lbf") > 0;
+  if (landed) {
+    PlotSpec deceleration{"Landing deceleration vs time", kTime.label, "payload deceleration (g)", {}};
+    PlotSpec pad{"Pad force vs crush", "crush (in)", "pad force (lbf)", {}};
+    for (const RunTable& run : runs) {
+      if (!run.columns.count("pad_force_lbf")) continue;
+      const std::vector<double>& crush = run.column("pad_crush_in");
+      // From the contact row (crush 0), the last before the crush begins.
+      const long first = std::max(0L, std::find_if(crush.begin(), crush.end(), [](double d) { return d > 0; }) - crush.begin() - 1);
+      const auto after = [&](const char* column) {
+        const std::vector<double>& all = run.column(column);
+        return std::vector<double>(all.begin() + first, all.end());
+      };
+      std::vector<double> gees = after("payload_acc_in_s2");
+      for (double& a : gees) a /= kStandardGravityInches;
+      deceleration.series.push_back({run.label, after("time_s"), gees});
+      pad.series.push_back({run.label, after("pad_crush_in"), after("pad_force_lbf")});
+    }
+    deceleration.caption = "The payload's upward acceleration after it meets the ground, in standard gravities "
+                           "(unfiltered; summary.json gives the CFC 60 peak too).";
+    pad.caption = "The pad's push against its crush: a honeycomb's plateau, then its densified spring; an airbag's gas.";
+    plots.push_back(deceleration);
+    plots.push_back(pad);
   }
   // The energy ledger of each run: every term since valve opening and what does not close. Several
   // runs get a plot each (three runs' terms in one key were 22 entries, colours going round).
