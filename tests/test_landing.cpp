@@ -143,13 +143,64 @@ TEST(LandingLedger, ClosesWithThePadsWorkAsItsOwnChannelForEveryDraw) {
   }
 }
 
+// The multibody engine lands on the same pads through its own force element and integrator:
+// every landing output agrees with the analytic engine's on seeded designs and pads, at tight
+// accuracy.
+TEST(LandingEngines, AgreeOnEveryLandingOutputOverSeededDesignsAndPads) {
+  std::mt19937_64 draws(27);
+  std::uniform_real_distribution<double> unit(0, 1);
+  SimbodySettings tight;
+  tight.accuracy = 1e-12;
+  for (int draw = 0; draw < 8; ++draw) {
+    std::ostringstream pad, simulation;
+    if (draw % 2 == 0)
+      pad << "  pad: honeycomb\n  pad_area: " << 0.15 + 0.35 * unit(draws) << " ft^2\n  pad_thickness: " << 4 + 26 * unit(draws)
+          << " in\n  crush_stress: " << 5 + 15 * unit(draws) << " psi\n";
+    else
+      pad << "  pad: airbag\n  bag_area: " << 0.5 + unit(draws) << " ft^2\n  bag_height: " << 10 + 14 * unit(draws)
+          << " in\n  vent_area: " << 2 * unit(draws) << " in^2\n  vent_burst_pressure: " << unit(draws) << " psi\n";
+    pad << "  follow_for: 0.5 s\n";
+    simulation << "  max_time: 4 s\n  activation_height: " << 6 + 14 * unit(draws) << " ft\n";
+    std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+    text = text.substr(0, text.find("simulation:"));
+    const std::string pressure = std::to_string(190 + 80 * unit(draws));
+    text.replace(text.find("220 psi"), 7, pressure + " psi");
+    const Scenario s = loadScenarioText(text + "landing:\n" + pad.str() + "simulation:\n" + simulation.str(), "t.yaml");
+    SCOPED_TRACE(pressure + " psi\n" + pad.str() + simulation.str());
+    const RunResult a = runEngine(Engine::Analytic, s), b = runEngine(Engine::Simbody, s, tight);
+    ASSERT_TRUE(a.landing && b.landing);
+    const RunResult::Landing &x = *a.landing, &y = *b.landing;
+    const auto relative = [](double p, double q) { return std::abs(p - q) / std::max(std::abs(p), 1e-300); };
+    EXPECT_LT(relative(x.contactSpeed, y.contactSpeed), 1e-6);
+    EXPECT_LT(relative(x.peakDeceleration, y.peakDeceleration), 1e-6);
+    EXPECT_LT(relative(x.peakLoadFactor, y.peakLoadFactor), 1e-6);
+    EXPECT_LT(relative(x.peakLoadFactorFiltered, y.peakLoadFactorFiltered), 1e-6);
+    EXPECT_LT(relative(x.meanDeceleration, y.meanDeceleration), 1e-6);
+    EXPECT_NEAR(x.strokeUsed, y.strokeUsed, 1e-6 * kInch);
+    EXPECT_NEAR(x.reboundHeight, y.reboundHeight, 1e-6 * kInch);
+    ASSERT_EQ(x.firstStopTime.has_value(), y.firstStopTime.has_value());
+    if (x.firstStopTime) {
+      EXPECT_NEAR(*x.firstStopTime, *y.firstStopTime, 1e-6);
+    }
+    ASSERT_EQ(x.timeToRest.has_value(), y.timeToRest.has_value());
+    if (x.timeToRest) {
+      EXPECT_NEAR(*x.timeToRest, *y.timeToRest, 1e-6);
+    }
+    const double contactEnergy = 0.5 * a.suspendedMass * x.contactSpeed * x.contactSpeed;
+    EXPECT_NEAR(x.energyAbsorbed, y.energyAbsorbed, 1e-6 * contactEnergy);
+    EXPECT_EQ(x.bottomedOut, y.bottomedOut);
+    EXPECT_EQ(x.endedBy, y.endedBy);
+    EXPECT_LT(summarize(b).energyResidualShare, 1e-6);  // the multibody ledger closes too
+  }
+}
+
 TEST(CfcFilter, PassesAConstantAndHalvesThePowerAtItsCornerOf100Hz) {
   const double interval = LandingRecorder::kSampleInterval;
   const std::vector<double> flat(2000, 3.5);
-  for (double value : cfcFilter(flat, interval, 60, 3.5)) EXPECT_NEAR(value, 3.5, 1e-12);
+  for (double value : cfcFilter(flat, interval, 60, 3.5, 3.5)) EXPECT_NEAR(value, 3.5, 1e-12);
   std::vector<double> sine(20000);
   for (std::size_t k = 0; k < sine.size(); ++k) sine[k] = std::sin(2 * M_PI * 100 * interval * static_cast<double>(k));
-  const std::vector<double> filtered = cfcFilter(sine, interval, 60, 0);
+  const std::vector<double> filtered = cfcFilter(sine, interval, 60, 0, 0);
   double amplitude = 0;
   for (std::size_t k = 5000; k < 15000; ++k) amplitude = std::max(amplitude, std::abs(filtered[k]));
   EXPECT_NEAR(amplitude, 1 / std::sqrt(2.0), 0.01);  // CFC 60 is −3 dB at 100 Hz

@@ -181,7 +181,8 @@ void Landing::follow() {
   stepper_.initialize(x, t0, 1e-4);
   const double usable = pad_.usableStroke();
   for (long pass = 0; pass < kMaxLandingSteps; ++pass) {
-    const auto [a, b] = stepper_.do_step(equations);
+    const std::pair<double, double> interval = stepper_.do_step(equations);
+    const double a = interval.first, b = interval.second;
     double stepEnd = std::min(b, end);
     LandingState x0 = stateAt(a), x1 = stateAt(stepEnd);
     // The events of the step, each a witness that is positive before it; the first wins.

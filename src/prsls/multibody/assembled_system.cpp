@@ -50,9 +50,7 @@ public:
   void useChargedCylinder(const ChargedCylinderForce* gas) override { system_.chargedCylinder_ = gas; }
   void declareStates(const ContinuousStates* states) override {
     if (states == static_cast<const ContinuousStates*>(system_.chargedCylinder_)) system_.chargeOffset_ = system_.stateCount_;
-    system_.stateOwners_.push_back(states);
-    system_.stateOffsets_.push_back(system_.stateCount_);
-    system_.stateCount_ += states->stateCount();
+    system_.ownStates(states);
   }
   void declareColumn(DeclaredColumn column, std::function<double(const State&)> value,
                      std::function<double(const State&)> rate) override {
@@ -99,6 +97,7 @@ AssembledSystem::AssembledSystem(const Scenario& s, const ModelDescription& mode
   addCouplings(model);
   addForces(model);
   addCanopyTensionColumns();
+  addLandingPad();
   addWeightAndMeter();
   addGroundContactAndEvents();
   system_.realizeTopology();
@@ -503,6 +502,36 @@ void AssembledSystem::addGroundContactAndEvents() {
     contacts_.push_back(contact);
     system_.addEventHandler(new ContactEvent(*contact));
   }
+}
+
+void AssembledSystem::ownStates(const ContinuousStates* states) {
+  stateOwners_.push_back(states);
+  stateOffsets_.push_back(stateCount_);
+  stateCount_ += states->stateCount();
+}
+
+/// The pad under the ground reference, its ledger channel (the extensions' last, as the
+/// analytic engine's) and its columns, zero before the landing begins.
+void AssembledSystem::addLandingPad() {
+  if (!scenario_.landing.followed() || !scenario_.simulation.activationHeight) return;
+  const BodyRecord& reference = bodies_[indexOfLink(groundReferenceLink_)];
+  const double plane = reference.startHeight - *scenario_.simulation.activationHeight;
+  auto* pad = new PadContactForce(forces_.getMySubsystemIndex(), reference.mobilizedBody, plane,
+                                  LandingPadLaw(scenario_.landing, scenario_.environment.ambientPressure,
+                                                scenario_.environment.airTemperature));
+  Force::Custom(forces_, pad);
+  pad_ = pad;
+  ledger_["pad"].add(pad);
+  extensionChannels_ = ledger_.extensionNames();
+  ownStates(pad);
+  // With their rates, so that rows between steps need no realization.
+  columns_.push_back({DeclaredColumn{"pad_crush", units::Dimension::Length},
+                      [pad](const State& s) { return pad->begun(s) ? pad->crush(s) : 0.0; },
+                      [pad](const State& s) { return pad->begun(s) ? -pad->body().getBodyOriginVelocity(s)[2] : 0.0; }});
+  columns_.push_back({DeclaredColumn{"pad_force", units::Dimension::Force}, [pad](const State& s) { return pad->push(s); },
+                      [pad](const State& s) { return pad->pushRate(s); }});
+  columns_.push_back({DeclaredColumn{"bag_gauge_pressure", units::Dimension::Pressure},
+                      [pad](const State& s) { return pad->bagGauge(s); }, [pad](const State& s) { return pad->bagGaugeRate(s); }});
 }
 
 State AssembledSystem::initialState() const {

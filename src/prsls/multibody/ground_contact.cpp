@@ -35,6 +35,99 @@ double GroundContactForce::calcPowerRate(const State& state) const {
   return pushRate * verticalVelocity(state) + push * acceleration;
 }
 
+PadState PadContactForce::padState(const State& state) const {
+  PadState pad;
+  pad.bagGasMass = z(state, kBagMass);
+  pad.ventOpen = z(state, kVentOpen) > 0.5;
+  pad.plateauSpent = z(state, kPlateauSpent) > 0.5;
+  return pad;
+}
+
+void PadContactForce::begin(State& state) const {
+  const PadState initial = law_.initialState();
+  updZ(state, kBagMass) = initial.bagGasMass;
+  updZ(state, kVentOpen) = initial.ventOpen ? 1 : 0;
+  updZ(state, kPlateauSpent) = 0;
+  updZ(state, kBegun) = 1;
+}
+
+double PadContactForce::push(const State& state) const {
+  return begun(state) ? law_.force(crush(state), padState(state)) : 0.0;
+}
+
+double PadContactForce::bagRate(const State& state) const {
+  return begun(state) ? law_.bagMassRate(crush(state), padState(state)) : 0.0;
+}
+
+void PadContactForce::realizeTopology(State& state) const {
+  firstZ_ = state.allocateZ(forces_, Vector(kStates, 0.0));
+}
+
+void PadContactForce::realizeAcceleration(const State& state) const {
+  Vector& zdot = state.updZDot(forces_);
+  zdot[firstZ_ + kBagMass] = bagRate(state);
+  for (int i = kBegun; i < kStates; ++i) zdot[firstZ_ + i] = 0;
+}
+
+void PadContactForce::calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const {
+  const double force = push(state);
+  if (force != 0) body_.applyForceToBodyPoint(state, Vec3(0), Vec3(0, 0, force), bodyForces);
+}
+
+double PadContactForce::calcPower(const State& state) const { return push(state) * body_.getBodyOriginVelocity(state)[2]; }
+
+template <typename Of>
+double PadContactForce::rateOf(const State& state, Of of) const {
+  if (!begun(state)) return 0;
+  const double d = crush(state), velocity = body_.getBodyOriginVelocity(state)[2];
+  const PadState pad = padState(state);
+  const double h = 1e-7 * (1e-3 + std::abs(d));
+  // One-sided, on the side the crush is heading: the law steps from nothing to its push where
+  // the pad meets the ground (and the densified spring has a kink), and the rate is the law's
+  // along the motion.
+  const double byCrush = velocity < 0 ? (of(d + h, pad) - of(d, pad)) / h : (of(d, pad) - of(d - h, pad)) / h;
+  double byMass = 0;
+  if (law_.kind() == LandingPad::Airbag) {
+    const double k = 1e-7 * pad.bagGasMass;
+    PadState more = pad, less = pad;
+    more.bagGasMass += k;
+    less.bagGasMass -= k;
+    byMass = (of(d, more) - of(d, less)) / (2 * k);
+  }
+  return byCrush * -velocity + byMass * bagRate(state);
+}
+
+double PadContactForce::pushRate(const State& state) const {
+  return rateOf(state, [this](double d, const PadState& pad) { return law_.force(d, pad); });
+}
+
+double PadContactForce::bagGauge(const State& state) const {
+  return begun(state) ? law_.bagGaugePressure(crush(state), padState(state)) : 0.0;
+}
+
+double PadContactForce::bagGaugeRate(const State& state) const {
+  return rateOf(state, [this](double d, const PadState& pad) { return law_.bagGaugePressure(d, pad); });
+}
+
+double PadContactForce::calcPowerRate(const State& state) const {
+  // d(F·ż)/dt = Ḟ·ż + F·z̈.
+  if (!begun(state)) return 0;
+  return pushRate(state) * body_.getBodyOriginVelocity(state)[2] + push(state) * body_.getBodyOriginAcceleration(state)[2];
+}
+
+void PadContactForce::readStates(const State& state, double* values) const {
+  for (int i = 0; i < kStates; ++i) values[i] = z(state, i);
+}
+
+void PadContactForce::readStateRates(const State& state, double* rates) const {
+  rates[0] = bagRate(state);
+  for (int i = kBegun; i < kStates; ++i) rates[i] = 0;
+}
+
+void PadContactForce::writeStates(State& state, const double* values) const {
+  for (int i = 0; i < kStates; ++i) updZ(state, i) = values[i];
+}
+
 ContactEvent::ContactEvent(const GroundContactForce& contact)
     : TriggeredEventHandler(Stage::Position), contact_(contact) {
   getTriggerInfo().setTriggerOnRisingSignTransition(false);

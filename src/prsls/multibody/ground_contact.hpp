@@ -16,6 +16,7 @@
 #include <string>
 
 #include "prsls/multibody/force_elements.hpp"
+#include "prsls/physics/landing_pad.hpp"
 #include "prsls/export.hpp"
 
 PRSLS_PUBLIC_BEGIN
@@ -77,6 +78,62 @@ private:
   double depth_;        ///< m, of the contact point below the body's origin
   double groundLevel_;  ///< m, z of the ground plane in Ground
   std::shared_ptr<const ContactLaw> law_;
+};
+
+/// The landing pad under the ground reference (physics/landing_pad.hpp) as a force element:
+/// once the landing has begun (the engine says so at first contact), the pad's push on the
+/// body at its origin, up, with the crush d = groundLevel − z; its power F·ż goes to the
+/// ledger's "pad" channel. Its auxiliary states: the bag's gas mass (integrated) and three
+/// latches the engine sets at events (begun, vent open, plateau spent), constant in between.
+class PadContactForce : public SimTK::Force::Custom::Implementation, public PowerSource, public ContinuousStates {
+public:
+  PadContactForce(SimTK::SubsystemIndex forces, SimTK::MobilizedBody body, double groundLevel, LandingPadLaw law)
+      : forces_(forces), body_(body), groundLevel_(groundLevel), law_(std::move(law)) {}
+
+  const LandingPadLaw& law() const { return law_; }
+  const SimTK::MobilizedBody& body() const { return body_; }
+  /// m, positive once the body's origin is below the ground plane; state at Position.
+  double crush(const SimTK::State& state) const { return groundLevel_ - body_.getBodyOriginLocation(state)[2]; }
+  /// The pad's state besides the crush, from the auxiliary states.
+  PadState padState(const SimTK::State& state) const;
+  bool begun(const SimTK::State& state) const { return z(state, kBegun) > 0.5; }
+  /// The latches, set between steps (the integrator is then re-initialized from the state).
+  void begin(SimTK::State& state) const;
+  void openVent(SimTK::State& state) const { updZ(state, kVentOpen) = 1; }
+  void spendPlateau(SimTK::State& state) const { updZ(state, kPlateauSpent) = 1; }
+  /// The pad's push now, N, up (zero before the landing begins).
+  double push(const SimTK::State& state) const;
+  /// The bag's gauge pressure now, Pa (zero before the landing begins).
+  double bagGauge(const SimTK::State& state) const;
+  /// d/dt of a quantity of the law `of(crush, padState)` along the motion (one-sided in the
+  /// crush, on the side it is heading; central in the bag's gas mass); state at Velocity.
+  template <typename Of>
+  double rateOf(const SimTK::State& state, Of of) const;
+  double pushRate(const SimTK::State& state) const;
+  double bagGaugeRate(const SimTK::State& state) const;
+
+  void realizeTopology(SimTK::State& state) const override;
+  void realizeAcceleration(const SimTK::State& state) const override;
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  double calcPower(const SimTK::State& state) const override;
+  double calcPowerRate(const SimTK::State& state) const override;
+  std::size_t stateCount() const override { return kStates; }
+  void readStates(const SimTK::State& state, double* values) const override;
+  void readStateRates(const SimTK::State& state, double* rates) const override;
+  void writeStates(SimTK::State& state, const double* values) const override;
+
+private:
+  enum : int { kBagMass, kBegun, kVentOpen, kPlateauSpent, kStates };
+  double z(const SimTK::State& state, int i) const { return state.getZ(forces_)[firstZ_ + i]; }
+  double& updZ(SimTK::State& state, int i) const { return state.updZ(forces_)[firstZ_ + i]; }
+  double bagRate(const SimTK::State& state) const;
+  SimTK::SubsystemIndex forces_;
+  SimTK::MobilizedBody body_;
+  double groundLevel_;  ///< m, z of the ground plane in Ground
+  LandingPadLaw law_;
+  mutable SimTK::ZIndex firstZ_;  // set once, at topology
 };
 
 /// Fires when a contact point reaches the ground plane (its clearance falls through zero); the

@@ -1,6 +1,7 @@
 #include "prsls/multibody/detail/piston_stops.hpp"
 
 #include <Eigen/Dense>
+#include <vector>
 
 namespace prsls::multibody {
 
@@ -15,12 +16,15 @@ State lockPiston(const AssembledSystem& sys, const State& atStop, double stop) {
   ::Eigen::MatrixXd m(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) m(i, j) = massMatrix(i, j);
-  // The constraints' velocity rows: each coupling's Σ c·u (the pulleys, the ties), and the
-  // piston's own speed.
-  const int couplings = static_cast<int>(sys.couplings().size());
+  // The constraints' velocity rows: each enabled coupling's Σ c·u (the pulleys, unless a landing
+  // has cut the lines; the ties), and the piston's own speed.
+  std::vector<const CouplingRecord*> enabled;
+  for (const CouplingRecord& coupling : sys.couplings())
+    if (!coupling.constraint.isDisabled(state)) enabled.push_back(&coupling);
+  const int couplings = static_cast<int>(enabled.size());
   ::Eigen::MatrixXd g = ::Eigen::MatrixXd::Zero(couplings + 1, n);
   for (int k = 0; k < couplings; ++k) {
-    const CouplingRecord& coupling = sys.couplings()[static_cast<std::size_t>(k)];
+    const CouplingRecord& coupling = *enabled[static_cast<std::size_t>(k)];
     for (std::size_t i = 0; i < coupling.bodies.size(); ++i)
       g(k, static_cast<int>(coupling.bodies[i].getFirstUIndex(state))) = coupling.coefficients[i];
   }

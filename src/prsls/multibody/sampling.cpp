@@ -28,6 +28,7 @@ Sampler::Sampler(const AssembledSystem& system) : system_(system) {
 }
 
 double Sampler::tensionFromMultiplier(const State& state) const {
+  if (system_.couplings().front().constraint.isDisabled(state)) return 0;  // the lines are cut: a landing
   return system_.couplings().front().constraint.getConstrainedMobilityForcesAsVector(state)[system_.confluenceTermInPulleys()] /
          system_.confluenceCoefficient();
 }
@@ -127,6 +128,11 @@ void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, co
 
 State Sampler::stateFrom(const Snapshot& snap, const State& model) const {
   State state = model;
+  writeInto(snap, state);
+  return state;
+}
+
+void Sampler::writeInto(const Snapshot& snap, State& state) const {
   state.setTime(snap.time);
   for (std::size_t i = 0; i < system_.bodies().size(); ++i) {
     const MobilizedBody& body = system_.bodies()[i].mobilizedBody;
@@ -141,7 +147,6 @@ State Sampler::stateFrom(const Snapshot& snap, const State& model) const {
       system_.stateOwners()[k]->writeStates(state, values.data() + system_.stateOffsets()[k]);
   }
   system_.system().realize(state, Stage::Velocity);
-  return state;
 }
 
 double Sampler::kineticEnergy(const Snapshot& snap) const {

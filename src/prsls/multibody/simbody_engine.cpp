@@ -15,6 +15,7 @@
 #include "prsls/multibody/detail/sampling.hpp"
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/util/bracket.hpp"
+#include "prsls/results/detail/landing_recorder.hpp"
 #include "prsls/scenario/input_error.hpp"
 
 namespace prsls {
@@ -50,19 +51,8 @@ struct SimbodyEngine::System {
   Sampler sampler;
 };
 
-namespace {
-/// The landing on a pad is the analytic engine's so far: refused by name, not run without it.
-const Scenario& withoutLanding(const Scenario& scenario) {
-  if (scenario.landing.followed())
-    throw InputError(scenario.sourceFile, scenario.lineOf("landing.pad"), "landing.pad",
-                     "the landing on a pad is followed by the analytic engine only so far; expected --engine analytic "
-                     "(or auto) with it");
-  return scenario;
-}
-}  // namespace
-
 SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& model, SimbodySettings settings)
-    : system_(std::make_unique<System>(withoutLanding(scenario), model, settings)) {}
+    : system_(std::make_unique<System>(scenario, model, settings)) {}
 
 SimbodyEngine::~SimbodyEngine() = default;
 
@@ -116,6 +106,20 @@ private:
   void recordImpact(RunResult& r, const Snapshot& event, const Crossing& crossing) const;
   void conclude(RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) const;
   void reportIterationLimit();
+  /// The landing (analytic/detail/landing.hpp states its physics, which this follows on the
+  /// model): at first contact of the ground reference with a pad, the lines are cut (the
+  /// pulleys' coupling disabled) and the pad begins to push.
+  void beginLanding(const State& atContact);
+  /// One step of the landing: its events located on the dense output (the piston's stops, the
+  /// payload's first stop on a honeycomb, bottoming, leaving and meeting the ground, the vent's
+  /// burst), its rows and the recorder's stretch; true when the landing ends.
+  bool landingStep(const Snapshot& advanced);
+  /// The payload on the dense output at t for the recorder, from a realized state.
+  LandingRecorder::Kinematics landingAt(const Snapshot& advanced, double t) const;
+  /// The realized state at t in the step to `advanced`, in the scratch state (valid until the
+  /// next call): the landing's many evaluations copy no State.
+  const State& landingStateAt(const Snapshot& advanced, double t) const;
+  void endLanding(const char* endedBy);
 
   const AssembledSystem& sys_;
   const Sampler& sampler_;
@@ -134,6 +138,12 @@ private:
   std::optional<RunResult::Stall> turnedBack_;
   std::size_t pistonCoordinate_, payloadCoordinate_;
   long pass_ = 0;
+  const multibody::PadContactForce* pad_;
+  bool landing_ = false, pistonHeldShut_ = false;
+  double endTime_;  ///< max_time, or the landing's end once it begins
+  std::optional<LandingRecorder> recorder_;
+  mutable State scratch_;
+  mutable Snapshot scratchSnapshot_;
 };
 
 Integration::Integration(const AssembledSystem& system, const Sampler& sampler, const SimbodyForks& forks)
@@ -144,7 +154,8 @@ Integration::Integration(const AssembledSystem& system, const Sampler& sampler, 
       plane_(system.scenario().simulation.activationHeight
                  ? std::optional<double>(system.planeBelowReference(*system.scenario().simulation.activationHeight))
                  : std::nullopt),
-      pistonCoordinate_(system.pistonIndex()), payloadCoordinate_(system.payloadIndex()) {
+      pistonCoordinate_(system.pistonIndex()), payloadCoordinate_(system.payloadIndex()), pad_(system.pad()),
+      endTime_(maxTime_) {
   run_.terminalVelocity = sys_.terminalVelocity();
   run_.extensionChannels = sys_.extensionChannels();
   for (const multibody::ColumnSource& column : sys_.columns()) run_.declaredColumns.push_back(column.column);
@@ -205,11 +216,12 @@ void Integration::start() {
 
 void Integration::add(Recording& r, const Snapshot& snap) const {
   r.run->history.push_back(sampler_.toStation(snap, ++r.step, r.run->history.back().time, initialKineticEnergy_));
+  if (landing_) r.run->history.back().lineTension = 0;  // the lines are cut
 }
 
 void Integration::sampleUpTo(Recording& r, const Snapshot& next, double until) {
   if (interval_ <= 0) return;
-  for (double t = static_cast<double>(r.nextSample) * interval_; t < until - 1e-12 && t <= maxTime_;
+  for (double t = static_cast<double>(r.nextSample) * interval_; t < until - 1e-12 && t <= endTime_;
        t = static_cast<double>(++r.nextSample) * interval_) {
     sampler_.interpolateInto(previous_, next, t, integrator_->getAdvancedState(), sample_);
     add(r, sample_);
@@ -362,9 +374,9 @@ void Integration::lockAt(const Snapshot& event, const State& atEvent, bool atStr
   const State locked = lockPiston(sys_, atEvent, atStroke ? stroke_ : 0.0);
   const double energyLoss = energyBefore - sys_.system().calcKineticEnergy(locked);
   impactWork_ -= energyLoss;
-  if (atStroke)
+  if (atStroke && !landing_)  // a lock in the landing is the landing's: the flight's lock is the run's
     run_.lock = RunResult::Lock{event.time, speedBefore, -sys_.payload().getOneU(locked, MobilizerUIndex(0)), energyLoss};
-  else
+  else if (!atStroke)
     onBottomStop_ = true;
   integrator_->initialize(locked);
   previous_ = sampler_.capture(locked);
@@ -394,11 +406,15 @@ bool Integration::handleEvent(const Snapshot& advanced, long pass) {
     lockAt(event, atEvent, lockAtStroke);
     return false;
   }
-  if (crossing.kind == Crossing::FullStroke)
+  if (crossing.kind == Crossing::FullStroke) {
     run_.endReason = EndReason::FullStroke;
-  else
-    recordImpact(run_, event, crossing);
-  return true;
+    return true;
+  }
+  recordImpact(run_, event, crossing);
+  if (!pad_ || sys_.contacts()[crossing.contact]->body().getMobilizedBodyIndex() != pad_->body().getMobilizedBodyIndex())
+    return true;
+  beginLanding(atEvent);
+  return false;
 }
 
 /// On its bottom stop the piston stays while the stop pushes; once the gas would lift it (the
@@ -406,7 +422,7 @@ bool Integration::handleEvent(const Snapshot& advanced, long pass) {
 /// bisection on states from the dense output (the reaction is not linear in time: a valve
 /// still opening makes it fall as a cubic).
 bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
-  if (!onBottomStop_ || !(stopReaction(sys_, integrator_->getAdvancedState()) < 0)) return false;
+  if (!onBottomStop_ || pistonHeldShut_ || !(stopReaction(sys_, integrator_->getAdvancedState()) < 0)) return false;
   const State& pattern = integrator_->getAdvancedState();
   const double release = util::bisectBracket(
       previous_.time, advanced.time,
@@ -455,6 +471,125 @@ void Integration::reportIterationLimit() {
                                                   last.time, last.motion.pistonDisplacement, why.str()};
 }
 
+void Integration::beginLanding(const State& atContact) {
+  State landed = atContact;
+  sys_.couplings().front().constraint.disable(landed);
+  pad_->begin(landed);
+  sys_.system().realize(landed, Stage::Acceleration);
+  const MobilizedBody& reference = pad_->body();
+  const double accelerationBefore = reference.getBodyOriginAcceleration(atContact)[2];
+  // A valve that never opened: the piston stays where it is, locked (with the payload's momentum).
+  if (!sys_.scenario().simulation.valveOpens) {
+    pistonHeldShut_ = true;
+    if (!sys_.piston().isLocked(landed)) {
+      const double before = sys_.system().calcKineticEnergy(landed);
+      landed = lockPiston(sys_, landed, sys_.piston().getOneQ(landed, MobilizerQIndex(0)));
+      impactWork_ -= before - sys_.system().calcKineticEnergy(landed);
+    }
+  }
+  landing_ = true;
+  endTime_ = atContact.getTime() + sys_.scenario().landing.followFor;
+  integrator_->setFinalTime(endTime_);
+  integrator_->initialize(landed);
+  previous_ = sampler_.capture(integrator_->getState());
+  previous_.impactWork = impactWork_;
+  add(recording_, previous_);
+  recorder_.emplace(atContact.getTime(), -reference.getBodyOriginVelocity(landed)[2], sys_.scenario().environment.gravity,
+                    pad_->law().usableStroke(), accelerationBefore);
+}
+
+const State& Integration::landingStateAt(const Snapshot& advanced, double t) const {
+  sampler_.interpolateInto(previous_, advanced, t, integrator_->getAdvancedState(), scratchSnapshot_);
+  sampler_.writeInto(scratchSnapshot_, scratch_);
+  sys_.system().realize(scratch_, Stage::Acceleration);
+  return scratch_;
+}
+
+LandingRecorder::Kinematics Integration::landingAt(const Snapshot& advanced, double t) const {
+  const State& state = landingStateAt(advanced, t);
+  const MobilizedBody& body = pad_->body();
+  return {pad_->crush(state), body.getBodyOriginVelocity(state)[2], body.getBodyOriginAcceleration(state)[2]};
+}
+
+void Integration::endLanding(const char* endedBy) {
+  run_.landing = recorder_->finish(-run_.history.back().extensionWork.back(), endedBy);
+}
+
+bool Integration::landingStep(const Snapshot& advanced) {
+  // The events, each a witness of the realized state positive before it; the first wins.
+  enum Event { None, Piston, Turn, Kink, Contact, Vent } first = None;
+  const double t0 = previous_.time, t1 = std::min(advanced.time, endTime_);
+  double at = t1;
+  scratch_ = integrator_->getAdvancedState();  // the pattern of every evaluation in this step
+  const PadState startPad = pad_->padState(landingStateAt(advanced, t0));
+  const auto watch = [&](Event e, const std::function<double(const State&)>& witness) {
+    if (!(witness(landingStateAt(advanced, t0)) > 0) || witness(landingStateAt(advanced, t1)) > 0) return;
+    const double when = util::bisectTime(t0, t1, [&](double t) { return witness(landingStateAt(advanced, t)) > 0; });
+    if (when < at || (first == None && when <= at)) first = e, at = when;
+  };
+  const Crossing piston = firstCrossing(advanced, std::nullopt);
+  if (piston.kind == Crossing::FullStroke || piston.kind == Crossing::BottomStop) first = Piston, at = std::min(piston.time, t1);
+  const double usable = pad_->law().usableStroke();
+  const MobilizedBody& body = pad_->body();
+  if (pad_->law().kind() == LandingPad::Honeycomb && !startPad.plateauSpent)
+    watch(Turn, [&](const State& s) { return -body.getBodyOriginVelocity(s)[2]; });
+  watch(Kink, [&](const State& s) { return usable - pad_->crush(s); });
+  watch(Kink, [&](const State& s) { return pad_->crush(s) - usable; });
+  watch(Contact, [&](const State& s) { return pad_->crush(s); });
+  watch(Contact, [&](const State& s) { return -pad_->crush(s); });
+  if (pad_->law().ventMayBurst(startPad))
+    watch(Vent, [&](const State& s) { return -pad_->law().ventBurstWitness(pad_->crush(s), pad_->padState(s)); });
+
+  const auto dense = [&](double t) { return landingAt(advanced, t); };
+  if (const std::optional<double> rest = recorder_->addStretch(t0, at, dense)) {
+    sampleUpTo(recording_, advanced, *rest);
+    add(recording_, eventAt(advanced, *rest));
+    endLanding("rest");
+    return true;
+  }
+  sampleUpTo(recording_, advanced, at);
+  if (first == None) {
+    if (t1 >= endTime_) {
+      if (run_.history.back().time < t1) add(recording_, eventAt(advanced, t1));
+      endLanding("follow_for");
+      return true;
+    }
+    if (interval_ <= 0) add(recording_, advanced);
+    previous_ = advanced;
+    return false;
+  }
+  State next = stateAt(advanced, at);
+  const Snapshot event = eventAt(advanced, at);
+  add(recording_, event);
+  switch (first) {
+    case Piston: {
+      lockAt(event, next, piston.kind == Crossing::FullStroke);
+      return false;  // lockAt re-initialized the integrator from the locked state
+    }
+    case Turn: {
+      pad_->spendPlateau(next);
+      sys_.system().realize(next, Stage::Acceleration);
+      if (!(body.getBodyOriginAcceleration(next)[2] > 0)) {  // back down into a honeycomb that holds it
+        recorder_->holdFrom(at);
+        endLanding("rest");
+        return true;
+      }
+      break;
+    }
+    case Vent: pad_->openVent(next); break;
+    default: break;
+  }
+  if (at >= endTime_) {
+    endLanding("follow_for");
+    return true;
+  }
+  sys_.system().realize(next, Stage::Acceleration);
+  integrator_->initialize(next);
+  previous_ = sampler_.capture(integrator_->getState());
+  previous_.impactWork = impactWork_;
+  return false;
+}
+
 /// Each pass is one internal step; the budget guards against an integrator held to tiny steps
 /// (a model too stiff for it), which would otherwise run for hours.
 RunResult Integration::run() {
@@ -462,11 +597,18 @@ RunResult Integration::run() {
   start();
   bool finished = false;
   for (; pass_ < sys_.settings().maxSteps && !finished; ++pass_) {
-    const Integrator::SuccessfulStepStatus status = integrator_->stepTo(maxTime_, Infinity);
+    const Integrator::SuccessfulStepStatus status = integrator_->stepTo(endTime_, Infinity);
     if (status == Integrator::StartOfContinuousInterval) continue;
-    if (sys_.settings().progress) sys_.settings().progress(integrator_->getTime(), maxTime_);
+    if (sys_.settings().progress) sys_.settings().progress(integrator_->getTime(), endTime_);
     Snapshot advanced = sampler_.capture(integrator_->getAdvancedState());
     advanced.impactWork = impactWork_;
+    if (landing_) {
+      if (landingStep(advanced)) {
+        finished = true;
+        break;
+      }
+      continue;
+    }
     noteTurnBack(previous_, advanced);
     noteLeastSpeed(previous_, advanced);
     if (forkPending_) forkAtGround(advanced, pass_);

@@ -57,7 +57,7 @@ double LandingPadLaw::bagTemperature(double crush, const PadState& state) const 
 }
 
 double LandingPadLaw::force(double crush, const PadState& state) const {
-  if (!(crush > 0)) return 0;
+  if (!(crush >= 0)) return 0;  // in contact from the instant of contact on
   const double bottoming = densifiedStiffness_ * std::max(0.0, crush - usableStroke_);
   switch (kind_) {
     case LandingPad::None: return 0;

@@ -5,7 +5,7 @@
 ///
 /// Sign conventions: the crush d ≥ 0 is how far the pad's bottom would be below the ground were
 /// the pad not there, i.e. the payload's drop since first contact (m); its rate ḋ > 0 crushing.
-/// The pad's force on the payload is up (positive) and zero out of contact (d ≤ 0).
+/// The pad's force on the payload is up (positive) and zero out of contact (d < 0).
 ///
 /// Honeycomb: while it crushes, a constant force σ·A (the plateau); past the usable stroke
 /// f·thickness it has densified, and a stiff spring k·(d − f·t) adds to it (bottoming). It does
@@ -45,7 +45,7 @@ public:
   LandingPad kind() const { return kind_; }
   /// The state at first contact.
   PadState initialState() const;
-  /// The pad's push on the payload, N, up; 0 out of contact.
+  /// The pad's push on the payload, N, up; 0 out of contact (a crush below zero).
   double force(double crush, const PadState& state) const;
   /// d(bag gas mass)/dt, kg/s: the vent's outflow (≤ 0); 0 without a bag or with the vent shut.
   double bagMassRate(double crush, const PadState& state) const;

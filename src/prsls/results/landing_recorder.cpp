@@ -11,12 +11,13 @@ constexpr double kStandardGravity = 9.80665;  ///< g0, m/s²: load factors are i
 constexpr double kFilterLeadIn = 0.05;        ///< s the filter's ends are held
 }  // namespace
 
-std::vector<double> cfcFilter(const std::vector<double>& samples, double interval, double cfc, double before) {
+std::vector<double> cfcFilter(const std::vector<double>& samples, double interval, double cfc, double before,
+                              double after) {
   if (samples.empty()) return {};
   const auto lead = static_cast<std::size_t>(std::ceil(kFilterLeadIn / interval));
   std::vector<double> x(lead, before);
   x.insert(x.end(), samples.begin(), samples.end());
-  x.insert(x.end(), lead, samples.back());
+  x.insert(x.end(), lead, after);
   // SAE J211-1, appendix C: wd = 2π·CFC·2.0775, wa = tan(wd·T/2).
   const double wd = 2 * M_PI * cfc * 2.0775, wa = std::tan(wd * interval / 2), root2 = std::sqrt(2.0);
   const double denominator = 1 + root2 * wa + wa * wa;
@@ -139,7 +140,9 @@ RunResult::Landing LandingRecorder::finish(double energyAbsorbed, const char* en
   if (landing.firstStopTime && *landing.firstStopTime > landing.contactTime)
     landing.meanDeceleration = landing.contactSpeed / (*landing.firstStopTime - landing.contactTime);
   double filtered = -1e300;
-  for (double a : cfcFilter(samples_, kSampleInterval, kChannelFrequencyClass, accelerationBefore_))
+  // After the landing: at rest (a pad holds it still), or as it was at the follow's end.
+  const double after = landing.endedBy == std::string("rest") || samples_.empty() ? 0.0 : samples_.back();
+  for (double a : cfcFilter(samples_, kSampleInterval, kChannelFrequencyClass, accelerationBefore_, after))
     filtered = std::max(filtered, a);
   landing.peakLoadFactorFiltered = samples_.empty() ? 0 : (filtered + gravity_) / kStandardGravity;
   return landing;

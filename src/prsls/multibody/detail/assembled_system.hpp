@@ -141,6 +141,9 @@ public:
   /// Ground contact, one per link, the ground reference's first; empty without an activation
   /// height (there is no ground to reach).
   const std::vector<const GroundContactForce*>& contacts() const { return contacts_; }
+  /// The landing pad under the ground reference, when the scenario follows a landing (and has
+  /// an activation height); null otherwise.
+  const PadContactForce* pad() const { return pad_; }
   /// The body the activation height and the impact refer to (the ground_reference role).
   std::size_t groundReferenceIndex() const { return groundReferenceIndex_; }
   /// z in Ground of a plane `height` m below the ground reference's origin at valve opening.
@@ -173,6 +176,8 @@ private:
   void addCanopyTensionColumns();
   void addWeightAndMeter();
   void addGroundContactAndEvents();
+  void addLandingPad();
+  void ownStates(const ContinuousStates* states);
 
   Scenario scenario_;
   SimbodySettings settings_;
@@ -198,6 +203,7 @@ private:
   std::size_t stateCount_ = 0;
   std::size_t chargeOffset_ = 0;
   std::vector<ColumnSource> columns_;
+  const PadContactForce* pad_ = nullptr;
   const GasForceSource* gasForce_ = nullptr;
   const TensionLine* suspensionLine_ = nullptr;
   std::size_t suspensionLower_ = 0, suspensionUpper_ = 0;

@@ -53,6 +53,8 @@ public:
   /// A state at the instant of `snap`, on the pattern of `pattern`: event rows and the lock
   /// start from the dense output's fifth-order state, not the integrator's third-order one.
   SimTK::State stateFrom(const Snapshot& snap, const SimTK::State& pattern) const;
+  /// The same into `state`, a state of the system (no copy: the landing's many evaluations).
+  void writeInto(const Snapshot& snap, SimTK::State& state) const;
   /// The history row of `snap`.
   Station toStation(const Snapshot& snap, int step, double previousTime, double initialKineticEnergy) const;
   /// Kinetic energy of every body, apparent mass included, J.

@@ -16,10 +16,10 @@
 namespace prsls {
 
 /// A channel-frequency-class filter of SAE J211-1 (its appendix's phaseless two-pass
-/// Butterworth) over samples `interval` s apart; the ends are held at `before` and at the last
-/// sample for 50 ms so that the filter starts and ends settled.
+/// Butterworth) over samples `interval` s apart; the ends are held at `before` and `after` for
+/// 50 ms so that the filter starts and ends settled.
 std::vector<double> cfcFilter(const std::vector<double>& samples, double interval, double channelFrequencyClass,
-                              double before);
+                              double before, double after);
 
 class LandingRecorder {
 public:
