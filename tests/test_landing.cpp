@@ -3,7 +3,9 @@
 // payload's energy, and the ledger closes with the pad's work as its own channel for any pad.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -265,6 +267,67 @@ TEST(Cushion, TheCommandWritesTheThicknessesAndRefusesAnotherPad) {
   EXPECT_EQ(refused.code, 2);
   EXPECT_NE(refused.err.find("landing.pad: expected honeycomb"), std::string::npos) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t"));
+}
+
+TEST(NoRetraction, IsTheDropWhoseValveNeverFires) {
+  const auto dir = test::scratchFolder("no-retraction-");
+  const std::string pallet = test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-honeycomb.yaml");
+  const test::Outcome o = test::runPrsls({"run", pallet, "--no-retraction", "--out", (dir / "r").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  Scenario s = honeycombPallet();
+  s.simulation.activationHeight.reset();
+  s.trigger.sensor = TriggerSensor::None;
+  const RunResult run = runEngine(Engine::Analytic, s);
+  ASSERT_TRUE(run.landing.has_value());
+  const std::string json = test::slurp(dir / "r/summary.json");
+  const std::size_t key = json.find("\"pad_stroke_used_in\": ");
+  ASSERT_NE(key, std::string::npos) << json;
+  EXPECT_NEAR(std::stod(json.substr(key + 22)), run.landing->strokeUsed / kInch, 1e-12 * run.landing->strokeUsed / kInch);
+  EXPECT_NE(json.find("\"trigger_fired\": false"), std::string::npos);
+  EXPECT_NEAR(run.landing->contactSpeed, ThreeMassSystem(s).terminalVelocity(), 1e-4);
+}
+
+/// The cells of a CSV line.
+std::vector<std::string> cellsOf(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+TEST(SweepLanding, AMonteCarloOnAPadFlagsEachCaseAndCountsTheShareOverTheGLimit) {
+  const auto dir = test::scratchFolder("sweep-landing-");
+  std::string plan = test::slurp(test::sourcePath("assets/sweeps/heavy-pallet-honeycomb-monte-carlo.yaml"));
+  plan.replace(plan.find("samples: 500"), 12, "samples: 40");
+  plan.replace(plan.find("base: ../scenarios/"), 19, "base: " + test::sourcePath("assets/scenarios") + "/");
+  std::ofstream(dir / "mc.yaml") << plan;
+  const test::Outcome o = test::runPrsls({"sweep", (dir / "mc.yaml").string(), "--g-limit", "9.9", "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  std::ifstream csv(dir / "out/sweep.csv");
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = cellsOf(line);
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t peak = column("landing_peak_load_factor"), overG = column("over_g");
+  const std::size_t stroke = column("pad_stroke_used_in"), bottomed = column("pad_bottomed_out");
+  ASSERT_LT(bottomed, header.size());
+  long over = 0, out = 0, rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> cells = cellsOf(line);
+    ++rows;
+    EXPECT_EQ(cells[overG] == "true", std::stod(cells[peak]) > 9.9) << line;
+    EXPECT_EQ(cells[bottomed] == "true", std::stod(cells[stroke]) > 0.7 * 6) << line;
+    over += cells[overG] == "true";
+    out += cells[bottomed] == "true";
+  }
+  EXPECT_EQ(rows, 40);
+  EXPECT_GT(over, 0);  // the scatter in crush stress puts some over
+  const std::string json = test::slurp(dir / "out/sweep.json");
+  EXPECT_NE(json.find("\"over_g\": " + std::to_string(over) + ","), std::string::npos) << json.substr(json.find("\"landing\""), 200);
+  EXPECT_NE(json.find("\"bottomed_out\": " + std::to_string(out) + ","), std::string::npos);
+  EXPECT_NE(o.out.find("on the pad: " + std::to_string(over) + " of 40 over 9.9 g"), std::string::npos) << o.out;
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ gas:
   specific_heat_ratio: 1.4
 landing:
   pad: honeycomb
-  pad_area: 3.5 ft^2               # 40 psi over it: 20,160 lbf, 10 g of the pallet
-  pad_thickness: 3 in              # one layer
+  pad_area: 3.4 ft^2               # 40 psi over it: 19,584 lbf, 9.8 g of the pallet
+  pad_thickness: 6 in              # two 3 in layers
   crush_stress: 40 psi             # paper honeycomb's plateau
   usable_stroke_fraction: 0.7
   follow_for: 2 s

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "prsls/cli/command.hpp"
+#include "prsls/touchdown/trigger.hpp"
 #include "prsls/cli/options.hpp"
 #include "prsls/output/output_folder.hpp"
 #include "prsls/output/report.hpp"
@@ -19,11 +20,12 @@ struct RunOptions {
   ScenarioOptions scenario;
   EngineOptions engine;
   std::string targetSpeed;
-  bool plots = false;
+  bool plots = false, noRetraction = false;
 };
 
 int runScenario(const RunOptions& options, const Invocation& io) {
-  const Scenario scenario = options.scenario.load(io.err);
+  const Scenario loaded = options.scenario.load(io.err);
+  const Scenario scenario = options.noRetraction ? withoutRetraction(loaded) : loaded;
   // The folder is checked before the run: a refusal costs nothing.
   OutputFolder folder(options.scenario.outputDirectory(), options.scenario.force, inputsOf(scenario));
   const double target = options.targetSpeed.empty()
@@ -39,6 +41,7 @@ int runScenario(const RunOptions& options, const Invocation& io) {
   report.headline = runHeadline(summary);
   report.warnings = warningsOf(summary);
   report.tables = {summaryTableOf(summary)};
+  if (const std::optional<ReportTable> landing = landingTableOf(summary)) report.tables.push_back(*landing);
   report.appendix = {inputsTable(scenario)};
   if (options.plots) report.figures = drawPlots(runPlots({tableFromRun(run, summary)}), directory, folder.path(), report, io);
   publish(folder, report, io, "history.csv, summary.json, report.html", summaryTable(summary));
@@ -53,6 +56,8 @@ Command runCommand() {
             options->scenario.addTo(command, "");
             options->engine.addTo(command);
             command.add_flag("--plots", options->plots, "Draw the plots into DIR/plots (and the report)");
+            command.add_flag("--no-retraction", options->noRetraction,
+                             "The drop without retraction: the valve never fires (trigger.sensor none)");
             command.add_option("--target-speed", options->targetSpeed,
                                "Soft-landing goal the outcome judges the impact by (default 10 ft/s; bare: ft/s)");
             return Action([options](const Invocation& io) { return runScenario(*options, io); });

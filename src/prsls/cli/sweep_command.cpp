@@ -32,6 +32,7 @@ namespace fs = std::filesystem;
 
 struct SweepCommandOptions {
   std::string file, out, targetSpeed, engine, formulation, scheme, altimeterError, cliffMargin;
+  std::optional<double> gLimit;
   int threads = 0;  // 0: the cores this process may use
   bool resume = false, force = false, quiet = false;
   CLI::Option* outOption = nullptr;
@@ -73,6 +74,7 @@ int sweepCases(const SweepCommandOptions& options, const Invocation& io) {
   if (!options.altimeterError.empty())
     overrides.altimeterError =
         quantityOption(options.altimeterError, "--altimeter-error", units::Dimension::Length, "ft", -1e-300, 1000, io);
+  overrides.loadFactorLimit = options.gLimit;
   if (!options.cliffMargin.empty())
     overrides.cliffMargin = quantityOption(options.cliffMargin, "--cliff-margin", units::Dimension::Length, "ft", -1e-300, 1000, io);
   const SweepPlan plan = loadSweepPlan(options.file, overrides);
@@ -180,6 +182,8 @@ Command sweepCommand() {
                 ->check(CLI::IsMember({"adaptive", "listing", "refined"}));
             command.add_option("--altimeter-error", o->altimeterError,
                                "± error the activation study's robust height allows for (default 1 ft; bare: ft)");
+            command.add_option("--g-limit", o->gLimit, "A landing on a pad over this peak load factor is over_g (default 10)")
+                ->check(finiteNumberIn(1, 1000));
             command.add_option("--cliff-margin", o->cliffMargin,
                                "How far below the cliff the robust band must stay (default 1 ft; bare: ft)");
             return Action([o](const Invocation& io) { return sweepCases(*o, io); });

@@ -232,6 +232,26 @@ ReportTable summaryTableOf(const Summary& s) {
   return t;
 }
 
+std::optional<ReportTable> landingTableOf(const Summary& s) {
+  if (!s.landing) return std::nullopt;
+  const RunResult::Landing& l = *s.landing;
+  ReportTable t{"Landing", {"on the pad", "value"}, {}};
+  const auto add = [&t](const std::string& label, const std::string& value) { t.rows.push_back({label, value}); };
+  const auto gees = [](double value) { return formatForPeople(value, 4) + " g"; };
+  add("contact speed", speedForPeople(l.contactSpeed));
+  add("peak load factor (what the cargo's accelerometer reads)", gees(l.peakLoadFactor));
+  add("peak load factor, CFC 60 (SAE J211)", gees(l.peakLoadFactorFiltered));
+  add("peak deceleration", gees(report_units::gees(l.peakDeceleration)) + " at " +
+                               formatForPeople(l.peakTime - l.contactTime, 4) + " s after contact");
+  add("mean deceleration to the first stop", gees(report_units::gees(l.meanDeceleration)));
+  add("pad crushed", formatForPeople(inches(l.strokeUsed), 4) + " in" + (l.bottomedOut ? ": bottomed out" : ""));
+  add("rebound", formatForPeople(inches(l.reboundHeight), 4) + " in");
+  add("at rest", l.timeToRest ? formatForPeople(*l.timeToRest, 4) + " s after contact" : "not by the end of the follow");
+  add("energy the pad took", formatForPeople(report_units::footPounds(l.energyAbsorbed), 5) + " ft·lbf");
+  add("the landing ended", l.endedBy == "rest" ? "at rest" : "at the end of landing.follow_for");
+  return t;
+}
+
 std::string reportHtml(const ReportContent& c) {
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"

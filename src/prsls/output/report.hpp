@@ -8,6 +8,7 @@
 /// command that made it. Plots are embedded as data URIs: the page works offline, and a print
 /// stylesheet gives a clean document from a browser's print-to-PDF.
 
+#include <optional>
 #include <string>
 
 #include "prsls/util/number_format.hpp"
@@ -65,6 +66,9 @@ ReportTable inputsTable(const Scenario& scenario);
 /// A run's results as labelled values with units, in the order an engineer reads them; no
 /// entry for what the run has not (a stroke time without a full stroke).
 ReportTable summaryTableOf(const Summary& summary);
+/// The landing on a pad: its peaks (raw and CFC 60), the pad's crush, the rebound, the rest and
+/// the energy the pad took; none without a landing.
+std::optional<ReportTable> landingTableOf(const Summary& summary);
 /// What a run did, in the headline's words and numbers.
 Headline runHeadline(const Summary& summary);
 /// The verdict of a run in words: "full stroke at 1.468 s", "stalled at 4.56 in", ...

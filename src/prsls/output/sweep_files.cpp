@@ -275,6 +275,14 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
   for (const char* name : {"soft", "hard", "hover", "stalled", "thrown_up", "not_landed", "invalid"})
     outcomes[name] = s.outcomes.count(name) ? s.outcomes.at(name) : 0;
   j["outcomes"] = outcomes;
+  if (s.landings) {
+    const auto share = [&](long count) {
+      return *s.landings > 0 ? nlohmann::ordered_json(static_cast<double>(count) / static_cast<double>(*s.landings))
+                             : nlohmann::ordered_json(nullptr);
+    };
+    j["landing"] = {{"landed_on_the_pad", *s.landings}, {"over_g", s.overG}, {"share_over_g", share(s.overG)},
+                    {"bottomed_out", s.bottomedOut}, {"share_bottomed_out", share(s.bottomedOut)}};
+  }
   nlohmann::ordered_json sensitivity = nlohmann::ordered_json::object();
   for (const auto& [metric, correlations] : s.sensitivity) {
     nlohmann::ordered_json m = nlohmann::ordered_json::object();
@@ -296,8 +304,15 @@ std::string outcomesInWords(const SweepStatistics& s) {
   return text.empty() ? "no case" : text;
 }
 
+/// "; on the pad: 3 of 100 over 10 g, 1 bottomed out", or nothing without a pad.
+std::string landingInWords(const SweepStatistics& s, const SweepPlan& plan) {
+  if (!s.landings) return "";
+  return "; on the pad: " + std::to_string(s.overG) + " of " + std::to_string(*s.landings) + " over " +
+         formatForPeople(plan.settings.loadFactorLimit, 4) + " g, " + std::to_string(s.bottomedOut) + " bottomed out";
+}
+
 std::string sweepVerdict(const SweepStatistics& s, const SweepPlan& plan) {
-  if (!plan.random.empty()) return exceedanceInWords(s) + "; outcomes: " + outcomesInWords(s);
+  if (!plan.random.empty()) return exceedanceInWords(s) + "; outcomes: " + outcomesInWords(s) + landingInWords(s, plan);
   // A grid is a set of designs, not a sample: counts, no interval.
   const double feetPerSecond = report_units::feetFromInches(s.targetSpeedInS);
   return "of " + std::to_string(s.cases) + (s.cases == 1 ? " design: " : " designs: ") + outcomesInWords(s) + " (soft: at or under " +
@@ -306,7 +321,7 @@ std::string sweepVerdict(const SweepStatistics& s, const SweepPlan& plan) {
               ? ""
               : " anywhere within ±" + formatForPeople(report_units::feet(plan.settings.altimeterError), 3) +
                     " ft of the robust height") +
-         ")";
+         ")" + landingInWords(s, plan);
 }
 
 std::string exceedanceInWords(const SweepStatistics& s) {

@@ -3,6 +3,7 @@
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/sweep/case_study.hpp"
+#include "prsls/touchdown/trigger.hpp"
 
 namespace prsls {
 namespace {
@@ -65,11 +66,7 @@ CushionStudy studyCushion(const Scenario& scenario, double loadFactorLimit, Engi
   retracting.simulation.activationHeight = activation->optimal.activationHeight;
   study.withRetraction = landOn(retracting, engine);
 
-  Scenario falling = pad;
-  falling.trigger = Scenario::Trigger{};
-  falling.trigger.sensor = TriggerSensor::None;
-  falling.simulation.activationHeight.reset();
-  study.withoutRetraction = landOn(falling, engine);
+  study.withoutRetraction = landOn(withoutRetraction(pad), engine);
   return study;
 }
 

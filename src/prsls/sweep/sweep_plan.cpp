@@ -248,6 +248,7 @@ std::string CaseSettings::describe() const {
   text << "engine " << engine << "; formulation " << (formulation ? toString(*formulation) : "the base's") << "; scheme "
        << (scheme ? toString(*scheme) : "the base's") << "; target " << targetSpeed << " m/s; altimeter error "
        << altimeterError << " m; cliff margin " << cliffMargin << " m";
+  if (loadFactorLimit != 10) text << "; g limit " << loadFactorLimit;  // the default's plans keep their fingerprint
   return text.str();
 }
 
@@ -471,6 +472,7 @@ SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides
   if (overrides.targetSpeed) plan.settings.targetSpeed = *overrides.targetSpeed;
   if (overrides.altimeterError) plan.settings.altimeterError = *overrides.altimeterError;
   if (overrides.cliffMargin) plan.settings.cliffMargin = *overrides.cliffMargin;
+  if (overrides.loadFactorLimit) plan.settings.loadFactorLimit = *overrides.loadFactorLimit;
 
   std::map<std::string, std::pair<int, std::string>> varied;  // key -> its line and section in the sweep file
   if (const YAML::Node grid = root["grid"]) {

@@ -55,6 +55,8 @@ struct CaseSettings {
   double targetSpeed = 3.048;              ///< m/s, the soft-landing goal (10 ft/s)
   double altimeterError = 0.3048;          ///< m, ± of the activation study's robust height (1 ft)
   double cliffMargin = 0.3048;             ///< m, below the cliff for the robust band (1 ft)
+  /// g: a landing whose peak load factor exceeds it is over_g (the Army's 10 g for airbags).
+  double loadFactorLimit = 10;
   /// What the rows depend on, in words (part of the plan's fingerprint).
   std::string describe() const;
 };
@@ -64,7 +66,7 @@ struct SweepOverrides {
   std::optional<std::string> engine;
   std::optional<Formulation> formulation;
   std::optional<Scheme> scheme;
-  std::optional<double> targetSpeed, altimeterError, cliffMargin;
+  std::optional<double> targetSpeed, altimeterError, cliffMargin, loadFactorLimit;
 };
 
 /// A key drawn at random. Laws and their parameters (in the axis's unit):

@@ -45,6 +45,34 @@ const char* kStudyColumns[] = {"optimal_activation_height_in", "min_impact_speed
                                "robust_worst_impact_speed_in_s", "drop_at_full_stroke_in", "speed_margin_ft_s",
                                "cliff_margin_ft"};
 
+/// A landing on a pad's columns, after the study's, where the plan's base has a pad.
+const char* kLandingColumns[] = {"landing_peak_load_factor", "landing_peak_load_factor_filtered", "landing_peak_deceleration_g",
+                                 "landing_mean_deceleration_g", "pad_stroke_used_in", "rebound_height_in",
+                                 "landing_time_to_rest_s", "landing_energy_absorbed_ftlbf", "pad_bottomed_out", "over_g"};
+
+/// Whether the plan's cases land on a pad (the pad is the base's: no grid varies a word).
+bool followsLanding(const SweepPlan& plan) {
+  const YAML::Node pad = plan.documentOf(0)["landing"]["pad"];
+  return pad && pad.IsScalar() && pad.Scalar() != "none";
+}
+
+/// The landing's cells of a case (its own run followed onto the pad), in kLandingColumns' order.
+std::string landingCells(Engine engine, const Scenario& scenario, double loadFactorLimit) {
+  SimbodySettings settings;
+  settings.outputInterval = 0;
+  const RunResult run = runEngine(engine, scenario, settings);
+  if (!run.landing) return std::string(std::size(kLandingColumns), ',');
+  using report_units::gees;
+  using report_units::inches;
+  const RunResult::Landing& l = *run.landing;
+  const double footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
+  const auto number = [](double value) { return "," + formatRoundTrip(value, "landing value"); };
+  return number(l.peakLoadFactor) + number(l.peakLoadFactorFiltered) + number(gees(l.peakDeceleration)) +
+         number(gees(l.meanDeceleration)) + number(inches(l.strokeUsed)) + number(inches(l.reboundHeight)) +
+         (l.timeToRest ? number(*l.timeToRest) : ",") + number(l.energyAbsorbed / footPound) +
+         (l.bottomedOut ? ",true" : ",false") + (l.peakLoadFactor > loadFactorLimit ? ",true" : ",false");
+}
+
 /// A case's landing in one word: its own run's where it meets the ground (an activation height),
 /// else the activation study's at its robust height (the optimum's hover where no height is
 /// robust), or the run's failure (a stall, the payload thrown upward).
@@ -98,6 +126,8 @@ std::string sweepHeader(const SweepPlan& plan) {
   for (const auto& column : plan.columns()) header += "," + column;
   for (const auto& key : summaryColumns()) header += "," + key;
   for (const char* key : kStudyColumns) header += std::string(",") + key;
+  if (followsLanding(plan))
+    for (const char* key : kLandingColumns) header += std::string(",") + key;
   return header + ",verdict";
 }
 
@@ -110,7 +140,8 @@ std::string sweepRow(const SweepPlan& plan, long index) {
   const auto failedRow = [&](Outcome outcome, const std::string& verdict) {
     std::string cells;
     for (const std::string& key : summaryColumns()) cells += "," + (key == "outcome" ? std::string(toString(outcome)) : "");
-    return row + cells + std::string(std::size(kStudyColumns), ',') + "," + verdict;
+    return row + cells + std::string(std::size(kStudyColumns), ',') +
+           (followsLanding(plan) ? std::string(std::size(kLandingColumns), ',') : std::string()) + "," + verdict;
   };
   try {
     const Scenario scenario = plan.scenarioOf(index);
@@ -136,7 +167,9 @@ std::string sweepRow(const SweepPlan& plan, long index) {
               robust(feet(s->speedMargin), "speed margin") + "," +
               (s->cliffMargin ? formatRoundTrip(feet(*s->cliffMargin), "cliff margin") : std::string());
     }
-    return row + study + "," + toString(summary.endReason);
+    const std::string landing =
+        scenario.landing.followed() ? landingCells(caseEngine(settings.engine, scenario), scenario, settings.loadFactorLimit) : "";
+    return row + study + landing + "," + toString(summary.endReason);
   } catch (const InputError& error) {
     return failedRow(Outcome::Invalid, "invalid: " + clean(error.what()));
   } catch (const std::exception& error) {

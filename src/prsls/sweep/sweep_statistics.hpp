@@ -60,6 +60,10 @@ struct SweepStatistics {
   long retracting = 0, afterStroke = 0, noImpact = 0;
   /// Cases by outcome (soft, hard, hover, stalled, thrown_up, not_landed, invalid), every case.
   std::map<std::string, long> outcomes;
+  /// Landings on a pad (sweep.csv's over_g and pad_bottomed_out columns, where it has them): how
+  /// many cases landed on it, how many over the g limit, how many bottomed out.
+  std::optional<long> landings;
+  long overG = 0, bottomedOut = 0;
   /// Of the cases that land above the target, how many after the stroke ended.
   long exceedingAfterStroke = 0;
   /// By metric, then varied column: Spearman's ρ (none when undefined).

@@ -73,6 +73,14 @@ Scenario pastAnyGround(const Scenario& scenario) {
   return past;
 }
 
+Scenario withoutRetraction(const Scenario& scenario) {
+  Scenario falling = scenario;
+  falling.trigger = Scenario::Trigger{};
+  falling.trigger.sensor = TriggerSensor::None;
+  falling.simulation.activationHeight.reset();
+  return falling;
+}
+
 double startHeight(const Scenario& scenario, double terminalVelocity) {
   if (scenario.simulation.startHeight) return *scenario.simulation.startHeight;
   return std::max(0.0, reach(scenario)) + 3 * terminalVelocity;

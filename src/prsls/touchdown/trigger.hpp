@@ -44,6 +44,10 @@ double startHeight(const Scenario& scenario, double terminalVelocity);
 /// no descent reaches, so that one run past it serves every height and every draw.
 Scenario pastAnyGround(const Scenario& scenario);
 
+/// The drop without retraction: the valve never fires (trigger.sensor none), so the payload
+/// lands at its terminal velocity with the piston locked (`prsls run --no-retraction`).
+Scenario withoutRetraction(const Scenario& scenario);
+
 /// One firing of the scenario's trigger in the steady descent at `terminalVelocity` (m/s), draw
 /// number `draw` of its seed. The ideal trigger opens at the activation height.
 TriggerFiring fireTrigger(const Scenario& scenario, double terminalVelocity, std::uint64_t draw = 0);
