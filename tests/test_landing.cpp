@@ -153,11 +153,14 @@ TEST(LandingEngines, AgreeOnEveryLandingOutputOverSeededDesignsAndPads) {
   std::uniform_real_distribution<double> unit(0, 1);
   SimbodySettings tight;
   tight.accuracy = 1e-12;
-  for (int draw = 0; draw < 8; ++draw) {
+  for (int draw = 0; draw < 9; ++draw) {
     std::ostringstream pad, simulation;
-    if (draw % 2 == 0)
+    if (draw % 3 == 0)
       pad << "  pad: honeycomb\n  pad_area: " << 0.15 + 0.35 * unit(draws) << " ft^2\n  pad_thickness: " << 4 + 26 * unit(draws)
           << " in\n  crush_stress: " << 5 + 15 * unit(draws) << " psi\n";
+    else if (draw % 3 == 2)
+      pad << "  surface: soil\n  soil_stiffness: " << 200 + 2000 * unit(draws) << " lbf/in\n  soil_exponent: "
+          << 1 + unit(draws) << "\n  soil_restitution: " << 0.1 + 0.8 * unit(draws) << "\n";
     else
       pad << "  pad: airbag\n  bag_area: " << 0.5 + unit(draws) << " ft^2\n  bag_height: " << 10 + 14 * unit(draws)
           << " in\n  vent_area: " << 2 * unit(draws) << " in^2\n  vent_burst_pressure: " << unit(draws) << " psi\n";

@@ -73,7 +73,7 @@ Rates Landing::ratesAt(const LandingState& x) const {
   PadState state = padState_;
   state.bagGasMass = x[kBag];
   const double crush = contactYp_ - x[kYp];
-  r.padForce = pad_.force(crush, state);
+  r.padForce = pad_.force(crush, -x[kVp], state);
   r.bagRate = pad_.bagMassRate(crush, state);
   r.gasForce = system_.gas().force(x[kY]);
   const Parachute& canopy = system_.parachute();
@@ -162,7 +162,7 @@ void Landing::follow() {
     s.extensionWork.resize(run_.extensionChannels.size(), 0.0);
     s.declaredValues.resize(run_.declaredColumns.size(), 0.0);
   }
-  padState_ = pad_.initialState();
+  padState_ = pad_.initialState(-contact.motion.payloadVelocity);
   const ThreeMassMotion& m = contact.motion;
   LandingState x{m.payloadDisplacement, m.payloadVelocity, m.pistonDisplacement, m.pistonVelocity,
                  m.confluenceDisplacement, m.confluenceVelocity, padState_.bagGasMass, contact.dragWork, 0.0};

@@ -40,11 +40,13 @@ PadState PadContactForce::padState(const State& state) const {
   pad.bagGasMass = z(state, kBagMass);
   pad.ventOpen = z(state, kVentOpen) > 0.5;
   pad.plateauSpent = z(state, kPlateauSpent) > 0.5;
+  pad.soilDamping = z(state, kSoilDamping);
   return pad;
 }
 
-void PadContactForce::begin(State& state) const {
-  const PadState initial = law_.initialState();
+void PadContactForce::begin(State& state, double contactSpeed) const {
+  const PadState initial = law_.initialState(contactSpeed);
+  updZ(state, kSoilDamping) = initial.soilDamping;
   updZ(state, kBagMass) = initial.bagGasMass;
   updZ(state, kVentOpen) = initial.ventOpen ? 1 : 0;
   updZ(state, kPlateauSpent) = 0;
@@ -52,7 +54,7 @@ void PadContactForce::begin(State& state) const {
 }
 
 double PadContactForce::push(const State& state) const {
-  return begun(state) ? law_.force(crush(state), padState(state)) : 0.0;
+  return begun(state) ? law_.force(crush(state), -body_.getBodyOriginVelocity(state)[2], padState(state)) : 0.0;
 }
 
 double PadContactForce::bagRate(const State& state) const {
@@ -79,26 +81,33 @@ double PadContactForce::calcPower(const State& state) const { return push(state)
 template <typename Of>
 double PadContactForce::rateOf(const State& state, Of of) const {
   if (!begun(state)) return 0;
-  const double d = crush(state), velocity = body_.getBodyOriginVelocity(state)[2];
+  const double d = crush(state), velocity = body_.getBodyOriginVelocity(state)[2], rate = -velocity;
   const PadState pad = padState(state);
   const double h = 1e-7 * (1e-3 + std::abs(d));
   // One-sided, on the side the crush is heading: the law steps from nothing to its push where
   // the pad meets the ground (and the densified spring has a kink), and the rate is the law's
   // along the motion.
-  const double byCrush = velocity < 0 ? (of(d + h, pad) - of(d, pad)) / h : (of(d, pad) - of(d - h, pad)) / h;
+  const double byCrush =
+      velocity < 0 ? (of(d + h, rate, pad) - of(d, rate, pad)) / h : (of(d, rate, pad) - of(d - h, rate, pad)) / h;
+  double byRate = 0;
+  if (law_.soil()) {
+    const double k = 1e-7 * (1e-3 + std::abs(rate));
+    byRate = (of(d, rate + k, pad) - of(d, rate - k, pad)) / (2 * k);
+  }
   double byMass = 0;
   if (law_.kind() == LandingPad::Airbag) {
     const double k = 1e-7 * pad.bagGasMass;
     PadState more = pad, less = pad;
     more.bagGasMass += k;
     less.bagGasMass -= k;
-    byMass = (of(d, more) - of(d, less)) / (2 * k);
+    byMass = (of(d, rate, more) - of(d, rate, less)) / (2 * k);
   }
-  return byCrush * -velocity + byMass * bagRate(state);
+  const double crushAcceleration = byRate != 0 ? -body_.getBodyOriginAcceleration(state)[2] : 0.0;
+  return byCrush * rate + byRate * crushAcceleration + byMass * bagRate(state);
 }
 
 double PadContactForce::pushRate(const State& state) const {
-  return rateOf(state, [this](double d, const PadState& pad) { return law_.force(d, pad); });
+  return rateOf(state, [this](double d, double rate, const PadState& pad) { return law_.force(d, rate, pad); });
 }
 
 double PadContactForce::bagGauge(const State& state) const {
@@ -106,7 +115,7 @@ double PadContactForce::bagGauge(const State& state) const {
 }
 
 double PadContactForce::bagGaugeRate(const State& state) const {
-  return rateOf(state, [this](double d, const PadState& pad) { return law_.bagGaugePressure(d, pad); });
+  return rateOf(state, [this](double d, double, const PadState& pad) { return law_.bagGaugePressure(d, pad); });
 }
 
 double PadContactForce::calcPowerRate(const State& state) const {

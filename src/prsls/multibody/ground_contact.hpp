@@ -83,8 +83,9 @@ private:
 /// The landing pad under the ground reference (physics/landing_pad.hpp) as a force element:
 /// once the landing has begun (the engine says so at first contact), the pad's push on the
 /// body at its origin, up, with the crush d = groundLevel − z; its power F·ż goes to the
-/// ledger's "pad" channel. Its auxiliary states: the bag's gas mass (integrated) and three
-/// latches the engine sets at events (begun, vent open, plateau spent), constant in between.
+/// ledger's "pad" channel. Its auxiliary states: the bag's gas mass (integrated), three latches
+/// the engine sets at events (begun, vent open, plateau spent) and the soil's damping, set at
+/// contact; constant in between.
 class PadContactForce : public SimTK::Force::Custom::Implementation, public PowerSource, public ContinuousStates {
 public:
   PadContactForce(SimTK::SubsystemIndex forces, SimTK::MobilizedBody body, double groundLevel, LandingPadLaw law)
@@ -98,15 +99,16 @@ public:
   PadState padState(const SimTK::State& state) const;
   bool begun(const SimTK::State& state) const { return z(state, kBegun) > 0.5; }
   /// The latches, set between steps (the integrator is then re-initialized from the state).
-  void begin(SimTK::State& state) const;
+  void begin(SimTK::State& state, double contactSpeed) const;
   void openVent(SimTK::State& state) const { updZ(state, kVentOpen) = 1; }
   void spendPlateau(SimTK::State& state) const { updZ(state, kPlateauSpent) = 1; }
   /// The pad's push now, N, up (zero before the landing begins).
   double push(const SimTK::State& state) const;
   /// The bag's gauge pressure now, Pa (zero before the landing begins).
   double bagGauge(const SimTK::State& state) const;
-  /// d/dt of a quantity of the law `of(crush, padState)` along the motion (one-sided in the
-  /// crush, on the side it is heading; central in the bag's gas mass); state at Velocity.
+  /// d/dt of a quantity of the law `of(crush, crushRate, padState)` along the motion (one-sided
+  /// in the crush, on the side it is heading; central in its rate and in the bag's gas mass);
+  /// state at Acceleration.
   template <typename Of>
   double rateOf(const SimTK::State& state, Of of) const;
   double pushRate(const SimTK::State& state) const;
@@ -125,7 +127,7 @@ public:
   void writeStates(SimTK::State& state, const double* values) const override;
 
 private:
-  enum : int { kBagMass, kBegun, kVentOpen, kPlateauSpent, kStates };
+  enum : int { kBagMass, kBegun, kVentOpen, kPlateauSpent, kSoilDamping, kStates };
   double z(const SimTK::State& state, int i) const { return state.getZ(forces_)[firstZ_ + i]; }
   double& updZ(SimTK::State& state, int i) const { return state.updZ(forces_)[firstZ_ + i]; }
   double bagRate(const SimTK::State& state) const;

@@ -474,7 +474,7 @@ void Integration::reportIterationLimit() {
 void Integration::beginLanding(const State& atContact) {
   State landed = atContact;
   sys_.couplings().front().constraint.disable(landed);
-  pad_->begin(landed);
+  pad_->begin(landed, -pad_->body().getBodyOriginVelocity(atContact)[2]);
   sys_.system().realize(landed, Stage::Acceleration);
   const MobilizedBody& reference = pad_->body();
   const double accelerationBefore = reference.getBodyOriginAcceleration(atContact)[2];

@@ -12,6 +12,8 @@ constexpr double kAirGasConstant = 287.05;
 /// The least bag volume the law divides by, as a share of the bag's: a bag crushed flat is
 /// the bottoming spring's business long before.
 constexpr double kLeastVolumeShare = 1e-6;
+/// m: the soil's stiffness is given as a secant at this penetration.
+constexpr double kSoilReferenceDepth = 0.0254;
 }  // namespace
 
 LandingPadLaw::LandingPadLaw(const Scenario::Landing& l, double ambientPressure, double airTemperature)
@@ -19,6 +21,10 @@ LandingPadLaw::LandingPadLaw(const Scenario::Landing& l, double ambientPressure,
   usableStroke_ = l.usableStroke();
   densifiedStiffness_ = l.densifiedStiffness;
   if (kind_ == LandingPad::Honeycomb) plateauForce_ = l.crushStress * l.padArea;
+  soil_ = l.surface == LandingSurface::Soil;
+  soilForceAtReference_ = l.soilStiffness * kSoilReferenceDepth;
+  soilExponent_ = l.soilExponent;
+  soilRestitution_ = l.soilRestitution;
   if (kind_ == LandingPad::Airbag) {
     bagArea_ = l.bagArea;
     bagHeight_ = l.bagHeight;
@@ -30,8 +36,9 @@ LandingPadLaw::LandingPadLaw(const Scenario::Landing& l, double ambientPressure,
   }
 }
 
-PadState LandingPadLaw::initialState() const {
+PadState LandingPadLaw::initialState(double contactSpeed) const {
   PadState state;
+  if (soil_ && contactSpeed > 0) state.soilDamping = (1 - soilRestitution_) / contactSpeed;
   if (kind_ == LandingPad::Airbag) {
     state.bagGasMass = initialDensity_ * bagVolume(0);
     state.ventOpen = ventArea_ > 0 && !(burstPressure_ > initialPressure_ - ambientPressure_);
@@ -56,8 +63,11 @@ double LandingPadLaw::bagTemperature(double crush, const PadState& state) const 
   return airTemperature_ * std::pow(bagPressure(crush, state) / initialPressure_, (gamma_ - 1) / gamma_);
 }
 
-double LandingPadLaw::force(double crush, const PadState& state) const {
+double LandingPadLaw::force(double crush, double crushRate, const PadState& state) const {
   if (!(crush >= 0)) return 0;  // in contact from the instant of contact on
+  if (soil_)
+    return std::max(0.0, soilForceAtReference_ * std::pow(crush / kSoilReferenceDepth, soilExponent_) *
+                             (1 + 1.5 * state.soilDamping * crushRate));
   const double bottoming = densifiedStiffness_ * std::max(0.0, crush - usableStroke_);
   switch (kind_) {
     case LandingPad::None: return 0;

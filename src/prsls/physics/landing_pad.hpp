@@ -22,6 +22,10 @@
 /// gas leaves through it as isentropic nozzle flow, choked or not (physics/valve_flow.hpp's
 /// flow function): ṁ = −Cd·A_v·√(p·ρ)·Ψ(p_amb/p). The push is (p − p_amb)·A while the bag is
 /// above ambient (a slack bag pulls nothing), plus the same bottoming spring past f·h.
+///
+/// Soil, without a pad (Hunt–Crossley): F = K·d_ref·(d/d_ref)^n·(1 + 1.5·α·ḋ), never pulling,
+/// K the secant stiffness at d_ref = 1 in and α = (1 − e)/v0 from the coefficient of
+/// restitution e at the contact speed v0 (Hunt and Crossley's e ≈ 1 − α·v0, good for e near 1).
 
 #include "prsls/scenario/scenario.hpp"
 #include "prsls/export.hpp"
@@ -33,6 +37,7 @@ namespace prsls {
 /// A pad's state besides the crush: the bag's gas, and the two latches events set.
 struct PadState {
   double bagGasMass = 0;      ///< kg, airbag
+  double soilDamping = 0;     ///< s/m, soil: Hunt–Crossley's α at this landing's contact speed
   bool ventOpen = false;      ///< airbag: the vent has burst
   bool plateauSpent = false;  ///< honeycomb: the payload has stopped on it once
 };
@@ -43,10 +48,12 @@ public:
   LandingPadLaw(const Scenario::Landing& landing, double ambientPressure, double airTemperature);
 
   LandingPad kind() const { return kind_; }
-  /// The state at first contact.
-  PadState initialState() const;
-  /// The pad's push on the payload, N, up; 0 out of contact (a crush below zero).
-  double force(double crush, const PadState& state) const;
+  bool soil() const { return soil_; }
+  /// The state at first contact at `contactSpeed` (m/s, down).
+  PadState initialState(double contactSpeed) const;
+  /// The pad's (or the soil's) push on the payload, N, up, at a crush and its rate (m/s,
+  /// positive crushing); 0 out of contact (a crush below zero).
+  double force(double crush, double crushRate, const PadState& state) const;
   /// d(bag gas mass)/dt, kg/s: the vent's outflow (≤ 0); 0 without a bag or with the vent shut.
   double bagMassRate(double crush, const PadState& state) const;
   /// The bag's pressure over ambient, Pa (0 without a bag).
@@ -66,6 +73,8 @@ private:
   double bagVolume(double crush) const;
   double bagPressure(double crush, const PadState& state) const;
   LandingPad kind_;
+  bool soil_ = false;
+  double soilForceAtReference_ = 0, soilExponent_ = 1.5, soilRestitution_ = 0.5;  ///< N at 1 in; n; e
   double plateauForce_ = 0;  ///< N, σ·A
   double usableStroke_ = 0;  ///< m
   double densifiedStiffness_ = 0;

@@ -82,16 +82,25 @@ void addLandingKeys(std::vector<QuantityDeclaration>& d) {
   const auto padIs = [](LandingPad pad) { return [pad](const Scenario& s) { return s.landing.pad == pad; }; };
   const auto honeycomb = padIs(LandingPad::Honeycomb), airbag = padIs(LandingPad::Airbag);
   const auto followed = [](const Scenario& s) { return s.landing.followed(); };
+
   const auto field = [](double L::*member) { return [member](Scenario& s) { return &(s.landing.*member); }; };
+  const auto padded = [](const Scenario& s) { return s.landing.pad != LandingPad::None; };
+  const auto soil = [](const Scenario& s) { return s.landing.surface == LandingSurface::Soil; };
+  d.push_back(quantity("landing.soil_stiffness", "soil stiffness (secant, at 1 in)", Dimension::Stiffness, "lbf/in", 1, 1e9, 4,
+                       field(&L::soilStiffness), soil));
+  d.push_back(quantity("landing.soil_exponent", "soil's exponent n (F ∝ d^n)", std::nullopt, "", 0.99, 3, 3,
+                       field(&L::soilExponent), soil));
+  d.push_back(quantity("landing.soil_restitution", "soil's coefficient of restitution", std::nullopt, "", kZero, 1, 3,
+                       field(&L::soilRestitution), soil));
   d.push_back(quantity("landing.pad_area", "honeycomb area", Dimension::Area, "ft^2", 1e-3, 1000, 5, field(&L::padArea), honeycomb));
   d.push_back(quantity("landing.pad_thickness", "honeycomb thickness", Dimension::Length, "in", 0.01, 240, 5,
                        field(&L::padThickness), honeycomb));
   d.push_back(quantity("landing.crush_stress", "honeycomb crush (plateau) stress", Dimension::Pressure, "psi", 0.01, 1e4, 5,
                        field(&L::crushStress), honeycomb));
   d.push_back(quantity("landing.usable_stroke_fraction", "usable stroke (fraction of the pad)", std::nullopt, "", 0.01, 1, 4,
-                       field(&L::usableStrokeFraction), followed));
+                       field(&L::usableStrokeFraction), padded));
   d.push_back(quantity("landing.densified_stiffness", "bottomed-out pad stiffness", Dimension::Stiffness, "lbf/in", 1, 1e9,
-                       4, field(&L::densifiedStiffness), followed));
+                       4, field(&L::densifiedStiffness), padded));
   d.push_back(quantity("landing.bag_area", "airbag footprint", Dimension::Area, "ft^2", 1e-3, 1000, 5, field(&L::bagArea), airbag));
   d.push_back(quantity("landing.bag_height", "airbag height", Dimension::Length, "in", 0.1, 240, 5, field(&L::bagHeight), airbag));
   d.push_back(quantity("landing.bag_initial_pressure", "airbag pressure at contact (gauge)", Dimension::Pressure, "psi", kZero,

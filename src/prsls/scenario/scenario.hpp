@@ -44,6 +44,8 @@ const char* toString(TriggerSensor sensor);
 /// as the report's does), a paper honeycomb that crushes at a plateau stress, or a vented airbag.
 enum class LandingPad { None, Honeycomb, Airbag };
 const char* toString(LandingPad pad);
+/// What the ground is: rigid, or soil that gives (Hunt–Crossley: physics/landing_pad.hpp).
+enum class LandingSurface { Rigid, Soil };
 /// What becomes of the canopy when the payload touches down.
 enum class CanopyRelease { AtTouchdown };
 /// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
@@ -210,6 +212,10 @@ struct Scenario {
   /// heights are then of the pad's bottom. Both pads bottom out on a stiff spring past their
   /// usable stroke.
   struct Landing {
+    LandingSurface surface = LandingSurface::Rigid;
+    double soilStiffness = 0;         ///< N/m, soil: the secant stiffness at 1 in of penetration
+    double soilExponent = 1.5;        ///< soil: n of F ∝ d^n
+    double soilRestitution = 0.5;     ///< soil: the coefficient of restitution at the contact speed
     LandingPad pad = LandingPad::None;
     double padArea = 0;               ///< m², honeycomb: its loaded area
     double padThickness = 0;          ///< m, honeycomb
@@ -225,9 +231,10 @@ struct Scenario {
     double bagSpecificHeatRatio = 1.4;
     CanopyRelease canopyRelease = CanopyRelease::AtTouchdown;
     double followFor = 2;             ///< s after contact, unless the payload comes to rest first
-    bool followed() const { return pad != LandingPad::None; }
-    /// m, the crush at which the pad bottoms out.
+    bool followed() const { return pad != LandingPad::None || surface == LandingSurface::Soil; }
+    /// m, the crush at which the pad bottoms out (soil without a pad never does).
     double usableStroke() const {
+      if (pad == LandingPad::None) return 1e300;
       return usableStrokeFraction * (pad == LandingPad::Airbag ? bagHeight : padThickness);
     }
   } landing;

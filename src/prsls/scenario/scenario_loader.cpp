@@ -498,21 +498,36 @@ void readLanding(Scenario& scenario, const Mapping& top) {
   const std::vector<std::string> honeycombKeys = {"pad_area", "pad_thickness", "crush_stress"};
   const std::vector<std::string> airbagKeys = {"bag_area", "bag_height", "bag_initial_pressure", "vent_area",
                                                "vent_discharge_coefficient", "vent_burst_pressure", "bag_specific_heat_ratio"};
-  std::vector<std::string> keys = {"pad"};
-  for (const auto* group : {&shared, &honeycombKeys, &airbagKeys}) keys.insert(keys.end(), group->begin(), group->end());
+  const std::vector<std::string> soilKeys = {"soil_stiffness", "soil_exponent", "soil_restitution"};
+  std::vector<std::string> keys = {"pad", "surface"};
+  for (const auto* group : {&shared, &honeycombKeys, &airbagKeys, &soilKeys}) keys.insert(keys.end(), group->begin(), group->end());
   const Mapping landing = top.child("landing", keys, /*isRequired=*/false);
   Scenario::Landing& l = scenario.landing;
+  if (landing.has("surface"))
+    l.surface = readChoice<LandingSurface>(landing, "surface", {{"rigid", LandingSurface::Rigid}, {"soil", LandingSurface::Soil}});
   if (landing.has("pad"))
     l.pad = readChoice<LandingPad>(landing, "pad",
                                    {{"none", LandingPad::None}, {"honeycomb", LandingPad::Honeycomb}, {"airbag", LandingPad::Airbag}});
+  const bool soil = l.surface == LandingSurface::Soil;
+  if (soil && l.pad != LandingPad::None)
+    throw InputError(landing.file(), lineOf(landing.required("pad")), landing.dotted("pad"),
+                     "a pad on soil (the soil's give in series with the pad's) is not modelled yet; expected pad none with "
+                     "surface soil, or surface rigid");
   std::vector<std::string> allowed;
-  if (l.followed()) allowed = shared;
-  const auto& own = l.pad == LandingPad::Honeycomb ? honeycombKeys : airbagKeys;
-  if (l.followed()) allowed.insert(allowed.end(), own.begin(), own.end());
+  if (l.pad != LandingPad::None) {
+    allowed = shared;
+    const auto& own = l.pad == LandingPad::Honeycomb ? honeycombKeys : airbagKeys;
+    allowed.insert(allowed.end(), own.begin(), own.end());
+  }
+  if (soil) {
+    allowed = soilKeys;
+    allowed.insert(allowed.end(), {"canopy_release", "follow_for"});
+  }
   for (const std::string& key : keys)
-    if (key != "pad" && landing.has(key) && std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+    if (key != "pad" && key != "surface" && landing.has(key) && std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       throw InputError(landing.file(), lineOf(landing.required(key)), landing.dotted(key),
-                       std::string("does not apply to pad ") + toString(l.pad) + "; expected no such key with it");
+                       std::string("does not apply to pad ") + toString(l.pad) + (soil ? " on soil" : "") +
+                           "; expected no such key with it");
   if (!l.followed()) return;
   if (landing.has("canopy_release")) {
     const std::string word = readString(landing, "canopy_release");
@@ -520,9 +535,15 @@ void readLanding(Scenario& scenario, const Mapping& top) {
       throw InputError(landing.file(), lineOf(landing.required("canopy_release")), landing.dotted("canopy_release"),
                        "expected at_touchdown (a canopy kept on slack lines is not modelled yet), got '" + word + "'");
   }
+  l.followFor = readOptionalDeclared(landing, "follow_for", l.followFor);
+  if (soil) {
+    l.soilStiffness = readDeclared(landing, "soil_stiffness");
+    l.soilExponent = readOptionalDeclared(landing, "soil_exponent", l.soilExponent);
+    l.soilRestitution = readOptionalDeclared(landing, "soil_restitution", l.soilRestitution);
+    return;
+  }
   l.usableStrokeFraction = readOptionalDeclared(landing, "usable_stroke_fraction", l.usableStrokeFraction);
   l.densifiedStiffness = readOptionalDeclared(landing, "densified_stiffness", l.densifiedStiffness);
-  l.followFor = readOptionalDeclared(landing, "follow_for", l.followFor);
   if (l.pad == LandingPad::Honeycomb) {
     l.padArea = readDeclared(landing, "pad_area");
     l.padThickness = readDeclared(landing, "pad_thickness");
