@@ -9,6 +9,7 @@
 #include "prsls/cli/options.hpp"
 #include "prsls/output/cushion_files.hpp"
 #include "prsls/output/output_folder.hpp"
+#include "prsls/output/plots.hpp"
 #include "prsls/output/report.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -28,7 +29,7 @@ using units::Dimension;
 struct CushionOptions {
   std::string scenario, pad = "honeycomb", engine = "auto", out;
   double gLimit = 10;
-  bool force = false;
+  bool force = false, noPlots = false;
 };
 
 std::string inches(double meters) { return formatForPeople(report_units::inches(meters), 4); }
@@ -65,6 +66,15 @@ int sizeCushion(const CushionOptions& options, const Invocation& io) {
                             " in with it, " + inches(study.withoutRetraction.thickness) + " in without";
   report.tables = {table};
   report.appendix = {inputsTable(scenario)};
+  if (!options.noPlots) {
+    PlotSpec plot{"Load factor vs time after contact", "time after contact (s)", "load factor (g)", {}};
+    plot.series.push_back({"with retraction", study.withRetraction.timeAfterContact, study.withRetraction.loadFactor});
+    plot.series.push_back({"without retraction", study.withoutRetraction.timeAfterContact, study.withoutRetraction.loadFactor});
+    plot.caption = "What an accelerometer on the cargo reads (unfiltered) on the honeycomb each drop needs, from contact "
+                   "until the payload stops on it: the plateau is the " + formatForPeople(limit, 4) +
+                   " g limit; a piston still retracting at contact pulls the payload down until it locks.";
+    report.figures = drawPlots({plot}, folder.staging(), folder.path(), report, io);
+  }
   writeReport(folder.staging(), report);
   folder.commit();
   io.out << "  " << report.headline.subject << ": " << report.headline.verdict << "\n";
@@ -86,6 +96,7 @@ Command cushionCommand() {
             command.add_option("--engine", o->engine, "auto (default) or analytic")->check(CLI::IsMember({"auto", "analytic"}));
             command.add_option("--out", o->out, "Output folder (default results/<scenario>-cushion)");
             command.add_flag("--force", o->force, "Replace an earlier result in --out");
+            command.add_flag("--no-plots", o->noPlots, "Leave out the plot");
             return Action([o](const Invocation& io) { return sizeCushion(*o, io); });
           }};
 }

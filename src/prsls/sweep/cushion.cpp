@@ -33,6 +33,11 @@ CushionLanding landOn(Scenario scenario, Engine engine) {
   landing.peakLoadFactor = verified.landing->peakLoadFactor;
   landing.peakLoadFactorFiltered = verified.landing->peakLoadFactorFiltered;
   landing.bottomedOut = verified.landing->bottomedOut;
+  for (const Station& row : verified.history)
+    if (row.time >= verified.landing->contactTime) {
+      landing.timeAfterContact.push_back(row.time - verified.landing->contactTime);
+      landing.loadFactor.push_back((row.motion.payloadAcceleration + scenario.environment.gravity) / kStandardGravity);
+    }
   landing.activationHeight = scenario.simulation.activationHeight;
   if (!scenario.simulation.valveOpens || scenario.trigger.sensor == TriggerSensor::None) landing.activationHeight.reset();
   return landing;

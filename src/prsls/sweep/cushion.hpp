@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/scenario/scenario.hpp"
@@ -26,6 +27,8 @@ struct CushionLanding {
   double peakLoadFactor = 0, peakLoadFactorFiltered = 0;
   bool bottomedOut = false;      ///< at that thickness (false unless the verification failed)
   std::optional<double> activationHeight;  ///< m; none without retraction
+  /// The verified landing's rows from contact: s after it, and the load factor (a + g)/g0.
+  std::vector<double> timeAfterContact, loadFactor;
 };
 
 struct CushionStudy {
