@@ -84,6 +84,30 @@ TEST(HoneycombLanding, TheFlightsOutputsStayTheFlights) {
   EXPECT_GT(landed.endTime, flown.endTime);  // the landing's rows follow
 }
 
+TEST(KeptCanopy, PullsOnThePayloadUntilItsLinesGoSlackAndTheyNeverPush) {
+  const std::string pad = "  pad: honeycomb\n  pad_area: 0.25 ft^2\n  pad_thickness: 30 in\n  crush_stress: 10 psi\n";
+  const std::string at = "  max_time: 4 s\n  activation_height: 14 ft\n";
+  const RunResult cut = runEngine(Engine::Analytic, tustinLanding(pad, "", at));
+  const RunResult kept = runEngine(Engine::Analytic, tustinLanding(pad + "  canopy_release: none\n", "", at));
+  ASSERT_TRUE(cut.landing && kept.landing);
+  bool pulled = false;
+  for (const Station& row : kept.history)
+    if (row.time >= kept.landing->contactTime) {
+      EXPECT_GE(row.lineTension, 0);  // lines cannot push
+      pulled = pulled || row.lineTension > 0;
+    }
+  EXPECT_TRUE(pulled);
+  for (const Station& row : cut.history) {
+    if (row.time > cut.landing->contactTime) {
+      EXPECT_EQ(row.lineTension, 0);
+    }
+  }
+  // The canopy's pull decelerates the payload with the pad: less crush, a higher peak.
+  EXPECT_LT(kept.landing->strokeUsed, cut.landing->strokeUsed);
+  EXPECT_GT(kept.landing->peakDeceleration, cut.landing->peakDeceleration);
+  EXPECT_LT(summarize(kept).energyResidualShare, 1e-9);
+}
+
 TEST(AirbagLanding, UnventedGreatestCompressionMatchesTheEnergyBalanceOfItsAdiabaticGas) {
   const Scenario s = tustinLanding("  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 18 in\n  usable_stroke_fraction: 0.95\n"
                                    "  bag_initial_pressure: 0.5 psi\n  follow_for: 0.3 s\n",
@@ -165,6 +189,7 @@ TEST(LandingEngines, AgreeOnEveryLandingOutputOverSeededDesignsAndPads) {
       pad << "  pad: airbag\n  bag_area: " << 0.5 + unit(draws) << " ft^2\n  bag_height: " << 10 + 14 * unit(draws)
           << " in\n  vent_area: " << 2 * unit(draws) << " in^2\n  vent_burst_pressure: " << unit(draws) << " psi\n";
     pad << "  follow_for: 0.5 s\n";
+    if (draw >= 5) pad << "  canopy_release: none\n";  // the canopy kept: its lines taut, then slack
     simulation << "  max_time: 4 s\n  activation_height: " << 6 + 14 * unit(draws) << " ft\n";
     std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
     text = text.substr(0, text.find("simulation:"));
@@ -211,7 +236,7 @@ TEST(CfcFilter, PassesAConstantAndHalvesThePowerAtItsCornerOf100Hz) {
   EXPECT_NEAR(amplitude, 1 / std::sqrt(2.0), 0.01);  // CFC 60 is −3 dB at 100 Hz
 }
 
-TEST(LandingKeys, AnotherPadsKeyAndAKeptCanopyAreRefusedByName) {
+TEST(LandingKeys, AnotherPadsKeyAndAnUnknownReleaseAreRefusedByName) {
   try {
     tustinLanding("  pad: honeycomb\n  pad_area: 1 ft^2\n  pad_thickness: 6 in\n  crush_stress: 40 psi\n  bag_height: 8 in\n", "");
     FAIL();
@@ -219,7 +244,7 @@ TEST(LandingKeys, AnotherPadsKeyAndAKeptCanopyAreRefusedByName) {
     EXPECT_EQ(e.key(), "landing.bag_height");
   }
   try {
-    tustinLanding("  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 8 in\n  canopy_release: none\n", "");
+    tustinLanding("  pad: airbag\n  bag_area: 1 ft^2\n  bag_height: 8 in\n  canopy_release: later\n", "");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "landing.canopy_release");

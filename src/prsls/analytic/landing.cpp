@@ -1,5 +1,6 @@
 #include "prsls/analytic/detail/landing.hpp"
 
+#include <Eigen/Dense>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -21,9 +22,12 @@ enum : std::size_t { kYp, kVp, kY, kV, kYc, kVc, kBag, kDragWork, kPadWork };
 
 enum class PistonHold { Free, TopStop, BottomStop };
 
-/// A step's accelerations and the pad's push at a state.
+/// The lines after contact: cut (the canopy released), taut (pulling) or slack.
+enum class Lines { Cut, Taut, Slack };
+
+/// A step's accelerations, the line's tension and the pad's push at a state.
 struct Rates {
-  double payload = 0, piston = 0, canopy = 0, padForce = 0, gasForce = 0, bagRate = 0;
+  double payload = 0, piston = 0, canopy = 0, tension = 0, padForce = 0, gasForce = 0, bagRate = 0;
 };
 
 /// At most this many accepted steps or events in a landing: an airbag that bounces for the
@@ -36,7 +40,14 @@ public:
       : scenario_(scenario), system_(system), pad_(scenario.landing, scenario.environment.ambientPressure,
                                                      scenario.environment.airTemperature),
         run_(run),
-        stepper_(odeint::make_dense_output(1e-12, 1e-10, odeint::runge_kutta_dopri5<LandingState>())) {}
+        stepper_(odeint::make_dense_output(1e-12, 1e-10, odeint::runge_kutta_dopri5<LandingState>())) {
+    // ½·Mp·ẏp² + ½·Mpist·(ẏp + ẏ)² + ½·Mc·ẏc².
+    const double mp = system.payloadMass(), mq = system.pistonMass(), mc = system.parachute().apparentMass();
+    Eigen::Matrix3d mass;
+    mass << mp + mq, mq, 0, mq, mq, 0, 0, 0, mc;
+    massInverse_ = mass.inverse();
+    lines_ = scenario.landing.canopyRelease == CanopyRelease::None ? Lines::Taut : Lines::Cut;
+  }
 
   void follow();
 
@@ -53,8 +64,27 @@ private:
   }
   Station stationAt(const LandingState& x, double t) const;
   void addRow(const LandingState& x, double t) { run_.history.push_back(stationAt(x, t)); }
-  /// Locks the piston on a stop (inelastic: the momentum of piston and payload kept).
+  /// The constraints in force, as rows over the velocities (ẏp, ẏ, ẏc): the taut line
+  /// ẏp − N·ẏ + ẏc = 0 (its multiplier is the line's tension) and the locked piston ẏ = 0.
+  std::vector<Eigen::RowVector3d> constraintRows() const;
+  /// The inelastic impulse onto the constraints in force (a lock, a line jerking taut): the
+  /// velocities' mass-weighted projection, which keeps the momentum the constraints allow; its
+  /// loss of kinetic energy goes to the ledger's impact channel.
+  void project(LandingState& x);
+  /// Locks the piston on a stop.
   void lock(LandingState& x, PistonHold hold);
+  /// The line goes slack at `x`: its slack is measured from here, growing.
+  void slackenAt(const LandingState& x) {
+    lines_ = Lines::Slack;
+    gapAtSlack_ = x[kYc] + x[kYp] - system_.mechanicalAdvantage() * x[kY];
+    gapSign_ = 1;
+    const Rates r = ratesAt(x);
+    gapSign_ = r.canopy + r.payload - system_.mechanicalAdvantage() * r.piston < 0 ? -1 : 1;
+  }
+  /// The line's slack, yc + yp − N·y, from where it went slack (m; its sign: gapSign_).
+  double slack(const LandingState& x) const {
+    return gapSign_ * (x[kYc] + x[kYp] - system_.mechanicalAdvantage() * x[kY] - gapAtSlack_);
+  }
 
   const Scenario& scenario_;
   const ThreeMassSystem& system_;
@@ -64,9 +94,19 @@ private:
   Stepper stepper_;
   PadState padState_;
   PistonHold hold_ = PistonHold::Free;
+  Lines lines_ = Lines::Cut;
+  double gapAtSlack_ = 0, gapSign_ = 1;
+  Eigen::Matrix3d massInverse_;  ///< of the kinetic energy in (ẏp, ẏ, ẏc), the canopy's apparent mass
   double contactYp_ = 0, impactWork_ = 0, initialKineticEnergy_ = 0;
   std::size_t padChannel_ = 0;
 };
+
+std::vector<Eigen::RowVector3d> Landing::constraintRows() const {
+  std::vector<Eigen::RowVector3d> rows;
+  if (lines_ == Lines::Taut) rows.emplace_back(1.0, -static_cast<double>(system_.mechanicalAdvantage()), 1.0);
+  if (hold_ != PistonHold::Free) rows.emplace_back(0.0, 1.0, 0.0);
+  return rows;
+}
 
 Rates Landing::ratesAt(const LandingState& x) const {
   Rates r;
@@ -76,15 +116,23 @@ Rates Landing::ratesAt(const LandingState& x) const {
   r.padForce = pad_.force(crush, -x[kVp], state);
   r.bagRate = pad_.bagMassRate(crush, state);
   r.gasForce = system_.gas().force(x[kY]);
-  const Parachute& canopy = system_.parachute();
-  r.canopy = -canopy.drag(x[kVc]) / canopy.apparentMass();
-  if (hold_ != PistonHold::Free) {
-    r.payload = (r.padForce - system_.suspendedWeight()) / (system_.payloadMass() + system_.pistonMass());
-    return r;
+  // The generalized forces on (yp, y, yc): weights, the pad, the gas between piston and
+  // cylinder, the canopy's drag; the constraints' multipliers add the line's tension.
+  const Eigen::Vector3d force(r.padForce - system_.suspendedWeight(), system_.drivingForce(r.gasForce) - system_.pistonWeight(),
+                              -system_.parachute().drag(x[kVc]));
+  Eigen::Vector3d acceleration = massInverse_ * force;
+  const std::vector<Eigen::RowVector3d> rows = constraintRows();
+  if (!rows.empty()) {
+    Eigen::MatrixXd g(rows.size(), 3);
+    for (std::size_t i = 0; i < rows.size(); ++i) g.row(static_cast<Eigen::Index>(i)) = rows[i];
+    const Eigen::MatrixXd gm = g * massInverse_;
+    const Eigen::VectorXd multipliers = (gm * g.transpose()).ldlt().solve(-gm * force);
+    acceleration = massInverse_ * (force + g.transpose() * multipliers);
+    if (lines_ == Lines::Taut) r.tension = multipliers[0];
   }
-  const double drive = system_.drivingForce(r.gasForce);
-  r.payload = (r.padForce - drive - system_.payloadWeight()) / system_.payloadMass();
-  r.piston = (drive - system_.pistonWeight()) / system_.pistonMass() - r.payload;
+  r.payload = acceleration[0];
+  r.piston = hold_ == PistonHold::Free ? acceleration[1] : 0.0;
+  r.canopy = acceleration[2];
   return r;
 }
 
@@ -109,8 +157,7 @@ Station Landing::stationAt(const LandingState& x, double t) const {
   s.timeStep = t - run_.history.back().time;
   s.motion = {x[kY], x[kV], hold_ == PistonHold::Free ? r.piston : 0.0, x[kYp], x[kVp], r.payload, x[kYc], x[kVc], r.canopy};
   fillMotionColumns(system_, system_.gas().stateAt(x[kY]), s);
-  s.lineTension = 0;
-  s.suspensionTension = 0;
+  s.lineTension = r.tension;
   s.gasWork = s.pistonWork;
   s.dragWork = x[kDragWork];
   s.impactWork = impactWork_;
@@ -129,8 +176,7 @@ Station Landing::stationAt(const LandingState& x, double t) const {
   return s;
 }
 
-void Landing::lock(LandingState& x, PistonHold hold) {
-  const double mp = system_.payloadMass(), mq = system_.pistonMass();
+void Landing::project(LandingState& x) {
   const auto energy = [&](const LandingState& s) {
     ThreeMassMotion m;
     m.pistonVelocity = s[kV];
@@ -139,12 +185,23 @@ void Landing::lock(LandingState& x, PistonHold hold) {
     return system_.kineticEnergy(m);
   };
   const double before = energy(x);
-  x[kVp] = (mq * (x[kVp] + x[kV]) + mp * x[kVp]) / (mp + mq);
-  x[kV] = 0;
+  const std::vector<Eigen::RowVector3d> rows = constraintRows();
+  Eigen::MatrixXd g(rows.size(), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) g.row(static_cast<Eigen::Index>(i)) = rows[i];
+  const Eigen::Vector3d u(x[kVp], x[kV], x[kVc]);
+  const Eigen::MatrixXd mg = massInverse_ * g.transpose();
+  const Eigen::Vector3d after = u - mg * (g * mg).ldlt().solve(g * u);
+  x[kVp] = after[0];
+  x[kV] = hold_ == PistonHold::Free ? after[1] : 0.0;
+  x[kVc] = after[2];
+  impactWork_ -= before - energy(x);
+}
+
+void Landing::lock(LandingState& x, PistonHold hold) {
+  hold_ = hold;
+  project(x);
   if (hold == PistonHold::TopStop) x[kY] = system_.stroke();
   if (hold == PistonHold::BottomStop) x[kY] = 0;
-  impactWork_ -= before - energy(x);
-  hold_ = hold;
 }
 
 void Landing::follow() {
@@ -186,7 +243,7 @@ void Landing::follow() {
     double stepEnd = std::min(b, end);
     LandingState x0 = stateAt(a), x1 = stateAt(stepEnd);
     // The events of the step, each a witness that is positive before it; the first wins.
-    enum Event { None, Stroke, Bottom, Release, Turn, Kink, Contact, Vent } first = None;
+    enum Event { None, Stroke, Bottom, Release, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
     double firstTime = stepEnd;
     const auto watch = [&](Event e, auto witness) {
       if (!(witness(x0) > 0) || witness(x1) > 0) return;
@@ -205,6 +262,8 @@ void Landing::follow() {
     watch(Kink, [&](const LandingState& s) { return crush(s) - usable; });
     watch(Contact, [&](const LandingState& s) { return crush(s); });
     watch(Contact, [&](const LandingState& s) { return -crush(s); });
+    if (lines_ == Lines::Taut) watch(Slacken, [&](const LandingState& s) { return ratesAt(s).tension; });
+    if (lines_ == Lines::Slack) watch(Tighten, [&](const LandingState& s) { return slack(s); });
     if (pad_.ventMayBurst(padState_))
       watch(Vent, [&](const LandingState& s) {
         PadState state = padState_;
@@ -236,10 +295,17 @@ void Landing::follow() {
         break;
       }
       case Vent: padState_.ventOpen = true; break;
+      case Slacken: slackenAt(next); break;
+      case Tighten: {
+        lines_ = Lines::Taut;  // the line jerks taut: an inelastic impulse along it
+        project(next);
+        if (ratesAt(next).tension < 0) slackenAt(next);  // and pulls apart at once: slack again
+        break;
+      }
       default: break;
     }
     if (std::string(endedBy) == "rest") break;
-    if (first == Stroke || first == Bottom) addRow(next, firstTime);  // the lock's jump in speed shows
+    if (first == Stroke || first == Bottom || first == Tighten) addRow(next, firstTime);  // the jump in speed shows
     if (firstTime >= end) break;
     stepper_.initialize(next, firstTime, std::max(1e-9, (b - a) / 4));
   }

@@ -140,6 +140,14 @@ private:
   long pass_ = 0;
   const multibody::PadContactForce* pad_;
   bool landing_ = false, pistonHeldShut_ = false;
+  bool linesTaut_ = false;             ///< in the landing: a kept canopy's lines pulling
+  double gapAtSlack_ = 0, gapSign_ = 1;  ///< the pulleys' Σ c·q where they went slack, and its sense
+  /// The pulleys' Σ c·q (constant while the line is taut) and its second derivative (state at
+  /// Acceleration).
+  double pulleyGap(const State& state) const;
+  double pulleyGapAcceleration(const State& state) const;
+  /// The kept canopy's lines go slack at `state`: the pulleys' coupling disabled.
+  void slackenAt(State& state);
   double endTime_;  ///< max_time, or the landing's end once it begins
   std::optional<LandingRecorder> recorder_;
   mutable State scratch_;
@@ -216,7 +224,16 @@ void Integration::start() {
 
 void Integration::add(Recording& r, const Snapshot& snap) const {
   r.run->history.push_back(sampler_.toStation(snap, ++r.step, r.run->history.back().time, initialKineticEnergy_));
-  if (landing_) r.run->history.back().lineTension = 0;  // the lines are cut
+  // In the landing the lines are cut or slack, or a kept canopy's pull, from its state.
+  if (landing_) {
+    double tension = 0;
+    if (linesTaut_) {
+      const State state = sampler_.stateFrom(snap, integrator_->getAdvancedState());
+      sys_.system().realize(state, Stage::Acceleration);
+      tension = sampler_.tensionFromMultiplier(state);
+    }
+    r.run->history.back().lineTension = tension;
+  }
 }
 
 void Integration::sampleUpTo(Recording& r, const Snapshot& next, double until) {
@@ -473,7 +490,8 @@ void Integration::reportIterationLimit() {
 
 void Integration::beginLanding(const State& atContact) {
   State landed = atContact;
-  sys_.couplings().front().constraint.disable(landed);
+  linesTaut_ = sys_.scenario().landing.canopyRelease == CanopyRelease::None;
+  if (!linesTaut_) sys_.couplings().front().constraint.disable(landed);
   pad_->begin(landed, -pad_->body().getBodyOriginVelocity(atContact)[2]);
   sys_.system().realize(landed, Stage::Acceleration);
   const MobilizedBody& reference = pad_->body();
@@ -505,6 +523,29 @@ const State& Integration::landingStateAt(const Snapshot& advanced, double t) con
   return scratch_;
 }
 
+double Integration::pulleyGap(const State& state) const {
+  const multibody::CouplingRecord& pulleys = sys_.couplings().front();
+  double gap = 0;
+  for (std::size_t i = 0; i < pulleys.bodies.size(); ++i) gap += pulleys.coefficients[i] * pulleys.bodies[i].getOneQ(state, MobilizerQIndex(0));
+  return gap;
+}
+
+double Integration::pulleyGapAcceleration(const State& state) const {
+  const multibody::CouplingRecord& pulleys = sys_.couplings().front();
+  double rate = 0;
+  for (std::size_t i = 0; i < pulleys.bodies.size(); ++i)
+    rate += pulleys.coefficients[i] * pulleys.bodies[i].getOneUDot(state, MobilizerUIndex(0));
+  return rate;
+}
+
+void Integration::slackenAt(State& state) {
+  sys_.couplings().front().constraint.disable(state);
+  sys_.system().realize(state, Stage::Acceleration);
+  linesTaut_ = false;
+  gapAtSlack_ = pulleyGap(state);
+  gapSign_ = pulleyGapAcceleration(state) < 0 ? -1 : 1;
+}
+
 LandingRecorder::Kinematics Integration::landingAt(const Snapshot& advanced, double t) const {
   const State& state = landingStateAt(advanced, t);
   const MobilizedBody& body = pad_->body();
@@ -517,7 +558,7 @@ void Integration::endLanding(const char* endedBy) {
 
 bool Integration::landingStep(const Snapshot& advanced) {
   // The events, each a witness of the realized state positive before it; the first wins.
-  enum Event { None, Piston, Turn, Kink, Contact, Vent } first = None;
+  enum Event { None, Piston, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
   const double t0 = previous_.time, t1 = std::min(advanced.time, endTime_);
   double at = t1;
   scratch_ = integrator_->getAdvancedState();  // the pattern of every evaluation in this step
@@ -537,6 +578,9 @@ bool Integration::landingStep(const Snapshot& advanced) {
   watch(Kink, [&](const State& s) { return pad_->crush(s) - usable; });
   watch(Contact, [&](const State& s) { return pad_->crush(s); });
   watch(Contact, [&](const State& s) { return -pad_->crush(s); });
+  const bool kept = sys_.scenario().landing.canopyRelease == CanopyRelease::None;
+  if (linesTaut_) watch(Slacken, [&](const State& s) { return sampler_.tensionFromMultiplier(s); });
+  if (kept && !linesTaut_) watch(Tighten, [&](const State& s) { return gapSign_ * (pulleyGap(s) - gapAtSlack_); });
   if (pad_->law().ventMayBurst(startPad))
     watch(Vent, [&](const State& s) { return -pad_->law().ventBurstWitness(pad_->crush(s), pad_->padState(s)); });
 
@@ -577,6 +621,21 @@ bool Integration::landingStep(const Snapshot& advanced) {
       break;
     }
     case Vent: pad_->openVent(next); break;
+    case Slacken: slackenAt(next); break;
+    case Tighten: {  // the line jerks taut: an inelastic impulse along it
+      sys_.couplings().front().constraint.enable(next);
+      sys_.system().realize(next, Stage::Velocity);
+      const double before = sys_.system().calcKineticEnergy(next);
+      next = projectOntoConstraints(sys_, next);
+      impactWork_ -= before - sys_.system().calcKineticEnergy(next);
+      linesTaut_ = true;
+      sys_.system().realize(next, Stage::Acceleration);
+      if (sampler_.tensionFromMultiplier(next) < 0) slackenAt(next);  // and pulls apart at once
+      Snapshot jumped = sampler_.capture(next);
+      jumped.impactWork = impactWork_;
+      add(recording_, jumped);  // the jump in speed shows
+      break;
+    }
     default: break;
   }
   if (at >= endTime_) {

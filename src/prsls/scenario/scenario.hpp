@@ -46,8 +46,9 @@ enum class LandingPad { None, Honeycomb, Airbag };
 const char* toString(LandingPad pad);
 /// What the ground is: rigid, or soil that gives (Hunt–Crossley: physics/landing_pad.hpp).
 enum class LandingSurface { Rigid, Soil };
-/// What becomes of the canopy when the payload touches down.
-enum class CanopyRelease { AtTouchdown };
+/// What becomes of the canopy when the payload touches down: its lines cut, or kept (they pull
+/// while taut, go slack rather than push, and jerk taut again inelastically).
+enum class CanopyRelease { AtTouchdown, None };
 /// Listing: the report's linear-acceleration scheme exactly (its tolerances of 1e-5 in; order
 /// about 1.5 in the piston step, because the first station starts from rest). Refined: the
 /// same method with sub-stations wherever a station's time step would exceed the run's

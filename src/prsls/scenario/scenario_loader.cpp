@@ -529,12 +529,9 @@ void readLanding(Scenario& scenario, const Mapping& top) {
                        std::string("does not apply to pad ") + toString(l.pad) + (soil ? " on soil" : "") +
                            "; expected no such key with it");
   if (!l.followed()) return;
-  if (landing.has("canopy_release")) {
-    const std::string word = readString(landing, "canopy_release");
-    if (word != "at_touchdown")
-      throw InputError(landing.file(), lineOf(landing.required("canopy_release")), landing.dotted("canopy_release"),
-                       "expected at_touchdown (a canopy kept on slack lines is not modelled yet), got '" + word + "'");
-  }
+  if (landing.has("canopy_release"))
+    l.canopyRelease = readChoice<CanopyRelease>(landing, "canopy_release",
+                                                {{"at_touchdown", CanopyRelease::AtTouchdown}, {"none", CanopyRelease::None}});
   l.followFor = readOptionalDeclared(landing, "follow_for", l.followFor);
   if (soil) {
     l.soilStiffness = readDeclared(landing, "soil_stiffness");

@@ -18,6 +18,10 @@ namespace prsls::multibody {
 /// which keeps the momentum and loses the least kinetic energy any inelastic lock can.
 SimTK::State lockPiston(const AssembledSystem& system, const SimTK::State& atStop, double stop);
 
+/// The inelastic impulse onto the constraints in force in `state` (the couplings it enables, a
+/// locked piston): a line jerking taut. The same projection as the lock's.
+SimTK::State projectOntoConstraints(const AssembledSystem& system, const SimTK::State& state);
+
 /// The force a locked piston's stop exerts on it along its travel, N (positive: pushing it
 /// toward retraction), from the lock's prescribed-motion multiplier; the state is realized
 /// through Acceleration.
