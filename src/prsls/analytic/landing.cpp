@@ -52,7 +52,10 @@ public:
   void follow();
 
 private:
-  Rates ratesAt(const LandingState& x) const;
+  Rates ratesAt(const LandingState& x) const { return ratesAt(x, hold_); }
+  /// The rates with the piston held as `hold` says (a piston on its bottom stop is released
+  /// where, free, it would rise).
+  Rates ratesAt(const LandingState& x, PistonHold hold) const;
   void derivatives(const LandingState& x, LandingState& dxdt) const;
   LandingState stateAt(double t) const {
     LandingState s;
@@ -66,7 +69,8 @@ private:
   void addRow(const LandingState& x, double t) { run_.history.push_back(stationAt(x, t)); }
   /// The constraints in force, as rows over the velocities (ẏp, ẏ, ẏc): the taut line
   /// ẏp − N·ẏ + ẏc = 0 (its multiplier is the line's tension) and the locked piston ẏ = 0.
-  std::vector<Eigen::RowVector3d> constraintRows() const;
+  std::vector<Eigen::RowVector3d> constraintRows(PistonHold hold) const;
+  std::vector<Eigen::RowVector3d> constraintRows() const { return constraintRows(hold_); }
   /// The inelastic impulse onto the constraints in force (a lock, a line jerking taut): the
   /// velocities' mass-weighted projection, which keeps the momentum the constraints allow; its
   /// loss of kinetic energy goes to the ledger's impact channel.
@@ -101,14 +105,14 @@ private:
   std::size_t padChannel_ = 0;
 };
 
-std::vector<Eigen::RowVector3d> Landing::constraintRows() const {
+std::vector<Eigen::RowVector3d> Landing::constraintRows(PistonHold hold) const {
   std::vector<Eigen::RowVector3d> rows;
   if (lines_ == Lines::Taut) rows.emplace_back(1.0, -static_cast<double>(system_.mechanicalAdvantage()), 1.0);
-  if (hold_ != PistonHold::Free) rows.emplace_back(0.0, 1.0, 0.0);
+  if (hold != PistonHold::Free) rows.emplace_back(0.0, 1.0, 0.0);
   return rows;
 }
 
-Rates Landing::ratesAt(const LandingState& x) const {
+Rates Landing::ratesAt(const LandingState& x, PistonHold hold) const {
   Rates r;
   PadState state = padState_;
   state.bagGasMass = x[kBag];
@@ -121,7 +125,7 @@ Rates Landing::ratesAt(const LandingState& x) const {
   const Eigen::Vector3d force(r.padForce - system_.suspendedWeight(), system_.drivingForce(r.gasForce) - system_.pistonWeight(),
                               -system_.parachute().drag(x[kVc]));
   Eigen::Vector3d acceleration = massInverse_ * force;
-  const std::vector<Eigen::RowVector3d> rows = constraintRows();
+  const std::vector<Eigen::RowVector3d> rows = constraintRows(hold);
   if (!rows.empty()) {
     Eigen::MatrixXd g(rows.size(), 3);
     for (std::size_t i = 0; i < rows.size(); ++i) g.row(static_cast<Eigen::Index>(i)) = rows[i];
@@ -131,7 +135,7 @@ Rates Landing::ratesAt(const LandingState& x) const {
     if (lines_ == Lines::Taut) r.tension = multipliers[0];
   }
   r.payload = acceleration[0];
-  r.piston = hold_ == PistonHold::Free ? acceleration[1] : 0.0;
+  r.piston = hold == PistonHold::Free ? acceleration[1] : 0.0;
   r.canopy = acceleration[2];
   return r;
 }
@@ -255,6 +259,10 @@ void Landing::follow() {
       watch(Stroke, [&](const LandingState& s) { return stroke - s[kY]; });
       watch(Bottom, [&](const LandingState& s) { return s[kY]; });
     }
+    // On its bottom stop (not a valve that never opened), the piston leaves it where the gas
+    // would lift it: the stop would have to pull.
+    if (hold_ == PistonHold::BottomStop && scenario_.simulation.valveOpens)
+      watch(Release, [&](const LandingState& s) { return -ratesAt(s, PistonHold::Free).piston; });
     if (pad_.kind() == LandingPad::Honeycomb && !padState_.plateauSpent)
       watch(Turn, [&](const LandingState& s) { return -s[kVp]; });
     // The pad's law changes where it bottoms out and where the payload leaves or meets the ground.
@@ -286,6 +294,7 @@ void Landing::follow() {
     switch (first) {
       case Stroke: lock(next, PistonHold::TopStop); break;
       case Bottom: lock(next, PistonHold::BottomStop); break;
+      case Release: hold_ = PistonHold::Free; break;
       case Turn: {
         padState_.plateauSpent = true;
         if (!(ratesAt(next).payload > 0)) {  // back down into a honeycomb that holds: at rest

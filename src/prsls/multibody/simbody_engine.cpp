@@ -558,7 +558,7 @@ void Integration::endLanding(const char* endedBy) {
 
 bool Integration::landingStep(const Snapshot& advanced) {
   // The events, each a witness of the realized state positive before it; the first wins.
-  enum Event { None, Piston, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
+  enum Event { None, Piston, Release, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
   const double t0 = previous_.time, t1 = std::min(advanced.time, endTime_);
   double at = t1;
   scratch_ = integrator_->getAdvancedState();  // the pattern of every evaluation in this step
@@ -572,6 +572,9 @@ bool Integration::landingStep(const Snapshot& advanced) {
   if (piston.kind == Crossing::FullStroke || piston.kind == Crossing::BottomStop) first = Piston, at = std::min(piston.time, t1);
   const double usable = pad_->law().usableStroke();
   const MobilizedBody& body = pad_->body();
+  // On its bottom stop (not a valve that never opened), the piston leaves it where the gas would
+  // lift it: the stop would have to pull.
+  if (onBottomStop_ && !pistonHeldShut_) watch(Release, [&](const State& s) { return stopReaction(sys_, s); });
   if (pad_->law().kind() == LandingPad::Honeycomb && !startPad.plateauSpent)
     watch(Turn, [&](const State& s) { return -body.getBodyOriginVelocity(s)[2]; });
   watch(Kink, [&](const State& s) { return usable - pad_->crush(s); });
@@ -621,6 +624,11 @@ bool Integration::landingStep(const Snapshot& advanced) {
       break;
     }
     case Vent: pad_->openVent(next); break;
+    case Release: {
+      sys_.piston().unlock(next);
+      onBottomStop_ = false;
+      break;
+    }
     case Slacken: slackenAt(next); break;
     case Tighten: {  // the line jerks taut: an inelastic impulse along it
       sys_.couplings().front().constraint.enable(next);
