@@ -298,4 +298,36 @@ void EngineRunAndSummary(benchmark::State& state) {
 }
 BENCHMARK(EngineRunAndSummary)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+/// The landing on a pad: the bundled pallet on honeycomb (0) and the Tustin drop onto an airbag
+/// (1, 1 ft², 18 in, 3 in² vent bursting at 1 psi, followed for 1 s), on the analytic engine (range
+/// 1 = 0) or Simbody (1); a run past valve opening and its landing, against the same run without
+/// the pad (range 2 = 0): the difference is the landing's cost.
+void Landing(benchmark::State& state) {
+  prsls::Scenario scenario =
+      state.range(0) ? tustin()
+                     : prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/heavy-pallet-2000lbf-honeycomb.yaml");
+  if (state.range(0)) {
+    scenario.simulation.formulation = prsls::Formulation::Consistent;
+    scenario.simulation.scheme = prsls::Scheme::Adaptive;
+    scenario.simulation.activationHeight = 14 * 0.3048;
+    prsls::Scenario::Landing& l = scenario.landing;
+    l.pad = prsls::LandingPad::Airbag;
+    l.bagArea = 0.09290304;
+    l.bagHeight = 18 * 0.0254;
+    l.ventArea = 3 * 0.0254 * 0.0254;
+    l.ventBurstPressure = 6894.757293168361;
+    l.usableStrokeFraction = 0.95;
+    l.followFor = 1;
+  }
+  if (!state.range(2)) scenario.landing = prsls::Scenario::Landing{};
+  const prsls::Engine engine = state.range(1) ? prsls::Engine::Simbody : prsls::Engine::Analytic;
+  prsls::SimbodySettings settings;
+  settings.outputInterval = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::runEngine(engine, scenario, settings));
+}
+BENCHMARK(Landing)
+    ->Args({0, 0, 1})->Args({0, 0, 0})->Args({1, 0, 1})->Args({1, 0, 0})
+    ->Args({0, 1, 1})->Args({0, 1, 0})->Args({1, 1, 1})->Args({1, 1, 0})
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();
