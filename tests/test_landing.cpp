@@ -315,6 +315,23 @@ TEST(NoRetraction, IsTheDropWhoseValveNeverFires) {
   EXPECT_NEAR(run.landing->contactSpeed, ThreeMassSystem(s).terminalVelocity(), 1e-4);
 }
 
+// Regression: `prsls compare` matched the landing's rows (the piston locking after contact, its
+// acceleration jumping when the lines are cut) as piston stations, a deviation of the column's
+// whole range; the flight's rows only are stations.
+TEST(CompareLanding, MatchesTheFlightsPistonStationsOnly) {
+  const auto dir = test::scratchFolder("compare-landing-");
+  const test::Outcome o = test::runPrsls({"compare", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-honeycomb.yaml"),
+                                          "--out", (dir / "c").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string json = test::slurp(dir / "c/comparison.json");
+  for (const char* column : {"piston_acc_in_s2", "piston_vel_in_s", "payload_acc_in_s2", "line_tension_lbf"}) {
+    const std::size_t entry = json.find(std::string("\"") + column + "\": {");
+    ASSERT_NE(entry, std::string::npos) << column;
+    const std::size_t at = json.find("\"numerical_relative\": ", entry);
+    EXPECT_LT(std::stod(json.substr(at + 22)), 1e-3) << column;
+  }
+}
+
 /// The cells of a CSV line.
 std::vector<std::string> cellsOf(const std::string& line) {
   std::vector<std::string> cells;

@@ -27,7 +27,7 @@ double relativeDifference(double a, double b) { return a == 0 ? b - a : (b - a) 
 std::vector<double> resampleAtPistonDisplacement(const RunResult& run, double y) {
   const std::size_t pistonColumn = columnIndex("piston_disp_in");
   const auto& h = run.history;
-  for (std::size_t i = 1; i < h.size(); ++i) {
+  for (std::size_t i = 1; i < flightRowCount(run); ++i) {  // the flight's stations: a landing's piston may go back
     const double y0 = historyValue(h[i - 1], pistonColumn), y1 = historyValue(h[i], pistonColumn);
     if (!(y >= std::min(y0, y1) && y <= std::max(y0, y1)) || y0 == y1) continue;
     const double w = (y - y0) / (y1 - y0);
@@ -76,7 +76,9 @@ Comparison compareRuns(std::vector<EngineRun> runs) {
   for (const auto& name : names)
     if (comparable(name)) result.columns.push_back({name, 0, 0, 0});
   const std::size_t pistonColumn = columnIndex("piston_disp_in");
-  for (const Station& station : result.runs[kConsistent].run.history) {
+  const RunResult& consistent = result.runs[kConsistent].run;
+  for (std::size_t row = 0; row < flightRowCount(consistent); ++row) {
+    const Station& station = consistent.history[row];
     const double y = historyValue(station, pistonColumn);
     const auto seed = resampleAtPistonDisplacement(result.runs[kSeed].run, y);
     const auto simbody = resampleAtPistonDisplacement(result.runs[kSimbody].run, y);

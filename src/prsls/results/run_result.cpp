@@ -1,5 +1,7 @@
 #include "prsls/results/run_result.hpp"
 
+#include <algorithm>
+
 namespace prsls {
 
 const char* toString(EndReason reason) {
@@ -14,6 +16,14 @@ const char* toString(EndReason reason) {
 }
 
 const char* toString(ImpactPhase phase) { return phase == ImpactPhase::Retracting ? "retracting" : "after_stroke"; }
+
+std::size_t flightRowCount(const RunResult& run) {
+  if (!run.landing) return run.history.size();
+  // The contact row is the flight's last; the landing's first row, at the same instant, is not.
+  std::size_t rows = 0;
+  while (rows < run.history.size() && run.history[rows].time < run.landing->contactTime) ++rows;
+  return std::min(rows + 1, run.history.size());
+}
 
 double totalWork(const Station& s) {
   double extensions = 0;

@@ -201,6 +201,10 @@ struct GroundRuns {
   RunResult pastGround;
 };
 
+/// The rows of the flight: up to the row of first contact where a landing follows (its rows
+/// after, the first at the same instant), else all.
+std::size_t flightRowCount(const RunResult& run);
+
 /// Sum of the ledger's works in `station`: gas, gravity, drag, elastic, damping, friction and impact.
 double totalWork(const Station& station);
 

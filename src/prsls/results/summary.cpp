@@ -49,9 +49,7 @@ Summary summarize(const RunResult& run, double targetSpeed) {
 
   // The flight's rows: up to first contact, where a landing follows (its own outputs are
   // RunResult::Landing's).
-  std::size_t flightRows = run.history.size();
-  if (run.landing)
-    while (flightRows > 1 && run.history[flightRows - 1].time > run.landing->contactTime) --flightRows;
+  const std::size_t flightRows = flightRowCount(run);
   const Station& first = run.history.front();
   const Station& last = run.history[flightRows - 1];
   s.initialLineTension = first.lineTension;
