@@ -172,7 +172,7 @@ std::string summaryTable(const Summary& s) {
     row("full stroke at", seconds(*s.strokeTime));
   else
     row("piston travel", "at most " + length(s.maxPistonDisplacement) + "; " + length(s.finalPistonDisplacement) + " at " +
-                             seconds(s.endTime) + " (no full stroke)");
+                             seconds(s.landing ? s.landing->contactTime : s.endTime) + " (no full stroke)");  // the flight's
   if (s.lock)
     row("piston locks at full stroke", "payload " + speedForPeople(s.lock->payloadSpeedBefore) + " -> " +
                                            speedForPeople(s.lock->payloadSpeedAfter));
