@@ -31,6 +31,7 @@ add_executable(prsls_tests
   test_trigger.cpp
   test_landing.cpp
   test_field_chart.cpp
+  test_wind.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>"
@@ -46,7 +47,7 @@ foreach(plugin constant_lift wrong_abi no_entry_point)
 endforeach()
 add_dependencies(prsls_tests prsls)
 # The library and GoogleTest only: the command line is tested as a user runs it, as a program.
-target_link_libraries(prsls_tests PRIVATE prsls_internal GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(prsls_tests PRIVATE prsls_internal GTest::gtest_main ZLIB::ZLIB Eigen3::Eigen)
 # A bound on every test, so that a run that never ends fails instead of holding CI.
 gtest_discover_tests(prsls_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -70,6 +70,8 @@ public:
   }
   void reportConfluencePoint(const std::string& link) override { system_.confluenceIndex_ = find(link); }
   void markStiff() override { system_.stiff_ = true; }
+  const environment::WindField* wind() const override { return system_.wind_.get(); }
+  double groundHeight() const override { return system_.groundHeight_; }
   MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
     MobilizedBody ground = system_.matter_.Ground();
     return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass, height, false);
@@ -95,8 +97,11 @@ AssembledSystem::AssembledSystem(const Scenario& s, const ModelDescription& mode
   checkModel(model);
   addBodies(model);
   addCouplings(model);
+  checkPlanar(model);
+  makeWind();
   addForces(model);
   addCanopyTensionColumns();
+  addPlanarColumns();
   addLandingPad();
   addWeightAndMeter();
   addGroundContactAndEvents();
@@ -173,7 +178,8 @@ MobilizedBody AssembledSystem::addSlider(MobilizedBody& parent, int parentIndex,
   const Rotation toAxis(UnitVec3(axis), XAxis);
   const Body::Rigid body(MassProperties(mass, Vec3(0), UnitInertia(1)));
   MobilizedBody::Slider slider(parent, Transform(toAxis, origin), body, Transform(toAxis, Vec3(0)));
-  bodies_.push_back({name, slider, parentIndex, axis, mass, ownMass, startHeight, isLink});
+  const Vec3 start = (parentIndex < 0 ? Vec3(0) : bodies_[static_cast<std::size_t>(parentIndex)].startPosition) + origin;
+  bodies_.push_back({name, slider, parentIndex, axis, mass, ownMass, startHeight, isLink, start});
   return slider;
 }
 
@@ -318,6 +324,25 @@ void AssembledSystem::addBodies(const ModelDescription& model) {
   for (const ForceDescription& force : model.forces)
     for (const auto& link : linksActedOn(force)) lineEnds[link] += endMassOf(scenario_, model, force);
 
+  // Where each link's origin starts, from the joints' origins (parents come first).
+  std::map<std::string, Vec3> start;
+  const auto startOf = [&](const std::string& link) { return start.count(link) ? start[link] : Vec3(0); };
+  for (const JointDescription& joint : model.joints)
+    start[joint.child] = startOf(joint.parent) + Vec3(joint.origin[0], joint.origin[1], joint.origin[2]);
+  // A line's upper end is moved to the scenario's distance and swing: its joint's origin shifts
+  // by what it takes.
+  std::map<std::string, Vec3> shift;
+  for (const CouplingDescription& coupling : model.couplings) {
+    if (coupling.kind != CouplingKind::Line) continue;
+    const Vec3 separation = startOf(coupling.to) - startOf(coupling.from);
+    const double distance = scenario_.parachute.distanceFromPayload.value_or(separation.norm());
+    const double swing = scenario_.payload.initialSwingAngle;
+    shift[coupling.to] = distance * Vec3(std::sin(swing), 0, std::cos(swing)) - separation;
+  }
+  const auto hasChild = [&](const std::string& link) {
+    return std::any_of(model.joints.begin(), model.joints.end(), [&](const JointDescription& j) { return j.parent == link; });
+  };
+
   // One walk of the tree: a slider per link, parents first.
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const LinkDescription& link = model.links[i];
@@ -327,14 +352,16 @@ void AssembledSystem::addBodies(const ModelDescription& model) {
     const double own = ownMassOf(model, link, apparent) + (lineEnds.count(link.name) ? lineEnds[link.name] : 0.0);
     const double air = apparent ? Parachute(parachuteOf(link.name), scenario_.environment.airDensity).apparentMass() : 0.0;
     const double mass = own + air;
-    if (!(mass > 0))
+    // A massless link is a carriage: it only carries others (a planar model's horizontal slide).
+    if (!(mass > 0) && !hasChild(link.name))
       refuse(model, link.line, "link '" + link.name + "'",
              "has no mass (give it an <inertial>, or the scenario's weight it stands for)");
     const int parentIndex = joint.parent == model.rootLink ? -1 : static_cast<int>(indexOfLink(joint.parent));
     MobilizedBody parent = parentIndex < 0 ? matter_.Ground() : bodies_[static_cast<std::size_t>(parentIndex)].mobilizedBody;
-    const double parentHeight = parentIndex < 0 ? 0.0 : bodies_[static_cast<std::size_t>(parentIndex)].startHeight;
-    addSlider(parent, parentIndex, link.name, Vec3(joint.axis[0], joint.axis[1], joint.axis[2]),
-              Vec3(joint.origin[0], joint.origin[1], joint.origin[2]), own, mass, parentHeight + joint.origin[2], true);
+    const Vec3 parentStart = parentIndex < 0 ? Vec3(0) : bodies_[static_cast<std::size_t>(parentIndex)].startPosition;
+    const Vec3 origin = Vec3(joint.origin[0], joint.origin[1], joint.origin[2]) + (shift.count(link.name) ? shift[link.name] : Vec3(0));
+    addSlider(parent, parentIndex, link.name, Vec3(joint.axis[0], joint.axis[1], joint.axis[2]), origin, own, mass,
+              parentStart[2] + origin[2], true);
   }
   payloadIndex_ = indexOfLink(payloadLink_);
   pistonIndex_ = indexOfLink(pistonLink_);
@@ -377,6 +404,14 @@ void AssembledSystem::addCouplings(const ModelDescription& model) {
   for (const CouplingDescription* description : order) {
     CouplingRecord record;
     const bool pulleys = description == order.front();
+    if (description->kind == CouplingKind::Line) {
+      if (!pulleys)
+        refuse(model, description->line, "prsls:coupling '" + description->name + "'",
+               "a line must be the pulleys' (have the piston's joint); expected linear ties otherwise");
+      addLine(model, *description, record);
+      couplings_.push_back(std::move(record));
+      continue;
+    }
     for (std::size_t i = 0; i < description->terms.size(); ++i) {
       const CouplingTerm& term = description->terms[i];
       record.coefficients.push_back(term.coefficient *
@@ -398,10 +433,56 @@ void AssembledSystem::addCouplings(const ModelDescription& model) {
     if (pulleys && (confluenceTermInPulleys_ < 0 || !(confluenceCoefficient_ != 0) || !(payloadCoefficient_ != 0)))
       refuse(model, description->line, "prsls:coupling '" + description->name + "'",
              "must couple the payload's and the confluence point's joints (the line tension is their force)");
+    if (pulleys) {
+      record.tensionTerm = confluenceTermInPulleys_;
+      record.tensionCoefficient = confluenceCoefficient_;
+    }
     record.constraint = addCoupling(record.bodies, record.coefficients);
     couplings_.push_back(std::move(record));
   }
   confluenceIndex_ = lineEndIndex_;
+}
+
+/// The pulleys as a line from the payload to the canopy (line_coupling.hpp): the sliders that
+/// carry either end (those carrying both cancel) and the terms that shorten it.
+void AssembledSystem::addLine(const ModelDescription& model, const CouplingDescription& description, CouplingRecord& record) {
+  const std::string where = "prsls:coupling '" + description.name + "'";
+  lineLower_ = indexOfLink(description.from);
+  lineUpper_ = indexOfLink(description.to);
+  std::map<std::size_t, double> ends;  // body index -> s
+  for (int end = 0; end < 2; ++end)
+    for (int i = static_cast<int>(end == 0 ? lineUpper_ : lineLower_); i >= 0; i = bodies_[static_cast<std::size_t>(i)].parent)
+      ends[static_cast<std::size_t>(i)] += end == 0 ? 1.0 : -1.0;
+  std::vector<LineLengthCoupling::Slider> sliders;
+  for (const auto& [index, sign] : ends)
+    if (sign != 0) sliders.push_back({bodies_[index].mobilizedBody, bodies_[index].axis, sign, false});
+  for (const CouplingTerm& term : description.terms) {
+    const std::size_t index = indexOfLink(model.findJoint(term.joint)->child);
+    if (ends.count(index) && ends[index] != 0)
+      throw InputError(scenario_.modelFile, description.line, where,
+                       "term joint '" + term.joint + "' moves an end of the line; expected a joint that only shortens it");
+    const double c = term.coefficient * (term.timesMechanicalAdvantage ? scenario_.retractor.mechanicalAdvantage : 1);
+    if (index == pistonIndex_) {
+      record.tensionTerm = static_cast<int>(sliders.size());
+      record.tensionCoefficient = c;
+    }
+    sliders.push_back({bodies_[index].mobilizedBody, bodies_[index].axis, c, true});
+  }
+  const Vec3 separation = bodies_[lineUpper_].startPosition - bodies_[lineLower_].startPosition;
+  if (!(separation.norm() > 0)) throw InputError(scenario_.modelFile, description.line, where, "the line's ends start at one point");
+  for (const auto& slider : sliders) {
+    record.bodies.push_back(slider.body);
+    record.coefficients.push_back(slider.coefficient);
+  }
+  auto* law = new LineLengthCoupling(matter_, sliders, separation, separation.norm());
+  record.constraint = Constraint::Custom(law);
+  record.line = law;
+  // The history's yc is the line's upper end's own slide; the tension is read off the multiplier.
+  lineEndIndex_ = confluenceIndex_ = lineUpper_;
+  confluenceTermInPulleys_ = record.tensionTerm;
+  confluenceCoefficient_ = record.tensionCoefficient;
+  payloadCoefficient_ = -1;
+  payloadSideClosed_ = false;
 }
 
 void AssembledSystem::addForces(const ModelDescription& model) {
@@ -495,7 +576,7 @@ void AssembledSystem::addGroundContactAndEvents() {
   const auto rigid = std::make_shared<RigidStop>();
   std::vector<std::size_t> order{groundReferenceIndex_};
   for (std::size_t i = 0; i < bodies_.size(); ++i)
-    if (bodies_[i].isLink && i != groundReferenceIndex_) order.push_back(i);
+    if (bodies_[i].isLink && bodies_[i].mass > 0 && i != groundReferenceIndex_) order.push_back(i);
   for (std::size_t i : order) {
     auto* contact = new GroundContactForce(bodies_[i].name, bodies_[i].mobilizedBody, 0.0, plane, rigid);
     Force::Custom(forces_, contact);
@@ -536,12 +617,162 @@ void AssembledSystem::addLandingPad() {
 
 State AssembledSystem::initialState() const {
   State state = system_.getDefaultState();
-  // Everything descends at terminal velocity: a body on the world moves at −VT·ẑ, so its
-  // slider speed is −VT·(axis·ẑ); a body on a moving body has no relative speed.
-  for (const BodyRecord& body : bodies_)
-    if (body.parent < 0) body.mobilizedBody.setOneU(state, MobilizerUIndex(0), -terminalVelocity_ * body.axis[2]);
+  // Everything descends at terminal velocity through the air, and drifts with it: every body
+  // moves at v0 = W − VT·ẑ (W the wind at the canopy, zero in still air).
+  Vec3 drift(0);
+  if (wind_) {
+    const double canopyHeight = bodies_[canopies_.front().body].startPosition[2] - groundHeight_;
+    const environment::WindSample w = wind_->at(0.0, canopyHeight);
+    drift = Vec3(w.horizontal, 0, w.vertical);
+  }
+  const Vec3 v0 = drift - Vec3(0, 0, terminalVelocity_);
+  // Each slider takes what its parent's motion leaves of v0 along its axis (parents first).
+  std::vector<Vec3> velocity(bodies_.size());
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const BodyRecord& body = bodies_[i];
+    const Vec3 carried = body.parent < 0 ? Vec3(0) : velocity[static_cast<std::size_t>(body.parent)];
+    const double rate = dot(v0 - carried, body.axis);
+    if (rate != 0) body.mobilizedBody.setOneU(state, MobilizerUIndex(0), rate);
+    velocity[i] = carried + rate * body.axis;
+  }
+  // A swinging line: its upper end moves about the lower at ℓ·θ̇ across the line, on the sliders
+  // that carry it alone (orthogonal, checkPlanar).
+  if (planar() && scenario_.payload.initialSwingRate != 0) {
+    const double theta = scenario_.payload.initialSwingAngle, rate = scenario_.payload.initialSwingRate;
+    const double length = (bodies_[lineUpper_].startPosition - bodies_[lineLower_].startPosition).norm();
+    const Vec3 across = length * rate * Vec3(std::cos(theta), 0, -std::sin(theta));
+    for (const LineLengthCoupling::Slider& slider : couplings_.front().line->sliders())
+      if (!slider.term && slider.coefficient > 0)
+        slider.body.setOneU(state, MobilizerUIndex(0), slider.body.getOneU(state, MobilizerUIndex(0)) + dot(across, slider.axis));
+  }
   system_.realize(state, Stage::Velocity);
   return state;
+}
+
+Vec3 AssembledSystem::originOf(const std::vector<numerics::Kinematic>& coordinates, std::size_t body) const {
+  Vec3 r = bodies_[body].startPosition;
+  for (int i = static_cast<int>(body); i >= 0; i = bodies_[static_cast<std::size_t>(i)].parent)
+    r += coordinates[static_cast<std::size_t>(i)].value * bodies_[static_cast<std::size_t>(i)].axis;
+  return r;
+}
+
+Vec3 AssembledSystem::velocityOf(const std::vector<numerics::Kinematic>& coordinates, std::size_t body) const {
+  Vec3 v(0);
+  for (int i = static_cast<int>(body); i >= 0; i = bodies_[static_cast<std::size_t>(i)].parent)
+    v += coordinates[static_cast<std::size_t>(i)].rate * bodies_[static_cast<std::size_t>(i)].axis;
+  return v;
+}
+
+std::vector<double> CouplingRecord::velocityRow(const State& state) const {
+  if (!line) return coefficients;
+  return line->velocityRow(line->coordinates(state));
+}
+
+double CouplingRecord::violation(const State& state) const {
+  if (line) return line->violation(line->coordinates(state));
+  double gap = 0;
+  for (std::size_t i = 0; i < bodies.size(); ++i) gap += coefficients[i] * bodies[i].getOneQ(state, MobilizerQIndex(0));
+  return gap;
+}
+
+double CouplingRecord::violationAcceleration(const State& state) const {
+  if (line) return line->violationAcceleration(line->coordinates(state), line->rates(state), line->accelerations(state));
+  double acceleration = 0;
+  for (std::size_t i = 0; i < bodies.size(); ++i) acceleration += coefficients[i] * bodies[i].getOneUDot(state, MobilizerUIndex(0));
+  return acceleration;
+}
+
+/// What only a planar model can do (a horizontal wind, a swing, a distance to the canopy), and
+/// what it needs (the ends' sliders orthogonal, so that a swing rate has one way onto them).
+void AssembledSystem::checkPlanar(const ModelDescription& model) const {
+  const std::string where = scenario_.sourceFile.empty() ? "the scenario" : scenario_.sourceFile;
+  const auto need = [&](bool asked, const std::string& key, const std::string& what) {
+    if (asked && !planar())
+      throw InputError(where, scenario_.lineOf(key), key,
+                       what + " needs a planar model (models/prsls-planar.urdf: the payload and the canopy slide along x and "
+                              "z, joined by a line); the model " + model.file + " moves its bodies vertically only");
+  };
+  need(scenario_.wind.horizontal(), "wind", "a horizontal wind");
+  need(scenario_.payload.initialSwingAngle != 0, "payload.initial_swing_angle", "a swing");
+  need(scenario_.payload.initialSwingRate != 0, "payload.initial_swing_rate", "a swing");
+  need(scenario_.parachute.distanceFromPayload.has_value(), "parachute.distance_from_payload", "a distance to the canopy");
+  if (!planar()) return;
+  if (!scenario_.cluster.empty())
+    throw InputError(where, scenario_.lineOf("parachutes"), "parachutes", "a cluster on a planar model is not modelled yet; expected one parachute");
+  const auto& sliders = couplings_.front().line->sliders();
+  for (std::size_t a = 0; a < sliders.size(); ++a)
+    for (std::size_t b = a + 1; b < sliders.size(); ++b)
+      if (!sliders[a].term && !sliders[b].term && sliders[a].coefficient == sliders[b].coefficient &&
+          std::abs(dot(sliders[a].axis, sliders[b].axis)) > 1e-12)
+        refuse(model, 0, "prsls:coupling", "the sliders that carry one end of the line must be orthogonal (x and z)");
+}
+
+/// A planar model's columns: the payload's drift and horizontal velocity, the line's swing angle
+/// from the vertical (positive downwind, atan2(Δx, Δz)) and its rate, and the wind at the canopy
+/// (with wind). Each with its rate, so that rows between steps need no realization.
+void AssembledSystem::addPlanarColumns() {
+  if (!planar()) return;
+  const MobilizedBody payload = bodies_[lineLower_].mobilizedBody, canopy = bodies_[lineUpper_].mobilizedBody;
+  const double startX = bodies_[lineLower_].startPosition[0];
+  const auto add = [&](const char* name, units::Dimension dimension, std::function<double(const State&)> value,
+                       std::function<double(const State&)> rate) {
+    if (const std::string problem = columnProblem(name, true); !problem.empty())
+      throw InputError(scenario_.modelFile, 0, "prsls:coupling", problem);
+    columns_.push_back({DeclaredColumn{name, dimension}, std::move(value), std::move(rate)});
+  };
+  add("payload_drift", units::Dimension::Length, [payload, startX](const State& s) { return payload.getBodyOriginLocation(s)[0] - startX; },
+      [payload](const State& s) { return payload.getBodyOriginVelocity(s)[0]; });
+  add("payload_horizontal_velocity", units::Dimension::Velocity, [payload](const State& s) { return payload.getBodyOriginVelocity(s)[0]; },
+      [payload](const State& s) { return payload.getBodyOriginAcceleration(s)[0]; });
+  // θ = atan2(Δx, Δz); θ̇ = (Δz·Δẋ − Δx·Δż)/|Δr|²; θ̈ from the quotient's derivative.
+  const auto swingRate = [payload, canopy](const State& s) {
+    const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
+    const Vec3 v = canopy.getBodyOriginVelocity(s) - payload.getBodyOriginVelocity(s);
+    return (r[2] * v[0] - r[0] * v[2]) / (r[0] * r[0] + r[2] * r[2]);
+  };
+  add("swing_angle", units::Dimension::Angle,
+      [payload, canopy](const State& s) {
+        const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
+        return std::atan2(r[0], r[2]);
+      },
+      swingRate);
+  add("swing_rate", units::Dimension::AngularVelocity, swingRate, [payload, canopy](const State& s) {
+    const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
+    const Vec3 v = canopy.getBodyOriginVelocity(s) - payload.getBodyOriginVelocity(s);
+    const Vec3 a = canopy.getBodyOriginAcceleration(s) - payload.getBodyOriginAcceleration(s);
+    const double n = r[2] * v[0] - r[0] * v[2], d = r[0] * r[0] + r[2] * r[2];
+    const double nRate = r[2] * a[0] - r[0] * a[2], dRate = 2 * (r[0] * v[0] + r[2] * v[2]);
+    return (nRate * d - n * dRate) / (d * d);
+  });
+  if (!wind_) return;
+  const environment::WindField* wind = wind_.get();
+  const double ground = groundHeight_;
+  add("wind_at_canopy", units::Dimension::Velocity,
+      [wind, canopy, ground](const State& s) { return wind->at(s.getTime(), canopy.getBodyOriginLocation(s)[2] - ground).horizontal; },
+      [wind, canopy, ground](const State& s) {
+        const environment::WindSample w = wind->at(s.getTime(), canopy.getBodyOriginLocation(s)[2] - ground);
+        return w.horizontalByTime + w.horizontalByHeight * canopy.getBodyOriginVelocity(s)[2];
+      });
+}
+
+/// The wind field, built once for the run's span, and the ground its heights count from.
+void AssembledSystem::makeWind() {
+  const environment::WindSpec& spec = scenario_.wind;
+  const std::optional<double> activation = scenario_.simulation.activationHeight;
+  groundHeight_ = activation ? planeBelowReference(*activation) : 0.0;
+  if (!spec.any()) return;
+  const std::string where = scenario_.sourceFile.empty() ? "the scenario" : scenario_.sourceFile;
+  if (spec.sheared() && !activation)
+    throw InputError(where, scenario_.lineOf("wind.profile"), "wind.profile",
+                     std::string(environment::toString(spec.profile)) +
+                         " varies with height above the ground; expected simulation.activation_height (or a trigger) to place it");
+  // The turbulence's scales at the payload's height at valve opening (100 ft without a ground).
+  const double height = activation ? *activation : 30.48;
+  const double span = scenario_.simulation.maxTime + (scenario_.landing.followed() ? scenario_.landing.followFor : 0.0) + 1.0;
+  double weight = 0;
+  for (const BodyRecord& body : bodies_) weight += body.ownMass * scenario_.environment.gravity;
+  const double airSpeed = std::max(physics_.parachute().terminalVelocity(weight), 0.1);
+  wind_ = std::make_unique<environment::WindField>(spec, airSpeed, height, -1.0, span);
 }
 
 }  // namespace prsls::multibody

@@ -1,5 +1,7 @@
 #include "prsls/multibody/force_elements.hpp"
 
+#include "prsls/environment/detail/wind_field.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -131,9 +133,23 @@ double RetractorFrictionForce::calcPowerRate(const SimTK::State& state) const {
   return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
 }
 
+SimTK::Vec3 QuadraticDragForce::windAt(const SimTK::State& state) const {
+  if (!wind_) return SimTK::Vec3(0);
+  const environment::WindSample w = wind_->at(state.getTime(), body_.getBodyOriginLocation(state)[2] - groundHeight_);
+  return SimTK::Vec3(w.horizontal, 0, w.vertical);
+}
+
+SimTK::Vec3 QuadraticDragForce::windRateAt(const SimTK::State& state) const {
+  if (!wind_) return SimTK::Vec3(0);
+  // Along the body's path: ∂W/∂t + ∂W/∂h·ż.
+  const environment::WindSample w = wind_->at(state.getTime(), body_.getBodyOriginLocation(state)[2] - groundHeight_);
+  const double climb = body_.getBodyOriginVelocity(state)[2];
+  return SimTK::Vec3(w.horizontalByTime + w.horizontalByHeight * climb, 0, w.verticalByTime);
+}
+
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
-  const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
-  return -dragConstant_ * velocity.norm() * velocity;
+  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(state);
+  return -dragConstant_ * relative.norm() * relative;
 }
 
 void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -142,13 +158,30 @@ void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
 }
 
 double QuadraticDragForce::calcPower(const SimTK::State& state) const {
-  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state));
+  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state) - windAt(state));
 }
 
 double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
-  // P = −C1·|v|³, so dP/dt = −3·C1·|v|·(v·a).
-  const SimTK::Vec3 velocity = body_.getBodyOriginVelocity(state);
-  return -3 * dragConstant_ * velocity.norm() * SimTK::dot(velocity, body_.getBodyOriginAcceleration(state));
+  // P = −C1·|v_rel|³, so dP/dt = −3·C1·|v_rel|·(v_rel·a_rel).
+  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(state);
+  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRateAt(state);
+  return -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
+}
+
+double QuadraticDragForce::windPowerNow(const SimTK::State& state) const {
+  return SimTK::dot(calcDrag(state), windAt(state));
+}
+
+double QuadraticDragForce::windPowerRate(const SimTK::State& state) const {
+  // d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel).
+  const SimTK::Vec3 wind = windAt(state), windRate = windRateAt(state);
+  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - wind;
+  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRate;
+  const double speed = relative.norm();
+  const SimTK::Vec3 dragRate =
+      speed > 0 ? SimTK::Vec3(-dragConstant_ * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
+                : SimTK::Vec3(0);
+  return SimTK::dot(dragRate, wind) + SimTK::dot(calcDrag(state), windRate);
 }
 
 void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,

@@ -18,6 +18,10 @@
 
 PRSLS_PUBLIC_BEGIN
 
+namespace prsls::environment {
+class WindField;
+}  // namespace prsls::environment
+
 namespace prsls::multibody {
 
 /// Anything that can say how much power it puts into the system in a state.
@@ -167,23 +171,43 @@ private:
   RetractorFriction friction_;
 };
 
-/// Quadratic aerodynamic drag on a body's origin, −C1·|v|·v (v in Ground), from the
-/// parachute's drag area. Dissipative: its power is never positive.
+/// Quadratic aerodynamic drag on a body's origin, −C1·|v_rel|·v_rel, on its velocity relative
+/// to the air, v_rel = v − W (in Ground; W the wind at the body's height and the time, zero in
+/// still air), from a drag area. Its power D·v splits in two: D·v_rel, the drag's own,
+/// never positive (the drag channel), and D·W, the wind's work on the body (the wind channel).
 class QuadraticDragForce : public SimTK::Force::Custom::Implementation, public PowerSource {
 public:
-  QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant) : body_(body), dragConstant_(dragConstant) {}
+  /// `wind` may be null (still air); heights above ground are z − `groundHeight` (m, Ground).
+  QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind = nullptr,
+                     double groundHeight = 0)
+      : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight) {}
+  QuadraticDragForce(const QuadraticDragForce&) = delete;  // its wind power view refers to it
+  QuadraticDragForce& operator=(const QuadraticDragForce&) = delete;
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  /// D·v_rel, W, and its rate.
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
   /// Drag force in Ground, N.
   SimTK::Vec3 calcDrag(const SimTK::State& state) const;
+  /// The wind at the body, m/s in Ground (zero without wind), and its rate along the body's path.
+  SimTK::Vec3 windAt(const SimTK::State& state) const;
+  SimTK::Vec3 windRateAt(const SimTK::State& state) const;
+  /// The wind's power D·W on the body, W, and its rate.
+  const PowerSource& windPower() const { return windPower_; }
+  double windPowerNow(const SimTK::State& state) const;
+  double windPowerRate(const SimTK::State& state) const;
+  double dragConstant() const { return dragConstant_; }
+  const SimTK::MobilizedBody& body() const { return body_; }
 
 private:
   SimTK::MobilizedBody body_;
   double dragConstant_;
+  const environment::WindField* wind_;
+  double groundHeight_;
+  PowerOf<QuadraticDragForce> windPower_{*this, &QuadraticDragForce::windPowerNow, &QuadraticDragForce::windPowerRate};
 };
 
 /// Uniform gravity on the matter of each body: its own mass, not the air a canopy carries

@@ -51,12 +51,28 @@ void buildRetractorFriction(ForceBuild& build) {
   build.ledger[LedgerChannels::kRetractorFriction].add(element);
 }
 
-void buildParachuteDrag(ForceBuild& build) {
-  if (build.element.link.empty()) build.refuse("needs link=\"…\" (the body that carries the canopy's drag)");
-  auto* drag = new QuadraticDragForce(build.body(build.element.link), build.canopy(build.element.link).dragConstant());
+/// Quadratic drag on the element's link, on its velocity relative to the air: its own power to
+/// the drag channel, the wind's to the wind channel (only when there is wind).
+QuadraticDragForce* addDrag(ForceBuild& build, double dragConstant) {
+  auto* drag = new QuadraticDragForce(build.body(build.element.link), dragConstant, build.wind(), build.groundHeight());
   SimTK::Force::Custom(build.forces, drag);
   build.ledger[LedgerChannels::kDrag].add(drag);
+  if (build.wind()) build.ledger[LedgerChannels::kWind].add(&drag->windPower());
+  return drag;
+}
+
+void buildParachuteDrag(ForceBuild& build) {
+  if (build.element.link.empty()) build.refuse("needs link=\"…\" (the body that carries the canopy's drag)");
+  auto* drag = addDrag(build, build.canopy(build.element.link).dragConstant());
   build.reportCanopyDrag(build.element.link, drag);
+}
+
+/// A payload's own drag (planar models): ½ρ·(CD·S) of scenario's payload.drag_area; none when
+/// it is zero.
+void buildPayloadDrag(ForceBuild& build) {
+  if (build.element.link.empty()) build.refuse("needs link=\"…\" (the payload)");
+  const double dragArea = build.scenario.payload.dragArea;
+  if (dragArea > 0) addDrag(build, 0.5 * build.scenario.environment.airDensity * dragArea);
 }
 
 /// A line from `link` (below) to `to` (above) as the scenario's section says: M tension-only
@@ -135,6 +151,17 @@ std::vector<ForceType> builtInTypes() {
   drag.actsOnCanopy = true;
   drag.channels = {LedgerChannels::kDrag};
 
+  ForceType payloadDrag;
+  payloadDrag.name = "payload_drag";
+  payloadDrag.build = buildPayloadDrag;
+  payloadDrag.maximum = 1;
+  payloadDrag.channels = {LedgerChannels::kDrag};
+  payloadDrag.neededBy = [](const Scenario& s) {
+    return s.payload.dragArea > 0 ? std::string("the scenario's payload.drag_area needs <prsls:force type=\"payload_drag\" "
+                                                "link=\"…\"/> on the payload in the model (models/prsls-planar.urdf has one)")
+                                  : std::string();
+  };
+
   ForceType friction;
   friction.name = "retractor_friction";
   friction.build = buildRetractorFriction;
@@ -169,7 +196,7 @@ std::vector<ForceType> builtInTypes() {
   spring.name = "spring_damper";
   spring.build = buildSpringDamper;
   spring.channels = {LedgerChannels::kLineElastic, LedgerChannels::kLineDamping};
-  return {gas, drag, friction, line, spring};
+  return {gas, drag, payloadDrag, friction, line, spring};
 }
 
 /// The registry: the built-in types, then those registered.

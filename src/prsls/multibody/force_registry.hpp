@@ -42,6 +42,8 @@ public:
   static constexpr const char* kLineElastic = "line_elastic";
   static constexpr const char* kLineDamping = "line_damping";
   static constexpr const char* kRetractorFriction = "retractor_friction";
+  /// An extension channel: the wind's work on the bodies through their drag (with wind only).
+  static constexpr const char* kWind = "wind";
 
   LedgerChannels();
   /// The channel called `name`, added if new. Throws std::invalid_argument for a name that is
@@ -121,6 +123,10 @@ public:
   virtual void reportConfluencePoint(const std::string& link) = 0;
   /// The element rings fast (a stiff spring, an orifice's gas): an implicit integrator suits.
   virtual void markStiff() = 0;
+  /// The wind over the drop zone, null in still air; and the ground's height in Ground, m,
+  /// from which its heights count (aerodynamic elements act on the velocity relative to it).
+  virtual const environment::WindField* wind() const = 0;
+  virtual double groundHeight() const = 0;
   /// The element's attribute, or refuses naming it when absent.
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.

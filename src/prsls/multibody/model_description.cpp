@@ -107,7 +107,9 @@ void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->ValueStr();
     if (tag == "prsls:coupling") {
-      CouplingDescription coupling{attribute(*e, "name"), {}, e->Row()};
+      CouplingDescription coupling;
+      coupling.name = attribute(*e, "name");
+      coupling.line = e->Row();
       const std::string where = "prsls:coupling '" + coupling.name + "'";
       for (const TiXmlElement* t = e->FirstChildElement("prsls:term"); t; t = t->NextSiblingElement("prsls:term")) {
         CouplingTerm term;
@@ -129,8 +131,23 @@ void readExtensions(const TiXmlElement* robot, ModelDescription& model) {
                                "': expected a magnitude from 0.001 to 1000 (a pulley ratio)");
         coupling.terms.push_back(term);
       }
-      if (coupling.terms.size() < 2)
+      const std::string kind = attribute(*e, "kind");
+      if (kind == "line") {
+        coupling.kind = CouplingKind::Line;
+        coupling.from = attribute(*e, "from");
+        coupling.to = attribute(*e, "to");
+        for (const std::string* end : {&coupling.from, &coupling.to})
+          if (!model.findLink(*end))
+            throw InputError(file, e->Row(), where,
+                             "a line joins two links (from=\"LOWER\" to=\"UPPER\"); the model has no link '" + *end + "'");
+        if (coupling.from == coupling.to) throw InputError(file, e->Row(), where, "a line joins two different links");
+        if (coupling.terms.empty())
+          throw InputError(file, e->Row(), where, "expected at least one <prsls:term joint=… coefficient=…/> (what shortens the line)");
+      } else if (!kind.empty() && kind != "linear") {
+        throw InputError(file, e->Row(), where, "kind '" + kind + "': expected linear or line");
+      } else if (coupling.terms.size() < 2) {
         throw InputError(file, e->Row(), where, "expected at least two <prsls:term joint=… coefficient=…/>");
+      }
       model.couplings.push_back(coupling);
     } else if (tag == "prsls:force") {
       ForceDescription force;
@@ -323,7 +340,7 @@ ModelDescription loadModelDescriptionText(const std::string& xml, const std::str
     }
     if (jointDescription.type != "prismatic")
       throw InputError(path, jointDescription.line, "joint '" + joint->name + "'",
-                       "type " + jointDescription.type + "; expected prismatic (every body slides vertically)");
+                       "type " + jointDescription.type + "; expected prismatic (every body slides: vertically, or along x and z in a planar model)");
     const urdf::Vector3& axis = joint->axis;
     const double norm = std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z);
     if (!(norm > 0)) throw InputError(path, jointDescription.line, "joint '" + joint->name + "'", "zero axis");

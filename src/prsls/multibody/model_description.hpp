@@ -15,6 +15,9 @@
 ///   <prsls:coupling name="…"> <prsls:term joint="…" coefficient="C"/> … </prsls:coupling>
 ///       keeps Σ C·q = 0; C is a number, or `mechanical_advantage` / `-mechanical_advantage`
 ///       (the scenario's N).
+///   <prsls:coupling name="…" kind="line" from="LOWER" to="UPPER"> terms … </prsls:coupling>
+///       keeps |r_UPPER − r_LOWER| = ℓ0 − Σ C·q: a line between the links' origins (one term
+///       suffices: the piston's, with coefficient mechanical_advantage).
 ///   <prsls:force type="…" joint="…" link="…" …/>   a force element, by registered type name.
 ///   <prsls:apparent_mass link="…" [model="hemisphere"]/>   air carried along by a link (the
 ///       canopy); how much is the scenario's parachute.apparent_mass, which `model`, if
@@ -60,9 +63,17 @@ struct CouplingTerm {
   bool timesMechanicalAdvantage = false;
 };
 
+/// Linear: Σ C·q = 0. Line: a line of length ℓ0 − Σ C·q between the origins of two links,
+///   |r_to − r_from| = ℓ0 − Σ C·q   (ℓ0 their distance at valve opening),
+/// for models whose bodies move in a plane: the retractor's line from the payload to the
+/// canopy, shortened by N × the piston's travel.
+enum class CouplingKind { Linear, Line };
+
 struct CouplingDescription {
   std::string name;
   std::vector<CouplingTerm> terms;
+  CouplingKind kind = CouplingKind::Linear;
+  std::string from, to;  ///< a line's lower and upper links
   int line = 0;
 };
 

@@ -19,7 +19,7 @@ namespace {
   ::Eigen::MatrixXd m(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) m(i, j) = massMatrix(i, j);
-  // The constraints' velocity rows: each enabled coupling's Σ c·u (the pulleys, unless a landing
+  // The constraints' velocity rows: each enabled coupling's ∂Φ̇/∂u (the pulleys, unless a landing
   // has cut the lines or they are slack; the ties), and the piston's own speed.
   std::vector<const CouplingRecord*> enabled;
   for (const CouplingRecord& coupling : sys.couplings())
@@ -28,8 +28,9 @@ namespace {
   ::Eigen::MatrixXd g = ::Eigen::MatrixXd::Zero(couplings + (pistonRow ? 1 : 0), n);
   for (int k = 0; k < couplings; ++k) {
     const CouplingRecord& coupling = *enabled[static_cast<std::size_t>(k)];
+    const std::vector<double> row = coupling.velocityRow(state);
     for (std::size_t i = 0; i < coupling.bodies.size(); ++i)
-      g(k, static_cast<int>(coupling.bodies[i].getFirstUIndex(state))) = coupling.coefficients[i];
+      g(k, static_cast<int>(coupling.bodies[i].getFirstUIndex(state))) = row[i];
   }
   if (pistonRow) g(couplings, static_cast<int>(sys.piston().getFirstUIndex(state))) = 1;
   ::Eigen::VectorXd u(n);

@@ -29,8 +29,8 @@ Sampler::Sampler(const AssembledSystem& system) : system_(system) {
 
 double Sampler::tensionFromMultiplier(const State& state) const {
   if (system_.couplings().front().constraint.isDisabled(state)) return 0;  // the lines are cut: a landing
-  return system_.couplings().front().constraint.getConstrainedMobilityForcesAsVector(state)[system_.confluenceTermInPulleys()] /
-         system_.confluenceCoefficient();
+  const CouplingRecord& pulleys = system_.couplings().front();
+  return pulleys.constraint.getConstrainedMobilityForcesAsVector(state)[pulleys.tensionTerm] / pulleys.tensionCoefficient;
 }
 
 Snapshot Sampler::capture(const State& state) const {
@@ -186,8 +186,21 @@ Station Sampler::toStation(const Snapshot& snap, int step, double previousTime, 
   }
   // The drag on the canopies, which move apart from the confluence point in elastic models.
   s.parachuteForce = 0;
-  for (const CanopyRecord& canopy : system_.canopies())
-    s.parachuteForce += canopy.parachute.drag(-snap.coordinates[canopy.body].rate * system_.bodies()[canopy.body].axis[2]);
+  if (system_.planar()) {
+    // On the velocity relative to the air; its magnitude, signed as its vertical part (the
+    // one-dimensional drag in still air without a swing).
+    const CanopyRecord& canopy = system_.canopies().front();
+    Vec3 relative = system_.velocityOf(snap.coordinates, canopy.body);
+    if (const environment::WindField* wind = system_.wind()) {
+      const environment::WindSample w = wind->at(snap.time, system_.originOf(snap.coordinates, canopy.body)[2] - system_.groundHeight());
+      relative -= Vec3(w.horizontal, 0, w.vertical);
+    }
+    const double drag = canopy.drag->dragConstant() * relative.normSqr();
+    s.parachuteForce = relative[2] > 0 ? -drag : drag;
+  } else {
+    for (const CanopyRecord& canopy : system_.canopies())
+      s.parachuteForce += canopy.parachute.drag(-snap.coordinates[canopy.body].rate * system_.bodies()[canopy.body].axis[2]);
+  }
   s.lineTension = snap.lineTension;
   if (system_.suspensionLine()) {
     // Heights change with each body's slide and its parents' (no body rotates).

@@ -104,6 +104,7 @@ private:
   /// Frees a piston on its bottom stop once the gas would lift it; true when it did.
   bool releaseFromBottomStop(const Snapshot& advanced);
   void recordImpact(RunResult& r, const Snapshot& event, const Crossing& crossing) const;
+  RunResult::Drift driftAt(const Snapshot& event) const;
   void conclude(RunResult& r, std::optional<RunResult::Stall> turned, bool bottomStop, long passes) const;
   void reportIterationLimit();
   /// The landing (analytic/detail/landing.hpp states its physics, which this follows on the
@@ -359,6 +360,36 @@ void Integration::recordImpact(RunResult& r, const Snapshot& event, const Crossi
                                r.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting, contact.bodyName(),
                                std::abs(verticalVelocity(event, body)), sys_.bodies()[sys_.groundReferenceIndex()].name};
   r.endReason = EndReason::Touchdown;
+  if (sys_.planar()) r.drift = driftAt(event);
+}
+
+/// The payload's drift and the line's swing at a snapshot, and the tip-over margin there: the
+/// work to tip the payload over its downwind base edge, W·(√(b² + h²) − h), less the kinetic
+/// energy of its rotation about that edge once the edge stops, ½·I_e·ω², with
+/// ω = (m·u·h + I_cg·θ̇)/I_e and I_e = I_cg + m·(b² + h²) (angular momentum about the edge kept
+/// through the impact; θ̇ = 0: the point-mass payload has no attitude of its own; the canopy's
+/// pull after contact ignored).
+RunResult::Drift Integration::driftAt(const Snapshot& event) const {
+  RunResult::Drift drift;
+  const std::size_t lower = sys_.lineLower(), upper = sys_.lineUpper();
+  const Vec3 velocity = sys_.velocityOf(event.coordinates, lower);
+  const Vec3 r = sys_.originOf(event.coordinates, upper) - sys_.originOf(event.coordinates, lower);
+  const Vec3 v = sys_.velocityOf(event.coordinates, upper) - velocity;
+  drift.horizontalSpeed = velocity[0];
+  drift.verticalSpeed = -velocity[2];
+  drift.swingAngle = std::atan2(r[0], r[2]);
+  drift.swingRate = (r[2] * v[0] - r[0] * v[2]) / (r[0] * r[0] + r[2] * r[2]);
+  drift.distance = sys_.originOf(event.coordinates, lower)[0] - sys_.bodies()[lower].startPosition[0];
+  const Scenario::Payload& payload = sys_.scenario().payload;
+  if (payload.baseHalfWidth > 0 && payload.cgHeight > 0) {
+    const double b = payload.baseHalfWidth, h = payload.cgHeight, inertia = payload.pitchInertia;
+    const double mass = sys_.physics().payloadMass() + sys_.physics().pistonMass();
+    const double weight = payload.suspendedWeight;
+    const double edgeInertia = inertia + mass * (b * b + h * h);
+    const double omega = mass * std::abs(drift.horizontalSpeed) * h / edgeInertia;
+    drift.tipOverMargin = weight * (std::sqrt(b * b + h * h) - h) - 0.5 * edgeInertia * omega * omega;
+  }
+  return drift;
 }
 
 /// A forked run to its ground ends in this step if a body reaches that ground first: as the
@@ -523,19 +554,10 @@ const State& Integration::landingStateAt(const Snapshot& advanced, double t) con
   return scratch_;
 }
 
-double Integration::pulleyGap(const State& state) const {
-  const multibody::CouplingRecord& pulleys = sys_.couplings().front();
-  double gap = 0;
-  for (std::size_t i = 0; i < pulleys.bodies.size(); ++i) gap += pulleys.coefficients[i] * pulleys.bodies[i].getOneQ(state, MobilizerQIndex(0));
-  return gap;
-}
+double Integration::pulleyGap(const State& state) const { return sys_.couplings().front().violation(state); }
 
 double Integration::pulleyGapAcceleration(const State& state) const {
-  const multibody::CouplingRecord& pulleys = sys_.couplings().front();
-  double rate = 0;
-  for (std::size_t i = 0; i < pulleys.bodies.size(); ++i)
-    rate += pulleys.coefficients[i] * pulleys.bodies[i].getOneUDot(state, MobilizerUIndex(0));
-  return rate;
+  return sys_.couplings().front().violationAcceleration(state);
 }
 
 void Integration::slackenAt(State& state) {

@@ -77,6 +77,24 @@ nlohmann::ordered_json summaryJson(const Summary& s) {
                           {"speed_in_s", checked(inches(s.impact->bodySpeed), "first_contact.speed_in_s")}};
   // Where the sensor opened the valve (the activation height of the run), when the decision
   // was, relative to valve opening (negative), and the reading it took: with a sensor only.
+  // A planar model's touchdown: the payload's speeds, the line's swing, the drift from valve
+  // opening, and the tip-over margin (with the payload's base and centre of gravity given).
+  if (s.drift) {
+    const RunResult::Drift& d = *s.drift;
+    const double footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
+    const double degree = 180 / M_PI;
+    j["impact_vertical_speed_ft_s"] = checked(report_units::feet(d.verticalSpeed), "impact_vertical_speed_ft_s");
+    j["impact_horizontal_speed_ft_s"] = checked(report_units::feet(d.horizontalSpeed), "impact_horizontal_speed_ft_s");
+    j["impact_resultant_speed_ft_s"] =
+        checked(report_units::feet(std::hypot(d.verticalSpeed, d.horizontalSpeed)), "impact_resultant_speed_ft_s");
+    j["swing_angle_at_impact_deg"] = checked(d.swingAngle * degree, "swing_angle_at_impact_deg");
+    j["swing_rate_at_impact_deg_s"] = checked(d.swingRate * degree, "swing_rate_at_impact_deg_s");
+    j["drift_ft"] = checked(report_units::feet(d.distance), "drift_ft");
+    if (d.tipOverMargin)
+      j["tip_over_margin_ftlbf"] = checked(*d.tipOverMargin / footPound, "tip_over_margin_ftlbf");
+    else
+      j["tip_over_margin_ftlbf"] = nullptr;
+  }
   if (s.landing) {
     const RunResult::Landing& l = *s.landing;
     const double footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
@@ -181,6 +199,15 @@ std::string summaryTable(const Summary& s) {
   if (s.impact && s.impact->body != s.impact->reference)
     row("first contact", s.impact->body + " at " + speedForPeople(s.impact->bodySpeed) + ", before the " +
                              s.impact->reference + " (the impact speed is the " + s.impact->reference + "'s)");
+  if (s.drift) {
+    const RunResult::Drift& d = *s.drift;
+    std::ostringstream swing;
+    swing.precision(3);
+    swing << d.swingAngle * 180 / M_PI << " deg";
+    row("drift and swing", "horizontal " + speedForPeople(d.horizontalSpeed) + " at touchdown, drifted " + length(d.distance) +
+                               ", line " + swing.str() + " from the vertical" +
+                               (d.tipOverMargin ? (*d.tipOverMargin < 0 ? ", tips over" : ", stays upright") : ""));
+  }
   if (s.landing) {
     const RunResult::Landing& l = *s.landing;
     row("landing", "peak load factor " + formatForPeople(l.peakLoadFactor, 4) + " g (CFC 60: " +

@@ -93,6 +93,9 @@ OutputUnit outputUnitOf(units::Dimension dimension) {
     case Dimension::Energy: return {"inlbf", "in.lbf"};
     case Dimension::Power: return {"inlbf_s", "in.lbf/s"};
     case Dimension::Frequency: return {"hz", "Hz"};
+    case Dimension::Angle: return {"deg", "deg"};
+    case Dimension::AngularVelocity: return {"deg_s", "deg/s"};
+    case Dimension::MomentOfInertia: return {"lb_in2", "lb.in2"};
   }
   return {"", ""};
 }

@@ -168,6 +168,20 @@ struct RunResult {
   };
   std::optional<Impact> impact;
 
+  /// A planar model's drift and swing at first contact (the payload's; the swing is the
+  /// line's angle from the vertical, positive downwind).
+  struct Drift {
+    double horizontalSpeed = 0;  ///< m/s, downwind positive
+    double verticalSpeed = 0;    ///< m/s, positive down
+    double swingAngle = 0;       ///< rad
+    double swingRate = 0;        ///< rad/s
+    double distance = 0;         ///< m, horizontal travel from valve opening
+    /// J, W·(√(b² + h²) − h) − ½·I_e·ω² (negative: it tips over); with the payload's base and
+    /// centre of gravity given only.
+    std::optional<double> tipOverMargin;
+  };
+  std::optional<Drift> drift;
+
   /// The landing after first contact, followed when the scenario has a pad
   /// (physics/landing_pad.hpp); its rows follow the contact's in `history`.
   struct Landing {

@@ -42,6 +42,7 @@ Summary summarize(const RunResult& run, double targetSpeed) {
   s.lock = run.lock;
   s.impact = run.impact;
   s.landing = run.landing;
+  s.drift = run.drift;
   if (run.history.empty()) {
     s.outcome = landingOutcome(s.stall && !s.fullStroke, false, std::nullopt, 0, targetSpeed);
     return s;

@@ -22,6 +22,7 @@ struct Summary {
   double airDensity = 0;  ///< kg/m³, at the drop zone
   std::optional<TriggerFiring> trigger;  ///< the sensor's firing, when a sensor opened the valve
   std::optional<RunResult::Landing> landing;  ///< the landing on a pad, when followed
+  std::optional<RunResult::Drift> drift;      ///< a planar model's drift and swing at first contact
   double initialLineTension = 0, peakLineTension = 0, finalLineTension = 0;
   double peakSuspensionTension = 0;  ///< the suspension lines' largest load (Station::suspensionLoad)
   double minPayloadSpeed = 0, timeOfMinPayloadSpeed = 0, payloadDropAtMinSpeed = 0;

@@ -76,6 +76,55 @@ void addTriggerKeys(std::vector<QuantityDeclaration>& d) {
                        sensor));
 }
 
+/// The wind's quantities (environment/wind.hpp) and the planar model's (payload, line).
+void addWindKeys(std::vector<QuantityDeclaration>& d) {
+  using W = environment::WindSpec;
+  const auto field = [](double W::*member) { return [member](Scenario& s) { return &(s.wind.*member); }; };
+  const auto gustField = [](double W::Gust::*member) { return [member](Scenario& s) { return &(s.wind.gust.*member); }; };
+  const auto profileIs = [](environment::WindProfile p) { return [p](const Scenario& s) { return s.wind.profile == p; }; };
+  const auto dryden = [](const Scenario& s) { return s.wind.turbulence == environment::Turbulence::Dryden; };
+  const auto gust = [](const Scenario& s) { return s.wind.gust.amplitude != 0; };
+  // Up to a storm's (60 kn); drops stop far below it.
+  d.push_back(quantity("wind.speed", "wind speed at the reference height (downwind +x)", Dimension::Velocity, "kn", kZero, 60, 5,
+                       field(&W::speed)));
+  d.push_back(quantity("wind.reference_height", "wind's reference height above ground", Dimension::Length, "ft", 0.1, 3000, 5,
+                       field(&W::referenceHeight)));
+  d.push_back(quantity("wind.exponent", "power law's exponent", std::nullopt, "", 0, 1, 4, field(&W::exponent),
+                       profileIs(environment::WindProfile::PowerLaw)));
+  d.push_back(quantity("wind.roughness_length", "log law's roughness length", Dimension::Length, "ft", 1e-5, 30, 4,
+                       field(&W::roughnessLength), profileIs(environment::WindProfile::LogLaw)));
+  d.push_back(quantity("wind.vertical", "vertical wind (updraft positive)", Dimension::Velocity, "ft/s", -50, 50, 4,
+                       field(&W::vertical)));
+  d.push_back(quantity("wind.turbulence_wind_20ft", "wind at 20 ft for Dryden's intensities", Dimension::Velocity, "kn", 0, 60,
+                       4, field(&W::turbulenceWind20ft), dryden));
+  d.push_back(quantity("wind.gust.amplitude", "gust amplitude (1 - cos)", Dimension::Velocity, "ft/s", -100, 100, 4,
+                       gustField(&W::Gust::amplitude), gust));
+  d.push_back(quantity("wind.gust.duration", "gust duration", Dimension::Time, "s", 1e-3, 100, 4, gustField(&W::Gust::duration),
+                       gust));
+  d.push_back(quantity("wind.gust.start_time", "gust start (from valve opening)", Dimension::Time, "s", -100, 3600, 4,
+                       gustField(&W::Gust::startTime), gust));
+  d.push_back(quantity("wind.seed", "turbulence draws' seed", std::nullopt, "", kZero, 9007199254740992.0, 17, field(&W::seed),
+                       dryden));
+  using P = Scenario::Payload;
+  const auto payload = [](double P::*member) { return [member](Scenario& s) { return &(s.payload.*member); }; };
+  d.push_back(quantity("payload.drag_area", "payload's drag area CD·S (planar models)", Dimension::Area, "ft^2", kZero, 1e4, 4,
+                       payload(&P::dragArea)));
+  d.push_back(quantity("payload.inertia", "payload's pitch inertia about its centre of gravity", Dimension::MomentOfInertia,
+                       "slug*ft^2", kZero, 1e7, 4, payload(&P::pitchInertia)));
+  d.push_back(quantity("payload.base_half_width", "half width of the payload's base (tip-over)", Dimension::Length, "ft", 0,
+                       100, 4, payload(&P::baseHalfWidth), [](const Scenario& s) { return s.payload.baseHalfWidth > 0; }));
+  d.push_back(quantity("payload.cg_height", "payload's centre of gravity above its base (tip-over)", Dimension::Length, "ft", 0,
+                       100, 4, payload(&P::cgHeight), [](const Scenario& s) { return s.payload.cgHeight > 0; }));
+  d.push_back(quantity("payload.initial_swing_angle", "line's swing from the vertical at valve opening (downwind +)",
+                       Dimension::Angle, "deg", -60, 60, 4, payload(&P::initialSwingAngle)));
+  d.push_back(quantity("payload.initial_swing_rate", "line's swing rate at valve opening", Dimension::AngularVelocity, "deg/s",
+                       -360, 360, 4, payload(&P::initialSwingRate)));
+  d.push_back(quantity("parachute.distance_from_payload", "payload attachment to the canopy's centre (planar models)",
+                       Dimension::Length, "ft", 0.1, 1000, 5,
+                       [](Scenario& s) { return s.parachute.distanceFromPayload ? &*s.parachute.distanceFromPayload : nullptr; },
+                       [](const Scenario& s) { return s.parachute.distanceFromPayload.has_value(); }));
+}
+
 /// The landing's quantities (physics/landing_pad.hpp): each pad's keys are present with it.
 void addLandingKeys(std::vector<QuantityDeclaration>& d) {
   using L = Scenario::Landing;
@@ -184,6 +233,7 @@ std::vector<QuantityDeclaration> declare() {
                        [](Scenario& s) { return &s.environment.airDensity; }));
   d.push_back(quantity("environment.gravity", "gravity", Dimension::Acceleration, "ft/s^2", 1, 100, 5,
                        [](Scenario& s) { return &s.environment.gravity; }));
+  addWindKeys(d);
   d.push_back(quantity("simulation.piston_step", "piston step between stations", Dimension::Length, "in", 0, 360, 4,
                        [](Scenario& s) { return &s.simulation.pistonStep; },
                        [](const Scenario& s) { return s.simulation.scheme != Scheme::Adaptive; }));

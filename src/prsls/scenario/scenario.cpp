@@ -26,6 +26,17 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
     extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
   }
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
+  // The analytic engine's air is still: any wind, and the planar model's swing, are the
+  // multibody engine's (a horizontal wind on the planar model).
+  if (s.wind.horizontal())
+    extensions.push_back({"wind", "a horizontal wind (the planar model, models/prsls-planar.urdf)"});
+  else if (s.wind.any())
+    extensions.push_back({"wind.vertical", "a vertical wind"});
+  if (s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0)
+    extensions.push_back({"payload.initial_swing_angle", "a swinging payload (the planar model)"});
+  if (s.payload.dragArea > 0) extensions.push_back({"payload.drag_area", "the payload's own drag (the planar model)"});
+  if (s.parachute.distanceFromPayload)
+    extensions.push_back({"parachute.distance_from_payload", "the canopy's distance (the planar model)"});
   return extensions;
 }
 
@@ -97,6 +108,18 @@ void deriveAtmosphere(Scenario& scenario) {
   e.airDensity = air.density;
   e.airTemperature = air.temperature;
   if (!scenario.chargeTemperatureGiven) scenario.gas.initialTemperature = air.temperature;
+}
+
+bool needsPlanarModel(const Scenario& s) {
+  return s.wind.horizontal() || s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0 || s.payload.dragArea > 0 ||
+         s.parachute.distanceFromPayload.has_value();
+}
+
+void chooseBundledModel(Scenario& scenario) {
+  if (scenario.modelGiven || scenario.modelFile.empty()) return;
+  const std::size_t slash = scenario.modelFile.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "" : scenario.modelFile.substr(0, slash + 1);
+  scenario.modelFile = folder + (needsPlanarModel(scenario) ? "prsls-planar.urdf" : "prsls.urdf");
 }
 
 std::vector<std::string> inputsOf(const Scenario& scenario) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "prsls/environment/wind.hpp"
 #include "prsls/export.hpp"
 
 PRSLS_PUBLIC_BEGIN
@@ -76,8 +77,11 @@ struct Scenario {
   std::string name;
   std::string sourceFile;  ///< where it was read from, "" if built in code
   std::string modelFile;   ///< URDF model of the multibody engine, resolved path
+  /// The scenario names its model; otherwise modelFile is a bundled one, chosen by
+  /// chooseBundledModel().
   /// The line of each dotted key in the file it was read from (for errors found after loading).
   std::map<std::string, int> keyLines;
+  bool modelGiven = false;
   /// What the file says in words prsls still reads but no longer prefers, one line each
   /// ("FILE:LINE: key: ..."), for the program to pass on as warnings.
   std::vector<std::string> deprecations;
@@ -108,6 +112,16 @@ struct Scenario {
 
   struct Payload {
     double suspendedWeight = 0;  ///< payload and retractor, piston included
+    /// Planar models: the payload's own drag area CD·S (m², 0: none), its pitch inertia about
+    /// its centre of gravity (kg·m², for the tip-over margin), the half width of its base and
+    /// the height of its centre of gravity above the base (m, for the tip-over margin), and the
+    /// line's swing at valve opening from the vertical, positive downwind (rad, rad/s).
+    double dragArea = 0;
+    double pitchInertia = 0;
+    double baseHalfWidth = 0;
+    double cgHeight = 0;
+    double initialSwingAngle = 0;
+    double initialSwingRate = 0;
   } payload;
 
   struct Parachute {
@@ -119,6 +133,9 @@ struct Scenario {
     /// kg: the air carried along, stated explicitly (`apparent_mass: 12 lb`), which overrides
     /// the model (hemisphere or porosity-corrected); none when the model gives it.
     std::optional<double> apparentMassGiven;
+    /// m, planar models: from the payload's attachment to the canopy's centre at valve opening
+    /// (absent: the model's own distance).
+    std::optional<double> distanceFromPayload;
   } parachute;
   /// A canopy of a cluster (`parachutes:`), on the model's link of that name.
   struct Canopy {
@@ -183,6 +200,9 @@ struct Scenario {
     double airTemperature = 288.15; ///< K, at the drop zone
     double gravity = 0;
   } environment;
+  /// The wind over the drop zone (environment/wind.hpp); still air by default. A horizontal
+  /// wind needs a model whose payload and canopies move sideways (models/prsls-planar.urdf).
+  environment::WindSpec wind;
   /// True when the scenario gives gas.initial_temperature; otherwise the charge is at the drop
   /// zone's air temperature.
   bool chargeTemperatureGiven = false;
@@ -278,6 +298,14 @@ Scenario::Environment reportEnvironment();
 /// scenario gives its own. Nothing with the report's. Throws std::invalid_argument when the
 /// elevation or offset leave the standard's range.
 void deriveAtmosphere(Scenario& scenario);
+
+/// Does the scenario ask for what only a planar model moves: a horizontal wind, a swing, the
+/// payload's own drag, a distance to the canopy?
+bool needsPlanarModel(const Scenario& scenario);
+/// Without a model of its own, the bundled one it needs: models/prsls-planar.urdf where
+/// needsPlanarModel(), else models/prsls.urdf (the report's three masses), both in the folder
+/// of its current model file.
+void chooseBundledModel(Scenario& scenario);
 
 /// A scenario's input files (the scenario and its model), which its result folder may not hold.
 std::vector<std::string> inputsOf(const Scenario& scenario);

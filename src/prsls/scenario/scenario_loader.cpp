@@ -427,6 +427,52 @@ void readEnvironment(Scenario& scenario, const Mapping& top) {
   deriveAtmosphere(scenario);  // in range: the keys' declared ranges lie inside the standard's
 }
 
+/// `wind` (environment/wind.hpp): the mean wind and its profile, a vertical wind, a gust,
+/// turbulence. Each profile and the turbulence take their own keys only.
+void readWind(Scenario& scenario, const Mapping& top) {
+  const Mapping wind = top.child("wind", {"speed", "reference_height", "profile", "exponent", "roughness_length", "vertical",
+                                          "turbulence", "turbulence_wind_20ft", "gust", "seed"},
+                                 /*isRequired=*/false);
+  environment::WindSpec& w = scenario.wind;
+  using environment::WindProfile;
+  w.speed = readOptionalDeclared(wind, "speed", 0.0);
+  w.referenceHeight = readOptionalDeclared(wind, "reference_height", w.referenceHeight);
+  if (wind.has("profile"))
+    w.profile = readChoice<WindProfile>(wind, "profile", {{"uniform", WindProfile::Uniform},
+                                                          {"power_law", WindProfile::PowerLaw},
+                                                          {"log_law", WindProfile::LogLaw}});
+  const auto onlyWith = [&](const char* key, bool applies, const std::string& what) {
+    if (wind.has(key) && !applies)
+      throw InputError(wind.file(), lineOf(wind.required(key)), wind.dotted(key), "applies to " + what + " only; expected no such key without it");
+  };
+  onlyWith("exponent", w.profile == WindProfile::PowerLaw, "profile power_law");
+  onlyWith("roughness_length", w.profile == WindProfile::LogLaw, "profile log_law");
+  w.exponent = readOptionalDeclared(wind, "exponent", w.exponent);
+  w.roughnessLength = readOptionalDeclared(wind, "roughness_length", w.roughnessLength);
+  if (w.profile == WindProfile::LogLaw && !(w.roughnessLength < w.referenceHeight))
+    throw InputError(wind.file(), lineOf(wind.has("roughness_length") ? wind.required("roughness_length") : wind.required("profile")),
+                     wind.dotted("roughness_length"), "expected less than wind.reference_height (the log law is zero below it)");
+  w.vertical = readOptionalDeclared(wind, "vertical", 0.0);
+  if (wind.has("turbulence"))
+    w.turbulence = readChoice<environment::Turbulence>(wind, "turbulence", {{"none", environment::Turbulence::None},
+                                                                            {"dryden", environment::Turbulence::Dryden}});
+  const bool dryden = w.turbulence == environment::Turbulence::Dryden;
+  onlyWith("turbulence_wind_20ft", dryden, "turbulence dryden");
+  if (dryden) w.turbulenceWind20ft = readDeclared(wind, "turbulence_wind_20ft");
+  if (wind.has("gust")) {
+    const Mapping gust = wind.child("gust", {"amplitude", "duration", "start_time", "axis"});
+    w.gust.amplitude = readDeclared(gust, "amplitude");
+    w.gust.duration = readOptionalDeclared(gust, "duration", w.gust.duration);
+    w.gust.startTime = readOptionalDeclared(gust, "start_time", w.gust.startTime);
+    if (gust.has("axis"))
+      w.gust.axis = readChoice<environment::GustAxis>(gust, "axis", {{"horizontal", environment::GustAxis::Horizontal},
+                                                                     {"vertical", environment::GustAxis::Vertical}});
+  }
+  w.seed = readOptionalDeclared(wind, "seed", w.seed);
+  if (w.seed != std::floor(w.seed))
+    throw InputError(wind.file(), lineOf(wind.required("seed")), wind.dotted("seed"), "expected a whole number");
+}
+
 /// `trigger`: the sensor and its keys (touchdown/trigger.hpp). Each sensor takes its own keys
 /// only; a sensor decides where the valve opens, so it is refused with an activation height.
 void readTrigger(Scenario& scenario, const Mapping& top, const Mapping& simulation) {
@@ -560,8 +606,8 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   if (!root || root.IsNull())
     throw InputError(file, 0, "", "empty scenario; expected a YAML mapping with keys name, retractor, ...");
   const Mapping top(root, "", file,
-                    {"name", "model", "retractor", "payload", "parachute", "parachutes", "suspension_lines", "risers", "gas", "environment", "trigger",
-                     "landing", "simulation"});
+                    {"name", "model", "retractor", "payload", "parachute", "parachutes", "suspension_lines", "risers", "gas", "environment", "wind",
+                     "trigger", "landing", "simulation"});
   Scenario scenario;
   recordKeyLines(root, "", scenario.keyLines);
   scenario.sourceFile = file;
@@ -570,6 +616,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   const std::string defaultModel =
       dataDirectory().empty() ? std::string("models/prsls.urdf") : dataDirectory() + "/models/prsls.urdf";
   scenario.modelFile = resolveModelPath(top.has("model") ? readString(top, "model") : defaultModel, baseDirectory);
+  scenario.modelGiven = top.has("model");
 
   const Mapping retractor = top.child("retractor", {"initial_pressure", "tank_volume", "piston_radius",
                                                     "stroke", "mechanical_advantage", "piston_weight",
@@ -607,8 +654,20 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   if (retractor.has("sheave_efficiency")) r.sheaveEfficiency = readDeclared(retractor, "sheave_efficiency");
   r.sealFriction = readOptionalDeclared(retractor, "seal_friction", 0.0);
 
-  const Mapping payload = top.child("payload", {"weight"});
-  scenario.payload.suspendedWeight = readDeclared(payload, "weight");
+  const Mapping payload = top.child("payload", {"weight", "drag_area", "inertia", "base_half_width", "cg_height",
+                                                "initial_swing_angle", "initial_swing_rate"});
+  Scenario::Payload& pl = scenario.payload;
+  pl.suspendedWeight = readDeclared(payload, "weight");
+  pl.dragArea = readOptionalDeclared(payload, "drag_area", 0.0);
+  pl.pitchInertia = readOptionalDeclared(payload, "inertia", 0.0);
+  pl.baseHalfWidth = readOptionalDeclared(payload, "base_half_width", 0.0);
+  pl.cgHeight = readOptionalDeclared(payload, "cg_height", 0.0);
+  pl.initialSwingAngle = readOptionalDeclared(payload, "initial_swing_angle", 0.0);
+  pl.initialSwingRate = readOptionalDeclared(payload, "initial_swing_rate", 0.0);
+  if (payload.has("base_half_width") != payload.has("cg_height"))
+    throw InputError(file, lineOf(payload.required(payload.has("cg_height") ? "cg_height" : "base_half_width")),
+                     payload.dotted(payload.has("cg_height") ? "cg_height" : "base_half_width"),
+                     "the tip-over margin needs both payload.base_half_width and payload.cg_height; expected the other too");
   if (!pistonLighterThanPayload(scenario))
     throw InputError(file, lineOf(retractor.required("piston_weight")), "retractor.piston_weight",
                      "expected less than payload.weight (the suspended weight includes the piston)");
@@ -620,7 +679,12 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     scenario.cluster = readCluster(top);
     scenario.parachute = clusterEquivalent(scenario.cluster);
   } else {
-    scenario.parachute = readParachute(top.child("parachute", parachuteKeys()));
+    std::vector<std::string> keys = parachuteKeys();
+    keys.push_back("distance_from_payload");
+    const Mapping parachute = top.child("parachute", keys);
+    scenario.parachute = readParachute(parachute);
+    if (parachute.has("distance_from_payload"))
+      scenario.parachute.distanceFromPayload = readDeclared(parachute, "distance_from_payload");
   }
 
   scenario.suspensionLines = readElasticLine(file, top, "suspension_lines");
@@ -648,7 +712,10 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
   }
 
   readEnvironment(scenario, top);
+  readWind(scenario, top);
   readLanding(scenario, top);
+  // Sideways motion without a model of its own: the bundled planar model.
+  chooseBundledModel(scenario);
 
   const Mapping simulation =
       top.child("simulation", {"piston_step", "max_time", "formulation", "scheme", "activation_height", "start_height"});

@@ -39,7 +39,10 @@ private:
   Registry() {
     ut_set_error_message_handler(ut_ignore);
     system_ = ut_read_xml(nullptr);
-    if (system_) defineSlugExactly();
+    if (system_) {
+      defineSlugExactly();
+      defineFieldNames();
+    }
   }
 
   /// udunits defines the slug as 14.59390 kg, 2e-7 short of its definition, 1 lbf·s²/ft
@@ -50,6 +53,15 @@ private:
     for (const char* name : {"slug", "slugs"}) {
       ut_unmap_name_to_unit(system_, name, UT_ASCII);
       ut_map_name_to_unit(name, UT_ASCII, exact.get());
+    }
+  }
+  /// The names airdrop and weather people write that udunits lacks: deg (its arc_degree) and
+  /// kn, kt (its knot, the international one: 1852 m/h).
+  void defineFieldNames() {
+    const std::pair<const char*, const char*> names[] = {{"deg", "arc_degree"}, {"kn", "knot"}, {"kt", "knot"}};
+    for (const auto& [name, unit] : names) {
+      UnitPtr known(ut_parse(system_, unit, UT_ASCII));
+      if (known && !UnitPtr(ut_parse(system_, name, UT_ASCII))) ut_map_name_to_unit(name, UT_ASCII, known.get());
     }
   }
   ~Registry() {
@@ -107,6 +119,9 @@ const char* siUnit(Dimension dimension) {
     case Dimension::Energy: return "J";
     case Dimension::Power: return "W";
     case Dimension::Frequency: return "Hz";
+    case Dimension::Angle: return "rad";
+    case Dimension::AngularVelocity: return "rad/s";
+    case Dimension::MomentOfInertia: return "kg.m2";
   }
   return "";
 }
@@ -130,6 +145,9 @@ const char* dimensionName(Dimension dimension) {
     case Dimension::Energy: return "energy";
     case Dimension::Power: return "power";
     case Dimension::Frequency: return "frequency";
+    case Dimension::Angle: return "angle";
+    case Dimension::AngularVelocity: return "angular velocity";
+    case Dimension::MomentOfInertia: return "moment of inertia";
   }
   return "";
 }

@@ -17,7 +17,7 @@ namespace prsls::units {
 /// The dimensions a scenario value can have, each with its SI unit.
 enum class Dimension {
   Length, Volume, Force, Pressure, Time, Density, Acceleration, Velocity, Temperature, GasConstant,
-  Mass, Area, Stiffness, Damping, Energy, Power, Frequency
+  Mass, Area, Stiffness, Damping, Energy, Power, Frequency, Angle, AngularVelocity, MomentOfInertia
 };
 
 /// The SI unit of a dimension, as udunits spells it ("m", "m^3", ...).

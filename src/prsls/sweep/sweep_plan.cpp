@@ -376,6 +376,7 @@ Scenario SweepPlan::scenarioOf(long index) const {
         const std::string number = formatRoundTrip(values[i++], key.c_str());
         const double si = declaredValueFromText(declaration, unit.empty() ? number : number + " " + unit, baseFile, 0);
         if (key == "simulation.activation_height") scenario.simulation.activationHeight.emplace();
+        if (key == "parachute.distance_from_payload") scenario.parachute.distanceFromPayload.emplace();
         if (key == "gas.initial_temperature") scenario.chargeTemperatureGiven = true;
         *declaration.field(scenario) = si;
         scenario.keyLines.erase(key);
@@ -383,6 +384,7 @@ Scenario SweepPlan::scenarioOf(long index) const {
       for (const auto& axis : grid) set(axis.key, axis.unit);
       for (const auto& axis : random) set(axis.key, axis.unit);
       deriveAtmosphere(scenario);  // the drop zone's air from a varied elevation or offset
+      chooseBundledModel(scenario);  // a varied wind or swing takes the planar model, as the loader would
       if (settings.formulation) scenario.simulation.formulation = *settings.formulation;
       if (settings.scheme) scenario.simulation.scheme = *settings.scheme;
       if (!basePistonStepGiven) scenario.simulation.pistonStep = defaultPistonStep(scenario.retractor.stroke);

@@ -1,6 +1,7 @@
 #include "prsls/touchdown/trigger.hpp"
 
 #include "prsls/util/proportion.hpp"
+#include "prsls/util/detail/random_draws.hpp"
 
 #include <boost/math/distributions/normal.hpp>
 
@@ -15,33 +16,10 @@
 namespace prsls {
 namespace {
 
-/// The draws of one firing: a 64-bit Mersenne twister seeded by (seed, draw) through
-/// std::seed_seq, and its own uniform and normal variates (std's distributions are not the
-/// same bytes from one library to the next).
-class Draws {
+/// The draws of one firing: the trigger's stream of the project's draws.
+class Draws : public RandomDraws {
 public:
-  Draws(std::uint64_t seed, std::uint64_t draw) {
-    std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                           static_cast<std::uint32_t>(draw), static_cast<std::uint32_t>(draw >> 32), 0x7219u};
-    engine_.seed(sequence);
-  }
-  /// Uniform in (0, 1).
-  double uniform() { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
-  /// Standard normal (Box–Muller, both variates used).
-  double normal() {
-    if (spare_) {
-      const double z = *spare_;
-      spare_.reset();
-      return z;
-    }
-    const double radius = std::sqrt(-2 * std::log(uniform())), angle = 2 * M_PI * uniform();
-    spare_ = radius * std::sin(angle);
-    return radius * std::cos(angle);
-  }
-
-private:
-  std::mt19937_64 engine_;
-  std::optional<double> spare_;
+  Draws(std::uint64_t seed, std::uint64_t draw) : RandomDraws(seed, draw, 0x7219u) {}
 };
 
 /// Normal (mean, sd) truncated at zero, by its inverse CDF.

@@ -26,7 +26,10 @@
 #include "prsls/multibody/force_elements.hpp"
 #include "prsls/multibody/force_registry.hpp"
 #include "prsls/multibody/ground_contact.hpp"
+#include "prsls/multibody/detail/line_coupling.hpp"
+#include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/multibody/model_description.hpp"
+#include "prsls/numerics/dense_output.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/physics/parachute.hpp"
 #include "prsls/physics/three_mass_system.hpp"
@@ -45,6 +48,7 @@ struct BodyRecord {
   double ownMass = 0;     ///< kg, what weighs
   double startHeight = 0; ///< m, of its origin at valve opening
   bool isLink = true;     ///< a link of the model (not a node the engine added)
+  SimTK::Vec3 startPosition{0}; ///< m, of its origin at valve opening, in Ground
 };
 
 /// A canopy: the body that carries a parachute's drag, and that parachute.
@@ -55,10 +59,22 @@ struct CanopyRecord {
 };
 
 /// A linear coupling Σ cᵢ·qᵢ = 0 between slider coordinates: the pulleys, or a rigid tie.
+/// For a line (line_coupling.hpp) `bodies` are its sliders and `coefficients` its terms' c_j
+/// and its ends' s_k; its velocity row then depends on the positions (velocityRow()).
 struct CouplingRecord {
   std::vector<SimTK::MobilizedBody> bodies;
   std::vector<double> coefficients;
   SimTK::Constraint constraint;
+  const LineLengthCoupling* line = nullptr;  ///< a line's law; null for a linear coupling
+  /// Where the pulleys' tension is read: the term's place among `bodies`, and its coefficient
+  /// (the multiplier's force on it divided by this is the tension).
+  int tensionTerm = -1;
+  double tensionCoefficient = 1;
+  /// Σ c·u's coefficients in `state` (a linear coupling's own; a line's at its positions).
+  std::vector<double> velocityRow(const SimTK::State& state) const;
+  /// The constraint's violation Φ (the pulleys' gap: negative slack) and its acceleration Φ̈.
+  double violation(const SimTK::State& state) const;
+  double violationAcceleration(const SimTK::State& state) const;
 };
 
 /// The work channels, as the WorkMeter integrates them: the standard ones in this order, then
@@ -137,6 +153,17 @@ public:
   const std::vector<bool>& onPayloadSide() const { return onPayloadSide_; }
   /// Springs, lines or an orifice: stiff, for an explicit integrator.
   bool stiff() const { return stiff_; }
+  /// The pulleys are a line between the payload and the canopy (a planar model): its lower and
+  /// upper bodies; the run then has a drift, a swing and their columns.
+  bool planar() const { return couplings_.front().line != nullptr; }
+  std::size_t lineLower() const { return lineLower_; }
+  std::size_t lineUpper() const { return lineUpper_; }
+  /// The wind, null in still air; the ground's height in Ground (m) its heights count from.
+  const environment::WindField* wind() const { return wind_.get(); }
+  double groundHeight() const { return groundHeight_; }
+  /// A body's origin in Ground, and its velocity, from its slider chain's coordinates.
+  SimTK::Vec3 originOf(const std::vector<numerics::Kinematic>& coordinates, std::size_t body) const;
+  SimTK::Vec3 velocityOf(const std::vector<numerics::Kinematic>& coordinates, std::size_t body) const;
 
   /// Ground contact, one per link, the ground reference's first; empty without an activation
   /// height (there is no ground to reach).
@@ -177,6 +204,10 @@ private:
   void addWeightAndMeter();
   void addGroundContactAndEvents();
   void addLandingPad();
+  void addPlanarColumns();
+  void makeWind();
+  void checkPlanar(const ModelDescription& model) const;
+  void addLine(const ModelDescription& model, const CouplingDescription& description, CouplingRecord& record);
   void ownStates(const ContinuousStates* states);
 
   Scenario scenario_;
@@ -213,6 +244,9 @@ private:
   std::vector<bool> onPayloadSide_;
   bool stiff_ = false;
   std::vector<const GroundContactForce*> contacts_;
+  std::size_t lineLower_ = 0, lineUpper_ = 0;
+  std::unique_ptr<environment::WindField> wind_;
+  double groundHeight_ = 0;
 };
 
 }  // namespace prsls::multibody

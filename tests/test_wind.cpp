@@ -1,0 +1,330 @@
+// The drop zone's wind and the planar model: Dryden turbulence has its configured intensity and
+// correlation, the gust and the profiles their closed forms; the planar model in still air is the
+// one-dimensional model, in a uniform wind the still-air descent carried along (Galilean), with a
+// swing the solution of its own equations written here apart from the engine; the ledger closes
+// with the wind's work as its own channel.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "prsls/engines/run_engine.hpp"
+#include "prsls/environment/detail/wind_field.hpp"
+#include "prsls/physics/three_mass_system.hpp"
+#include "prsls/results/history_columns.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+using environment::WindField;
+using environment::WindSpec;
+
+constexpr double kFoot = 0.3048, kKnot = 1852.0 / 3600.0;
+
+/// The sample autocovariance of `x` at `lag` grid points.
+double autocovariance(const std::vector<double>& x, std::size_t lag) {
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  double sum = 0;
+  for (std::size_t k = 0; k + lag < x.size(); ++k) sum += (x[k] - mean) * (x[k + lag] - mean);
+  return sum / static_cast<double>(x.size() - lag);
+}
+
+WindSpec drydenAt(double wind20Knots, double seed) {
+  WindSpec spec;
+  spec.turbulence = environment::Turbulence::Dryden;
+  spec.turbulenceWind20ft = wind20Knots * kKnot;
+  spec.seed = seed;
+  return spec;
+}
+
+TEST(DrydenTurbulence, HasTheLowAltitudeIntensitiesAndLengths) {
+  // MIL-HDBK-1797 at h = 100 ft, W20 = 30 kn: σ_w = 3 kn, σ_u = σ_w/(0.177 + 0.0823)^0.4.
+  const environment::DrydenScales s = environment::drydenScales(100 * kFoot, 30 * kKnot);
+  EXPECT_NEAR(s.verticalSigma, 3 * kKnot, 1e-12);
+  EXPECT_NEAR(s.horizontalSigma, 3 * kKnot / std::pow(0.2593, 0.4), 1e-12);
+  EXPECT_NEAR(s.verticalLength, 100 * kFoot, 1e-12);
+  EXPECT_NEAR(s.horizontalLength, 100 / std::pow(0.2593, 1.2) * kFoot, 1e-9);
+  // Clamped to 10..1000 ft.
+  EXPECT_NEAR(environment::drydenScales(1 * kFoot, 1).verticalLength, 10 * kFoot, 1e-12);
+}
+
+TEST(DrydenTurbulence, LongSamplesHaveTheConfiguredSigmaAndCorrelation) {
+  // 100 ft, a 25 ft/s descent: T_w = 4 s, T_u = 100/0.2593^1.2/25 ≈ 20.2 s; 6e4 correlation
+  // times of w, 1.2e4 of u (on the fine grid, T_w/16): the sample moments' errors are below a
+  // per cent for w and about one for u.
+  const double descent = 25 * kFoot, height = 100 * kFoot;
+  const WindField field(drydenAt(20, 11), descent, height, 0, 2.4e5);
+  ASSERT_NEAR(field.gridInterval(), 4.0 / 16, 1e-9);
+  const environment::DrydenScales& s = field.scales();
+  const double dt = field.gridInterval();
+  const std::vector<double>& u = field.horizontalTurbulence();
+  const std::vector<double>& w = field.verticalTurbulence();
+  const double tu = s.horizontalLength / descent, tw = s.verticalLength / descent;
+  EXPECT_NEAR(std::sqrt(autocovariance(u, 0)), s.horizontalSigma, 0.03 * s.horizontalSigma);
+  EXPECT_NEAR(std::sqrt(autocovariance(w, 0)), s.verticalSigma, 0.015 * s.verticalSigma);
+  // R_u(T_u) = σ²/e; R_w(T_w) = σ²/(2e), R_w(2T_w) = 0 (Dryden's vertical form).
+  const auto lag = [dt](double t) { return static_cast<std::size_t>(std::lround(t / dt)); };
+  const double su2 = s.horizontalSigma * s.horizontalSigma, sw2 = s.verticalSigma * s.verticalSigma;
+  EXPECT_NEAR(autocovariance(u, lag(tu)) / su2, std::exp(-std::round(tu / dt) * dt / tu), 0.04);
+  EXPECT_NEAR(autocovariance(w, lag(tw)) / sw2, 0.5 * std::exp(-1.0), 0.015);
+  EXPECT_NEAR(autocovariance(w, lag(2 * tw)) / sw2, 0.0, 0.015);
+  EXPECT_NEAR(autocovariance(w, lag(0.5 * tw)) / sw2, 0.75 * std::exp(-0.5), 0.015);
+}
+
+TEST(DrydenTurbulence, SameSeedSameDrawsAndAnotherSeedOthers) {
+  const WindField a(drydenAt(15, 7), 8, 30, -1, 10), b(drydenAt(15, 7), 8, 30, -1, 10), c(drydenAt(15, 8), 8, 30, -1, 10);
+  EXPECT_EQ(a.horizontalTurbulence(), b.horizontalTurbulence());
+  EXPECT_EQ(a.verticalTurbulence(), b.verticalTurbulence());
+  EXPECT_NE(a.horizontalTurbulence(), c.horizontalTurbulence());
+}
+
+TEST(DrydenTurbulence, InterpolationIsContinuousWithItsSlope) {
+  const WindField field(drydenAt(15, 3), 8, 30, 0, 20);
+  const double h = 1e-6;
+  for (double t = 0.013; t < 19; t += 0.37) {
+    const environment::WindSample at = field.at(t, 10);
+    const double slope = (field.at(t + h, 10).horizontal - field.at(t - h, 10).horizontal) / (2 * h);
+    EXPECT_NEAR(at.horizontalByTime, slope, 1e-5 * (1 + std::abs(slope)));
+    const double verticalSlope = (field.at(t + h, 10).vertical - field.at(t - h, 10).vertical) / (2 * h);
+    EXPECT_NEAR(at.verticalByTime, verticalSlope, 1e-5 * (1 + std::abs(verticalSlope)));
+  }
+}
+
+TEST(WindProfile, PowerAndLogLawsAndTheGustFollowTheirFormulas) {
+  WindSpec spec;
+  spec.speed = 10;
+  spec.referenceHeight = 10;
+  spec.profile = environment::WindProfile::PowerLaw;
+  EXPECT_NEAR(WindField(spec, 1, 10, 0, 1).meanHorizontal(40), 10 * std::pow(4.0, 1.0 / 7.0), 1e-12);
+  EXPECT_NEAR(WindField(spec, 1, 10, 0, 1).meanHorizontalSlope(40), 10 * std::pow(4.0, 1.0 / 7.0) / 7 / 40, 1e-12);
+  spec.profile = environment::WindProfile::LogLaw;
+  spec.roughnessLength = 0.1;
+  EXPECT_NEAR(WindField(spec, 1, 10, 0, 1).meanHorizontal(40), 10 * std::log(400.0) / std::log(100.0), 1e-12);
+  EXPECT_EQ(WindField(spec, 1, 10, 0, 1).meanHorizontal(0.05), 0.0);  // below z0
+  spec = WindSpec{};
+  spec.gust = {6, 2, 1, environment::GustAxis::Vertical};
+  const WindField gust(spec, 1, 10, 0, 5);
+  EXPECT_EQ(gust.at(0.99, 5).vertical, 0.0);
+  EXPECT_NEAR(gust.at(2, 5).vertical, 6, 1e-12);  // mid-gust: the amplitude
+  EXPECT_NEAR(gust.at(1.5, 5).vertical, 3, 1e-12);
+  EXPECT_NEAR(gust.at(1.5, 5).verticalByTime, M_PI * 6 / 2, 1e-12);
+  EXPECT_EQ(gust.at(3.01, 5).vertical, 0.0);
+}
+
+TEST(Units, KnotsAndDegreesAreRead) {
+  EXPECT_NEAR(parseQuantity("15 kn", "k", units::Dimension::Velocity, "m/s", -1, 1e3), 15 * kKnot, 1e-12);
+  EXPECT_NEAR(parseQuantity("15 kt", "k", units::Dimension::Velocity, "m/s", -1, 1e3), 15 * kKnot, 1e-12);
+  EXPECT_NEAR(parseQuantity("90 deg", "a", units::Dimension::Angle, "rad", -10, 10), M_PI / 2, 1e-12);
+}
+
+/// The Tustin retractor and canopy dropped from 14 ft (consistent, adaptive), with `extra`
+/// sections and the model `model` ("" the scenario's default).
+Scenario tustin(const std::string& extra, const std::string& model = "", const std::string& payload = "") {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  const std::size_t at = text.find("  weight: 62.5 lbf");
+  text.insert(text.find('\n', at) + 1, payload);
+  if (!model.empty()) text = "model: " + test::sourcePath("models/" + model) + "\n" + text;
+  return loadScenarioText(text + extra + "simulation:\n  max_time: 4 s\n  activation_height: 14 ft\n", "t.yaml", ".");
+}
+
+/// Every row of a run's history in its columns' output units.
+std::vector<std::vector<double>> historyRows(const RunResult& run) {
+  const std::size_t columns = historyColumns(run).size();
+  std::vector<std::vector<double>> rows;
+  for (const Station& station : run.history) {
+    std::vector<double> row(columns);
+    for (std::size_t c = 0; c < columns; ++c) row[c] = historyValue(run, station, c);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+SimbodySettings tightSettings() {
+  SimbodySettings tight;
+  tight.accuracy = 1e-12;
+  return tight;
+}
+
+/// The largest difference of a column between two histories of one time grid, over its range.
+double worstColumnShare(const RunResult& a, const RunResult& b, const std::string& column) {
+  const std::vector<std::string> names = historyColumns(a);
+  const std::vector<std::vector<double>> ra = historyRows(a), rb = historyRows(b);
+  const auto index = static_cast<std::size_t>(std::find(names.begin(), names.end(), column) - names.begin());
+  double low = 1e300, high = -1e300, worst = 0;
+  for (std::size_t i = 0; i < std::min(ra.size(), rb.size()); ++i) {
+    low = std::min(low, rb[i][index]);
+    high = std::max(high, rb[i][index]);
+    worst = std::max(worst, std::abs(ra[i][index] - rb[i][index]));
+  }
+  return high > low ? worst / (high - low) : worst;
+}
+
+TEST(PlanarModel, InStillAirWithoutSwingIsTheOneDimensionalModel) {
+  const RunResult line = runEngine(Engine::Simbody, tustin("", "prsls-planar.urdf"), tightSettings());
+  const RunResult vertical = runEngine(Engine::Simbody, tustin(""), tightSettings());
+  ASSERT_EQ(line.history.size(), vertical.history.size());
+  ASSERT_TRUE(line.impact && vertical.impact);
+  EXPECT_NEAR(line.impact->speed, vertical.impact->speed, 1e-9 * vertical.impact->speed);
+  EXPECT_NEAR(line.impact->time, vertical.impact->time, 1e-9);
+  // Two integrations of one motion, each to 1e-12 on its own steps (the planar model's two more
+  // coordinates change the error norm, so the steps): positions, works and forces agree to 1e-9
+  // of their range, velocities to 2e-8, the rows' accelerations (the interpolants' second
+  // derivatives, their least accurate part) to 1e-4.
+  const std::vector<std::string> shared = historyColumns(vertical);
+  for (const std::string& column : shared) {
+    if (column == "energy_residual_inlbf" || column == "step" || column == "dt_s") continue;  // round-off; the steps' own
+    const bool acceleration = column.find("_acc_") != std::string::npos;
+    const bool rate = column.find("_vel_") != std::string::npos || column.find("tension") != std::string::npos ||
+                      column == "parachute_force_lbf";
+    EXPECT_LT(worstColumnShare(line, vertical, column), acceleration ? 1e-4 : rate ? 2e-8 : 1e-9) << column;
+  }
+  ASSERT_TRUE(line.drift.has_value());
+  EXPECT_EQ(line.drift->horizontalSpeed, 0.0);
+  EXPECT_EQ(line.drift->swingAngle, 0.0);
+}
+
+TEST(PlanarModel, InAUniformWindDescendsAsInStillAirCarriedAlongAtTheWindsSpeed) {
+  const RunResult still = runEngine(Engine::Simbody, tustin("", "prsls-planar.urdf"), tightSettings());
+  const RunResult windy = runEngine(Engine::Simbody, tustin("wind: {speed: 15 kn}\n"), tightSettings());
+  ASSERT_EQ(windy.history.size(), still.history.size());
+  for (const char* column : {"payload_disp_in", "piston_disp_in", "line_tension_lbf", "confluence_disp_in"})
+    EXPECT_LT(worstColumnShare(windy, still, column), 1e-9) << column;
+  const std::vector<std::string> names = historyColumns(windy);
+  const auto at = [&](const char* name) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin()); };
+  const double wind = 15 * kKnot / 0.0254;  // in/s
+  for (const std::vector<double>& row : historyRows(windy)) {
+    EXPECT_NEAR(row[at("payload_horizontal_velocity_in_s")], wind, 1e-9 * wind);
+    EXPECT_NEAR(row[at("swing_angle_deg")], 0.0, 1e-9);
+    EXPECT_NEAR(row[at("payload_drift_in")], wind * row[at("time_s")], 1e-8 * wind);
+  }
+  ASSERT_TRUE(windy.drift.has_value());
+  EXPECT_NEAR(windy.drift->horizontalSpeed, 15 * kKnot, 1e-9);
+}
+
+/// The planar reference configuration's equations written apart from the engine, in minimal
+/// coordinates q = (x_p, z_p, y, θ): payload at (x_p, z_p), piston at (x_p, z_p + y) (its
+/// cylinder upright on the payload), canopy at the payload plus ℓ·(sin θ, cos θ), ℓ = ℓ0 − N·y.
+/// M(q)·q̈ = Q − Σ m·Jᵀ·(J̇·q̇), with the gas on y, the weights, and the canopy's drag −C·|v|·v
+/// in still air; classical Runge–Kutta at a fixed small step.
+struct PlanarReference {
+  double payloadMass, pistonMass, canopyMass, gravity, dragConstant, length0;
+  int n;
+  const GasLaw* gas;
+
+  Eigen::Vector4d acceleration(const Eigen::Vector4d& q, const Eigen::Vector4d& u) const {
+    const double y = q[2], theta = q[3], yDot = u[2], thetaDot = u[3];
+    const double l = length0 - n * y, s = std::sin(theta), c = std::cos(theta);
+    Eigen::Matrix<double, 2, 4> jp, jy, jc;
+    jp << 1, 0, 0, 0, 0, 1, 0, 0;
+    jy << 1, 0, 0, 0, 0, 1, 1, 0;
+    jc << 1, 0, -n * s, l * c, 0, 1, -n * c, -l * s;
+    const Eigen::Vector2d canopyBias(-2 * n * yDot * thetaDot * c - l * thetaDot * thetaDot * s,
+                                     2 * n * yDot * thetaDot * s - l * thetaDot * thetaDot * c);
+    const Eigen::Matrix4d mass = payloadMass * jp.transpose() * jp + pistonMass * jy.transpose() * jy +
+                                 canopyMass * jc.transpose() * jc;
+    const Eigen::Vector2d canopyVelocity = jc * u;
+    const Eigen::Vector2d drag = -dragConstant * canopyVelocity.norm() * canopyVelocity;
+    Eigen::Vector4d force = jp.transpose() * Eigen::Vector2d(0, -payloadMass * gravity) +
+                            jy.transpose() * Eigen::Vector2d(0, -pistonMass * gravity) + jc.transpose() * drag;
+    force[2] += gas->force(y);
+    force -= canopyMass * jc.transpose() * canopyBias;
+    return mass.ldlt().solve(force);
+  }
+};
+
+TEST(PlanarModel, ASwingingReferenceConfigurationMatchesItsEquationsSolvedApart) {
+  const Scenario s = tustin("", "", "  initial_swing_angle: 12 deg\n  initial_swing_rate: -20 deg/s\n");
+  const ThreeMassSystem physics(s);
+  const RunResult run = runEngine(Engine::Simbody, s, tightSettings());
+  ASSERT_TRUE(run.impact.has_value());
+  const PlanarReference reference{physics.payloadMass(), physics.pistonMass(), physics.parachute().apparentMass(),
+                                  physics.gravity(), physics.parachute().dragConstant(), 8.0, physics.mechanicalAdvantage(),
+                                  &physics.gas()};
+  const double vt = physics.terminalVelocity(), theta0 = 12 * M_PI / 180, rate0 = -20 * M_PI / 180;
+  Eigen::Vector4d q(0, 0, 0, theta0), u(0, -vt, 0, rate0);
+  const std::vector<std::string> names = historyColumns(run);
+  const auto at = [&](const char* name) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin()); };
+  const double dt = 2e-6;
+  double t = 0;
+  int compared = 0;
+  for (const std::vector<double>& row : historyRows(run)) {
+    const double time = row[at("time_s")];
+    if (row[at("piston_disp_in")] >= 23.9 || time > run.impact->time - 1e-3) break;  // before the lock and the ground
+    while (t < time - 1e-12) {
+      const double h = std::min(dt, time - t);
+      const Eigen::Vector4d a1 = reference.acceleration(q, u);
+      const Eigen::Vector4d a2 = reference.acceleration(q + 0.5 * h * u, u + 0.5 * h * a1);
+      const Eigen::Vector4d a3 = reference.acceleration(q + 0.5 * h * (u + 0.5 * h * a1), u + 0.5 * h * a2);
+      const Eigen::Vector4d a4 = reference.acceleration(q + h * (u + 0.5 * h * a2), u + h * a3);
+      q += h * u + h * h / 6 * (a1 + a2 + a3);
+      u += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+      t += h;
+    }
+    EXPECT_NEAR(row[at("payload_disp_in")] * 0.0254, q[1], 1e-8 * (1 + std::abs(q[1]))) << time;
+    EXPECT_NEAR(row[at("piston_disp_in")] * 0.0254, q[2], 1e-8) << time;
+    EXPECT_NEAR(row[at("swing_angle_deg")] * M_PI / 180, q[3], 1e-8) << time;
+    EXPECT_NEAR(row[at("payload_drift_in")] * 0.0254, q[0], 1e-8) << time;
+    ++compared;
+  }
+  EXPECT_GT(compared, 100);
+}
+
+TEST(PlanarModel, TheLedgerClosesWithTheWindsWorkAsItsOwnChannel) {
+  SimbodySettings settings;
+  settings.accuracy = 1e-10;
+  const RunResult run = runEngine(
+      Engine::Simbody,
+      tustin("wind:\n  speed: 15 kn\n  profile: power_law\n  turbulence: dryden\n  turbulence_wind_20ft: 15 kn\n"
+             "  gust: {amplitude: 10 ft/s, duration: 0.5 s, start_time: 0.2 s}\n",
+             "", "  drag_area: 4 ft^2\n"),
+      settings);
+  const Summary summary = summarize(run);
+  EXPECT_LT(summary.energyResidualShare, 1e-7);
+  const std::vector<std::string> names = historyColumns(run);
+  const auto wind = std::find(names.begin(), names.end(), "wind_work_inlbf");
+  ASSERT_NE(wind, names.end());
+  EXPECT_GT(std::abs(historyRows(run).back()[static_cast<std::size_t>(wind - names.begin())]), 1.0);  // in·lbf: it worked
+}
+
+TEST(PlanarModel, TipOverMarginFollowsItsFormulaAtTouchdown) {
+  const Scenario s = tustin("wind: {speed: 10 kn}\n", "", "  base_half_width: 1 ft\n  cg_height: 1.5 ft\n  inertia: 2 slug*ft^2\n");
+  const RunResult run = runEngine(Engine::Simbody, s, tightSettings());
+  ASSERT_TRUE(run.drift && run.drift->tipOverMargin);
+  const ThreeMassSystem physics(s);
+  const double m = physics.payloadMass() + physics.pistonMass(), b = kFoot, h = 1.5 * kFoot;
+  const double inertia = 2 * 14.593902937206364 * kFoot * kFoot;
+  const double edge = inertia + m * (b * b + h * h), omega = m * 10 * kKnot * h / edge;
+  EXPECT_NEAR(*run.drift->tipOverMargin, physics.suspendedWeight() * (std::hypot(b, h) - h) - 0.5 * edge * omega * omega, 1e-9);
+}
+
+TEST(WindRefusals, NameTheKeyAndWhatWouldDo) {
+  // A horizontal wind on a model that moves bodies vertically only.
+  try {
+    runEngine(Engine::Simbody, tustin("wind: {speed: 5 kn}\n", "prsls.urdf"));
+    FAIL() << "ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a planar model"), std::string::npos) << e.what();
+  }
+  // The analytic engine's air is still.
+  EXPECT_THROW(runEngine(Engine::Analytic, tustin("wind: {vertical: 2 ft/s}\n")), InputError);
+  // A profile needs the ground.
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:")) + "wind: {speed: 5 kn, profile: power_law}\nsimulation: {max_time: 1 s}\n";
+  EXPECT_THROW(runEngine(Engine::Simbody, loadScenarioText(text, "t.yaml", ".")), InputError);
+  // A key of another profile.
+  EXPECT_THROW(tustin("wind: {speed: 5 kn, exponent: 0.2}\n"), InputError);
+}
+
+}  // namespace
+}  // namespace prsls
