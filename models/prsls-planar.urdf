@@ -71,6 +71,6 @@
   <prsls:force type="gas_pressure" joint="piston_slide"/>
   <prsls:force type="retractor_friction" joint="piston_slide"/>
   <prsls:force type="parachute_drag" link="parachute"/>
-  <prsls:force type="payload_drag" link="payload"/>
+  <prsls:force type="payload_air_drag" link="payload"/>
   <prsls:apparent_mass link="parachute" model="hemisphere"/>
 </robot>

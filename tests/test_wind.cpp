@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -306,6 +309,39 @@ TEST(PlanarModel, TipOverMarginFollowsItsFormulaAtTouchdown) {
   const double inertia = 2 * 14.593902937206364 * kFoot * kFoot;
   const double edge = inertia + m * (b * b + h * h), omega = m * 10 * kKnot * h / edge;
   EXPECT_NEAR(*run.drift->tipOverMargin, physics.suspendedWeight() * (std::hypot(b, h) - h) - 0.5 * edge * omega * omega, 1e-9);
+}
+
+TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {
+  const std::filesystem::path dir = test::scratchFolder("wind-sweep-");
+  {
+    std::ofstream sweep(dir / "sweep.yaml");
+    sweep << "base: " << test::sourcePath("assets/scenarios/tustin-1994-04-20-wind.yaml") << "\n"
+          << "grid:\n  wind.seed: {from: 1, to: 6, steps: 6}\n"
+          << "monte_carlo:\n  samples: 1\n  seed: 2\n  vary:\n    wind.speed: {uniform: [0 kn, 20 kn]}\n";
+  }
+  const test::Outcome o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  std::istringstream csv(test::slurp(dir / "out/sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+  const auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
+  ASSERT_LT(column("tips_over"), header.size());
+  ASSERT_LT(column("impact_horizontal_speed_ft_s"), header.size());
+  long rows = 0, tipped = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+    ++rows;
+    tipped += cells[column("tips_over")] == "true";
+    // Each case's horizontal touchdown speed is its own (a wind of its own): a number in every row.
+    EXPECT_FALSE(cells[column("impact_horizontal_speed_ft_s")].empty());
+  }
+  EXPECT_EQ(rows, 6);
+  const std::string json = test::slurp(dir / "out/sweep.json");
+  EXPECT_NE(json.find("\"tipped_over\": " + std::to_string(tipped)), std::string::npos) << json;
+  EXPECT_NE(json.find("\"judged\": 6"), std::string::npos);
 }
 
 TEST(WindRefusals, NameTheKeyAndWhatWouldDo) {

@@ -152,12 +152,12 @@ std::vector<ForceType> builtInTypes() {
   drag.channels = {LedgerChannels::kDrag};
 
   ForceType payloadDrag;
-  payloadDrag.name = "payload_drag";
+  payloadDrag.name = "payload_air_drag";
   payloadDrag.build = buildPayloadDrag;
   payloadDrag.maximum = 1;
   payloadDrag.channels = {LedgerChannels::kDrag};
   payloadDrag.neededBy = [](const Scenario& s) {
-    return s.payload.dragArea > 0 ? std::string("the scenario's payload.drag_area needs <prsls:force type=\"payload_drag\" "
+    return s.payload.dragArea > 0 ? std::string("the scenario's payload.drag_area needs <prsls:force type=\"payload_air_drag\" "
                                                 "link=\"…\"/> on the payload in the model (models/prsls-planar.urdf has one)")
                                   : std::string();
   };

@@ -329,6 +329,34 @@ std::vector<PlotSpec> runPlots(const std::vector<RunTable>& runs) {
     plots.push_back(deceleration);
     plots.push_back(pad);
   }
+  // A planar model's drift: the payload's path in the plane of the wind, the line's swing, and the
+  // payload's horizontal and vertical speeds.
+  bool drifted = false;
+  for (const RunTable& run : runs) drifted = drifted || run.columns.count("payload_drift_in") > 0;
+  if (drifted) {
+    PlotSpec path{"Trajectory (x-z)", "downwind drift (ft)", "payload height change (ft)", {}};
+    PlotSpec swing{"Swing angle vs time", kTime.label, "line from the vertical (deg, downwind +)", {}};
+    PlotSpec speeds{"Payload speeds vs time", kTime.label, "payload speed (ft/s)", {}};
+    for (const RunTable& run : runs) {
+      if (!run.columns.count("payload_drift_in")) continue;
+      const auto feet = [&](const char* column, double sign) {
+        std::vector<double> values = run.column(column);
+        for (double& v : values) v *= sign / 12;
+        return values;
+      };
+      const std::string prefix = runs.size() > 1 ? run.label + ": " : "";
+      path.series.push_back({run.label, feet("payload_drift_in", 1), feet("payload_disp_in", 1)});
+      swing.series.push_back({run.label, run.column("time_s"), run.column("swing_angle_deg")});
+      speeds.series.push_back({prefix + "horizontal", run.column("time_s"), feet("payload_horizontal_velocity_in_s", 1)});
+      speeds.series.push_back({prefix + "vertical (down +)", run.column("time_s"), feet("payload_vel_in_s", -1)});
+    }
+    path.caption = "The payload's path from valve opening: downwind drift against its height change (up +).";
+    swing.caption = "The retractor line's angle from the vertical, positive when the canopy is downwind of the payload.";
+    speeds.caption = "The payload's horizontal speed (downwind +) and its descent speed; the soft-landing goal judges the descent.";
+    plots.push_back(path);
+    plots.push_back(swing);
+    plots.push_back(speeds);
+  }
   // The energy ledger of each run: every term since valve opening and what does not close. Several
   // runs get a plot each (three runs' terms in one key were 22 entries, colours going round).
   for (std::size_t r = 0; r < runs.size(); ++r) {

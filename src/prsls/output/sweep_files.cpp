@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "prsls/util/detail/atomic_file.hpp"
+#include "prsls/util/proportion.hpp"
 #include "prsls/output/plots.hpp"
 #include "prsls/scenario/output_units.hpp"
 
@@ -283,6 +284,24 @@ nlohmann::ordered_json sweepJson(const SweepStatistics& s) {
     j["landing"] = {{"landed_on_the_pad", *s.landings}, {"over_g", s.overG}, {"share_over_g", share(s.overG)},
                     {"bottomed_out", s.bottomedOut}, {"share_bottomed_out", share(s.bottomedOut)}};
   }
+  if (s.tipOverJudged) {
+    const long n = *s.tipOverJudged;
+    const auto share = [&](long count) {
+      return n > 0 ? nlohmann::ordered_json(static_cast<double>(count) / static_cast<double>(n)) : nlohmann::ordered_json(nullptr);
+    };
+    const auto interval = [&](long count) {
+      if (n == 0) return nlohmann::ordered_json(nullptr);
+      const auto [low, high] = wilsonInterval(count, n);
+      return nlohmann::ordered_json({low, high});
+    };
+    j["tip_over"] = {{"judged", n},
+                     {"tipped_over", s.tippedOver},
+                     {"share_tipped_over", share(s.tippedOver)},
+                     {"share_tipped_over_ci95", interval(s.tippedOver)},
+                     {"hard_or_tipped_over", s.hardOrTippedOver},
+                     {"share_hard_or_tipped_over", share(s.hardOrTippedOver)},
+                     {"share_hard_or_tipped_over_ci95", interval(s.hardOrTippedOver)}};
+  }
   nlohmann::ordered_json sensitivity = nlohmann::ordered_json::object();
   for (const auto& [metric, correlations] : s.sensitivity) {
     nlohmann::ordered_json m = nlohmann::ordered_json::object();
@@ -311,8 +330,16 @@ std::string landingInWords(const SweepStatistics& s, const SweepPlan& plan) {
          formatForPeople(plan.settings.loadFactorLimit, 4) + " g, " + std::to_string(s.bottomedOut) + " bottomed out";
 }
 
+/// "; 12 of 200 tip over (hard or tipped over: 40)", or nothing without tip-over margins.
+std::string tipOverInWords(const SweepStatistics& s) {
+  if (!s.tipOverJudged || *s.tipOverJudged == 0) return "";
+  return "; " + std::to_string(s.tippedOver) + " of " + std::to_string(*s.tipOverJudged) + " tip over (hard or tipped over: " +
+         std::to_string(s.hardOrTippedOver) + ")";
+}
+
 std::string sweepVerdict(const SweepStatistics& s, const SweepPlan& plan) {
-  if (!plan.random.empty()) return exceedanceInWords(s) + "; outcomes: " + outcomesInWords(s) + landingInWords(s, plan);
+  if (!plan.random.empty())
+    return exceedanceInWords(s) + "; outcomes: " + outcomesInWords(s) + landingInWords(s, plan) + tipOverInWords(s);
   // A grid is a set of designs, not a sample: counts, no interval.
   const double feetPerSecond = report_units::feetFromInches(s.targetSpeedInS);
   return "of " + std::to_string(s.cases) + (s.cases == 1 ? " design: " : " designs: ") + outcomesInWords(s) + " (soft: at or under " +
@@ -321,7 +348,7 @@ std::string sweepVerdict(const SweepStatistics& s, const SweepPlan& plan) {
               ? ""
               : " anywhere within ±" + formatForPeople(report_units::feet(plan.settings.altimeterError), 3) +
                     " ft of the robust height") +
-         ")" + landingInWords(s, plan);
+         ")" + landingInWords(s, plan) + tipOverInWords(s);
 }
 
 std::string exceedanceInWords(const SweepStatistics& s) {

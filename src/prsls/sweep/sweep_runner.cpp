@@ -1,6 +1,7 @@
 #include "prsls/sweep/sweep_runner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
@@ -49,6 +50,43 @@ const char* kStudyColumns[] = {"optimal_activation_height_in", "min_impact_speed
 const char* kLandingColumns[] = {"landing_peak_load_factor", "landing_peak_load_factor_filtered", "landing_peak_deceleration_g",
                                  "landing_mean_deceleration_g", "pad_stroke_used_in", "rebound_height_in",
                                  "landing_time_to_rest_s", "landing_energy_absorbed_ftlbf", "pad_bottomed_out", "over_g"};
+
+/// A planar model's touchdown (summary.json's drift keys), after the landing's, where the plan's
+/// cases may drift; `tips_over` where the tip-over margin is negative.
+const char* kDriftColumns[] = {"impact_vertical_speed_ft_s", "impact_horizontal_speed_ft_s", "impact_resultant_speed_ft_s",
+                               "swing_angle_at_impact_deg", "swing_rate_at_impact_deg_s", "drift_ft",
+                               "tip_over_margin_ftlbf", "tips_over"};
+
+/// Whether the plan's cases may drift: its base or a varied key asks for what the planar model
+/// moves (a wind, a swing, the payload's drag, the canopy's distance).
+bool mayDrift(const SweepPlan& plan) {
+  const YAML::Node& base = plan.base;
+  const char* planarKeys[] = {"payload.initial_swing_angle", "payload.initial_swing_rate", "payload.drag_area",
+                              "parachute.distance_from_payload"};
+  bool drifts = static_cast<bool>(base["wind"]);
+  for (const char* key : planarKeys) {
+    const std::string dotted(key);
+    const std::size_t dot = dotted.find('.');
+    drifts = drifts || (base[dotted.substr(0, dot)] && base[dotted.substr(0, dot)][dotted.substr(dot + 1)]);
+  }
+  for (const std::string& column : plan.columns()) {
+    drifts = drifts || column.rfind("wind.", 0) == 0;
+    for (const char* key : planarKeys) drifts = drifts || column.rfind(key, 0) == 0;
+  }
+  return drifts;
+}
+
+/// The drift's cells of a case, in kDriftColumns' order (empty without a touchdown on a planar model).
+std::string driftCells(const Summary& summary) {
+  if (!summary.drift) return std::string(std::size(kDriftColumns), ',');
+  const RunResult::Drift& d = *summary.drift;
+  using report_units::feet;
+  const double degree = 180 / M_PI, footPound = report_units::fromFeet(1) * report_units::factors().poundForce;
+  const auto number = [](double value) { return "," + formatRoundTrip(value, "drift value"); };
+  return number(feet(d.verticalSpeed)) + number(feet(d.horizontalSpeed)) + number(feet(std::hypot(d.verticalSpeed, d.horizontalSpeed))) +
+         number(d.swingAngle * degree) + number(d.swingRate * degree) + number(feet(d.distance)) +
+         (d.tipOverMargin ? number(*d.tipOverMargin / footPound) + (*d.tipOverMargin < 0 ? ",true" : ",false") : std::string(",,"));
+}
 
 /// Whether the plan's cases land on a pad (the pad is the base's: no grid varies a word).
 bool followsLanding(const SweepPlan& plan) {
@@ -128,6 +166,8 @@ std::string sweepHeader(const SweepPlan& plan) {
   for (const char* key : kStudyColumns) header += std::string(",") + key;
   if (followsLanding(plan))
     for (const char* key : kLandingColumns) header += std::string(",") + key;
+  if (mayDrift(plan))
+    for (const char* key : kDriftColumns) header += std::string(",") + key;
   return header + ",verdict";
 }
 
@@ -141,7 +181,8 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     std::string cells;
     for (const std::string& key : summaryColumns()) cells += "," + (key == "outcome" ? std::string(toString(outcome)) : "");
     return row + cells + std::string(std::size(kStudyColumns), ',') +
-           (followsLanding(plan) ? std::string(std::size(kLandingColumns), ',') : std::string()) + "," + verdict;
+           (followsLanding(plan) ? std::string(std::size(kLandingColumns), ',') : std::string()) +
+           (mayDrift(plan) ? std::string(std::size(kDriftColumns), ',') : std::string()) + "," + verdict;
   };
   try {
     const Scenario scenario = plan.scenarioOf(index);
@@ -169,7 +210,8 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     }
     const std::string landing =
         scenario.landing.followed() ? landingCells(caseEngine(settings.engine, scenario), scenario, settings.loadFactorLimit) : "";
-    return row + study + landing + "," + toString(summary.endReason);
+    const std::string drift = mayDrift(plan) ? driftCells(summary) : "";
+    return row + study + landing + drift + "," + toString(summary.endReason);
   } catch (const InputError& error) {
     return failedRow(Outcome::Invalid, "invalid: " + clean(error.what()));
   } catch (const std::exception& error) {

@@ -270,7 +270,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   };
   const std::size_t verdict = indexOf("verdict"), phase = indexOf("impact_phase"), impact = indexOf("impact_speed_in_s");
   const std::size_t outcome = indexOf("outcome");
-  const std::size_t overG = indexOf("over_g"), bottomedOut = indexOf("pad_bottomed_out");
+  const std::size_t overG = indexOf("over_g"), bottomedOut = indexOf("pad_bottomed_out"), tipsOver = indexOf("tips_over");
   // The numeric columns: all but the case number, the verdict and the text ones.
   const auto isWord = [&](std::size_t c) {
     return std::find(wordColumns.begin(), wordColumns.end(), header[c]) != wordColumns.end();
@@ -279,7 +279,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   for (std::size_t c = 1; c < header.size(); ++c)
     if (c != verdict && c != phase && c != outcome && !isWord(c) && header[c] != "formulation" &&
         header[c] != "gas_process" && header[c] != "end_reason" && header[c] != "full_stroke" &&
-        header[c] != "payload_thrown_upward" && c != overG && c != bottomedOut)
+        header[c] != "payload_thrown_upward" && c != overG && c != bottomedOut && c != tipsOver)
       numeric.push_back(c);
 
   fs::create_directories(scratch);
@@ -292,6 +292,7 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
   SweepStatistics s;
   s.targetSpeedInS = targetSpeedInS;
   if (overG < header.size()) s.landings = 0;
+  if (tipsOver < header.size()) s.tipOverJudged = 0;
   for (std::size_t c = 1; c <= variedColumns && c < header.size(); ++c) s.variedColumns.push_back(header[c]);
   // Each column's values go to its file a block at a time.
   constexpr std::size_t kSpillBlock = 4096;
@@ -319,6 +320,12 @@ SweepStatistics sweepStatistics(const std::string& csvPath, std::size_t variedCo
       ++*s.landings;
       s.overG += cells[overG] == "true";
       s.bottomedOut += bottomedOut < cells.size() && cells[bottomedOut] == "true";
+    }
+    if (s.tipOverJudged && tipsOver < cells.size() && !cells[tipsOver].empty()) {
+      ++*s.tipOverJudged;
+      const bool tipped = cells[tipsOver] == "true";
+      s.tippedOver += tipped;
+      s.hardOrTippedOver += tipped || (outcome < cells.size() && cells[outcome] == "hard");
     }
     for (std::size_t k = 0; k < numeric.size(); ++k) {
       std::vector<double>& pending = buffers[k];

@@ -64,6 +64,10 @@ struct SweepStatistics {
   /// many cases landed on it, how many over the g limit, how many bottomed out.
   std::optional<long> landings;
   long overG = 0, bottomedOut = 0;
+  /// Touchdowns whose tip-over margin is known (sweep.csv's tips_over column, where it has one):
+  /// how many, how many tipped over, and how many tipped over or landed above the target.
+  std::optional<long> tipOverJudged;
+  long tippedOver = 0, hardOrTippedOver = 0;
   /// Of the cases that land above the target, how many after the stroke ended.
   long exceedingAfterStroke = 0;
   /// By metric, then varied column: Spearman's ρ (none when undefined).
