@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -281,6 +282,66 @@ TEST(PlanarModel, ASwingingReferenceConfigurationMatchesItsEquationsSolvedApart)
     ++compared;
   }
   EXPECT_GT(compared, 100);
+}
+
+/// A scenario whose piston rests on its bottom stop throughout (a charge too weak to lift the
+/// line's N·T): the line's length is fixed, and the planar model is two masses on a rod.
+Scenario fixedLineSwinging(double swingDegrees) {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  text.replace(text.find("220 psi"), 7, "1 psi");
+  const std::size_t at = text.find("  weight: 62.5 lbf");
+  text.insert(text.find('\n', at) + 1, "  initial_swing_angle: " + std::to_string(swingDegrees) + " deg\n");
+  return loadScenarioText(text + "simulation:\n  max_time: 6 s\n", "t.yaml", ".");
+}
+
+TEST(PlanarModel, ASmallSwingAtAFixedLineLengthIsTheLinearisedTwoMassSystemsDampedMode) {
+  // docs/theory.md §10: about the steady descent at V, the payload (m_p, no drag) and the canopy
+  // (m_c, its air) on a line of length ℓ at tension T0 = W_p: m_p·ẍ_p = k·(x_c − x_p),
+  // m_c·ẍ_c = −k·(x_c − x_p) − b·ẋ_c, k = T0/ℓ, b = C1·V (the drag's lateral derivative).
+  const Scenario s = fixedLineSwinging(0.5);
+  const ThreeMassSystem physics(s);
+  const RunResult run = runEngine(Engine::Simbody, s, tightSettings());
+  const double mp = physics.payloadMass() + physics.pistonMass(), mc = physics.parachute().apparentMass();
+  const double length = 8.0, vt = physics.terminalVelocity();
+  const double k = physics.suspendedWeight() / length, b = physics.parachute().dragConstant() * vt;
+  Eigen::Matrix4d a;
+  a << 0, 0, 1, 0,  //
+      0, 0, 0, 1,   //
+      -k / mp, k / mp, 0, 0, k / mc, -k / mc, 0, -b / mc;
+  const double theta0 = 0.5 * M_PI / 180;
+  const Eigen::Vector4d x0(0, length * std::sin(theta0), 0, 0);
+  // The damped mode's eigenvalue, and the linear solution x(t) = e^(At)·x0 through it.
+  const Eigen::EigenSolver<Eigen::Matrix4d> modes(a);
+  const Eigen::Matrix4cd v = modes.eigenvectors();
+  const Eigen::Vector4cd c = v.colPivHouseholderQr().solve(x0.cast<std::complex<double>>());
+  int oscillating = 0;
+  for (int i = 0; i < 4; ++i) oscillating += std::abs(modes.eigenvalues()[i].imag()) > 1e-9;
+  ASSERT_EQ(oscillating, 2);  // the swing: a damped complex pair
+  // docs/theory.md's roots of m_p·m_c·s³ + m_p·b·s² + k·(m_p + m_c)·s + k·b for Tustin.
+  for (int i = 0; i < 4; ++i)
+    if (modes.eigenvalues()[i].imag() > 1e-9) {
+      EXPECT_NEAR(modes.eigenvalues()[i].real(), -0.31481, 1e-4);
+      EXPECT_NEAR(modes.eigenvalues()[i].imag(), 1.35567, 1e-4);
+    }
+  const std::vector<std::string> names = historyColumns(run);
+  const auto column = static_cast<std::size_t>(std::find(names.begin(), names.end(), "swing_angle_deg") - names.begin());
+  const auto time = static_cast<std::size_t>(std::find(names.begin(), names.end(), "time_s") - names.begin());
+  double worst = 0;
+  bool crossed = false;
+  for (const std::vector<double>& row : historyRows(run)) {
+    const double t = row[time];
+    Eigen::Vector4cd x = Eigen::Vector4cd::Zero();
+    for (int i = 0; i < 4; ++i) x += c[i] * std::exp(modes.eigenvalues()[i] * t) * v.col(i);
+    const double linear = (x[1].real() - x[0].real()) / length;
+    worst = std::max(worst, std::abs(row[column] * M_PI / 180 - linear));
+    crossed = crossed || linear < 0;
+  }
+  EXPECT_TRUE(crossed);  // it swings through the vertical, as the eigenvalue's imaginary part says
+  EXPECT_EQ(run.history.back().motion.pistonDisplacement, 0.0);
+  // Second-order terms (the swing's own θ², the tension's change with it) at 0.5°: below 1e-4 of θ0
+  // (1.3e-5 measured).
+  EXPECT_LT(worst, 1e-4 * theta0);
 }
 
 TEST(PlanarModel, TheLedgerClosesWithTheWindsWorkAsItsOwnChannel) {
