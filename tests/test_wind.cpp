@@ -23,6 +23,7 @@
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/touchdown/trigger.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -370,6 +371,51 @@ TEST(PlanarModel, TipOverMarginFollowsItsFormulaAtTouchdown) {
   const double inertia = 2 * 14.593902937206364 * kFoot * kFoot;
   const double edge = inertia + m * (b * b + h * h), omega = m * 10 * kKnot * h / edge;
   EXPECT_NEAR(*run.drift->tipOverMargin, physics.suspendedWeight() * (std::hypot(b, h) - h) - 0.5 * edge * omega * omega, 1e-9);
+}
+
+TEST(VerticalWind, ASteadyUpdraftCarriesTheStillAirMotionUpOnTheOneDimensionalModel) {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  const std::string simulation = "simulation:\n  max_time: 1.2 s\n";
+  const RunResult still = runEngine(Engine::Simbody, loadScenarioText(text + simulation, "t.yaml", "."), tightSettings());
+  const RunResult updraft =
+      runEngine(Engine::Simbody, loadScenarioText(text + "wind: {vertical: 4 ft/s}\n" + simulation, "t.yaml", "."), tightSettings());
+  ASSERT_EQ(still.history.size(), updraft.history.size());
+  const double w = 4 * kFoot;
+  double worst = 0;
+  for (std::size_t i = 0; i < still.history.size(); ++i) {
+    const ThreeMassMotion &a = still.history[i].motion, &b = updraft.history[i].motion;
+    const double t = still.history[i].time;
+    worst = std::max({worst, std::abs(b.payloadVelocity - (a.payloadVelocity + w)), std::abs(b.confluenceVelocity - (a.confluenceVelocity - w)),
+                      std::abs(b.payloadDisplacement - (a.payloadDisplacement + w * t)), std::abs(b.pistonDisplacement - a.pistonDisplacement),
+                      std::abs(updraft.history[i].lineTension - still.history[i].lineTension) / 500});
+  }
+  // m, m/s (speeds of 8 m/s), and the tension over its 500 N: two integrations at 1e-12 on their
+  // own steps (the wind's ledger channel is one more state in the error norm).
+  EXPECT_LT(worst, 2e-8);
+  // The trigger's steady descent over the ground is the airspeed less the updraft.
+  const Scenario probe = loadScenarioText(text + "wind: {vertical: 4 ft/s}\ntrigger:\n  sensor: probe\n  length: 14 ft\n"
+                                                 "  firing_delay: 50 ms\n" + simulation, "t.yaml", ".");
+  const double vt = ThreeMassSystem(probe).terminalVelocity();
+  EXPECT_NEAR(fireTrigger(probe, vt).openingHeight, 14 * kFoot - (vt - w) * 0.050, 1e-12);
+}
+
+TEST(PlanarModel, AProbeOnASwungLineReachesItsLengthTimesTheSwingsCosine) {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  text.insert(text.find('\n', text.find("  weight: 62.5 lbf")) + 1, "  initial_swing_angle: 25 deg\n");
+  const Scenario s = loadScenarioText(text + "trigger:\n  sensor: probe\n  length: 14 ft\n  firing_delay: 20 ms\n"
+                                                 "simulation:\n  max_time: 4 s\n",
+                                      "t.yaml", ".");
+  const double vt = ThreeMassSystem(s).terminalVelocity();
+  const TriggerFiring firing = fireTrigger(s, vt);
+  EXPECT_NEAR(firing.reading, 14 * kFoot * std::cos(25 * M_PI / 180), 1e-12);
+  EXPECT_NEAR(firing.openingHeight, 14 * kFoot * std::cos(25 * M_PI / 180) - vt * 0.020, 1e-9);
+  // The planar run opens the valve there, the line swung, and lands from it.
+  const RunResult run = runEngine(Engine::Simbody, s, tightSettings());
+  ASSERT_TRUE(run.trigger && run.impact);
+  EXPECT_NEAR(run.trigger->openingHeight, firing.openingHeight, 1e-12);
+  EXPECT_NEAR(-run.history.back().motion.payloadDisplacement, firing.openingHeight, 1e-9);
 }
 
 TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {

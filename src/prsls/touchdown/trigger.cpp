@@ -1,5 +1,6 @@
 #include "prsls/touchdown/trigger.hpp"
 
+#include "prsls/scenario/input_error.hpp"
 #include "prsls/util/proportion.hpp"
 #include "prsls/util/detail/random_draws.hpp"
 
@@ -31,10 +32,14 @@ double delayDrawn(double mean, double sd, Draws& draws) {
   return std::max(0.0, boost::math::quantile(law, std::min(u, 1 - 1e-16)));
 }
 
+/// A hanging probe's tip below the payload's base: its length along the swung line, L·cos θ (θ
+/// the line's swing from the vertical, held through the steady descent before valve opening).
+double probeReach(const Scenario& s) { return s.trigger.probeLength * std::cos(s.payload.initialSwingAngle); }
+
 /// The trigger's reach: the height at which it decides in the steady descent, nominally.
 double reach(const Scenario& s) {
   switch (s.trigger.sensor) {
-    case TriggerSensor::Probe: return s.trigger.probeLength;
+    case TriggerSensor::Probe: return probeReach(s);
     case TriggerSensor::Altimeter: return s.trigger.threshold - s.trigger.terrainOffset - s.trigger.bias;
     case TriggerSensor::Ideal:
     case TriggerSensor::None: break;
@@ -64,25 +69,31 @@ double startHeight(const Scenario& scenario, double terminalVelocity) {
   return std::max(0.0, reach(scenario)) + 3 * terminalVelocity;
 }
 
-TriggerFiring fireTrigger(const Scenario& s, double terminalVelocity, std::uint64_t draw) {
+TriggerFiring fireTrigger(const Scenario& s, double airspeed, std::uint64_t draw) {
   const Scenario::Trigger& t = s.trigger;
+  // Over the ground the steady descent is the airspeed less a steady updraft (the gust and the
+  // turbulence act after valve opening only).
+  const double descent = airspeed - s.wind.vertical;
+  if (!(descent > 0))
+    throw InputError(s.sourceFile, s.lineOf("wind.vertical"), "wind.vertical",
+                     "an updraft at least the descent speed: the payload never comes down to the trigger");
   TriggerFiring firing;
-  const double start = startHeight(s, terminalVelocity);
-  const auto heightAt = [&](double time) { return start - terminalVelocity * time; };
+  const double start = startHeight(s, descent);
+  const auto heightAt = [&](double time) { return start - descent * time; };
   Draws draws(static_cast<std::uint64_t>(t.seed), draw);
   switch (t.sensor) {
     case TriggerSensor::None:  // the valve never opens: the payload lands as it falls
-      firing.decisionTime = firing.openingTime = start / terminalVelocity;
+      firing.decisionTime = firing.openingTime = start / descent;
       return firing;
     case TriggerSensor::Ideal:
       firing.openingHeight = s.simulation.activationHeight.value_or(0);
-      firing.decisionTime = firing.openingTime = (start - firing.openingHeight) / terminalVelocity;
+      firing.decisionTime = firing.openingTime = (start - firing.openingHeight) / descent;
       firing.reading = firing.openingHeight;
       firing.fired = firing.openingHeight > 0;
       return firing;
     case TriggerSensor::Probe:
-      firing.reading = t.probeLength;
-      firing.decisionTime = (start - t.probeLength) / terminalVelocity;
+      firing.reading = probeReach(s);
+      firing.decisionTime = (start - firing.reading) / descent;
       break;
     case TriggerSensor::Altimeter: {
       const double period = 1 / t.sampleRate;
@@ -93,7 +104,7 @@ TriggerFiring fireTrigger(const Scenario& s, double terminalVelocity, std::uint6
       long confirmed = 0;
       const long needed = static_cast<long>(t.confirm);
       // Samples until one decides or the payload is on the ground: a bounded walk.
-      const long most = static_cast<long>(std::ceil((start / terminalVelocity - phase) * t.sampleRate)) + 1;
+      const long most = static_cast<long>(std::ceil((start / descent - phase) * t.sampleRate)) + 1;
       bool decided = false;
       for (long k = 0; k <= most; ++k) {
         const double time = phase + static_cast<double>(k) * period;

@@ -48,9 +48,12 @@ Scenario pastAnyGround(const Scenario& scenario);
 /// lands at its terminal velocity with the piston locked (`prsls run --no-retraction`).
 Scenario withoutRetraction(const Scenario& scenario);
 
-/// One firing of the scenario's trigger in the steady descent at `terminalVelocity` (m/s), draw
-/// number `draw` of its seed. The ideal trigger opens at the activation height.
-TriggerFiring fireTrigger(const Scenario& scenario, double terminalVelocity, std::uint64_t draw = 0);
+/// One firing of the scenario's trigger in the steady descent at `airspeed` (m/s, the terminal
+/// velocity through the air; over the ground less the scenario's steady updraft, wind.vertical),
+/// draw number `draw` of its seed. The ideal trigger opens at the activation height. A probe's
+/// reach is its length times the cosine of the line's swing (payload.initial_swing_angle).
+/// Throws InputError when an updraft holds the payload up.
+TriggerFiring fireTrigger(const Scenario& scenario, double airspeed, std::uint64_t draw = 0);
 
 /// One setting of a trigger study: the threshold (altimeter) or the probe's length, and how its
 /// draws landed.
