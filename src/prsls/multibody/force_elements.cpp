@@ -133,22 +133,61 @@ double RetractorFrictionForce::calcPowerRate(const SimTK::State& state) const {
   return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
 }
 
-SimTK::Vec3 QuadraticDragForce::windAt(const SimTK::State& state) const {
-  if (!wind_) return SimTK::Vec3(0);
-  const environment::WindSample w = wind_->at(state.getTime(), body_.getBodyOriginLocation(state)[2] - groundHeight_);
+namespace {
+
+/// The wind at a body, m/s in Ground (zero without wind), and its rate along the body's path,
+/// ∂W/∂t + ∂W/∂h·ż.
+SimTK::Vec3 windAt(const SimTK::MobilizedBody& body, const environment::WindField* wind, double ground,
+                   const SimTK::State& state) {
+  if (!wind) return SimTK::Vec3(0);
+  const environment::WindSample w = wind->at(state.getTime(), body.getBodyOriginLocation(state)[2] - ground);
   return SimTK::Vec3(w.horizontal, 0, w.vertical);
 }
 
-SimTK::Vec3 QuadraticDragForce::windRateAt(const SimTK::State& state) const {
-  if (!wind_) return SimTK::Vec3(0);
-  // Along the body's path: ∂W/∂t + ∂W/∂h·ż.
-  const environment::WindSample w = wind_->at(state.getTime(), body_.getBodyOriginLocation(state)[2] - groundHeight_);
-  const double climb = body_.getBodyOriginVelocity(state)[2];
+SimTK::Vec3 windRateAt(const SimTK::MobilizedBody& body, const environment::WindField* wind, double ground,
+                       const SimTK::State& state) {
+  if (!wind) return SimTK::Vec3(0);
+  const environment::WindSample w = wind->at(state.getTime(), body.getBodyOriginLocation(state)[2] - ground);
+  const double climb = body.getBodyOriginVelocity(state)[2];
   return SimTK::Vec3(w.horizontalByTime + w.horizontalByHeight * climb, 0, w.verticalByTime);
 }
 
+/// The wind's power D·W on a drag element's body, and its rate
+/// d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel).
+class WindPower : public PowerSource {
+public:
+  WindPower(const QuadraticDragForce& drag, const environment::WindField* wind, double ground)
+      : drag_(drag), wind_(wind), ground_(ground) {}
+  double calcPower(const SimTK::State& state) const override {
+    return SimTK::dot(drag_.calcDrag(state), windAt(drag_.body(), wind_, ground_, state));
+  }
+  double calcPowerRate(const SimTK::State& state) const override {
+    const SimTK::MobilizedBody& body = drag_.body();
+    const SimTK::Vec3 wind = windAt(body, wind_, ground_, state), windRate = windRateAt(body, wind_, ground_, state);
+    const SimTK::Vec3 relative = body.getBodyOriginVelocity(state) - wind;
+    const SimTK::Vec3 relativeAcceleration = body.getBodyOriginAcceleration(state) - windRate;
+    const double speed = relative.norm(), c = drag_.dragConstant();
+    const SimTK::Vec3 dragRate =
+        speed > 0 ? SimTK::Vec3(-c * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
+                  : SimTK::Vec3(0);
+    return SimTK::dot(dragRate, wind) + SimTK::dot(drag_.calcDrag(state), windRate);
+  }
+
+private:
+  const QuadraticDragForce& drag_;
+  const environment::WindField* wind_;
+  double ground_;
+};
+
+}  // namespace
+
+QuadraticDragForce::QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind,
+                                       double groundHeight)
+    : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight),
+      windPower_(std::make_shared<WindPower>(*this, wind, groundHeight)) {}
+
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
-  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(state);
+  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
   return -dragConstant_ * relative.norm() * relative;
 }
 
@@ -158,30 +197,14 @@ void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<Sim
 }
 
 double QuadraticDragForce::calcPower(const SimTK::State& state) const {
-  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state) - windAt(state));
+  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state));
 }
 
 double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
   // P = −C1·|v_rel|³, so dP/dt = −3·C1·|v_rel|·(v_rel·a_rel).
-  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(state);
-  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRateAt(state);
+  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
+  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRateAt(body_, wind_, groundHeight_, state);
   return -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
-}
-
-double QuadraticDragForce::windPowerNow(const SimTK::State& state) const {
-  return SimTK::dot(calcDrag(state), windAt(state));
-}
-
-double QuadraticDragForce::windPowerRate(const SimTK::State& state) const {
-  // d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel).
-  const SimTK::Vec3 wind = windAt(state), windRate = windRateAt(state);
-  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - wind;
-  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRate;
-  const double speed = relative.norm();
-  const SimTK::Vec3 dragRate =
-      speed > 0 ? SimTK::Vec3(-dragConstant_ * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
-                : SimTK::Vec3(0);
-  return SimTK::dot(dragRate, wind) + SimTK::dot(calcDrag(state), windRate);
 }
 
 void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,

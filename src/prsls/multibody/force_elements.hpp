@@ -179,8 +179,7 @@ class QuadraticDragForce : public SimTK::Force::Custom::Implementation, public P
 public:
   /// `wind` may be null (still air); heights above ground are z − `groundHeight` (m, Ground).
   QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind = nullptr,
-                     double groundHeight = 0)
-      : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight) {}
+                     double groundHeight = 0);
   QuadraticDragForce(const QuadraticDragForce&) = delete;  // its wind power view refers to it
   QuadraticDragForce& operator=(const QuadraticDragForce&) = delete;
 
@@ -192,13 +191,8 @@ public:
   double calcPowerRate(const SimTK::State& state) const override;
   /// Drag force in Ground, N.
   SimTK::Vec3 calcDrag(const SimTK::State& state) const;
-  /// The wind at the body, m/s in Ground (zero without wind), and its rate along the body's path.
-  SimTK::Vec3 windAt(const SimTK::State& state) const;
-  SimTK::Vec3 windRateAt(const SimTK::State& state) const;
-  /// The wind's power D·W on the body, W, and its rate.
-  const PowerSource& windPower() const { return windPower_; }
-  double windPowerNow(const SimTK::State& state) const;
-  double windPowerRate(const SimTK::State& state) const;
+  /// The wind's power D·W on the body, W, and its rate (the wind's ledger channel).
+  const PowerSource& windPower() const { return *windPower_; }
   double dragConstant() const { return dragConstant_; }
   const SimTK::MobilizedBody& body() const { return body_; }
 
@@ -207,7 +201,7 @@ private:
   double dragConstant_;
   const environment::WindField* wind_;
   double groundHeight_;
-  PowerOf<QuadraticDragForce> windPower_{*this, &QuadraticDragForce::windPowerNow, &QuadraticDragForce::windPowerRate};
+  std::shared_ptr<const PowerSource> windPower_;  // refers to this element (force_elements.cpp)
 };
 
 /// Uniform gravity on the matter of each body: its own mass, not the air a canopy carries

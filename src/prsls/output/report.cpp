@@ -252,6 +252,25 @@ std::optional<ReportTable> landingTableOf(const Summary& s) {
   return t;
 }
 
+std::optional<ReportTable> driftTableOf(const Summary& s) {
+  if (!s.drift) return std::nullopt;
+  const RunResult::Drift& d = *s.drift;
+  ReportTable t{"Drift and swing", {"at touchdown", "value"}, {}};
+  const auto add = [&t](const std::string& label, const std::string& value) { t.rows.push_back({label, value}); };
+  const auto degrees = [](double radians) { return formatForPeople(radians * 180 / M_PI, 3); };
+  add("vertical speed", speedForPeople(d.verticalSpeed));
+  add("horizontal speed (downwind +)", speedForPeople(d.horizontalSpeed));
+  add("resultant speed", speedForPeople(std::hypot(d.verticalSpeed, d.horizontalSpeed)));
+  add("drift from valve opening", formatForPeople(report_units::feet(d.distance), 4) + " ft");
+  add("line's swing from the vertical (downwind +)", degrees(d.swingAngle) + "°, at " + degrees(d.swingRate) + "°/s");
+  if (d.tipOverMargin)
+    add("tip-over margin", formatForPeople(report_units::footPounds(*d.tipOverMargin), 4) + " ft·lbf" +
+                               (*d.tipOverMargin < 0 ? ": it tips over" : ": it stays upright"));
+  else
+    add("tip-over margin", "not judged (give payload.base_half_width and payload.cg_height)");
+  return t;
+}
+
 std::string reportHtml(const ReportContent& c) {
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"

@@ -69,6 +69,8 @@ ReportTable summaryTableOf(const Summary& summary);
 /// The landing on a pad: its peaks (raw and CFC 60), the pad's crush, the rebound, the rest and
 /// the energy the pad took; none without a landing.
 std::optional<ReportTable> landingTableOf(const Summary& summary);
+/// A planar model's touchdown: speeds, drift, swing and the tip-over margin; none without one.
+std::optional<ReportTable> driftTableOf(const Summary& summary);
 /// What a run did, in the headline's words and numbers.
 Headline runHeadline(const Summary& summary);
 /// The verdict of a run in words: "full stroke at 1.468 s", "stalled at 4.56 in", ...

@@ -204,7 +204,7 @@ std::string summaryTable(const Summary& s) {
     std::ostringstream swing;
     swing.precision(3);
     swing << d.swingAngle * 180 / M_PI << " deg";
-    row("drift and swing", "horizontal " + speedForPeople(d.horizontalSpeed) + " at touchdown, drifted " + length(d.distance) +
+    row("drift and swing", "horizontal " + speedForPeople(d.horizontalSpeed) + " at touchdown, drifted " + formatForPeople(report_units::feet(d.distance), 4) + " ft" +
                                ", line " + swing.str() + " from the vertical" +
                                (d.tipOverMargin ? (*d.tipOverMargin < 0 ? ", tips over" : ", stays upright") : ""));
   }
