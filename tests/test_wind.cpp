@@ -388,9 +388,11 @@ TEST(VerticalWind, ASteadyUpdraftCarriesTheStillAirMotionUpOnTheOneDimensionalMo
     const double t = still.history[i].time;
     worst = std::max({worst, std::abs(b.payloadVelocity - (a.payloadVelocity + w)), std::abs(b.confluenceVelocity - (a.confluenceVelocity - w)),
                       std::abs(b.payloadDisplacement - (a.payloadDisplacement + w * t)), std::abs(b.pistonDisplacement - a.pistonDisplacement),
-                      std::abs(updraft.history[i].lineTension - still.history[i].lineTension) / 500});
+                      std::abs(updraft.history[i].lineTension - still.history[i].lineTension) / 500,
+                      std::abs(updraft.history[i].parachuteForce - still.history[i].parachuteForce) / 500});
   }
-  // m, m/s (speeds of 8 m/s), and the tension over its 500 N: two integrations at 1e-12 on their
+  // m, m/s (speeds of 8 m/s), and the tension and the canopy's drag (on its speed through the air)
+  // over their 500 N: two integrations at 1e-12 on their
   // own steps (the wind's ledger channel is one more state in the error norm).
   EXPECT_LT(worst, 2e-8);
   // The trigger's steady descent over the ground is the airspeed less the updraft.

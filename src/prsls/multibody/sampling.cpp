@@ -186,17 +186,19 @@ Station Sampler::toStation(const Snapshot& snap, int step, double previousTime, 
   }
   // The drag on the canopies, which move apart from the confluence point in elastic models.
   s.parachuteForce = 0;
-  if (system_.planar()) {
+  if (system_.planar() || system_.wind()) {
     // On the velocity relative to the air; its magnitude, signed as its vertical part (the
     // one-dimensional drag in still air without a swing).
-    const CanopyRecord& canopy = system_.canopies().front();
-    Vec3 relative = system_.velocityOf(snap.coordinates, canopy.body);
-    if (const environment::WindField* wind = system_.wind()) {
-      const environment::WindSample w = wind->at(snap.time, system_.originOf(snap.coordinates, canopy.body)[2] - system_.groundHeight());
-      relative -= Vec3(w.horizontal, 0, w.vertical);
+    for (const CanopyRecord& canopy : system_.canopies()) {
+      Vec3 relative = system_.velocityOf(snap.coordinates, canopy.body);
+      if (const environment::WindField* wind = system_.wind()) {
+        const environment::WindSample w =
+            wind->at(snap.time, system_.originOf(snap.coordinates, canopy.body)[2] - system_.groundHeight());
+        relative -= Vec3(w.horizontal, 0, w.vertical);
+      }
+      const double drag = canopy.drag->dragConstant() * relative.normSqr();
+      s.parachuteForce += relative[2] > 0 ? -drag : drag;
     }
-    const double drag = canopy.drag->dragConstant() * relative.normSqr();
-    s.parachuteForce = relative[2] > 0 ? -drag : drag;
   } else {
     for (const CanopyRecord& canopy : system_.canopies())
       s.parachuteForce += canopy.parachute.drag(-snap.coordinates[canopy.body].rate * system_.bodies()[canopy.body].axis[2]);
