@@ -41,8 +41,7 @@ int runScenario(const RunOptions& options, const Invocation& io) {
   report.headline = runHeadline(summary);
   report.warnings = warningsOf(summary);
   report.tables = {summaryTableOf(summary)};
-  if (const std::optional<ReportTable> drift = driftTableOf(summary)) report.tables.push_back(*drift);
-  if (const std::optional<ReportTable> landing = landingTableOf(summary)) report.tables.push_back(*landing);
+  for (const ReportTable& table : touchdownTablesOf(summary)) report.tables.push_back(table);
   report.appendix = {inputsTable(scenario)};
   if (options.plots) report.figures = drawPlots(runPlots({tableFromRun(run, summary)}), directory, folder.path(), report, io);
   publish(folder, report, io, "history.csv, summary.json, report.html", summaryTable(summary));

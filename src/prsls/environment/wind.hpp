@@ -57,16 +57,6 @@ struct WindSpec {
     GustAxis axis = GustAxis::Horizontal;
   } gust;
   double seed = 7;                  ///< a whole number: the turbulence draws
-
-  /// Anything but still air.
-  bool any() const { return horizontal() || vertical != 0 || (gust.amplitude != 0 && gust.axis == GustAxis::Vertical); }
-  /// Air that can move sideways: a mean wind, a horizontal gust, turbulence.
-  bool horizontal() const {
-    return speed != 0 || (gust.amplitude != 0 && gust.axis == GustAxis::Horizontal) ||
-           (turbulence == Turbulence::Dryden && turbulenceWind20ft > 0);
-  }
-  /// The field depends on height (a profile other than uniform).
-  bool sheared() const { return speed != 0 && profile != WindProfile::Uniform; }
 };
 
 }  // namespace prsls::environment

@@ -692,7 +692,7 @@ void AssembledSystem::checkPlanar(const ModelDescription& model) const {
                        what + " needs a planar model (models/prsls-planar.urdf: the payload and the canopy slide along x and "
                               "z, joined by a line); the model " + model.file + " moves its bodies vertically only");
   };
-  need(scenario_.wind.horizontal(), "wind", "a horizontal wind");
+  need(environment::windBlowsSideways(scenario_.wind), "wind", "a horizontal wind");
   need(scenario_.payload.initialSwingAngle != 0, "payload.initial_swing_angle", "a swing");
   need(scenario_.payload.initialSwingRate != 0, "payload.initial_swing_rate", "a swing");
   need(scenario_.parachute.distanceFromPayload.has_value(), "parachute.distance_from_payload", "a distance to the canopy");
@@ -760,9 +760,9 @@ void AssembledSystem::makeWind() {
   const environment::WindSpec& spec = scenario_.wind;
   const std::optional<double> activation = scenario_.simulation.activationHeight;
   groundHeight_ = activation ? planeBelowReference(*activation) : 0.0;
-  if (!spec.any()) return;
+  if (!environment::windBlows(spec)) return;
   const std::string where = scenario_.sourceFile.empty() ? "the scenario" : scenario_.sourceFile;
-  if (spec.sheared() && !activation)
+  if (environment::windSheared(spec) && !activation)
     throw InputError(where, scenario_.lineOf("wind.profile"), "wind.profile",
                      std::string(environment::toString(spec.profile)) +
                          " varies with height above the ground; expected simulation.activation_height (or a trigger) to place it");

@@ -232,6 +232,8 @@ ReportTable summaryTableOf(const Summary& s) {
   return t;
 }
 
+namespace {
+
 std::optional<ReportTable> landingTableOf(const Summary& s) {
   if (!s.landing) return std::nullopt;
   const RunResult::Landing& l = *s.landing;
@@ -269,6 +271,15 @@ std::optional<ReportTable> driftTableOf(const Summary& s) {
   else
     add("tip-over margin", "not judged (give payload.base_half_width and payload.cg_height)");
   return t;
+}
+
+}  // namespace
+
+std::vector<ReportTable> touchdownTablesOf(const Summary& summary) {
+  std::vector<ReportTable> tables;
+  for (const std::optional<ReportTable>& table : {driftTableOf(summary), landingTableOf(summary)})
+    if (table) tables.push_back(*table);
+  return tables;
 }
 
 std::string reportHtml(const ReportContent& c) {

@@ -66,11 +66,10 @@ ReportTable inputsTable(const Scenario& scenario);
 /// A run's results as labelled values with units, in the order an engineer reads them; no
 /// entry for what the run has not (a stroke time without a full stroke).
 ReportTable summaryTableOf(const Summary& summary);
-/// The landing on a pad: its peaks (raw and CFC 60), the pad's crush, the rebound, the rest and
-/// the energy the pad took; none without a landing.
-std::optional<ReportTable> landingTableOf(const Summary& summary);
-/// A planar model's touchdown: speeds, drift, swing and the tip-over margin; none without one.
-std::optional<ReportTable> driftTableOf(const Summary& summary);
+/// The touchdown's tables, each where the run has it: a planar model's drift and swing (speeds,
+/// drift, swing, the tip-over margin), then the landing on a pad (its peaks raw and CFC 60, the
+/// pad's crush, the rebound, the rest and the energy the pad took).
+std::vector<ReportTable> touchdownTablesOf(const Summary& summary);
 /// What a run did, in the headline's words and numbers.
 Headline runHeadline(const Summary& summary);
 /// The verdict of a run in words: "full stroke at 1.468 s", "stalled at 4.56 in", ...

@@ -2,7 +2,9 @@
 
 #include <sstream>
 
+#include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/environment/standard_atmosphere.hpp"
+#include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/scenario/units.hpp"
 
 namespace prsls {
@@ -28,9 +30,9 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
   // The analytic engine's air is still: any wind, and the planar model's swing, are the
   // multibody engine's (a horizontal wind on the planar model).
-  if (s.wind.horizontal())
+  if (environment::windBlowsSideways(s.wind))
     extensions.push_back({"wind", "a horizontal wind (the planar model, models/prsls-planar.urdf)"});
-  else if (s.wind.any())
+  else if (environment::windBlows(s.wind))
     extensions.push_back({"wind.vertical", "a vertical wind"});
   if (s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0)
     extensions.push_back({"payload.initial_swing_angle", "a swinging payload (the planar model)"});
@@ -111,7 +113,7 @@ void deriveAtmosphere(Scenario& scenario) {
 }
 
 bool needsPlanarModel(const Scenario& s) {
-  return s.wind.horizontal() || s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0 || s.payload.dragArea > 0 ||
+  return environment::windBlowsSideways(s.wind) || s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0 || s.payload.dragArea > 0 ||
          s.parachute.distanceFromPayload.has_value();
 }
 

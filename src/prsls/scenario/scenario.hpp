@@ -78,7 +78,7 @@ struct Scenario {
   std::string sourceFile;  ///< where it was read from, "" if built in code
   std::string modelFile;   ///< URDF model of the multibody engine, resolved path
   /// The scenario names its model; otherwise modelFile is a bundled one, chosen by
-  /// chooseBundledModel().
+  /// chooseBundledModel() (scenario/detail/bundled_model.hpp).
   /// The line of each dotted key in the file it was read from (for errors found after loading).
   std::map<std::string, int> keyLines;
   bool modelGiven = false;
@@ -298,14 +298,6 @@ Scenario::Environment reportEnvironment();
 /// scenario gives its own. Nothing with the report's. Throws std::invalid_argument when the
 /// elevation or offset leave the standard's range.
 void deriveAtmosphere(Scenario& scenario);
-
-/// Does the scenario ask for what only a planar model moves: a horizontal wind, a swing, the
-/// payload's own drag, a distance to the canopy?
-bool needsPlanarModel(const Scenario& scenario);
-/// Without a model of its own, the bundled one it needs: models/prsls-planar.urdf where
-/// needsPlanarModel(), else models/prsls.urdf (the report's three masses), both in the folder
-/// of its current model file.
-void chooseBundledModel(Scenario& scenario);
 
 /// A scenario's input files (the scenario and its model), which its result folder may not hold.
 std::vector<std::string> inputsOf(const Scenario& scenario);

@@ -16,6 +16,7 @@
 #include "prsls/scenario/input_file.hpp"
 #include "prsls/scenario/quantities.hpp"
 #include "prsls/scenario/detail/text.hpp"
+#include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/scenario/units.hpp"
 
 

@@ -14,6 +14,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/version.hpp"
 #include "prsls/util/number_format.hpp"
 #include "prsls/scenario/input_error.hpp"

@@ -10,6 +10,19 @@
 
 namespace prsls::environment {
 
+/// Anything but still air.
+inline bool windBlows(const WindSpec& w);
+/// Air that can move sideways: a mean wind, a horizontal gust, turbulence.
+inline bool windBlowsSideways(const WindSpec& w) {
+  return w.speed != 0 || (w.gust.amplitude != 0 && w.gust.axis == GustAxis::Horizontal) ||
+         (w.turbulence == Turbulence::Dryden && w.turbulenceWind20ft > 0);
+}
+inline bool windBlows(const WindSpec& w) {
+  return windBlowsSideways(w) || w.vertical != 0 || (w.gust.amplitude != 0 && w.gust.axis == GustAxis::Vertical);
+}
+/// The field depends on height (a profile other than uniform).
+inline bool windSheared(const WindSpec& w) { return w.speed != 0 && w.profile != WindProfile::Uniform; }
+
 const char* toString(WindProfile profile);
 const char* toString(Turbulence turbulence);
 const char* toString(GustAxis axis);
