@@ -45,6 +45,24 @@ TEST(SweepPlan, GridIsTheProductOfItsAxesLastFastest) {
   EXPECT_EQ(plan.valuesOf(9), (std::vector<double>{220, 80}));
 }
 
+// Found by fuzz_sweep: a law whose parameters all carry one unit of another dimension ("40 ft"
+// for a pressure) reached the range check unconverted, and its UnitError escaped the loader
+// without naming the file or the key.
+TEST(SweepPlan, ALawInAUnitOfAnotherDimensionIsRefusedNamingTheKey) {
+  const fs::path dir = scratch();
+  const std::string path =
+      writeSweep(dir, "monte_carlo:\n  samples: 4\n  seed: 1\n  vary:\n    retractor.initial_pressure: {normal: [40 ft, 4 ft]}\n");
+  try {
+    (void)loadSweepPlan(path);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("retractor.initial_pressure"), std::string::npos) << what;
+    EXPECT_NE(what.find("'ft' is not a unit of pressure"), std::string::npos) << what;
+  }
+}
+
 TEST(SweepPlan, MonteCarloDrawsAreReproducibleAndFollowTheirLaws) {
   const fs::path dir = scratch();
   const SweepPlan plan = loadSweepPlan(writeSweep(

@@ -629,9 +629,17 @@ SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides
       // Whatever the law can draw must be a value the key accepts, or the plan is refused now
       // rather than its cases one by one later.
       if (const QuantityDeclaration* declared = findQuantity(key)) {
-        const double perUnit = declared->dimension ? units::siPerUnit(axis.unit.empty() ? declared->unit : axis.unit,
-                                                                      *declared->dimension)
-                                                   : 1.0;
+        // The law's own unit must be one of the key's dimension (a grid's is checked as it is read).
+        const auto perUnitOf = [&](const std::string& unit) {
+          try {
+            return units::siPerUnit(unit, *declared->dimension);
+          } catch (const units::UnitError& error) {
+            throw InputError(path, lineOf(spec), where,
+                             std::string(error.what()) + "; expected a " + units::dimensionName(*declared->dimension) +
+                                 " such as '1 " + declared->unit + "' (a bare number is in " + declared->unit + ")");
+          }
+        };
+        const double perUnit = declared->dimension ? perUnitOf(axis.unit.empty() ? declared->unit : axis.unit) : 1.0;
         const double perDeclared = declared->dimension ? units::siPerUnit(declared->unit, *declared->dimension) : 1.0;
         const double scale = perUnit / perDeclared;
         double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
