@@ -2,7 +2,7 @@
 # Dryden turbulence and a gust, on the planar model: the payload drifts and the line swings.
 # The wind blows along +x; the canopy is 30 ft above the payload's attachment at valve opening.
 name: Tustin retractor in a 15 kn wind
-model: ../../models/prsls-planar.urdf
+# No model: a horizontal wind takes the bundled planar model, models/prsls-planar.urdf.
 retractor:
   initial_pressure: 220 psi        # gauge
   tank_volume: 212 in^3
