@@ -12,11 +12,13 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "prsls/engines/run_engine.hpp"
+#include "prsls/physics/locked_descent.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/physics/three_mass_system.hpp"
 #include "prsls/results/history_columns.hpp"
@@ -461,14 +463,153 @@ TEST(WindRefusals, NameTheKeyAndWhatWouldDo) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("needs a planar model"), std::string::npos) << e.what();
   }
-  // The analytic engine's air is still.
-  EXPECT_THROW(runEngine(Engine::Analytic, tustin("wind: {vertical: 2 ft/s}\n")), InputError);
+  // The analytic engine's air moves steadily or not at all: a gust is the multibody engine's.
+  try {
+    runEngine(Engine::Analytic, tustin("wind: {vertical: 2 ft/s, gust: {amplitude: 3 ft/s, axis: vertical}}\n"));
+    FAIL() << "ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wind.gust"), std::string::npos) << e.what();
+  }
+  // An updraft that holds the system up never lands it.
+  try {
+    runEngine(Engine::Analytic, tustin("wind: {vertical: 30 ft/s}\n"));
+    FAIL() << "ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wind.vertical"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("never comes down"), std::string::npos) << e.what();
+  }
   // A profile needs the ground.
   std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
   text = text.substr(0, text.find("simulation:")) + "wind: {speed: 5 kn, profile: power_law}\nsimulation: {max_time: 1 s}\n";
   EXPECT_THROW(runEngine(Engine::Simbody, loadScenarioText(text, "t.yaml", ".")), InputError);
   // A key of another profile.
   EXPECT_THROW(tustin("wind: {speed: 5 kn, exponent: 0.2}\n"), InputError);
+}
+
+/// The Tustin retractor and canopy in a steady vertical wind `w` ft/s (up positive), its
+/// simulation section `simulation`; consistent, on `scheme`.
+Scenario inVerticalWind(double w, const std::string& simulation, const std::string& scheme = "adaptive",
+                        const std::string& landing = "") {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  std::ostringstream wind;
+  wind.precision(17);
+  if (w != 0) wind << "wind: {vertical: " << w << " ft/s}\n";
+  return loadScenarioText(text + wind.str() + landing + "simulation:\n  scheme: " + scheme + "\n" + simulation, "t.yaml", ".");
+}
+
+TEST(VerticalWind, TheAnalyticRunInASteadyUpdraftIsTheStillAirRunCarriedUp) {
+  // Drag acts on the airspeed, so the motion through the air is the still air's: over the ground
+  // every velocity gains w (up), every height w·t, and the piston, tension and drag are unchanged.
+  // The station schemes put their stations at the same piston travel, so the same instants;
+  // the adaptive scheme's steps see other velocities in its error norm.
+  for (const std::string scheme : {"refined", "adaptive"}) {
+    SCOPED_TRACE(scheme);
+    for (const double feetPerSecond : {4.0, -6.0}) {
+      const RunResult still = runEngine(Engine::Analytic, inVerticalWind(0, "  max_time: 1.2 s\n", scheme));
+      const RunResult moving = runEngine(Engine::Analytic, inVerticalWind(feetPerSecond, "  max_time: 1.2 s\n", scheme));
+      const double w = feetPerSecond * kFoot;
+      ASSERT_FALSE(moving.history.empty());
+      // The station schemes' rows pair one to one (the same instants to round-off); the adaptive
+      // scheme's share the first and the last (max_time).
+      std::vector<std::pair<std::size_t, std::size_t>> pairs{{0, 0}, {still.history.size() - 1, moving.history.size() - 1}};
+      if (scheme == "refined") {
+        ASSERT_EQ(still.history.size(), moving.history.size());
+        for (std::size_t i = 1; i + 1 < still.history.size(); ++i) pairs.emplace_back(i, i);
+      }
+      double worst = 0;
+      for (const auto& [i, j] : pairs) {
+        const Station &p = still.history[i], &q = moving.history[j];
+        ASSERT_NEAR(p.time, q.time, 1e-12);
+        const ThreeMassMotion &a = p.motion, &b = q.motion;
+        worst = std::max({worst, std::abs(b.payloadVelocity - (a.payloadVelocity + w)),
+                          std::abs(b.confluenceVelocity - (a.confluenceVelocity - w)),
+                          std::abs(b.payloadDisplacement - (a.payloadDisplacement + w * p.time)),
+                          std::abs(b.pistonDisplacement - a.pistonDisplacement),
+                          std::abs(q.lineTension - p.lineTension) / 500, std::abs(q.parachuteForce - p.parachuteForce) / 500});
+      }
+      EXPECT_LT(worst, scheme == "refined" ? 1e-9 : 1e-7) << feetPerSecond << " ft/s";
+      // The wind's work is its own channel; the ledger closes.
+      ASSERT_EQ(moving.extensionChannels, std::vector<std::string>{"wind"});
+      EXPECT_LT(summarize(moving).energyResidualShare, scheme == "refined" ? 1e-4 : 1e-8);
+      EXPECT_TRUE(still.extensionChannels.empty());  // still air keeps the report's columns
+    }
+  }
+}
+
+TEST(VerticalWind, BothEnginesAgreeInUpdraftsAndDowndraftsToTheGround) {
+  // A seeded spread of winds and heights: touchdown while retracting and after the lock.
+  std::mt19937_64 draws(25);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int draw = 0; draw < 6; ++draw) {
+    const double w = -8 + 16 * unit(draws), height = 6 + 20 * unit(draws);
+    std::ostringstream simulation;
+    simulation << "  max_time: 4 s\n  activation_height: " << height << " ft\n";
+    SCOPED_TRACE(std::to_string(w) + " ft/s, " + simulation.str());
+    const Scenario s = inVerticalWind(w, simulation.str());
+    const RunResult analytic = runEngine(Engine::Analytic, s), multibody = runEngine(Engine::Simbody, s, tightSettings());
+    ASSERT_TRUE(analytic.impact && multibody.impact);
+    EXPECT_NEAR(analytic.impact->speed / multibody.impact->speed, 1.0, 1e-7);
+    EXPECT_NEAR(analytic.impact->time, multibody.impact->time, 1e-8);
+    // The wind's work, on both engines its own channel, agrees; each ledger closes.
+    const std::vector<std::string> names = historyColumns(analytic);
+    const auto column = static_cast<std::size_t>(std::find(names.begin(), names.end(), "wind_work_inlbf") - names.begin());
+    ASSERT_LT(column, names.size());
+    const double a = historyValue(analytic, analytic.history.back(), column);
+    const std::vector<std::string> other = historyColumns(multibody);
+    const auto otherColumn = static_cast<std::size_t>(std::find(other.begin(), other.end(), "wind_work_inlbf") - other.begin());
+    ASSERT_LT(otherColumn, other.size());
+    EXPECT_NEAR(a, historyValue(multibody, multibody.history.back(), otherColumn), 1e-6 * std::abs(a) + 1e-9);
+    EXPECT_LT(summarize(analytic).energyResidualShare, 1e-8);
+  }
+}
+
+TEST(VerticalWind, AHoneycombLandingInADowndraftAgreesOnBothEngines) {
+  const Scenario s = inVerticalWind(-3, "  max_time: 4 s\n  activation_height: 10 ft\n", "adaptive",
+                                    "landing:\n  pad: honeycomb\n  crush_stress: 8 psi\n  pad_area: 1 ft^2\n"
+                                    "  pad_thickness: 6 in\n  follow_for: 0.4 s\n");
+  const RunResult analytic = runEngine(Engine::Analytic, s), multibody = runEngine(Engine::Simbody, s, tightSettings());
+  ASSERT_TRUE(analytic.landing && multibody.landing);
+  EXPECT_NEAR(analytic.landing->contactSpeed / multibody.landing->contactSpeed, 1.0, 1e-6);
+  EXPECT_NEAR(analytic.landing->strokeUsed, multibody.landing->strokeUsed, 1e-6 * 0.0254);
+  EXPECT_NEAR(analytic.landing->peakDeceleration / multibody.landing->peakDeceleration, 1.0, 1e-6);
+  EXPECT_EQ(analytic.extensionChannels, (std::vector<std::string>{"wind", "pad"}));
+  EXPECT_LT(summarize(analytic).energyResidualShare, 1e-7);
+}
+
+TEST(VerticalWind, TheLockedDescentInMovingAirFallsAtTheAirspeedLessTheWind) {
+  // M·du/dt = W − C1·u|u| through the air, s = u − w over the ground: a rising start (s0 < 0)
+  // in an updraft, a fast start in a downdraft. drop(timeToDrop(x)) = x; the speed is the
+  // drop's slope; speedAtDrop agrees with speed at the time.
+  const double mass = 3, weight = 280, drag = 4.2;  // SI; VT = √(W/C1) ≈ 8.2 m/s
+  for (const auto& [start, wind] : std::vector<std::pair<double, double>>{{-1.5, 1.2}, {14.0, -2.0}, {2.0, 1.5}}) {
+    const LockedDescent descent(mass, weight, drag, start, wind);
+    const LockedDescent air(mass, weight, drag, start + wind);
+    for (const double t : {0.0, 0.05, 0.3, 1.0, 3.0}) {
+      EXPECT_NEAR(descent.speed(t), air.speed(t) - wind, 1e-12);
+      EXPECT_NEAR(descent.drop(t), air.drop(t) - wind * t, 1e-12);
+      const double h = 1e-5;
+      EXPECT_NEAR((descent.drop(t + h) - descent.drop(t > h ? t - h : t)) / (t > h ? 2 * h : h), descent.speed(t),
+                  t > h ? 1e-7 : 1e-3);
+    }
+    for (const double x : {0.5, 2.0, 10.0}) {
+      const double t = descent.timeToDrop(x);
+      EXPECT_NEAR(descent.drop(t), x, 1e-12 * (1 + x));
+      EXPECT_NEAR(descent.speedAtDrop(x), descent.speed(t), 1e-10);
+      EXPECT_GT(descent.speed(t), 0);
+    }
+    if (start < 0) {  // a distance above the highest point: its time and no speed
+      const double apex = descent.timeToDrop(-1e3);
+      EXPECT_NEAR(descent.speed(apex), 0, 1e-12);
+      EXPECT_EQ(descent.speedAtDrop(-1e3), 0.0);
+    }
+  }
+}
+
+TEST(VerticalWind, ASteadyVerticalWindAloneRunsOnTheAnalyticEngineByDefault) {
+  EXPECT_EQ(automaticEngine(inVerticalWind(4, "  max_time: 1 s\n")), Engine::Analytic);
+  EXPECT_EQ(automaticEngine(tustin("wind: {vertical: 2 ft/s, gust: {amplitude: 3 ft/s, axis: vertical}}\n")),
+            Engine::Simbody);
 }
 
 }  // namespace

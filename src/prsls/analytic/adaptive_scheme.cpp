@@ -18,9 +18,11 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-/// y, ẏ, yp, ẏp, yc, ẏc and the drag's work (the ledger's one path-dependent term).
-using StateVector = std::array<double, 7>;
-enum : std::size_t { kY, kV, kYp, kVp, kYc, kVc, kDragWork };
+/// y, ẏ, yp, ẏp, yc, ẏc and the air's work (the ledger's path-dependent terms): the drag's and
+/// a vertical wind's (identically zero in still air, so the step control sees what it saw
+/// without it).
+using StateVector = std::array<double, 8>;
+enum : std::size_t { kY, kV, kYp, kVp, kYc, kVc, kDragWork, kWindWork };
 
 /// s; rows of the locked descent after full stroke.
 constexpr double kLockedOutputInterval = 1e-3;
@@ -43,7 +45,8 @@ struct Equations {
     dxdt[kVp] = dynamics.payloadAcceleration(force, x[kVc], ac);
     dxdt[kYc] = x[kVc];
     dxdt[kVc] = ac;
-    dxdt[kDragWork] = system.parachute().dragPower(x[kVc]);
+    dxdt[kDragWork] = system.canopyDragPower(x[kVc]);
+    dxdt[kWindWork] = system.windPower(x[kVc]);
     return pressureRatio;
   }
 };
@@ -118,8 +121,8 @@ public:
   /// `toGround`, when given, receives the run that stops at the ground, forked from `primary`
   /// at the step that ends it.
   void integrate(RunResult& primary, bool primaryStopsAtGround, RunResult* toGround) {
-    const double vt = system_.terminalVelocity();
-    StateVector x{0, 0, 0, -vt, 0, vt, 0};
+    const double descent = system_.steadyDescentSpeed();
+    StateVector x{0, 0, 0, -descent, 0, descent, 0, 0};
     StateVector rate;
     const double pressureRatio = equations_.evaluate(x, rate);
     initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, pressureRatio, 0, primary).motion);
@@ -206,6 +209,7 @@ private:
     s.lineTension = dynamics_.lineTension(state[kVc], rate[kVc]);
     s.gasWork = s.pistonWork;
     s.dragWork = state[kDragWork];
+    setWindWork(system_, state[kWindWork], s);
     closeEnergyLedger(system_, initialKineticEnergy_, s);
     return s;
   }

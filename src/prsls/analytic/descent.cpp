@@ -52,9 +52,7 @@ Station interpolateWithinStep(const ThreeMassSystem& system, const Station& p, c
   s.motion = {piston.position(tau),  piston.velocity(tau),  piston.acceleration(tau),
               payload.position(tau), payload.velocity(tau), payload.acceleration(tau),
               canopy.position(tau),  canopy.velocity(tau),  canopy.acceleration(tau)};
-  const Parachute& parachute = system.parachute();
-  s.dragWork = p.dragWork + tau / 2 * (parachute.dragPower(a.confluenceVelocity) +
-                                       parachute.dragPower(s.motion.confluenceVelocity));
+  addAirWorkOverStep(system, p, tau, s);
   s.impactWork = p.impactWork;
   const double initialKineticEnergy = p.kineticEnergy - p.energyResidual - totalWork(p);
   completeFromMotion(system, system.gas().stateAt(s.motion.pistonDisplacement), initialKineticEnergy, s);
@@ -108,7 +106,7 @@ double velocityUpAfterLock(const ThreeMassSystem& system, const ThreeMassMotion&
 
 LockedDescent lockedDescentOf(const ThreeMassSystem& system, const ThreeMassMotion& m) {
   return LockedDescent(lockedMass(system), system.suspendedWeight(), system.parachute().dragConstant(),
-                       -velocityUpAfterLock(system, m));
+                       -velocityUpAfterLock(system, m), system.verticalWind());
 }
 
 /// The most rows a locked descent writes: its interval widens past a thousand seconds.
@@ -142,8 +140,14 @@ void followLockedDescent(const ThreeMassSystem& system, const Station& from, con
     s.motion.confluenceDisplacement = m.confluenceDisplacement + x;
     s.motion.confluenceVelocity = v;
     s.motion.confluenceAcceleration = a;
-    // Energy of the locked body: its drag work is what the weight's work does not account for.
-    s.dragWork = from.dragWork + 0.5 * totalMass * (v * v - speedAtStart * speedAtStart) - system.suspendedWeight() * x;
+    // Energy of the locked body: the air's work is what the weight's work does not account for.
+    // Of it, a vertical wind does w·∫C1·u|u| dt, the drag's impulse from the momentum balance
+    // M·du/dt = W − C1·u|u|: W·τ − M·(u − u0), u = s + w the airspeed.
+    const double windWork =
+        system.verticalWind() * (system.suspendedWeight() * since - totalMass * (v - speedAtStart));
+    s.dragWork = from.dragWork + 0.5 * totalMass * (v * v - speedAtStart * speedAtStart) - system.suspendedWeight() * x -
+                 windWork;
+    setWindWork(system, windWorkOf(system, from) + windWork, s);
     completeFromMotion(system, lockedGas, initialKineticEnergy, s);
     return s;
   };
@@ -200,20 +204,22 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
 
 bool pistonStaysOnBottomStop(const ThreeMassSystem& system, Formulation formulation) {
   const ThreeMassDynamics dynamics(system, formulation);
-  const double vt = system.terminalVelocity(), gas = system.gas().force(0);
-  return dynamics.pistonAcceleration(gas, vt, dynamics.confluenceAcceleration(gas, vt)) < 0;
+  const double descent = system.steadyDescentSpeed(), gas = system.gas().force(0);
+  return dynamics.pistonAcceleration(gas, descent, dynamics.confluenceAcceleration(gas, descent)) < 0;
 }
 
 RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& system, bool stopsAtGround,
                           double outputInterval) {
   RunResult run = beginRun(scenario, system, "analytic", scenario.simulation.formulation);
-  const double vt = system.terminalVelocity();
+  const double descentSpeed = system.steadyDescentSpeed();
   Station start;
-  start.motion.payloadVelocity = -vt;
-  start.motion.confluenceVelocity = vt;
+  start.motion.payloadVelocity = -descentSpeed;
+  start.motion.confluenceVelocity = descentSpeed;
+  setWindWork(system, 0.0, start);
   completeFromMotion(system, system.gas().stateAt(0), system.kineticEnergy(start.motion), start);
   run.history.push_back(start);
-  const LockedDescent descent(lockedMass(system), system.suspendedWeight(), system.parachute().dragConstant(), vt);
+  const LockedDescent descent(lockedMass(system), system.suspendedWeight(), system.parachute().dragConstant(),
+                              descentSpeed, system.verticalWind());
   std::optional<double> ground;
   if (stopsAtGround && scenario.simulation.activationHeight) ground.emplace(*scenario.simulation.activationHeight);
   followLockedDescent(system, start, descent, ground, scenario.simulation.maxTime, outputInterval,

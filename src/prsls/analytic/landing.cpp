@@ -16,9 +16,10 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-/// yp, ẏp, y, ẏ, yc, ẏc, the bag's gas mass, and the drag's and the pad's work.
-using LandingState = std::array<double, 9>;
-enum : std::size_t { kYp, kVp, kY, kV, kYc, kVc, kBag, kDragWork, kPadWork };
+/// yp, ẏp, y, ẏ, yc, ẏc, the bag's gas mass, and the drag's, the pad's and a vertical wind's
+/// work (identically zero in still air, so the step control sees what it saw without it).
+using LandingState = std::array<double, 10>;
+enum : std::size_t { kYp, kVp, kY, kV, kYc, kVc, kBag, kDragWork, kPadWork, kWindWork };
 
 enum class PistonHold { Free, TopStop, BottomStop };
 
@@ -123,7 +124,7 @@ Rates Landing::ratesAt(const LandingState& x, PistonHold hold) const {
   // The generalized forces on (yp, y, yc): weights, the pad, the gas between piston and
   // cylinder, the canopy's drag; the constraints' multipliers add the line's tension.
   const Eigen::Vector3d force(r.padForce - system_.suspendedWeight(), system_.drivingForce(r.gasForce) - system_.pistonWeight(),
-                              -system_.parachute().drag(x[kVc]));
+                              -system_.canopyDrag(x[kVc]));
   Eigen::Vector3d acceleration = massInverse_ * force;
   const std::vector<Eigen::RowVector3d> rows = constraintRows(hold);
   if (!rows.empty()) {
@@ -149,8 +150,9 @@ void Landing::derivatives(const LandingState& x, LandingState& dxdt) const {
   dxdt[kYc] = x[kVc];
   dxdt[kVc] = r.canopy;
   dxdt[kBag] = r.bagRate;
-  dxdt[kDragWork] = system_.parachute().dragPower(x[kVc]);
+  dxdt[kDragWork] = system_.canopyDragPower(x[kVc]);
   dxdt[kPadWork] = r.padForce * x[kVp];
+  dxdt[kWindWork] = system_.windPower(x[kVc]);
 }
 
 Station Landing::stationAt(const LandingState& x, double t) const {
@@ -167,6 +169,7 @@ Station Landing::stationAt(const LandingState& x, double t) const {
   s.impactWork = impactWork_;
   s.extensionWork = run_.history.back().extensionWork;
   s.extensionWork[padChannel_] = x[kPadWork];
+  setWindWork(system_, x[kWindWork], s);
   PadState state = padState_;
   state.bagGasMass = x[kBag];
   const double crush = contactYp_ - x[kYp];
@@ -226,7 +229,8 @@ void Landing::follow() {
   padState_ = pad_.initialState(-contact.motion.payloadVelocity);
   const ThreeMassMotion& m = contact.motion;
   LandingState x{m.payloadDisplacement, m.payloadVelocity, m.pistonDisplacement, m.pistonVelocity,
-                 m.confluenceDisplacement, m.confluenceVelocity, padState_.bagGasMass, contact.dragWork, 0.0};
+                 m.confluenceDisplacement, m.confluenceVelocity, padState_.bagGasMass, contact.dragWork, 0.0,
+                 windWorkOf(system_, contact)};
   const double stroke = system_.stroke();
   if (contact.pistonLocked) hold_ = m.pistonDisplacement >= stroke ? PistonHold::TopStop : PistonHold::BottomStop;
   if (!scenario_.simulation.valveOpens && hold_ == PistonHold::Free) {

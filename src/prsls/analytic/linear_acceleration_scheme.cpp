@@ -68,8 +68,8 @@ LinearAccelerationScheme::LinearAccelerationScheme(const ThreeMassSystem& system
 
 Station LinearAccelerationScheme::initialStation() const {
   ThreeMassMotion motion;
-  motion.confluenceVelocity = system_.terminalVelocity();
-  motion.payloadVelocity = -system_.terminalVelocity();
+  motion.confluenceVelocity = system_.steadyDescentSpeed();
+  motion.payloadVelocity = -system_.steadyDescentSpeed();
   Trial trial{};
   trial.confluenceVelocity = motion.confluenceVelocity;
   trial.confluenceAcceleration = dynamics_.confluenceAcceleration(system_.gas().force(0), motion.confluenceVelocity);
@@ -139,15 +139,18 @@ std::optional<LinearAccelerationScheme::Trial> LinearAccelerationScheme::listing
 LinearAccelerationScheme::Trial LinearAccelerationScheme::exactTrial(const Station& previous, double gasForce,
                                                                      double dt) const {
   const ThreeMassMotion& m = previous.motion;
-  // The canopy's end velocity v solves v = A + (Δt/2)·(K − c·v|v|), the right side falling in
-  // v: one root, v = 2S/(1 + √(1 + 2c·Δt·|S|)) with S = A + K·Δt/2 (the quadratic's stable form).
+  // The canopy's end airspeed u = v + w solves u = A + w + (Δt/2)·(K − c·u|u|), the right side
+  // falling in u: one root, u = 2S/(1 + √(1 + 2c·Δt·|S|)) with S = A + w + K·Δt/2 (the
+  // quadratic's stable form); the velocity over the ground is u − w.
   const double forcing = dynamics_.confluenceForcing(gasForce), c = dynamics_.confluenceDragRate();
   const double a = m.confluenceVelocity + m.confluenceAcceleration * dt / 2.0;
   const double b = m.confluenceDisplacement + 2.0 * m.confluenceVelocity * dt / 3.0 +
                    m.confluenceAcceleration * dt * dt / 6.0;
-  const double sum = a + forcing * dt / 2.0;
+  const double wind = system_.verticalWind();
+  const double sum = system_.canopyAirspeed(a) + forcing * dt / 2.0;
   Trial trial{};
-  trial.confluenceVelocity = 2.0 * sum / (1.0 + std::sqrt(1.0 + 2.0 * c * dt * std::abs(sum)));
+  const double airspeed = 2.0 * sum / (1.0 + std::sqrt(1.0 + 2.0 * c * dt * std::abs(sum)));
+  trial.confluenceVelocity = airspeed - wind;
   trial.confluenceDisplacement = b + trial.confluenceVelocity * dt / 3.0;
   trial.confluenceAcceleration = dynamics_.confluenceAcceleration(gasForce, trial.confluenceVelocity);
   trial.pistonAcceleration =
@@ -170,8 +173,8 @@ SchemeSettings SchemeSettings::forScenario(const Scenario& scenario, const Three
   const ThreeMassDynamics dynamics(system, scenario.simulation.formulation);
   const double force = system.gas().force(0);
   const double opening =
-      dynamics.pistonAcceleration(force, system.terminalVelocity(),
-                                  dynamics.confluenceAcceleration(force, system.terminalVelocity()));
+      dynamics.pistonAcceleration(force, system.steadyDescentSpeed(),
+                                  dynamics.confluenceAcceleration(force, system.steadyDescentSpeed()));
   const double duration = opening > 0 ? std::sqrt(2 * stroke / opening) : scenario.simulation.maxTime;
   settings.maxTimeStep = 2 * duration * scenario.simulation.pistonStep / stroke;
   return settings;
@@ -413,10 +416,7 @@ Station LinearAccelerationScheme::completeStation(const Station& previous, doubl
   s.lineTension = dynamics_.lineTension(m.confluenceVelocity, m.confluenceAcceleration);
 
   s.gasWork = system_.gas().work(m.pistonDisplacement);
-  // Trapezoidal quadrature of the drag power: second order, like the scheme itself.
-  const Parachute& parachute = system_.parachute();
-  s.dragWork = previous.dragWork +
-               dt / 2.0 * (parachute.dragPower(p.confluenceVelocity) + parachute.dragPower(m.confluenceVelocity));
+  addAirWorkOverStep(system_, previous, dt, s);
   closeEnergyLedger(system_, initialKineticEnergy_, s);
   return s;
 }
@@ -428,6 +428,14 @@ void requireThreeMassScenario(const Scenario& scenario) {
                      extensions.front().description +
                          " is not in the report's three-mass model the analytic engines solve; "
                          "expected it absent, or run the multibody engine (--engine simbody)");
+  if (const ThreeMassSystem system(scenario); !(system.steadyDescentSpeed() > 0)) {
+    std::ostringstream speeds;
+    speeds.precision(4);
+    speeds << report_units::feet(scenario.wind.vertical) << " ft/s at or above the terminal velocity, "
+           << report_units::feet(system.terminalVelocity()) << " ft/s";
+    throw InputError(scenario.sourceFile, scenario.lineOf("wind.vertical"), "wind.vertical",
+                     "an updraft of " + speeds.str() + ": the system never comes down; expected less");
+  }
 }
 
 Scenario threeMassReduction(Scenario scenario) {

@@ -2,9 +2,11 @@
 /// @file
 /// The system after the piston locks at full stroke: the line has a fixed length, so payload,
 /// piston and canopy move as one body of mass M (the canopy's apparent mass included) under
-/// its weight W and the canopy's drag: M·ds/dt = W − C1·s·|s|, s the descent speed (positive
-/// down). Solved in closed form (tanh / coth / tan branches), so the analytic engine's
-/// touchdown after the stroke needs no integration. SI units; t from the lock.
+/// its weight W and the canopy's drag: M·du/dt = W − C1·u·|u|, u = s + w the descent speed
+/// through the air (positive down), s over the ground, w a steady updraft (positive up). Solved
+/// in closed form (tanh / coth / tan branches), so the analytic engine's touchdown after the
+/// stroke needs no integration; in moving air the ground's distances are the air's less w·t,
+/// and a distance's time is found by bisection on them. SI units; t from the lock.
 
 #include "prsls/export.hpp"
 
@@ -14,28 +16,39 @@ namespace prsls {
 
 class LockedDescent {
 public:
-  LockedDescent(double mass, double weight, double dragConstant, double initialDescentSpeed);
+  /// `initialDescentSpeed` over the ground; `verticalWind` below the terminal velocity.
+  LockedDescent(double mass, double weight, double dragConstant, double initialDescentSpeed, double verticalWind = 0);
 
+  /// The descent speed over the ground.
   double speed(double t) const;
   /// ds/dt.
   double acceleration(double t) const;
-  /// Distance fallen since the lock (negative while the system still rises).
+  /// Distance fallen over the ground since the lock (negative while the system still rises).
   double drop(double t) const;
-  /// The first time the drop reaches `distance` (≥ the highest point's drop, which is ≤ 0).
+  /// The first time the drop reaches `distance` on the way down: the highest point's time for
+  /// a distance at or above it (the highest point's drop is ≤ 0).
   double timeToDrop(double distance) const;
 
-  /// The descent speed once the drop is `distance`, without the time (one exponential): 0 at
-  /// and above the highest point of a rising start.
+  /// The descent speed over the ground once the drop is `distance`: 0 at and above the highest
+  /// point of a rising start. In still air without the time (one exponential).
   double speedAtDrop(double distance) const;
 
+  /// Through the air.
   double terminalVelocity() const { return terminal_; }
 
 private:
-  double mass_, weight_, drag_;
+  double airspeed(double t) const;
+  double airDrop(double t) const;
+  double airTimeToDrop(double distance) const;
+  double airSpeedAtDrop(double distance) const;
+  /// The time of the highest point over the ground (0 when the start descends).
+  double groundApexTime() const;
+
+  double mass_, weight_, drag_, wind_;
   double terminal_;  ///< √(W/C1)
   double rate_;      ///< κ = W/(M·VT), 1/s
   double length_;    ///< M/C1, m
-  double initial_;
+  double initial_;   ///< u0, through the air
   // Rising start (initial speed < 0): the time and drop of the highest point.
   double apexTime_ = 0, apexDrop_ = 0, apexAngle_ = 0;
   double phase_ = 0;  ///< atanh(s0/VT) or atanh(VT/s0), the falling branch's offset

@@ -14,7 +14,8 @@ ThreeMassSystem::ThreeMassSystem(const Scenario& scenario)
       pistonMass_(scenario.retractor.pistonWeight / scenario.environment.gravity),
       pistonWeight_(scenario.retractor.pistonWeight),
       payloadMass_((scenario.payload.suspendedWeight - scenario.retractor.pistonWeight) / scenario.environment.gravity),
-      payloadWeight_(scenario.payload.suspendedWeight - scenario.retractor.pistonWeight) {}
+      payloadWeight_(scenario.payload.suspendedWeight - scenario.retractor.pistonWeight),
+      verticalWind_(scenario.wind.vertical) {}
 
 double ThreeMassSystem::kineticEnergy(const ThreeMassMotion& m) const {
   const double pistonAbsoluteVelocity = m.payloadVelocity + m.pistonVelocity;

@@ -34,8 +34,28 @@ public:
   double payloadMass() const { return payloadMass_; }
   double payloadWeight() const { return payloadWeight_; }
   double suspendedWeight() const { return pistonWeight_ + payloadWeight_; }
-  /// Steady descent speed of the whole system before valve opening.
+  /// Steady descent speed of the whole system through the air before valve opening.
   double terminalVelocity() const { return parachute_.terminalVelocity(suspendedWeight()); }
+
+  /// The air's vertical speed, m/s, up positive (`wind.vertical`): steady and uniform here (the
+  /// analytic engine takes no gust or turbulence). Every velocity in ThreeMassMotion is over the
+  /// ground; the canopy's drag acts on its speed through the air.
+  double verticalWind() const { return verticalWind_; }
+  /// The canopy's speed down through the air, m/s: u = ẏc + w.
+  double canopyAirspeed(double confluenceVelocity) const { return confluenceVelocity + verticalWind_; }
+  /// The steady descent over the ground before valve opening, m/s down: VT − w.
+  double steadyDescentSpeed() const { return terminalVelocity() - verticalWind_; }
+  /// The canopy's drag, N, pulling up when it descends through the air: C1·u·|u|.
+  double canopyDrag(double confluenceVelocity) const { return parachute_.drag(canopyAirspeed(confluenceVelocity)); }
+  /// What the air dissipates, W (≤ 0): −C1·|u|³, the drag's power on the canopy's motion
+  /// through the air (the ledger's drag channel).
+  double canopyDragPower(double confluenceVelocity) const {
+    return parachute_.dragPower(canopyAirspeed(confluenceVelocity));
+  }
+  /// What the moving air does on the canopy, W: the drag's power on the air's own motion,
+  /// C1·u·|u|·w (the ledger's wind channel). With it, drag and wind make the drag's power on
+  /// the canopy's motion over the ground, −C1·u·|u|·ẏc.
+  double windPower(double confluenceVelocity) const { return canopyDrag(confluenceVelocity) * verticalWind_; }
 
   /// The retractor's seal and sheave friction (none in the report's model).
   const RetractorFriction& friction() const { return friction_; }
@@ -70,11 +90,12 @@ private:
   double stroke_;
   double pistonMass_, pistonWeight_;
   double payloadMass_, payloadWeight_;
+  double verticalWind_;
 };
 
 /// The accelerations of the three masses for a gas force and a canopy velocity, by the
 /// closed forms of the report (eqs. 19, 14a, 14b) or of the consistent formulation
-/// (docs/theory.md §5). Drag keeps its sign: C1·ẏc·|ẏc|. The gas force given is the gas law's; the
+/// (docs/theory.md §5). Drag keeps its sign: C1·u·|u|, u = ẏc + w the canopy's airspeed. The gas force given is the gas law's; the
 /// equations take its driving part (ThreeMassSystem::drivingForce), net of any friction.
 class ThreeMassDynamics {
 public:
@@ -82,12 +103,12 @@ public:
 
   /// ÿc (positive down) from eq. (19) or its consistent counterpart.
   double confluenceAcceleration(double gasForce, double confluenceVelocity) const;
-  /// The same equation split as ÿc = forcing(F) − dragRate·ẏc|ẏc|: the part that does not
+  /// The same equation split as ÿc = forcing(F) − dragRate·u|u|: the part that does not
   /// depend on the canopy's speed, m/s², and the drag's coefficient c2/c3, 1/m (positive), so
   /// that schemes can solve the implicit canopy equation of a step in closed form.
   double confluenceForcing(double gasForce) const;
   double confluenceDragRate() const { return c2_ / c3_; }
-  /// Line tension at the confluence point, Tc = C1·ẏc·|ẏc| + Mc·ÿc.
+  /// Line tension at the confluence point, Tc = C1·u·|u| + Mc·ÿc.
   double lineTension(double confluenceVelocity, double confluenceAcceleration) const;
   /// ÿp (positive up), eq. (14b), the same in both formulations.
   double payloadAcceleration(double gasForce, double confluenceVelocity, double confluenceAcceleration) const;
@@ -109,7 +130,8 @@ private:
 // once for all three (the same operations on the same operands, so the same bits).
 
 inline double ThreeMassDynamics::confluenceAcceleration(double gasForce, double confluenceVelocity) const {
-  return (c5_ * system_.drivingForce(gasForce) - c2_ * confluenceVelocity * std::abs(confluenceVelocity) + c4_) / c3_;
+  const double airspeed = system_.canopyAirspeed(confluenceVelocity);
+  return (c5_ * system_.drivingForce(gasForce) - c2_ * airspeed * std::abs(airspeed) + c4_) / c3_;
 }
 
 inline double ThreeMassDynamics::confluenceForcing(double gasForce) const {
@@ -117,7 +139,7 @@ inline double ThreeMassDynamics::confluenceForcing(double gasForce) const {
 }
 
 inline double ThreeMassDynamics::lineTension(double confluenceVelocity, double confluenceAcceleration) const {
-  return system_.parachute().drag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
+  return system_.canopyDrag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
 }
 
 inline double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,

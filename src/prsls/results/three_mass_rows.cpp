@@ -12,6 +12,7 @@ RunResult beginRun(const Scenario& scenario, const ThreeMassSystem& system, cons
   run.terminalVelocity = system.terminalVelocity();
   run.airDensity = scenario.environment.airDensity;
   run.suspendedMass = system.pistonMass() + system.payloadMass();
+  if (system.verticalWind() != 0) run.extensionChannels.push_back("wind");
   return run;
 }
 
@@ -25,10 +26,27 @@ void fillMotionColumns(const ThreeMassSystem& system, const GasState& gas, Stati
   s.pistonWork = gas.work;
   s.gasPressure = gas.absolutePressure;
   s.gasTemperatureRatio = gas.temperatureRatio;
-  s.parachuteForce = system.parachute().drag(m.confluenceVelocity);
+  s.parachuteForce = system.canopyDrag(m.confluenceVelocity);
   s.retraction = m.confluenceDisplacement + m.payloadDisplacement;
   s.retractionRate = m.confluenceVelocity + m.payloadVelocity;
   s.retractionAcceleration = m.confluenceAcceleration + m.payloadAcceleration;
+}
+
+void setWindWork(const ThreeMassSystem& system, double windWork, Station& station) {
+  if (system.verticalWind() == 0) return;
+  if (station.extensionWork.size() <= kWindChannel) station.extensionWork.resize(kWindChannel + 1, 0.0);
+  station.extensionWork[kWindChannel] = windWork;
+}
+
+double windWorkOf(const ThreeMassSystem& system, const Station& station) {
+  return system.verticalWind() == 0 || station.extensionWork.size() <= kWindChannel ? 0.0
+                                                                                     : station.extensionWork[kWindChannel];
+}
+
+void addAirWorkOverStep(const ThreeMassSystem& system, const Station& from, double dt, Station& to) {
+  const double v0 = from.motion.confluenceVelocity, v1 = to.motion.confluenceVelocity;
+  to.dragWork = from.dragWork + dt / 2.0 * (system.canopyDragPower(v0) + system.canopyDragPower(v1));
+  setWindWork(system, windWorkOf(system, from) + dt / 2.0 * (system.windPower(v0) + system.windPower(v1)), to);
 }
 
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station) {

@@ -28,12 +28,12 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
     extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
   }
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
-  // The analytic engine's air is still: any wind, and the planar model's swing, are the
-  // multibody engine's (a horizontal wind on the planar model).
+  // The analytic engine's air moves only up or down, steadily: a horizontal wind, a gust and the
+  // planar model's swing are the multibody engine's (a horizontal wind on the planar model).
   if (environment::windBlowsSideways(s.wind))
     extensions.push_back({"wind", "a horizontal wind (the planar model, models/prsls-planar.urdf)"});
-  else if (environment::windBlows(s.wind))
-    extensions.push_back({"wind.vertical", "a vertical wind"});
+  else if (s.wind.gust.amplitude != 0)
+    extensions.push_back({"wind.gust", "a gust (air that changes in time)"});
   if (s.payload.initialSwingAngle != 0 || s.payload.initialSwingRate != 0)
     extensions.push_back({"payload.initial_swing_angle", "a swinging payload (the planar model)"});
   if (s.payload.dragArea > 0) extensions.push_back({"payload.drag_area", "the payload's own drag (the planar model)"});
