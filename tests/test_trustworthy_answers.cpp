@@ -444,6 +444,21 @@ TEST(SweepOptions, WordsAreSweepValues) {
   EXPECT_THROW(loadSweepPlan((dir / "bad.yaml").string()), InputError);
 }
 
+TEST(SweepOptions, AGridOverAWordKeyWritesEveryFileWithoutAScatterAgainstIt) {
+  // Found by hand: the scatter of impact speed against simulation.scheme took each word's cell
+  // as a number (NaN), the plot refused it, and the finished sweep wrote nothing.
+  const fs::path dir = scratch();
+  write(dir / "s.yaml", "base: " + tustinPath() +
+                            "\ngrid:\n  retractor.initial_pressure: {from: 200 psi, to: 240 psi, steps: 2}\n"
+                            "  simulation.scheme: [listing, adaptive]\n");
+  const test::Outcome outcome = test::runPrsls({"sweep", (dir / "s.yaml").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(outcome.code, 0) << outcome.err;
+  EXPECT_TRUE(fs::exists(dir / "out/sweep.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out/plots/impact-speed-vs-retractor-initial-pressure.png"));
+  for (const auto& entry : fs::directory_iterator(dir / "out/plots"))
+    EXPECT_EQ(entry.path().filename().string().find("scheme"), std::string::npos) << entry.path();
+}
+
 TEST(SweepOptions, AnAutoEngineRunsEachCaseOnTheEngineRunWouldChoose) {
   const fs::path dir = scratch();
   // The elastic scenario has a valve opening time: the analytic engine refuses it, so every

@@ -183,6 +183,10 @@ std::vector<PlotSpec> sweepPlots(const SweepPlan& plan, const SweepStatistics& s
   // Against each varied key, a dot per case (every k-th of a large sweep).
   const std::vector<std::string> columns = plan.columns();
   for (std::size_t k = 0; k < columns.size(); ++k) {
+    // A key in words (simulation.scheme: [listing, adaptive]) has no axis of numbers: its cases
+    // compare in sweep.csv and the report's tables, not against a scale.
+    if (std::any_of(cases.keyValues[k].begin(), cases.keyValues[k].end(), [](double v) { return !std::isfinite(v); }))
+      continue;
     PlotSpec scatter{"Impact speed vs " + columns[k].substr(0, columns[k].find(' ')), columns[k], axis, {}};
     Series during2{"lands during the retraction", {}, {}}, after2{"lands after the stroke", {}, {}};
     during2.style = after2.style = Series::Style::Dots;

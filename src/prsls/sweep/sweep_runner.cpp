@@ -63,14 +63,17 @@ bool mayDrift(const SweepPlan& plan) {
   const YAML::Node& base = plan.base;
   const char* planarKeys[] = {"payload.initial_swing_angle", "payload.initial_swing_rate", "payload.drag_area",
                               "parachute.distance_from_payload"};
-  bool drifts = static_cast<bool>(base["wind"]);
+  // A steady vertical wind alone moves nothing sideways (it runs on the one-dimensional models).
+  bool drifts = false;
+  if (const YAML::Node wind = base["wind"]; wind && wind.IsMap())
+    for (const auto& entry : wind) drifts = drifts || entry.first.as<std::string>() != "vertical";
   for (const char* key : planarKeys) {
     const std::string dotted(key);
     const std::size_t dot = dotted.find('.');
     drifts = drifts || (base[dotted.substr(0, dot)] && base[dotted.substr(0, dot)][dotted.substr(dot + 1)]);
   }
   for (const std::string& column : plan.columns()) {
-    drifts = drifts || column.rfind("wind.", 0) == 0;
+    drifts = drifts || (column.rfind("wind.", 0) == 0 && column != "wind.vertical");
     for (const char* key : planarKeys) drifts = drifts || column.rfind(key, 0) == 0;
   }
   return drifts;
