@@ -71,6 +71,50 @@ TEST(HoneycombLanding, APadTooThinBottomsOutAndSaysSo) {
   EXPECT_TRUE(summary.landing->bottomedOut);
 }
 
+TEST(HoneycombLanding, APayloadThrownUpByThePistonsLockComesBackToRestOnTheCrushedCells) {
+  // Found by hand (a 3 ft/s updraft: a slow contact before full stroke, the canopy released):
+  // the piston locked while the payload crushed, its impulse threw the payload up, and the
+  // honeycomb, still counted as crushing, pushed it up at its plateau (17 g, to 59 in/s); once
+  // spent, the payload fell back through the crushed cells' end with nothing under it. A lock
+  // that throws the payload up spends the plateau; back at the crushed cells' end it crushes
+  // fresh ones again and stops there.
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  const Scenario s = loadScenarioText(text + "wind: {vertical: 3 ft/s}\nlanding:\n  pad: honeycomb\n  crush_stress: 8 psi\n"
+                                             "  pad_area: 1 ft^2\n  pad_thickness: 6 in\n  follow_for: 0.4 s\n"
+                                             "simulation:\n  scheme: adaptive\n  max_time: 4 s\n  activation_height: 10 ft\n",
+                                      "t.yaml");
+  SimbodySettings tight;
+  tight.accuracy = 1e-12;
+  const RunResult analytic = runEngine(Engine::Analytic, s), multibody = runEngine(Engine::Simbody, s, tight);
+  for (const RunResult* run : {&analytic, &multibody}) {
+    SCOPED_TRACE(run->engine);
+    ASSERT_TRUE(run->landing.has_value());
+    EXPECT_EQ(run->landing->endedBy, "rest");
+    EXPECT_FALSE(run->landing->bottomedOut);
+    const std::size_t crushColumn = run->declaredColumns.size() - 3, forceColumn = crushColumn + 1;
+    bool thrownUp = false;
+    double deepest = 0;
+    for (const Station& row : run->history) {
+      if (row.declaredValues.empty() || !(row.declaredValues[crushColumn] > 0)) continue;
+      const double crush = row.declaredValues[crushColumn], push = row.declaredValues[forceColumn];
+      thrownUp = thrownUp || (row.motion.payloadVelocity > 0 && push == 0);
+      // Nothing pushes only above the crushed cells' end: deeper, the honeycomb crushes at σ·A.
+      if (push == 0) {
+        EXPECT_LE(crush, deepest + 1e-9) << row.time;
+      } else {
+        EXPECT_NEAR(push, 8 * kPsi * kSquareFoot, 1e-6) << row.time;
+      }
+      deepest = std::max(deepest, crush);
+    }
+    EXPECT_TRUE(thrownUp);
+    EXPECT_LT(run->landing->peakDeceleration, 18 * 9.80665);  // the plateau's σ·A/m, no spike
+  }
+  EXPECT_NEAR(analytic.landing->strokeUsed, multibody.landing->strokeUsed, 1e-6 * kInch);
+  ASSERT_TRUE(analytic.landing->timeToRest && multibody.landing->timeToRest);
+  EXPECT_NEAR(*analytic.landing->timeToRest, *multibody.landing->timeToRest, 1e-9);
+}
+
 TEST(HoneycombLanding, TheFlightsOutputsStayTheFlights) {
   const Scenario s = tustinLanding("  pad: honeycomb\n  pad_area: 0.25 ft^2\n  pad_thickness: 30 in\n  crush_stress: 10 psi\n", "",
                                    "  max_time: 4 s\n  activation_height: 14 ft\n");
@@ -195,8 +239,10 @@ TEST(LandingEngines, AgreeOnEveryLandingOutputOverSeededDesignsAndPads) {
     text = text.substr(0, text.find("simulation:"));
     const std::string pressure = std::to_string(190 + 80 * unit(draws));
     text.replace(text.find("220 psi"), 7, pressure + " psi");
-    const Scenario s = loadScenarioText(text + "landing:\n" + pad.str() + "simulation:\n" + simulation.str(), "t.yaml");
-    SCOPED_TRACE(pressure + " psi\n" + pad.str() + simulation.str());
+    // Every other draw in a steady vertical wind: slower and faster contacts, locks mid-crush.
+    const std::string wind = draw % 2 ? "wind: {vertical: " + std::to_string(-4 + 8 * unit(draws)) + " ft/s}\n" : "";
+    const Scenario s = loadScenarioText(text + wind + "landing:\n" + pad.str() + "simulation:\n" + simulation.str(), "t.yaml");
+    SCOPED_TRACE(pressure + " psi\n" + wind + pad.str() + simulation.str());
     const RunResult a = runEngine(Engine::Analytic, s), b = runEngine(Engine::Simbody, s, tight);
     ASSERT_TRUE(a.landing && b.landing);
     const RunResult::Landing &x = *a.landing, &y = *b.landing;

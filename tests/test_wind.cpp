@@ -25,6 +25,7 @@
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/trigger.hpp"
 #include "test_support.hpp"
 
@@ -448,11 +449,57 @@ TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {
     tipped += cells[column("tips_over")] == "true";
     // Each case's horizontal touchdown speed is its own (a wind of its own): a number in every row.
     EXPECT_FALSE(cells[column("impact_horizontal_speed_ft_s")].empty());
+    // Its sheared, turbulent wind depends on where the ground is: no other height is read off it.
+    EXPECT_TRUE(cells[column("optimal_activation_height_in")].empty());
   }
   EXPECT_EQ(rows, 6);
   const std::string json = test::slurp(dir / "out/sweep.json");
   EXPECT_NE(json.find("\"tipped_over\": " + std::to_string(tipped)), std::string::npos) << json;
   EXPECT_NE(json.find("\"judged\": 6"), std::string::npos);
+}
+
+TEST(WindAndHeights, AWindThatDependsOnTheGroundRefusesEveryStudyThatReadsHeightsOffOneRun) {
+  // Found by hand: `prsls activation` on the shipped wind scenario put its ground 1e9 m below
+  // the drop (a run past any ground), where the power law blows at 14 times its 33 ft speed,
+  // and answered with a firing height.
+  const std::string wind = test::sourcePath("assets/scenarios/tustin-1994-04-20-wind.yaml");
+  const std::filesystem::path dir = test::scratchFolder("wind-heights-");
+  const std::vector<std::vector<std::string>> commands = {
+      {"activation", wind, "--out", (dir / "a").string()},
+      {"chart", wind, "--vary", "payload.weight", "--from", "50 lbf", "--to", "70 lbf", "--step", "10 lbf", "--out", (dir / "c").string()},
+      {"design", wind, "--target-speed", "10 ft/s", "--out", (dir / "d").string()}};
+  for (const std::vector<std::string>& command : commands) {
+    const test::Outcome o = test::runPrsls(command);
+    EXPECT_EQ(o.code, 2) << command[0] << ": " << o.err;
+    EXPECT_NE(o.err.find("wind.profile"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("cannot stand for every activation height"), std::string::npos) << o.err;
+    EXPECT_FALSE(std::filesystem::exists(command.back())) << command[0];  // nothing written
+  }
+  // Turbulence alone (a uniform profile) names its own key.
+  try {
+    requireAirIndependentOfGround(tustin("wind: {speed: 10 kn, turbulence: dryden, turbulence_wind_20ft: 10 kn}\n"),
+                                  "an activation study");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wind.turbulence"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WindAndHeights, InAUniformSteadyWindOneRunPastTheGroundStandsForEveryHeight) {
+  // The air is the same at every height and the drift before valve opening steady: the impact
+  // at H read off one run past the ground is the run fired at H, on the planar model.
+  const Scenario s = tustin("wind: {speed: 12 kn, gust: {amplitude: 6 ft/s, duration: 0.6 s, start_time: 0.3 s}}\n");
+  requireAirIndependentOfGround(s, "an activation study");
+  const RunResult past = runEngine(Engine::Simbody, pastAnyGround(s), tightSettings());
+  const ImpactCurve curve(past);
+  for (const double feet : {9.0, 14.0, 19.0}) {
+    Scenario at = s;
+    at.simulation.activationHeight = feet * kFoot;
+    const RunResult own = runEngine(Engine::Simbody, at, tightSettings());
+    const std::optional<ImpactPoint> read = curve.at(feet * kFoot);
+    ASSERT_TRUE(read && own.impact) << feet;
+    EXPECT_NEAR(read->speed / own.impact->speed, 1.0, 1e-6) << feet << " ft";
+  }
 }
 
 TEST(WindRefusals, NameTheKeyAndWhatWouldDo) {

@@ -251,7 +251,7 @@ void Landing::follow() {
     double stepEnd = std::min(b, end);
     LandingState x0 = stateAt(a), x1 = stateAt(stepEnd);
     // The events of the step, each a witness that is positive before it; the first wins.
-    enum Event { None, Stroke, Bottom, Release, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
+    enum Event { None, Stroke, Bottom, Release, Turn, Recontact, Kink, Contact, Vent, Slacken, Tighten } first = None;
     double firstTime = stepEnd;
     const auto watch = [&](Event e, auto witness) {
       if (!(witness(x0) > 0) || witness(x1) > 0) return;
@@ -269,6 +269,8 @@ void Landing::follow() {
       watch(Release, [&](const LandingState& s) { return -ratesAt(s, PistonHold::Free).piston; });
     if (pad_.kind() == LandingPad::Honeycomb && !padState_.plateauSpent)
       watch(Turn, [&](const LandingState& s) { return -s[kVp]; });
+    if (pad_.mayMeetFreshCells(padState_))
+      watch(Recontact, [&](const LandingState& s) { return LandingPadLaw::freshCellsWitness(crush(s), padState_); });
     // The pad's law changes where it bottoms out and where the payload leaves or meets the ground.
     watch(Kink, [&](const LandingState& s) { return usable - crush(s); });
     watch(Kink, [&](const LandingState& s) { return crush(s) - usable; });
@@ -295,18 +297,24 @@ void Landing::follow() {
       continue;
     }
     LandingState next = atEnd;
+    // The payload stops on a honeycomb, or an impulse throws it up: the plateau is spent there.
+    const auto spendPlateau = [&](bool stopped) {
+      padState_.plateauSpent = true;
+      padState_.crushedTo = crush(next);
+      if (stopped && !(ratesAt(next).payload > 0)) {  // back down into a honeycomb that holds: at rest
+        recorder.holdFrom(firstTime);
+        endedBy = "rest";
+      }
+    };
+    const auto thrownUp = [&] {
+      return pad_.kind() == LandingPad::Honeycomb && !padState_.plateauSpent && crush(next) >= 0 && next[kVp] >= 0;
+    };
     switch (first) {
       case Stroke: lock(next, PistonHold::TopStop); break;
       case Bottom: lock(next, PistonHold::BottomStop); break;
       case Release: hold_ = PistonHold::Free; break;
-      case Turn: {
-        padState_.plateauSpent = true;
-        if (!(ratesAt(next).payload > 0)) {  // back down into a honeycomb that holds: at rest
-          recorder.holdFrom(firstTime);
-          endedBy = "rest";
-        }
-        break;
-      }
+      case Turn: spendPlateau(true); break;
+      case Recontact: padState_.plateauSpent = false; break;
       case Vent: padState_.ventOpen = true; break;
       case Slacken: slackenAt(next); break;
       case Tighten: {
@@ -317,6 +325,7 @@ void Landing::follow() {
       }
       default: break;
     }
+    if ((first == Stroke || first == Bottom || first == Tighten) && thrownUp()) spendPlateau(next[kVp] == 0);
     if (std::string(endedBy) == "rest") break;
     if (first == Stroke || first == Bottom || first == Tighten) addRow(next, firstTime);  // the jump in speed shows
     if (firstTime >= end) break;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <ostream>
 
+#include "prsls/touchdown/trigger.hpp"
 #include "prsls/cli/command.hpp"
 #include "prsls/cli/options.hpp"
 #include "prsls/output/design_files.hpp"
@@ -95,6 +96,7 @@ std::string modelForDesign(const YAML::Node& base, const Scenario& scenario, con
 
 int designRetractor(const DesignOptions& options, const Invocation& io) {
   const Scenario scenario = loadScenarioFile(options.scenario);  // a bad scenario is refused before any search
+  requireAirIndependentOfGround(scenario, "a design search");
   warnDeprecations(scenario, io.err);
   if (options.outOption->count() > 0 && options.out.empty())
     throw InputError("", 0, "--out", "expected a folder, got an empty path");

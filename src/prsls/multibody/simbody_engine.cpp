@@ -115,6 +115,12 @@ private:
   /// payload's first stop on a honeycomb, bottoming, leaving and meeting the ground, the vent's
   /// burst), its rows and the recorder's stretch; true when the landing ends.
   bool landingStep(const Snapshot& advanced);
+  /// A crushing payload on a fresh honeycomb that an impulse left moving up (or stopped).
+  bool thrownUp(const State& state) const;
+  bool heldAtRest(State& state, double at);
+  /// After a lock in the landing: spends the plateau of a honeycomb the lock threw the payload
+  /// up from, re-initializing the integrator; true when that leaves it at rest (the landing ends).
+  bool spendPlateauIfThrownUp(const State& locked, double at);
   /// The payload on the dense output at t for the recorder, from a realized state.
   LandingRecorder::Kinematics landingAt(const Snapshot& advanced, double t) const;
   /// The realized state at t in the step to `advanced`, in the scratch state (valid until the
@@ -578,9 +584,36 @@ void Integration::endLanding(const char* endedBy) {
   run_.landing = recorder_->finish(-run_.history.back().extensionWork.back(), endedBy);
 }
 
+bool Integration::thrownUp(const State& state) const {
+  return pad_->law().kind() == LandingPad::Honeycomb && !pad_->padState(state).plateauSpent && pad_->crush(state) >= 0 &&
+         pad_->body().getBodyOriginVelocity(state)[2] >= 0;
+}
+
+/// At a stop on a spent honeycomb: held there (the landing ends at rest) unless it accelerates up.
+bool Integration::heldAtRest(State& state, double at) {
+  sys_.system().realize(state, Stage::Acceleration);
+  if (pad_->body().getBodyOriginAcceleration(state)[2] > 0) return false;
+  recorder_->holdFrom(at);  // back down into a honeycomb that holds it
+  endLanding("rest");
+  return true;
+}
+
+bool Integration::spendPlateauIfThrownUp(const State& locked, double at) {
+  State thrown = locked;
+  sys_.system().realize(thrown, Stage::Velocity);
+  if (!thrownUp(thrown)) return false;
+  const bool stopped = pad_->body().getBodyOriginVelocity(thrown)[2] == 0;
+  pad_->spendPlateau(thrown);
+  if (stopped && heldAtRest(thrown, at)) return true;
+  integrator_->initialize(thrown);
+  previous_ = sampler_.capture(integrator_->getState());
+  previous_.impactWork = impactWork_;
+  return false;
+}
+
 bool Integration::landingStep(const Snapshot& advanced) {
   // The events, each a witness of the realized state positive before it; the first wins.
-  enum Event { None, Piston, Release, Turn, Kink, Contact, Vent, Slacken, Tighten } first = None;
+  enum Event { None, Piston, Release, Turn, Recontact, Kink, Contact, Vent, Slacken, Tighten } first = None;
   const double t0 = previous_.time, t1 = std::min(advanced.time, endTime_);
   double at = t1;
   scratch_ = integrator_->getAdvancedState();  // the pattern of every evaluation in this step
@@ -597,8 +630,10 @@ bool Integration::landingStep(const Snapshot& advanced) {
   // On its bottom stop (not a valve that never opened), the piston leaves it where the gas would
   // lift it: the stop would have to pull.
   if (onBottomStop_ && !pistonHeldShut_) watch(Release, [&](const State& s) { return stopReaction(sys_, s); });
-  if (pad_->law().kind() == LandingPad::Honeycomb && !startPad.plateauSpent)
-    watch(Turn, [&](const State& s) { return -body.getBodyOriginVelocity(s)[2]; });
+  const bool honeycomb = pad_->law().kind() == LandingPad::Honeycomb;
+  if (honeycomb && !startPad.plateauSpent) watch(Turn, [&](const State& s) { return -body.getBodyOriginVelocity(s)[2]; });
+  if (pad_->law().mayMeetFreshCells(startPad))
+    watch(Recontact, [&](const State& s) { return LandingPadLaw::freshCellsWitness(pad_->crush(s), startPad); });
   watch(Kink, [&](const State& s) { return usable - pad_->crush(s); });
   watch(Kink, [&](const State& s) { return pad_->crush(s) - usable; });
   watch(Contact, [&](const State& s) { return pad_->crush(s); });
@@ -632,17 +667,13 @@ bool Integration::landingStep(const Snapshot& advanced) {
   add(recording_, event);
   switch (first) {
     case Piston: {
-      lockAt(event, next, piston.kind == Crossing::FullStroke);
-      return false;  // lockAt re-initialized the integrator from the locked state
+      lockAt(event, next, piston.kind == Crossing::FullStroke);  // re-initializes the integrator
+      return spendPlateauIfThrownUp(integrator_->getState(), at);
     }
+    case Recontact: pad_->resumePlateau(next); break;
     case Turn: {
       pad_->spendPlateau(next);
-      sys_.system().realize(next, Stage::Acceleration);
-      if (!(body.getBodyOriginAcceleration(next)[2] > 0)) {  // back down into a honeycomb that holds it
-        recorder_->holdFrom(at);
-        endLanding("rest");
-        return true;
-      }
+      if (heldAtRest(next, at)) return true;
       break;
     }
     case Vent: pad_->openVent(next); break;
@@ -664,6 +695,11 @@ bool Integration::landingStep(const Snapshot& advanced) {
       Snapshot jumped = sampler_.capture(next);
       jumped.impactWork = impactWork_;
       add(recording_, jumped);  // the jump in speed shows
+      if (thrownUp(next)) {
+        const bool stopped = pad_->body().getBodyOriginVelocity(next)[2] == 0;
+        pad_->spendPlateau(next);
+        if (stopped && heldAtRest(next, at)) return true;
+      }
       break;
     }
     default: break;

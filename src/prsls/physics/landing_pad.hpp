@@ -11,7 +11,10 @@
 /// f·thickness it has densified, and a stiff spring k·(d − f·t) adds to it (bottoming). It does
 /// not spring back: once the payload first stops on it (ḋ falls to zero) the plateau is spent
 /// (PadState::plateauSpent) and only the densified spring can push; a payload that stops before
-/// densifying is held where it stopped (the engines end the landing there, at rest).
+/// densifying is held where it stopped (the engines end the landing there, at rest). An impulse
+/// that throws a crushing payload up (the piston locking, the lines jerking taut) spends it too;
+/// a payload that leaves it and comes back down to the crushed cells' end (PadState::crushedTo)
+/// crushes fresh cells at the plateau again.
 ///
 /// Airbag: a bag of constant footprint A and height h, V = A·(h − d), holding air that was at
 /// the drop zone's temperature and the bag's initial pressure at contact. The gas in the bag
@@ -39,7 +42,10 @@ struct PadState {
   double bagGasMass = 0;      ///< kg, airbag
   double soilDamping = 0;     ///< s/m, soil: Hunt–Crossley's α at this landing's contact speed
   bool ventOpen = false;      ///< airbag: the vent has burst
-  bool plateauSpent = false;  ///< honeycomb: the payload has stopped on it once
+  bool plateauSpent = false;  ///< honeycomb: the payload has stopped on it (or been thrown up off it)
+  /// m, honeycomb: the crush where it was spent, the crushed cells' end. A payload that leaves
+  /// and comes back down meets fresh cells there, which crush at the plateau again.
+  double crushedTo = 0;
 };
 
 class LandingPadLaw {
@@ -66,6 +72,12 @@ public:
   double ventBurstWitness(double crush, const PadState& state) const {
     return bagGaugePressure(crush, state) - burstPressure_;
   }
+  /// A spent honeycomb's fresh cells met again as a witness, m, falling through zero where the
+  /// payload comes back down to the crushed cells' end. It starts a picometre positive at the
+  /// instant the plateau is spent, so that a payload thrown up and back within one integrator
+  /// step is seen (a witness that starts at zero would be skipped there).
+  bool mayMeetFreshCells(const PadState& state) const { return kind_ == LandingPad::Honeycomb && state.plateauSpent; }
+  static double freshCellsWitness(double crush, const PadState& state) { return state.crushedTo + 1e-12 - crush; }
   /// m, where the pad bottoms out (its usable stroke).
   double usableStroke() const { return usableStroke_; }
 

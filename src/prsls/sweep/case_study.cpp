@@ -8,6 +8,7 @@
 #include "prsls/analytic/detail/descent.hpp"
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/scenario/output_units.hpp"
+#include "prsls/touchdown/trigger.hpp"
 
 namespace prsls {
 
@@ -44,6 +45,7 @@ CaseDescent descentOf(Engine engine, RunResult pastGround, const Scenario& scena
 }  // namespace
 
 CaseDescent caseDescent(Engine engine, const Scenario& scenario) {
+  requireAirIndependentOfGround(scenario, "a study of activation heights");
   Scenario toStroke = scenario;
   toStroke.simulation.activationHeight.reset();
   return descentOf(engine, runToGroundAndPast(engine, toStroke).pastGround, toStroke);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/util/number_format.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -193,7 +194,11 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     const CaseRuns runs = caseRuns(caseEngine(settings.engine, scenario), scenario);
     const CaseDescent& descent = runs.descent;
     const Summary summary = summarize(runs.ownRun(), settings.targetSpeed);
-    const auto s = activationStudyOf(descent, {settings.altimeterError, settings.targetSpeed, settings.cliffMargin, {}});
+    // Where the wind depends on the ground, the case's run stands for its own activation height
+    // only: no study of other heights is read off it (its columns stay empty).
+    const auto s = environment::windDependsOnGround(scenario.wind)
+                       ? std::nullopt
+                       : activationStudyOf(descent, {settings.altimeterError, settings.targetSpeed, settings.cliffMargin, {}});
     const Outcome outcome = caseOutcome(summary, s, settings.targetSpeed);
     for (const SummaryField& field : summaryFields(summary))
       if (inSweep(field.key)) row += "," + (field.key == "outcome" ? std::string(toString(outcome)) : cell(field));

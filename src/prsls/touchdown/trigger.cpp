@@ -1,5 +1,6 @@
 #include "prsls/touchdown/trigger.hpp"
 
+#include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/util/proportion.hpp"
 #include "prsls/util/detail/random_draws.hpp"
@@ -49,7 +50,21 @@ double reach(const Scenario& s) {
 
 }  // namespace
 
+void requireAirIndependentOfGround(const Scenario& s, const std::string& what) {
+  if (!environment::windDependsOnGround(s.wind)) return;
+  const bool sheared = environment::windSheared(s.wind);
+  const char* key = sheared ? "wind.profile" : "wind.turbulence";
+  const std::string file = s.sourceFile.empty() ? "the scenario" : s.sourceFile;
+  throw InputError(file, s.lineOf(key), key,
+                   std::string(sheared ? "a " + std::string(environment::toString(s.wind.profile)) + " wind changes"
+                                       : "Dryden turbulence changes (its scales and draws follow the height)") +
+                       " with the height above the ground, so one run past the ground cannot stand for every "
+                       "activation height in " + what +
+                       "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height");
+}
+
 Scenario pastAnyGround(const Scenario& scenario) {
+  requireAirIndependentOfGround(scenario, "an activation study");
   Scenario past = scenario;
   past.trigger.sensor = TriggerSensor::Ideal;
   past.simulation.activationHeight = 1e9;  // m

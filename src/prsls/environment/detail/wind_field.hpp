@@ -22,6 +22,12 @@ inline bool windBlows(const WindSpec& w) {
 }
 /// The field depends on height (a profile other than uniform).
 inline bool windSheared(const WindSpec& w) { return w.speed != 0 && w.profile != WindProfile::Uniform; }
+/// The air after valve opening depends on where the ground is: a sheared profile, or Dryden
+/// turbulence (its scales follow the height, its draws their correlation times). One run past
+/// any ground then stands for no activation height but its own.
+inline bool windDependsOnGround(const WindSpec& w) {
+  return windSheared(w) || (w.turbulence == Turbulence::Dryden && w.turbulenceWind20ft > 0);
+}
 
 const char* toString(WindProfile profile);
 const char* toString(Turbulence turbulence);
