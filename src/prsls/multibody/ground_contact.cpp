@@ -40,7 +40,6 @@ PadState PadContactForce::padState(const State& state) const {
   pad.bagGasMass = z(state, kBagMass);
   pad.ventOpen = z(state, kVentOpen) > 0.5;
   pad.plateauSpent = z(state, kPlateauSpent) > 0.5;
-  pad.crushedTo = z(state, kCrushedTo);
   pad.soilDamping = z(state, kSoilDamping);
   return pad;
 }
@@ -51,7 +50,6 @@ void PadContactForce::begin(State& state, double contactSpeed) const {
   updZ(state, kBagMass) = initial.bagGasMass;
   updZ(state, kVentOpen) = initial.ventOpen ? 1 : 0;
   updZ(state, kPlateauSpent) = 0;
-  updZ(state, kCrushedTo) = 0;
   updZ(state, kBegun) = 1;
 }
 

@@ -101,12 +101,7 @@ public:
   /// The latches, set between steps (the integrator is then re-initialized from the state).
   void begin(SimTK::State& state, double contactSpeed) const;
   void openVent(SimTK::State& state) const { updZ(state, kVentOpen) = 1; }
-  /// Spends a honeycomb's plateau at the crush now (state at Position or later).
-  void spendPlateau(SimTK::State& state) const {
-    const double crushNow = crush(state);
-    updZ(state, kPlateauSpent) = 1;
-    updZ(state, kCrushedTo) = crushNow;
-  }
+  void spendPlateau(SimTK::State& state) const { updZ(state, kPlateauSpent) = 1; }
   /// Fresh cells meet the payload again at the crushed cells' end.
   void resumePlateau(SimTK::State& state) const { updZ(state, kPlateauSpent) = 0; }
   /// The pad's push now, N, up (zero before the landing begins).
@@ -134,7 +129,7 @@ public:
   void writeStates(SimTK::State& state, const double* values) const override;
 
 private:
-  enum : int { kBagMass, kBegun, kVentOpen, kPlateauSpent, kSoilDamping, kCrushedTo, kStates };
+  enum : int { kBagMass, kBegun, kVentOpen, kPlateauSpent, kSoilDamping, kStates };
   double z(const SimTK::State& state, int i) const { return state.getZ(forces_)[firstZ_ + i]; }
   double& updZ(SimTK::State& state, int i) const { return state.updZ(forces_)[firstZ_ + i]; }
   double bagRate(const SimTK::State& state) const;

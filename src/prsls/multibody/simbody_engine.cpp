@@ -149,6 +149,13 @@ private:
   bool landing_ = false, pistonHeldShut_ = false;
   bool linesTaut_ = false;             ///< in the landing: a kept canopy's lines pulling
   double gapAtSlack_ = 0, gapSign_ = 1;  ///< the pulleys' Σ c·q where they went slack, and its sense
+  /// m, a spent honeycomb's crushed cells' end (PadState::crushedTo): the engine's, not the
+  /// state's (an auxiliary state more would change the integrator's error norm).
+  double crushedTo_ = 0;
+  void spendPlateau(State& state) {
+    crushedTo_ = pad_->crush(state);
+    pad_->spendPlateau(state);
+  }
   /// The pulleys' Σ c·q (constant while the line is taut) and its second derivative (state at
   /// Acceleration).
   double pulleyGap(const State& state) const;
@@ -603,7 +610,7 @@ bool Integration::spendPlateauIfThrownUp(const State& locked, double at) {
   sys_.system().realize(thrown, Stage::Velocity);
   if (!thrownUp(thrown)) return false;
   const bool stopped = pad_->body().getBodyOriginVelocity(thrown)[2] == 0;
-  pad_->spendPlateau(thrown);
+  spendPlateau(thrown);
   if (stopped && heldAtRest(thrown, at)) return true;
   integrator_->initialize(thrown);
   previous_ = sampler_.capture(integrator_->getState());
@@ -617,7 +624,8 @@ bool Integration::landingStep(const Snapshot& advanced) {
   const double t0 = previous_.time, t1 = std::min(advanced.time, endTime_);
   double at = t1;
   scratch_ = integrator_->getAdvancedState();  // the pattern of every evaluation in this step
-  const PadState startPad = pad_->padState(landingStateAt(advanced, t0));
+  PadState startPad = pad_->padState(landingStateAt(advanced, t0));
+  startPad.crushedTo = crushedTo_;
   const auto watch = [&](Event e, const std::function<double(const State&)>& witness) {
     if (!(witness(landingStateAt(advanced, t0)) > 0) || witness(landingStateAt(advanced, t1)) > 0) return;
     const double when = util::bisectTime(t0, t1, [&](double t) { return witness(landingStateAt(advanced, t)) > 0; });
@@ -672,7 +680,7 @@ bool Integration::landingStep(const Snapshot& advanced) {
     }
     case Recontact: pad_->resumePlateau(next); break;
     case Turn: {
-      pad_->spendPlateau(next);
+      spendPlateau(next);
       if (heldAtRest(next, at)) return true;
       break;
     }
@@ -697,7 +705,7 @@ bool Integration::landingStep(const Snapshot& advanced) {
       add(recording_, jumped);  // the jump in speed shows
       if (thrownUp(next)) {
         const bool stopped = pad_->body().getBodyOriginVelocity(next)[2] == 0;
-        pad_->spendPlateau(next);
+        spendPlateau(next);
         if (stopped && heldAtRest(next, at)) return true;
       }
       break;
