@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "prsls/engines/run_engine.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/field_chart.hpp"
+#include "prsls/touchdown/trigger.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -24,6 +28,61 @@ std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
     rows.push_back(cells);
   }
   return rows;
+}
+
+TEST(FieldChart, WithTriggerDrawsEachRowsProbabilityIsItsDrawsRunOneByOne) {
+  // The chart reads each draw's impact off one run past the ground; here every draw of the
+  // altimeter at the row's setting and pressure is run on its own and counted.
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20-altimeter.yaml");
+  const YAML::Node base = YAML::LoadFile(file);
+  ChartRequest request;
+  request.fromWeight = request.toWeight = 80 * 4.4482216152605;
+  request.weightStep = 10 * 4.4482216152605;
+  request.targetSpeed = 8.5 * 0.3048;  // tight: near the worst impact within ±1 ft
+  request.altimeterError = 0.3048;
+  request.pressureStep = 10 * 6894.757293168361;
+  request.settingStep = 0.5 * 0.3048;
+  request.triggerDraws = 60;
+  const std::vector<ChartRow> rows = fieldChart(base, file, fs::path(file).parent_path().string(), request);
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_TRUE(rows[0].lands) << rows[0].note;
+  ASSERT_TRUE(rows[0].trigger.has_value());
+  const TriggerSetting& chosen = *rows[0].trigger;
+  YAML::Node charged = YAML::Clone(base);
+  charged["payload"]["weight"] = "80 lbf";
+  std::ostringstream psi;
+  psi.precision(17);
+  psi << rows[0].pressure / 6894.757293168361 << " psi";
+  charged["retractor"]["initial_pressure"] = psi.str();
+  Scenario s = scenarioFromYaml(charged, file, fs::path(file).parent_path().string());
+  s.trigger.threshold = chosen.setting;
+  const double vt = runEngine(Engine::Analytic, pastAnyGround(s)).terminalVelocity;
+  long soft = 0;
+  for (long d = 0; d < request.triggerDraws; ++d) {
+    const TriggerFiring firing = fireTrigger(s, vt, static_cast<std::uint64_t>(d));
+    ASSERT_TRUE(firing.fired) << d;
+    Scenario own = s;
+    own.trigger.sensor = TriggerSensor::Ideal;
+    own.simulation.activationHeight = firing.openingHeight;
+    const RunResult run = runEngine(Engine::Analytic, own);
+    ASSERT_TRUE(run.impact.has_value()) << d;
+    soft += run.impact->speed <= request.targetSpeed;
+  }
+  EXPECT_EQ(soft, chosen.soft);
+  EXPECT_GT(chosen.soft, 0);
+  EXPECT_DOUBLE_EQ(chosen.probability, static_cast<double>(soft) / static_cast<double>(request.triggerDraws));
+  EXPECT_LE(chosen.ciLow, chosen.probability);
+  EXPECT_GE(chosen.ciHigh, chosen.probability);
+}
+
+TEST(FieldChart, TriggerDrawsWithoutASensorAreRefusedNamingTheOption) {
+  const fs::path dir = test::scratchFolder("prsls-chart-");
+  const auto refused = test::runPrsls({"chart", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--from", "50 lbf",
+                                       "--to", "60 lbf", "--step", "10 lbf", "--trigger-draws", "10", "--out",
+                                       (dir / "chart").string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--trigger-draws"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "chart"));
 }
 
 TEST(FieldChart, EveryRowRerunAtItsPressureAndSettingLandsAsTheChartSays) {

@@ -28,10 +28,13 @@ using units::Dimension;
 struct ChartOptions {
   std::string scenario, vary = "payload.weight", from, to, step, targetSpeed = "10 ft/s", altimeterError = "1 ft",
                         pressureStep = "10 psi", settingStep = "0.5 ft", maxPressure, engine = "auto", out;
+  long triggerDraws = 0;
   bool force = false;
 };
 
 std::string feet(double meters) { return formatForPeople(report_units::feet(meters), 4); }
+/// A probability in per cent, three significant digits.
+std::string percent(double share) { return formatForPeople(100 * share, 3) + " %"; }
 
 int drawChart(const ChartOptions& options, const Invocation& io) {
   if (options.vary != "payload.weight")
@@ -56,6 +59,7 @@ int drawChart(const ChartOptions& options, const Invocation& io) {
   if (!options.maxPressure.empty())
     request.maxPressure = quantityOption(options.maxPressure, "--max-pressure", Dimension::Pressure, "psi", 0, 1e4, io);
   request.engine = options.engine;
+  request.triggerDraws = options.triggerDraws;
   const YAML::Node base =
       parseYamlDocument(readInputFile(options.scenario, "scenario", kMaxYamlInputBytes), options.scenario, "scenario");
   const fs::path parent = fs::path(options.scenario).parent_path();
@@ -65,17 +69,32 @@ int drawChart(const ChartOptions& options, const Invocation& io) {
   table.caption = "What to set: a row per payload weight (verified at the values shown)";
   table.header = {"payload (lbf)", "charge (psi, gauge)", "fire at (ft)", "lands at (ft/s)",
                   "worst within ±" + feet(request.altimeterError) + " ft (ft/s)", "note"};
+  const bool drawn = request.triggerDraws > 0;
+  const std::string sensorSetting = scenario.trigger.sensor == TriggerSensor::Probe ? "probe length (ft)" : "altimeter set to (ft)";
+  if (drawn) {
+    table.header[2] = "valve opens at (ft)";  // the sensor's setting is what a person sets
+    table.header.insert(table.header.end() - 1,
+                        {sensorSetting, "soft landings of " + std::to_string(request.triggerDraws) + " draws (95 % CI)"});
+  }
   long landed = 0;
   for (const ChartRow& row : rows) {
     const double lbf = units::fromSI(row.weight, "lbf", Dimension::Force);
     const double psi = units::fromSI(row.pressure, "psi", Dimension::Pressure);
+    std::vector<std::string> cells;
     if (row.lands) {
       ++landed;
-      table.rows.push_back({formatForPeople(lbf, 5), formatForPeople(psi, 5), feet(row.setting), feet(row.nominalImpact),
-                            feet(row.worstImpact), row.note});
+      cells = {formatForPeople(lbf, 5), formatForPeople(psi, 5), feet(row.setting), feet(row.nominalImpact), feet(row.worstImpact)};
+      if (row.trigger)
+        cells.insert(cells.end(), {formatForPeople(row.trigger->feet(), 5),
+                                   percent(row.trigger->probability) + " (" + percent(row.trigger->ciLow) + " to " +
+                                       percent(row.trigger->ciHigh) + ")"});
+      cells.push_back(row.note);
     } else {
-      table.rows.push_back({formatForPeople(lbf, 5), "—", "—", "—", "—", "does not land: " + row.note});
+      cells = {formatForPeople(lbf, 5), "—", "—", "—", "—"};
+      if (drawn) cells.insert(cells.end(), {"—", "—"});
+      cells.push_back("does not land: " + row.note);
     }
+    table.rows.push_back(cells);
   }
   writeChartCsv(folder.staging(), rows);
   ReportContent report;
@@ -93,12 +112,19 @@ int drawChart(const ChartOptions& options, const Invocation& io) {
                             feet(request.altimeterError) + " ft of the setting";
   report.tables = {table};
   report.appendix = {inputsTable(scenario)};
+  report.fieldSheet = true;
   writeReport(folder.staging(), report);
   fs::rename(folder.staging() + "/report.html", folder.staging() + "/chart.html");
   folder.commit();
   io.out << "  " << report.headline.verdict << "\n";
   for (const auto& row : table.rows)
-    io.out << "  " << row[0] << " lbf: " << (row[1] == "—" ? row[5] : row[1] + " psi, fire at " + row[2] + " ft, lands at " + row[3] + " ft/s") << "\n";
+    io.out << "  " << row[0] << " lbf: "
+           << (row[1] == "—" ? row.back()
+                             : row[1] + " psi, fire at " + row[2] + " ft, lands at " + row[3] + " ft/s" +
+                                   (drawn ? "; " + sensorSetting.substr(0, sensorSetting.size() - 5) + " " + row[5] +
+                                                " ft: " + row[6] + " soft"
+                                          : std::string()))
+           << "\n";
   io.out << "  wrote " << folder.path() << "/chart.csv, chart.html\n";
   return kSuccess;
 }
@@ -119,6 +145,10 @@ Command chartCommand() {
             command.add_option("--pressure-step", o->pressureStep, "The charge as set in the field (default 10 psi; bare: psi)");
             command.add_option("--setting-step", o->settingStep, "The height as set in the field (default 0.5 ft; bare: ft)");
             command.add_option("--max-pressure", o->maxPressure, "The tank's rating (bare: psi)");
+            command.add_option("--trigger-draws", o->triggerDraws,
+                               "With a probe or altimeter in the scenario: per row, the sensor's setting with the most "
+                               "soft landings over N draws of its randomness, and that probability")
+                ->check(CLI::Range(1L, 1000000L));
             command.add_option("--engine", o->engine, "auto (default), analytic or simbody")
                 ->check(CLI::IsMember({"auto", "analytic", "simbody"}));
             command.add_option("--out", o->out, "Output folder (default results/<scenario>-chart)");

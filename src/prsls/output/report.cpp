@@ -91,6 +91,9 @@ pre{font-size:.75em;overflow-x:auto;background:var(--band);padding:.6em}
 footer{margin-top:2.5em;font-size:.8em;color:var(--muted);border-top:1px solid var(--rule);padding-top:.6em}
 @media print{main{max-width:none;padding:0}nav.toc,#lightbox{display:none!important}.grid{grid-template-columns:repeat(2,1fr)}
 h2{page-break-after:avoid}table,figure,.headline{page-break-inside:avoid}a{color:inherit;text-decoration:none}}
+body.sheet table{font-size:1.25em}body.sheet td,body.sheet th{padding:.55em 1em}body.sheet .verdict{font-size:1.3em}
+@media print{@page{size:landscape;margin:10mm}body.sheet nav.toc,body.sheet .appendix,body.sheet footer{display:none}
+body.sheet table{font-size:13pt;width:100%}body.sheet h1{font-size:18pt;margin:0 0 .3em}}
 )";
 
 bool looksNumeric(const std::string& text) {
@@ -286,7 +289,7 @@ std::string reportHtml(const ReportContent& c) {
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>"
-      << escaped(c.title) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n<main>\n<h1>" << escaped(c.title)
+      << escaped(c.title) << "</title>\n<style>" << kStyle << "</style></head>\n<body" << (c.fieldSheet ? " class=\"sheet\"" : "") << ">\n<main>\n<h1>" << escaped(c.title)
       << "</h1>\n";
   out << "<section class=\"headline\" id=\"headline\">\n";
   if (!c.headline.subject.empty()) out << "<p class=\"subject\">" << escaped(c.headline.subject) << "</p>\n";
@@ -319,7 +322,11 @@ std::string reportHtml(const ReportContent& c) {
     }
     out << "</div>\n<div id=\"lightbox\" onclick=\"this.style.display='none'\"><img alt=\"\"></div>\n";
   }
-  for (const ReportTable& table : c.appendix) writeTable(out, table);
+  if (!c.appendix.empty()) {
+    out << "<div class=\"appendix\">\n";
+    for (const ReportTable& table : c.appendix) writeTable(out, table);
+    out << "</div>\n";
+  }
   out << "<footer>Made by prsls " << PRSLS_VERSION_STRING << " with: <code>" << escaped(c.command) << "</code></footer>\n</main>\n";
   // Full size on click; and, once every image has decoded, a mark a headless browser can check.
   out << "<script>function prslsZoom(i){var b=document.getElementById('lightbox');b.firstChild.src=i.src;"

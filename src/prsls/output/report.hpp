@@ -55,6 +55,9 @@ struct ReportContent {
   Headline headline;
   /// Tables that come after the plots (the inputs, reference material).
   std::vector<ReportTable> appendix;
+  /// A sheet for the field (chart.html): its tables in large type, and printed on one landscape
+  /// page without the contents, the appendix or the footer.
+  bool fieldSheet = false;
 };
 
 /// An ordinal number in English: "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st".

@@ -38,6 +38,7 @@ struct Check {
 Check check(const Scenario& scenario, Engine engine, double setting, const ChartRequest& request) {
   Check c;
   Scenario fired = scenario;
+  fired.trigger.sensor = TriggerSensor::Ideal;  // the valve opens at the setting, whatever the scenario's sensor
   fired.simulation.activationHeight = setting;
   const RunResult own = runEngine(engine, fired);
   if (!own.impact) return c;
@@ -56,6 +57,24 @@ Check check(const Scenario& scenario, Engine engine, double setting, const Chart
   return c;
 }
 
+/// The sensor's setting, on the setting step's grid within the window either side of the
+/// row's activation height, with the most soft landings over the request's draws at the row's
+/// pressure (each draw's opening height read off one run past the ground).
+TriggerSetting triggerAt(const YAML::Node& document, const std::string& file, const std::string& baseDirectory,
+                         Engine engine, const ChartRow& row, const ChartRequest& request) {
+  const YAML::Node charged =
+      withValue(document, "retractor.initial_pressure", units::fromSI(row.pressure, "psi", Dimension::Pressure), "psi");
+  const Scenario scenario = scenarioFromYaml(charged, file, baseDirectory);
+  const RunResult past = runEngine(engine, pastAnyGround(scenario));
+  const ImpactCurve curve(past);
+  const double step = request.settingStep;
+  const double from = std::max(step, std::round((row.setting - request.triggerWindow) / step) * step);
+  const double to = std::round((row.setting + request.triggerWindow) / step) * step;
+  const TriggerStudy study =
+      studyTrigger(curve, scenario, past.terminalVelocity, from, to, step, request.triggerDraws, request.targetSpeed);
+  return study.settings[study.best];
+}
+
 }  // namespace
 
 std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file, const std::string& baseDirectory,
@@ -65,6 +84,13 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
   const long weights = static_cast<long>(std::floor((request.toWeight - request.fromWeight) / request.weightStep + 1e-9)) + 1;
   if (weights > 200) throw InputError("", 0, "--step", "expected at most 200 weights on a chart");
   const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
+  if (request.triggerDraws > 0) {
+    if (nominal.trigger.sensor != TriggerSensor::Probe && nominal.trigger.sensor != TriggerSensor::Altimeter)
+      throw InputError(file, 0, "--trigger-draws", "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");
+    const double settings = std::floor(2 * request.triggerWindow / request.settingStep) + 1;
+    if (settings * static_cast<double>(request.triggerDraws) * static_cast<double>(weights) > kMostTriggerFirings)
+      throw InputError("", 0, "--trigger-draws", "expected at most 1e8 firings (weights x settings x draws)");
+  }
   const double basePressure = units::fromSI(nominal.retractor.initialGaugePressure, "psi", Dimension::Pressure);
   std::vector<ChartRow> rows;
   for (long i = 0; i < weights; ++i) {
@@ -121,6 +147,7 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
       row.nominalImpact = best->nominal;
       row.worstImpact = best->worst;
       row.speedMargin = request.targetSpeed - best->worst;
+      if (request.triggerDraws > 0) row.trigger = triggerAt(document, file, baseDirectory, engine, row, request);
     } else {
       row.note = "the design does not hold at the field's steps (" + formatForPeople(*answer.value, 5) + " psi)";
     }
@@ -130,7 +157,9 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
 }
 
 std::string chartCsv(const std::vector<ChartRow>& rows) {
-  std::string csv = "weight_lbf,lands,pressure_psi,activation_height_ft,nominal_impact_ft_s,worst_impact_ft_s,speed_margin_ft_s,note\n";
+  const bool drawn = std::any_of(rows.begin(), rows.end(), [](const ChartRow& row) { return row.trigger.has_value(); });
+  std::string csv = "weight_lbf,lands,pressure_psi,activation_height_ft,nominal_impact_ft_s,worst_impact_ft_s,speed_margin_ft_s,";
+  csv += drawn ? "trigger_setting_ft,probability,ci_low,ci_high,note\n" : "note\n";
   for (const ChartRow& row : rows) {
     csv += formatRoundTrip(units::fromSI(row.weight, "lbf", Dimension::Force), "weight") + "," + (row.lands ? "true" : "false") + ",";
     if (row.lands)
@@ -140,6 +169,12 @@ std::string chartCsv(const std::vector<ChartRow>& rows) {
              formatRoundTrip(report_units::feet(row.worstImpact), "worst") + "," +
              formatRoundTrip(report_units::feet(row.speedMargin), "margin");
     else
+      csv += ",,,,";
+    if (drawn && row.trigger)
+      csv += "," + formatRoundTrip(row.trigger->feet(), "trigger setting") + "," +
+             formatRoundTrip(row.trigger->probability, "probability") + "," + formatRoundTrip(row.trigger->ciLow, "ci") + "," +
+             formatRoundTrip(row.trigger->ciHigh, "ci");
+    else if (drawn)
       csv += ",,,,";
     csv += ",\"" + row.note + "\"\n";  // the program's own words, without a quote in them
   }

@@ -17,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "prsls/export.hpp"
+#include "prsls/touchdown/trigger.hpp"
 
 PRSLS_PUBLIC_BEGIN
 
@@ -31,6 +32,11 @@ struct ChartRequest {
   double settingStep = 0;      ///< m, the activation height as a person sets it
   std::optional<double> maxPressure;  ///< Pa, gauge: the tank's rating
   std::string engine = "auto";
+  /// With a probe or an altimeter in the scenario: the draws of its randomness each landing
+  /// row's trigger setting is chosen over (0: none, the chart's heights are valve openings).
+  long triggerDraws = 0;
+  /// m, the trigger settings tried either side of a row's activation height.
+  double triggerWindow = 5 * 0.3048;
 };
 
 struct ChartRow {
@@ -42,6 +48,10 @@ struct ChartRow {
   double worstImpact = 0;     ///< m/s, the worst over setting ± E
   double speedMargin = 0;     ///< m/s, target − worst
   std::string note;           ///< why it does not land, or how the setting was found
+  /// With trigger draws: the sensor's setting (threshold or probe length, rounded to the
+  /// setting step) with the most soft landings over the draws at the row's pressure, and that
+  /// probability with its Wilson interval (studyTrigger's best).
+  std::optional<TriggerSetting> trigger;
 };
 
 /// The chart's rows, one per weight from `fromWeight` to `toWeight` every `weightStep`.
@@ -50,7 +60,8 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
                                  const ChartRequest& request);
 
 /// chart.csv: weight_lbf, lands, pressure_psi, activation_height_ft, nominal_impact_ft_s,
-/// worst_impact_ft_s, speed_margin_ft_s (empty where it does not land), note.
+/// worst_impact_ft_s, speed_margin_ft_s (empty where it does not land), with trigger draws
+/// trigger_setting_ft, probability, ci_low, ci_high, then note.
 std::string chartCsv(const std::vector<ChartRow>& rows);
 /// Writes DIR/chart.csv atomically.
 void writeChartCsv(const std::string& directory, const std::vector<ChartRow>& rows);
