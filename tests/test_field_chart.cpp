@@ -55,6 +55,14 @@ TEST(FieldChart, WithTriggerDrawsEachRowsProbabilityIsItsDrawsRunOneByOne) {
   psi << rows[0].pressure / 6894.757293168361 << " psi";
   charged["retractor"]["initial_pressure"] = psi.str();
   Scenario s = scenarioFromYaml(charged, file, fs::path(file).parent_path().string());
+  // Found writing this test: the row's check ran the scenario's altimeter at its own threshold,
+  // not the valve opening at the row's height. The nominal impact is the valve opening there.
+  Scenario opened = s;
+  opened.trigger.sensor = TriggerSensor::Ideal;
+  opened.simulation.activationHeight = rows[0].setting;
+  const RunResult nominal = runEngine(Engine::Analytic, opened);
+  ASSERT_TRUE(nominal.impact.has_value());
+  EXPECT_NEAR(nominal.impact->speed, rows[0].nominalImpact, 1e-9 * rows[0].nominalImpact);
   s.trigger.threshold = chosen.setting;
   const double vt = runEngine(Engine::Analytic, pastAnyGround(s)).terminalVelocity;
   long soft = 0;
