@@ -26,6 +26,8 @@
 #include "prsls/sweep/case_study.hpp"
 #include "prsls/sweep/design.hpp"
 #include "prsls/sweep/sweep_plan.hpp"
+#include "prsls/engines/run_engine.hpp"
+#include "prsls/touchdown/trigger.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -191,6 +193,73 @@ TEST(DesignSearch, APayloadWeightIsDesignedForTheLargestThatLands) {
   EXPECT_EQ(answer.criterion, DesignCriterion::Largest);
   EXPECT_NEAR(*answer.value, answer.bands.back().second, answer.resolution);
   EXPECT_GT(*answer.value, 62.5);  // Tustin's own 62.5 lbf lands with room to spare
+}
+
+TEST(DesignSearch, AMinimumProbabilityKeepsOnlyValuesWhoseSensorSoftLandsThatShare) {
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20-altimeter.yaml");
+  DesignRequest request;
+  request.targetSpeed = 8 * 0.3048;
+  request.altimeterError = 0.3048;
+  request.range = std::make_pair(150.0, 350.0);
+  request.resolution = 4;
+  request.minProbability = 0.95;
+  request.triggerDraws = 80;
+  const DesignAnswer answer = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
+  ASSERT_TRUE(answer.value && answer.trigger);
+  EXPECT_GE(answer.trigger->probability, 0.95);
+  bool filtered = false;  // a value soft at its robust height that lands too seldom with the sensor
+  for (const DesignEvaluation& e : answer.tried) {
+    if (!e.trigger) continue;
+    EXPECT_EQ(e.lands, e.trigger->probability >= 0.95 && e.worstImpact <= request.targetSpeed) << e.value << ": " << e.verdict;
+    filtered = filtered || e.verdict.rfind("too seldom soft", 0) == 0;
+  }
+  EXPECT_TRUE(filtered);
+  // The chosen value's share, every draw run on its own at the chosen setting.
+  YAML::Node designed = YAML::Clone(answer.scenario);
+  Scenario s = scenarioFromYaml(designed, file, test::sourcePath("assets/scenarios"));
+  s.trigger.threshold = answer.trigger->setting;
+  const double vt = runEngine(Engine::Analytic, pastAnyGround(s)).terminalVelocity;
+  long soft = 0;
+  for (long d = 0; d < request.triggerDraws; ++d) {
+    Scenario own = s;
+    const TriggerFiring firing = fireTrigger(s, vt, static_cast<std::uint64_t>(d));
+    own.trigger.sensor = TriggerSensor::Ideal;
+    own.simulation.activationHeight = firing.openingHeight;
+    const RunResult run = runEngine(Engine::Analytic, own);
+    soft += run.impact && run.impact->speed <= request.targetSpeed;
+  }
+  EXPECT_EQ(soft, answer.trigger->soft);
+  // Asked for more than any value reaches: no value, and the most probable one reported.
+  request.minProbability = 0.999;
+  request.targetSpeed = 6 * 0.3048;
+  const DesignAnswer unreachable = designFor(YAML::LoadFile(file), file, test::sourcePath("assets/scenarios"), request);
+  EXPECT_FALSE(unreachable.value.has_value());
+  ASSERT_TRUE(unreachable.nearest && unreachable.nearest->trigger);
+  for (const DesignEvaluation& e : unreachable.tried) {
+    if (!e.trigger) continue;
+    EXPECT_LE(e.trigger->probability, unreachable.nearest->trigger->probability);
+  }
+}
+
+TEST(DesignSearch, TheDesignedScenarioOfASensorsScenarioRunsAsWritten) {
+  // Found writing the minimum probability: design.yaml set simulation.activation_height beside
+  // the scenario's altimeter, and the loader refuses that pair. With a probability asked the
+  // altimeter is set; without, the ideal trigger fires at the robust height.
+  const fs::path dir = scratch();
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20-altimeter.yaml");
+  for (const bool probable : {false, true}) {
+    std::vector<std::string> args = {"design", file, "--target-speed", "8 ft/s", "--resolution", "8", "--out",
+                                     (dir / (probable ? "p" : "h")).string()};
+    if (probable) args.insert(args.end(), {"--min-probability", "0.9", "--trigger-draws", "40"});
+    const test::Outcome designed = test::runPrsls(args);
+    ASSERT_EQ(designed.code, 0) << designed.err;
+    const std::string yaml = test::slurp(dir / (probable ? "p" : "h") / "design.yaml");
+    EXPECT_EQ(yaml.find("activation_height") != std::string::npos, !probable) << yaml;
+    EXPECT_EQ(yaml.find("threshold") != std::string::npos, probable) << yaml;
+    const test::Outcome ran = test::runPrsls({"run", (dir / (probable ? "p" : "h") / "design.yaml").string(), "--out",
+                                               (dir / (probable ? "pr" : "hr")).string()});
+    EXPECT_EQ(ran.code, 0) << ran.err;
+  }
 }
 
 // Item 7: 7000 psi "does not land (no full stroke)" though it reaches full stroke in 0.4 s: it

@@ -36,6 +36,8 @@ struct DesignOptions {
   std::string scenario, targetSpeed, key = "retractor.initial_pressure", engine = "auto", out, formulation,
                                      altimeterError, cliffMargin, criterion, resolution, maximum, scheme;
   std::vector<std::string> range;
+  std::optional<double> minProbability;
+  long triggerDraws = 200;
   bool force = false;
   CLI::Option* outOption = nullptr;
 };
@@ -145,6 +147,8 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
       throw InputError("", 0, "--resolution", "expected a positive step of " + options.key + ", got '" + options.resolution + "'");
     request.resolution = resolution;
   }
+  request.minProbability = options.minProbability;
+  request.triggerDraws = options.triggerDraws;
   OutputFolder folder(folderName, options.force, inputsOf(scenario));
   const fs::path parent = fs::path(options.scenario).parent_path();
   const DesignAnswer answer = designFor(base, options.scenario, parent.empty() ? "." : parent.string(), request);
@@ -181,13 +185,27 @@ int designRetractor(const DesignOptions& options, const Invocation& io) {
         << formatForPeople(inches(s.robust.activationHeight), 4) << " in): worst impact " << speedForPeople(s.robust.speed)
         << within << "\n  speed margin " << formatForPeople(feet(s.speedMargin), 3) << " ft/s, cliff margin "
         << (s.cliffMargin ? formatForPeople(feet(*s.cliffMargin), 3) + " ft" : std::string("none (no cliff)")) << "\n";
+    if (answer.trigger) {
+      const std::string sensor = scenario.trigger.sensor == TriggerSensor::Probe ? "probe length" : "altimeter set to";
+      const std::string share = formatForPeople(100 * answer.trigger->probability, 3) + " % of " +
+                                std::to_string(answer.trigger->draws) + " draws soft (95 % CI " +
+                                formatForPeople(100 * answer.trigger->ciLow, 3) + " to " +
+                                formatForPeople(100 * answer.trigger->ciHigh, 3) + " %)";
+      report.headline.numbers.insert(report.headline.numbers.begin(),
+                                     {sensor, formatForPeople(answer.trigger->feet(), 4) + " ft: " + share});
+      out << "  " << sensor << " " << formatForPeople(answer.trigger->feet(), 4) << " ft: " << share << "\n";
+    }
     out << "  " << (answer.bands.size() == 1 ? "it lands" : "values land") << " from ";
     for (std::size_t b = 0; b < answer.bands.size(); ++b)
       out << (b ? ", " : "") << formatForPeople(answer.bands[b].first, 6) << " to " << formatForPeople(answer.bands[b].second, 6);
     out << unitText << "\n";
   } else {
+    const bool probable = answer.nearest && answer.nearest->trigger && request.minProbability;
     const std::string nearest =
-        answer.nearest && std::isfinite(answer.nearest->worstImpact)
+        probable ? "; the most probable: " + formatForPeople(answer.nearest->value, 6) + unitText + ", " +
+                       formatForPeople(100 * answer.nearest->trigger->probability, 3) + " % of draws soft (under the " +
+                       formatForPeople(100 * *request.minProbability, 3) + " % asked)"
+        : answer.nearest && std::isfinite(answer.nearest->worstImpact)
             ? "; nearest: " + formatForPeople(answer.nearest->value, 6) + unitText + ", worst impact " +
                   speedForPeople(answer.nearest->worstImpact)
             : answer.nearest ? "; nearest: " + formatForPeople(answer.nearest->value, 6) + unitText + " (" + answer.nearest->verdict + ")"
@@ -228,6 +246,12 @@ Command designCommand() {
                                "LO HI, quantities such as '10 L' '50 L' (bare: the scenario's unit for the key; default a "
                                "quarter to four times the scenario's value)")
                 ->expected(2);
+            command.add_option("--min-probability", o->minProbability,
+                               "With a probe or altimeter in the scenario: a value lands only where the sensor's best setting "
+                               "soft-lands at least this share of --trigger-draws draws (e.g. 0.95)")
+                ->check(CLI::Range(1e-9, 1.0));
+            command.add_option("--trigger-draws", o->triggerDraws, "Draws of the sensor's randomness per value (default 200)")
+                ->check(CLI::Range(1L, 100000L));
             command.add_option("--max", o->maximum, "The key may not exceed this (a tank's rated pressure; bare: the key's unit)");
             command.add_option("--resolution", o->resolution, "The scan's spacing (default the range / 1000; bare: the key's unit)");
             command.add_option("--criterion", o->criterion,

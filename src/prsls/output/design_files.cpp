@@ -41,17 +41,30 @@ nlohmann::ordered_json designJson(const DesignAnswer& answer, const DesignReques
   j["speed_margin_ft_s"] = maybe(study && study->robustFound ? feet(study->speedMargin) : NAN);
   j["cliff_margin_ft"] = maybe(study && study->cliffMargin ? feet(*study->cliffMargin) : NAN);
   j["drop_at_full_stroke_in"] = maybe(study && study->dropAtFullStroke ? inches(*study->dropAtFullStroke) : NAN);
-  if (answer.nearest)
+  const auto triggerJson = [&](const std::optional<TriggerSetting>& t) {
+    if (!t) return nlohmann::ordered_json(nullptr);
+    return nlohmann::ordered_json{{"setting_ft", t->feet()}, {"draws", t->draws},      {"soft", t->soft},
+                                  {"probability", t->probability}, {"ci_low", t->ciLow}, {"ci_high", t->ciHigh}};
+  };
+  if (request.minProbability) {
+    j["min_probability"] = *request.minProbability;
+    j["trigger"] = triggerJson(answer.trigger);
+  }
+  if (answer.nearest) {
     j["nearest"] = {{"value", answer.nearest->value},
                     {"robust_worst_impact_speed_in_s", number(inches(answer.nearest->worstImpact))},
                     {"verdict", answer.nearest->verdict}};
+    if (request.minProbability) j["nearest"]["trigger"] = triggerJson(answer.nearest->trigger);
+  }
   j["evaluations"] = answer.tried.size();
   nlohmann::ordered_json tried = nlohmann::ordered_json::array();
-  for (const DesignEvaluation& e : answer.tried)
+  for (const DesignEvaluation& e : answer.tried) {
     tried.push_back({{"value", e.value},
                      {"lands", e.lands},
                      {"robust_worst_impact_speed_in_s", number(inches(e.worstImpact))},
                      {"verdict", e.verdict}});
+    if (request.minProbability) tried.back()["probability"] = e.trigger ? nlohmann::ordered_json(e.trigger->probability) : nullptr;
+  }
   j["tried"] = tried;
   return j;
 }
@@ -66,7 +79,12 @@ std::string designYaml(const DesignAnswer& answer, const DesignRequest& request,
        << answer.unit << ", " << answer.why << ", landing at or under " << speedForPeople(request.targetSpeed);
   if (request.altimeterError > 0)
     text << " within +/-" << formatForPeople(feet(request.altimeterError), 3) << " ft of altimeter error";
-  text << ", fired at the activation height below.\n" << emitter.c_str() << "\n";
+  if (answer.trigger)
+    text << ", its sensor set below (" << formatForPeople(100 * answer.trigger->probability, 3) << " % of "
+         << answer.trigger->draws << " draws soft).\n";
+  else
+    text << ", fired at the activation height below.\n";
+  text << emitter.c_str() << "\n";
   return text.str();
 }
 

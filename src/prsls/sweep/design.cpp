@@ -95,6 +95,7 @@ private:
     const CaseDescent descent = caseDescent(caseEngine(request_.engine, scenario), scenario);
     const Summary run = summarize(descent.run, request_.targetSpeed);
     const std::optional<ActivationStudy> study = activationStudyOf(descent, settings());
+    if (request_.minProbability && study && study->robustFound) e.trigger = bestTriggerSetting(descent, scenario, *study);
     if (study && study->robustFound) e.worstImpact = study->robust.speed;
     e.speedMargin = request_.targetSpeed - e.worstImpact;
     const std::string speed = study && study->robustFound ? speedForPeople(study->robust.speed) : "";
@@ -113,12 +114,32 @@ private:
                                              " ft below the cliff";
     else if (study->robust.speed > request_.targetSpeed)
       e.verdict = "lands too hard: at worst " + speed;
+    else if (e.trigger && e.trigger->probability < *request_.minProbability)
+      e.verdict = "too seldom soft: " + percentForPeople(e.trigger->probability) + " of draws at best (set at " +
+                  formatForPeople(e.trigger->feet(), 4) + " ft)";
     else {
-      e.verdict = "lands: at worst " + speed;
+      e.verdict = "lands: at worst " + speed +
+                  (e.trigger ? ", " + percentForPeople(e.trigger->probability) + " of draws soft (set at " +
+                                   formatForPeople(e.trigger->feet(), 4) + " ft)"
+                             : std::string());
       e.lands = true;
     }
     return e;
   }
+
+  /// The sensor's setting with the most soft landings over the request's draws, on the setting
+  /// grid within the window either side of the robust height (each draw read off the descent).
+  TriggerSetting bestTriggerSetting(const CaseDescent& descent, const Scenario& scenario, const ActivationStudy& study) const {
+    const ImpactCurve curve(descent.run, descent.tail);
+    const double step = request_.settingStep, height = study.robust.activationHeight;
+    const double from = std::max(step, std::round((height - request_.triggerWindow) / step) * step);
+    const double to = std::round((height + request_.triggerWindow) / step) * step;
+    const TriggerStudy trigger = studyTrigger(curve, scenario, descent.run.terminalVelocity, from, to, step,
+                                              request_.triggerDraws, request_.targetSpeed);
+    return trigger.settings[trigger.best];
+  }
+
+  static std::string percentForPeople(double share) { return formatForPeople(100 * share, 3) + " %"; }
 
   std::string file_, baseDirectory_;
   const DesignRequest& request_;
@@ -196,6 +217,13 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   if (request.maximum) answer.high = std::min(answer.high, *request.maximum);
   if (!(answer.high > answer.low))
     throw InputError("", 0, "--max", "leaves nothing of the range to search (" + formatForPeople(answer.low) + " and up)");
+  if (request.minProbability) {
+    const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
+    if (nominal.trigger.sensor != TriggerSensor::Probe && nominal.trigger.sensor != TriggerSensor::Altimeter)
+      throw InputError(file, 0, "--min-probability", "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");
+    if (!(*request.minProbability > 0 && *request.minProbability <= 1) || request.triggerDraws < 1)
+      throw InputError("", 0, "--min-probability", "expected a share above 0 and at most 1, and at least one draw");
+  }
   answer.resolution = answer.discrete ? 2 : request.resolution.value_or((answer.high - answer.low) / 1000);
   if (!(answer.resolution > 0) || (answer.high - answer.low) / answer.resolution > kMaxScan)
     throw InputError("", 0, "--resolution", "expected at least the range / " + std::to_string(kMaxScan));
@@ -239,8 +267,17 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   }
 
   if (answer.bands.empty()) {
+    // The nearest: the least worst impact; with a minimum probability, the most probable soft
+    // landing reached (the least worst impact among equals).
+    const auto nearer = [&](const DesignEvaluation& e, const DesignEvaluation& than) {
+      if (request.minProbability) {
+        const double p = e.trigger ? e.trigger->probability : -1, q = than.trigger ? than.trigger->probability : -1;
+        if (p != q) return p > q;
+      }
+      return e.worstImpact < than.worstImpact;
+    };
     for (const DesignEvaluation& e : answer.tried)
-      if (!answer.nearest || e.worstImpact < answer.nearest->worstImpact) answer.nearest = e;
+      if (!answer.nearest || nearer(e, *answer.nearest)) answer.nearest = e;
     return answer;
   }
 
@@ -294,13 +331,23 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   }
   if (!search.lands(value)) value = chosen;  // the unrounded value lands by construction
   answer.value = value;
+  answer.trigger = search.at(value).trigger;
   answer.study = search.studyAt(value, &answer.formulation);
   answer.scenario = search.documentWith(value);
-  if (answer.study)
+  const Scenario designed = scenarioFromYaml(answer.scenario, file, baseDirectory);
+  const bool sensor = designed.trigger.sensor == TriggerSensor::Probe || designed.trigger.sensor == TriggerSensor::Altimeter;
+  if (sensor && answer.trigger) {
+    // The sensor set where it lands most often: its threshold, or the probe's length.
+    setDottedKey(answer.scenario, designed.trigger.sensor == TriggerSensor::Probe ? "trigger.length" : "trigger.threshold",
+                 formatRoundTrip(answer.trigger->feet(), "setting") + " ft");
+  } else if (answer.study) {
+    // Fired at the robust height: a sensor the search did not set gives way to the ideal trigger.
+    if (sensor) answer.scenario.remove("trigger");
     setDottedKey(answer.scenario, "simulation.activation_height",
                  formatRoundTrip(std::round(report_units::feet(answer.study->robust.activationHeight) * 1000) / 1000,
                                  "height") +
                      " ft");
+  }
   return answer;
 }
 

@@ -28,6 +28,7 @@
 
 #include "prsls/scenario/scenario.hpp"
 #include "prsls/touchdown/activation_study.hpp"
+#include "prsls/touchdown/trigger.hpp"
 #include "prsls/export.hpp"
 
 PRSLS_PUBLIC_BEGIN
@@ -55,6 +56,13 @@ struct DesignRequest {
   std::optional<DesignCriterion> criterion;
   /// The key may not exceed this (a tank's rated pressure), in its unit.
   std::optional<double> maximum;
+  /// With a probe or an altimeter in the scenario: a value lands only where the sensor's best
+  /// setting (on a `settingStep` grid within `triggerWindow` of the robust height) soft-lands
+  /// at least this share of `triggerDraws` draws of its randomness (studyTrigger).
+  std::optional<double> minProbability;
+  long triggerDraws = 200;
+  double settingStep = 0.5 * 0.3048;    ///< m
+  double triggerWindow = 5 * 0.3048;    ///< m
 };
 
 /// One value of the key, judged.
@@ -64,6 +72,8 @@ struct DesignEvaluation {
   double worstImpact = 0;    ///< m/s at the robust height (infinite without one)
   double speedMargin = 0;    ///< m/s, target − worstImpact
   std::string verdict;       ///< in words, for the table: "lands", "lands too hard", "stalls", "thrown upward", ...
+  /// With a minimum probability: the sensor's best setting at this value and its share.
+  std::optional<TriggerSetting> trigger;
 };
 
 struct DesignAnswer {
@@ -75,14 +85,18 @@ struct DesignAnswer {
   std::optional<double> value;           ///< the chosen value, in `unit`, rounded as a person sets it
   std::string why;                       ///< why this value, in words
   std::optional<ActivationStudy> study;  ///< at that value
-  /// Without a value that lands: the value whose worst impact came nearest the target.
+  /// Without a value that lands: the value whose worst impact came nearest the target (with
+  /// a minimum probability: the most probable soft landing reached).
   std::optional<DesignEvaluation> nearest;
+  /// With a minimum probability: the sensor's best setting at the chosen value.
+  std::optional<TriggerSetting> trigger;
   std::vector<DesignEvaluation> tried;   ///< every evaluation, in the order made
   YAML::Node scenario;                   ///< the designed scenario's document (the value set, fired at its height)
   std::string formulation;               ///< the formulation the cases ran in
 };
 
-/// Throws InputError (naming `file` and the key) when the key has no numeric value to start from.
+/// Throws InputError (naming `file` and the key) when the key has no numeric value to start
+/// from, or a minimum probability without a sensor in the scenario.
 DesignAnswer designFor(const YAML::Node& base, const std::string& file, const std::string& baseDirectory,
                        const DesignRequest& request);
 
