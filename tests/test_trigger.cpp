@@ -3,6 +3,8 @@
 // those of an independent simulation of the sensor; one run past the ground answers every draw.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 #include <random>
 #include <string>
@@ -14,6 +16,7 @@
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/trigger.hpp"
+#include "prsls/output/run_files.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -181,6 +184,45 @@ TEST(Trigger, TheStudyFindsTheMostProbableThresholdAndCountsNeverFiredDrawsAsHar
   EXPECT_LE(left > right ? left - right : right - left, 1u) << left << " tied below, " << right << " above";
   EXPECT_EQ(study.settings.front().soft, 0);  // 2 ft: fired too low to slow down
   EXPECT_EQ(study.settings.back().soft, 0);   // 30 ft: the piston locks far above the ground
+}
+
+TEST(Trigger, ASensorsHistoryStartsInSteadyDescentAtNegativeTimes) {
+  // The run starts at the start height in steady descent; time zero stays at valve opening, the
+  // rows before it uniform motion with the valve shut and the ledger not begun.
+  const Scenario s = tustinWith("  sensor: altimeter\n  threshold: 14 ft\n  latency: 30 ms\n  firing_delay: 20 ms\n");
+  const RunResult run = runEngine(Engine::Analytic, s);
+  ASSERT_TRUE(run.trigger && run.trigger->fired);
+  const std::string csv = historyCsv(run);
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(lines, line)) {
+    std::vector<double> cells;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(std::stod(cell));
+    rows.push_back(cells);
+  }
+  // Columns: step, time_s, dt_s, piston_force_lbf, piston_disp_in, confluence_disp_in, payload_disp_in.
+  ASSERT_GT(rows.size(), run.history.size());
+  const std::size_t before = rows.size() - run.history.size();
+  const double vt = terminalVelocity(s), inch = 0.0254;
+  EXPECT_NEAR(rows.front()[1], -run.trigger->openingTime, 1e-12);
+  EXPECT_NEAR(rows.front()[6] * inch + run.trigger->openingHeight, startHeight(s, vt), 1e-9);  // the start height
+  EXPECT_EQ(rows[before][0], 0.0);  // step 0 at valve opening, time zero
+  EXPECT_EQ(rows[before][1], 0.0);
+  for (std::size_t i = 0; i < before; ++i) {
+    EXPECT_LT(rows[i][1], 0.0);
+    EXPECT_EQ(rows[i][0], static_cast<double>(static_cast<long>(i) - static_cast<long>(before)));
+    EXPECT_EQ(rows[i][3], 0.0);  // the valve shut: no gas force
+    EXPECT_NEAR(rows[i][6] * inch, -vt * rows[i][1], 1e-9);  // uniform descent at the terminal velocity
+    EXPECT_NEAR(rows[i + 1][1] - rows[i][1], rows[i + 1][2], 1e-12);  // dt is the time since the row before
+  }
+  // The ideal trigger's history starts at valve opening, as it always has.
+  Scenario ideal = s;
+  ideal.trigger.sensor = TriggerSensor::Ideal;
+  ideal.simulation.activationHeight = 14 * kFoot;
+  EXPECT_EQ(historyCsv(runEngine(Engine::Analytic, ideal)).find("\n-"), std::string::npos);
 }
 
 TEST(Trigger, AValveThatNeverOpensLandsAtTheTerminalVelocity) {

@@ -20,6 +20,7 @@
 #include "prsls/output/output_folder.hpp"
 #include "prsls/output/report.hpp"
 #include "prsls/output/run_files.hpp"
+#include "prsls/output/run_table.hpp"
 #include "prsls/output/sweep_files.hpp"
 #include "prsls/results/history_columns.hpp"
 #include "prsls/results/summary.hpp"
@@ -159,16 +160,20 @@ public:
   py::dict history() {
     if (!history_) {
       py::dict columns;
+      // The file's rows: a sensor's steady descent before valve opening included.
+      const RunTable table = tableFromRun(run_, summary_);
       const std::vector<std::string> names = historyColumns(run_);
-      const auto rows = static_cast<py::ssize_t>(run_.history.size());
+      const std::vector<double>& stepValues = table.column(names[0]);
+      const auto rows = static_cast<py::ssize_t>(stepValues.size());
       py::array_t<long long> step(rows);
       auto steps = step.mutable_unchecked<1>();
-      for (py::ssize_t r = 0; r < rows; ++r) steps(r) = run_.history[static_cast<std::size_t>(r)].step;
+      for (py::ssize_t r = 0; r < rows; ++r) steps(r) = static_cast<long long>(stepValues[static_cast<std::size_t>(r)]);
       columns[py::str(names[0])] = step;
       for (std::size_t c = 1; c < names.size(); ++c) {
+        const std::vector<double>& values = table.column(names[c]);
         py::array_t<double> column(rows);
-        auto values = column.mutable_unchecked<1>();
-        for (py::ssize_t r = 0; r < rows; ++r) values(r) = historyValue(run_, run_.history[static_cast<std::size_t>(r)], c);
+        auto cells = column.mutable_unchecked<1>();
+        for (py::ssize_t r = 0; r < rows; ++r) cells(r) = values[static_cast<std::size_t>(r)];
         columns[py::str(names[c])] = column;
       }
       history_ = columns;

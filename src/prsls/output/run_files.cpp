@@ -1,11 +1,13 @@
 #include "prsls/output/run_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
 #include <type_traits>
 #include <variant>
 
+#include "prsls/output/detail/history_rows.hpp"
 #include "prsls/util/detail/atomic_file.hpp"
 #include "prsls/util/number_format.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -21,19 +23,57 @@ std::string finite(double value, const std::string& what) { return formatRoundTr
 
 }  // namespace
 
+std::vector<Station> descentBeforeOpening(const RunResult& run) {
+  std::vector<Station> rows;
+  if (!run.trigger || run.history.empty() || !(run.trigger->openingTime > 0)) return rows;
+  const Station& opening = run.history.front();
+  const auto column = [&](const char* name) {
+    for (std::size_t i = 0; i < run.declaredColumns.size(); ++i)
+      if (run.declaredColumns[i].name == name) return i;
+    return run.declaredColumns.size();
+  };
+  const std::size_t drift = column("payload_drift"), sideways = column("payload_horizontal_velocity");
+  const long count = static_cast<long>(std::ceil(run.trigger->openingTime / kDescentRowInterval - 1e-9));
+  for (long k = 0; k < count; ++k) {
+    const double t = -run.trigger->openingTime + static_cast<double>(k) * kDescentRowInterval;
+    Station s = opening;
+    s.step = static_cast<int>(k - count);
+    s.time = t;
+    s.timeStep = k == 0 ? 0 : kDescentRowInterval;
+    ThreeMassMotion& m = s.motion;
+    m = {0, 0, 0, opening.motion.payloadDisplacement + opening.motion.payloadVelocity * t, opening.motion.payloadVelocity, 0,
+         opening.motion.confluenceDisplacement + opening.motion.confluenceVelocity * t, opening.motion.confluenceVelocity, 0};
+    s.gasForce = 0;
+    s.pistonWork = 0;
+    s.gasTemperatureRatio = 1;
+    s.lineTension = opening.parachuteForce;
+    if (s.suspensionTension) s.suspensionTension = opening.parachuteForce;
+    s.retractionAcceleration = 0;
+    s.gasWork = s.gravityWork = s.dragWork = s.elasticWork = s.dampingWork = s.frictionWork = s.impactWork = 0;
+    std::fill(s.extensionWork.begin(), s.extensionWork.end(), 0.0);
+    s.energyResidual = 0;
+    s.pistonLocked = false;
+    if (drift < s.declaredValues.size() && sideways < s.declaredValues.size())
+      s.declaredValues[drift] += opening.declaredValues[sideways] * t;
+    rows.push_back(std::move(s));
+  }
+  return rows;
+}
+
+
 std::string historyCsv(const RunResult& run) {
   const std::vector<std::string> names = historyColumns(run);
   std::string text;
   for (std::size_t i = 0; i < names.size(); ++i) text += (i ? "," : "") + names[i];
   text += '\n';
-  for (const Station& station : run.history) {
+  forEachHistoryRow(run, [&](const Station& station) {
     text += std::to_string(station.step);
     for (std::size_t i = 1; i < names.size(); ++i) {
       text += ',';
       text += finite(historyValue(run, station, i), names[i] + " at step " + std::to_string(station.step));
     }
     text += '\n';
-  }
+  });
   return text;
 }
 

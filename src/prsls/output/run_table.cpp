@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "prsls/output/detail/history_rows.hpp"
 #include "prsls/output/run_files.hpp"
 #include "prsls/results/history_columns.hpp"
 #include "prsls/scenario/input_error.hpp"
@@ -81,10 +82,11 @@ RunTable tableFromRun(const RunResult& run, const Summary& summary) {
   table.summary = summaryJson(summary);
   table.label = labelOf(table.summary);
   const auto names = historyColumns(run);
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    auto& values = table.columns[names[c]];
-    for (const Station& s : run.history) values.push_back(historyValue(run, s, c));
-  }
+  std::vector<std::vector<double>*> columns;
+  for (const std::string& name : names) columns.push_back(&table.columns[name]);
+  forEachHistoryRow(run, [&](const Station& s) {
+    for (std::size_t c = 0; c < names.size(); ++c) columns[c]->push_back(historyValue(run, s, c));
+  });
   return table;
 }
 
