@@ -25,6 +25,7 @@
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/trigger.hpp"
 #include "test_support.hpp"

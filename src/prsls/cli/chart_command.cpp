@@ -40,7 +40,6 @@ int drawChart(const ChartOptions& options, const Invocation& io) {
   if (options.vary != "payload.weight")
     throw InputError("", 0, "--vary", "expected payload.weight (a chart keeps the retractor and canopy), got " + options.vary);
   const Scenario scenario = loadScenarioFile(options.scenario);
-  requireAirIndependentOfGround(scenario, "a field chart");
   warnDeprecations(scenario, io.err);
   const std::string directory =
       options.out.empty() ? (fs::path("results") / (fs::path(options.scenario).stem().string() + "-chart")).string() : options.out;

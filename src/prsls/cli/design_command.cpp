@@ -98,7 +98,6 @@ std::string modelForDesign(const YAML::Node& base, const Scenario& scenario, con
 
 int designRetractor(const DesignOptions& options, const Invocation& io) {
   const Scenario scenario = loadScenarioFile(options.scenario);  // a bad scenario is refused before any search
-  requireAirIndependentOfGround(scenario, "a design search");
   warnDeprecations(scenario, io.err);
   if (options.outOption->count() > 0 && options.out.empty())
     throw InputError("", 0, "--out", "expected a folder, got an empty path");

@@ -10,6 +10,12 @@
 
 #include "prsls/export.hpp"
 
+namespace prsls {
+/// LockedDescent's closed forms through the air (locked_descent.cpp), declared before the
+/// public region so that the library keeps them to itself.
+struct ThroughTheAir;
+}  // namespace prsls
+
 PRSLS_PUBLIC_BEGIN
 
 namespace prsls {
@@ -37,12 +43,7 @@ public:
   double terminalVelocity() const { return terminal_; }
 
 private:
-  double airspeed(double t) const;
-  double airDrop(double t) const;
-  double airTimeToDrop(double distance) const;
-  double airSpeedAtDrop(double distance) const;
-  /// The time of the highest point over the ground (0 when the start descends).
-  double groundApexTime() const;
+  friend struct ThroughTheAir;
 
   double mass_, weight_, drag_, wind_;
   double terminal_;  ///< √(W/C1)

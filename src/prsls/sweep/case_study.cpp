@@ -8,7 +8,7 @@
 #include "prsls/analytic/detail/descent.hpp"
 #include "prsls/engines/run_engine.hpp"
 #include "prsls/scenario/output_units.hpp"
-#include "prsls/touchdown/trigger.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 
 namespace prsls {
 

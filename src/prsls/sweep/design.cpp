@@ -13,6 +13,7 @@
 #include "prsls/scenario/output_units.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/sweep/case_study.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 
 namespace prsls {
 namespace {
@@ -210,6 +211,7 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   const auto parts = splitNumberAndUnit(start.Scalar());
   if (!parts || !(parts->first > 0))
     throw InputError(file, 0, request.key, "expected a positive number to design from, got '" + start.Scalar() + "'");
+  requireAirIndependentOfGround(scenarioFromYaml(base, file, baseDirectory), "a design search");
   answer.unit = parts->second;
   answer.discrete = isEvenIntegerKey(request.key);
   answer.criterion = request.criterion.value_or(request.key == "payload.weight" ? DesignCriterion::Largest : DesignCriterion::Margin);

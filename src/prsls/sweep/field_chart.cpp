@@ -12,6 +12,7 @@
 #include "prsls/sweep/case_study.hpp"
 #include "prsls/sweep/design.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 #include "prsls/touchdown/trigger.hpp"
 #include "prsls/util/detail/atomic_file.hpp"
 #include "prsls/util/number_format.hpp"
@@ -84,6 +85,7 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
   const long weights = static_cast<long>(std::floor((request.toWeight - request.fromWeight) / request.weightStep + 1e-9)) + 1;
   if (weights > 200) throw InputError("", 0, "--step", "expected at most 200 weights on a chart");
   const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
+  requireAirIndependentOfGround(nominal, "a field chart");
   if (request.triggerDraws > 0) {
     if (nominal.trigger.sensor != TriggerSensor::Probe && nominal.trigger.sensor != TriggerSensor::Altimeter)
       throw InputError(file, 0, "--trigger-draws", "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");

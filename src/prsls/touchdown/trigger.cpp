@@ -1,5 +1,7 @@
 #include "prsls/touchdown/trigger.hpp"
 
+#include "prsls/touchdown/detail/ground_dependence.hpp"
+
 #include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/util/proportion.hpp"

@@ -42,13 +42,9 @@ double startHeight(const Scenario& scenario, double terminalVelocity);
 
 /// The scenario an activation study runs: the valve opened at no sensor's word, and a ground
 /// no descent reaches, so that one run past it serves every height and every draw. Refuses
-/// (requireAirIndependentOfGround) a wind that depends on where the ground is.
+/// (touchdown/detail/ground_dependence.hpp) a wind that depends on where the ground is.
 Scenario pastAnyGround(const Scenario& scenario);
 
-/// Throws InputError naming wind.profile or wind.turbulence when the air after valve opening
-/// depends on the height above the ground, so that no single run stands for every activation
-/// height (`what` names the study refused, e.g. "an activation study").
-void requireAirIndependentOfGround(const Scenario& scenario, const std::string& what);
 
 /// The drop without retraction: the valve never fires (trigger.sensor none), so the payload
 /// lands at its terminal velocity with the piston locked (`prsls run --no-retraction`).
