@@ -21,6 +21,7 @@
 #include "prsls/physics/locked_descent.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/physics/three_mass_system.hpp"
+#include "prsls/output/report.hpp"
 #include "prsls/results/history_columns.hpp"
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
@@ -375,6 +376,12 @@ TEST(PlanarModel, TipOverMarginFollowsItsFormulaAtTouchdown) {
   const double inertia = 2 * 14.593902937206364 * kFoot * kFoot;
   const double edge = inertia + m * (b * b + h * h), omega = m * 10 * kKnot * h / edge;
   EXPECT_NEAR(*run.drift->tipOverMargin, physics.suspendedWeight() * (std::hypot(b, h) - h) - 0.5 * edge * omega * omega, 1e-9);
+  // The report's headline says it in words.
+  const Headline headline = runHeadline(summarize(run));
+  const auto said = std::find_if(headline.numbers.begin(), headline.numbers.end(),
+                                 [](const HeadlineNumber& n) { return n.label == "tip-over"; });
+  ASSERT_NE(said, headline.numbers.end());
+  EXPECT_EQ(said->value.rfind(*run.drift->tipOverMargin < 0 ? "tips over" : "stays upright", 0), 0u) << said->value;
 }
 
 TEST(VerticalWind, ASteadyUpdraftCarriesTheStillAirMotionUpOnTheOneDimensionalModel) {

@@ -194,6 +194,13 @@ Headline runHeadline(const Summary& s) {
                                                     : "")});
   if (s.impact)
     h.numbers.push_back({"impact speed", speedForPeople(s.impact->speed)});
+  // A drifting touchdown: its sideways speed, and whether the cargo stays on its base.
+  if (s.drift) {
+    h.numbers.push_back({"horizontal speed at touchdown", speedForPeople(s.drift->horizontalSpeed)});
+    if (const std::optional<double>& margin = s.drift->tipOverMargin)
+      h.numbers.push_back({"tip-over", std::string(*margin < 0 ? "tips over" : "stays upright") + " (margin " +
+                                           formatForPeople(report_units::footPounds(*margin), 4) + " ft·lbf)"});
+  }
   h.numbers.push_back({"minimum payload speed", speedForPeople(s.minPayloadSpeed)});
   if (s.strokeTime) h.numbers.push_back({"stroke time", formatForPeople(*s.strokeTime, 4) + " s"});
   h.numbers.push_back({"peak line tension", formatForPeople(poundsForce(s.peakLineTension), 4) + " lbf"});

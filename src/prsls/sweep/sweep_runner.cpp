@@ -14,6 +14,7 @@
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
+#include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/util/number_format.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -62,20 +63,18 @@ const char* kDriftColumns[] = {"impact_vertical_speed_ft_s", "impact_horizontal_
 /// moves (a wind, a swing, the payload's drag, the canopy's distance).
 bool mayDrift(const SweepPlan& plan) {
   const YAML::Node& base = plan.base;
-  const char* planarKeys[] = {"payload.initial_swing_angle", "payload.initial_swing_rate", "payload.drag_area",
-                              "parachute.distance_from_payload"};
   // A steady vertical wind alone moves nothing sideways (it runs on the one-dimensional models).
   bool drifts = false;
   if (const YAML::Node wind = base["wind"]; wind && wind.IsMap())
     for (const auto& entry : wind) drifts = drifts || entry.first.as<std::string>() != "vertical";
-  for (const char* key : planarKeys) {
+  for (const char* key : kPlanarKeys) {
     const std::string dotted(key);
     const std::size_t dot = dotted.find('.');
     drifts = drifts || (base[dotted.substr(0, dot)] && base[dotted.substr(0, dot)][dotted.substr(dot + 1)]);
   }
   for (const std::string& column : plan.columns()) {
     drifts = drifts || (column.rfind("wind.", 0) == 0 && column != "wind.vertical");
-    for (const char* key : planarKeys) drifts = drifts || column.rfind(key, 0) == 0;
+    for (const char* key : kPlanarKeys) drifts = drifts || column.rfind(key, 0) == 0;
   }
   return drifts;
 }

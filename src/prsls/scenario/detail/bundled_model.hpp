@@ -6,8 +6,14 @@
 
 namespace prsls {
 
-/// Does the scenario ask for what only a planar model moves: a horizontal wind, a swing, the
-/// payload's own drag, a distance to the canopy?
+/// The keys besides a sideways wind that only a planar model moves (a swing, the payload's own
+/// drag, a distance to the canopy): needsPlanarModel reads their values, a sweep plan their
+/// presence.
+inline constexpr const char* kPlanarKeys[] = {"payload.initial_swing_angle", "payload.initial_swing_rate",
+                                              "payload.drag_area", "parachute.distance_from_payload"};
+
+/// Does the scenario ask for what only a planar model moves: a horizontal wind, or any of
+/// kPlanarKeys away from its default?
 bool needsPlanarModel(const Scenario& scenario);
 /// Without a model of its own, the bundled one it needs: models/prsls-planar.urdf where
 /// needsPlanarModel(), else models/prsls.urdf (the report's three masses), both in the folder
