@@ -493,6 +493,30 @@ TEST(WindAndHeights, AWindThatDependsOnTheGroundRefusesEveryStudyThatReadsHeight
   }
 }
 
+TEST(WindAndHeights, ASensorFiresInAShearedWindAndTheStudiesPointAtASweepOfItsSeed) {
+  // Found by hand: a sensor's scenario in a power-law wind was refused by `prsls run` itself
+  // ("expected simulation.activation_height (or a trigger) to place it"): the trigger's steady
+  // descent was asked of a model built before the firing placed the ground.
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20-wind.yaml"));
+  text.replace(text.find("  activation_height: 14 ft\n"), 27, "");
+  text.replace(text.find("simulation:"), 11,
+               "trigger:\n  sensor: altimeter\n  threshold: 14 ft\n  noise: 0.5 ft\n  latency: 30 ms\n  seed: 3\nsimulation:");
+  const Scenario s = loadScenarioText(text, test::sourcePath("assets/scenarios/wind-altimeter.yaml"),
+                                      test::sourcePath("assets/scenarios"));
+  const RunResult run = runEngine(Engine::Simbody, s);
+  ASSERT_TRUE(run.trigger && run.trigger->fired && run.impact);
+  EXPECT_NEAR(run.trigger->openingHeight, fireTrigger(s, run.terminalVelocity).openingHeight, 1e-12);
+  ASSERT_TRUE(run.drift.has_value());
+  EXPECT_GT(run.drift->horizontalSpeed, 10 * kFoot);  // it drifts with the wind
+  // The refusal of a study points at the sweep that runs each draw.
+  try {
+    requireAirIndependentOfGround(s, "an activation study");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trigger.seed"), std::string::npos) << e.what();
+  }
+}
+
 TEST(WindAndHeights, InAUniformSteadyWindOneRunPastTheGroundStandsForEveryHeight) {
   // The air is the same at every height and the drift before valve opening steady: the impact
   // at H read off one run past the ground is the run fired at H, on the planar model.

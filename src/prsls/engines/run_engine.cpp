@@ -41,7 +41,11 @@ constexpr double kNeverFiredHeight = 1e-6;
 /// weight on its canopies).
 double terminalVelocityOn(Engine engine, const Scenario& scenario, const SimbodySettings& settings) {
   if (engine == Engine::Analytic) return ThreeMassSystem(scenario).terminalVelocity();
-  return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).terminalVelocity();
+  // Through the air, whatever the wind: and a sheared wind needs the ground the firing places,
+  // which this speed is asked for before.
+  Scenario stillAir = scenario;
+  stillAir.wind = environment::WindSpec{};
+  return SimbodyEngine(stillAir, loadModelDescription(stillAir.modelFile), settings).terminalVelocity();
 }
 
 /// The scenario with its activation height where its sensor's trigger opens the valve (draw

@@ -62,7 +62,8 @@ void requireAirIndependentOfGround(const Scenario& s, const std::string& what) {
                                        : "Dryden turbulence changes (its scales and draws follow the height)") +
                        " with the height above the ground, so one run past the ground cannot stand for every "
                        "activation height in " + what +
-                       "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height");
+                       "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height "
+                       "(or trigger.seed: a sensor's draws, each a run of its own)");
 }
 
 Scenario pastAnyGround(const Scenario& scenario) {
