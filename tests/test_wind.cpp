@@ -12,6 +12,7 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -532,6 +533,39 @@ TEST(WindAndHeights, InAUniformSteadyWindOneRunPastTheGroundStandsForEveryHeight
     ASSERT_TRUE(read && own.impact) << feet;
     EXPECT_NEAR(read->speed / own.impact->speed, 1.0, 1e-6) << feet << " ft";
   }
+}
+
+TEST(WindSweep, TheShippedAltimeterMonteCarloFiresEachDrawInItsOwnWind) {
+  const std::filesystem::path dir = test::scratchFolder("wind-altimeter-");
+  const test::Outcome o = test::runPrsls(
+      {"sweep", test::sourcePath("assets/sweeps/tustin-wind-altimeter-monte-carlo.yaml"), "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  std::istringstream csv(test::slurp(dir / "out/sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+  const auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
+  const std::size_t impact = column("impact_speed_in_s"), windSeed = column("wind.seed [-]");
+  ASSERT_LT(impact, header.size());
+  std::map<std::string, std::vector<double>> byWind;
+  long rows = 0, above = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+    const double speed = std::stod(cells.at(impact));
+    byWind[cells.at(windSeed)].push_back(speed);
+    above += speed > 120.0;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 200);
+  EXPECT_EQ(byWind.size(), 20u);
+  for (const auto& [seed, speeds] : byWind) {  // each wind's ten altimeter draws land apart
+    ASSERT_EQ(speeds.size(), 10u) << seed;
+    EXPECT_GT(*std::max_element(speeds.begin(), speeds.end()) - *std::min_element(speeds.begin(), speeds.end()), 1.0) << seed;
+  }
+  const std::string json = test::slurp(dir / "out/sweep.json");
+  EXPECT_NE(json.find("\"count\": " + std::to_string(above)), std::string::npos) << above;  // the exceedance its rows show
 }
 
 TEST(WindRefusals, NameTheKeyAndWhatWouldDo) {
