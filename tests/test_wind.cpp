@@ -432,6 +432,29 @@ TEST(PlanarModel, AProbeOnASwungLineReachesItsLengthTimesTheSwingsCosine) {
   EXPECT_NEAR(-run.history.back().motion.payloadDisplacement, firing.openingHeight, 1e-9);
 }
 
+/// A sweep.csv read into cells: its header and its rows (no cell holds a comma).
+struct SweepCells {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const char* name) const {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  }
+};
+
+SweepCells sweepCells(const std::filesystem::path& file) {
+  SweepCells table;
+  std::istringstream csv(test::slurp(file));
+  std::string line;
+  std::getline(csv, line);
+  for (std::istringstream cells(line); std::getline(cells, line, ',');) table.header.push_back(line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+    table.rows.push_back(cells);
+  }
+  return table;
+}
+
 TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {
   const std::filesystem::path dir = test::scratchFolder("wind-sweep-");
   {
@@ -442,18 +465,12 @@ TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {
   }
   const test::Outcome o = test::runPrsls({"sweep", (dir / "sweep.yaml").string(), "--out", (dir / "out").string()});
   ASSERT_EQ(o.code, 0) << o.err;
-  std::istringstream csv(test::slurp(dir / "out/sweep.csv"));
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> header;
-  for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
-  const auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
-  ASSERT_LT(column("tips_over"), header.size());
-  ASSERT_LT(column("impact_horizontal_speed_ft_s"), header.size());
+  const SweepCells table = sweepCells(dir / "out/sweep.csv");
+  const auto column = [&](const char* name) { return table.column(name); };
+  ASSERT_LT(column("tips_over"), table.header.size());
+  ASSERT_LT(column("impact_horizontal_speed_ft_s"), table.header.size());
   long rows = 0, tipped = 0;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> cells;
-    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+  for (const std::vector<std::string>& cells : table.rows) {
     ++rows;
     tipped += cells[column("tips_over")] == "true";
     // Each case's horizontal touchdown speed is its own (a wind of its own): a number in every row.
@@ -540,19 +557,12 @@ TEST(WindSweep, TheShippedAltimeterMonteCarloFiresEachDrawInItsOwnWind) {
   const test::Outcome o = test::runPrsls(
       {"sweep", test::sourcePath("assets/sweeps/tustin-wind-altimeter-monte-carlo.yaml"), "--out", (dir / "out").string()});
   ASSERT_EQ(o.code, 0) << o.err;
-  std::istringstream csv(test::slurp(dir / "out/sweep.csv"));
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> header;
-  for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
-  const auto column = [&](const char* name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
-  const std::size_t impact = column("impact_speed_in_s"), windSeed = column("wind.seed [-]");
-  ASSERT_LT(impact, header.size());
+  const SweepCells table = sweepCells(dir / "out/sweep.csv");
+  const std::size_t impact = table.column("impact_speed_in_s"), windSeed = table.column("wind.seed [-]");
+  ASSERT_LT(impact, table.header.size());
   std::map<std::string, std::vector<double>> byWind;
   long rows = 0, above = 0;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> cells;
-    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(line);
+  for (const std::vector<std::string>& cells : table.rows) {
     const double speed = std::stod(cells.at(impact));
     byWind[cells.at(windSeed)].push_back(speed);
     above += speed > 120.0;
