@@ -14,6 +14,7 @@
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/sweep/case_study.hpp"
 #include "prsls/touchdown/detail/ground_dependence.hpp"
+#include "prsls/touchdown/detail/sensor_setting.hpp"
 
 namespace prsls {
 namespace {
@@ -132,12 +133,8 @@ private:
   /// grid within the window either side of the robust height (each draw read off the descent).
   TriggerSetting bestTriggerSetting(const CaseDescent& descent, const Scenario& scenario, const ActivationStudy& study) const {
     const ImpactCurve curve(descent.run, descent.tail);
-    const double step = request_.settingStep, height = study.robust.activationHeight;
-    const double from = std::max(step, std::round((height - request_.triggerWindow) / step) * step);
-    const double to = std::round((height + request_.triggerWindow) / step) * step;
-    const TriggerStudy trigger = studyTrigger(curve, scenario, descent.run.terminalVelocity, from, to, step,
-                                              request_.triggerDraws, request_.targetSpeed);
-    return trigger.settings[trigger.best];
+    return bestSensorSettingNear(curve, scenario, descent.run.terminalVelocity, study.robust.activationHeight,
+                                 request_.triggerWindow, request_.settingStep, request_.triggerDraws, request_.targetSpeed);
   }
 
   static std::string percentForPeople(double share) { return formatForPeople(100 * share, 3) + " %"; }
@@ -211,7 +208,8 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   const auto parts = splitNumberAndUnit(start.Scalar());
   if (!parts || !(parts->first > 0))
     throw InputError(file, 0, request.key, "expected a positive number to design from, got '" + start.Scalar() + "'");
-  requireAirIndependentOfGround(scenarioFromYaml(base, file, baseDirectory), "a design search");
+  const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
+  requireAirIndependentOfGround(nominal, "a design search");
   answer.unit = parts->second;
   answer.discrete = isEvenIntegerKey(request.key);
   answer.criterion = request.criterion.value_or(request.key == "payload.weight" ? DesignCriterion::Largest : DesignCriterion::Margin);
@@ -220,8 +218,7 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   if (!(answer.high > answer.low))
     throw InputError("", 0, "--max", "leaves nothing of the range to search (" + formatForPeople(answer.low) + " and up)");
   if (request.minProbability) {
-    const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
-    if (nominal.trigger.sensor != TriggerSensor::Probe && nominal.trigger.sensor != TriggerSensor::Altimeter)
+    if (!firesBySensor(nominal))
       throw InputError(file, 0, "--min-probability", "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");
     if (!(*request.minProbability > 0 && *request.minProbability <= 1) || request.triggerDraws < 1)
       throw InputError("", 0, "--min-probability", "expected a share above 0 and at most 1, and at least one draw");
@@ -337,7 +334,7 @@ DesignAnswer designFor(const YAML::Node& base, const std::string& file, const st
   answer.study = search.studyAt(value, &answer.formulation);
   answer.scenario = search.documentWith(value);
   const Scenario designed = scenarioFromYaml(answer.scenario, file, baseDirectory);
-  const bool sensor = designed.trigger.sensor == TriggerSensor::Probe || designed.trigger.sensor == TriggerSensor::Altimeter;
+  const bool sensor = firesBySensor(designed);
   if (sensor && answer.trigger) {
     // The sensor set where it lands most often: its threshold, or the probe's length.
     setDottedKey(answer.scenario, designed.trigger.sensor == TriggerSensor::Probe ? "trigger.length" : "trigger.threshold",

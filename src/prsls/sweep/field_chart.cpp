@@ -13,6 +13,7 @@
 #include "prsls/sweep/design.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/detail/ground_dependence.hpp"
+#include "prsls/touchdown/detail/sensor_setting.hpp"
 #include "prsls/touchdown/trigger.hpp"
 #include "prsls/util/detail/atomic_file.hpp"
 #include "prsls/util/number_format.hpp"
@@ -68,12 +69,8 @@ TriggerSetting triggerAt(const YAML::Node& document, const std::string& file, co
   const Scenario scenario = scenarioFromYaml(charged, file, baseDirectory);
   const RunResult past = runEngine(engine, pastAnyGround(scenario));
   const ImpactCurve curve(past);
-  const double step = request.settingStep;
-  const double from = std::max(step, std::round((row.setting - request.triggerWindow) / step) * step);
-  const double to = std::round((row.setting + request.triggerWindow) / step) * step;
-  const TriggerStudy study =
-      studyTrigger(curve, scenario, past.terminalVelocity, from, to, step, request.triggerDraws, request.targetSpeed);
-  return study.settings[study.best];
+  return bestSensorSettingNear(curve, scenario, past.terminalVelocity, row.setting, request.triggerWindow,
+                               request.settingStep, request.triggerDraws, request.targetSpeed);
 }
 
 }  // namespace
@@ -87,7 +84,7 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
   const Scenario nominal = scenarioFromYaml(base, file, baseDirectory);
   requireAirIndependentOfGround(nominal, "a field chart");
   if (request.triggerDraws > 0) {
-    if (nominal.trigger.sensor != TriggerSensor::Probe && nominal.trigger.sensor != TriggerSensor::Altimeter)
+    if (!firesBySensor(nominal))
       throw InputError(file, 0, "--trigger-draws", "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");
     const double settings = std::floor(2 * request.triggerWindow / request.settingStep) + 1;
     if (settings * static_cast<double>(request.triggerDraws) * static_cast<double>(weights) > kMostTriggerFirings)
