@@ -27,6 +27,7 @@
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
+#include "prsls/sweep/case_study.hpp"
 #include "prsls/touchdown/detail/ground_dependence.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/trigger.hpp"
@@ -550,6 +551,23 @@ TEST(WindAndHeights, InAUniformSteadyWindOneRunPastTheGroundStandsForEveryHeight
     ASSERT_TRUE(read && own.impact) << feet;
     EXPECT_NEAR(read->speed / own.impact->speed, 1.0, 1e-6) << feet << " ft";
   }
+}
+
+TEST(WindSweep, ACaseInAWindThatDependsOnTheGroundIsThatCasesOwnRun) {
+  // Found by a check of a sweep row against `prsls run`: a sweep case in the shipped sheared,
+  // turbulent wind was forked from a run past a ground 1e9 m below, so it flew through that
+  // ground's wind (9.3 ft/s at touchdown where its own run lands at 13.0, fired by the altimeter;
+  // 7.7 against 10.1 at 14 ft) and the shipped Monte Carlo counted those.
+  for (const char* file : {"tustin-1994-04-20-wind.yaml", "tustin-1994-04-20-wind-altimeter.yaml"}) {
+    const Scenario s = loadScenarioFile(test::sourcePath(std::string("assets/scenarios/") + file));
+    const CaseRuns runs = caseRuns(Engine::Simbody, s);
+    const RunResult own = caseRun(Engine::Simbody, s);
+    ASSERT_TRUE(runs.ownRun().impact && own.impact) << file;
+    EXPECT_NEAR(runs.ownRun().impact->speed / own.impact->speed, 1.0, 1e-12) << file;
+    EXPECT_NEAR(runs.ownRun().impact->time, own.impact->time, 1e-12) << file;
+  }
+  // Nor does the library hand out a run past the ground for such air.
+  EXPECT_THROW(runToGroundAndPast(Engine::Simbody, tustin("wind: {speed: 10 kn, profile: power_law}\n")), InputError);
 }
 
 TEST(WindSweep, TheShippedAltimeterMonteCarloFiresEachDrawInItsOwnWind) {

@@ -7,6 +7,7 @@
 #include "prsls/analytic/adaptive_scheme.hpp"
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
 #include "prsls/physics/three_mass_system.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 #include "prsls/touchdown/trigger.hpp"
 #include "prsls/scenario/data_directory.hpp"
 #include "prsls/scenario/input_error.hpp"
@@ -131,6 +132,7 @@ GroundRuns groundRunsOf(Engine engine, const Scenario& scenario) {
 }  // namespace
 
 GroundRuns runToGroundAndPast(Engine engine, const Scenario& unfired) {
+  requireAirIndependentOfGround(unfired, "a run past the ground");
   std::optional<TriggerFiring> firing;
   const Scenario scenario = triggered(engine, unfired, {}, firing);
   GroundRuns runs = groundRunsOf(engine, scenario);

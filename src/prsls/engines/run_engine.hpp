@@ -41,7 +41,9 @@ void boundHistoryRows(Engine engine, const Scenario& scenario, SimbodySettings& 
 /// Without an activation height, toGround is the run to full stroke (the Simbody run is then
 /// forked there), or empty for the analytic engines, whose run past the stroke is in closed form
 /// (analytic/descent.hpp). Multibody rows: one per integrator step, as summaries and impact
-/// curves need.
+/// curves need. Throws InputError for air that depends on the ground (a sheared wind,
+/// turbulence: touchdown/detail/ground_dependence.hpp), where a run past any ground would fly
+/// through another air than the run that stops at the ground.
 GroundRuns runToGroundAndPast(Engine engine, const Scenario& scenario);
 
 }  // namespace prsls

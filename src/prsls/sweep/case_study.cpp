@@ -52,6 +52,9 @@ CaseDescent caseDescent(Engine engine, const Scenario& scenario) {
 }
 
 CaseRuns caseRuns(Engine engine, const Scenario& scenario) {
+  // A run past any ground flies through another air where the air depends on the ground: the
+  // case is its own run, and no descent stands for other heights.
+  if (airDependsOnGround(scenario)) return CaseRuns{CaseDescent{caseRun(engine, scenario), std::nullopt}, std::nullopt};
   GroundRuns runs = runToGroundAndPast(engine, scenario);
   // Without a ground, the analytic case's own run is the descent's; the multibody run's fork at
   // full stroke is.

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
-#include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/util/number_format.hpp"
@@ -24,6 +23,7 @@
 #include "prsls/sweep/case_study.hpp"
 #include "prsls/sweep/detail/sweep_csv.hpp"
 #include "prsls/touchdown/activation_study.hpp"
+#include "prsls/touchdown/detail/ground_dependence.hpp"
 
 namespace prsls {
 namespace {
@@ -195,7 +195,7 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     const Summary summary = summarize(runs.ownRun(), settings.targetSpeed);
     // Where the wind depends on the ground, the case's run stands for its own activation height
     // only: no study of other heights is read off it (its columns stay empty).
-    const auto s = environment::windDependsOnGround(scenario.wind)
+    const auto s = airDependsOnGround(scenario)
                        ? std::nullopt
                        : activationStudyOf(descent, {settings.altimeterError, settings.targetSpeed, settings.cliffMargin, {}});
     const Outcome outcome = caseOutcome(summary, s, settings.targetSpeed);

@@ -52,8 +52,10 @@ double reach(const Scenario& s) {
 
 }  // namespace
 
+bool airDependsOnGround(const Scenario& s) { return environment::windDependsOnGround(s.wind); }
+
 void requireAirIndependentOfGround(const Scenario& s, const std::string& what) {
-  if (!environment::windDependsOnGround(s.wind)) return;
+  if (!airDependsOnGround(s)) return;
   const bool sheared = environment::windSheared(s.wind);
   const char* key = sheared ? "wind.profile" : "wind.turbulence";
   const std::string file = s.sourceFile.empty() ? "the scenario" : s.sourceFile;
