@@ -35,6 +35,7 @@ add_library(prsls_objects OBJECT
   prsls/multibody/assembled_system.cpp
   prsls/multibody/sampling.cpp
   prsls/multibody/piston_stops.cpp
+  prsls/multibody/apparent_air.cpp
   prsls/multibody/line_coupling.cpp
   prsls/multibody/simbody_engine.cpp
   prsls/engines/run_engine.cpp
@@ -44,6 +45,7 @@ add_library(prsls_objects OBJECT
   prsls/compare/comparison.cpp
   prsls/validation/validation.cpp
   prsls/util/number_format.cpp
+  prsls/environment/air_column.cpp
   prsls/environment/standard_atmosphere.cpp
   prsls/environment/wind.cpp
   prsls/util/atomic_file.cpp

@@ -2,12 +2,16 @@
 // zone's air in the scenario and in both engines, and its keys' refusals.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "prsls/engines/run_engine.hpp"
+#include "prsls/environment/detail/air_column.hpp"
 #include "prsls/environment/standard_atmosphere.hpp"
 #include "prsls/physics/gas_law.hpp"
 #include "prsls/physics/three_mass_system.hpp"
@@ -202,6 +206,250 @@ TEST(DropZone, ASweepOverElevationGivesEachCaseItsAir) {
     *std::to_chars(text, text + sizeof text - 1, air.density).ptr = '\0';  // shortest round trip, as written
     EXPECT_NE(csv.find(std::string(",") + text + ","), std::string::npos) << feet << " ft: " << text;
   }
+}
+
+// --- environment.density: altitude --------------------------------------------------------
+
+TEST(AirColumn, ItsRatiosAndSlopesAreTheStandardsOwnAtEveryHeight) {
+  for (const double elevation : {0.0, 1524.0, 3048.0, 9000.0})
+    for (const double offset : {0.0, 15.0, -20.0}) {
+      const environment::AirColumn air(elevation, offset);
+      const double ground = standardAtmosphere(elevation, offset).density;
+      for (const double height : {0.0, 4.0, 30.0, 300.0, 1500.0}) {
+        const auto at = [&](double h) { return standardAtmosphere(elevation + h, offset); };
+        EXPECT_DOUBLE_EQ(air.densityRatio(height), at(height).density / ground);
+        EXPECT_DOUBLE_EQ(air.pressure(height), at(height).pressure);
+        // The closed-form slopes against central differences of the tables' own formulas.
+        const double step = 0.05;
+        const double densitySlope = (at(height + step).density - at(height - step).density) / (2 * step) / ground;
+        const double pressureSlope = (at(height + step).pressure - at(height - step).pressure) / (2 * step);
+        EXPECT_NEAR(air.densityRatioSlope(height) / densitySlope, 1.0, 1e-7) << elevation << " m + " << height << " m";
+        EXPECT_NEAR(air.pressureSlope(height) / pressureSlope, 1.0, 1e-7) << elevation << " m + " << height << " m";
+      }
+    }
+  // About −9.6e-5 per metre at sea level (2.9e-5 a foot): the figure docs/theory.md §2 states.
+  EXPECT_NEAR(environment::AirColumn(0, 0).densityRatioSlope(0), -9.6e-5, 0.1e-5);
+}
+
+/// The Tustin retractor at a drop zone `elevation` ft up, fired at `feet`, its air read as
+/// `density` says (consistent formulation: the multibody engine's).
+Scenario tustinAtAltitude(const std::string& density, double feet, double elevation = 10000) {
+  std::string text = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  text = text.substr(0, text.find("simulation:"));
+  std::ostringstream more;
+  more << "environment:\n  atmosphere: standard\n  drop_zone_elevation: " << elevation
+       << " ft\n  temperature_offset: 10 K\n  density: " << density << "\nsimulation:\n  max_time: 4 s\n  activation_height: " << feet
+       << " ft\n";
+  return loadScenarioText(text + more.str(), test::sourcePath("assets/scenarios/alt.yaml"), test::sourcePath("assets/scenarios"));
+}
+
+/// The drop at altitude solved apart from the engine, from the 1976 tables alone: payload yp
+/// (up) and piston y (relative, retracting) as generalized coordinates, the canopy at
+/// yc = N·y − yp (down), kinetic energy ½·q̇ᵀM(q)q̇ with the canopy's apparent mass
+/// Mc(h) = Mc0·ρ(h)/ρ0 at its height h = H + 8 m − yc (the bundled model's canopy), so that
+/// Lagrange's equations read M·q̈ = Q + ½·Mc'(h)·ẏc²·c, c = ∂ẏc/∂q̇ = (−1, N); the drag
+/// C1·ρ(h)/ρ0·ẏc² and the gas force net of the ambient at the cylinder's height. At full stroke
+/// the momentum (apparent mass included) is shared, then the locked body falls as one,
+/// M·ẍ = W − D + ½·Mc'·ẋ². Classical Runge–Kutta at 10 µs, crossings located by bisection on a
+/// step of their own.
+struct ReferenceAtAltitude {
+  double mp, mpist, weight, pistonWeight, n, c1, mc0, area, stroke, height, elevation, offset, ground;
+  GasLaw gas;
+  double rho(double h) const { return standardAtmosphere(elevation + h, offset).density / ground; }
+  double rhoSlope(double h) const { return (rho(h + 1e-3) - rho(h - 1e-3)) / 2e-3; }
+  double ambient(double h) const { return standardAtmosphere(elevation + h, offset).pressure; }
+  // x = {yp, y, ẏp, ẏ} retracting, or {x (drop since the lock), unused, v (down), unused} locked.
+  using State = std::array<double, 4>;
+  State rates(const State& x, bool locked, double lockDrop, double lockCanopyHeight) const {
+    if (locked) {
+      const double h = lockCanopyHeight - (x[0] - lockDrop), v = x[2];
+      const double mass = mp + mpist + mc0 * rho(h);
+      return {v, 0, (weight - c1 * rho(h) * v * std::abs(v) + 0.5 * mc0 * rhoSlope(h) * v * v) / mass, 0};
+    }
+    const double yc = n * x[1] - x[0], vc = n * x[3] - x[2];
+    const double h = height + 8.0 - yc, mc = mc0 * rho(h), drag = c1 * rho(h) * vc * std::abs(vc);
+    const double force = gas.force(x[1]) + area * (ambient(0) - ambient(height + x[0]));
+    const double extra = 0.5 * mc0 * rhoSlope(h) * vc * vc;
+    const double q0 = -(weight - pistonWeight) - pistonWeight + drag - extra, q1 = force - pistonWeight - n * drag + n * extra;
+    const double m00 = mp + mpist + mc, m01 = mpist - n * mc, m11 = mpist + n * n * mc, det = m00 * m11 - m01 * m01;
+    return {x[2], x[3], (m11 * q0 - m01 * q1) / det, (m00 * q1 - m01 * q0) / det};
+  }
+  State step(const State& x, double dt, bool locked, double lockDrop, double lockCanopy) const {
+    const auto add = [](const State& a, const State& b, double f) {
+      return State{a[0] + f * b[0], a[1] + f * b[1], a[2] + f * b[2], a[3] + f * b[3]};
+    };
+    const State k1 = rates(x, locked, lockDrop, lockCanopy), k2 = rates(add(x, k1, dt / 2), locked, lockDrop, lockCanopy);
+    const State k3 = rates(add(x, k2, dt / 2), locked, lockDrop, lockCanopy), k4 = rates(add(x, k3, dt), locked, lockDrop, lockCanopy);
+    State next;
+    for (int i = 0; i < 4; ++i) next[i] = x[i] + dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    return next;
+  }
+  struct Answer {
+    double strokeTime = -1, impactTime = -1, impactSpeed = -1;
+    std::vector<std::pair<double, State>> retracting;  // every millisecond
+  };
+  Answer solve() const {
+    Answer answer;
+    const double dt = 1e-5, vt = std::sqrt(weight / (c1 * rho(height + 8.0)));
+    State x{0, 0, -vt, 0};
+    double t = 0;
+    bool locked = false;
+    double lockDrop = 0, lockCanopy = 0;
+    for (long k = 0; k < 400000; ++k) {
+      if (!locked && k % 100 == 0) answer.retracting.push_back({t, x});
+      State next = step(x, dt, locked, lockDrop, lockCanopy);
+      const auto crossing = [&](auto past) {  // the step's fraction where `past` first holds
+        double lo = 0, hi = dt;
+        for (int i = 0; i < 60; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          (past(step(x, mid, locked, lockDrop, lockCanopy)) ? hi : lo) = mid;
+        }
+        return hi;
+      };
+      const auto onGround = [&](const State& s) { return locked ? height - s[0] <= 0 : height + s[0] <= 0; };
+      if (onGround(next)) {
+        const double tau = crossing(onGround);
+        const State at = step(x, tau, locked, lockDrop, lockCanopy);
+        answer.impactTime = t + tau;
+        answer.impactSpeed = locked ? at[2] : -at[2];
+        return answer;
+      }
+      if (!locked && next[1] >= stroke) {
+        const double tau = crossing([&](const State& s) { return s[1] >= stroke; });
+        const State at = step(x, tau, locked, lockDrop, lockCanopy);
+        const double vc = n * at[3] - at[2], h = height + 8.0 - (n * at[1] - at[0]), mc = mc0 * rho(h);
+        const double up = (mp * at[2] + mpist * (at[2] + at[3]) - mc * vc) / (mp + mpist + mc);
+        answer.strokeTime = t + tau;
+        locked = true;
+        lockDrop = -at[0];
+        lockCanopy = h;
+        x = {lockDrop, 0, -up, 0};
+        t += tau;
+        continue;
+      }
+      x = next;
+      t += dt;
+    }
+    return answer;
+  }
+};
+
+ReferenceAtAltitude referenceFor(const Scenario& s) {
+  const ThreeMassSystem system(s);
+  const environment::AirState ground = standardAtmosphere(s.environment.dropZoneElevation, s.environment.temperatureOffset);
+  return ReferenceAtAltitude{system.payloadMass(), system.pistonMass(), system.suspendedWeight(), system.pistonWeight(),
+                             static_cast<double>(system.mechanicalAdvantage()), system.parachute().dragConstant(),
+                             system.parachute().apparentMass(), system.gas().pistonArea(), system.stroke(),
+                             *s.simulation.activationHeight, s.environment.dropZoneElevation, s.environment.temperatureOffset,
+                             ground.density, system.gas()};
+}
+
+SimbodySettings tightRows() {
+  SimbodySettings tight;
+  tight.accuracy = 1e-12;
+  return tight;
+}
+
+TEST(DensityAltitude, TheDropIsItsEquationsSolvedApartThroughRetractionLockAndTouchdown) {
+  // Fired at 40 ft the piston locks first; at 12 ft the payload lands while it retracts.
+  for (const double feet : {40.0, 12.0}) {
+    const Scenario s = tustinAtAltitude("altitude", feet);
+    const ReferenceAtAltitude::Answer reference = referenceFor(s).solve();
+    const RunResult run = runEngine(Engine::Simbody, s, tightRows());
+    const RunResult held = runEngine(Engine::Simbody, tustinAtAltitude("drop_zone", feet), tightRows());
+    ASSERT_TRUE(run.impact && held.impact && reference.impactTime > 0) << feet;
+    EXPECT_EQ(run.lock.has_value(), reference.strokeTime > 0) << feet;
+    EXPECT_NEAR(run.impact->speed / reference.impactSpeed, 1.0, 1e-8) << feet << " ft";
+    EXPECT_NEAR(run.impact->time, reference.impactTime, 1e-8) << feet << " ft";
+    if (run.lock) {
+      EXPECT_NEAR(run.lock->time, reference.strokeTime, 1e-8) << feet << " ft";
+    }
+    // Decisive: the density held at the drop zone lands 3e-5 (after the lock) to 2e-3 apart.
+    EXPECT_GT(std::abs(held.impact->speed / reference.impactSpeed - 1.0), 1e-5) << feet << " ft";
+    // Row by row through the retraction, every millisecond.
+    std::size_t compared = 0;
+    for (const Station& row : run.history)
+      for (const auto& [time, x] : reference.retracting)
+        if (std::abs(row.time - time) < 1e-12 && !row.pistonLocked && row.time < run.impact->time) {
+          EXPECT_NEAR(row.motion.payloadDisplacement, x[0], 1e-9) << time;
+          EXPECT_NEAR(row.motion.pistonDisplacement, x[1], 1e-9) << time;
+          EXPECT_NEAR(row.motion.payloadVelocity, x[2], 1e-7) << time;
+          EXPECT_NEAR(row.motion.pistonVelocity, x[3], 1e-7) << time;
+          ++compared;
+        }
+    EXPECT_GT(compared, 100u) << feet;
+  }
+}
+
+TEST(DensityAltitude, TheLedgerClosesWithTheAirCarriedAsKineticEnergy) {
+  for (const char* model : {"", "prsls-planar.urdf"}) {
+    Scenario s = tustinAtAltitude("altitude", 40);
+    if (*model) s.modelFile = test::sourcePath(std::string("models/") + model);
+    const RunResult run = runEngine(Engine::Simbody, s, tightRows());
+    ASSERT_TRUE(run.lock && run.impact) << model;
+    double worst = 0;
+    for (const Station& row : run.history) worst = std::max(worst, std::abs(row.energyResidual));
+    // As closely as with the density held (rows between long steps near the lock and the
+    // ground: a few µJ of a 2 kJ ledger at this accuracy).
+    EXPECT_LT(worst, 1e-8 * run.history.back().gasWork) << model;
+  }
+}
+
+TEST(DensityAltitude, ThePlanarModelInStillAirIsTheOneDimensionalRun) {
+  const Scenario line = tustinAtAltitude("altitude", 40);
+  Scenario planar = line;
+  planar.modelFile = test::sourcePath("models/prsls-planar.urdf");
+  const RunResult a = runEngine(Engine::Simbody, line, tightRows()), b = runEngine(Engine::Simbody, planar, tightRows());
+  ASSERT_TRUE(a.impact && b.impact);
+  EXPECT_NEAR(b.impact->speed / a.impact->speed, 1.0, 1e-9);
+  EXPECT_NEAR(b.impact->time, a.impact->time, 1e-9);
+  EXPECT_NEAR(b.lock->payloadSpeedAfter / a.lock->payloadSpeedAfter, 1.0, 1e-9);
+}
+
+TEST(DensityAltitude, TheSteadyDescentIsTheTerminalVelocityInTheCanopysAir) {
+  const Scenario s = tustinAtAltitude("altitude", 14);
+  const RunResult run = runEngine(Engine::Simbody, s, tightRows());
+  const double canopy = 14 * 0.3048 + 8.0;  // the bundled model's canopy above the payload
+  const double ratio = standardAtmosphere(s.environment.dropZoneElevation + canopy, 10).density / s.environment.airDensity;
+  EXPECT_NEAR(run.terminalVelocity, ThreeMassSystem(s).terminalVelocity() / std::sqrt(ratio), 1e-12);
+  EXPECT_NEAR(-run.history.front().motion.payloadVelocity, run.terminalVelocity, 1e-12);
+}
+
+TEST(DensityAltitude, WhatCannotReadTheAirAtAltitudeIsRefusedNamingTheKey) {
+  const auto refused = [](const std::string& text) {
+    try {
+      loadScenarioText(text, "alt.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string base = test::slurp(test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"));
+  const std::string withoutHeight = base.substr(0, base.find("simulation:")) + "simulation:\n  max_time: 4 s\n";
+  const std::string report = refused(base + "environment:\n  density: altitude\n");
+  EXPECT_NE(report.find("environment.density"), std::string::npos) << report;
+  EXPECT_NE(report.find("atmosphere standard"), std::string::npos) << report;
+  const std::string standard = "environment:\n  atmosphere: standard\n  density: altitude\n";
+  const std::string noGround = refused(withoutHeight + standard);
+  EXPECT_NE(noGround.find("simulation.activation_height"), std::string::npos) << noGround;
+  const std::string sensor = refused(withoutHeight + standard + "trigger:\n  sensor: probe\n  length: 14 ft\n");
+  EXPECT_NE(sensor.find("trigger.sensor"), std::string::npos) << sensor;
+  EXPECT_NE(refused(base + standard + "  wrong: 1\n").find("environment.wrong"), std::string::npos);
+  EXPECT_NE(refused(base + "environment:\n  atmosphere: standard\n  density: sea\n").find("environment.density"), std::string::npos);
+  // The analytic engines hold the density: they refuse and name the key; auto runs the multibody engine.
+  const Scenario s = tustinAtAltitude("altitude", 14);
+  try {
+    runEngine(Engine::Analytic, s);
+    FAIL() << "the analytic engine ran density altitude";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.density"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(automaticEngine(s), Engine::Simbody);
+  // One run past the ground stands for no other height: the studies refuse, naming it.
+  const test::Outcome o = test::runPrsls({"activation", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft-altitude.yaml"),
+                                          "--out", test::scratchFolder("alt-act-").string() + "/out"});
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("environment.density"), std::string::npos) << o.err;
 }
 
 }  // namespace

@@ -442,6 +442,7 @@ Scenario threeMassReduction(Scenario scenario) {
   scenario.retractor.valveOpeningTime = 0;
   scenario.retractor.valveModel = ValveModel::PressureRamp;
   scenario.parachute.canopyWeight = 0;
+  scenario.environment.density = DensityReference::DropZone;
   return scenario;
 }
 

@@ -1,5 +1,7 @@
 #include "prsls/environment/standard_atmosphere.hpp"
 
+#include "prsls/environment/detail/air_column.hpp"
+
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -57,13 +59,24 @@ double geopotentialAltitude(double geometricAltitude) {
   return kEarthRadius * geometricAltitude / (kEarthRadius + geometricAltitude);
 }
 
+namespace {
+std::size_t layerAt(double geopotential) {
+  std::size_t layer = 0;
+  while (layer + 1 < kLayers.size() && geopotential >= kLayers[layer + 1].altitude) ++layer;
+  return layer;
+}
+}  // namespace
+
+double standardLapseRate(double geometricAltitude) {
+  return kLayers[layerAt(geopotentialAltitude(geometricAltitude))].lapseRate;
+}
+
 AirState standardAtmosphere(double geometricAltitude, double temperatureOffset) {
   if (!(geometricAltitude >= kLowestAltitude && geometricAltitude <= kHighestAltitude))
     throw std::invalid_argument("standard atmosphere: altitude " + std::to_string(geometricAltitude) +
                                 " m is outside -5 to 86 km");
   const double h = geopotentialAltitude(geometricAltitude);
-  std::size_t layer = 0;
-  while (layer + 1 < kLayers.size() && h >= kLayers[layer + 1].altitude) ++layer;
+  const std::size_t layer = layerAt(h);
   const LayerState& base = layerStates()[layer];
   AirState air;
   climb(base.temperature, base.pressure, kLayers[layer].lapseRate, h - kLayers[layer].altitude, air.temperature,

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "prsls/environment/detail/air_column.hpp"
 #include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/units.hpp"
 
@@ -26,7 +27,12 @@ public:
       : ForceBuild(force, description, system.scenario_, system.physics_, system.forces_, system.ledger_),
         system_(system) {}
   MobilizedBody body(const std::string& link) const override { return system_.bodies_[find(link)].mobilizedBody; }
-  double mass(const std::string& link) const override { return system_.bodies_[find(link)].mass; }
+  /// With the air's phantom's share (at the drop zone's density): for estimates of the
+  /// elements' dynamics.
+  double mass(const std::string& link) const override {
+    const BodyRecord& body = system_.bodies_[find(link)];
+    return body.mass + body.airMass;
+  }
   double heightAtStart(const std::string& link) const override { return system_.bodies_[find(link)].startHeight; }
   double weightHangingBelow(const std::string& lower, const std::string& upper) const override {
     return system_.sideOf(model, element, find(lower), find(upper)).weight;
@@ -72,6 +78,7 @@ public:
   void markStiff() override { system_.stiff_ = true; }
   const environment::WindField* wind() const override { return system_.wind_.get(); }
   double groundHeight() const override { return system_.groundHeight_; }
+  const environment::AirColumn* air() const override { return system_.air_.get(); }
   MobilizedBody addNode(const std::string& name, double height, double ownMass) override {
     MobilizedBody ground = system_.matter_.Ground();
     return system_.addSlider(ground, -1, name, Vec3(0, 0, -1), Vec3(0, 0, height), ownMass, ownMass, height, false);
@@ -96,9 +103,11 @@ AssembledSystem::AssembledSystem(const Scenario& s, const ModelDescription& mode
       canopyLinks_.push_back(force.link);
   checkModel(model);
   addBodies(model);
+  groundReferenceIndex_ = indexOfLink(groundReferenceLink_);
   addCouplings(model);
   checkPlanar(model);
   makeWind();
+  makeAir();
   addForces(model);
   addCanopyTensionColumns();
   addPlanarColumns();
@@ -362,6 +371,8 @@ void AssembledSystem::addBodies(const ModelDescription& model) {
     const Vec3 origin = Vec3(joint.origin[0], joint.origin[1], joint.origin[2]) + (shift.count(link.name) ? shift[link.name] : Vec3(0));
     addSlider(parent, parentIndex, link.name, Vec3(joint.axis[0], joint.axis[1], joint.axis[2]), origin, own, mass,
               parentStart[2] + origin[2], true);
+    // Air whose density follows the altitude: makeAir splits it between the body and a phantom.
+    if (scenario_.environment.density == DensityReference::Altitude) bodies_.back().airMass = air;
   }
   payloadIndex_ = indexOfLink(payloadLink_);
   pistonIndex_ = indexOfLink(pistonLink_);
@@ -542,8 +553,10 @@ void AssembledSystem::addWeightAndMeter() {
     }
   auto* weight = new WeightOfMatter(weighed, scenario_.environment.gravity);
   Force::Custom(forces_, weight);
-  // Steady descent before valve opening: the canopies' drag carries everything that weighs.
+  // Steady descent before valve opening: the canopies' drag carries everything that weighs,
+  // in the air at the canopy's height where the density follows the altitude (one canopy).
   terminalVelocity_ = physics_.parachute().terminalVelocity(totalWeight);
+  if (air_) terminalVelocity_ /= std::sqrt(air_->densityRatio(bodies_[canopies_.front().body].startPosition[2] - groundHeight_));
 
   // The meter's order is StandardWork's, then the extensions. The friction channel is metered
   // only when there is friction: a channel of zeros would still count in the integrator's RMS
@@ -570,7 +583,6 @@ void AssembledSystem::addGroundContactAndEvents() {
   system_.addEventHandler(new SliderCrossesEvent(piston(), stroke, +1));
   // The piston's bottom stop: it cannot go back into the cylinder.
   system_.addEventHandler(new SliderCrossesEvent(piston(), 0.0, -1));
-  groundReferenceIndex_ = indexOfLink(groundReferenceLink_);
   if (!scenario_.simulation.activationHeight) return;
   const double plane = planeBelowReference(*scenario_.simulation.activationHeight);
   const auto rigid = std::make_shared<RigidStop>();
@@ -644,6 +656,15 @@ State AssembledSystem::initialState() const {
     for (const LineLengthCoupling::Slider& slider : couplings_.front().line->sliders())
       if (!slider.term && slider.coefficient > 0)
         slider.body.setOneU(state, MobilizerUIndex(0), slider.body.getOneU(state, MobilizerUIndex(0)) + dot(across, slider.axis));
+  }
+  // The air a phantom carries moves at g(h) times its canopy's velocity.
+  for (const AirBody& air : airBodies_) {
+    Vec3 canopyVelocity(0);  // with a swing's share
+    for (int i = static_cast<int>(air.canopy); i >= 0; i = bodies_[static_cast<std::size_t>(i)].parent)
+      canopyVelocity += bodies_[static_cast<std::size_t>(i)].mobilizedBody.getOneU(state, MobilizerUIndex(0)) *
+                        bodies_[static_cast<std::size_t>(i)].axis;
+    const Vec3 v = air.coupling->speedRatio(bodies_[air.canopy].startPosition[2] - groundHeight_) * canopyVelocity;
+    for (int i = 0; i < 3; ++i) air.phantom.setOneU(state, MobilizerUIndex(i), v[i]);
   }
   system_.realize(state, Stage::Velocity);
   return state;
@@ -753,6 +774,41 @@ void AssembledSystem::addPlanarColumns() {
         const environment::WindSample w = wind->at(s.getTime(), canopy.getBodyOriginLocation(s)[2] - ground);
         return w.horizontalByTime + w.horizontalByHeight * canopy.getBodyOriginVelocity(s)[2];
       });
+}
+
+/// Where the density follows the altitude: the air column over the drop zone, and each canopy's
+/// apparent mass split between its body (the air at r_b, the density ratio 1 km above the
+/// canopy's start) and a phantom body that carries the rest (AirBody, apparent_air.hpp).
+void AssembledSystem::makeAir() {
+  if (scenario_.environment.density != DensityReference::Altitude) return;
+  const std::string where = scenario_.sourceFile.empty() ? "the scenario" : scenario_.sourceFile;
+  const auto refuse = [&](const std::string& expected) {
+    throw InputError(where, scenario_.lineOf("environment.density"), "environment.density",
+                     "altitude reads the air at each body's height above the ground; expected " + expected);
+  };
+  if (!scenario_.simulation.activationHeight) refuse("simulation.activation_height (the ground the heights count from)");
+  if (!scenario_.cluster.empty()) refuse("one parachute (a cluster's canopies at altitude are not modelled yet)");
+  air_ = std::make_unique<environment::AirColumn>(scenario_.environment.dropZoneElevation,
+                                                  scenario_.environment.temperatureOffset);
+  constexpr double kBaseRise = 1000.0;  // m above the canopy's start: where its body's share of the air is read
+  for (const CanopyRecord& canopy : canopies_) {
+    BodyRecord& body = bodies_[canopy.body];
+    if (!(body.airMass > 0)) continue;
+    const double air = body.airMass;
+    const double baseRatio = air_->densityRatio(body.startPosition[2] - groundHeight_ + kBaseRise);
+    body.mass = body.mass - air + air * baseRatio;
+    body.airMass = air * (1 - baseRatio);
+    body.mobilizedBody.setDefaultMassProperties(MassProperties(body.mass, Vec3(0), UnitInertia(1)));
+    MobilizedBody::Translation phantom(matter_.Ground(), Transform(body.startPosition),
+                                       Body::Rigid(MassProperties(body.airMass, Vec3(0), UnitInertia(1))), Transform());
+    auto* coupling = new ApparentAirCoupling(matter_, phantom, body.mobilizedBody, *air_, groundHeight_, baseRatio);
+    airBodies_.push_back({canopy.body, phantom, coupling, Constraint::Custom(coupling)});
+  }
+}
+
+double AssembledSystem::airKineticEnergy(const AirBody& air, double height, double speedSquared) const {
+  const double g = air.coupling->speedRatio(height);
+  return 0.5 * bodies_[air.canopy].airMass * g * g * speedSquared;
 }
 
 /// The wind field, built once for the run's span, and the ground its heights count from.

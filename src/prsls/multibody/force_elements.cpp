@@ -1,5 +1,6 @@
 #include "prsls/multibody/force_elements.hpp"
 
+#include "prsls/environment/detail/air_column.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
 
 #include <algorithm>
@@ -20,8 +21,26 @@ double GasForceSource::gasPowerRate(const SimTK::MobilizedBody& piston, const Si
          calcGasForce(state) * piston.getOneUDot(state, MobilizerUIndex(0));
 }
 
+namespace {
+
+/// The force's change when the ambient is read at the cylinder's altitude, A·(p0 − p(h)), N,
+/// and its rate −A·p'(h)·ḣ, N/s (zero in the drop zone's ambient).
+double ambientCorrection(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
+  if (!ambient.air) return 0;
+  const double height = ambient.cylinder.getBodyOriginLocation(state)[2] - ambient.groundHeight;
+  return gas.pistonArea() * (ambient.air->groundPressure() - ambient.air->pressure(height));
+}
+double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
+  if (!ambient.air) return 0;
+  const double height = ambient.cylinder.getBodyOriginLocation(state)[2] - ambient.groundHeight;
+  return -gas.pistonArea() * ambient.air->pressureSlope(height) * ambient.cylinder.getBodyOriginVelocity(state)[2];
+}
+
+}  // namespace
+
 double GasPressureForce::calcGasForce(const SimTK::State& state) const {
-  return valve_.fraction(state.getTime()) * gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
+  const double force = gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
+  return valve_.fraction(state.getTime()) * (ambient_.air ? force + ambientCorrection(ambient_, gas_, state) : force);
 }
 
 void GasPressureForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
@@ -30,18 +49,22 @@ void GasPressureForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK
 }
 
 SimTK::Real GasPressureForce::calcPotentialEnergy(const SimTK::State& state) const {
-  // With a finite opening the force depends on time and has no potential.
-  return valve_.instantaneous() ? -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0))) : 0.0;
+  // With a finite opening the force depends on time, and with the ambient at altitude on the
+  // cylinder's height too: no potential of the piston's travel.
+  return valve_.instantaneous() && !ambient_.air ? -gas_.work(piston_.getOneQ(state, MobilizerQIndex(0))) : 0.0;
 }
 
 double GasPressureForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
 
 double GasPressureForce::calcGasForceRate(const SimTK::State& state) const {
-  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ.
+  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ (F with its ambient correction, and that's rate).
   const double t = state.getTime();
   const double q = piston_.getOneQ(state, MobilizerQIndex(0));
-  return valve_.fractionRate(t) * gas_.force(q) +
-         valve_.fraction(t) * gas_.stiffness(q) * piston_.getOneU(state, MobilizerUIndex(0));
+  const double rate = valve_.fractionRate(t) * gas_.force(q) +
+                      valve_.fraction(t) * gas_.stiffness(q) * piston_.getOneU(state, MobilizerUIndex(0));
+  if (!ambient_.air) return rate;
+  return rate + valve_.fractionRate(t) * ambientCorrection(ambient_, gas_, state) +
+         valve_.fraction(t) * ambientCorrectionRate(ambient_, gas_, state);
 }
 
 double GasPressureForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
@@ -152,8 +175,20 @@ SimTK::Vec3 windRateAt(const SimTK::MobilizedBody& body, const environment::Wind
   return SimTK::Vec3(w.horizontalByTime + w.horizontalByHeight * climb, 0, w.verticalByTime);
 }
 
+/// The density at a drag element's body relative to the drop zone's, r(h), and its rate
+/// r'(h)·ḣ, 1/s (1 and 0 where the density is held at the drop zone).
+double densityRatioAt(const QuadraticDragForce& drag, const SimTK::State& state) {
+  if (!drag.air()) return 1;
+  return drag.air()->densityRatio(drag.body().getBodyOriginLocation(state)[2] - drag.groundHeight());
+}
+double densityRatioRateAt(const QuadraticDragForce& drag, const SimTK::State& state) {
+  if (!drag.air()) return 0;
+  return drag.air()->densityRatioSlope(drag.body().getBodyOriginLocation(state)[2] - drag.groundHeight()) *
+         drag.body().getBodyOriginVelocity(state)[2];
+}
+
 /// The wind's power D·W on a drag element's body, and its rate
-/// d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel).
+/// d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·r·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel) − C1·ṙ·|v_rel|·v_rel.
 class WindPower : public PowerSource {
 public:
   WindPower(const QuadraticDragForce& drag, const environment::WindField* wind, double ground)
@@ -167,9 +202,10 @@ public:
     const SimTK::Vec3 relative = body.getBodyOriginVelocity(state) - wind;
     const SimTK::Vec3 relativeAcceleration = body.getBodyOriginAcceleration(state) - windRate;
     const double speed = relative.norm(), c = drag_.dragConstant();
-    const SimTK::Vec3 dragRate =
+    SimTK::Vec3 dragRate =
         speed > 0 ? SimTK::Vec3(-c * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
                   : SimTK::Vec3(0);
+    if (drag_.air()) dragRate = densityRatioAt(drag_, state) * dragRate - c * densityRatioRateAt(drag_, state) * speed * relative;
     return SimTK::dot(dragRate, wind) + SimTK::dot(drag_.calcDrag(state), windRate);
   }
 
@@ -182,13 +218,14 @@ private:
 }  // namespace
 
 QuadraticDragForce::QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind,
-                                       double groundHeight)
-    : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight),
+                                       double groundHeight, const environment::AirColumn* air)
+    : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight), air_(air),
       windPower_(std::make_shared<WindPower>(*this, wind, groundHeight)) {}
 
 SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
   const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
-  return -dragConstant_ * relative.norm() * relative;
+  const SimTK::Vec3 drag = -dragConstant_ * relative.norm() * relative;
+  return air_ ? densityRatioAt(*this, state) * drag : drag;
 }
 
 void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -201,10 +238,13 @@ double QuadraticDragForce::calcPower(const SimTK::State& state) const {
 }
 
 double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
-  // P = −C1·|v_rel|³, so dP/dt = −3·C1·|v_rel|·(v_rel·a_rel).
+  // P = −C1·r·|v_rel|³, so dP/dt = −3·C1·r·|v_rel|·(v_rel·a_rel) − C1·ṙ·|v_rel|³.
   const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
   const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRateAt(body_, wind_, groundHeight_, state);
-  return -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
+  const double rate = -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
+  if (!air_) return rate;
+  const double speed = relative.norm();
+  return densityRatioAt(*this, state) * rate - dragConstant_ * densityRatioRateAt(*this, state) * speed * speed * speed;
 }
 
 void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,

@@ -20,6 +20,7 @@ PRSLS_PUBLIC_BEGIN
 
 namespace prsls::environment {
 class WindField;
+class AirColumn;
 }  // namespace prsls::environment
 
 namespace prsls::multibody {
@@ -82,12 +83,22 @@ protected:
 
 /// Gas pressure on a piston: a mobility force on its slider, r(t)·F(y) net of ambient, from
 /// the gas law and the valve's opening fraction r (physics/valve_opening.hpp). Conservative
-/// when the valve opens instantaneously (its potential energy is then −W(y)); otherwise the
-/// ledger's gas work is the integral of its power, which the WorkMeter keeps.
+/// when the valve opens instantaneously in the drop zone's ambient (its potential energy is
+/// then −W(y)); otherwise the ledger's gas work is the integral of its power, which the
+/// WorkMeter keeps.
+/// The ambient on a piston's back read at its cylinder's altitude (`environment.density:
+/// altitude`): the gas force gains A·(p0 − p(h)), p0 the drop zone's pressure the gas law nets
+/// out, h the cylinder's origin above the ground.
+struct AltitudeAmbient {
+  const environment::AirColumn* air = nullptr;  ///< null: the drop zone's ambient throughout
+  SimTK::MobilizedBody cylinder;
+  double groundHeight = 0;  ///< m, z in Ground of the ground
+};
+
 class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource, public GasForceSource {
 public:
-  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve)
-      : piston_(piston), gas_(std::move(gas)), valve_(valve) {}
+  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient = {})
+      : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)) {}
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
@@ -102,6 +113,7 @@ private:
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
+  AltitudeAmbient ambient_;
 };
 
 /// The gas on the piston when the valve is an orifice (physics/valve_flow.hpp): the charge
@@ -171,15 +183,18 @@ private:
   RetractorFriction friction_;
 };
 
-/// Quadratic aerodynamic drag on a body's origin, −C1·|v_rel|·v_rel, on its velocity relative
-/// to the air, v_rel = v − W (in Ground; W the wind at the body's height and the time, zero in
-/// still air), from a drag area. Its power D·v splits in two: D·v_rel, the drag's own,
-/// never positive (the drag channel), and D·W, the wind's work on the body (the wind channel).
+/// Quadratic aerodynamic drag on a body's origin, −C1·r(h)·|v_rel|·v_rel, on its velocity
+/// relative to the air, v_rel = v − W (in Ground; W the wind at the body's height and the time,
+/// zero in still air), from a drag area; r = ρ(h)/ρ0 the density at the body's height relative
+/// to the drop zone's (1 unless `environment.density: altitude`). Its power D·v splits in two:
+/// D·v_rel, the drag's own, never positive (the drag channel), and D·W, the wind's work on the
+/// body (the wind channel).
 class QuadraticDragForce : public SimTK::Force::Custom::Implementation, public PowerSource {
 public:
-  /// `wind` may be null (still air); heights above ground are z − `groundHeight` (m, Ground).
+  /// `wind` may be null (still air), `air` too (the drop zone's density throughout); heights
+  /// above ground are z − `groundHeight` (m, Ground).
   QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind = nullptr,
-                     double groundHeight = 0);
+                     double groundHeight = 0, const environment::AirColumn* air = nullptr);
   QuadraticDragForce(const QuadraticDragForce&) = delete;  // its wind power view refers to it
   QuadraticDragForce& operator=(const QuadraticDragForce&) = delete;
 
@@ -193,14 +208,18 @@ public:
   SimTK::Vec3 calcDrag(const SimTK::State& state) const;
   /// The wind's power D·W on the body, W, and its rate (the wind's ledger channel).
   const PowerSource& windPower() const { return *windPower_; }
+  /// C1 at the drop zone's density, N·s²/m²; the body's own is C1·r(h).
   double dragConstant() const { return dragConstant_; }
   const SimTK::MobilizedBody& body() const { return body_; }
+  const environment::AirColumn* air() const { return air_; }
+  double groundHeight() const { return groundHeight_; }
 
 private:
   SimTK::MobilizedBody body_;
   double dragConstant_;
   const environment::WindField* wind_;
   double groundHeight_;
+  const environment::AirColumn* air_;
   std::shared_ptr<const PowerSource> windPower_;  // refers to this element (force_elements.cpp)
 };
 

@@ -31,8 +31,12 @@ void buildGasPressure(ForceBuild& build) {
     build.markStiff();
     return;
   }
+  // With the air read at altitude the piston's back feels the ambient at the cylinder's height
+  // (the slider's parent: the payload that carries it).
+  AltitudeAmbient ambient;
+  if (build.air()) ambient = {build.air(), build.body(joint.parent), build.groundHeight()};
   auto* gas = new GasPressureForce(build.body(joint.child), build.physics.gas(),
-                                   ValveOpening(build.scenario.retractor.valveOpeningTime));
+                                   ValveOpening(build.scenario.retractor.valveOpeningTime), ambient);
   SimTK::Force::Custom(build.forces, gas);
   build.ledger[LedgerChannels::kGas].add(gas);
   build.useGasForce(gas);
@@ -54,7 +58,7 @@ void buildRetractorFriction(ForceBuild& build) {
 /// Quadratic drag on the element's link, on its velocity relative to the air: its own power to
 /// the drag channel, the wind's to the wind channel (only when there is wind).
 QuadraticDragForce* addDrag(ForceBuild& build, double dragConstant) {
-  auto* drag = new QuadraticDragForce(build.body(build.element.link), dragConstant, build.wind(), build.groundHeight());
+  auto* drag = new QuadraticDragForce(build.body(build.element.link), dragConstant, build.wind(), build.groundHeight(), build.air());
   SimTK::Force::Custom(build.forces, drag);
   build.ledger[LedgerChannels::kDrag].add(drag);
   if (build.wind()) build.ledger[LedgerChannels::kWind].add(&drag->windPower());

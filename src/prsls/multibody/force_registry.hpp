@@ -127,6 +127,10 @@ public:
   /// from which its heights count (aerodynamic elements act on the velocity relative to it).
   virtual const environment::WindField* wind() const = 0;
   virtual double groundHeight() const = 0;
+  /// The standard atmosphere over the drop zone as the bodies meet it on the way down
+  /// (environment/detail/air_column.hpp), when the scenario reads the air at each body's
+  /// altitude (`environment.density: altitude`); null when it is held at the drop zone.
+  virtual const environment::AirColumn* air() const = 0;
   /// The element's attribute, or refuses naming it when absent.
   std::string attribute(const std::string& name) const;
   /// The element's attribute as a finite number, or refuses.

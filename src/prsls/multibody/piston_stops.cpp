@@ -25,14 +25,27 @@ namespace {
   for (const CouplingRecord& coupling : sys.couplings())
     if (!coupling.constraint.isDisabled(state)) enabled.push_back(&coupling);
   const int couplings = static_cast<int>(enabled.size());
-  ::Eigen::MatrixXd g = ::Eigen::MatrixXd::Zero(couplings + (pistonRow ? 1 : 0), n);
+  // And the phantoms of air at altitude (apparent_air.hpp): v_air − g(h)·v_canopy = 0, three rows
+  // each, the canopy's velocity the sum of its slider chain's.
+  const int airRows = 3 * static_cast<int>(sys.airBodies().size());
+  ::Eigen::MatrixXd g = ::Eigen::MatrixXd::Zero(couplings + airRows + (pistonRow ? 1 : 0), n);
   for (int k = 0; k < couplings; ++k) {
     const CouplingRecord& coupling = *enabled[static_cast<std::size_t>(k)];
     const std::vector<double> row = coupling.velocityRow(state);
     for (std::size_t i = 0; i < coupling.bodies.size(); ++i)
       g(k, static_cast<int>(coupling.bodies[i].getFirstUIndex(state))) = row[i];
   }
-  if (pistonRow) g(couplings, static_cast<int>(sys.piston().getFirstUIndex(state))) = 1;
+  int row = couplings;
+  for (const AirBody& air : sys.airBodies()) {
+    const double ratio = air.coupling->speedRatio(air.coupling->canopyHeight(state));
+    for (int axis = 0; axis < 3; ++axis, ++row) {
+      g(row, static_cast<int>(air.phantom.getFirstUIndex(state)) + axis) = 1;
+      for (int i = static_cast<int>(air.canopy); i >= 0; i = sys.bodies()[static_cast<std::size_t>(i)].parent)
+        g(row, static_cast<int>(sys.bodies()[static_cast<std::size_t>(i)].mobilizedBody.getFirstUIndex(state))) -=
+            ratio * sys.bodies()[static_cast<std::size_t>(i)].axis[axis];
+    }
+  }
+  if (pistonRow) g(row, static_cast<int>(sys.piston().getFirstUIndex(state))) = 1;
   ::Eigen::VectorXd u(n);
   for (int i = 0; i < n; ++i) u(i) = state.getU()[i];
   if (g.rows() == 0) return u;

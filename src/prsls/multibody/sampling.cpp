@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "prsls/environment/detail/air_column.hpp"
 #include "prsls/results/detail/three_mass_rows.hpp"
 
 namespace prsls::multibody {
@@ -139,6 +140,12 @@ void Sampler::writeInto(const Snapshot& snap, State& state) const {
     if (!body.isLocked(state)) body.setOneQ(state, MobilizerQIndex(0), snap.coordinates[i].value);
     body.setOneU(state, MobilizerUIndex(0), snap.coordinates[i].rate);
   }
+  // The phantoms of air move at g(h) times their canopies' velocities (the constraint they keep).
+  for (const AirBody& air : system_.airBodies()) {
+    const double height = system_.originOf(snap.coordinates, air.canopy)[2] - system_.groundHeight();
+    const Vec3 v = air.coupling->speedRatio(height) * system_.velocityOf(snap.coordinates, air.canopy);
+    for (int k = 0; k < 3; ++k) air.phantom.setOneU(state, MobilizerUIndex(k), v[k]);
+  }
   for (std::size_t c = 0; c < system_.workChannels(); ++c) system_.workMeter().setWork(state, c, snap.work[c].value);
   if (system_.stateCount() > 0) {
     std::vector<double> values(system_.stateCount());
@@ -154,6 +161,9 @@ double Sampler::kineticEnergy(const Snapshot& snap) const {
   forEachGroundMotion(snap, [&](std::size_t i, const Vec3& velocity, const Vec3&) {
     energy += 0.5 * system_.bodies()[i].mass * velocity.normSqr();
   });
+  for (const AirBody& air : system_.airBodies())
+    energy += system_.airKineticEnergy(air, system_.originOf(snap.coordinates, air.canopy)[2] - system_.groundHeight(),
+                                       system_.velocityOf(snap.coordinates, air.canopy).normSqr());
   return energy;
 }
 
@@ -177,26 +187,36 @@ Station Sampler::toStation(const Snapshot& snap, int step, double previousTime, 
     s.gasPressure = charge.cylinderPressure;
     s.gasTemperatureRatio = flow.cylinderTemperatureRatio(charge, y.value);
     s.pistonWork = snap.work[kGasWork].value;
-  } else if (!system_.valve().instantaneous()) {
-    // The cylinder's pressure and force while the valve opens; the work is the integral.
-    const double fraction = system_.valve().fraction(s.time);
-    s.gasForce *= fraction;
-    s.gasPressure = system_.physics().gas().ambientPressure() + fraction * (s.gasPressure - system_.physics().gas().ambientPressure());
-    s.pistonWork = snap.work[kGasWork].value;
+  } else {
+    if (const environment::AirColumn* air = system_.air()) {
+      // The piston's back in the ambient at the cylinder's height; the work is the integral.
+      const auto cylinder = static_cast<std::size_t>(system_.bodies()[system_.pistonIndex()].parent);
+      const double height = system_.originOf(snap.coordinates, cylinder)[2] - system_.groundHeight();
+      s.gasForce += system_.physics().gas().pistonArea() * (air->groundPressure() - air->pressure(height));
+      s.pistonWork = snap.work[kGasWork].value;
+    }
+    if (!system_.valve().instantaneous()) {
+      // The cylinder's pressure and force while the valve opens; the work is the integral.
+      const double fraction = system_.valve().fraction(s.time);
+      s.gasForce *= fraction;
+      s.gasPressure = system_.physics().gas().ambientPressure() + fraction * (s.gasPressure - system_.physics().gas().ambientPressure());
+      s.pistonWork = snap.work[kGasWork].value;
+    }
   }
   // The drag on the canopies, which move apart from the confluence point in elastic models.
   s.parachuteForce = 0;
-  if (system_.planar() || system_.wind()) {
+  if (system_.planar() || system_.wind() || system_.air()) {
     // On the velocity relative to the air; its magnitude, signed as its vertical part (the
-    // one-dimensional drag in still air without a swing).
+    // one-dimensional drag in still air without a swing); at the canopy's density.
     for (const CanopyRecord& canopy : system_.canopies()) {
       Vec3 relative = system_.velocityOf(snap.coordinates, canopy.body);
+      const double height = system_.originOf(snap.coordinates, canopy.body)[2] - system_.groundHeight();
       if (const environment::WindField* wind = system_.wind()) {
-        const environment::WindSample w =
-            wind->at(snap.time, system_.originOf(snap.coordinates, canopy.body)[2] - system_.groundHeight());
+        const environment::WindSample w = wind->at(snap.time, height);
         relative -= Vec3(w.horizontal, 0, w.vertical);
       }
-      const double drag = canopy.drag->dragConstant() * relative.normSqr();
+      const double density = system_.air() ? system_.air()->densityRatio(height) : 1.0;
+      const double drag = density * canopy.drag->dragConstant() * relative.normSqr();
       s.parachuteForce += relative[2] > 0 ? -drag : drag;
     }
   } else {

@@ -28,6 +28,8 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
     extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
   }
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
+  if (s.environment.density == DensityReference::Altitude)
+    extensions.push_back({"environment.density", "air read at each body's altitude (density altitude)"});
   // The analytic engine's air moves only up or down, steadily: a horizontal wind, a gust and the
   // planar model's swing are the multibody engine's (a horizontal wind on the planar model).
   if (environment::windBlowsSideways(s.wind))

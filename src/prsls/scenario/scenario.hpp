@@ -38,6 +38,11 @@ enum class Formulation { Report, Consistent };
 /// scenario's own ambient_pressure and air_density), or the U.S. Standard Atmosphere 1976 at
 /// the drop zone's elevation (environment/standard_atmosphere.hpp), held over the descent.
 enum class Atmosphere { Report, Standard };
+/// Where the standard atmosphere's density and pressure are read: at the drop zone for the
+/// whole descent (one run past the ground then serves every activation height), or at each
+/// body's altitude (the canopy's drag and apparent mass, the cylinder's back pressure), which
+/// the multibody engine integrates (environment/detail/air_column.hpp).
+enum class DensityReference { DropZone, Altitude };
 /// What decides to open the valve (touchdown/trigger.hpp).
 enum class TriggerSensor { Ideal, Probe, Altimeter, None };
 const char* toString(TriggerSensor sensor);
@@ -189,10 +194,12 @@ struct Scenario {
 
   /// The air at the drop zone. With the standard atmosphere, ambientPressure, airDensity and
   /// airTemperature are derived from the elevation and the offset (deriveAtmosphere); with the
-  /// report's they are the report's or the scenario's own. Held over the descent: the run's
-  /// last few dozen feet change the density by about 3e-5 a foot (docs/theory.md §2).
+  /// report's they are the report's or the scenario's own. Held over the descent unless
+  /// `density` is Altitude: the run's last few dozen feet change the density by about 3e-5 a
+  /// foot (docs/theory.md §2).
   struct Environment {
     Atmosphere atmosphere = Atmosphere::Report;
+    DensityReference density = DensityReference::DropZone;  ///< Altitude: standard only
     double dropZoneElevation = 0;   ///< m above mean sea level, geometric (standard only)
     double temperatureOffset = 0;   ///< K, ISA deviation (standard only)
     double ambientPressure = 0;     ///< Pa, absolute, at the drop zone

@@ -403,7 +403,7 @@ Scenario::Parachute clusterEquivalent(const std::vector<Scenario::Canopy>& clust
 /// offset; the keys of one are refused with the other.
 void readEnvironment(Scenario& scenario, const Mapping& top) {
   const Mapping environment = top.child(
-      "environment", {"atmosphere", "drop_zone_elevation", "temperature_offset", "ambient_pressure", "air_density", "gravity"},
+      "environment", {"atmosphere", "drop_zone_elevation", "temperature_offset", "density", "ambient_pressure", "air_density", "gravity"},
       /*isRequired=*/false);
   scenario.environment = reportEnvironment();
   auto& e = scenario.environment;
@@ -416,16 +416,38 @@ void readEnvironment(Scenario& scenario, const Mapping& top) {
       throw InputError(environment.file(), lineOf(environment.required(key)), environment.dotted(key),
                        "is the standard atmosphere's at the drop zone; expected no such key with atmosphere standard "
                        "(set environment.drop_zone_elevation and temperature_offset instead)");
-  for (const char* key : {"drop_zone_elevation", "temperature_offset"})
+  for (const char* key : {"drop_zone_elevation", "temperature_offset", "density"})
     if (!standard && environment.has(key))
       throw InputError(environment.file(), lineOf(environment.required(key)), environment.dotted(key),
                        "applies to atmosphere standard only; expected environment.atmosphere: standard with it");
+  if (environment.has("density"))
+    e.density = readChoice<DensityReference>(environment, "density",
+                                             {{"drop_zone", DensityReference::DropZone}, {"altitude", DensityReference::Altitude}});
   e.dropZoneElevation = readOptionalDeclared(environment, "drop_zone_elevation", 0.0);
   e.temperatureOffset = readOptionalDeclared(environment, "temperature_offset", 0.0);
   e.ambientPressure = readOptionalDeclared(environment, "ambient_pressure", e.ambientPressure);
   e.airDensity = readOptionalDeclared(environment, "air_density", e.airDensity);
   e.gravity = readOptionalDeclared(environment, "gravity", e.gravity);
   deriveAtmosphere(scenario);  // in range: the keys' declared ranges lie inside the standard's
+}
+
+/// `environment.density: altitude` reads the air at each body's height above the ground: the
+/// ground must be placed by an activation height, and the air the run starts in is the one
+/// at valve opening (a sensor's descent before it, or an orifice's flow against the ambient,
+/// would need the air of other heights).
+void requirePlacedGroundForDensityAltitude(const Scenario& scenario) {
+  if (scenario.environment.density != DensityReference::Altitude) return;
+  const std::string file = scenario.sourceFile.empty() ? "the scenario" : scenario.sourceFile;
+  const auto refuse = [&](const std::string& expected) {
+    throw InputError(file, scenario.lineOf("environment.density"), "environment.density",
+                     "altitude reads the air at each body's height above the ground from valve opening; expected " + expected);
+  };
+  if (scenario.trigger.sensor != TriggerSensor::Ideal)
+    refuse("trigger.sensor ideal with simulation.activation_height (a sensor's descent before valve opening is held "
+           "at the drop zone's air: density drop_zone)");
+  if (!scenario.simulation.activationHeight) refuse("simulation.activation_height (the ground the heights count from)");
+  if (scenario.retractor.valveModel == ValveModel::Orifice)
+    refuse("retractor.valve_model pressure_ramp (the orifice's cylinder is held at the drop zone's ambient: density drop_zone)");
 }
 
 /// `wind` (environment/wind.hpp): the mean wind and its profile, a vertical wind, a gust,
@@ -735,6 +757,7 @@ Scenario scenarioFromYaml(const YAML::Node& root, const std::string& file, const
     scenario.simulation.activationHeight = readDeclared(simulation, "activation_height");
   if (simulation.has("start_height")) scenario.simulation.startHeight = readDeclared(simulation, "start_height");
   readTrigger(scenario, top, simulation);
+  requirePlacedGroundForDensityAltitude(scenario);
   if (simulation.has("scheme"))
     scenario.simulation.scheme =
         readChoice<Scheme>(simulation, "scheme",

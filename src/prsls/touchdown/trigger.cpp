@@ -52,19 +52,24 @@ double reach(const Scenario& s) {
 
 }  // namespace
 
-bool airDependsOnGround(const Scenario& s) { return environment::windDependsOnGround(s.wind); }
+bool airDependsOnGround(const Scenario& s) {
+  return environment::windDependsOnGround(s.wind) || s.environment.density == DensityReference::Altitude;
+}
 
 void requireAirIndependentOfGround(const Scenario& s, const std::string& what) {
   if (!airDependsOnGround(s)) return;
+  const std::string file = s.sourceFile.empty() ? "the scenario" : s.sourceFile;
+  const std::string standsFor = " one run past the ground cannot stand for every activation height in " + what;
+  if (!environment::windDependsOnGround(s.wind))
+    throw InputError(file, s.lineOf("environment.density"), "environment.density",
+                     "altitude reads the air at each body's height above the ground, so" + standsFor +
+                         "; expected density drop_zone, or a sweep over simulation.activation_height");
   const bool sheared = environment::windSheared(s.wind);
   const char* key = sheared ? "wind.profile" : "wind.turbulence";
-  const std::string file = s.sourceFile.empty() ? "the scenario" : s.sourceFile;
   throw InputError(file, s.lineOf(key), key,
                    std::string(sheared ? "a " + std::string(environment::toString(s.wind.profile)) + " wind changes"
                                        : "Dryden turbulence changes (its scales and draws follow the height)") +
-                       " with the height above the ground, so one run past the ground cannot stand for every "
-                       "activation height in " + what +
-                       "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height "
+                       " with the height above the ground, so" + standsFor + "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height "
                        "(or trigger.seed: a sensor's draws, each a run of its own)");
 }
 

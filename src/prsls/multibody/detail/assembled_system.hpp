@@ -26,6 +26,7 @@
 #include "prsls/multibody/force_elements.hpp"
 #include "prsls/multibody/force_registry.hpp"
 #include "prsls/multibody/ground_contact.hpp"
+#include "prsls/multibody/detail/apparent_air.hpp"
 #include "prsls/multibody/detail/line_coupling.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/multibody/model_description.hpp"
@@ -44,11 +45,14 @@ struct BodyRecord {
   SimTK::MobilizedBody mobilizedBody;
   int parent = -1;        ///< index in bodies(); −1 for the world
   SimTK::Vec3 axis;       ///< the slider's axis in Ground
-  double mass = 0;        ///< kg, own and apparent
+  double mass = 0;        ///< kg, own and apparent (the body's in Simbody)
   double ownMass = 0;     ///< kg, what weighs
   double startHeight = 0; ///< m, of its origin at valve opening
   bool isLink = true;     ///< a link of the model (not a node the engine added)
   SimTK::Vec3 startPosition{0}; ///< m, of its origin at valve opening, in Ground
+  /// kg: where the density follows the altitude, the part of a canopy's apparent mass a phantom
+  /// body carries (AirBody), at the drop zone's density; 0 otherwise.
+  double airMass = 0;
 };
 
 /// A canopy: the body that carries a parachute's drag, and that parachute.
@@ -56,6 +60,18 @@ struct CanopyRecord {
   std::size_t body = 0;  ///< index in bodies()
   Parachute parachute;
   const QuadraticDragForce* drag = nullptr;
+};
+
+/// Where the density follows the altitude (`environment.density: altitude`), the air a canopy
+/// carries beyond what its body holds (apparent_air.hpp): the canopy's body holds the apparent
+/// mass at the density ratio r_b of a height 1 km above its start, m0·r_b, and a phantom body of
+/// mass m0·(1 − r_b) moves at g(h) = √((r(h) − r_b)/(1 − r_b)) times the canopy's velocity, so
+/// that the two carry m0·r(h) between them at every height the canopy reaches below that.
+struct AirBody {
+  std::size_t canopy = 0;  ///< index in bodies()
+  SimTK::MobilizedBody phantom;
+  const ApparentAirCoupling* coupling = nullptr;
+  SimTK::Constraint constraint;  ///< the coupling's handle
 };
 
 /// A linear coupling Σ cᵢ·qᵢ = 0 between slider coordinates: the pulleys, or a rigid tie.
@@ -160,6 +176,13 @@ public:
   std::size_t lineUpper() const { return lineUpper_; }
   /// The wind, null in still air; the ground's height in Ground (m) its heights count from.
   const environment::WindField* wind() const { return wind_.get(); }
+  /// The air column the bodies fall through when the density follows the altitude, else null;
+  /// and then the canopies' phantom bodies of air.
+  const environment::AirColumn* air() const { return air_.get(); }
+  const std::vector<AirBody>& airBodies() const { return airBodies_; }
+  /// A canopy's kinetic energy beyond its body's, J, at `height` m above ground moving at
+  /// `speedSquared` m²/s²: its phantom's (0 without one).
+  double airKineticEnergy(const AirBody& air, double height, double speedSquared) const;
   double groundHeight() const { return groundHeight_; }
   /// A body's origin in Ground, and its velocity, from its slider chain's coordinates.
   SimTK::Vec3 originOf(const std::vector<numerics::Kinematic>& coordinates, std::size_t body) const;
@@ -206,6 +229,7 @@ private:
   void addLandingPad();
   void addPlanarColumns();
   void makeWind();
+  void makeAir();
   void checkPlanar(const ModelDescription& model) const;
   void addLine(const ModelDescription& model, const CouplingDescription& description, CouplingRecord& record);
   void ownStates(const ContinuousStates* states);
@@ -247,6 +271,8 @@ private:
   std::size_t lineLower_ = 0, lineUpper_ = 0;
   std::unique_ptr<environment::WindField> wind_;
   double groundHeight_ = 0;
+  std::unique_ptr<environment::AirColumn> air_;
+  std::vector<AirBody> airBodies_;
 };
 
 }  // namespace prsls::multibody
