@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "prsls/engines/run_engine.hpp"
+#include "prsls/environment/standard_atmosphere.hpp"
 #include "prsls/scenario/scenario_loader.hpp"
 #include "prsls/sweep/field_chart.hpp"
 #include "prsls/touchdown/trigger.hpp"
@@ -143,6 +144,67 @@ TEST(FieldChart, OnlyThePayloadWeightIsVaried) {
                                        "retractor.stroke", "--from", "1", "--to", "2", "--step", "1"});
   EXPECT_EQ(refused.code, 2);
   EXPECT_NE(refused.err.find("--vary"), std::string::npos) << refused.err;
+}
+
+TEST(FieldChart, AChartPerTemperatureLandsEachRowInThatAirAndFillsAtTheChargesTemperature) {
+  const fs::path dir = test::scratchFolder("prsls-chart-t-");
+  const std::string scenario = test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft.yaml");
+  const auto charted = test::runPrsls({"chart", scenario, "--from", "1800 lbf", "--to", "1800 lbf", "--step", "100 lbf",
+                                       "--temperatures", "0 degF, 100 degF", "--fill-temperature", "59 degF", "--out",
+                                       (dir / "chart").string()});
+  ASSERT_EQ(charted.code, 0) << charted.err;
+  const auto rows = csvRows(dir / "chart/chart.csv");
+  ASSERT_EQ(rows.size(), 3u);  // header and 1800 lbf at each temperature
+  EXPECT_EQ(rows[0][0], "ambient_temperature_degF");
+  EXPECT_EQ(rows[0][4], "fill_pressure_psi");
+  const std::string html = test::slurp(dir / "chart/chart.html");
+  EXPECT_NE(html.find("At 0 °F (255.4 K) on the drop zone"), std::string::npos);
+  EXPECT_NE(html.find("At 100 °F (310.9 K) on the drop zone"), std::string::npos);
+  const std::string base = test::slurp(scenario);
+  const double standardDay = environment::standardAtmosphere(5000 * 0.3048).temperature;  // ISA + 15 K in the file
+  std::vector<double> pressures;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    ASSERT_EQ(row[2], "true") << row[0] << " degF: " << row.back();
+    const double kelvin = (std::stod(row[0]) + 459.67) / 1.8;
+    std::string edited = base;
+    edited.replace(edited.find("weight: 2000 lbf"), 16, "weight: " + row[1] + " lbf");
+    edited.replace(edited.find("initial_pressure: 2450 psi"), 26, "initial_pressure: " + row[3] + " psi");
+    std::ostringstream offset;
+    offset.precision(17);
+    offset << "temperature_offset: " << kelvin - standardDay << " K";
+    edited.replace(edited.find("temperature_offset: 15 K"), 24, offset.str());
+    edited += "  activation_height: " + row[5] + " ft\n";
+    const Scenario s = loadScenarioText(edited, "row.yaml");
+    EXPECT_NEAR(s.environment.airTemperature, kelvin, 1e-9) << row[0];
+    const RunResult run = runEngine(Engine::Analytic, s);
+    ASSERT_TRUE(run.impact) << row[0];
+    EXPECT_NEAR(run.impact->speed / 0.3048, std::stod(row[6]), 1e-6) << row[0] << " degF";
+    EXPECT_LE(run.impact->speed / 0.3048, 10.0) << row[0] << " degF";
+    // Filled at 59 °F, sealed, taken to the drop zone: the absolute pressure scales by T/T_fill.
+    const double ambientPsi = s.environment.ambientPressure / 6894.757293168361;
+    const double fill = std::stod(row[4]), set = std::stod(row[3]);
+    EXPECT_NEAR((fill + ambientPsi) * kelvin / ((59 + 459.67) / 1.8) - ambientPsi, set, 1e-9 * set) << row[0];
+    pressures.push_back(set);
+  }
+  // Colder air is denser: the canopy falls slower and the same pallet needs less charge.
+  EXPECT_LT(pressures[0], pressures[1]);
+}
+
+TEST(FieldChart, TemperaturesNeedTheStandardAtmosphereAndUnits) {
+  const auto reportAir = test::runPrsls({"chart", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--from",
+                                         "50 lbf", "--to", "60 lbf", "--step", "10 lbf", "--temperatures", "50 degF"});
+  EXPECT_EQ(reportAir.code, 2);
+  EXPECT_NE(reportAir.err.find("--temperatures"), std::string::npos) << reportAir.err;
+  EXPECT_NE(reportAir.err.find("environment.atmosphere: standard"), std::string::npos) << reportAir.err;
+  const auto bare = test::runPrsls({"chart", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft.yaml"), "--from",
+                                    "1800 lbf", "--to", "1800 lbf", "--step", "100 lbf", "--temperatures", "50"});
+  EXPECT_EQ(bare.code, 2);
+  EXPECT_NE(bare.err.find("with its unit"), std::string::npos) << bare.err;
+  const auto far = test::runPrsls({"chart", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft.yaml"), "--from",
+                                   "1800 lbf", "--to", "1800 lbf", "--step", "100 lbf", "--temperatures", "250 degF"});
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.err.find("within 60 K"), std::string::npos) << far.err;
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ footer{margin-top:2.5em;font-size:.8em;color:var(--muted);border-top:1px solid v
 h2{page-break-after:avoid}table,figure,.headline{page-break-inside:avoid}a{color:inherit;text-decoration:none}}
 body.sheet table{font-size:1.25em}body.sheet td,body.sheet th{padding:.55em 1em}body.sheet .verdict{font-size:1.3em}
 @media print{@page{size:landscape;margin:10mm}body.sheet nav.toc,body.sheet .appendix,body.sheet footer{display:none}
-body.sheet table{font-size:13pt;width:100%}body.sheet h1{font-size:18pt;margin:0 0 .3em}}
+body.sheet table{font-size:13pt;width:100%}body.sheet h1{font-size:18pt;margin:0 0 .3em}body.sheet h2~h2{break-before:page}}
 )";
 
 bool looksNumeric(const std::string& text) {

@@ -156,19 +156,28 @@ std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file
 }
 
 std::string chartCsv(const std::vector<ChartRow>& rows) {
-  const bool drawn = std::any_of(rows.begin(), rows.end(), [](const ChartRow& row) { return row.trigger.has_value(); });
-  std::string csv = "weight_lbf,lands,pressure_psi,activation_height_ft,nominal_impact_ft_s,worst_impact_ft_s,speed_margin_ft_s,";
+  const auto any = [&](auto has) { return std::any_of(rows.begin(), rows.end(), has); };
+  const bool drawn = any([](const ChartRow& row) { return row.trigger.has_value(); });
+  const bool perTemperature = any([](const ChartRow& row) { return row.ambientTemperature.has_value(); });
+  const bool filled = any([](const ChartRow& row) { return row.fillPressure.has_value(); });
+  std::string csv = std::string(perTemperature ? "ambient_temperature_degF," : "") + "weight_lbf,lands,pressure_psi," +
+                    (filled ? "fill_pressure_psi," : "") +
+                    "activation_height_ft,nominal_impact_ft_s,worst_impact_ft_s,speed_margin_ft_s,";
   csv += drawn ? "trigger_setting_ft,probability,ci_low,ci_high,note\n" : "note\n";
   for (const ChartRow& row : rows) {
+    if (perTemperature)
+      csv += (row.ambientTemperature ? formatRoundTrip(std::round((*row.ambientTemperature * 1.8 - 459.67) * 1e9) / 1e9, "temperature") : std::string()) + ",";
     csv += formatRoundTrip(units::fromSI(row.weight, "lbf", Dimension::Force), "weight") + "," + (row.lands ? "true" : "false") + ",";
     if (row.lands)
       csv += formatRoundTrip(units::fromSI(row.pressure, "psi", Dimension::Pressure), "pressure") + "," +
+             (filled ? (row.fillPressure ? formatRoundTrip(units::fromSI(*row.fillPressure, "psi", Dimension::Pressure), "fill") : std::string()) + ","
+                     : std::string()) +
              formatRoundTrip(report_units::feet(row.setting), "setting") + "," +
              formatRoundTrip(report_units::feet(row.nominalImpact), "impact") + "," +
              formatRoundTrip(report_units::feet(row.worstImpact), "worst") + "," +
              formatRoundTrip(report_units::feet(row.speedMargin), "margin");
     else
-      csv += ",,,,";
+      csv += filled ? ",,,,," : ",,,,";
     if (drawn && row.trigger)
       csv += "," + formatRoundTrip(row.trigger->feet(), "trigger setting") + "," +
              formatRoundTrip(row.trigger->probability, "probability") + "," + formatRoundTrip(row.trigger->ciLow, "ci") + "," +

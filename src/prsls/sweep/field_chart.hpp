@@ -52,16 +52,28 @@ struct ChartRow {
   /// setting step) with the most soft landings over the draws at the row's pressure, and that
   /// probability with its Wilson interval (studyTrigger's best).
   std::optional<TriggerSetting> trigger;
+  /// On a chart per ambient temperature (`--temperatures`): the drop zone's air temperature,
+  /// K; and with a fill temperature, the gauge pressure to charge to there (fillPressure).
+  std::optional<double> ambientTemperature, fillPressure;
 };
+
+/// A charge's gauge pressure at `fillTemperature` (K) that reads `gaugePressure` at
+/// `temperature` (K) once the sealed tank has taken that temperature: its absolute pressure
+/// follows its absolute temperature, p_fill + p_a = (p + p_a)·T_fill/T, gauge against the
+/// ambient `ambientPressure` (Pa).
+inline double fillPressure(double gaugePressure, double ambientPressure, double temperature, double fillTemperature) {
+  return (gaugePressure + ambientPressure) * fillTemperature / temperature - ambientPressure;
+}
 
 /// The chart's rows, one per weight from `fromWeight` to `toWeight` every `weightStep`.
 /// Throws InputError for a base or request the design refuses.
 std::vector<ChartRow> fieldChart(const YAML::Node& base, const std::string& file, const std::string& baseDirectory,
                                  const ChartRequest& request);
 
-/// chart.csv: weight_lbf, lands, pressure_psi, activation_height_ft, nominal_impact_ft_s,
-/// worst_impact_ft_s, speed_margin_ft_s (empty where it does not land), with trigger draws
-/// trigger_setting_ft, probability, ci_low, ci_high, then note.
+/// chart.csv: (ambient_temperature_degF on a chart per temperature) weight_lbf, lands,
+/// pressure_psi, (fill_pressure_psi with a fill temperature) activation_height_ft,
+/// nominal_impact_ft_s, worst_impact_ft_s, speed_margin_ft_s (empty where it does not land),
+/// with trigger draws trigger_setting_ft, probability, ci_low, ci_high, then note.
 std::string chartCsv(const std::vector<ChartRow>& rows);
 /// Writes DIR/chart.csv atomically.
 void writeChartCsv(const std::string& directory, const std::vector<ChartRow>& rows);
