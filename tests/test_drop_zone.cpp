@@ -5,6 +5,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -22,6 +23,8 @@
 
 namespace prsls {
 namespace {
+
+namespace fs = std::filesystem;
 
 using environment::standardAtmosphere;
 
@@ -445,11 +448,39 @@ TEST(DensityAltitude, WhatCannotReadTheAirAtAltitudeIsRefusedNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("environment.density"), std::string::npos) << e.what();
   }
   EXPECT_EQ(automaticEngine(s), Engine::Simbody);
-  // One run past the ground stands for no other height: the studies refuse, naming it.
-  const test::Outcome o = test::runPrsls({"activation", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft-altitude.yaml"),
-                                          "--out", test::scratchFolder("alt-act-").string() + "/out"});
+  // One run past the ground stands for no other height: the design studies refuse, naming it.
+  const test::Outcome o = test::runPrsls({"chart", test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft-altitude.yaml"),
+                                          "--from", "1800 lbf", "--to", "1800 lbf", "--step", "100 lbf", "--out",
+                                          test::scratchFolder("alt-chart-").string() + "/out"});
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_NE(o.err.find("environment.density"), std::string::npos) << o.err;
+}
+
+TEST(DensityAltitude, AnActivationStudyRunsEachHeightFiredThere) {
+  const std::string file = test::sourcePath("assets/scenarios/heavy-pallet-2000lbf-5000ft-altitude.yaml");
+  const fs::path dir = test::scratchFolder("alt-act-");
+  const test::Outcome o = test::runPrsls({"activation", file, "--from", "16 ft", "--to", "20 ft", "--step", "2 ft", "--no-plots",
+                                          "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(test::slurp(dir / "out/report.html").find("each height"), std::string::npos);
+  std::istringstream csv(test::slurp(dir / "out/activation.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  const Scenario s = loadScenarioFile(file);
+  while (std::getline(csv, line)) {
+    const double inches = std::stod(line.substr(0, line.find(','))), speed = std::stod(line.substr(line.find(',') + 1));
+    Scenario at = s;
+    at.simulation.activationHeight = inches * 0.0254;
+    SimbodySettings rowPerStep;
+    rowPerStep.outputInterval = 0;  // as the study runs each height
+    const RunResult own = runEngine(Engine::Simbody, at, rowPerStep), shown = runEngine(Engine::Simbody, at);
+    ASSERT_TRUE(own.impact && shown.impact);
+    EXPECT_NEAR(speed * 0.0254 / own.impact->speed, 1.0, 1e-12) << inches << " in";
+    EXPECT_NEAR(speed * 0.0254 / shown.impact->speed, 1.0, 1e-5) << inches << " in";  // `prsls run`, its rows every ms
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
 }
 
 }  // namespace

@@ -159,6 +159,19 @@ TEST(Plots, AHeatMapFillsItsCells) {
   EXPECT_GE(full, none + 4);  // 2 x 2 squares between the 3 x 3 values
 }
 
+TEST(Plots, AnActivationStudyWithoutARobustHeightIsStillDrawnAndWritten) {
+  // Found by hand: with no height keeping its band the cliff margin below the cliff the robust
+  // marker's speed is infinite, the plot refused it ("non-finite value for plot y") and the
+  // study wrote nothing at all.
+  const auto dir = test::scratchFolder("prsls-no-robust-");
+  const auto o = test::runPrsls({"activation", test::sourcePath("assets/scenarios/tustin-1994-04-20.yaml"), "--from", "13 ft", "--to",
+                                 "15 ft", "--step", "1 ft", "--cliff-margin", "30 ft", "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(test::slurp(dir / "out/activation.json").find("\"robust_found\": false"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/plots"));
+  EXPECT_NE(o.out.find("no height keeps its"), std::string::npos) << o.out;
+}
+
 TEST(Plots, WithoutGnuplotSaysSoAndDrawsNothing) {
   // The process's PATH, back as it was for the tests after this one in the same process.
   struct RestorePath {

@@ -336,3 +336,45 @@ TEST(Touchdown, NoRowAndNoLeastSpeedAfterTheEndOfTheRun) {
 
 }  // namespace
 }  // namespace prsls
+
+#include "prsls/sweep/case_study.hpp"
+
+namespace prsls {
+namespace {
+
+TEST(ActivationStudy, RunningEachHeightGivesTheOneRunStudyWhereTheAirDoesNotDependOnTheGround) {
+  // In still air a run past the ground stands for every height: a run fired at each height must
+  // give the same study, which checks the machinery that runs each height where it cannot.
+  Scenario s = test::tustin();
+  s.simulation.scheme = Scheme::Adaptive;
+  s.simulation.formulation = Formulation::Consistent;
+  const CaseDescent descent = caseDescent(Engine::Analytic, s);
+  const ImpactCurve once(descent.run, descent.tail);
+  const ImpactCurve each(impactsByRunOf(Engine::Analytic, s));
+  ASSERT_TRUE(each.runsEachHeight());
+  ASSERT_TRUE(once.dropAtFullStroke() && each.dropAtFullStroke());
+  EXPECT_NEAR(*each.dropAtFullStroke(), *once.dropAtFullStroke(), 1e-9);
+  ActivationRequest request = activationDefaults(once);
+  request.altimeterSd = 0.1;
+  const ActivationStudy a = studyActivation(once, request), b = studyActivation(each, request);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t i = 0; i < a.grid.size(); ++i) {
+    EXPECT_NEAR(b.grid[i].speed / a.grid[i].speed, 1.0, 1e-7) << a.grid[i].activationHeight;
+    EXPECT_EQ(b.grid[i].phase, a.grid[i].phase) << a.grid[i].activationHeight;
+  }
+  const double tenthInch = 0.00254;
+  EXPECT_NEAR(b.optimal.activationHeight, a.optimal.activationHeight, 1e-3 * tenthInch);
+  ASSERT_TRUE(a.robustFound && b.robustFound);
+  EXPECT_NEAR(b.robust.activationHeight, a.robust.activationHeight, 1e-9);
+  EXPECT_NEAR(b.robust.speed / a.robust.speed, 1.0, 1e-7);
+  ASSERT_EQ(a.window.size(), b.window.size());
+  for (std::size_t i = 0; i < a.window.size(); ++i) {
+    EXPECT_NEAR(b.window[i].first, a.window[i].first, 1e-3 * tenthInch);
+    EXPECT_NEAR(b.window[i].second, a.window[i].second, 1e-3 * tenthInch);
+  }
+  ASSERT_TRUE(a.mostProbable && b.mostProbable);
+  EXPECT_NEAR(b.bestProbability, a.bestProbability, 1e-9);
+}
+
+}  // namespace
+}  // namespace prsls

@@ -488,11 +488,10 @@ TEST(WindSweep, EachCaseDriftsAndSweepJsonCountsTheTipOversItsRowsShow) {
 TEST(WindAndHeights, AWindThatDependsOnTheGroundRefusesEveryStudyThatReadsHeightsOffOneRun) {
   // Found by hand: `prsls activation` on the shipped wind scenario put its ground 1e9 m below
   // the drop (a run past any ground), where the power law blows at 14 times its 33 ft speed,
-  // and answered with a firing height.
+  // and answered with a firing height. It now runs each height (below); the design studies refuse.
   const std::string wind = test::sourcePath("assets/scenarios/tustin-1994-04-20-wind.yaml");
   const std::filesystem::path dir = test::scratchFolder("wind-heights-");
   const std::vector<std::vector<std::string>> commands = {
-      {"activation", wind, "--out", (dir / "a").string()},
       {"chart", wind, "--vary", "payload.weight", "--from", "50 lbf", "--to", "70 lbf", "--step", "10 lbf", "--out", (dir / "c").string()},
       {"design", wind, "--target-speed", "10 ft/s", "--out", (dir / "d").string()}};
   for (const std::vector<std::string>& command : commands) {
@@ -534,6 +533,60 @@ TEST(WindAndHeights, ASensorFiresInAShearedWindAndTheStudiesPointAtASweepOfItsSe
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("trigger.seed"), std::string::npos) << e.what();
   }
+}
+
+TEST(WindAndHeights, AnActivationStudyInAShearedWindRunsEachHeightAndEachTriggerDraw) {
+  // The rule: where wind matters, the per-draw runs are the answer.
+  const std::string file = test::sourcePath("assets/scenarios/tustin-1994-04-20-wind-altimeter.yaml");
+  const std::filesystem::path dir = test::scratchFolder("wind-each-");
+  const test::Outcome o = test::runPrsls({"activation", file, "--from", "13 ft", "--to", "14 ft", "--step", "1 ft",
+                                          "--trigger-draws", "3", "--no-plots", "--out", (dir / "out").string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const Scenario s = loadScenarioFile(file);
+  SimbodySettings rowPerStep;
+  rowPerStep.outputInterval = 0;  // as a study runs each height
+  const auto firedAt = [&](double height) {
+    Scenario at = s;
+    at.trigger = Scenario::Trigger{};
+    at.simulation.activationHeight = height;
+    return runEngine(Engine::Simbody, at, rowPerStep);
+  };
+  // Each grid height: the run fired there.
+  std::istringstream grid(test::slurp(dir / "out/activation.csv"));
+  std::string line;
+  std::getline(grid, line);
+  int heights = 0;
+  while (std::getline(grid, line)) {
+    const double speed = std::stod(line.substr(line.find(',') + 1));
+    // The grid's own height, to the bit: 13 ft + k·(1 ft), as the study makes it.
+    const RunResult own = firedAt(13 * kFoot + heights * kFoot);
+    ASSERT_TRUE(own.impact) << heights;
+    EXPECT_NEAR(speed * 0.0254 / own.impact->speed, 1.0, 1e-12) << line;
+    ++heights;
+  }
+  EXPECT_EQ(heights, 2);
+  // Each threshold's mean impact: its draws fired one by one, each run in its own wind.
+  std::istringstream trigger(test::slurp(dir / "out/trigger.csv"));
+  std::getline(trigger, line);
+  int settings = 0;
+  while (std::getline(trigger, line)) {
+    std::vector<double> cells;
+    for (std::istringstream in(line); std::getline(in, line, ',');) cells.push_back(std::stod(line));
+    Scenario trial = s;
+    trial.trigger.threshold = cells[0] * kFoot;
+    const double airspeed = runEngine(Engine::Simbody, s).terminalVelocity;
+    double sum = 0;
+    for (std::uint64_t d = 0; d < 3; ++d) {
+      const TriggerFiring firing = fireTrigger(trial, airspeed, d);
+      ASSERT_TRUE(firing.fired);
+      const RunResult own = firedAt(firing.openingHeight);
+      ASSERT_TRUE(own.impact);
+      sum += own.impact->speed;
+    }
+    EXPECT_NEAR(cells[4] * kFoot / (sum / 3), 1.0, 1e-12) << cells[0] << " ft";
+    ++settings;
+  }
+  EXPECT_EQ(settings, 2);
 }
 
 TEST(WindAndHeights, InAUniformSteadyWindOneRunPastTheGroundStandsForEveryHeight) {

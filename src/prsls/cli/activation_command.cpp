@@ -15,6 +15,7 @@
 #include "prsls/scenario/output_units.hpp"
 #include "prsls/touchdown/activation_study.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
+#include "prsls/sweep/case_study.hpp"
 #include "prsls/touchdown/trigger.hpp"
 
 namespace prsls::cli {
@@ -55,11 +56,20 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
     throw InputError(scenario.sourceFile, 0, "--trigger-draws",
                      "needs a sensor: expected trigger.sensor probe or altimeter in the scenario");
   // One run that never meets the ground serves every height (touchdown/impact_curve.hpp),
-  // whatever opens the valve: the descent before it is the steady one.
-  const Scenario untriggered = pastAnyGround(scenario);
-  const Engine engine = options.engine.engineFor(untriggered);
-  const RunResult run = options.engine.run(untriggered, options.scenario, io);
-  const ImpactCurve curve(run);
+  // whatever opens the valve: the descent before it is the steady one. Unless the air depends
+  // on where the ground is: then each height (each draw's) is a run of its own.
+  const bool eachHeight = airDependsOnGround(scenario);
+  std::optional<RunResult> past;
+  std::optional<ImpactCurve> runs;
+  const Engine engine = options.engine.engineFor(scenario);
+  if (eachHeight) {
+    runs.emplace(impactsByRunOf(engine, scenario, options.engine.settings()));
+  } else {
+    past = options.engine.run(pastAnyGround(scenario), options.scenario, io);
+    runs.emplace(*past);
+  }
+  const ImpactCurve& curve = *runs;
+  const RunResult& run = curve.run();
   const ActivationRequest request = activationRequest(curve, asked);
   ActivationStudy study;
   try {
@@ -88,6 +98,11 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   if (study.optimal.phase == ImpactPhase::AfterStroke)
     report.warnings.push_back("the best height lands after the piston locks at full stroke");
   if (const std::string warning = retractionWarning(study); !warning.empty()) report.warnings.push_back(warning);
+  if (eachHeight)
+    report.warnings.push_back(
+        "the air depends on where the ground is, so each height (and each trigger draw) is a run of its own fired there"
+        " rather than read off one run past the ground; in turbulence each height flies its own draw of it, so the "
+        "curve need not be smooth, and the cliff is that of a run fired just above it");
   report.tables = {activationResultsTable(study)};
   if (trigger) {
     report.headline.verdict += "; " + triggerVerdict(*trigger);

@@ -517,7 +517,7 @@ PlotSpec activationPlot(const ActivationStudy& study) {
                     formatFixed(inches(study.robust.speed), 1) + " in/s)",
                 {inches(study.robust.activationHeight)}, {inches(study.robust.speed)}, true};
   robust.color = "#2e8b57";
-  plot.series.push_back(robust);
+  if (study.robustFound) plot.series.push_back(robust);  // else it lands nowhere: no marker
   plot.caption = "Impact speed against the height the retractor is fired at: below the cliff the payload lands "
                  "during the retraction, above it after the piston locks; the target, the window, the optimum and the "
                  "robust height are marked.";

@@ -1,12 +1,17 @@
 #include "prsls/sweep/case_study.hpp"
 
 #include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "prsls/analytic/detail/descent.hpp"
 #include "prsls/engines/run_engine.hpp"
+#include "prsls/results/outcome.hpp"
+#include "prsls/scenario/input_error.hpp"
 #include "prsls/scenario/output_units.hpp"
 #include "prsls/touchdown/detail/ground_dependence.hpp"
 
@@ -60,6 +65,78 @@ CaseRuns caseRuns(Engine engine, const Scenario& scenario) {
   // full stroke is.
   std::optional<RunResult> own = std::move(runs.toGround);
   return CaseRuns{descentOf(engine, std::move(runs.pastGround), scenario), std::move(own)};
+}
+
+namespace {
+
+/// The heights each run on its own, remembered (thread-safe).
+struct RunsByHeight {
+  Engine engine;
+  Scenario scenario;
+  SimbodySettings settings;  ///< a row per step: what the summary's hover rule reads
+  std::mutex mutex;
+  std::map<double, std::optional<ImpactPoint>> impacts;
+  long runs = 0;
+
+  RunResult runAt(double height) const {
+    Scenario fired = scenario;
+    fired.trigger = Scenario::Trigger{};  // the valve opens at the height asked
+    fired.simulation.activationHeight = height;
+    return runEngine(engine, fired, settings);
+  }
+  std::optional<ImpactPoint> impactAt(double height) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (const auto known = impacts.find(height); known != impacts.end()) return known->second;
+      if (++runs > kMostRunsEachHeight)
+        throw InputError("", 0, "--step",
+                         "each activation height is a run of its own here (the air depends on the ground); expected at "
+                         "most " + std::to_string(kMostRunsEachHeight) + " runs: a coarser --step or a narrower range");
+    }
+    const RunResult run = runAt(height);
+    std::optional<ImpactPoint> point;
+    if (run.impact) {
+      point = ImpactPoint{height, run.impact->speed, run.impact->time, run.impact->phase};
+      point->hover = isHover(run.impact->speed, summarize(run).slowTimeInLastFoot);
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    impacts.emplace(height, point);
+    return point;
+  }
+};
+
+}  // namespace
+
+ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySettings settings) {
+  auto runs = std::make_shared<RunsByHeight>();
+  runs->engine = engine;
+  runs->scenario = scenario;
+  settings.outputInterval = 0;
+  runs->settings = settings;
+  ImpactsByRun result;
+  // Fired high, the piston locks before the ground: its drop there is the cliff's first guess;
+  // fired just above that cliff, again (the cliff moves with the air the height gives).
+  double height = report_units::fromFeet(100);
+  for (int tries = 0; tries < 4; ++tries) {
+    result.describing = runs->runAt(height);
+    if (result.describing.lock || !result.describing.impact) break;
+    height *= 3;  // retracting still at the ground: higher
+  }
+  result.reach = height;
+  if (result.describing.lock) {
+    for (int refine = 0; refine < 2; ++refine) {
+      const auto locked = std::find_if(result.describing.history.begin(), result.describing.history.end(),
+                                       [](const Station& s) { return s.pistonLocked; });
+      if (locked == result.describing.history.begin() || locked == result.describing.history.end()) break;
+      result.dropAtFullStroke = -std::prev(locked)->motion.payloadDisplacement;
+      const RunResult nearer = runs->runAt(*result.dropAtFullStroke + 0.01);
+      if (!nearer.lock) break;
+      result.describing = nearer;
+    }
+    if (result.dropAtFullStroke) result.reach = std::max(*result.dropAtFullStroke + report_units::fromFeet(20), 0.0);
+  }
+  result.impactAt = [runs](double h) { return runs->impactAt(h); };
+  return result;
 }
 
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, const StudySettings& settings) {

@@ -66,6 +66,14 @@ std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, con
 std::optional<ActivationStudy> activationStudyOf(Engine engine, const Scenario& scenario,
                                                  const StudySettings& settings = {});
 
+/// Runs each height asked on its own, fired there by the ideal trigger (touchdown/impact_curve.hpp):
+/// where the air depends on where the ground is, the activation study's impacts. The describing
+/// run and the cliff come from runs fired high (100 ft, up to 2700 ft without a lock), then at
+/// the cliff found, twice. A run apiece, remembered; at most kMostRunsEachHeight of them
+/// (InputError naming --step beyond).
+ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySettings settings = {});
+inline constexpr long kMostRunsEachHeight = 20000;
+
 /// Sets a dotted key of a scenario document to `text` (creating mappings on the way).
 void setDottedKey(YAML::Node document, const std::string& dotted, const std::string& text);
 

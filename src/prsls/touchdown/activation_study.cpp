@@ -38,7 +38,12 @@ double slowTimeInLastFoot(const ImpactCurve& curve, double height) {
 
 /// Whether a landing from `height` at `speed` hovers (only a landing under 1 ft/s may).
 bool hoversAt(const ImpactCurve& curve, double height, double speed) {
-  return speed < kHoverSpeed && isHover(speed, slowTimeInLastFoot(curve, height));
+  if (!(speed < kHoverSpeed)) return false;
+  if (curve.runsEachHeight()) {  // the run fired there says (the runs below are others')
+    const auto point = curve.at(height);
+    return point && point->hover;
+  }
+  return isHover(speed, slowTimeInLastFoot(curve, height));
 }
 
 bool softLanding(const ImpactPoint& p, double target) { return p.speed <= target && !p.hover; }

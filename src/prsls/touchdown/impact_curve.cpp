@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <thread>
 
 namespace prsls {
 namespace {
@@ -35,6 +37,34 @@ ImpactCurve::ImpactCurve(const RunResult& run, std::optional<LockedTail> tail) :
   }
 }
 
+ImpactCurve::ImpactCurve(ImpactsByRun runs)
+    : byRun_(std::make_shared<const ImpactsByRun>(std::move(runs))), run_(byRun_->describing) {
+  dropAtLock_ = byRun_->dropAtFullStroke;
+  reach_ = rowsReach_ = byRun_->reach;
+}
+
+std::vector<std::optional<ImpactPoint>> ImpactCurve::runEach(const std::vector<double>& heights) const {
+  std::vector<std::optional<ImpactPoint>> points(heights.size());
+  const std::size_t workers =
+      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), std::max<std::size_t>(heights.size(), 1));
+  std::vector<std::exception_ptr> failures(workers);
+  const auto work = [&](std::size_t w) {
+    try {
+      for (std::size_t i = w; i < heights.size(); i += workers)
+        points[i] = heights[i] > reach_ ? std::nullopt : byRun_->impactAt(heights[i]);
+    } catch (...) {
+      failures[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work, w);
+  work(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+  return points;
+}
+
 std::size_t ImpactCurve::segmentReaching(double height, std::size_t hint) const {
   if (hint < segments_.size() && segments_[hint].highest >= height &&
       (hint == 0 || segments_[hint - 1].highest < height))
@@ -56,6 +86,7 @@ ImpactPoint ImpactCurve::onSegment(std::size_t segment, double height, bool time
 }
 
 std::optional<ImpactPoint> ImpactCurve::at(double height) const {
+  if (byRun_) return height > 0 && height <= reach_ ? byRun_->impactAt(height) : std::nullopt;
   const auto& h = run_.history;
   if (h.empty() || !(height >= 0)) return std::nullopt;
   if (height == 0) return ImpactPoint{0, std::abs(h.front().motion.payloadVelocity), 0, ImpactPhase::Retracting};
@@ -100,7 +131,22 @@ void ImpactCurve::walk(long count, HeightAt heightAt, bool times, Emit emit) con
   }
 }
 
+namespace {
+std::vector<double> speedsOf(const std::vector<std::optional<ImpactPoint>>& points) {
+  std::vector<double> speeds(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    speeds[i] = points[i] ? points[i]->speed : std::numeric_limits<double>::infinity();
+  return speeds;
+}
+std::vector<double> gridHeights(double from, double step, long count) {
+  std::vector<double> heights(static_cast<std::size_t>(std::max(0L, count)));
+  for (std::size_t k = 0; k < heights.size(); ++k) heights[k] = from + static_cast<double>(k) * step;
+  return heights;
+}
+}  // namespace
+
 std::vector<std::optional<ImpactPoint>> ImpactCurve::pointsOnGrid(double from, double step, long count) const {
+  if (byRun_) return runEach(gridHeights(from, step, count));
   std::vector<std::optional<ImpactPoint>> points;
   points.reserve(static_cast<std::size_t>(std::max(0L, count)));
   walk(count, [&](long k) { return from + static_cast<double>(k) * step; }, true,
@@ -109,6 +155,7 @@ std::vector<std::optional<ImpactPoint>> ImpactCurve::pointsOnGrid(double from, d
 }
 
 std::vector<double> ImpactCurve::speedsOnGrid(double from, double step, long count) const {
+  if (byRun_) return speedsOf(runEach(gridHeights(from, step, count)));
   std::vector<double> speeds;
   speeds.reserve(static_cast<std::size_t>(std::max(0L, count)));
   walk(count, [&](long k) { return from + static_cast<double>(k) * step; }, false, [&](const std::optional<ImpactPoint>& point) {
@@ -118,6 +165,7 @@ std::vector<double> ImpactCurve::speedsOnGrid(double from, double step, long cou
 }
 
 std::vector<double> ImpactCurve::speedsAt(const std::vector<double>& heights) const {
+  if (byRun_) return speedsOf(runEach(heights));
   std::vector<double> speeds;
   speeds.reserve(heights.size());
   walk(static_cast<long>(heights.size()), [&](long k) { return heights[static_cast<std::size_t>(k)]; }, false,

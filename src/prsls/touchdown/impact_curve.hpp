@@ -7,6 +7,8 @@
 /// the run (any engine) or in closed form (LockedTail: the analytic engine's, a run that ends
 /// at full stroke). SI units.
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -29,8 +31,25 @@ struct ImpactPoint {
   bool hover = false;
 };
 
+/// Impacts where no run stands for another: air that depends on where the ground is (a sheared
+/// or turbulent wind, the density read at altitude), so that each activation height is a run
+/// of its own, fired there. Built above the engines (sweep/case_study.hpp: impactsByRunOf).
+struct ImpactsByRun {
+  /// The impact of the run fired at a height (m), nullopt when it does not reach the ground;
+  /// its `hover` from that run's own last foot. Called from several threads at once.
+  std::function<std::optional<ImpactPoint>(double height)> impactAt;
+  /// A run fired from high enough to show the retraction whole (its lock or its stall): what a
+  /// study says of the retraction, and its descent plots.
+  RunResult describing;
+  std::optional<double> dropAtFullStroke;  ///< m: the cliff, where the run fired there locks as it lands
+  double reach = 0;                        ///< m: the highest height asked of it
+};
+
 class ImpactCurve {
 public:
+  /// Heights each a run of its own (ImpactsByRun). Batches of heights (grids) run on the
+  /// machine's cores, each height once.
+  explicit ImpactCurve(ImpactsByRun runs);
   /// `run` must not have stopped at the ground (its activation height, if any, is ignored).
   /// With `tail`, the run ends at full stroke and heights beyond its drop there land on the
   /// closed-form locked descent.
@@ -59,10 +78,16 @@ public:
   double reach() const { return reach_; }
   /// Payload drop at full stroke (the cliff), if the piston got there.
   std::optional<double> dropAtFullStroke() const { return dropAtLock_; }
-  /// The run the curve comes from.
+  /// The run the curve comes from (runs each height: the describing one).
   const RunResult& run() const { return run_; }
+  /// Each height a run of its own: a landing's hover is that run's (ImpactPoint::hover), not
+  /// read off the heights below it.
+  bool runsEachHeight() const { return byRun_ != nullptr; }
 
 private:
+  /// The impacts at `heights`, each height's run once, on the machine's cores.
+  std::vector<std::optional<ImpactPoint>> runEach(const std::vector<double>& heights) const;
+
   /// Walks increasing heights heightAt(0 … count − 1), handing each impact (or nullopt) to `emit`; the
   /// locked descent's times only when `times` (its speeds need none).
   template <typename HeightAt, typename Emit>
@@ -72,6 +97,7 @@ private:
   /// The impact on `segment` (its time only when `time`).
   ImpactPoint onSegment(std::size_t segment, double height, bool time) const;
 
+  std::shared_ptr<const ImpactsByRun> byRun_;  // before run_, which may refer to its run
   const RunResult& run_;
   std::optional<LockedTail> tail_;
   /// The payload's drop between consecutive rows that move forward in time (a locked row at

@@ -63,14 +63,16 @@ void requireAirIndependentOfGround(const Scenario& s, const std::string& what) {
   if (!environment::windDependsOnGround(s.wind))
     throw InputError(file, s.lineOf("environment.density"), "environment.density",
                      "altitude reads the air at each body's height above the ground, so" + standsFor +
-                         "; expected density drop_zone, or a sweep over simulation.activation_height");
+                         "; expected density drop_zone, `prsls activation` (it runs each height), or a sweep over "
+                         "simulation.activation_height");
   const bool sheared = environment::windSheared(s.wind);
   const char* key = sheared ? "wind.profile" : "wind.turbulence";
   throw InputError(file, s.lineOf(key), key,
                    std::string(sheared ? "a " + std::string(environment::toString(s.wind.profile)) + " wind changes"
                                        : "Dryden turbulence changes (its scales and draws follow the height)") +
-                       " with the height above the ground, so" + standsFor + "; expected a uniform wind without turbulence, or a sweep over simulation.activation_height "
-                       "(or trigger.seed: a sensor's draws, each a run of its own)");
+                       " with the height above the ground, so" + standsFor +
+                       "; expected a uniform wind without turbulence, `prsls activation` (it runs each height and each "
+                       "trigger draw), or a sweep over simulation.activation_height (or trigger.seed)");
 }
 
 Scenario pastAnyGround(const Scenario& scenario) {

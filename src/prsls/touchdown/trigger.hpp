@@ -40,6 +40,12 @@ namespace prsls {
 /// activation height) plus 3 s of steady descent at `terminalVelocity`.
 double startHeight(const Scenario& scenario, double terminalVelocity);
 
+/// Whether the air after valve opening depends on the height above the ground (a sheared wind,
+/// Dryden turbulence, the density read at altitude), so that a run past any ground flies
+/// through another air than the run that stops at the ground, and stands for no activation
+/// height but its own: an activation study then runs each height (sweep/case_study.hpp).
+bool airDependsOnGround(const Scenario& scenario);
+
 /// The scenario an activation study runs: the valve opened at no sensor's word, and a ground
 /// no descent reaches, so that one run past it serves every height and every draw. Refuses
 /// (touchdown/detail/ground_dependence.hpp) a wind that depends on where the ground is.

@@ -6,13 +6,9 @@
 #include <string>
 
 #include "prsls/scenario/scenario.hpp"
+#include "prsls/touchdown/trigger.hpp"  // airDependsOnGround
 
 namespace prsls {
-
-/// Whether the air after valve opening depends on the height above the ground (a sheared wind,
-/// Dryden turbulence), so that a run past any ground flies through another air than the run
-/// that stops at the ground, and stands for no activation height but its own.
-bool airDependsOnGround(const Scenario& scenario);
 
 /// Throws InputError naming wind.profile or wind.turbulence when the air after valve opening
 /// depends on the height above the ground, so that no single run stands for every activation
