@@ -17,13 +17,33 @@ namespace prsls {
 
 const char* toString(Engine engine) { return engine == Engine::Analytic ? "analytic" : "simbody"; }
 
-Engine automaticEngine(const Scenario& scenario) {
+namespace {
+
+/// Whether `file` is the bundled three-mass model. Its canonical path once, and the last file's
+/// per thread: a sweep asks of one file thousands of times, and each canonical path costs a
+/// readlink a component.
+bool isBundledModel(const std::string& file) {
   namespace fs = std::filesystem;
-  std::error_code error;  // an unreadable path is not the bundled model
-  const bool bundledModel =
-      !dataDirectory().empty() && fs::weakly_canonical(scenario.modelFile, error) ==
-                                      fs::weakly_canonical(fs::path(dataDirectory()) / "models" / "prsls.urdf", error);
-  return bundledModel && beyondThreeMassModel(scenario).empty() ? Engine::Analytic : Engine::Simbody;
+  static const std::string bundled = [] {
+    std::error_code error;  // an unreadable path is not the bundled model
+    return dataDirectory().empty() ? std::string()
+                                   : fs::weakly_canonical(fs::path(dataDirectory()) / "models" / "prsls.urdf", error).string();
+  }();
+  thread_local std::string lastFile, lastCanonical;
+  thread_local bool known = false;
+  if (!known || file != lastFile) {
+    std::error_code error;
+    lastCanonical = fs::weakly_canonical(file, error).string();
+    lastFile = file;
+    known = true;
+  }
+  return !bundled.empty() && lastCanonical == bundled;
+}
+
+}  // namespace
+
+Engine automaticEngine(const Scenario& scenario) {
+  return isBundledModel(scenario.modelFile) && beyondThreeMassModel(scenario).empty() ? Engine::Analytic : Engine::Simbody;
 }
 
 Engine engineNamed(const std::string& word, const Scenario& scenario) {

@@ -29,6 +29,9 @@ extern char** environ;
 namespace prsls {
 namespace {
 
+/// A value's colour (0xRRGGBB) on a palette from low (blue) through white to high (red).
+unsigned paletteColour(const std::pair<double, double>& palette, double value);
+
 namespace fs = std::filesystem;
 
 struct Axis {
@@ -168,6 +171,7 @@ const std::vector<std::pair<std::string, std::string>>& categoryNames() {
 /// colour box, and a key entry per category present.
 std::string heatMapCommand(std::ostream& out, const std::string& name, const HeatMap& map) {
   const std::vector<double> xs = cellEdges(map.x), ys = cellEdges(map.y);
+  const std::pair<double, double> palette = map.paletteRange();  // once: a 100 × 100 map has 10,000 cells
   std::map<std::string, std::string> blocks;  // category -> rows
   std::string valued;
   const auto categoryAt = [&](std::size_t j, std::size_t i) {
@@ -180,7 +184,7 @@ std::string heatMapCommand(std::ostream& out, const std::string& name, const Hea
                                formatRoundTrip(xs[i], "cell") + ' ' + formatRoundTrip(xs[i + 1], "cell") + ' ' +
                                formatRoundTrip(ys[j], "cell") + ' ' + formatRoundTrip(ys[j + 1], "cell");
       if (std::isfinite(z))
-        valued += cell + ' ' + std::to_string(heatMapColour(map, z)) + ' ' + formatRoundTrip(z, "map z") + '\n';
+        valued += cell + ' ' + std::to_string(paletteColour(palette, z)) + ' ' + formatRoundTrip(z, "map z") + '\n';
       else if (const std::string category = categoryAt(j, i); !category.empty())
         blocks[category] += cell + '\n';
     }
@@ -248,8 +252,11 @@ unsigned categoryColour(const std::string& category) {
   return 0xbbbbbb;  // invalid
 }
 
-unsigned heatMapColour(const HeatMap& map, double value) {
-  const auto [low, high] = map.paletteRange();
+unsigned heatMapColour(const HeatMap& map, double value) { return paletteColour(map.paletteRange(), value); }
+
+namespace {
+unsigned paletteColour(const std::pair<double, double>& palette, double value) {
+  const auto [low, high] = palette;
   const double t = std::clamp((value - low) / (high - low), 0.0, 1.0);
   const unsigned from = t <= 0.5 ? kHeatMapLow : kHeatMapCentre, to = t <= 0.5 ? kHeatMapCentre : kHeatMapHigh;
   const double u = t <= 0.5 ? 2 * t : 2 * t - 1;
@@ -260,6 +267,7 @@ unsigned heatMapColour(const HeatMap& map, double value) {
   }
   return rgb;
 }
+}  // namespace
 
 std::string captionOf(const PlotSpec& plot) {
   if (!plot.caption.empty()) return plot.caption;
