@@ -443,6 +443,29 @@ std::string describePlan(const SweepPlan& plan) {
   return text.empty() ? "the base scenario alone" : text;
 }
 
+namespace {
+
+/// Whether a case may drift: the base or a varied key asks for what only a planar model moves.
+/// A steady vertical wind alone moves nothing sideways (it runs on the one-dimensional models).
+bool mayDrift(const SweepPlan& plan) {
+  const YAML::Node& base = plan.base;
+  bool drifts = false;
+  if (const YAML::Node wind = base["wind"]; wind && wind.IsMap())
+    for (const auto& entry : wind) drifts = drifts || entry.first.as<std::string>() != "vertical";
+  for (const char* key : kPlanarKeys) {
+    const std::string dotted(key);
+    const std::size_t dot = dotted.find('.');
+    drifts = drifts || (base[dotted.substr(0, dot)] && base[dotted.substr(0, dot)][dotted.substr(dot + 1)]);
+  }
+  for (const std::string& column : plan.columns()) {
+    drifts = drifts || (column.rfind("wind.", 0) == 0 && column != "wind.vertical");
+    for (const char* key : kPlanarKeys) drifts = drifts || column.rfind(key, 0) == 0;
+  }
+  return drifts;
+}
+
+}  // namespace
+
 SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides) {
   std::error_code ignored;
   const YAML::Node root = parseYamlDocument(readInputFile(path, "sweep", kMaxYamlInputBytes), path, "sweep");
@@ -726,6 +749,9 @@ SweepPlan loadSweepPlan(const std::string& path, const SweepOverrides& overrides
                             reason.find("unknown key") != std::string::npos;
     if (structural) throw;
   }
+  const YAML::Node pad = plan.documentOf(0)["landing"]["pad"];
+  plan.landingColumns = pad && pad.IsScalar() && pad.Scalar() != "none";
+  plan.driftColumns = mayDrift(plan);
   return plan;
 }
 

@@ -134,6 +134,10 @@ struct SweepPlan {
   /// Each varied key's line in the sweep file and its place there ("grid.payload.weight"): a
   /// case the loader refuses is blamed there.
   std::map<std::string, std::pair<int, std::string>> variedAt;
+  /// The rows' optional column groups, settled once by loadSweepPlan (every case asks): the
+  /// landing's, when the cases land on a pad (the base's: no grid varies a word of it), and the
+  /// drift's, when the base or a varied key asks for what only a planar model moves.
+  bool landingColumns = false, driftColumns = false;
 };
 
 /// The plan in words: "retractor.initial_pressure over 8 values from 160 to 300 psi; ...".

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "prsls/analytic/linear_acceleration_scheme.hpp"
-#include "prsls/scenario/detail/bundled_model.hpp"
 #include "prsls/multibody/simbody_engine.hpp"
 #include "prsls/util/number_format.hpp"
 #include "prsls/scenario/output_units.hpp"
@@ -59,26 +58,6 @@ const char* kDriftColumns[] = {"impact_vertical_speed_ft_s", "impact_horizontal_
                                "swing_angle_at_impact_deg", "swing_rate_at_impact_deg_s", "drift_ft",
                                "tip_over_margin_ftlbf", "tips_over"};
 
-/// Whether the plan's cases may drift: its base or a varied key asks for what the planar model
-/// moves (a wind, a swing, the payload's drag, the canopy's distance).
-bool mayDrift(const SweepPlan& plan) {
-  const YAML::Node& base = plan.base;
-  // A steady vertical wind alone moves nothing sideways (it runs on the one-dimensional models).
-  bool drifts = false;
-  if (const YAML::Node wind = base["wind"]; wind && wind.IsMap())
-    for (const auto& entry : wind) drifts = drifts || entry.first.as<std::string>() != "vertical";
-  for (const char* key : kPlanarKeys) {
-    const std::string dotted(key);
-    const std::size_t dot = dotted.find('.');
-    drifts = drifts || (base[dotted.substr(0, dot)] && base[dotted.substr(0, dot)][dotted.substr(dot + 1)]);
-  }
-  for (const std::string& column : plan.columns()) {
-    drifts = drifts || (column.rfind("wind.", 0) == 0 && column != "wind.vertical");
-    for (const char* key : kPlanarKeys) drifts = drifts || column.rfind(key, 0) == 0;
-  }
-  return drifts;
-}
-
 /// The drift's cells of a case, in kDriftColumns' order (empty without a touchdown on a planar model).
 std::string driftCells(const Summary& summary) {
   if (!summary.drift) return std::string(std::size(kDriftColumns), ',');
@@ -91,11 +70,6 @@ std::string driftCells(const Summary& summary) {
          (d.tipOverMargin ? number(*d.tipOverMargin / footPound) + (*d.tipOverMargin < 0 ? ",true" : ",false") : std::string(",,"));
 }
 
-/// Whether the plan's cases land on a pad (the pad is the base's: no grid varies a word).
-bool followsLanding(const SweepPlan& plan) {
-  const YAML::Node pad = plan.documentOf(0)["landing"]["pad"];
-  return pad && pad.IsScalar() && pad.Scalar() != "none";
-}
 
 /// The landing's cells of a case (its own run followed onto the pad), in kLandingColumns' order.
 std::string landingCells(Engine engine, const Scenario& scenario, double loadFactorLimit) {
@@ -167,9 +141,9 @@ std::string sweepHeader(const SweepPlan& plan) {
   for (const auto& column : plan.columns()) header += "," + column;
   for (const auto& key : summaryColumns()) header += "," + key;
   for (const char* key : kStudyColumns) header += std::string(",") + key;
-  if (followsLanding(plan))
+  if (plan.landingColumns)
     for (const char* key : kLandingColumns) header += std::string(",") + key;
-  if (mayDrift(plan))
+  if (plan.driftColumns)
     for (const char* key : kDriftColumns) header += std::string(",") + key;
   return header + ",verdict";
 }
@@ -184,8 +158,8 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     std::string cells;
     for (const std::string& key : summaryColumns()) cells += "," + (key == "outcome" ? std::string(toString(outcome)) : "");
     return row + cells + std::string(std::size(kStudyColumns), ',') +
-           (followsLanding(plan) ? std::string(std::size(kLandingColumns), ',') : std::string()) +
-           (mayDrift(plan) ? std::string(std::size(kDriftColumns), ',') : std::string()) + "," + verdict;
+           (plan.landingColumns ? std::string(std::size(kLandingColumns), ',') : std::string()) +
+           (plan.driftColumns ? std::string(std::size(kDriftColumns), ',') : std::string()) + "," + verdict;
   };
   try {
     const Scenario scenario = plan.scenarioOf(index);
@@ -217,7 +191,7 @@ std::string sweepRow(const SweepPlan& plan, long index) {
     }
     const std::string landing =
         scenario.landing.followed() ? landingCells(caseEngine(settings.engine, scenario), scenario, settings.loadFactorLimit) : "";
-    const std::string drift = mayDrift(plan) ? driftCells(summary) : "";
+    const std::string drift = plan.driftColumns ? driftCells(summary) : "";
     return row + study + landing + drift + "," + toString(summary.endReason);
   } catch (const InputError& error) {
     return failedRow(Outcome::Invalid, "invalid: " + clean(error.what()));
