@@ -26,6 +26,7 @@ add_library(prsls_objects OBJECT
   prsls/analytic/linear_acceleration_scheme.cpp
   prsls/analytic/descent.cpp
   prsls/analytic/adaptive_scheme.cpp
+  prsls/analytic/altitude.cpp
   prsls/analytic/landing.cpp
   prsls/multibody/model_description.cpp
   prsls/multibody/force_elements.cpp

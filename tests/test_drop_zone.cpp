@@ -384,6 +384,33 @@ TEST(DensityAltitude, TheDropIsItsEquationsSolvedApartThroughRetractionLockAndTo
   }
 }
 
+TEST(DensityAltitude, TheAnalyticAdaptiveSchemeIsTheSameDropOnBothEnginesAndSolvedApart) {
+  for (const double feet : {40.0, 12.0}) {
+    const Scenario s = tustinAtAltitude("altitude", feet);
+    const ReferenceAtAltitude::Answer reference = referenceFor(s).solve();
+    const RunResult analytic = runEngine(Engine::Analytic, s), multibody = runEngine(Engine::Simbody, s, tightRows());
+    ASSERT_TRUE(analytic.impact && multibody.impact) << feet;
+    EXPECT_EQ(analytic.lock.has_value(), reference.strokeTime > 0) << feet;
+    EXPECT_NEAR(analytic.impact->speed / reference.impactSpeed, 1.0, 1e-7) << feet << " ft";
+    EXPECT_NEAR(analytic.impact->time, reference.impactTime, 1e-7) << feet << " ft";
+    EXPECT_NEAR(analytic.impact->speed / multibody.impact->speed, 1.0, 1e-7) << feet << " ft";
+    EXPECT_NEAR(analytic.terminalVelocity / multibody.terminalVelocity, 1.0, 1e-12) << feet << " ft";
+    if (analytic.lock) {
+      EXPECT_NEAR(analytic.lock->time, reference.strokeTime, 1e-7) << feet << " ft";
+    }
+    double worst = 0;
+    for (const Station& row : analytic.history) worst = std::max(worst, std::abs(row.energyResidual));
+    EXPECT_LT(worst, 1e-9 * analytic.history.back().gasWork) << feet << " ft";
+  }
+  // A charge too weak to lift the piston: the system falls as one from the start, on both.
+  Scenario weak = tustinAtAltitude("altitude", 20);
+  weak.retractor.initialGaugePressure = 1000;  // Pa
+  const RunResult a = runEngine(Engine::Analytic, weak), b = runEngine(Engine::Simbody, weak, tightRows());
+  ASSERT_TRUE(a.stall && a.impact && b.impact);
+  EXPECT_NEAR(a.impact->speed / b.impact->speed, 1.0, 1e-7);
+  EXPECT_NEAR(a.impact->time, b.impact->time, 1e-7);
+}
+
 TEST(DensityAltitude, TheLedgerClosesWithTheAirCarriedAsKineticEnergy) {
   for (const char* model : {"", "prsls-planar.urdf"}) {
     Scenario s = tustinAtAltitude("altitude", 40);
@@ -439,11 +466,14 @@ TEST(DensityAltitude, WhatCannotReadTheAirAtAltitudeIsRefusedNamingTheKey) {
   EXPECT_NE(sensor.find("trigger.sensor"), std::string::npos) << sensor;
   EXPECT_NE(refused(base + standard + "  wrong: 1\n").find("environment.wrong"), std::string::npos);
   EXPECT_NE(refused(base + "environment:\n  atmosphere: standard\n  density: sea\n").find("environment.density"), std::string::npos);
-  // The analytic engines hold the density: they refuse and name the key; auto runs the multibody engine.
-  const Scenario s = tustinAtAltitude("altitude", 14);
+  // The analytic station schemes hold the density: they refuse and name the key, and auto runs
+  // the multibody engine; the adaptive scheme reads it (auto runs it).
+  Scenario s = tustinAtAltitude("altitude", 14);
+  EXPECT_EQ(automaticEngine(s), Engine::Analytic);
+  s.simulation.scheme = Scheme::Listing;
   try {
     runEngine(Engine::Analytic, s);
-    FAIL() << "the analytic engine ran density altitude";
+    FAIL() << "the listing scheme ran density altitude";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("environment.density"), std::string::npos) << e.what();
   }
@@ -474,10 +504,11 @@ TEST(DensityAltitude, AnActivationStudyRunsEachHeightFiredThere) {
     at.simulation.activationHeight = inches * 0.0254;
     SimbodySettings rowPerStep;
     rowPerStep.outputInterval = 0;  // as the study runs each height
-    const RunResult own = runEngine(Engine::Simbody, at, rowPerStep), shown = runEngine(Engine::Simbody, at);
-    ASSERT_TRUE(own.impact && shown.impact);
+    // The engine auto picks (the analytic adaptive scheme), and the multibody engine beside it.
+    const RunResult own = runEngine(automaticEngine(s), at, rowPerStep), other = runEngine(Engine::Simbody, at);
+    ASSERT_TRUE(own.impact && other.impact);
     EXPECT_NEAR(speed * 0.0254 / own.impact->speed, 1.0, 1e-12) << inches << " in";
-    EXPECT_NEAR(speed * 0.0254 / shown.impact->speed, 1.0, 1e-5) << inches << " in";  // `prsls run`, its rows every ms
+    EXPECT_NEAR(speed * 0.0254 / other.impact->speed, 1.0, 1e-5) << inches << " in";
     ++rows;
   }
   EXPECT_EQ(rows, 3);

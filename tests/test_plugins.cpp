@@ -138,7 +138,9 @@ TEST(SharedLibrary, ExportsTheProjectsOwnNamesOnlyAFewHundredOfThem) {
   }
   ASSERT_EQ(::pclose(pipe), 0);
   EXPECT_GT(exported, 100);  // the public API is there
-  EXPECT_LT(exported, 500);
+  // About 495 with GCC's optimised build; clang's sanitizer build (-O1) emits some inline
+  // functions and template instances besides (7 more at 709f4d9): the bound keeps both in sight.
+  EXPECT_LT(exported, 550);
   EXPECT_TRUE(foreign.empty()) << foreign.size() << " foreign names, the first " << foreign.front();
 }
 

@@ -1,5 +1,5 @@
 # heavy-pallet-2000lbf-5000ft.yaml with the air read at each body's altitude instead of held at
-# the drop zone's (environment.density: altitude; the multibody engine integrates it), fired
+# the drop zone's (environment.density: altitude; both engines integrate it), fired
 # at the robust height `prsls activation` gives with the density held (18.22 ft for a ±1 ft
 # altimeter). The canopy hangs 8 m above the pallet, 0.1 % thinner air there: the steady
 # descent is 30.25 ft/s against 30.23 held, and the pallet lands at 9.04 ft/s against 9.00.

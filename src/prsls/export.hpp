@@ -8,3 +8,6 @@
 
 #define PRSLS_PUBLIC_BEGIN _Pragma("GCC visibility push(default)")
 #define PRSLS_PUBLIC_END _Pragma("GCC visibility pop")
+/// A member of a public class that only the library's own code calls (the tests link the static
+/// library): kept out of the shared library's exports.
+#define PRSLS_INTERNAL __attribute__((visibility("hidden")))

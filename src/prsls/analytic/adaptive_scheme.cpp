@@ -5,10 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 
 #include "prsls/results/detail/three_mass_rows.hpp"
 #include "prsls/util/bracket.hpp"
+#include "prsls/analytic/detail/altitude.hpp"
 #include "prsls/analytic/detail/descent.hpp"
 #include "prsls/numerics/dense_output.hpp"
 #include "prsls/physics/three_mass_system.hpp"
@@ -18,11 +21,14 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-/// y, ẏ, yp, ẏp, yc, ẏc and the air's work (the ledger's path-dependent terms): the drag's and
-/// a vertical wind's (identically zero in still air, so the step control sees what it saw
+bool atAltitude(const Scenario& scenario) { return scenario.environment.density == DensityReference::Altitude; }
+
+/// y, ẏ, yp, ẏp, yc, ẏc and the air's work (the ledger's path-dependent terms): the drag's, a
+/// vertical wind's and, with the air read at altitude, the ambient's on the piston beyond the
+/// gas law's (each identically zero without its cause, so the step control sees what it saw
 /// without it).
-using StateVector = std::array<double, 8>;
-enum : std::size_t { kY, kV, kYp, kVp, kYc, kVc, kDragWork, kWindWork };
+using StateVector = std::array<double, 9>;
+enum : std::size_t { kY, kV, kYp, kVp, kYc, kVc, kDragWork, kWindWork, kAmbientWork };
 
 /// s; rows of the locked descent after full stroke.
 constexpr double kLockedOutputInterval = 1e-3;
@@ -30,6 +36,7 @@ constexpr double kLockedOutputInterval = 1e-3;
 struct Equations {
   const ThreeMassSystem& system;
   const ThreeMassDynamics& dynamics;
+  const AirAtAltitude* air = nullptr;  ///< the air at altitude (analytic/detail/altitude.hpp), or none
 
   void operator()(const StateVector& x, StateVector& dxdt, double /*t*/) const {
     evaluate(x, dxdt);
@@ -37,6 +44,7 @@ struct Equations {
   /// The rates at `x`; returns the gas's pressure ratio there (what a row's gas state needs).
   double evaluate(const StateVector& x, StateVector& dxdt) const {
     const double pressureRatio = system.gas().pressureRatio(x[kY]);
+    if (air) return evaluateAtAltitude(x, dxdt, pressureRatio);
     const double force = system.gas().forceAtPressureRatio(pressureRatio);
     const double ac = dynamics.confluenceAcceleration(force, x[kVc]);
     dxdt[kY] = x[kV];
@@ -47,6 +55,24 @@ struct Equations {
     dxdt[kVc] = ac;
     dxdt[kDragWork] = system.canopyDragPower(x[kVc]);
     dxdt[kWindWork] = system.windPower(x[kVc]);
+    dxdt[kAmbientWork] = 0;
+    return pressureRatio;
+  }
+  /// The same with the canopy's drag and air, and the cylinder's ambient, at their heights.
+  double evaluateAtAltitude(const StateVector& x, StateVector& dxdt, double pressureRatio) const {
+    const double force = system.gas().forceAtPressureRatio(pressureRatio) + air->ambientCorrection(x[kYp]);
+    const double velocityTension = air->velocityTension(x[kYc], x[kVc]), apparentMass = air->apparentMass(x[kYc]);
+    const double ac = dynamics.confluenceAccelerationWith(force, velocityTension, apparentMass);
+    const double tension = velocityTension + apparentMass * ac;
+    dxdt[kY] = x[kV];
+    dxdt[kV] = dynamics.pistonAccelerationFor(force, tension);
+    dxdt[kYp] = x[kVp];
+    dxdt[kVp] = dynamics.payloadAccelerationFor(force, tension);
+    dxdt[kYc] = x[kVc];
+    dxdt[kVc] = ac;
+    dxdt[kDragWork] = air->dragPower(x[kYc], x[kVc]);
+    dxdt[kWindWork] = air->windPower(x[kYc], x[kVc]);
+    dxdt[kAmbientWork] = air->ambientPower(x[kYp], x[kV]);
     return pressureRatio;
   }
 };
@@ -113,7 +139,8 @@ public:
       : scenario_(scenario),
         system_(scenario),
         dynamics_(system_, scenario.simulation.formulation),
-        equations_{system_, dynamics_},
+        air_(atAltitude(scenario) ? std::optional<AirAtAltitude>(std::in_place, scenario, system_) : std::nullopt),
+        equations_{system_, dynamics_, air_ ? &*air_ : nullptr},
         stepper_(odeint::make_dense_output(settings.absoluteTolerance, settings.relativeTolerance,
                                            odeint::runge_kutta_dopri5<StateVector>())) {}
 
@@ -121,11 +148,12 @@ public:
   /// `toGround`, when given, receives the run that stops at the ground, forked from `primary`
   /// at the step that ends it.
   void integrate(RunResult& primary, bool primaryStopsAtGround, RunResult* toGround) {
-    const double descent = system_.steadyDescentSpeed();
-    StateVector x{0, 0, 0, -descent, 0, descent, 0, 0};
+    const double descent = air_ ? air_->steadyDescentSpeed() : system_.steadyDescentSpeed();
+    StateVector x{0, 0, 0, -descent, 0, descent, 0, 0, 0};
     StateVector rate;
     const double pressureRatio = equations_.evaluate(x, rate);
-    initialKineticEnergy_ = system_.kineticEnergy(stationAt(x, rate, pressureRatio, 0, primary).motion);
+    const ThreeMassMotion start = stationAt(x, rate, pressureRatio, 0, primary).motion;
+    initialKineticEnergy_ = air_ ? air_->kineticEnergy(start) : system_.kineticEnergy(start);
     primary.history.reserve(128);  // a Tustin run takes about 90 steps; more grow as they come
     primary.history.push_back(stationAt(x, rate, pressureRatio, 0, primary));
 
@@ -187,6 +215,8 @@ public:
   }
 
   const ThreeMassSystem& system() const { return system_; }
+  /// The run's steady descent through the air: at the canopy's height with the air at altitude.
+  double terminalVelocity() const { return air_ ? air_->terminalVelocity() : system_.terminalVelocity(); }
 
 private:
   static constexpr long kMaxSteps = 200000;
@@ -205,6 +235,12 @@ private:
     s.time = t;
     s.timeStep = run.history.empty() ? 0 : t - run.history.back().time;
     s.motion = {state[kY], state[kV], rate[kV], state[kYp], state[kVp], rate[kVp], state[kYc], state[kVc], rate[kVc]};
+    if (air_) {
+      s.dragWork = state[kDragWork];
+      setWindWork(system_, state[kWindWork], s);
+      completeAtAltitude(*air_, system_.gas().stateAt(state[kY], pressureRatio), state[kAmbientWork], initialKineticEnergy_, s);
+      return s;
+    }
     fillMotionColumns(system_, system_.gas().stateAt(state[kY], pressureRatio), s);
     s.lineTension = dynamics_.lineTension(state[kVc], rate[kVc]);
     s.gasWork = s.pistonWork;
@@ -255,8 +291,12 @@ private:
     if (end.reason == EndReason::Touchdown)
       run.impact = RunResult::Impact{last.time, std::abs(last.motion.payloadVelocity), ImpactPhase::Retracting, "payload",
                                      std::abs(last.motion.payloadVelocity)};
-    if (end.reason == EndReason::FullStroke && toGround && ground)
-      lockAndDescend(system_, *ground, maxTime, kLockedOutputInterval, run);
+    if (end.reason == EndReason::FullStroke && toGround && ground) {
+      if (air_)
+        lockAndDescendAtAltitude(*air_, *ground, maxTime, kLockedOutputInterval, run);
+      else
+        lockAndDescend(system_, *ground, maxTime, kLockedOutputInterval, run);
+    }
     return true;
   }
 
@@ -264,6 +304,7 @@ private:
   const Scenario& scenario_;
   ThreeMassSystem system_;
   ThreeMassDynamics dynamics_;
+  std::optional<AirAtAltitude> air_;  // before equations_, which point at it
   Equations equations_;
   Stepper stepper_;
   double initialKineticEnergy_ = 0;
@@ -272,10 +313,17 @@ private:
 }  // namespace
 
 RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings) {
-  if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation))
+  if (atAltitude(scenario)) {
+    const ThreeMassSystem system(scenario);
+    const AirAtAltitude air(scenario, system);
+    if (pistonStaysOnBottomStopAtAltitude(air, scenario.simulation.formulation))
+      return runOnBottomStopAtAltitude(scenario, air, true, kLockedOutputInterval);
+  } else if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation)) {
     return runOnBottomStop(scenario, system, true, kLockedOutputInterval);
+  }
   AdaptiveIntegration integration(scenario, settings);
   RunResult run = beginRun(scenario, integration.system(), "analytic", scenario.simulation.formulation);
+  run.terminalVelocity = integration.terminalVelocity();
   integration.integrate(run, true, nullptr);
   return run;
 }
@@ -283,6 +331,8 @@ RunResult runAdaptive(const Scenario& scenario, const AdaptiveSettings& settings
 GroundRuns runAdaptiveToGroundAndPast(const Scenario& scenario, const AdaptiveSettings& settings) {
   if (!scenario.simulation.activationHeight)
     throw std::invalid_argument("runAdaptiveToGroundAndPast needs an activation height");
+  if (atAltitude(scenario))
+    throw std::invalid_argument("with the air read at altitude no run past the ground stands for the run to it");
   GroundRuns runs;
   if (const ThreeMassSystem system(scenario); pistonStaysOnBottomStop(system, scenario.simulation.formulation)) {
     runs.toGround = runOnBottomStop(scenario, system, true, kLockedOutputInterval);

@@ -186,16 +186,8 @@ void lockAndDescend(const ThreeMassSystem& system, double activationHeight, doub
                     RunResult& run) {
   const Station atStroke = run.history.back();
   const ThreeMassMotion& m = atStroke.motion;
-  const double commonVelocityUp = velocityUpAfterLock(system, m);
-
-  Station locked = atStroke;
-  locked.pistonLocked = true;
-  locked.motion.pistonVelocity = 0;
-  locked.motion.payloadVelocity = commonVelocityUp;
-  locked.motion.confluenceVelocity = -commonVelocityUp;
-  const double lossOfKineticEnergy = atStroke.kineticEnergy - system.kineticEnergy(locked.motion);
-  run.lock = RunResult::Lock{atStroke.time, -m.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
-  locked.impactWork = atStroke.impactWork - lossOfKineticEnergy;
+  const Station locked = lockedRow(atStroke, velocityUpAfterLock(system, m),
+                                   [&](const ThreeMassMotion& motion) { return system.kineticEnergy(motion); }, run);
   // The lock itself: a row at the same instant with the velocities after the impulse, after the
   // pre-lock row, so the jump in speed shows.
   followLockedDescent(system, locked, lockedDescentOf(system, m), activationHeight, maxTime, outputInterval,
@@ -224,6 +216,11 @@ RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& syste
   if (stopsAtGround && scenario.simulation.activationHeight) ground.emplace(*scenario.simulation.activationHeight);
   followLockedDescent(system, start, descent, ground, scenario.simulation.maxTime, outputInterval,
                       ImpactPhase::Retracting, false, run);
+  noteStallOnBottomStop(system, start, run);
+  return run;
+}
+
+void noteStallOnBottomStop(const ThreeMassSystem& system, const Station& start, RunResult& run) {
   if (run.endReason != EndReason::Touchdown) run.endReason = EndReason::Stalled;
   RunResult::Stall stall;
   stall.targetDisplacement = system.stroke();
@@ -234,7 +231,6 @@ RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& syste
   stall.establishedBy = "the piston stayed on its bottom stop to the end of the run: the gas never outweighed the "
                         "line's pull and its own weight";
   run.stall = stall;
-  return run;
 }
 
 }  // namespace prsls

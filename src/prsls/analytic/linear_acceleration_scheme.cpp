@@ -442,7 +442,8 @@ Scenario threeMassReduction(Scenario scenario) {
   scenario.retractor.valveOpeningTime = 0;
   scenario.retractor.valveModel = ValveModel::PressureRamp;
   scenario.parachute.canopyWeight = 0;
-  scenario.environment.density = DensityReference::DropZone;
+  for (const ScenarioExtension& extension : beyondThreeMassModel(scenario))
+    if (extension.key == "environment.density") scenario.environment.density = DensityReference::DropZone;
   return scenario;
 }
 

@@ -114,7 +114,8 @@ private:
 /// it. Elastic suspension lines belong to the multibody model and are ignored here.
 void requireThreeMassScenario(const Scenario& scenario);
 /// The scenario as the report's three-mass model sees it: an instantaneous valve, no canopy
-/// weight, the density held at the drop zone (what requireThreeMassScenario would refuse, removed).
+/// weight, the density held at the drop zone where the scheme or a pad cannot read it at altitude
+/// (what requireThreeMassScenario would refuse, removed).
 Scenario threeMassReduction(Scenario scenario);
 /// Runs the scenario's scheme (listing, refined or adaptive) from valve opening to full
 /// stroke, max_time, a stall or an iteration limit; refuses what requireThreeMassScenario

@@ -63,7 +63,7 @@ int studyActivationHeights(const ActivationOptions& options, const Invocation& i
   std::optional<ImpactCurve> runs;
   const Engine engine = options.engine.engineFor(scenario);
   if (eachHeight) {
-    runs.emplace(impactsByRunOf(engine, scenario, options.engine.settings()));
+    runs.emplace(curveOfRunsAtEachHeight(engine, scenario, options.engine.settings()));
   } else {
     past = options.engine.run(pastAnyGround(scenario), options.scenario, io);
     runs.emplace(*past);

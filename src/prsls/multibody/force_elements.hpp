@@ -211,8 +211,8 @@ public:
   /// C1 at the drop zone's density, N·s²/m²; the body's own is C1·r(h).
   double dragConstant() const { return dragConstant_; }
   const SimTK::MobilizedBody& body() const { return body_; }
-  const environment::AirColumn* air() const { return air_; }
-  double groundHeight() const { return groundHeight_; }
+  PRSLS_INTERNAL const environment::AirColumn* air() const { return air_; }
+  PRSLS_INTERNAL double groundHeight() const { return groundHeight_; }
 
 private:
   SimTK::MobilizedBody body_;

@@ -47,6 +47,8 @@ ThreeMassDynamics::ThreeMassDynamics(const ThreeMassSystem& system, Formulation 
     c4_ = mp * mpist * g;
     c5_ = n * mp + (n + 1) * mpist;
   }
+  dragMassFactor_ = formulation == Formulation::Report ? n * n * mp + (n + 1) * mpist : n * n * mp + (n + 1) * (n + 1) * mpist;
+  massProduct_ = mp * mpist;
 }
 
 }  // namespace prsls

@@ -115,14 +115,31 @@ public:
   /// ÿ relative to the cylinder: eq. (14a), or (F − N·Tc − Wpist)/Mpist − ÿp when consistent.
   double pistonAcceleration(double gasForce, double confluenceVelocity, double confluenceAcceleration) const;
 
+  /// The same closed form where the canopy's air follows its altitude (`environment.density:
+  /// altitude`, analytic/detail/altitude.hpp): the apparent mass `apparentMass` (kg) at the
+  /// canopy's height and the line tension's part that does not depend on ÿc, `velocityTension`
+  /// = C1(h)·u|u| − ½·Mc'(h)·ẏc² (N), in place of C1·u|u| and Mc:
+  ///   ÿc = (c5·F + c4 − k2·V)/(Mc(h)·k2 + Mp·Mpist),
+  /// k2 = c2/C1 (the drag's mass factor, each formulation's own), so that the tension is
+  /// Tc = V + Mc(h)·ÿc.
+  PRSLS_INTERNAL double confluenceAccelerationWith(double gasForce, double velocityTension, double apparentMass) const {
+    return (c5_ * system_.drivingForce(gasForce) - dragMassFactor_ * velocityTension + c4_) /
+           (apparentMass * dragMassFactor_ + massProduct_);
+  }
+  /// ÿp and ÿ for a line tension `tension` (N) at the confluence point.
+  PRSLS_INTERNAL double payloadAccelerationFor(double gasForce, double tension) const;
+  PRSLS_INTERNAL double pistonAccelerationFor(double gasForce, double tension) const;
+
   Formulation formulation() const { return formulation_; }
   const ThreeMassSystem& system() const { return system_; }
 
 private:
   const ThreeMassSystem& system_;
   Formulation formulation_;
-  // Coefficients of ÿc = (c5·F − c2·ẏc|ẏc| + c4)/c3 (the seed's C4 enters with its sign flipped).
+  // Coefficients of ÿc = (c5·F − c2·ẏc|ẏc| + c4)/c3 (the seed's C4 enters with its sign flipped);
+  // c2 = C1·k2 and c3 = Mc·k2 + Mp·Mpist in both formulations.
   double c2_, c3_, c4_, c5_;
+  double dragMassFactor_, massProduct_;  // k2, Mp·Mpist
 };
 
 // The accelerations are defined here, inline, because the integrators evaluate them at every
@@ -142,23 +159,27 @@ inline double ThreeMassDynamics::lineTension(double confluenceVelocity, double c
   return system_.canopyDrag(confluenceVelocity) + system_.parachute().apparentMass() * confluenceAcceleration;
 }
 
+inline double ThreeMassDynamics::payloadAccelerationFor(double gasForce, double tension) const {
+  const double n = system_.mechanicalAdvantage();
+  return ((n + 1) * tension - system_.drivingForce(gasForce) - system_.payloadWeight()) / system_.payloadMass();
+}
+
+inline double ThreeMassDynamics::pistonAccelerationFor(double gasForce, double tension) const {
+  const double n = system_.mechanicalAdvantage();
+  const double netPistonForce = system_.drivingForce(gasForce) - n * tension - system_.pistonWeight();
+  const double absoluteAcceleration = netPistonForce / system_.pistonMass();
+  if (formulation_ == Formulation::Report) return absoluteAcceleration;
+  return absoluteAcceleration - payloadAccelerationFor(gasForce, tension);
+}
+
 inline double ThreeMassDynamics::payloadAcceleration(double gasForce, double confluenceVelocity,
                                                      double confluenceAcceleration) const {
-  const double n = system_.mechanicalAdvantage();
-  return ((n + 1) * lineTension(confluenceVelocity, confluenceAcceleration) - system_.drivingForce(gasForce) -
-          system_.payloadWeight()) /
-         system_.payloadMass();
+  return payloadAccelerationFor(gasForce, lineTension(confluenceVelocity, confluenceAcceleration));
 }
 
 inline double ThreeMassDynamics::pistonAcceleration(double gasForce, double confluenceVelocity,
                                                     double confluenceAcceleration) const {
-  const double n = system_.mechanicalAdvantage();
-  const double netPistonForce =
-      system_.drivingForce(gasForce) - n * lineTension(confluenceVelocity, confluenceAcceleration) -
-      system_.pistonWeight();
-  const double absoluteAcceleration = netPistonForce / system_.pistonMass();
-  if (formulation_ == Formulation::Report) return absoluteAcceleration;
-  return absoluteAcceleration - payloadAcceleration(gasForce, confluenceVelocity, confluenceAcceleration);
+  return pistonAccelerationFor(gasForce, lineTension(confluenceVelocity, confluenceAcceleration));
 }
 
 }  // namespace prsls

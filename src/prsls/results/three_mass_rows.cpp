@@ -50,7 +50,11 @@ void addAirWorkOverStep(const ThreeMassSystem& system, const Station& from, doub
 }
 
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station) {
-  station.kineticEnergy = system.kineticEnergy(station.motion);
+  closeEnergyLedger(system, initialKineticEnergy, station, system.kineticEnergy(station.motion));
+}
+
+void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station, double kineticEnergy) {
+  station.kineticEnergy = kineticEnergy;
   station.gravityWork = system.gravityWork(station.motion);
   station.frictionWork = system.frictionWork(station.motion.pistonDisplacement);
   station.energyResidual = (station.kineticEnergy - initialKineticEnergy) - totalWork(station);

@@ -28,8 +28,13 @@ std::vector<ScenarioExtension> beyondThreeMassModel(const Scenario& s) {
     extensions.push_back({"retractor.valve_opening_time", "a valve opening over " + seconds.str() + " s"});
   }
   if (s.parachute.canopyWeight > 0) extensions.push_back({"parachute.canopy_weight", "the canopy's own weight"});
-  if (s.environment.density == DensityReference::Altitude)
-    extensions.push_back({"environment.density", "air read at each body's altitude (density altitude)"});
+  // The air at altitude runs on the adaptive scheme in flight; the station schemes' closed forms
+  // and the analytic landing hold the density.
+  if (s.environment.density == DensityReference::Altitude && (s.simulation.scheme != Scheme::Adaptive || s.landing.followed()))
+    extensions.push_back({"environment.density",
+                          s.landing.followed() ? "air read at altitude onto a landing pad"
+                                               : "air read at altitude on the " + std::string(toString(s.simulation.scheme)) +
+                                                     " scheme (its closed forms hold the density; the adaptive scheme reads it)"});
   // The analytic engine's air moves only up or down, steadily: a horizontal wind, a gust and the
   // planar model's swing are the multibody engine's (a horizontal wind on the planar model).
   if (environment::windBlowsSideways(s.wind))

@@ -139,6 +139,10 @@ ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySett
   return result;
 }
 
+ImpactCurve curveOfRunsAtEachHeight(Engine engine, const Scenario& scenario, SimbodySettings settings) {
+  return ImpactCurve(impactsByRunOf(engine, scenario, std::move(settings)));
+}
+
 std::optional<ActivationStudy> activationStudyOf(const CaseDescent& descent, const StudySettings& settings) {
   const ImpactCurve curve(descent.run, descent.tail);
   auto request = defaultActivationRequest(curve);

@@ -71,8 +71,11 @@ std::optional<ActivationStudy> activationStudyOf(Engine engine, const Scenario& 
 /// run and the cliff come from runs fired high (100 ft, up to 2700 ft without a lock), then at
 /// the cliff found, twice. A run apiece, remembered; at most kMostRunsEachHeight of them
 /// (InputError naming --step beyond).
-ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySettings settings = {});
+PRSLS_INTERNAL ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySettings settings = {});
 inline constexpr long kMostRunsEachHeight = 20000;
+/// The impact curve of those runs (what `prsls activation` reads where the air depends on the
+/// ground).
+ImpactCurve curveOfRunsAtEachHeight(Engine engine, const Scenario& scenario, SimbodySettings settings = {});
 
 /// Sets a dotted key of a scenario document to `text` (creating mappings on the way).
 void setDottedKey(YAML::Node document, const std::string& dotted, const std::string& text);

@@ -48,8 +48,8 @@ struct ImpactsByRun {
 class ImpactCurve {
 public:
   /// Heights each a run of its own (ImpactsByRun). Batches of heights (grids) run on the
-  /// machine's cores, each height once.
-  explicit ImpactCurve(ImpactsByRun runs);
+  /// machine's cores, each height once. (Programs: sweep/case_study.hpp's curveOfRunsAtEachHeight.)
+  PRSLS_INTERNAL explicit ImpactCurve(ImpactsByRun runs);
   /// `run` must not have stopped at the ground (its activation height, if any, is ignored).
   /// With `tail`, the run ends at full stroke and heights beyond its drop there land on the
   /// closed-form locked descent.
@@ -82,11 +82,11 @@ public:
   const RunResult& run() const { return run_; }
   /// Each height a run of its own: a landing's hover is that run's (ImpactPoint::hover), not
   /// read off the heights below it.
-  bool runsEachHeight() const { return byRun_ != nullptr; }
+  PRSLS_INTERNAL bool runsEachHeight() const { return byRun_ != nullptr; }
 
 private:
   /// The impacts at `heights`, each height's run once, on the machine's cores.
-  std::vector<std::optional<ImpactPoint>> runEach(const std::vector<double>& heights) const;
+  PRSLS_INTERNAL std::vector<std::optional<ImpactPoint>> runEach(const std::vector<double>& heights) const;
 
   /// Walks increasing heights heightAt(0 … count − 1), handing each impact (or nullopt) to `emit`; the
   /// locked descent's times only when `times` (its speeds need none).

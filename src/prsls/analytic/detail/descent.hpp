@@ -37,6 +37,22 @@ std::optional<Station> groundContactWithinStep(const ThreeMassSystem& system, co
 /// `maxTime`: what lockAndDescend follows row by row, in closed form for an impact curve.
 LockedTail lockedTailOf(const ThreeMassSystem& system, const Station& atStroke, double maxTime);
 
+/// The lock's row: `atStroke` with every body at the common velocity `commonVelocityUp` (the
+/// piston at rest on the cylinder). Notes run.lock and the kinetic energy the lock takes (the
+/// impact channel), `kineticEnergy` of the locked motion being what is left.
+template <typename KineticEnergy>
+Station lockedRow(const Station& atStroke, double commonVelocityUp, KineticEnergy kineticEnergy, RunResult& run) {
+  Station locked = atStroke;
+  locked.pistonLocked = true;
+  locked.motion.pistonVelocity = 0;
+  locked.motion.payloadVelocity = commonVelocityUp;
+  locked.motion.confluenceVelocity = -commonVelocityUp;
+  const double lossOfKineticEnergy = atStroke.kineticEnergy - kineticEnergy(locked.motion);
+  run.lock = RunResult::Lock{atStroke.time, -atStroke.motion.payloadVelocity, -commonVelocityUp, lossOfKineticEnergy};
+  locked.impactWork = atStroke.impactWork - lossOfKineticEnergy;
+  return locked;
+}
+
 /// Locks the piston at the run's last station (full stroke) and follows the locked descent,
 /// a row every `outputInterval`, to ground contact at `activationHeight` or to `maxTime`.
 /// Sets run.lock, and run.impact / run.endReason.
@@ -56,5 +72,8 @@ bool pistonStaysOnBottomStop(const ThreeMassSystem& system, Formulation formulat
 /// (touchdown when the ground comes first) with its evidence, as the multibody engine gives it.
 RunResult runOnBottomStop(const Scenario& scenario, const ThreeMassSystem& system, bool stopsAtGround,
                           double outputInterval);
+/// The verdict of such a run once its descent is followed from `start`: a stall (touchdown when
+/// the ground came first) with its evidence.
+void noteStallOnBottomStop(const ThreeMassSystem& system, const Station& start, RunResult& run);
 
 }  // namespace prsls

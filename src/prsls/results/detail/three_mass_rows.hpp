@@ -37,5 +37,7 @@ void addAirWorkOverStep(const ThreeMassSystem& system, const Station& from, doub
 /// Fills the ledger columns of `station` from its motion: kinetic energy, gravity and friction
 /// work from the system, the residual from those and the gas and drag work already set.
 void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station);
+/// The same with the station's kinetic energy given (the canopy's air at its altitude).
+void closeEnergyLedger(const ThreeMassSystem& system, double initialKineticEnergy, Station& station, double kineticEnergy);
 
 }  // namespace prsls

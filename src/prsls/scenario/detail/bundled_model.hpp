@@ -12,6 +12,11 @@ namespace prsls {
 inline constexpr const char* kPlanarKeys[] = {"payload.initial_swing_angle", "payload.initial_swing_rate",
                                               "payload.drag_area", "parachute.distance_from_payload"};
 
+/// m: the canopy's origin above the payload's at valve opening in the bundled one-dimensional
+/// model (models/prsls.urdf; a test reads it there): where the analytic engines place the canopy
+/// when its air follows its altitude.
+inline constexpr double kBundledCanopyDistance = 8.0;
+
 /// Does the scenario ask for what only a planar model moves: a horizontal wind, or any of
 /// kPlanarKeys away from its default?
 bool needsPlanarModel(const Scenario& scenario);
