@@ -402,6 +402,18 @@ TEST(DensityAltitude, TheAnalyticAdaptiveSchemeIsTheSameDropOnBothEnginesAndSolv
     for (const Station& row : analytic.history) worst = std::max(worst, std::abs(row.energyResidual));
     EXPECT_LT(worst, 1e-9 * analytic.history.back().gasWork) << feet << " ft";
   }
+  // With the retractor's friction (it follows the gas force, the ambient's correction included).
+  for (const double feet : {40.0, 12.0}) {
+    Scenario rubbing = tustinAtAltitude("altitude", feet);
+    rubbing.retractor.sealFriction = 20;      // N
+    rubbing.retractor.sheaveEfficiency = 0.95;
+    const RunResult a = runEngine(Engine::Analytic, rubbing), b = runEngine(Engine::Simbody, rubbing, tightRows());
+    ASSERT_TRUE(a.impact && b.impact) << feet;
+    EXPECT_NEAR(a.impact->speed / b.impact->speed, 1.0, 1e-7) << feet << " ft";
+    double worst = 0;
+    for (const Station& row : a.history) worst = std::max(worst, std::abs(row.energyResidual));
+    EXPECT_LT(worst, 1e-9 * a.history.back().gasWork) << feet << " ft, with friction";
+  }
   // A charge too weak to lift the piston: the system falls as one from the start, on both.
   Scenario weak = tustinAtAltitude("altitude", 20);
   weak.retractor.initialGaugePressure = 1000;  // Pa

@@ -65,6 +65,13 @@ void completeAtAltitude(const AirAtAltitude& air, const GasState& gas, double am
   s.lineTension = air.velocityTension(m.confluenceDisplacement, m.confluenceVelocity) +
                   air.apparentMass(m.confluenceDisplacement) * m.confluenceAcceleration;
   closeEnergyLedger(system, initialKineticEnergy, s, air.kineticEnergy(m));
+  // The sheaves take their share of the ambient's work too (the friction follows the gas force,
+  // correction included, while it exceeds the seal's: wherever the piston advances).
+  if (!system.friction().frictionless()) {
+    const double share = -(1 - system.friction().reevingEfficiency()) * ambientWork;
+    s.frictionWork += share;
+    s.energyResidual -= share;
+  }
 }
 
 namespace {
