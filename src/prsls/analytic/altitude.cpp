@@ -39,7 +39,7 @@ double AirAtAltitude::velocityTension(double yc, double vc) const {
 }
 
 double AirAtAltitude::ambientCorrection(double yp) const {
-  return system_.gas().pistonArea() * (air_.groundPressure() - air_.pressure(payloadStart_ + yp));
+  return system_.gas().pistonArea() * air_.pressureBelowGround(payloadStart_ + yp);
 }
 
 double AirAtAltitude::kineticEnergy(const ThreeMassMotion& m) const {

@@ -28,7 +28,7 @@ namespace {
 double ambientCorrection(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
   if (!ambient.air) return 0;
   const double height = ambient.cylinder.getBodyOriginLocation(state)[2] - ambient.groundHeight;
-  return gas.pistonArea() * (ambient.air->groundPressure() - ambient.air->pressure(height));
+  return gas.pistonArea() * ambient.air->pressureBelowGround(height);
 }
 double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
   if (!ambient.air) return 0;

@@ -192,7 +192,7 @@ Station Sampler::toStation(const Snapshot& snap, int step, double previousTime, 
       // The piston's back in the ambient at the cylinder's height; the work is the integral.
       const auto cylinder = static_cast<std::size_t>(system_.bodies()[system_.pistonIndex()].parent);
       const double height = system_.originOf(snap.coordinates, cylinder)[2] - system_.groundHeight();
-      s.gasForce += system_.physics().gas().pistonArea() * (air->groundPressure() - air->pressure(height));
+      s.gasForce += system_.physics().gas().pistonArea() * air->pressureBelowGround(height);
       s.pistonWork = snap.work[kGasWork].value;
     }
     if (!system_.valve().instantaneous()) {

@@ -133,7 +133,7 @@ ImpactsByRun impactsByRunOf(Engine engine, const Scenario& scenario, SimbodySett
       if (!nearer.lock) break;
       result.describing = nearer;
     }
-    if (result.dropAtFullStroke) result.reach = std::max(*result.dropAtFullStroke + report_units::fromFeet(20), 0.0);
+    if (result.dropAtFullStroke) result.reach = *result.dropAtFullStroke + report_units::fromFeet(20);
   }
   result.impactAt = [runs](double h) { return runs->impactAt(h); };
   return result;

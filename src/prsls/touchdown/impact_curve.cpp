@@ -50,8 +50,7 @@ std::vector<std::optional<ImpactPoint>> ImpactCurve::runEach(const std::vector<d
   std::vector<std::exception_ptr> failures(workers);
   const auto work = [&](std::size_t w) {
     try {
-      for (std::size_t i = w; i < heights.size(); i += workers)
-        points[i] = heights[i] > reach_ ? std::nullopt : byRun_->impactAt(heights[i]);
+      for (std::size_t i = w; i < heights.size(); i += workers) points[i] = at(heights[i]);
     } catch (...) {
       failures[w] = std::current_exception();
     }

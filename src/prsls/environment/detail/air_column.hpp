@@ -29,9 +29,9 @@ public:
   /// hydrostatic profile, −p·g0·M0/(R*·T_std)·(r0/(r0 + z))² (whatever the offset).
   double pressure(double height) const;
   double pressureSlope(double height) const;
-  /// At the ground: the drop zone's, Pa, and kg/m³.
-  double groundPressure() const { return groundPressure_; }
-  double groundDensity() const { return groundDensity_; }
+  /// p0 − p(h), Pa: how much less the ambient pushes at `height` than at the ground (what a
+  /// piston's back gains there against a gas law netted at the drop zone's ambient).
+  double pressureBelowGround(double height) const { return groundPressure_ - pressure(height); }
 
 private:
   double dropZoneElevation_, temperatureOffset_;
