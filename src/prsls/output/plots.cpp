@@ -200,8 +200,10 @@ std::string heatMapCommand(std::ostream& out, const std::string& name, const Hea
       << formatRoundTrip(high, "cb") << "]\nset cblabel " << quoted(map.zLabel) << "\nset style fill solid 1.0 noborder\n";
   if (map.centre && !map.centreLabel.empty())
     out << "set cbtics add (" << quoted(map.centreLabel) << " " << formatRoundTrip(*map.centre, "centre") << ")\n";
+  // The colour bar needs a plot drawn in the palette: one invisible point of it is enough (each
+  // cell's, 10,000 of them, cost a 100 × 100 map a third of its drawing and half its SVG).
   std::string command = "plot $" + name + " using 1:2:3:4:5:6:7 with boxxyerror lc rgb variable notitle, $" + name +
-                        " using 1:2:(NaN):8 with points pt 5 ps 0 lc palette notitle";
+                        " using 1:2:(NaN):8 every ::0::0 with points pt 5 ps 0 lc palette notitle";
   for (const auto& [category, label] : categoryNames())
     if (blocks.count(category))
       command += ", $" + name + "_" + category + " using 1:2:3:4:5:6 with boxxyerror lc rgb " +
