@@ -38,6 +38,8 @@ add_library(prsls_objects OBJECT
   prsls/multibody/piston_stops.cpp
   prsls/multibody/apparent_air.cpp
   prsls/multibody/line_coupling.cpp
+  prsls/multibody/slider_equations.cpp
+  prsls/multibody/direct_integrator.cpp
   prsls/multibody/simbody_engine.cpp
   prsls/engines/run_engine.cpp
   prsls/touchdown/impact_curve.cpp

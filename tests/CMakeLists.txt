@@ -32,6 +32,7 @@ add_executable(prsls_tests
   test_landing.cpp
   test_field_chart.cpp
   test_wind.cpp
+  test_direct_solver.cpp
 )
 target_compile_options(prsls_tests PRIVATE ${PRSLS_WARNINGS})
 target_compile_definitions(prsls_tests PRIVATE PRSLS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PRSLS_BINARY="$<TARGET_FILE:prsls>"

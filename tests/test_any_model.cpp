@@ -85,6 +85,8 @@ TEST(Cluster, TwoCanopiesOfHalfTheDragAreaAndHalfTheAirFlyAsTheOneTheyHalve) {
   const Scenario cluster = writeAndLoad(dir, clusterModel(), replaced(tustin, kSingleCanopy, halfCanopies(air)));
   SimbodySettings tight;
   tight.accuracy = 1e-12;
+  // One integrator for both (the cluster's canopy columns are read off Simbody states).
+  tight.solver = SimbodySettings::Solver::Simbody;
   // Rows between steps are the dense output's, whose accelerations (the line tension) are good to
   // the step's fifth power: short steps, so that the rows are the runs' own and not the two
   // systems' different step sequences.

@@ -237,6 +237,7 @@ TEST(SimbodyEngine, OurCouplingAndSimbodysCoordinateCouplerGiveTheSameRun) {
   Scenario s = test::tustin();
   s.simulation.activationHeight = 200 * 0.0254;
   SimbodySettings ours, simbodys;
+  ours.solver = SimbodySettings::Solver::Simbody;  // the two couplings on Simbody's integrator
   simbodys.coupling = SimbodySettings::Coupling::SimbodyCoordinateCoupler;
   const RunResult a = SimbodyEngine(s, loadModelDescription(s.modelFile), ours).run();
   const RunResult b = SimbodyEngine(s, loadModelDescription(s.modelFile), simbodys).run();

@@ -225,17 +225,21 @@ BENCHMARK(SweepStatisticsMemory)->Arg(100000)->Arg(1000000)->Arg(4000000)->Unit(
 
 /// The system built once and reused, as in a sweep. First argument: history rows every
 /// millisecond (1) or one per integrator step (0, what a sweep needs); second: the pulleys as
-/// our linear coupling (0) or Simbody's CoordinateCoupler (1).
+/// our linear coupling (0) or Simbody's CoordinateCoupler (1, on Simbody's integrator); third:
+/// the solver the engine picks (0: the direct one) or Simbody's integrator (1).
 void SimbodyRun(benchmark::State& state) {
   const prsls::Scenario scenario = tustin();
   prsls::SimbodySettings settings;
   settings.outputInterval = state.range(0) ? 1e-3 : 0.0;
   settings.coupling = state.range(1) ? prsls::SimbodySettings::Coupling::SimbodyCoordinateCoupler
                                      : prsls::SimbodySettings::Coupling::LinearCoupling;
+  if (state.range(2)) settings.solver = prsls::SimbodySettings::Solver::Simbody;
   const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
   for (auto _ : state) benchmark::DoNotOptimize(engine.run());
 }
-BENCHMARK(SimbodyRun)->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(SimbodyRun)
+    ->Args({1, 0, 0})->Args({0, 0, 0})->Args({1, 0, 1})->Args({0, 0, 1})->Args({1, 1, 1})->Args({0, 1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 /// The elastic Tustin (canopy, 4-segment lines, valve opening) by M segments (range 0), on
 /// BDF (range 1 = 0) or RKF (1), 1 ms history.

@@ -90,6 +90,10 @@ void EngineOptions::addTo(CLI::App& command, bool choosesEngine) {
                      "Simbody engine: auto (default: bdf for models with elastic elements, else rkf), rkf "
                      "(Runge-Kutta-Fehlberg) or bdf (CPodes)")
       ->check(CLI::IsMember({"auto", "rkf", "bdf"}));
+  command.add_option("--solver", solver,
+                     "Simbody engine: auto (default: direct where the model allows it), direct (the slider "
+                     "model's equations solved directly) or simbody (Simbody's integrators)")
+      ->check(CLI::IsMember({"auto", "direct", "simbody"}));
 }
 
 Engine EngineOptions::engineFor(const Scenario& scenario) const {
@@ -103,6 +107,8 @@ SimbodySettings EngineOptions::settings() const {
   if (accuracy) s.accuracy = s.bdfAccuracy = *accuracy;
   using Choice = SimbodySettings::Integrator;
   s.integrator = integrator == "bdf" ? Choice::CPodesBdf : integrator == "rkf" ? Choice::RungeKuttaFehlberg : Choice::Automatic;
+  using Solver = SimbodySettings::Solver;
+  s.solver = solver == "direct" ? Solver::Direct : solver == "simbody" ? Solver::Simbody : Solver::Automatic;
   if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
   return s;
 }
@@ -113,6 +119,7 @@ std::string EngineOptions::unusedOptions(Engine chosen, const ScenarioOptions& o
     if (!outputInterval.empty()) unused.push_back("--output-interval");
     if (accuracy) unused.push_back("--accuracy");
     if (!integrator.empty()) unused.push_back("--integrator");
+    if (!solver.empty()) unused.push_back("--solver");
   } else {
     if (formulationNamed(overrides.formulation) == Formulation::Report)
       unused.push_back("--formulation report (the multibody model is consistent)");

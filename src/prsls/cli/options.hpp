@@ -59,7 +59,7 @@ private:
 /// engine on any other (prsls::automaticEngine).
 struct EngineOptions {
   std::string engine = "auto";
-  std::string outputInterval, integrator;
+  std::string outputInterval, integrator, solver;
   std::optional<double> accuracy;
 
   void addTo(CLI::App& command, bool choosesEngine = true);

@@ -23,25 +23,63 @@ double GasForceSource::gasPowerRate(const SimTK::MobilizedBody& piston, const Si
 
 namespace {
 
+/// A realized Simbody state read as a motion (slider_form.hpp): what the elements' physics
+/// templates read, so that their Simbody forms and their plain forms are one computation.
+class StateMotion {
+public:
+  explicit StateMotion(const SimTK::State& state) : state_(state) {}
+  double getTime() const { return state_.getTime(); }
+  double sliderCoordinate(const SimTK::MobilizedBody& body) const { return body.getOneQ(state_, MobilizerQIndex(0)); }
+  double sliderRate(const SimTK::MobilizedBody& body) const { return body.getOneU(state_, MobilizerUIndex(0)); }
+  double sliderAcceleration(const SimTK::MobilizedBody& body) const {
+    return body.getOneUDot(state_, MobilizerUIndex(0));
+  }
+  const SimTK::Vec3& originLocation(const SimTK::MobilizedBody& body) const { return body.getBodyOriginLocation(state_); }
+  const SimTK::Vec3& originVelocity(const SimTK::MobilizedBody& body) const { return body.getBodyOriginVelocity(state_); }
+  const SimTK::Vec3& originAcceleration(const SimTK::MobilizedBody& body) const {
+    return body.getBodyOriginAcceleration(state_);
+  }
+
+private:
+  const SimTK::State& state_;
+};
+
 /// The force's change when the ambient is read at the cylinder's altitude, A·(p0 − p(h)), N,
 /// and its rate −A·p'(h)·ḣ, N/s (zero in the drop zone's ambient).
-double ambientCorrection(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
+template <typename Motion>
+double ambientCorrection(const AltitudeAmbient& ambient, const GasLaw& gas, const Motion& motion) {
   if (!ambient.air) return 0;
-  const double height = ambient.cylinder.getBodyOriginLocation(state)[2] - ambient.groundHeight;
+  const double height = motion.originLocation(ambient.cylinder)[2] - ambient.groundHeight;
   return gas.pistonArea() * ambient.air->pressureBelowGround(height);
 }
-double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, const SimTK::State& state) {
+template <typename Motion>
+double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, const Motion& motion) {
   if (!ambient.air) return 0;
-  const double height = ambient.cylinder.getBodyOriginLocation(state)[2] - ambient.groundHeight;
-  return -gas.pistonArea() * ambient.air->pressureSlope(height) * ambient.cylinder.getBodyOriginVelocity(state)[2];
+  const double height = motion.originLocation(ambient.cylinder)[2] - ambient.groundHeight;
+  return -gas.pistonArea() * ambient.air->pressureSlope(height) * motion.originVelocity(ambient.cylinder)[2];
 }
 
 }  // namespace
 
-double GasPressureForce::calcGasForce(const SimTK::State& state) const {
-  const double force = gas_.force(piston_.getOneQ(state, MobilizerQIndex(0)));
-  return valve_.fraction(state.getTime()) * (ambient_.air ? force + ambientCorrection(ambient_, gas_, state) : force);
+template <typename Motion>
+double GasPressureForce::forceOn(const Motion& motion) const {
+  const double force = gas_.force(motion.sliderCoordinate(piston_));
+  return valve_.fraction(motion.getTime()) * (ambient_.air ? force + ambientCorrection(ambient_, gas_, motion) : force);
 }
+
+template <typename Motion>
+double GasPressureForce::forceRateOn(const Motion& motion) const {
+  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ (F with its ambient correction, and that's rate).
+  const double t = motion.getTime();
+  const double q = motion.sliderCoordinate(piston_);
+  const double rate =
+      valve_.fractionRate(t) * gas_.force(q) + valve_.fraction(t) * gas_.stiffness(q) * motion.sliderRate(piston_);
+  if (!ambient_.air) return rate;
+  return rate + valve_.fractionRate(t) * ambientCorrection(ambient_, gas_, motion) +
+         valve_.fraction(t) * ambientCorrectionRate(ambient_, gas_, motion);
+}
+
+double GasPressureForce::calcGasForce(const SimTK::State& state) const { return forceOn(StateMotion(state)); }
 
 void GasPressureForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
@@ -56,18 +94,23 @@ SimTK::Real GasPressureForce::calcPotentialEnergy(const SimTK::State& state) con
 
 double GasPressureForce::calcPower(const SimTK::State& state) const { return gasPower(piston_, state); }
 
-double GasPressureForce::calcGasForceRate(const SimTK::State& state) const {
-  // r(t)·F(y) changes as ṙ·F + r·F'·ẏ (F with its ambient correction, and that's rate).
-  const double t = state.getTime();
-  const double q = piston_.getOneQ(state, MobilizerQIndex(0));
-  const double rate = valve_.fractionRate(t) * gas_.force(q) +
-                      valve_.fraction(t) * gas_.stiffness(q) * piston_.getOneU(state, MobilizerUIndex(0));
-  if (!ambient_.air) return rate;
-  return rate + valve_.fractionRate(t) * ambientCorrection(ambient_, gas_, state) +
-         valve_.fraction(t) * ambientCorrectionRate(ambient_, gas_, state);
-}
+double GasPressureForce::calcGasForceRate(const SimTK::State& state) const { return forceRateOn(StateMotion(state)); }
 
 double GasPressureForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
+
+double GasPressureForce::gasForce(const SliderMotion& motion) const { return forceOn(motion); }
+
+double GasPressureForce::gasForceRate(const SliderMotion& motion) const { return forceRateOn(motion); }
+
+void GasPressureForce::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
+  loads.alongSlider[motion.record(piston_)] += forceOn(motion);
+}
+
+double GasPressureForce::power(const SliderMotion& motion) const { return forceOn(motion) * motion.sliderRate(piston_); }
+
+double GasPressureForce::powerRate(const SliderMotion& motion) const {
+  return forceRateOn(motion) * motion.sliderRate(piston_) + forceOn(motion) * motion.sliderAcceleration(piston_);
+}
 
 void ChargedCylinderForce::realizeTopology(SimTK::State& state) const {
   const GasCharge initial = valve_.initialCharge();
@@ -131,9 +174,20 @@ double ChargedCylinderForce::calcPower(const SimTK::State& state) const { return
 
 double ChargedCylinderForce::calcPowerRate(const SimTK::State& state) const { return gasPowerRate(piston_, state); }
 
+double RetractorFrictionForce::frictionAt(double pistonRate, double gasForce) const {
+  return -friction_.magnitude(gasForce) * friction_.opposedDirection(pistonRate);
+}
+
+double RetractorFrictionForce::powerRateAt(double u, double udot, double gas, double gasRate) const {
+  // P = −f·σ(ẏ)·ẏ, so dP/dt = −(ḟ·σ·ẏ + f·σ'·ÿ·ẏ + f·σ·ÿ).
+  const double f = friction_.magnitude(gas);
+  const double fRate = friction_.magnitudeRate(gas, gasRate);
+  const double sigma = friction_.opposedDirection(u);
+  return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
+}
+
 double RetractorFrictionForce::calcFriction(const SimTK::State& state) const {
-  return -friction_.magnitude(gas_.calcGasForce(state)) *
-         friction_.opposedDirection(piston_.getOneU(state, MobilizerUIndex(0)));
+  return frictionAt(piston_.getOneU(state, MobilizerUIndex(0)), gas_.calcGasForce(state));
 }
 
 void RetractorFrictionForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
@@ -146,73 +200,77 @@ double RetractorFrictionForce::calcPower(const SimTK::State& state) const {
 }
 
 double RetractorFrictionForce::calcPowerRate(const SimTK::State& state) const {
-  // P = −f·σ(ẏ)·ẏ, so dP/dt = −(ḟ·σ·ẏ + f·σ'·ÿ·ẏ + f·σ·ÿ).
-  const double u = piston_.getOneU(state, MobilizerUIndex(0));
-  const double udot = piston_.getOneUDot(state, MobilizerUIndex(0));
-  const double gas = gas_.calcGasForce(state);
-  const double f = friction_.magnitude(gas);
-  const double fRate = friction_.magnitudeRate(gas, gas_.calcGasForceRate(state));
-  const double sigma = friction_.opposedDirection(u);
-  return -(fRate * sigma * u + f * friction_.opposedDirectionSlope(u) * udot * u + f * sigma * udot);
+  return powerRateAt(piston_.getOneU(state, MobilizerUIndex(0)), piston_.getOneUDot(state, MobilizerUIndex(0)),
+                     gas_.calcGasForce(state), gas_.calcGasForceRate(state));
+}
+
+void RetractorFrictionForce::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
+  loads.alongSlider[motion.record(piston_)] += frictionAt(motion.sliderRate(piston_), plainGas_->gasForce(motion));
+}
+
+double RetractorFrictionForce::power(const SliderMotion& motion) const {
+  const double u = motion.sliderRate(piston_);
+  return frictionAt(u, plainGas_->gasForce(motion)) * u;
+}
+
+double RetractorFrictionForce::powerRate(const SliderMotion& motion) const {
+  return powerRateAt(motion.sliderRate(piston_), motion.sliderAcceleration(piston_), plainGas_->gasForce(motion),
+                     plainGas_->gasForceRate(motion));
+}
+
+/// The wind at the drag's body, m/s in Ground (zero without wind), and its rate along the
+/// body's path, ∂W/∂t + ∂W/∂h·ż.
+template <typename Motion>
+SimTK::Vec3 QuadraticDragForce::windOn(const Motion& motion) const {
+  if (!wind_) return SimTK::Vec3(0);
+  const environment::WindSample w = wind_->at(motion.getTime(), motion.originLocation(body_)[2] - groundHeight_);
+  return SimTK::Vec3(w.horizontal, 0, w.vertical);
+}
+
+template <typename Motion>
+SimTK::Vec3 QuadraticDragForce::windRateOn(const Motion& motion) const {
+  if (!wind_) return SimTK::Vec3(0);
+  const environment::WindSample w = wind_->at(motion.getTime(), motion.originLocation(body_)[2] - groundHeight_);
+  const double climb = motion.originVelocity(body_)[2];
+  return SimTK::Vec3(w.horizontalByTime + w.horizontalByHeight * climb, 0, w.verticalByTime);
 }
 
 namespace {
 
-/// The wind at a body, m/s in Ground (zero without wind), and its rate along the body's path,
-/// ∂W/∂t + ∂W/∂h·ż.
-SimTK::Vec3 windAt(const SimTK::MobilizedBody& body, const environment::WindField* wind, double ground,
-                   const SimTK::State& state) {
-  if (!wind) return SimTK::Vec3(0);
-  const environment::WindSample w = wind->at(state.getTime(), body.getBodyOriginLocation(state)[2] - ground);
-  return SimTK::Vec3(w.horizontal, 0, w.vertical);
-}
-
-SimTK::Vec3 windRateAt(const SimTK::MobilizedBody& body, const environment::WindField* wind, double ground,
-                       const SimTK::State& state) {
-  if (!wind) return SimTK::Vec3(0);
-  const environment::WindSample w = wind->at(state.getTime(), body.getBodyOriginLocation(state)[2] - ground);
-  const double climb = body.getBodyOriginVelocity(state)[2];
-  return SimTK::Vec3(w.horizontalByTime + w.horizontalByHeight * climb, 0, w.verticalByTime);
-}
-
 /// The density at a drag element's body relative to the drop zone's, r(h), and its rate
 /// r'(h)·ḣ, 1/s (1 and 0 where the density is held at the drop zone).
-double densityRatioAt(const QuadraticDragForce& drag, const SimTK::State& state) {
+template <typename Motion>
+double densityRatioAt(const QuadraticDragForce& drag, const Motion& motion) {
   if (!drag.air()) return 1;
-  return drag.air()->densityRatio(drag.body().getBodyOriginLocation(state)[2] - drag.groundHeight());
+  return drag.air()->densityRatio(motion.originLocation(drag.body())[2] - drag.groundHeight());
 }
-double densityRatioRateAt(const QuadraticDragForce& drag, const SimTK::State& state) {
+template <typename Motion>
+double densityRatioRateAt(const QuadraticDragForce& drag, const Motion& motion) {
   if (!drag.air()) return 0;
-  return drag.air()->densityRatioSlope(drag.body().getBodyOriginLocation(state)[2] - drag.groundHeight()) *
-         drag.body().getBodyOriginVelocity(state)[2];
+  return drag.air()->densityRatioSlope(motion.originLocation(drag.body())[2] - drag.groundHeight()) *
+         motion.originVelocity(drag.body())[2];
 }
 
-/// The wind's power D·W on a drag element's body, and its rate
-/// d(D·W)/dt = Ḋ·W + D·Ẇ, Ḋ = −C1·r·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel) − C1·ṙ·|v_rel|·v_rel.
-class WindPower : public PowerSource {
+/// The wind's power D·W on a drag element's body, and its rate d(D·W)/dt = Ḋ·W + D·Ẇ.
+class WindPower : public PowerSource, public SliderPower {
 public:
-  WindPower(const QuadraticDragForce& drag, const environment::WindField* wind, double ground)
-      : drag_(drag), wind_(wind), ground_(ground) {}
-  double calcPower(const SimTK::State& state) const override {
-    return SimTK::dot(drag_.calcDrag(state), windAt(drag_.body(), wind_, ground_, state));
-  }
-  double calcPowerRate(const SimTK::State& state) const override {
-    const SimTK::MobilizedBody& body = drag_.body();
-    const SimTK::Vec3 wind = windAt(body, wind_, ground_, state), windRate = windRateAt(body, wind_, ground_, state);
-    const SimTK::Vec3 relative = body.getBodyOriginVelocity(state) - wind;
-    const SimTK::Vec3 relativeAcceleration = body.getBodyOriginAcceleration(state) - windRate;
-    const double speed = relative.norm(), c = drag_.dragConstant();
-    SimTK::Vec3 dragRate =
-        speed > 0 ? SimTK::Vec3(-c * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
-                  : SimTK::Vec3(0);
-    if (drag_.air()) dragRate = densityRatioAt(drag_, state) * dragRate - c * densityRatioRateAt(drag_, state) * speed * relative;
-    return SimTK::dot(dragRate, wind) + SimTK::dot(drag_.calcDrag(state), windRate);
-  }
+  explicit WindPower(const QuadraticDragForce& drag) : drag_(drag) {}
+  double calcPower(const SimTK::State& state) const override { return powerOn(StateMotion(state)); }
+  double calcPowerRate(const SimTK::State& state) const override { return powerRateOn(StateMotion(state)); }
+  double power(const SliderMotion& motion) const override { return powerOn(motion); }
+  double powerRate(const SliderMotion& motion) const override { return powerRateOn(motion); }
 
 private:
+  template <typename Motion>
+  double powerOn(const Motion& motion) const {
+    return SimTK::dot(drag_.dragOn(motion), drag_.windOn(motion));
+  }
+  template <typename Motion>
+  double powerRateOn(const Motion& motion) const {
+    return SimTK::dot(drag_.dragRateOn(motion), drag_.windOn(motion)) +
+           SimTK::dot(drag_.dragOn(motion), drag_.windRateOn(motion));
+  }
   const QuadraticDragForce& drag_;
-  const environment::WindField* wind_;
-  double ground_;
 };
 
 }  // namespace
@@ -220,32 +278,62 @@ private:
 QuadraticDragForce::QuadraticDragForce(SimTK::MobilizedBody body, double dragConstant, const environment::WindField* wind,
                                        double groundHeight, const environment::AirColumn* air)
     : body_(body), dragConstant_(dragConstant), wind_(wind), groundHeight_(groundHeight), air_(air),
-      windPower_(std::make_shared<WindPower>(*this, wind, groundHeight)) {}
+      windPower_(std::make_shared<WindPower>(*this)) {}
 
-SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const {
-  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
+template <typename Motion>
+SimTK::Vec3 QuadraticDragForce::dragOn(const Motion& motion) const {
+  const SimTK::Vec3 relative = motion.originVelocity(body_) - windOn(motion);
   const SimTK::Vec3 drag = -dragConstant_ * relative.norm() * relative;
-  return air_ ? densityRatioAt(*this, state) * drag : drag;
+  return air_ ? densityRatioAt(*this, motion) * drag : drag;
 }
+
+/// Ḋ = −C1·r·(|v_rel|·a_rel + (v_rel·a_rel)/|v_rel|·v_rel) − C1·ṙ·|v_rel|·v_rel.
+template <typename Motion>
+SimTK::Vec3 QuadraticDragForce::dragRateOn(const Motion& motion) const {
+  const SimTK::Vec3 relative = motion.originVelocity(body_) - windOn(motion);
+  const SimTK::Vec3 relativeAcceleration = motion.originAcceleration(body_) - windRateOn(motion);
+  const double speed = relative.norm(), c = dragConstant_;
+  SimTK::Vec3 rate =
+      speed > 0 ? SimTK::Vec3(-c * (speed * relativeAcceleration + SimTK::dot(relative, relativeAcceleration) / speed * relative))
+                : SimTK::Vec3(0);
+  if (air_) rate = densityRatioAt(*this, motion) * rate - c * densityRatioRateAt(*this, motion) * speed * relative;
+  return rate;
+}
+
+template <typename Motion>
+double QuadraticDragForce::powerOn(const Motion& motion) const {
+  return SimTK::dot(dragOn(motion), motion.originVelocity(body_) - windOn(motion));
+}
+
+template <typename Motion>
+double QuadraticDragForce::powerRateOn(const Motion& motion) const {
+  // P = −C1·r·|v_rel|³, so dP/dt = −3·C1·r·|v_rel|·(v_rel·a_rel) − C1·ṙ·|v_rel|³.
+  const SimTK::Vec3 relative = motion.originVelocity(body_) - windOn(motion);
+  const SimTK::Vec3 relativeAcceleration = motion.originAcceleration(body_) - windRateOn(motion);
+  const double rate = -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
+  if (!air_) return rate;
+  const double speed = relative.norm();
+  return densityRatioAt(*this, motion) * rate - dragConstant_ * densityRatioRateAt(*this, motion) * speed * speed * speed;
+}
+
+SimTK::Vec3 QuadraticDragForce::calcDrag(const SimTK::State& state) const { return dragOn(StateMotion(state)); }
 
 void QuadraticDragForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                    SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
   body_.applyForceToBodyPoint(state, SimTK::Vec3(0), calcDrag(state), bodyForces);
 }
 
-double QuadraticDragForce::calcPower(const SimTK::State& state) const {
-  return SimTK::dot(calcDrag(state), body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state));
+double QuadraticDragForce::calcPower(const SimTK::State& state) const { return powerOn(StateMotion(state)); }
+
+double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const { return powerRateOn(StateMotion(state)); }
+
+void QuadraticDragForce::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
+  loads.onBody[motion.record(body_)] += dragOn(motion);
 }
 
-double QuadraticDragForce::calcPowerRate(const SimTK::State& state) const {
-  // P = −C1·r·|v_rel|³, so dP/dt = −3·C1·r·|v_rel|·(v_rel·a_rel) − C1·ṙ·|v_rel|³.
-  const SimTK::Vec3 relative = body_.getBodyOriginVelocity(state) - windAt(body_, wind_, groundHeight_, state);
-  const SimTK::Vec3 relativeAcceleration = body_.getBodyOriginAcceleration(state) - windRateAt(body_, wind_, groundHeight_, state);
-  const double rate = -3 * dragConstant_ * relative.norm() * SimTK::dot(relative, relativeAcceleration);
-  if (!air_) return rate;
-  const double speed = relative.norm();
-  return densityRatioAt(*this, state) * rate - dragConstant_ * densityRatioRateAt(*this, state) * speed * speed * speed;
-}
+double QuadraticDragForce::power(const SliderMotion& motion) const { return powerOn(motion); }
+
+double QuadraticDragForce::powerRate(const SliderMotion& motion) const { return powerRateOn(motion); }
 
 void WeightOfMatter::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                                SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
@@ -259,18 +347,32 @@ SimTK::Real WeightOfMatter::calcPotentialEnergy(const SimTK::State& state) const
   return energy;
 }
 
-double WeightOfMatter::calcPower(const SimTK::State& state) const {
+// Each body's mass centre is its origin (the engine builds them so).
+template <typename Motion>
+double WeightOfMatter::powerOn(const Motion& motion) const {
   double power = 0;
-  // Each body's mass centre is its origin (the engine builds them so).
-  for (const Weighed& w : bodies_) power -= w.ownMass * gravity_ * w.body.getBodyOriginVelocity(state)[2];
+  for (const Weighed& w : bodies_) power -= w.ownMass * gravity_ * motion.originVelocity(w.body)[2];
   return power;
 }
 
-double WeightOfMatter::calcPowerRate(const SimTK::State& state) const {
+template <typename Motion>
+double WeightOfMatter::powerRateOn(const Motion& motion) const {
   double rate = 0;
-  for (const Weighed& w : bodies_) rate -= w.ownMass * gravity_ * w.body.getBodyOriginAcceleration(state)[2];
+  for (const Weighed& w : bodies_) rate -= w.ownMass * gravity_ * motion.originAcceleration(w.body)[2];
   return rate;
 }
+
+double WeightOfMatter::calcPower(const SimTK::State& state) const { return powerOn(StateMotion(state)); }
+
+double WeightOfMatter::calcPowerRate(const SimTK::State& state) const { return powerRateOn(StateMotion(state)); }
+
+void WeightOfMatter::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
+  for (const Weighed& w : bodies_) loads.onBody[motion.record(w.body)][2] -= w.ownMass * gravity_;
+}
+
+double WeightOfMatter::power(const SliderMotion& motion) const { return powerOn(motion); }
+
+double WeightOfMatter::powerRate(const SliderMotion& motion) const { return powerRateOn(motion); }
 
 double SumOfPowers::calcPower(const SimTK::State& state) const {
   double power = 0;
@@ -281,6 +383,22 @@ double SumOfPowers::calcPower(const SimTK::State& state) const {
 double SumOfPowers::calcPowerRate(const SimTK::State& state) const {
   double rate = 0;
   for (const PowerSource* source : sources_) rate += source->calcPowerRate(state);
+  return rate;
+}
+
+bool SumOfPowers::hasPlainForm() const {
+  return std::all_of(plain_.begin(), plain_.end(), [](const SliderPower* p) { return p != nullptr; });
+}
+
+double SumOfPowers::power(const SliderMotion& motion) const {
+  double power = 0;
+  for (const SliderPower* source : plain_) power += source->power(motion);
+  return power;
+}
+
+double SumOfPowers::powerRate(const SliderMotion& motion) const {
+  double rate = 0;
+  for (const SliderPower* source : plain_) rate += source->powerRate(motion);
   return rate;
 }
 

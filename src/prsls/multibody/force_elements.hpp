@@ -14,6 +14,7 @@
 #include "prsls/physics/retractor_friction.hpp"
 #include "prsls/physics/valve_flow.hpp"
 #include "prsls/physics/valve_opening.hpp"
+#include "prsls/multibody/slider_form.hpp"
 #include "prsls/export.hpp"
 
 PRSLS_PUBLIC_BEGIN
@@ -95,7 +96,11 @@ struct AltitudeAmbient {
   double groundHeight = 0;  ///< m, z in Ground of the ground
 };
 
-class GasPressureForce : public SimTK::Force::Custom::Implementation, public PowerSource, public GasForceSource {
+class GasPressureForce : public SimTK::Force::Custom::Implementation,
+                         public PowerSource,
+                         public GasForceSource,
+                         public SliderForce,
+                         public SliderPower {
 public:
   GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient = {})
       : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)) {}
@@ -109,7 +114,18 @@ public:
   double calcGasForce(const SimTK::State& state) const override;
   double calcGasForceRate(const SimTK::State& state) const override;
 
+  /// The plain form (slider_form.hpp); the gas force and its rate there, N and N/s.
+  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  double power(const SliderMotion& motion) const override;
+  double powerRate(const SliderMotion& motion) const override;
+  double gasForce(const SliderMotion& motion) const;
+  double gasForceRate(const SliderMotion& motion) const;
+
 private:
+  template <typename Motion>
+  double forceOn(const Motion& motion) const;
+  template <typename Motion>
+  double forceRateOn(const Motion& motion) const;
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
@@ -164,10 +180,13 @@ private:
 /// slider: a mobility force −f·σ(ẏ), so the piston and the payload it slides on feel it
 /// equal and opposite. f follows the gas force, read from the gas element. Dissipative while
 /// the piston retracts: its power −f·σ·ẏ is then never positive.
-class RetractorFrictionForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+class RetractorFrictionForce : public SimTK::Force::Custom::Implementation,
+                               public PowerSource,
+                               public SliderForce,
+                               public SliderPower {
 public:
   RetractorFrictionForce(SimTK::MobilizedBody piston, const GasForceSource& gas, RetractorFriction friction)
-      : piston_(piston), gas_(gas), friction_(friction) {}
+      : piston_(piston), gas_(gas), plainGas_(dynamic_cast<const GasPressureForce*>(&gas)), friction_(friction) {}
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
@@ -177,9 +196,19 @@ public:
   /// The friction on the piston along its slider, N (negative while it retracts).
   double calcFriction(const SimTK::State& state) const;
 
+  /// The plain form, where the gas has one (not an orifice-fed cylinder's charge).
+  bool hasPlainForm() const override { return plainGas_ != nullptr; }
+  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  double power(const SliderMotion& motion) const override;
+  double powerRate(const SliderMotion& motion) const override;
+
 private:
+  /// −f(F)·σ(ẏ) and the rate of its power, from the gas force F and its rate.
+  double frictionAt(double pistonRate, double gasForce) const;
+  double powerRateAt(double pistonRate, double pistonAcceleration, double gasForce, double gasForceRate) const;
   SimTK::MobilizedBody piston_;
   const GasForceSource& gas_;
+  const GasPressureForce* plainGas_;  ///< the gas, when it has a plain form
   RetractorFriction friction_;
 };
 
@@ -189,7 +218,10 @@ private:
 /// to the drop zone's (1 unless `environment.density: altitude`). Its power D·v splits in two:
 /// D·v_rel, the drag's own, never positive (the drag channel), and D·W, the wind's work on the
 /// body (the wind channel).
-class QuadraticDragForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+class QuadraticDragForce : public SimTK::Force::Custom::Implementation,
+                           public PowerSource,
+                           public SliderForce,
+                           public SliderPower {
 public:
   /// `wind` may be null (still air), `air` too (the drop zone's density throughout); heights
   /// above ground are z − `groundHeight` (m, Ground).
@@ -213,8 +245,25 @@ public:
   const SimTK::MobilizedBody& body() const { return body_; }
   PRSLS_INTERNAL const environment::AirColumn* air() const { return air_; }
   PRSLS_INTERNAL double groundHeight() const { return groundHeight_; }
+  /// The plain form (the wind's power view has one too).
+  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  double power(const SliderMotion& motion) const override;
+  double powerRate(const SliderMotion& motion) const override;
+  /// The drag and its rate (Ḋ, N/s in Ground) on any motion: Simbody's or a plain one.
+  template <typename Motion>
+  SimTK::Vec3 dragOn(const Motion& motion) const;
+  template <typename Motion>
+  SimTK::Vec3 dragRateOn(const Motion& motion) const;
+  template <typename Motion>
+  SimTK::Vec3 windOn(const Motion& motion) const;
+  template <typename Motion>
+  SimTK::Vec3 windRateOn(const Motion& motion) const;
 
 private:
+  template <typename Motion>
+  double powerOn(const Motion& motion) const;
+  template <typename Motion>
+  double powerRateOn(const Motion& motion) const;
   SimTK::MobilizedBody body_;
   double dragConstant_;
   const environment::WindField* wind_;
@@ -226,7 +275,10 @@ private:
 /// Uniform gravity on the matter of each body: its own mass, not the air a canopy carries
 /// along (apparent mass has inertia but no weight). Replaces Force::Gravity, which weighs a
 /// body's whole mass. g along −z of Ground.
-class WeightOfMatter : public SimTK::Force::Custom::Implementation, public PowerSource {
+class WeightOfMatter : public SimTK::Force::Custom::Implementation,
+                       public PowerSource,
+                       public SliderForce,
+                       public SliderPower {
 public:
   struct Weighed {
     SimTK::MobilizedBody body;
@@ -241,22 +293,38 @@ public:
   bool dependsOnlyOnPositions() const override { return true; }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
+  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  double power(const SliderMotion& motion) const override;
+  double powerRate(const SliderMotion& motion) const override;
 
 private:
+  template <typename Motion>
+  double powerOn(const Motion& motion) const;
+  template <typename Motion>
+  double powerRateOn(const Motion& motion) const;
   std::vector<Weighed> bodies_;
   double gravity_;  ///< m/s²
 };
 
 /// The sum of several sources' power: one ledger channel for many elements.
-class SumOfPowers : public PowerSource {
+class SumOfPowers : public PowerSource, public SliderPower {
 public:
-  void add(const PowerSource* source) { sources_.push_back(source); }
+  void add(const PowerSource* source) {
+    sources_.push_back(source);
+    const auto* plain = dynamic_cast<const SliderPower*>(source);
+    plain_.push_back(plain && plain->hasPlainForm() ? plain : nullptr);
+  }
   bool empty() const { return sources_.empty(); }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
+  /// Plain when every source is.
+  bool hasPlainForm() const override;
+  double power(const SliderMotion& motion) const override;
+  double powerRate(const SliderMotion& motion) const override;
 
 private:
   std::vector<const PowerSource*> sources_;
+  std::vector<const SliderPower*> plain_;  ///< each source's plain form, null where it has none
 };
 
 /// Vertical separation of two bodies' origins and its rates, for elements between them.
@@ -339,6 +407,9 @@ public:
   double power(const SimTK::State& state, std::size_t source) const;
   /// The rate of that power, W/s.
   double powerRate(const SimTK::State& state, std::size_t source) const;
+  /// The sources, and whether source i is metered (its work a state).
+  const std::vector<const PowerSource*>& sources() const { return sources_; }
+  bool metered(std::size_t source) const { return offsets_[source] >= 0; }
 
 private:
   SimTK::SubsystemIndex forces_;

@@ -46,7 +46,10 @@ public:
 /// One body's contact point (its origin, or `depthBelowOrigin` m below it) against the ground
 /// plane at `groundLevel` (m, z in Ground). As a Simbody force, the law's push on the body at
 /// that point; its power push·ż goes to the ledger channel "ground_contact" when the law pushes.
-class GroundContactForce : public SimTK::Force::Custom::Implementation, public PowerSource {
+class GroundContactForce : public SimTK::Force::Custom::Implementation,
+                           public PowerSource,
+                           public SliderForce,
+                           public SliderPower {
 public:
   GroundContactForce(std::string bodyName, SimTK::MobilizedBody body, double depthBelowOrigin, double groundLevel,
                      std::shared_ptr<const ContactLaw> law)
@@ -70,6 +73,12 @@ public:
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
+  /// The plain form of a rigid contact, which pushes nothing (the engine stops at it); a
+  /// compliant law's push has none.
+  bool hasPlainForm() const override { return law_->rigid(); }
+  void addLoads(const SliderMotion&, SliderLoads&) const override {}
+  double power(const SliderMotion&) const override { return 0; }
+  double powerRate(const SliderMotion&) const override { return 0; }
 
 private:
   double pushNow(const SimTK::State& state) const;

@@ -10,6 +10,8 @@
 
 #include "prsls/results/detail/three_mass_rows.hpp"
 #include "prsls/multibody/detail/assembled_system.hpp"
+#include "prsls/multibody/detail/direct_integrator.hpp"
+#include "prsls/multibody/detail/slider_equations.hpp"
 #include "prsls/multibody/force_registry.hpp"
 #include "prsls/multibody/detail/piston_stops.hpp"
 #include "prsls/multibody/detail/sampling.hpp"
@@ -46,9 +48,19 @@ RunResult::Stall stallAt(const Station& at, double reached, const Scenario& scen
 
 struct SimbodyEngine::System {
   System(const Scenario& scenario, const ModelDescription& model, const SimbodySettings& settings)
-      : assembled(scenario, model, settings), sampler(assembled) {}
+      : assembled(scenario, model, settings), sampler(assembled) {
+    using Solver = SimbodySettings::Solver;
+    if (settings.solver == Solver::Simbody) return;
+    const std::string why = multibody::SliderEquations::whyNotDirect(assembled);
+    if (settings.solver == Solver::Direct && !why.empty())
+      throw InputError("", 0, "--solver", "direct cannot run this model (" + why + "); use simbody or auto");
+    const bool defaults = settings.integrator == SimbodySettings::Integrator::Automatic &&
+                          settings.coupling == SimbodySettings::Coupling::LinearCoupling;
+    if (why.empty() && (settings.solver == Solver::Direct || defaults)) direct.emplace(assembled);
+  }
   AssembledSystem assembled;
   Sampler sampler;
+  std::optional<multibody::SliderEquations> direct;  ///< the equations solved directly, where they can be
 };
 
 SimbodyEngine::SimbodyEngine(const Scenario& scenario, const ModelDescription& model, SimbodySettings settings)
@@ -63,7 +75,8 @@ namespace {
 /// ground contact, a stall), with the runs forked where they would end (SimbodyForks).
 class Integration {
 public:
-  Integration(const AssembledSystem& system, const Sampler& sampler, const SimbodyForks& forks);
+  Integration(const AssembledSystem& system, const Sampler& sampler, const multibody::SliderEquations* direct,
+              const SimbodyForks& forks);
   RunResult run();
 
 private:
@@ -83,6 +96,12 @@ private:
   };
 
   void chooseIntegrator();
+  /// The integrator's operations the flight needs, on Simbody's integrator or the direct one.
+  void initializeAt(const State& state);
+  Snapshot currentSnapshot() const;
+  const State& advancedState();
+  const State& pattern() const;
+  bool pistonLocked() const;
   void start();
   void add(Recording& r, const Snapshot& snap) const;
   void sampleUpTo(Recording& r, const Snapshot& next, double until);
@@ -95,6 +114,9 @@ private:
   /// A contact point's height above the plane at z = plane, m.
   double clearance(const Snapshot& snap, std::size_t contact, double plane) const;
   Crossing firstCrossing(const Snapshot& advanced, std::optional<double> plane) const;
+  /// Whether the step to `advanced` carries a crossing firstCrossing() looks for (a witness
+  /// that changed sign): what a Simbody integrator reports as an event trigger.
+  bool carriesCrossing(const Snapshot& advanced) const;
   State stateAt(const Snapshot& advanced, double time) const;
   Snapshot eventAt(const Snapshot& advanced, double time) const;
   void forkAtGround(const Snapshot& advanced, long pass);
@@ -131,8 +153,10 @@ private:
   const AssembledSystem& sys_;
   const Sampler& sampler_;
   const SimbodyForks& forks_;
+  const multibody::SliderEquations* equations_;
   RunResult run_;
   std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<multibody::DirectIntegrator> direct_;  ///< instead of integrator_, where the model allows
   bool implicit_ = false;
   const double maxTime_, stroke_, interval_;
   const std::optional<double> plane_;  ///< z of the ground in Ground, m, with an activation height
@@ -168,8 +192,9 @@ private:
   mutable Snapshot scratchSnapshot_;
 };
 
-Integration::Integration(const AssembledSystem& system, const Sampler& sampler, const SimbodyForks& forks)
-    : sys_(system), sampler_(sampler), forks_(forks),
+Integration::Integration(const AssembledSystem& system, const Sampler& sampler, const multibody::SliderEquations* direct,
+                         const SimbodyForks& forks)
+    : sys_(system), sampler_(sampler), forks_(forks), equations_(direct),
       run_(beginRun(system.scenario(), system.physics(), "simbody", Formulation::Consistent)),
       maxTime_(system.scenario().simulation.maxTime), stroke_(system.scenario().retractor.stroke),
       interval_(system.settings().outputInterval),
@@ -195,6 +220,15 @@ void Integration::chooseIntegrator() {
   // realizations are what a run costs.
   using Choice = SimbodySettings::Integrator;
   const SimbodySettings& settings = sys_.settings();
+  if (equations_) {
+    // Steps capped as Simbody's are when rows are sampled (the quintic rows' accuracy).
+    const double cap = interval_ > 0 ? settings.maxStepWhenSampling : 0.0;
+    // An accuracy asked for beyond the direct solver's own tolerance tightens it too.
+    const double tolerance = std::min(settings.directTolerance, settings.accuracy);
+    direct_ = std::make_unique<multibody::DirectIntegrator>(sys_, sampler_, *equations_, tolerance, 1e-2 * tolerance, cap);
+    forkPending_ = forks_.atGround && forks_.groundHeight;
+    return;
+  }
   implicit_ = settings.integrator == Choice::CPodesBdf || (settings.integrator == Choice::Automatic && sys_.stiff());
   if (implicit_)
     integrator_ = std::make_unique<CPodesIntegrator>(sys_.system(), CPodes::BDF, CPodes::Newton);
@@ -217,6 +251,25 @@ void Integration::chooseIntegrator() {
   forkPending_ = forks_.atGround && forks_.groundHeight && !implicit_;
 }
 
+void Integration::initializeAt(const State& state) {
+  if (direct_)
+    direct_->initialize(state);
+  else
+    integrator_->initialize(state);
+}
+
+Snapshot Integration::currentSnapshot() const {
+  return direct_ ? direct_->snapshot() : sampler_.capture(integrator_->getState());
+}
+
+const State& Integration::advancedState() { return direct_ ? direct_->state() : integrator_->getAdvancedState(); }
+
+const State& Integration::pattern() const { return direct_ ? direct_->pattern() : integrator_->getAdvancedState(); }
+
+bool Integration::pistonLocked() const {
+  return direct_ ? direct_->pistonLocked() : sys_.piston().isLocked(integrator_->getAdvancedState());
+}
+
 void Integration::start() {
   State start = sys_.initialState();
   sys_.system().realize(start, Stage::Acceleration);
@@ -226,8 +279,8 @@ void Integration::start() {
     sys_.piston().lockAt(start, 0.0, Motion::Position);
     sys_.system().realize(start, Stage::Velocity);
   }
-  integrator_->initialize(start);
-  previous_ = sampler_.capture(integrator_->getState());
+  initializeAt(start);
+  previous_ = currentSnapshot();
   initialKineticEnergy_ = sampler_.kineticEnergy(previous_);
   // The sampled rows up to max_time, bounded (a row is a few hundred bytes), so that the
   // history is not copied as it grows: reallocation was an eighth of a 1 ms-row run.
@@ -254,7 +307,7 @@ void Integration::sampleUpTo(Recording& r, const Snapshot& next, double until) {
   if (interval_ <= 0) return;
   for (double t = static_cast<double>(r.nextSample) * interval_; t < until - 1e-12 && t <= endTime_;
        t = static_cast<double>(++r.nextSample) * interval_) {
-    sampler_.interpolateInto(previous_, next, t, integrator_->getAdvancedState(), sample_);
+    sampler_.interpolateInto(previous_, next, t, pattern(), sample_);
     add(r, sample_);
   }
 }
@@ -270,7 +323,7 @@ void Integration::noteTurnBack(const Snapshot& from, const Snapshot& to) {
   const double at = util::bisectTime(from.time, to.time, [&](double t) {
     return numerics::interpolateQuintic(from.time, a, to.time, b, t).rate > 0;
   });
-  const Station row = sampler_.toStation(sampler_.interpolate(from, to, at, integrator_->getAdvancedState()), 0, 0.0, 0.0);
+  const Station row = sampler_.toStation(sampler_.interpolate(from, to, at, pattern()), 0, 0.0, 0.0);
   turnedBack_ = stallAt(row, row.motion.pistonDisplacement, sys_.scenario(),
                         "the piston's velocity relative to the cylinder turned back into the cylinder short of "
                         "the stroke, and the piston did not reach the stroke afterwards");
@@ -322,7 +375,7 @@ double Integration::clearance(const Snapshot& snap, std::size_t contact, double 
 /// point's reaching the plane at z = *plane if there is one.
 Integration::Crossing Integration::firstCrossing(const Snapshot& advanced, std::optional<double> plane) const {
   std::vector<std::pair<Crossing, std::function<bool(double)>>> candidates;  // with "not yet" at t
-  const bool pistonFree = !sys_.piston().isLocked(integrator_->getAdvancedState());
+  const bool pistonFree = !pistonLocked();
   const double pistonAtEnd = advanced.coordinates[pistonCoordinate_].value;
   const auto piston = [&](double t) {
     return numerics::interpolateQuintic(previous_.time, previous_.coordinates[pistonCoordinate_], advanced.time,
@@ -351,12 +404,19 @@ Integration::Crossing Integration::firstCrossing(const Snapshot& advanced, std::
   return first;
 }
 
+bool Integration::carriesCrossing(const Snapshot& advanced) const {
+  const double piston = advanced.coordinates[pistonCoordinate_].value;
+  if (!pistonLocked() && (piston >= stroke_ || piston < 0)) return true;
+  for (std::size_t c = 0; plane_ && c < sys_.contacts().size(); ++c)
+    if (clearance(advanced, c, *plane_) <= 0) return true;
+  return false;
+}
+
 /// The event's state from the dense output, realized: its accelerations and line tension are
 /// then the equations' own at that state, not the interpolant's, whose accelerations are the
 /// least accurate thing it carries.
 State Integration::stateAt(const Snapshot& advanced, double time) const {
-  return sampler_.stateFrom(sampler_.interpolate(previous_, advanced, time, integrator_->getAdvancedState()),
-                            integrator_->getAdvancedState());
+  return sampler_.stateFrom(sampler_.interpolate(previous_, advanced, time, pattern()), pattern());
 }
 
 Snapshot Integration::eventAt(const Snapshot& advanced, double time) const {
@@ -439,7 +499,7 @@ void Integration::lockAt(const Snapshot& event, const State& atEvent, bool atStr
     run_.lock = RunResult::Lock{event.time, speedBefore, -sys_.payload().getOneU(locked, MobilizerUIndex(0)), energyLoss};
   else if (!atStroke)
     onBottomStop_ = true;
-  integrator_->initialize(locked);
+  initializeAt(locked);
   previous_ = sampler_.capture(locked);
   previous_.impactWork = impactWork_;
   add(recording_, previous_);
@@ -483,8 +543,8 @@ bool Integration::handleEvent(const Snapshot& advanced, long pass) {
 /// bisection on states from the dense output (the reaction is not linear in time: a valve
 /// still opening makes it fall as a cubic).
 bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
-  if (!onBottomStop_ || pistonHeldShut_ || !(stopReaction(sys_, integrator_->getAdvancedState()) < 0)) return false;
-  const State& pattern = integrator_->getAdvancedState();
+  if (!onBottomStop_ || pistonHeldShut_ || !(stopReaction(sys_, advancedState()) < 0)) return false;
+  const State& pattern = this->pattern();
   const double release = util::bisectBracket(
       previous_.time, advanced.time,
       [&](double t) { return stopReaction(sys_, sampler_.stateFrom(sampler_.interpolate(previous_, advanced, t, pattern), pattern)) > 0; },
@@ -494,7 +554,7 @@ bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
   State freed = sampler_.stateFrom(atRelease, pattern);
   sys_.piston().unlock(freed);
   sys_.system().realize(freed, Stage::Velocity);
-  integrator_->initialize(freed);
+  initializeAt(freed);
   onBottomStop_ = false;
   previous_ = sampler_.capture(freed);
   previous_.impactWork = impactWork_;
@@ -524,7 +584,8 @@ void Integration::conclude(RunResult& r, std::optional<RunResult::Stall> turned,
 void Integration::reportIterationLimit() {
   const Station& last = run_.history.back();
   std::ostringstream why;
-  why << "the " << (implicit_ ? "BDF" : "Runge-Kutta-Fehlberg") << " integrator reached only t = " << last.time
+  why << "the " << (direct_ ? "direct solver's Dormand-Prince" : implicit_ ? "BDF" : "Runge-Kutta-Fehlberg")
+      << " integrator reached only t = " << last.time
       << " s of max_time " << maxTime_ << " s: the model is too stiff or too fast for it"
       << (implicit_ ? "" : " (try --integrator bdf)");
   run_.endReason = EndReason::IterationLimit;
@@ -730,10 +791,19 @@ RunResult Integration::run() {
   start();
   bool finished = false;
   for (; pass_ < sys_.settings().maxSteps && !finished; ++pass_) {
-    const Integrator::SuccessfulStepStatus status = integrator_->stepTo(endTime_, Infinity);
-    if (status == Integrator::StartOfContinuousInterval) continue;
-    if (sys_.settings().progress) sys_.settings().progress(integrator_->getTime(), endTime_);
-    Snapshot advanced = sampler_.capture(integrator_->getAdvancedState());
+    Integrator::SuccessfulStepStatus status = Integrator::TimeHasAdvanced;
+    Snapshot advanced;
+    if (direct_) {
+      // The direct solver does not stop at witnesses: a step that carries a crossing is the event's.
+      if (direct_->step(endTime_)) status = Integrator::EndOfSimulation;
+      advanced = direct_->snapshot();
+      if (carriesCrossing(advanced)) status = Integrator::ReachedEventTrigger;
+    } else {
+      status = integrator_->stepTo(endTime_, Infinity);
+      if (status == Integrator::StartOfContinuousInterval) continue;
+      advanced = sampler_.capture(integrator_->getAdvancedState());
+    }
+    if (sys_.settings().progress) sys_.settings().progress(advanced.time, endTime_);
     advanced.impactWork = impactWork_;
     if (landing_) {
       if (landingStep(advanced)) {
@@ -771,7 +841,7 @@ RunResult Integration::run() {
 }  // namespace
 
 RunResult SimbodyEngine::run(const SimbodyForks& forks) const {
-  return Integration(system_->assembled, system_->sampler, forks).run();
+  return Integration(system_->assembled, system_->sampler, system_->direct ? &*system_->direct : nullptr, forks).run();
 }
 
 double SimbodyEngine::terminalVelocity() const { return system_->assembled.terminalVelocity(); }

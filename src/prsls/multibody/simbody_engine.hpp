@@ -49,6 +49,19 @@ struct SimbodySettings {
   /// Integrator steps a run may take before it gives up with a diagnosis (a few minutes'
   /// work; Tustin takes about 20 steps rigid, 400 with elastic lines).
   long maxSteps = 500000;  // Tustin takes about 20; an elastic 16-segment model some thousands
+  /// How a run is integrated. Direct: the slider model's equations assembled once and solved
+  /// directly (no body rotates and every joint's axis is fixed, so the mass matrix and the
+  /// couplings are constant), Dormand–Prince at `directTolerance`, without a Simbody
+  /// realization a step; for models whose every force element has a plain form
+  /// (multibody/slider_form.hpp) and that are not stiff. Simbody: its integrators on its
+  /// realizations, the reference, and what every other model runs on. Automatic: direct where
+  /// the model allows it and the integrator and the coupling are left at their defaults.
+  enum class Solver { Automatic, Simbody, Direct };
+  Solver solver = Solver::Automatic;
+  /// The direct solver's relative tolerance, that of the analytic engine's adaptive scheme, or
+  /// `accuracy` where that is tighter; its absolute tolerance is a hundredth of it in each
+  /// state's SI unit.
+  double directTolerance = 1e-10;
   /// Called after every integrator step with the simulated time and max_time, s (a slow
   /// elastic model's progress on a terminal); none by default.
   std::function<void(double simulatedTime, double maxTime)> progress;

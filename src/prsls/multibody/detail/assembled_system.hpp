@@ -122,6 +122,7 @@ public:
   const ThreeMassSystem& physics() const { return physics_; }
   const SimTK::MultibodySystem& system() const { return system_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const SimTK::GeneralForceSubsystem& forceSubsystem() const { return forces_; }
   const std::vector<BodyRecord>& bodies() const { return bodies_; }
 
   const SimTK::MobilizedBody& payload() const { return bodies_[payloadIndex_].mobilizedBody; }

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// The multibody engine's direct solver: Dormand–Prince (order 5, Boost.Odeint's, error
+/// controlled) on a slider model's equations solved directly (slider_equations.hpp), in place
+/// of Simbody's integrator and realizations. The run (simbody_engine.cpp) drives it as it
+/// drives Simbody's: a step at a time, re-initialized from a Simbody State at its events (the
+/// piston's lock and release, made by Simbody's own projections), rows and events on the
+/// quintic dense output between the steps' snapshots. Unlike Simbody's integrators it does
+/// not stop a step at an event witness's root: the run finds every crossing on the dense
+/// output anyway, so a step merely carries it, and the run with a ground and the one past it
+/// take the same steps to the last bit.
+///
+/// State vector: each slider's coordinate (m), then each one's rate (m/s), then each ledger
+/// channel's work (J); a locked piston's coordinate and rate stay where its stop holds them.
+
+#include <Simbody.h>
+
+#include <memory>
+#include <vector>
+
+#include "prsls/multibody/detail/assembled_system.hpp"
+#include "prsls/multibody/detail/sampling.hpp"
+#include "prsls/multibody/detail/slider_equations.hpp"
+
+namespace prsls::multibody {
+
+class DirectIntegrator {
+public:
+  /// Tolerances of the error control, relative and absolute (SI units of each state); steps at
+  /// most `maxStep` s (0: no cap).
+  DirectIntegrator(const AssembledSystem& system, const Sampler& sampler, const SliderEquations& equations,
+                   double relativeTolerance, double absoluteTolerance, double maxStep);
+  ~DirectIntegrator();
+  DirectIntegrator(const DirectIntegrator&) = delete;
+  DirectIntegrator& operator=(const DirectIntegrator&) = delete;
+
+  /// Starts (again) from `state`: its time, coordinates, rates, works and the piston's lock.
+  void initialize(const SimTK::State& state);
+  /// One accepted step, ending at `endTime` if it would pass it; true when it ends there.
+  bool step(double endTime);
+  /// The instant the last initialize() or step() reached.
+  const Snapshot& snapshot() const { return current_; }
+  double time() const { return current_.time; }
+  bool pistonLocked() const { return locked_; }
+  /// A state of the system with the piston's lock as it is: states made from snapshots copy it.
+  const SimTK::State& pattern() const { return pattern_; }
+  /// The instant as a Simbody State realized through Acceleration (made on demand: the piston's
+  /// bottom-stop reaction reads it).
+  const SimTK::State& state();
+
+private:
+  class Stepper;
+  void derivatives(const std::vector<double>& y, std::vector<double>& rate, double t);
+  void snapshotAt(const std::vector<double>& y, double t);
+
+  const AssembledSystem& system_;
+  const Sampler& sampler_;
+  const SliderEquations& equations_;
+  std::unique_ptr<Stepper> stepper_;
+  SliderEquations::Workspace workspace_;
+  std::size_t bodies_, channels_;
+  bool locked_ = false;
+  double initialStep_;
+  SimTK::State pattern_, realized_;
+  bool realizedCurrent_ = false;
+  Snapshot current_;
+  std::vector<double> powers_, interpolated_;
+};
+
+}  // namespace prsls::multibody

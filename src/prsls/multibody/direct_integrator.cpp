@@ -1,0 +1,92 @@
+#include "prsls/multibody/detail/direct_integrator.hpp"
+
+#include <boost/numeric/odeint.hpp>
+
+#include <algorithm>
+#include <functional>
+
+namespace prsls::multibody {
+
+namespace odeint = boost::numeric::odeint;
+using SimTK::MobilizerQIndex;
+using SimTK::MobilizerUIndex;
+
+namespace {
+using Vector = std::vector<double>;
+using DenseStepper = decltype(odeint::make_dense_output(1.0, 1.0, 1.0, odeint::runge_kutta_dopri5<Vector>()));
+}  // namespace
+
+class DirectIntegrator::Stepper : public DenseStepper {
+public:
+  using DenseStepper::DenseStepper;
+  explicit Stepper(DenseStepper&& stepper) : DenseStepper(std::move(stepper)) {}
+};
+
+DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const Sampler& sampler, const SliderEquations& equations,
+                                   double relativeTolerance, double absoluteTolerance, double maxStep)
+    : system_(system), sampler_(sampler), equations_(equations),
+      stepper_(std::make_unique<Stepper>(odeint::make_dense_output(absoluteTolerance, relativeTolerance, maxStep,
+                                                                   odeint::runge_kutta_dopri5<Vector>()))),
+      workspace_(equations), bodies_(equations.bodies()), channels_(equations.channels()),
+      initialStep_(maxStep > 0 ? std::min(1e-3, maxStep) : 1e-3), powers_(channels_) {}
+
+DirectIntegrator::~DirectIntegrator() = default;
+
+void DirectIntegrator::derivatives(const Vector& y, Vector& rate, double t) {
+  const double* q = y.data();
+  const double* u = y.data() + bodies_;
+  equations_.accelerations(t, q, u, locked_, workspace_);
+  const SliderMotion& motion = workspace_.motion;
+  for (std::size_t i = 0; i < bodies_; ++i) {
+    rate[i] = u[i];
+    rate[bodies_ + i] = motion.udot[i];
+  }
+  if (locked_) rate[system_.pistonIndex()] = rate[bodies_ + system_.pistonIndex()] = 0;
+  equations_.powers(workspace_, rate.data() + 2 * bodies_);
+}
+
+void DirectIntegrator::snapshotAt(const Vector& y, double t) {
+  equations_.accelerations(t, y.data(), y.data() + bodies_, locked_, workspace_);
+  equations_.snapshot(workspace_, y.data() + 2 * bodies_, locked_, current_);
+  realizedCurrent_ = false;
+}
+
+void DirectIntegrator::initialize(const SimTK::State& state) {
+  pattern_ = state;
+  locked_ = system_.piston().isLocked(state);
+  Vector y(2 * bodies_ + channels_);
+  for (std::size_t i = 0; i < bodies_; ++i) {
+    const SimTK::MobilizedBody& body = system_.bodies()[i].mobilizedBody;
+    y[i] = body.getOneQ(state, MobilizerQIndex(0));
+    y[bodies_ + i] = body.getOneU(state, MobilizerUIndex(0));
+  }
+  for (std::size_t c = 0; c < channels_; ++c) y[2 * bodies_ + c] = system_.workMeter().work(state, c);
+  stepper_->initialize(y, state.getTime(), initialStep_);
+  snapshotAt(y, state.getTime());
+}
+
+bool DirectIntegrator::step(double endTime) {
+  const auto system = [this](const Vector& y, Vector& rate, double t) { derivatives(y, rate, t); };
+  const auto [from, to] = stepper_->do_step(system);
+  (void)from;
+  if (to < endTime) {
+    snapshotAt(stepper_->current_state(), to);
+    return false;
+  }
+  // Past the end: the instant at the end, on the step's own interpolant.
+  interpolated_.resize(stepper_->current_state().size());
+  stepper_->calc_state(endTime, interpolated_);
+  snapshotAt(interpolated_, endTime);
+  return true;
+}
+
+const SimTK::State& DirectIntegrator::state() {
+  if (!realizedCurrent_) {
+    realized_ = sampler_.stateFrom(current_, pattern_);
+    system_.system().realize(realized_, SimTK::Stage::Acceleration);
+    realizedCurrent_ = true;
+  }
+  return realized_;
+}
+
+}  // namespace prsls::multibody

@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// The plain form of a force element: its force and its power evaluated on the bodies' motion
+/// given as numbers (time, each slider's coordinate and rates, each body's origin in Ground and
+/// its rates), without a Simbody State. The multibody engine's direct solver
+/// (multibody/detail/slider_equations.hpp) integrates a model whose every force element has
+/// this form without realizing a Simbody state: a slider model's mass matrix and couplings are
+/// constant, so its equations are assembled once and solved directly. A model with an element
+/// that lacks it (a plugin's own Force::Custom, say) runs on Simbody's integrators, as always.
+///
+/// An element writes its physics once, as a template over a motion (SliderMotion, or the
+/// engine's view of a realized Simbody State), and both its Simbody calcForce and this form
+/// call it: the two cannot drift apart, and a test holds them equal to rounding.
+/// SI units; Ground is URDF's frame (z up).
+
+#include <Simbody.h>
+
+#include <cstddef>
+#include <vector>
+
+#include "prsls/export.hpp"
+
+PRSLS_PUBLIC_BEGIN
+
+namespace prsls::multibody {
+
+/// The motion of every body of a slider model at one instant. Bodies are addressed by their
+/// Simbody handles, as the elements hold them; the solver fills the arrays by body record.
+class SliderMotion {
+public:
+  /// `recordOf[i]`: the record of the body with MobilizedBodyIndex i (−1: not a slider's).
+  SliderMotion(const std::vector<int>& recordOf, std::size_t bodies)
+      : q(bodies), u(bodies), udot(bodies), origin(bodies), velocity(bodies), acceleration(bodies),
+        recordOf_(recordOf) {}
+
+  double time = 0;  ///< s
+  /// By body record: the slider's coordinate (m), its rate (m/s) and acceleration (m/s²); the
+  /// body's origin in Ground (m), its velocity and acceleration. Accelerations are known only
+  /// where an element is asked for a power rate.
+  std::vector<double> q, u, udot;
+  std::vector<SimTK::Vec3> origin, velocity, acceleration;
+
+  /// The accessors an element's physics template reads, by its body handle.
+  double getTime() const { return time; }
+  double sliderCoordinate(const SimTK::MobilizedBody& body) const { return q[record(body)]; }
+  double sliderRate(const SimTK::MobilizedBody& body) const { return u[record(body)]; }
+  double sliderAcceleration(const SimTK::MobilizedBody& body) const { return udot[record(body)]; }
+  const SimTK::Vec3& originLocation(const SimTK::MobilizedBody& body) const { return origin[record(body)]; }
+  const SimTK::Vec3& originVelocity(const SimTK::MobilizedBody& body) const { return velocity[record(body)]; }
+  const SimTK::Vec3& originAcceleration(const SimTK::MobilizedBody& body) const { return acceleration[record(body)]; }
+  std::size_t record(const SimTK::MobilizedBody& body) const {
+    return static_cast<std::size_t>(recordOf_[static_cast<std::size_t>(static_cast<int>(body.getMobilizedBodyIndex()))]);
+  }
+
+private:
+  const std::vector<int>& recordOf_;
+};
+
+/// What a plain force adds: a force on each body's origin, in Ground (N), and a force along each
+/// slider (N), the two ways a Simbody calcForce applies them; by body record.
+struct SliderLoads {
+  std::vector<SimTK::Vec3> onBody;
+  std::vector<double> alongSlider;
+  explicit SliderLoads(std::size_t bodies) : onBody(bodies, SimTK::Vec3(0)), alongSlider(bodies, 0.0) {}
+};
+
+/// A force element's plain form.
+class SliderForce {
+public:
+  virtual ~SliderForce() = default;
+  /// Whether this element can evaluate plainly (one that follows another's force may not).
+  virtual bool hasPlainForm() const { return true; }
+  /// Adds the element's forces at `motion` (positions and velocities; no accelerations) to `loads`.
+  virtual void addLoads(const SliderMotion& motion, SliderLoads& loads) const = 0;
+};
+
+/// A power source's plain form (PowerSource's, force_elements.hpp).
+class SliderPower {
+public:
+  virtual ~SliderPower() = default;
+  virtual bool hasPlainForm() const { return true; }
+  /// W, at positions and velocities.
+  virtual double power(const SliderMotion& motion) const = 0;
+  /// W/s, with the accelerations known too.
+  virtual double powerRate(const SliderMotion& motion) const = 0;
+};
+
+}  // namespace prsls::multibody
+
+PRSLS_PUBLIC_END

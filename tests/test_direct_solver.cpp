@@ -1,0 +1,203 @@
+// The multibody engine's direct solver: a slider model's equations assembled once and solved
+// without Simbody's realizations (multibody/detail/slider_equations.hpp), held to Simbody's own
+// realization of the same system, and its runs to Simbody's runs and the analytic engine's.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "prsls/analytic/linear_acceleration_scheme.hpp"
+#include "prsls/multibody/detail/assembled_system.hpp"
+#include "prsls/multibody/detail/piston_stops.hpp"
+#include "prsls/multibody/detail/sampling.hpp"
+#include "prsls/multibody/detail/slider_equations.hpp"
+#include "prsls/multibody/model_description.hpp"
+#include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/results/summary.hpp"
+#include "prsls/scenario/input_error.hpp"
+#include "prsls/scenario/scenario_loader.hpp"
+#include "design_space.hpp"
+#include "test_support.hpp"
+
+namespace prsls {
+namespace {
+
+using multibody::AssembledSystem;
+using multibody::SliderEquations;
+
+Scenario shipped(const std::string& name) { return loadScenarioFile(test::sourcePath("assets/scenarios/" + name)); }
+
+/// |a − b| within `relative` of the larger magnitude (or of `floor`).
+::testing::AssertionResult near(double a, double b, double relative, double floor) {
+  const double scale = std::max({std::abs(a), std::abs(b), floor});
+  if (std::abs(a - b) <= relative * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " vs " << b << " (difference " << a - b << ", scale " << scale << ")";
+}
+
+TEST(DirectSolver, SaysWhyAModelNeedsSimbody) {
+  const auto why = [](const std::string& name) {
+    const Scenario scenario = shipped(name);
+    const AssembledSystem system(scenario, loadModelDescription(scenario.modelFile), SimbodySettings{});
+    return SliderEquations::whyNotDirect(system);
+  };
+  EXPECT_EQ(why("tustin-1994-04-20.yaml"), "");
+  EXPECT_EQ(why("tustin-1994-04-20-friction.yaml"), "");
+  EXPECT_EQ(why("heavy-pallet-2000lbf.yaml"), "");
+  EXPECT_NE(why("tustin-1994-04-20-elastic.yaml").find("stiff"), std::string::npos);
+  EXPECT_NE(why("tustin-1994-04-20-wind.yaml"), "");  // the planar model's line
+  EXPECT_NE(why("heavy-pallet-2000lbf-5000ft-altitude.yaml").find("phantom"), std::string::npos);
+  EXPECT_NE(why("heavy-pallet-2000lbf-honeycomb.yaml"), "");
+}
+
+/// At seeded states (coordinates, rates on the couplings, the piston free or locked, times
+/// through the valve's opening), the direct equations' accelerations, line tension and every
+/// ledger channel's power and power rate are Simbody's realization's, to rounding.
+TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
+  for (const std::string name : {"tustin-1994-04-20.yaml", "tustin-1994-04-20-friction.yaml", "heavy-pallet-2000lbf.yaml",
+                                 "tustin-1994-04-20-isothermal.yaml", "cargo-1500lbf.yaml"}) {
+    SCOPED_TRACE(name);
+    Scenario scenario = shipped(name);
+    if (name == "tustin-1994-04-20.yaml") scenario.retractor.valveOpeningTime = 0.05;  // the opening's rate terms too
+    const AssembledSystem system(scenario, loadModelDescription(scenario.modelFile), SimbodySettings{});
+    ASSERT_EQ(SliderEquations::whyNotDirect(system), "");
+    const SliderEquations equations(system);
+    SliderEquations::Workspace workspace(equations);
+    const multibody::Sampler sampler(system);
+    std::mt19937_64 draw(29);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    for (int k = 0; k < 40; ++k) {
+      SCOPED_TRACE(k);
+      const bool locked = k % 3 == 2;
+      SimTK::State state = system.initialState();
+      state.setTime(0.1 * (1 + unit(draw)));
+      for (const multibody::BodyRecord& body : system.bodies()) {
+        body.mobilizedBody.setOneQ(state, SimTK::MobilizerQIndex(0), 0.3 * unit(draw));
+        body.mobilizedBody.setOneU(state, SimTK::MobilizerUIndex(0), 20 * unit(draw));
+      }
+      if (locked) {
+        const double at = system.piston().getOneQ(state, SimTK::MobilizerQIndex(0));
+        state = multibody::lockPiston(system, state, at);
+      } else {
+        state = multibody::projectOntoConstraints(system, state);
+      }
+      const multibody::Snapshot simbody = sampler.capture(state);
+      std::vector<double> q, u, works(system.workChannels(), 0.0);
+      for (const auto& c : simbody.coordinates) q.push_back(c.value), u.push_back(c.rate);
+      equations.accelerations(state.getTime(), q.data(), u.data(), locked, workspace);
+      multibody::Snapshot direct;
+      equations.snapshot(workspace, works.data(), locked, direct);
+      for (std::size_t i = 0; i < q.size(); ++i)
+        EXPECT_TRUE(near(direct.coordinates[i].secondRate, simbody.coordinates[i].secondRate, 1e-11, 1.0)) << "body " << i;
+      EXPECT_TRUE(near(direct.lineTension, simbody.lineTension, 1e-11, 1.0));
+      for (std::size_t c = 0; c < works.size(); ++c) {
+        EXPECT_TRUE(near(direct.work[c].rate, simbody.work[c].rate, 1e-11, 1.0)) << "channel " << c;
+        EXPECT_TRUE(near(direct.work[c].secondRate, simbody.work[c].secondRate, 1e-9, 1.0)) << "channel " << c;
+      }
+      EXPECT_EQ(direct.pistonLocked, simbody.pistonLocked);
+      EXPECT_EQ(direct.onTopStop, simbody.onTopStop);
+    }
+  }
+}
+
+
+SimbodySettings onSimbody() {
+  SimbodySettings settings;
+  settings.solver = SimbodySettings::Solver::Simbody;
+  return settings;
+}
+
+Summary onAnalytic(Scenario s) {
+  s.simulation.formulation = Formulation::Consistent;
+  s.simulation.scheme = Scheme::Adaptive;
+  return summarize(runAnalytic(s));
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+/// On the shipped rigid scenarios, to full stroke and to the ground (14 ft), the direct run's
+/// stroke time, end speed, gas work and impact speed are the analytic engine's tight solution to
+/// 1e-9, and nearer it than Simbody's default run (Runge–Kutta–Fehlberg at 1e-6), which is
+/// within 1e-6 of both: the new answer is the better one.
+TEST(DirectSolver, ARunIsTheAnalyticTightSolutionAndNearerItThanSimbodysDefault) {
+  for (const std::string name : {"tustin-1994-04-20.yaml", "tustin-1994-04-20-friction.yaml", "heavy-pallet-2000lbf.yaml"}) {
+    for (const bool toGround : {false, true}) {
+      SCOPED_TRACE(name + (toGround ? " to the ground" : ""));
+      Scenario scenario = shipped(name);
+      scenario.simulation.activationHeight = toGround ? std::optional<double>(14 * 0.3048) : std::nullopt;
+      const Summary direct = summarize(runSimbody(scenario)), simbody = summarize(runSimbody(scenario, onSimbody()));
+      const Summary analytic = onAnalytic(scenario);
+      ASSERT_EQ(direct.endReason, analytic.endReason);
+      ASSERT_EQ(simbody.endReason, analytic.endReason);
+      std::vector<std::pair<double, std::pair<double, double>>> figures = {
+          {analytic.endTime, {direct.endTime, simbody.endTime}},
+          {analytic.finalGasWork, {direct.finalGasWork, simbody.finalGasWork}},
+          {analytic.payloadSpeedAtEnd, {direct.payloadSpeedAtEnd, simbody.payloadSpeedAtEnd}}};
+      if (toGround) figures.push_back({analytic.impact->speed, {direct.impact->speed, simbody.impact->speed}});
+      double directWorst = 0, simbodyWorst = 0;
+      for (const auto& [reference, answers] : figures) {
+        directWorst = std::max(directWorst, relative(answers.first, reference));
+        simbodyWorst = std::max(simbodyWorst, relative(answers.second, reference));
+      }
+      EXPECT_LT(directWorst, 1e-9);
+      EXPECT_LT(simbodyWorst, 1e-6);
+      EXPECT_LT(directWorst, simbodyWorst);
+      EXPECT_LT(direct.maxEnergyResidual, 1e-9 * std::abs(direct.finalGasWork));
+    }
+  }
+}
+
+/// Over seeded retractors from 20 to 5000 lbf dropped from 14 ft (design_space.hpp), the direct
+/// solver reaches Simbody's verdict and impact, and the analytic engine's to 1e-7; its ledger
+/// closes to 1e-8 of the gas's work.
+TEST(DirectSolver, SeededRetractorsLandAsOnSimbodyAndTheAnalyticEngine) {
+  for (long i = 0; i < 60; ++i) {
+    test::RetractorDraw draw = test::plausibleRetractor(20261218, i);
+    Scenario& s = draw.scenario;
+    s.simulation.activationHeight = 14 * 0.3048;
+    SCOPED_TRACE(s.name);
+    const Summary direct = summarize(runSimbody(s)), simbody = summarize(runSimbody(s, onSimbody()));
+    const Summary analytic = onAnalytic(s);
+    ASSERT_EQ(direct.endReason, simbody.endReason);
+    ASSERT_EQ(direct.impact.has_value(), simbody.impact.has_value());
+    if (direct.impact) {
+      EXPECT_EQ(direct.impact->body, simbody.impact->body);
+      EXPECT_EQ(direct.impact->phase, simbody.impact->phase);
+      EXPECT_LT(relative(direct.impact->speed, simbody.impact->speed), 1e-5);
+    }
+    EXPECT_LT(relative(direct.endTime, simbody.endTime), 1e-5);
+    // The analytic engine has no canopy's height: where a long retraction pulls the canopy to
+    // the ground before the payload lands (a model of the draw's, not of a real drop), only the
+    // multibody engines see it.
+    if (!direct.impact || direct.impact->body == direct.impact->reference) {
+      ASSERT_EQ(direct.endReason, analytic.endReason);
+      if (direct.impact) {
+        EXPECT_EQ(direct.impact->phase, analytic.impact->phase);
+        EXPECT_LT(relative(direct.impact->speed, analytic.impact->speed), 1e-7);
+      }
+      EXPECT_LT(relative(direct.endTime, analytic.endTime), 1e-7);
+    }
+    const double scale = std::max(std::abs(direct.finalGasWork), s.payload.suspendedWeight * s.retractor.stroke);
+    EXPECT_LT(direct.maxEnergyResidual, 1e-8 * scale);
+  }
+}
+
+TEST(DirectSolver, AskedForOnAModelItCannotRunItRefusesNamingWhy) {
+  const Scenario elastic = shipped("tustin-1994-04-20-elastic.yaml");
+  SimbodySettings direct;
+  direct.solver = SimbodySettings::Solver::Direct;
+  try {
+    runSimbody(elastic, direct);
+    FAIL() << "ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stiff"), std::string::npos) << e.what();
+  }
+  // Automatic runs it on Simbody's integrators, as before.
+  EXPECT_EQ(runSimbody(elastic, SimbodySettings{}).endReason, runSimbody(elastic, onSimbody()).endReason);
+}
+
+}  // namespace
+}  // namespace prsls
