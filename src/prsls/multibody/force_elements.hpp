@@ -115,17 +115,17 @@ public:
   double calcGasForceRate(const SimTK::State& state) const override;
 
   /// The plain form (slider_form.hpp); the gas force and its rate there, N and N/s.
-  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
-  double power(const SliderMotion& motion) const override;
-  double powerRate(const SliderMotion& motion) const override;
-  double gasForce(const SliderMotion& motion) const;
-  double gasForceRate(const SliderMotion& motion) const;
+  PRSLS_INTERNAL void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  PRSLS_INTERNAL double power(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double powerRate(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double gasForce(const SliderMotion& motion) const;
+  PRSLS_INTERNAL double gasForceRate(const SliderMotion& motion) const;
 
 private:
   template <typename Motion>
-  double forceOn(const Motion& motion) const;
+  PRSLS_INTERNAL double forceOn(const Motion& motion) const;
   template <typename Motion>
-  double forceRateOn(const Motion& motion) const;
+  PRSLS_INTERNAL double forceRateOn(const Motion& motion) const;
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
@@ -197,15 +197,15 @@ public:
   double calcFriction(const SimTK::State& state) const;
 
   /// The plain form, where the gas has one (not an orifice-fed cylinder's charge).
-  bool hasPlainForm() const override { return plainGas_ != nullptr; }
-  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
-  double power(const SliderMotion& motion) const override;
-  double powerRate(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL bool hasPlainForm() const override { return plainGas_ != nullptr; }
+  PRSLS_INTERNAL void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  PRSLS_INTERNAL double power(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double powerRate(const SliderMotion& motion) const override;
 
 private:
   /// −f(F)·σ(ẏ) and the rate of its power, from the gas force F and its rate.
-  double frictionAt(double pistonRate, double gasForce) const;
-  double powerRateAt(double pistonRate, double pistonAcceleration, double gasForce, double gasForceRate) const;
+  PRSLS_INTERNAL double frictionAt(double pistonRate, double gasForce) const;
+  PRSLS_INTERNAL double powerRateAt(double pistonRate, double pistonAcceleration, double gasForce, double gasForceRate) const;
   SimTK::MobilizedBody piston_;
   const GasForceSource& gas_;
   const GasPressureForce* plainGas_;  ///< the gas, when it has a plain form
@@ -246,24 +246,24 @@ public:
   PRSLS_INTERNAL const environment::AirColumn* air() const { return air_; }
   PRSLS_INTERNAL double groundHeight() const { return groundHeight_; }
   /// The plain form (the wind's power view has one too).
-  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
-  double power(const SliderMotion& motion) const override;
-  double powerRate(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  PRSLS_INTERNAL double power(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double powerRate(const SliderMotion& motion) const override;
   /// The drag and its rate (Ḋ, N/s in Ground) on any motion: Simbody's or a plain one.
   template <typename Motion>
-  SimTK::Vec3 dragOn(const Motion& motion) const;
+  PRSLS_INTERNAL SimTK::Vec3 dragOn(const Motion& motion) const;
   template <typename Motion>
-  SimTK::Vec3 dragRateOn(const Motion& motion) const;
+  PRSLS_INTERNAL SimTK::Vec3 dragRateOn(const Motion& motion) const;
   template <typename Motion>
-  SimTK::Vec3 windOn(const Motion& motion) const;
+  PRSLS_INTERNAL SimTK::Vec3 windOn(const Motion& motion) const;
   template <typename Motion>
-  SimTK::Vec3 windRateOn(const Motion& motion) const;
+  PRSLS_INTERNAL SimTK::Vec3 windRateOn(const Motion& motion) const;
 
 private:
   template <typename Motion>
-  double powerOn(const Motion& motion) const;
+  PRSLS_INTERNAL double powerOn(const Motion& motion) const;
   template <typename Motion>
-  double powerRateOn(const Motion& motion) const;
+  PRSLS_INTERNAL double powerRateOn(const Motion& motion) const;
   SimTK::MobilizedBody body_;
   double dragConstant_;
   const environment::WindField* wind_;
@@ -293,15 +293,15 @@ public:
   bool dependsOnlyOnPositions() const override { return true; }
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
-  void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
-  double power(const SliderMotion& motion) const override;
-  double powerRate(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  PRSLS_INTERNAL double power(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double powerRate(const SliderMotion& motion) const override;
 
 private:
   template <typename Motion>
-  double powerOn(const Motion& motion) const;
+  PRSLS_INTERNAL double powerOn(const Motion& motion) const;
   template <typename Motion>
-  double powerRateOn(const Motion& motion) const;
+  PRSLS_INTERNAL double powerRateOn(const Motion& motion) const;
   std::vector<Weighed> bodies_;
   double gravity_;  ///< m/s²
 };
@@ -318,9 +318,9 @@ public:
   double calcPower(const SimTK::State& state) const override;
   double calcPowerRate(const SimTK::State& state) const override;
   /// Plain when every source is.
-  bool hasPlainForm() const override;
-  double power(const SliderMotion& motion) const override;
-  double powerRate(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL bool hasPlainForm() const override;
+  PRSLS_INTERNAL double power(const SliderMotion& motion) const override;
+  PRSLS_INTERNAL double powerRate(const SliderMotion& motion) const override;
 
 private:
   std::vector<const PowerSource*> sources_;

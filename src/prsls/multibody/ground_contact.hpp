@@ -75,10 +75,10 @@ public:
   double calcPowerRate(const SimTK::State& state) const override;
   /// The plain form of a rigid contact, which pushes nothing (the engine stops at it); a
   /// compliant law's push has none.
-  bool hasPlainForm() const override { return law_->rigid(); }
-  void addLoads(const SliderMotion&, SliderLoads&) const override {}
-  double power(const SliderMotion&) const override { return 0; }
-  double powerRate(const SliderMotion&) const override { return 0; }
+  PRSLS_INTERNAL bool hasPlainForm() const override { return law_->rigid(); }
+  PRSLS_INTERNAL void addLoads(const SliderMotion&, SliderLoads&) const override {}
+  PRSLS_INTERNAL double power(const SliderMotion&) const override { return 0; }
+  PRSLS_INTERNAL double powerRate(const SliderMotion&) const override { return 0; }
 
 private:
   double pushNow(const SimTK::State& state) const;

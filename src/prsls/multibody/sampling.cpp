@@ -79,12 +79,11 @@ Snapshot Sampler::interpolate(const Snapshot& a, const Snapshot& b, double t, co
 void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, const State& pattern,
                               Snapshot& snap) const {
   snap.time = t;
+  const numerics::QuinticBasis quintic(a.time, b.time, t);
   snap.coordinates.resize(a.coordinates.size());
-  for (std::size_t i = 0; i < a.coordinates.size(); ++i)
-    snap.coordinates[i] = numerics::interpolateQuintic(a.time, a.coordinates[i], b.time, b.coordinates[i], t);
+  for (std::size_t i = 0; i < a.coordinates.size(); ++i) snap.coordinates[i] = quintic(a.coordinates[i], b.coordinates[i]);
   snap.work.resize(a.work.size());
-  for (std::size_t c = 0; c < a.work.size(); ++c)
-    snap.work[c] = numerics::interpolateQuintic(a.time, a.work[c], b.time, b.work[c], t);
+  for (std::size_t c = 0; c < a.work.size(); ++c) snap.work[c] = quintic(a.work[c], b.work[c]);
   snap.impactWork = b.impactWork;
   snap.pistonLocked = b.pistonLocked;
   snap.onTopStop = b.onTopStop;

@@ -4,9 +4,8 @@
 
 namespace prsls::numerics {
 
-Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kinematic& b, double t) {
-  const double h = t1 - t0;
-  const double s = (t - t0) / h, s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+QuinticBasis::QuinticBasis(double t0, double t1, double t) : h_(t1 - t0) {
+  const double s = (t - t0) / h_, s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
   // Basis for value0, h·rate0, h²·secondRate0, value1, h·rate1, h²·secondRate1.
   const double p[6] = {1 - 10 * s3 + 15 * s4 - 6 * s5, s - 6 * s3 + 8 * s4 - 3 * s5,
                        0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5, 10 * s3 - 15 * s4 + 6 * s5,
@@ -16,16 +15,25 @@ Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kin
                         -12 * s2 + 28 * s3 - 15 * s4, 1.5 * s2 - 4 * s3 + 2.5 * s4};
   const double ddp[6] = {-60 * s + 180 * s2 - 120 * s3, -36 * s + 96 * s2 - 60 * s3, 1 - 9 * s + 18 * s2 - 10 * s3,
                          60 * s - 180 * s2 + 120 * s3, -24 * s + 84 * s2 - 60 * s3, 3 * s - 12 * s2 + 10 * s3};
+  for (int i = 0; i < 6; ++i) p_[i] = p[i], dp_[i] = dp[i], ddp_[i] = ddp[i];
+}
+
+Kinematic QuinticBasis::operator()(const Kinematic& a, const Kinematic& b) const {
+  const double h = h_;
   const double c[6] = {a.value, h * a.rate, h * h * a.secondRate, b.value, h * b.rate, h * h * b.secondRate};
   Kinematic k;
   for (int i = 0; i < 6; ++i) {
-    k.value += p[i] * c[i];
-    k.rate += dp[i] * c[i];
-    k.secondRate += ddp[i] * c[i];
+    k.value += p_[i] * c[i];
+    k.rate += dp_[i] * c[i];
+    k.secondRate += ddp_[i] * c[i];
   }
   k.rate /= h;
   k.secondRate /= h * h;
   return k;
+}
+
+Kinematic interpolateQuintic(double t0, const Kinematic& a, double t1, const Kinematic& b, double t) {
+  return QuinticBasis(t0, t1, t)(a, b);
 }
 
 QuinticSegment::QuinticSegment(double t0, const Kinematic& a, double t1, const Kinematic& b)

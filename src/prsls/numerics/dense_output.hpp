@@ -24,6 +24,18 @@ struct Kinematic {
 /// The quintic through `start` at t0 and `end` at t1, evaluated (with its derivatives) at t.
 Kinematic interpolateQuintic(double t0, const Kinematic& start, double t1, const Kinematic& end, double t);
 
+/// interpolateQuintic's Hermite basis at t in [t0, t1], formed once for the many quantities a
+/// row interpolates at one instant (the same arithmetic, so the same bits).
+class QuinticBasis {
+public:
+  PRSLS_INTERNAL QuinticBasis(double t0, double t1, double t);
+  PRSLS_INTERNAL Kinematic operator()(const Kinematic& start, const Kinematic& end) const;
+
+private:
+  double h_;
+  double p_[6], dp_[6], ddp_[6];
+};
+
 /// The same quintic as interpolateQuintic, its coefficients formed once for many evaluations
 /// (a curve evaluated at thousands of points): in powers of s = (t − t0)/(t1 − t0), with the
 /// ends' difference formed first so a coordinate far from zero keeps its digits.
