@@ -48,17 +48,19 @@ TEST(DirectSolver, SaysWhyAModelNeedsSimbody) {
   EXPECT_EQ(why("tustin-1994-04-20-friction.yaml"), "");
   EXPECT_EQ(why("heavy-pallet-2000lbf.yaml"), "");
   EXPECT_NE(why("tustin-1994-04-20-elastic.yaml").find("stiff"), std::string::npos);
-  EXPECT_NE(why("tustin-1994-04-20-wind.yaml"), "");  // the planar model's line
+  EXPECT_EQ(why("tustin-1994-04-20-wind.yaml"), "");  // the planar model: its line and columns too
   EXPECT_NE(why("heavy-pallet-2000lbf-5000ft-altitude.yaml").find("phantom"), std::string::npos);
   EXPECT_NE(why("heavy-pallet-2000lbf-honeycomb.yaml"), "");
 }
 
 /// At seeded states (coordinates, rates on the couplings, the piston free or locked, times
-/// through the valve's opening), the direct equations' accelerations, line tension and every
-/// ledger channel's power and power rate are Simbody's realization's, to rounding.
+/// through the valve's opening), the direct equations' accelerations, line tension, every
+/// ledger channel's power and power rate and the declared columns are Simbody's realization's,
+/// to rounding; on the planar model too (the line's row and bias at each state, the turbulent
+/// wind, the swing's columns).
 TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
   for (const std::string name : {"tustin-1994-04-20.yaml", "tustin-1994-04-20-friction.yaml", "heavy-pallet-2000lbf.yaml",
-                                 "tustin-1994-04-20-isothermal.yaml", "cargo-1500lbf.yaml"}) {
+                                 "tustin-1994-04-20-isothermal.yaml", "cargo-1500lbf.yaml", "tustin-1994-04-20-wind.yaml"}) {
     SCOPED_TRACE(name);
     Scenario scenario = shipped(name);
     if (name == "tustin-1994-04-20.yaml") scenario.retractor.valveOpeningTime = 0.05;  // the opening's rate terms too
@@ -96,6 +98,13 @@ TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
       for (std::size_t c = 0; c < works.size(); ++c) {
         EXPECT_TRUE(near(direct.work[c].rate, simbody.work[c].rate, 1e-11, 1.0)) << "channel " << c;
         EXPECT_TRUE(near(direct.work[c].secondRate, simbody.work[c].secondRate, 1e-9, 1.0)) << "channel " << c;
+      }
+      ASSERT_EQ(direct.columns.size(), simbody.columns.size());
+      for (std::size_t c = 0; c < direct.columns.size(); ++c) {
+        EXPECT_TRUE(near(direct.columns[c].value, simbody.columns[c].value, 1e-11, 1.0)) << "column " << c;
+        if (!std::isnan(simbody.columns[c].rate)) {
+          EXPECT_TRUE(near(direct.columns[c].rate, simbody.columns[c].rate, 1e-10, 1.0)) << "column " << c;
+        }
       }
       EXPECT_EQ(direct.pistonLocked, simbody.pistonLocked);
       EXPECT_EQ(direct.onTopStop, simbody.onTopStop);
@@ -197,6 +206,32 @@ TEST(DirectSolver, AskedForOnAModelItCannotRunItRefusesNamingWhy) {
   }
   // Automatic runs it on Simbody's integrators, as before.
   EXPECT_EQ(runSimbody(elastic, SimbodySettings{}).endReason, runSimbody(elastic, onSimbody()).endReason);
+}
+
+
+/// The planar model in the shipped 15 kn wind (Dryden turbulence, a gust): the direct run's
+/// impact, drift and swing are Simbody's tight run's (accuracy 1e-12, projected onto the line at
+/// every step) to 1e-7 and nearer it than Simbody's default run; its ledger closes to 1e-8 of the
+/// gas's work.
+TEST(DirectSolver, ThePlanarDriftAndSwingAreSimbodysTightRuns) {
+  const Scenario wind = shipped("tustin-1994-04-20-wind.yaml");
+  SimbodySettings tight = onSimbody();
+  tight.accuracy = 1e-12;  // at 1e-10 it is itself 1.3e-7 from its converged answer
+  const RunResult direct = runSimbody(wind), reference = runSimbody(wind, tight), simbody = runSimbody(wind, onSimbody());
+  ASSERT_TRUE(direct.impact && reference.impact && simbody.impact && direct.drift && reference.drift && simbody.drift);
+  const auto worst = [&](const RunResult& run) {
+    return std::max({relative(run.impact->speed, reference.impact->speed), relative(run.impact->time, reference.impact->time),
+                     relative(run.drift->horizontalSpeed, reference.drift->horizontalSpeed),
+                     relative(run.drift->distance, reference.drift->distance),
+                     relative(run.drift->swingAngle, reference.drift->swingAngle)});
+  };
+  EXPECT_LT(worst(direct), 1e-7);
+  EXPECT_LT(worst(direct), worst(simbody));
+  // The line integrated without projection keeps its length: were it to stretch or sag, the
+  // swing and the drift would part from the projected run's above; and the ledger closes.
+  double largest = 0;
+  for (const Station& row : direct.history) largest = std::max(largest, std::abs(row.energyResidual));
+  EXPECT_LT(largest, 1e-8 * std::abs(direct.history.back().gasWork));
 }
 
 }  // namespace

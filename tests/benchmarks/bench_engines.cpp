@@ -255,6 +255,23 @@ void SimbodyElastic(benchmark::State& state) {
 }
 BENCHMARK(SimbodyElastic)->Args({1, 0})->Args({4, 0})->Args({16, 0})->Args({4, 1})->Unit(benchmark::kMillisecond);
 
+/// The planar model (the payload swings under the canopy on a line): the shipped 15 kn wind
+/// scenario with Dryden turbulence and a gust (range 0 = 0), or Tustin on the planar model in
+/// still air (1); on the solver the engine picks (range 1 = 0: the direct one) or Simbody's (1).
+void SimbodyPlanar(benchmark::State& state) {
+  prsls::Scenario scenario =
+      prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20-wind.yaml");
+  if (state.range(0)) {
+    scenario.wind = prsls::environment::WindSpec{};
+    scenario.simulation.activationHeight.reset();
+  }
+  prsls::SimbodySettings settings;
+  if (state.range(1)) settings.solver = prsls::SimbodySettings::Solver::Simbody;
+  const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
+  for (auto _ : state) benchmark::DoNotOptimize(engine.run());
+}
+BENCHMARK(SimbodyPlanar)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
+
 /// The three-mass Tustin with an orifice valve (0.25 in, Cd 0.6, 2 in^3 dead volume, 50 ms).
 void SimbodyOrifice(benchmark::State& state) {
   prsls::Scenario scenario = tustin();

@@ -62,7 +62,7 @@ public:
                      std::function<double(const State&)> rate) override {
     if (const std::string problem = system_.columnProblem(column.name, static_cast<bool>(value)); !problem.empty())
       refuse(problem);
-    system_.columns_.push_back({std::move(column), std::move(value), std::move(rate)});
+    system_.columns_.push_back({std::move(column), std::move(value), std::move(rate), {}, {}});
   }
   void useGasForce(const GasForceSource* gas) override { system_.gasForce_ = gas; }
   const GasForceSource& gasForce() const override {
@@ -534,11 +534,14 @@ void AssembledSystem::addCanopyTensionColumns() {
       throw InputError(scenario_.modelFile, 0, "link '" + body.name + "'", problem);
     const MobilizedBody mobilized = body.mobilizedBody;
     const double weight = body.ownMass * gravity, mass = body.mass;
+    // Without a rate: rows read it off their own instant (its acceleration is the column's).
     ColumnSource source;
     source.column = DeclaredColumn{name, units::Dimension::Force};
-    source.value = [drag, mobilized, weight, mass](const State& state) {
-      return drag->calcDrag(state)[2] - weight - mass * mobilized.getBodyOriginAcceleration(state)[2];
+    const auto tension = [drag, mobilized, weight, mass](const auto& m) {
+      return drag->dragOn(m)[2] - weight - mass * m.originAcceleration(mobilized)[2];
     };
+    source.value = [tension](const State& state) { return tension(StateMotion(state)); };
+    source.plainValue = [tension](const SliderMotion& motion) { return tension(motion); };
     columns_.push_back(std::move(source));
   }
 }
@@ -620,11 +623,17 @@ void AssembledSystem::addLandingPad() {
   // With their rates, so that rows between steps need no realization.
   columns_.push_back({DeclaredColumn{"pad_crush", units::Dimension::Length},
                       [pad](const State& s) { return pad->begun(s) ? pad->crush(s) : 0.0; },
-                      [pad](const State& s) { return pad->begun(s) ? -pad->body().getBodyOriginVelocity(s)[2] : 0.0; }});
+                      [pad](const State& s) { return pad->begun(s) ? -pad->body().getBodyOriginVelocity(s)[2] : 0.0; },
+                      {},
+                      {}});
   columns_.push_back({DeclaredColumn{"pad_force", units::Dimension::Force}, [pad](const State& s) { return pad->push(s); },
-                      [pad](const State& s) { return pad->pushRate(s); }});
+                      [pad](const State& s) { return pad->pushRate(s); },
+                      {},
+                      {}});
   columns_.push_back({DeclaredColumn{"bag_gauge_pressure", units::Dimension::Pressure},
-                      [pad](const State& s) { return pad->bagGauge(s); }, [pad](const State& s) { return pad->bagGaugeRate(s); }});
+                      [pad](const State& s) { return pad->bagGauge(s); }, [pad](const State& s) { return pad->bagGaugeRate(s); },
+                      {},
+                      {}});
 }
 
 State AssembledSystem::initialState() const {
@@ -735,32 +744,31 @@ void AssembledSystem::addPlanarColumns() {
   if (!planar()) return;
   const MobilizedBody payload = bodies_[lineLower_].mobilizedBody, canopy = bodies_[lineUpper_].mobilizedBody;
   const double startX = bodies_[lineLower_].startPosition[0];
-  const auto add = [&](const char* name, units::Dimension dimension, std::function<double(const State&)> value,
-                       std::function<double(const State&)> rate) {
+  const auto add = [&](const char* name, units::Dimension dimension, auto value, auto rate) {
     if (const std::string problem = columnProblem(name, true); !problem.empty())
       throw InputError(scenario_.modelFile, 0, "prsls:coupling", problem);
-    columns_.push_back({DeclaredColumn{name, dimension}, std::move(value), std::move(rate)});
+    columns_.push_back(columnOf(DeclaredColumn{name, dimension}, value, rate));
   };
-  add("payload_drift", units::Dimension::Length, [payload, startX](const State& s) { return payload.getBodyOriginLocation(s)[0] - startX; },
-      [payload](const State& s) { return payload.getBodyOriginVelocity(s)[0]; });
-  add("payload_horizontal_velocity", units::Dimension::Velocity, [payload](const State& s) { return payload.getBodyOriginVelocity(s)[0]; },
-      [payload](const State& s) { return payload.getBodyOriginAcceleration(s)[0]; });
+  add("payload_drift", units::Dimension::Length, [payload, startX](const auto& m) { return m.originLocation(payload)[0] - startX; },
+      [payload](const auto& m) { return m.originVelocity(payload)[0]; });
+  add("payload_horizontal_velocity", units::Dimension::Velocity, [payload](const auto& m) { return m.originVelocity(payload)[0]; },
+      [payload](const auto& m) { return m.originAcceleration(payload)[0]; });
   // θ = atan2(Δx, Δz); θ̇ = (Δz·Δẋ − Δx·Δż)/|Δr|²; θ̈ from the quotient's derivative.
-  const auto swingRate = [payload, canopy](const State& s) {
-    const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
-    const Vec3 v = canopy.getBodyOriginVelocity(s) - payload.getBodyOriginVelocity(s);
+  const auto swingRate = [payload, canopy](const auto& m) {
+    const Vec3 r = m.originLocation(canopy) - m.originLocation(payload);
+    const Vec3 v = m.originVelocity(canopy) - m.originVelocity(payload);
     return (r[2] * v[0] - r[0] * v[2]) / (r[0] * r[0] + r[2] * r[2]);
   };
   add("swing_angle", units::Dimension::Angle,
-      [payload, canopy](const State& s) {
-        const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
+      [payload, canopy](const auto& m) {
+        const Vec3 r = m.originLocation(canopy) - m.originLocation(payload);
         return std::atan2(r[0], r[2]);
       },
       swingRate);
-  add("swing_rate", units::Dimension::AngularVelocity, swingRate, [payload, canopy](const State& s) {
-    const Vec3 r = canopy.getBodyOriginLocation(s) - payload.getBodyOriginLocation(s);
-    const Vec3 v = canopy.getBodyOriginVelocity(s) - payload.getBodyOriginVelocity(s);
-    const Vec3 a = canopy.getBodyOriginAcceleration(s) - payload.getBodyOriginAcceleration(s);
+  add("swing_rate", units::Dimension::AngularVelocity, swingRate, [payload, canopy](const auto& m) {
+    const Vec3 r = m.originLocation(canopy) - m.originLocation(payload);
+    const Vec3 v = m.originVelocity(canopy) - m.originVelocity(payload);
+    const Vec3 a = m.originAcceleration(canopy) - m.originAcceleration(payload);
     const double n = r[2] * v[0] - r[0] * v[2], d = r[0] * r[0] + r[2] * r[2];
     const double nRate = r[2] * a[0] - r[0] * a[2], dRate = 2 * (r[0] * v[0] + r[2] * v[2]);
     return (nRate * d - n * dRate) / (d * d);
@@ -769,10 +777,10 @@ void AssembledSystem::addPlanarColumns() {
   const environment::WindField* wind = wind_.get();
   const double ground = groundHeight_;
   add("wind_at_canopy", units::Dimension::Velocity,
-      [wind, canopy, ground](const State& s) { return wind->at(s.getTime(), canopy.getBodyOriginLocation(s)[2] - ground).horizontal; },
-      [wind, canopy, ground](const State& s) {
-        const environment::WindSample w = wind->at(s.getTime(), canopy.getBodyOriginLocation(s)[2] - ground);
-        return w.horizontalByTime + w.horizontalByHeight * canopy.getBodyOriginVelocity(s)[2];
+      [wind, canopy, ground](const auto& m) { return wind->at(m.getTime(), m.originLocation(canopy)[2] - ground).horizontal; },
+      [wind, canopy, ground](const auto& m) {
+        const environment::WindSample w = wind->at(m.getTime(), m.originLocation(canopy)[2] - ground);
+        return w.horizontalByTime + w.horizontalByHeight * m.originVelocity(canopy)[2];
       });
 }
 

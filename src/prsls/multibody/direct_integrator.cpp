@@ -80,6 +80,13 @@ bool DirectIntegrator::step(double endTime) {
   return true;
 }
 
+void DirectIntegrator::complete(Snapshot& snap) {
+  completeQ_.resize(bodies_), completeU_.resize(bodies_);
+  for (std::size_t i = 0; i < bodies_; ++i) completeQ_[i] = snap.coordinates[i].value, completeU_[i] = snap.coordinates[i].rate;
+  equations_.accelerations(snap.time, completeQ_.data(), completeU_.data(), locked_, workspace_);
+  equations_.completeRow(workspace_, snap);
+}
+
 const SimTK::State& DirectIntegrator::state() {
   if (!realizedCurrent_) {
     realized_ = sampler_.stateFrom(current_, pattern_);

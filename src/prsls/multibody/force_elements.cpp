@@ -1,4 +1,5 @@
 #include "prsls/multibody/force_elements.hpp"
+#include "prsls/multibody/detail/state_motion.hpp"
 
 #include "prsls/environment/detail/air_column.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
@@ -22,27 +23,6 @@ double GasForceSource::gasPowerRate(const SimTK::MobilizedBody& piston, const Si
 }
 
 namespace {
-
-/// A realized Simbody state read as a motion (slider_form.hpp): what the elements' physics
-/// templates read, so that their Simbody forms and their plain forms are one computation.
-class StateMotion {
-public:
-  explicit StateMotion(const SimTK::State& state) : state_(state) {}
-  double getTime() const { return state_.getTime(); }
-  double sliderCoordinate(const SimTK::MobilizedBody& body) const { return body.getOneQ(state_, MobilizerQIndex(0)); }
-  double sliderRate(const SimTK::MobilizedBody& body) const { return body.getOneU(state_, MobilizerUIndex(0)); }
-  double sliderAcceleration(const SimTK::MobilizedBody& body) const {
-    return body.getOneUDot(state_, MobilizerUIndex(0));
-  }
-  const SimTK::Vec3& originLocation(const SimTK::MobilizedBody& body) const { return body.getBodyOriginLocation(state_); }
-  const SimTK::Vec3& originVelocity(const SimTK::MobilizedBody& body) const { return body.getBodyOriginVelocity(state_); }
-  const SimTK::Vec3& originAcceleration(const SimTK::MobilizedBody& body) const {
-    return body.getBodyOriginAcceleration(state_);
-  }
-
-private:
-  const SimTK::State& state_;
-};
 
 /// The force's change when the ambient is read at the cylinder's altitude, A·(p0 − p(h)), N,
 /// and its rate −A·p'(h)·ḣ, N/s (zero in the drop zone's ambient).

@@ -65,9 +65,9 @@ Snapshot Sampler::capture(const State& state) const {
   return snap;
 }
 
-Snapshot Sampler::interpolate(const Snapshot& a, const Snapshot& b, double t, const State& pattern) const {
+Snapshot Sampler::interpolate(const Snapshot& a, const Snapshot& b, double t, const State& pattern, bool exact) const {
   Snapshot snap;
-  interpolateInto(a, b, t, pattern, snap);
+  interpolateInto(a, b, t, pattern, snap, exact);
   return snap;
 }
 
@@ -76,8 +76,8 @@ Snapshot Sampler::interpolate(const Snapshot& a, const Snapshot& b, double t, co
 ///   −c_p·T = Σ m_i·(a_i·e_p) + g·Σ m_own,i·(ẑ·e_p)  over the payload side,
 /// exact while that side carries only gravity, the gas and the stops (internal to it).
 /// Otherwise the sample's state is realized and the multiplier read.
-void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, const State& pattern,
-                              Snapshot& snap) const {
+void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, const State& pattern, Snapshot& snap,
+                              bool exact) const {
   snap.time = t;
   const numerics::QuinticBasis quintic(a.time, b.time, t);
   snap.coordinates.resize(a.coordinates.size());
@@ -106,7 +106,8 @@ void Sampler::interpolateInto(const Snapshot& a, const Snapshot& b, double t, co
       snap.columns[c] = {from.value + w * (to.value - from.value), std::nan(""), 0};
     }
   }
-  if (!system_.payloadSideClosed() || hasRatelessColumns_) {
+  if (rowsNeedEquations()) {
+    if (!exact) return;
     const State state = stateFrom(snap, pattern);
     system_.system().realize(state, Stage::Acceleration);
     for (std::size_t c = 0; c < snap.columns.size(); ++c)

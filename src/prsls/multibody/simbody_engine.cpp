@@ -102,6 +102,9 @@ private:
   const State& advancedState();
   const State& pattern() const;
   bool pistonLocked() const;
+  /// A row between the steps' snapshots, its tension and rateless columns the equations' own at
+  /// its instant (Simbody's realization, or the direct solver's equations).
+  void interpolateInto(const Snapshot& from, const Snapshot& to, double t, Snapshot& row);
   void start();
   void add(Recording& r, const Snapshot& snap) const;
   void sampleUpTo(Recording& r, const Snapshot& next, double until);
@@ -270,6 +273,11 @@ bool Integration::pistonLocked() const {
   return direct_ ? direct_->pistonLocked() : sys_.piston().isLocked(integrator_->getAdvancedState());
 }
 
+void Integration::interpolateInto(const Snapshot& from, const Snapshot& to, double t, Snapshot& row) {
+  sampler_.interpolateInto(from, to, t, pattern(), row, !direct_);
+  if (direct_ && sampler_.rowsNeedEquations()) direct_->complete(row);
+}
+
 void Integration::start() {
   State start = sys_.initialState();
   sys_.system().realize(start, Stage::Acceleration);
@@ -307,7 +315,7 @@ void Integration::sampleUpTo(Recording& r, const Snapshot& next, double until) {
   if (interval_ <= 0) return;
   for (double t = static_cast<double>(r.nextSample) * interval_; t < until - 1e-12 && t <= endTime_;
        t = static_cast<double>(++r.nextSample) * interval_) {
-    sampler_.interpolateInto(previous_, next, t, pattern(), sample_);
+    interpolateInto(previous_, next, t, sample_);
     add(r, sample_);
   }
 }
@@ -323,7 +331,9 @@ void Integration::noteTurnBack(const Snapshot& from, const Snapshot& to) {
   const double at = util::bisectTime(from.time, to.time, [&](double t) {
     return numerics::interpolateQuintic(from.time, a, to.time, b, t).rate > 0;
   });
-  const Station row = sampler_.toStation(sampler_.interpolate(from, to, at, pattern()), 0, 0.0, 0.0);
+  Snapshot instant;
+  interpolateInto(from, to, at, instant);
+  const Station row = sampler_.toStation(instant, 0, 0.0, 0.0);
   turnedBack_ = stallAt(row, row.motion.pistonDisplacement, sys_.scenario(),
                         "the piston's velocity relative to the cylinder turned back into the cylinder short of "
                         "the stroke, and the piston did not reach the stroke afterwards");
@@ -416,7 +426,7 @@ bool Integration::carriesCrossing(const Snapshot& advanced) const {
 /// then the equations' own at that state, not the interpolant's, whose accelerations are the
 /// least accurate thing it carries.
 State Integration::stateAt(const Snapshot& advanced, double time) const {
-  return sampler_.stateFrom(sampler_.interpolate(previous_, advanced, time, pattern()), pattern());
+  return sampler_.stateFrom(sampler_.interpolate(previous_, advanced, time, pattern(), false), pattern());
 }
 
 Snapshot Integration::eventAt(const Snapshot& advanced, double time) const {
@@ -547,9 +557,11 @@ bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
   const State& pattern = this->pattern();
   const double release = util::bisectBracket(
       previous_.time, advanced.time,
-      [&](double t) { return stopReaction(sys_, sampler_.stateFrom(sampler_.interpolate(previous_, advanced, t, pattern), pattern)) > 0; },
+      [&](double t) {
+        return stopReaction(sys_, sampler_.stateFrom(sampler_.interpolate(previous_, advanced, t, pattern, false), pattern)) > 0;
+      },
       60, [](double t) { return 1e-14 * (1 + t); });
-  const Snapshot atRelease = sampler_.interpolate(previous_, advanced, release, pattern);
+  const Snapshot atRelease = sampler_.interpolate(previous_, advanced, release, pattern, false);
   sampleUpTo(recording_, advanced, release);
   State freed = sampler_.stateFrom(atRelease, pattern);
   sys_.piston().unlock(freed);

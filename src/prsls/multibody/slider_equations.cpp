@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cmath>
 
 namespace prsls::multibody {
 
@@ -25,10 +26,10 @@ std::string SliderEquations::whyNotDirect(const AssembledSystem& system) {
   if (system.stiff()) return "its stiff elements (elastic lines, springs, an orifice's gas) want an implicit integrator";
   if (system.pad()) return "the landing pad's states and events are Simbody's";
   if (system.stateCount() > 0) return "an element has continuous states of its own";
-  if (!system.columns().empty()) return "an element declares history columns read off Simbody states";
+  for (const ColumnSource& column : system.columns())
+    if (!column.plainValue || (column.rate && !column.plainRate))
+      return "an element declares a history column read off Simbody states only";
   if (!system.airBodies().empty()) return "the air's phantom bodies keep a nonholonomic constraint";
-  for (const CouplingRecord& coupling : system.couplings())
-    if (coupling.line) return "a line's length couples its ends nonlinearly";
   if (system.matter().getNumConstraints() != static_cast<int>(system.couplings().size()))
     return "the model has constraints besides its linear couplings";
   const GeneralForceSubsystem& forces = system.forceSubsystem();
@@ -79,15 +80,27 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(m, n);
   for (std::size_t r = 0; r < couplings_; ++r) {
     const CouplingRecord& coupling = system.couplings()[r];
+    std::vector<std::size_t> records;
+    for (const SimTK::MobilizedBody& body : coupling.bodies) records.push_back(system.indexOfBody(body));
+    if (coupling.line) {  // its row follows the positions: formed at each evaluation
+      lines_.push_back({r, coupling.line, records});
+      continue;
+    }
     for (std::size_t j = 0; j < coupling.bodies.size(); ++j)
-      rows(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(system.indexOfBody(coupling.bodies[j]))) += coupling.coefficients[j];
+      rows(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(records[j])) += coupling.coefficients[j];
   }
+  linearRows_.assign(static_cast<std::size_t>(m * n), 0.0);
+  for (Eigen::Index r = 0; r < m; ++r)
+    for (Eigen::Index c = 0; c < n; ++c) linearRows_[static_cast<std::size_t>(r * n + c)] = rows(r, c);
   for (int locked = 0; locked < 2; ++locked) {
     // A locked piston's slider drops out: its acceleration is zero and no force moves it.
     Eigen::MatrixXd keep = Eigen::MatrixXd::Identity(n, n);
     if (locked) keep(static_cast<Eigen::Index>(system.pistonIndex()), static_cast<Eigen::Index>(system.pistonIndex())) = 0;
     const Eigen::MatrixXd reduced = keep * mass * keep + (Eigen::MatrixXd::Identity(n, n) - keep);
     const Eigen::MatrixXd inverse = keep * reduced.inverse() * keep;
+    for (Eigen::Index r = 0; r < n; ++r)
+      for (Eigen::Index c = 0; c < n; ++c) inverseMassOf_[locked].push_back(inverse(r, c));
+    if (!lines_.empty()) continue;
     const Eigen::MatrixXd g = rows * keep;
     const Eigen::MatrixXd schur = g * inverse * g.transpose();
     const Eigen::MatrixXd multiplier = schur.ldlt().solve(g * inverse);  // λ = S⁻¹·G·M⁻¹·Q
@@ -101,7 +114,9 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
 
 SliderEquations::Workspace::Workspace(const SliderEquations& equations)
     : motion(equations.recordOf_, equations.bodies_), loads(equations.bodies_), forces(equations.bodies_),
-      multipliers(equations.couplings_) {}
+      multipliers(equations.couplings_), rows(equations.linearRows_), free(equations.bodies_),
+      weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
+      bias(equations.couplings_) {}
 
 void SliderEquations::fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const {
   const std::vector<BodyRecord>& bodies = system_.bodies();
@@ -133,23 +148,102 @@ void SliderEquations::accelerations(double t, const double* q, const double* u, 
     if (f == Vec3(0)) continue;
     for (std::size_t k : chains_[i]) w.forces[k] += dot(bodies[k].axis, f);
   }
-  const std::vector<double>& a = accelerationOf_[pistonLocked ? 1 : 0];
-  const std::vector<double>& l = multiplierOf_[pistonLocked ? 1 : 0];
-  for (std::size_t r = 0; r < bodies_; ++r) {
-    double sum = 0;
-    for (std::size_t c = 0; c < bodies_; ++c) sum += a[r * bodies_ + c] * w.forces[c];
-    w.motion.udot[r] = sum;
-  }
-  for (std::size_t r = 0; r < couplings_; ++r) {
-    double sum = 0;
-    for (std::size_t c = 0; c < bodies_; ++c) sum += l[r * bodies_ + c] * w.forces[c];
-    w.multipliers[r] = sum;
+  if (!lines_.empty()) {
+    solveWithLines(pistonLocked, w);
+  } else {
+    const std::vector<double>& a = accelerationOf_[pistonLocked ? 1 : 0];
+    const std::vector<double>& l = multiplierOf_[pistonLocked ? 1 : 0];
+    multiply(a, w.forces, w.motion.udot);
+    multiply(l, w.forces, w.multipliers);
   }
   for (std::size_t i = 0; i < bodies_; ++i) {
     const int parent = bodies[i].parent;
     w.motion.acceleration[i] =
         (parent < 0 ? Vec3(0) : w.motion.acceleration[static_cast<std::size_t>(parent)]) + w.motion.udot[i] * bodies[i].axis;
   }
+}
+
+void SliderEquations::multiply(const std::vector<double>& matrix, const std::vector<double>& x, std::vector<double>& y) const {
+  for (std::size_t r = 0; r < y.size(); ++r) {
+    double sum = 0;
+    for (std::size_t c = 0; c < bodies_; ++c) sum += matrix[r * bodies_ + c] * x[c];
+    y[r] = sum;
+  }
+}
+
+/// With a line among the couplings, G(q) and the rows' bias Ġ·u change with the motion: per
+/// evaluation, with the constant M⁻¹, λ = S⁻¹·(G·M⁻¹·Q + Ġ·u) and u̇ = M⁻¹·Q − M⁻¹·Gᵀ·λ
+/// (S = G·M⁻¹·Gᵀ, a few rows: Gaussian elimination with partial pivoting).
+void SliderEquations::solveWithLines(bool pistonLocked, Workspace& w) const {
+  const std::size_t n = bodies_, m = couplings_;
+  std::copy(linearRows_.begin(), linearRows_.end(), w.rows.begin());
+  std::fill(w.bias.begin(), w.bias.end(), 0.0);
+  for (const LineRow& line : lines_) {
+    const std::size_t k = line.records.size();
+    w.lineQ.resize(k), w.lineU.resize(k), w.lineZero.assign(k, 0.0);
+    for (std::size_t j = 0; j < k; ++j) w.lineQ[j] = w.motion.q[line.records[j]], w.lineU[j] = w.motion.u[line.records[j]];
+    const std::vector<double> row = line.coupling->velocityRow(w.lineQ);
+    for (std::size_t j = 0; j < k; ++j) w.rows[line.row * n + line.records[j]] += row[j];
+    w.bias[line.row] = line.coupling->violationAcceleration(w.lineQ, w.lineU, w.lineZero);
+  }
+  if (pistonLocked)
+    for (std::size_t r = 0; r < m; ++r) w.rows[r * n + system_.pistonIndex()] = 0;
+  const std::vector<double>& inverse = inverseMassOf_[pistonLocked ? 1 : 0];
+  multiply(inverse, w.forces, w.free);  // M⁻¹·Q
+  for (std::size_t r = 0; r < n; ++r)     // M⁻¹·Gᵀ
+    for (std::size_t c = 0; c < m; ++c) {
+      double sum = 0;
+      for (std::size_t k = 0; k < n; ++k) sum += inverse[r * n + k] * w.rows[c * n + k];
+      w.weighted[r * m + c] = sum;
+    }
+  for (std::size_t r = 0; r < m; ++r) {
+    double rhs = w.bias[r];
+    for (std::size_t k = 0; k < n; ++k) rhs += w.rows[r * n + k] * w.free[k];
+    w.multipliers[r] = rhs;
+    for (std::size_t c = 0; c < m; ++c) {
+      double sum = 0;
+      for (std::size_t k = 0; k < n; ++k) sum += w.rows[r * n + k] * w.weighted[k * m + c];
+      w.schur[r * m + c] = sum;
+    }
+  }
+  for (std::size_t col = 0; col < m; ++col) {  // S·λ = rhs in place
+    std::size_t pivot = col;
+    for (std::size_t r = col + 1; r < m; ++r)
+      if (std::abs(w.schur[r * m + col]) > std::abs(w.schur[pivot * m + col])) pivot = r;
+    if (pivot != col) {
+      for (std::size_t c = 0; c < m; ++c) std::swap(w.schur[col * m + c], w.schur[pivot * m + c]);
+      std::swap(w.multipliers[col], w.multipliers[pivot]);
+    }
+    for (std::size_t r = col + 1; r < m; ++r) {
+      const double factor = w.schur[r * m + col] / w.schur[col * m + col];
+      for (std::size_t c = col; c < m; ++c) w.schur[r * m + c] -= factor * w.schur[col * m + c];
+      w.multipliers[r] -= factor * w.multipliers[col];
+    }
+  }
+  for (std::size_t r = m; r-- > 0;) {
+    double sum = w.multipliers[r];
+    for (std::size_t c = r + 1; c < m; ++c) sum -= w.schur[r * m + c] * w.multipliers[c];
+    w.multipliers[r] = sum / w.schur[r * m + r];
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    double sum = w.free[r];
+    for (std::size_t c = 0; c < m; ++c) sum -= w.weighted[r * m + c] * w.multipliers[c];
+    w.motion.udot[r] = sum;
+  }
+}
+
+double SliderEquations::lineTension(const Workspace& w) const {
+  // The pulleys' multiplier acts on each coupled slider as c·λ; on the line end's, that over its
+  // coefficient is the tension (Sampler::tensionFromMultiplier).
+  const CouplingRecord& pulleys = system_.couplings().front();
+  return pulleys.coefficients[static_cast<std::size_t>(pulleys.tensionTerm)] * w.multipliers[0] / pulleys.tensionCoefficient;
+}
+
+void SliderEquations::completeRow(const Workspace& w, Snapshot& snap) const {
+  snap.lineTension = lineTension(w);
+  const std::vector<ColumnSource>& columns = system_.columns();
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (!columns[c].rate) snap.columns[c].value = columns[c].plainValue(w.motion);
 }
 
 void SliderEquations::powers(const Workspace& w, double* power) const {
@@ -167,15 +261,14 @@ void SliderEquations::snapshot(const Workspace& w, const double* works, bool pis
     snap.work[c] = source ? numerics::Kinematic{works[c], source->power(motion), source->powerRate(motion)}
                           : numerics::Kinematic{0, 0, 0};
   }
-  // The pulleys' multiplier acts on each coupled slider as c·λ; on the line end's, that over its
-  // coefficient is the tension (Sampler::tensionFromMultiplier).
-  const CouplingRecord& pulleys = system_.couplings().front();
-  snap.lineTension =
-      pulleys.coefficients[static_cast<std::size_t>(pulleys.tensionTerm)] * w.multipliers[0] / pulleys.tensionCoefficient;
+  snap.lineTension = lineTension(w);
   snap.pistonLocked = pistonLocked;
   snap.onTopStop = pistonLocked && motion.q[system_.pistonIndex()] > 0.5 * system_.scenario().retractor.stroke;
   snap.states.clear();
-  snap.columns.clear();
+  const std::vector<ColumnSource>& columns = system_.columns();
+  snap.columns.resize(columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    snap.columns[c] = {columns[c].plainValue(motion), columns[c].plainRate ? columns[c].plainRate(motion) : std::nan(""), 0};
 }
 
 }  // namespace prsls::multibody

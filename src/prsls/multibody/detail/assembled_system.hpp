@@ -28,6 +28,8 @@
 #include "prsls/multibody/ground_contact.hpp"
 #include "prsls/multibody/detail/apparent_air.hpp"
 #include "prsls/multibody/detail/line_coupling.hpp"
+#include "prsls/multibody/detail/state_motion.hpp"
+#include "prsls/multibody/slider_form.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
 #include "prsls/multibody/model_description.hpp"
 #include "prsls/numerics/dense_output.hpp"
@@ -97,11 +99,26 @@ struct CouplingRecord {
 /// the model's extension channels (extensionChannels()).
 enum StandardWork : std::size_t { kGasWork, kGravityWork, kDragWork, kElasticWork, kDampingWork, kFrictionWork, kStandardWork };
 
-/// A history column an element (or the engine) declared, with how to read it off a realized state.
+/// A history column an element (or the engine) declared, with how to read it off a realized state
+/// and, where it has one, off a plain motion (slider_form.hpp: the direct solver's).
 struct ColumnSource {
   DeclaredColumn column;
   std::function<double(const SimTK::State&)> value, rate;  ///< rate may be empty
+  std::function<double(const SliderMotion&)> plainValue, plainRate;  ///< empty without a plain form
 };
+
+/// A column from one reading of a motion, `value(motion)` and `rate(motion)` (generic lambdas
+/// over StateMotion and SliderMotion), in both forms.
+template <typename Value, typename Rate>
+ColumnSource columnOf(DeclaredColumn column, Value value, Rate rate) {
+  ColumnSource source;
+  source.column = std::move(column);
+  source.value = [value](const SimTK::State& state) { return value(StateMotion(state)); };
+  source.rate = [rate](const SimTK::State& state) { return rate(StateMotion(state)); };
+  source.plainValue = [value](const SliderMotion& motion) { return value(motion); };
+  source.plainRate = [rate](const SliderMotion& motion) { return rate(motion); };
+  return source;
+}
 
 class AssembledSystem {
 public:

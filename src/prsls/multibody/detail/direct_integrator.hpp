@@ -47,6 +47,9 @@ public:
   /// The instant as a Simbody State realized through Acceleration (made on demand: the piston's
   /// bottom-stop reaction reads it).
   const SimTK::State& state();
+  /// Completes an interpolated snapshot (Sampler::interpolateInto without `exact`) from the
+  /// equations at its instant: the line tension and the declared columns without rates.
+  void complete(Snapshot& snap);
 
 private:
   class Stepper;
@@ -64,7 +67,7 @@ private:
   SimTK::State pattern_, realized_;
   bool realizedCurrent_ = false;
   Snapshot current_;
-  std::vector<double> powers_, interpolated_;
+  std::vector<double> powers_, interpolated_, completeQ_, completeU_;
 };
 
 }  // namespace prsls::multibody

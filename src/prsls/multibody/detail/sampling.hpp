@@ -46,10 +46,17 @@ public:
   /// Reads a snapshot off a state, realizing it through Acceleration if needed.
   Snapshot capture(const SimTK::State& state) const;
   /// The snapshot at t between two captured ones; `pattern` is a state of the system to realize
-  /// from where the tension needs it.
-  Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t, const SimTK::State& pattern) const;
+  /// from where the tension needs it. Without `exact`, what needs the equations at the instant
+  /// (rowsNeedEquations()) is left interpolated: for a snapshot made into a state, or completed
+  /// by the direct solver's equations.
+  Snapshot interpolate(const Snapshot& a, const Snapshot& b, double t, const SimTK::State& pattern,
+                       bool exact = true) const;
   /// The same into `snap`, reusing its storage (samples are the engine's hot loop).
-  void interpolateInto(const Snapshot& a, const Snapshot& b, double t, const SimTK::State& pattern, Snapshot& snap) const;
+  void interpolateInto(const Snapshot& a, const Snapshot& b, double t, const SimTK::State& pattern, Snapshot& snap,
+                       bool exact = true) const;
+  /// Rows need the equations at their instant: the line tension where the payload's side carries
+  /// more than gravity, the gas and the stops; declared columns without rates.
+  bool rowsNeedEquations() const { return !system_.payloadSideClosed() || hasRatelessColumns_; }
   /// A state at the instant of `snap`, on the pattern of `pattern`: event rows and the lock
   /// start from the dense output's fifth-order state, not the integrator's third-order one.
   SimTK::State stateFrom(const Snapshot& snap, const SimTK::State& pattern) const;

@@ -7,7 +7,9 @@
 /// velocity is its slider chain's Σ aₖ·uₖ and the mass matrix is constant,
 /// M_kl = Σᵢ mᵢ·(aₖ·a_l) over the bodies i whose chain holds both k and l; the couplings are
 /// linear, G·u = 0 with G constant. With the piston free or locked (its row then gone), the
-/// accelerations and the couplings' multipliers are linear in the generalized forces Q:
+/// accelerations and the couplings' multipliers are linear in the generalized forces Q (a
+/// line's coupling, the planar model's, is not linear: its row G(q) and its bias Ġ·u are formed
+/// at each evaluation, with M⁻¹ still constant):
 ///   M·u̇ = Q − Gᵀλ,  G·u̇ = 0   ⇒   λ = S⁻¹·G·M⁻¹·Q,  u̇ = M⁻¹·(Q − Gᵀλ),  S = G·M⁻¹·Gᵀ,
 /// (λ signed as Simbody's multipliers), so both matrices are computed once per lock. Q comes
 /// from the force elements' plain forms (slider_form.hpp): forces on the bodies' origins,
@@ -47,6 +49,9 @@ public:
     SliderMotion motion;
     SliderLoads loads;
     std::vector<double> forces, multipliers;
+    /// With a line: G (couplings × n, row-major), M⁻¹·Q, M⁻¹·Gᵀ (n × couplings), S and the bias
+    /// Ġ·u, and a line's own coordinates.
+    std::vector<double> rows, free, weighted, schur, bias, lineQ, lineU, lineZero;
   };
 
   /// The accelerations (m/s² along each slider) at time t, coordinates q and rates u (by body
@@ -57,9 +62,22 @@ public:
   void powers(const Workspace& w, double* power) const;
   /// The snapshot of the instant in `w` (after accelerations()), with the works done `works`.
   void snapshot(const Workspace& w, const double* works, bool pistonLocked, Snapshot& snap) const;
+  /// An interpolated snapshot's line tension and its declared columns without rates, from the
+  /// instant in `w` (after accelerations() at the snapshot's own coordinates and rates).
+  void completeRow(const Workspace& w, Snapshot& snap) const;
 
 private:
+  /// A line's coupling (line_coupling.hpp): its row among the couplings and its sliders' records.
+  struct LineRow {
+    std::size_t row;
+    const LineLengthCoupling* coupling;
+    std::vector<std::size_t> records;
+  };
   void fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const;
+  /// y = matrix·x for a row-major matrix of y.size() × bodies().
+  void multiply(const std::vector<double>& matrix, const std::vector<double>& x, std::vector<double>& y) const;
+  void solveWithLines(bool pistonLocked, Workspace& w) const;
+  double lineTension(const Workspace& w) const;
 
   const AssembledSystem& system_;
   std::size_t bodies_ = 0, couplings_ = 0, channels_ = 0;
@@ -69,6 +87,9 @@ private:
   std::vector<const SliderPower*> channelPowers_;  ///< null where a channel is not metered
   /// Per lock (0 free, 1 piston locked), row-major: u̇ = A·Q (n × n), λ = L·Q (couplings × n).
   std::vector<double> accelerationOf_[2], multiplierOf_[2];
+  std::vector<double> inverseMassOf_[2];  ///< M⁻¹ per lock (a locked piston's row and column zero)
+  std::vector<double> linearRows_;        ///< G's constant rows (a line's left zero), row-major
+  std::vector<LineRow> lines_;
 };
 
 }  // namespace prsls::multibody
