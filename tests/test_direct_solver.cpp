@@ -47,7 +47,8 @@ TEST(DirectSolver, SaysWhyAModelNeedsSimbody) {
   EXPECT_EQ(why("tustin-1994-04-20.yaml"), "");
   EXPECT_EQ(why("tustin-1994-04-20-friction.yaml"), "");
   EXPECT_EQ(why("heavy-pallet-2000lbf.yaml"), "");
-  EXPECT_NE(why("tustin-1994-04-20-elastic.yaml").find("stiff"), std::string::npos);
+  EXPECT_EQ(why("tustin-1994-04-20-elastic.yaml"), "");  // on BDF
+  EXPECT_EQ(why("tustin-1994-04-20-pod.yaml"), "");  // its spring-damper mount too
   EXPECT_EQ(why("tustin-1994-04-20-wind.yaml"), "");  // the planar model: its line and columns too
   EXPECT_NE(why("heavy-pallet-2000lbf-5000ft-altitude.yaml").find("phantom"), std::string::npos);
   EXPECT_NE(why("heavy-pallet-2000lbf-honeycomb.yaml"), "");
@@ -60,7 +61,8 @@ TEST(DirectSolver, SaysWhyAModelNeedsSimbody) {
 /// wind, the swing's columns).
 TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
   for (const std::string name : {"tustin-1994-04-20.yaml", "tustin-1994-04-20-friction.yaml", "heavy-pallet-2000lbf.yaml",
-                                 "tustin-1994-04-20-isothermal.yaml", "cargo-1500lbf.yaml", "tustin-1994-04-20-wind.yaml"}) {
+                                 "tustin-1994-04-20-isothermal.yaml", "cargo-1500lbf.yaml", "tustin-1994-04-20-wind.yaml",
+                                 "tustin-1994-04-20-elastic.yaml"}) {
     SCOPED_TRACE(name);
     Scenario scenario = shipped(name);
     if (name == "tustin-1994-04-20.yaml") scenario.retractor.valveOpeningTime = 0.05;  // the opening's rate terms too
@@ -107,6 +109,9 @@ TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
         }
       }
       EXPECT_EQ(direct.pistonLocked, simbody.pistonLocked);
+      if (locked) {
+        EXPECT_TRUE(near(equations.stopReaction(workspace), multibody::stopReaction(system, state), 1e-11, 1.0));
+      }
       EXPECT_EQ(direct.onTopStop, simbody.onTopStop);
     }
   }
@@ -195,17 +200,35 @@ TEST(DirectSolver, SeededRetractorsLandAsOnSimbodyAndTheAnalyticEngine) {
 }
 
 TEST(DirectSolver, AskedForOnAModelItCannotRunItRefusesNamingWhy) {
-  const Scenario elastic = shipped("tustin-1994-04-20-elastic.yaml");
+  Scenario orifice = shipped("tustin-1994-04-20.yaml");
+  orifice.retractor.valveModel = ValveModel::Orifice;
+  orifice.retractor.valveFlowDiameter = 0.25 * 0.0254;
+  orifice.retractor.valveDischargeCoefficient = 0.6;
+  orifice.retractor.cylinderDeadVolume = 2 * 0.0254 * 0.0254 * 0.0254;
   SimbodySettings direct;
   direct.solver = SimbodySettings::Solver::Direct;
   try {
-    runSimbody(elastic, direct);
+    runSimbody(orifice, direct);
     FAIL() << "ran";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("stiff"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("states of its own"), std::string::npos) << e.what();
   }
   // Automatic runs it on Simbody's integrators, as before.
-  EXPECT_EQ(runSimbody(elastic, SimbodySettings{}).endReason, runSimbody(elastic, onSimbody()).endReason);
+  EXPECT_EQ(runSimbody(orifice, SimbodySettings{}).endReason, runSimbody(orifice, onSimbody()).endReason);
+}
+
+/// The elastic Tustin (4-segment lines, an elastic riser, 0.1 s opening: stiff) on the direct
+/// solver's BDF: Simbody's BDF run's figures to 1e-6 (each is some 3e-7 from the converged
+/// answer), its ledger closed to 1e-7 of the gas's work.
+TEST(DirectSolver, TheElasticLinesRunOnTheDirectSolversBdfAsOnSimbodys) {
+  const Scenario elastic = shipped("tustin-1994-04-20-elastic.yaml");
+  const Summary direct = summarize(runSimbody(elastic)), simbody = summarize(runSimbody(elastic, onSimbody()));
+  ASSERT_EQ(direct.endReason, simbody.endReason);
+  EXPECT_LT(relative(*direct.strokeTime, *simbody.strokeTime), 1e-6);
+  EXPECT_LT(relative(direct.payloadSpeedAtEnd, simbody.payloadSpeedAtEnd), 1e-6);
+  EXPECT_LT(relative(direct.finalGasWork, simbody.finalGasWork), 1e-6);
+  EXPECT_LT(relative(direct.peakLineTension, simbody.peakLineTension), 1e-6);
+  EXPECT_LT(direct.maxEnergyResidual, 1e-7 * direct.finalGasWork);
 }
 
 

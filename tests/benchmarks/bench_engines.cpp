@@ -242,18 +242,22 @@ BENCHMARK(SimbodyRun)
     ->Unit(benchmark::kMillisecond);
 
 /// The elastic Tustin (canopy, 4-segment lines, valve opening) by M segments (range 0), on
-/// BDF (range 1 = 0) or RKF (1), 1 ms history.
+/// Simbody's BDF (range 1 = 0) or RKF (1), or the direct solver's BDF (2, what the engine picks),
+/// 1 ms history.
 void SimbodyElastic(benchmark::State& state) {
   prsls::Scenario scenario =
       prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20-elastic.yaml");
   scenario.suspensionLines->segments = static_cast<int>(state.range(0));
   prsls::SimbodySettings settings;
-  settings.integrator = state.range(1) ? prsls::SimbodySettings::Integrator::RungeKuttaFehlberg
-                                       : prsls::SimbodySettings::Integrator::CPodesBdf;
+  if (state.range(1) < 2)
+    settings.integrator = state.range(1) ? prsls::SimbodySettings::Integrator::RungeKuttaFehlberg
+                                         : prsls::SimbodySettings::Integrator::CPodesBdf;
   const prsls::SimbodyEngine engine(scenario, prsls::loadModelDescription(scenario.modelFile), settings);
   for (auto _ : state) benchmark::DoNotOptimize(engine.run());
 }
-BENCHMARK(SimbodyElastic)->Args({1, 0})->Args({4, 0})->Args({16, 0})->Args({4, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(SimbodyElastic)
+    ->Args({1, 0})->Args({4, 0})->Args({16, 0})->Args({4, 1})->Args({1, 2})->Args({4, 2})->Args({16, 2})
+    ->Unit(benchmark::kMillisecond);
 
 /// The planar model (the payload swings under the canopy on a line): the shipped 15 kn wind
 /// scenario with Dryden turbulence and a gust (range 0 = 0), or Tustin on the planar model in
@@ -271,6 +275,15 @@ void SimbodyPlanar(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(engine.run());
 }
 BENCHMARK(SimbodyPlanar)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
+
+/// The runs of a sweep case of the shipped elastic scenario (lines in 4 segments, a riser, 0.1 s
+/// opening: stiff), as a sweep runs them on the multibody engine.
+void SweepCaseElastic(benchmark::State& state) {
+  const prsls::Scenario scenario =
+      prsls::loadScenarioFile(std::string(PRSLS_SOURCE_DIR) + "/assets/scenarios/tustin-1994-04-20-elastic.yaml");
+  for (auto _ : state) benchmark::DoNotOptimize(prsls::caseRuns(prsls::Engine::Simbody, scenario));
+}
+BENCHMARK(SweepCaseElastic)->Unit(benchmark::kMillisecond);
 
 /// The three-mass Tustin with an orifice valve (0.25 in, Cd 0.6, 2 in^3 dead volume, 50 ms).
 void SimbodyOrifice(benchmark::State& state) {

@@ -425,31 +425,59 @@ SimTK::Real TensionLine::calcPotentialEnergy(const SimTK::State& state) const {
   return 0.5 * properties_.stiffness * s * s;
 }
 
-double TensionLine::springPower(const SimTK::State& state) const {
-  const double s = std::max(0.0, stretch(state));
-  return -properties_.stiffness * s * span_.rate(state);
+double TensionLine::springPowerAt(double length, double rate) const {
+  const double s = std::max(0.0, properties_.initialStretch + length - initialLength_);
+  return -properties_.stiffness * s * rate;
 }
+
+double TensionLine::springPowerRateAt(double length, double rate, double acceleration) const {
+  const double s = properties_.initialStretch + length - initialLength_;
+  if (!(s > 0)) return 0;
+  return -properties_.stiffness * (rate * rate + s * acceleration);
+}
+
+double TensionLine::damperPowerAt(double length, double rate) const {
+  const double s = std::max(0.0, properties_.initialStretch + length - initialLength_);
+  return -(tensionAt(length, rate) - properties_.stiffness * s) * rate;
+}
+
+double TensionLine::damperPowerRateAt(double length, double rate, double acceleration) const {
+  const double s = properties_.initialStretch + length - initialLength_;
+  if (!(s > 0)) return 0;
+  const Properties& p = properties_;
+  if (tensionAt(length, rate) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
+  return p.stiffness * (rate * rate + s * acceleration);                            // +k·s·ṡ while it recoils slack
+}
+
+double TensionLine::springPower(const SimTK::State& state) const { return springPowerAt(span_.length(state), span_.rate(state)); }
 
 double TensionLine::springPowerRate(const SimTK::State& state) const {
-  const double s = stretch(state);
-  if (!(s > 0)) return 0;
-  const double rate = span_.rate(state);
-  return -properties_.stiffness * (rate * rate + s * span_.acceleration(state));
+  return springPowerRateAt(span_.length(state), span_.rate(state), span_.acceleration(state));
 }
 
-double TensionLine::damperPower(const SimTK::State& state) const {
-  const double s = std::max(0.0, stretch(state));
-  return -(tension(state) - properties_.stiffness * s) * span_.rate(state);
-}
+double TensionLine::damperPower(const SimTK::State& state) const { return damperPowerAt(span_.length(state), span_.rate(state)); }
 
 double TensionLine::damperPowerRate(const SimTK::State& state) const {
-  const double s = stretch(state);
-  if (!(s > 0)) return 0;
-  const double rate = span_.rate(state);
-  const double acceleration = span_.acceleration(state);
-  const Properties& p = properties_;
-  if (tension(state) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
-  return p.stiffness * (rate * rate + s * acceleration);                      // +k·s·ṡ while it recoils slack
+  return damperPowerRateAt(span_.length(state), span_.rate(state), span_.acceleration(state));
+}
+
+void TensionLine::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
+  const double t = tensionAt(span_.length(motion), span_.rate(motion));
+  if (t == 0) return;
+  loads.onBody[motion.record(span_.lower)][2] += t;
+  loads.onBody[motion.record(span_.upper)][2] -= t;
+}
+
+double TensionLine::plainSpringPower(const SliderMotion& motion) const { return springPowerAt(span_.length(motion), span_.rate(motion)); }
+
+double TensionLine::plainSpringPowerRate(const SliderMotion& motion) const {
+  return springPowerRateAt(span_.length(motion), span_.rate(motion), span_.acceleration(motion));
+}
+
+double TensionLine::plainDamperPower(const SliderMotion& motion) const { return damperPowerAt(span_.length(motion), span_.rate(motion)); }
+
+double TensionLine::plainDamperPowerRate(const SliderMotion& motion) const {
+  return damperPowerRateAt(span_.length(motion), span_.rate(motion), span_.acceleration(motion));
 }
 
 WorkMeter::WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources,

@@ -40,16 +40,24 @@ public:
 /// One part of an element's power as a PowerSource of its own: an element that is both elastic
 /// and dissipative reports each part to its ledger channel through one of these.
 template <typename Element>
-class PowerOf : public PowerSource {
+class PowerOf : public PowerSource, public SliderPower {
 public:
   using Reading = double (Element::*)(const SimTK::State&) const;
-  PowerOf(const Element& element, Reading power, Reading rate) : element_(element), power_(power), rate_(rate) {}
+  /// The same readings of a plain motion (slider_form.hpp), where the element has them.
+  using PlainReading = double (Element::*)(const SliderMotion&) const;
+  PowerOf(const Element& element, Reading powerReading, Reading rateReading, PlainReading plainPower = nullptr,
+          PlainReading plainRate = nullptr)
+      : element_(element), power_(powerReading), rate_(rateReading), plainPower_(plainPower), plainRate_(plainRate) {}
   double calcPower(const SimTK::State& state) const override { return (element_.*power_)(state); }
   double calcPowerRate(const SimTK::State& state) const override { return (element_.*rate_)(state); }
+  bool hasPlainForm() const override { return plainPower_ != nullptr && plainRate_ != nullptr; }
+  double power(const SliderMotion& motion) const override { return (element_.*plainPower_)(motion); }
+  double powerRate(const SliderMotion& motion) const override { return (element_.*plainRate_)(motion); }
 
 private:
   const Element& element_;
   Reading power_, rate_;
+  PlainReading plainPower_, plainRate_;
 };
 
 /// An element's own continuous states (Simbody Z variables it allocates and whose derivatives it
@@ -334,6 +342,14 @@ struct VerticalSpan {
   double length(const SimTK::State& state) const;       ///< m
   double rate(const SimTK::State& state) const;         ///< m/s, state at Velocity
   double acceleration(const SimTK::State& state) const; ///< m/s², state at Acceleration
+  /// The same of a plain motion.
+  double length(const SliderMotion& motion) const {
+    return motion.originLocation(upper)[2] - motion.originLocation(lower)[2];
+  }
+  double rate(const SliderMotion& motion) const { return motion.originVelocity(upper)[2] - motion.originVelocity(lower)[2]; }
+  double acceleration(const SliderMotion& motion) const {
+    return motion.originAcceleration(upper)[2] - motion.originAcceleration(lower)[2];
+  }
 };
 
 /// A suspension line (or a bundle of them, or one segment of a lumped line): a tension-only
@@ -342,7 +358,7 @@ struct VerticalSpan {
 /// positive, else 0: a slack line carries nothing, and a taut one never pushes. Its power
 /// −T·ṡ splits into the spring's (−k·s₊·ṡ, the change of its elastic energy ½k·s₊²) and the
 /// damper's (the rest, never positive), which the ledger keeps apart.
-class TensionLine : public SimTK::Force::Custom::Implementation {
+class TensionLine : public SimTK::Force::Custom::Implementation, public SliderForce {
 public:
   struct Properties {
     double stiffness = 0;        ///< k, N/m
@@ -375,13 +391,26 @@ public:
   /// The damper's, −(T − k·s₊)·ṡ, and its rate.
   double damperPower(const SimTK::State& state) const;
   double damperPowerRate(const SimTK::State& state) const;
+  /// The plain form: the same of a plain motion.
+  PRSLS_INTERNAL void addLoads(const SliderMotion& motion, SliderLoads& loads) const override;
+  PRSLS_INTERNAL double plainSpringPower(const SliderMotion& motion) const;
+  PRSLS_INTERNAL double plainSpringPowerRate(const SliderMotion& motion) const;
+  PRSLS_INTERNAL double plainDamperPower(const SliderMotion& motion) const;
+  PRSLS_INTERNAL double plainDamperPowerRate(const SliderMotion& motion) const;
 
 private:
+  /// The powers and their rates from the span's length, its rate and its acceleration.
+  PRSLS_INTERNAL double springPowerAt(double length, double rate) const;
+  PRSLS_INTERNAL double springPowerRateAt(double length, double rate, double acceleration) const;
+  PRSLS_INTERNAL double damperPowerAt(double length, double rate) const;
+  PRSLS_INTERNAL double damperPowerRateAt(double length, double rate, double acceleration) const;
   VerticalSpan span_;
   Properties properties_;
   double initialLength_;  ///< the span at valve opening, m
-  PowerOf<TensionLine> elastic_{*this, &TensionLine::springPower, &TensionLine::springPowerRate};
-  PowerOf<TensionLine> damping_{*this, &TensionLine::damperPower, &TensionLine::damperPowerRate};
+  PowerOf<TensionLine> elastic_{*this, &TensionLine::springPower, &TensionLine::springPowerRate,
+                                &TensionLine::plainSpringPower, &TensionLine::plainSpringPowerRate};
+  PowerOf<TensionLine> damping_{*this, &TensionLine::damperPower, &TensionLine::damperPowerRate,
+                                &TensionLine::plainDamperPower, &TensionLine::plainDamperPowerRate};
 };
 
 /// Integrates the power of each source into an auxiliary state variable z_i (the work done

@@ -99,7 +99,8 @@ private:
   /// The integrator's operations the flight needs, on Simbody's integrator or the direct one.
   void initializeAt(const State& state);
   Snapshot currentSnapshot() const;
-  const State& advancedState();
+  /// The locked piston's stop reaction at an instant (piston_stops.hpp), N.
+  double reactionAt(const Snapshot& instant);
   const State& pattern() const;
   bool pistonLocked() const;
   /// A row between the steps' snapshots, its tension and rateless columns the equations' own at
@@ -226,9 +227,12 @@ void Integration::chooseIntegrator() {
   if (equations_) {
     // Steps capped as Simbody's are when rows are sampled (the quintic rows' accuracy).
     const double cap = interval_ > 0 ? settings.maxStepWhenSampling : 0.0;
-    // An accuracy asked for beyond the direct solver's own tolerance tightens it too.
-    const double tolerance = std::min(settings.directTolerance, settings.accuracy);
-    direct_ = std::make_unique<multibody::DirectIntegrator>(sys_, sampler_, *equations_, tolerance, 1e-2 * tolerance, cap);
+    // An accuracy asked for beyond the direct solver's own tolerance tightens it too. Stiff
+    // models (elastic lines, springs) on BDF at its own accuracy.
+    const bool stiff = sys_.stiff();
+    const double tolerance = stiff ? settings.bdfAccuracy : std::min(settings.directTolerance, settings.accuracy);
+    direct_ =
+        std::make_unique<multibody::DirectIntegrator>(sys_, *equations_, tolerance, 1e-2 * tolerance, cap, stiff);
     forkPending_ = forks_.atGround && forks_.groundHeight;
     return;
   }
@@ -265,7 +269,12 @@ Snapshot Integration::currentSnapshot() const {
   return direct_ ? direct_->snapshot() : sampler_.capture(integrator_->getState());
 }
 
-const State& Integration::advancedState() { return direct_ ? direct_->state() : integrator_->getAdvancedState(); }
+double Integration::reactionAt(const Snapshot& instant) {
+  if (direct_) return direct_->stopReaction(instant);
+  // The integrator's own state at its step's end; a state made from the dense output elsewhere.
+  if (instant.time == integrator_->getAdvancedState().getTime()) return stopReaction(sys_, integrator_->getAdvancedState());
+  return stopReaction(sys_, sampler_.stateFrom(instant, pattern()));
+}
 
 const State& Integration::pattern() const { return direct_ ? direct_->pattern() : integrator_->getAdvancedState(); }
 
@@ -553,14 +562,12 @@ bool Integration::handleEvent(const Snapshot& advanced, long pass) {
 /// bisection on states from the dense output (the reaction is not linear in time: a valve
 /// still opening makes it fall as a cubic).
 bool Integration::releaseFromBottomStop(const Snapshot& advanced) {
-  if (!onBottomStop_ || pistonHeldShut_ || !(stopReaction(sys_, advancedState()) < 0)) return false;
+  if (!onBottomStop_ || pistonHeldShut_ || !(reactionAt(advanced) < 0)) return false;
   const State& pattern = this->pattern();
   const double release = util::bisectBracket(
       previous_.time, advanced.time,
-      [&](double t) {
-        return stopReaction(sys_, sampler_.stateFrom(sampler_.interpolate(previous_, advanced, t, pattern, false), pattern)) > 0;
-      },
-      60, [](double t) { return 1e-14 * (1 + t); });
+      [&](double t) { return reactionAt(sampler_.interpolate(previous_, advanced, t, pattern, false)) > 0; }, 60,
+      [](double t) { return 1e-14 * (1 + t); });
   const Snapshot atRelease = sampler_.interpolate(previous_, advanced, release, pattern, false);
   sampleUpTo(recording_, advanced, release);
   State freed = sampler_.stateFrom(atRelease, pattern);

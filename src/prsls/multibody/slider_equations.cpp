@@ -23,7 +23,6 @@ public:
 }  // namespace
 
 std::string SliderEquations::whyNotDirect(const AssembledSystem& system) {
-  if (system.stiff()) return "its stiff elements (elastic lines, springs, an orifice's gas) want an implicit integrator";
   if (system.pad()) return "the landing pad's states and events are Simbody's";
   if (system.stateCount() > 0) return "an element has continuous states of its own";
   for (const ColumnSource& column : system.columns())
@@ -71,13 +70,15 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
     channelPowers_.push_back(meter.metered(c) ? dynamic_cast<const SliderPower*>(meter.sources()[c]) : nullptr);
 
   // The constant mass matrix and coupling rows, then per lock the two solution matrices.
-  const auto n = static_cast<Eigen::Index>(bodies_), m = static_cast<Eigen::Index>(couplings_);
-  Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n, n);
+  const auto n = static_cast<::Eigen::Index>(bodies_), m = static_cast<::Eigen::Index>(couplings_);
+  ::Eigen::MatrixXd mass = ::Eigen::MatrixXd::Zero(n, n);
   for (std::size_t i = 0; i < bodies_; ++i)
     for (std::size_t k : chains_[i])
       for (std::size_t l : chains_[i])
-        mass(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(l)) += bodies[i].mass * dot(bodies[k].axis, bodies[l].axis);
-  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(m, n);
+        mass(static_cast<::Eigen::Index>(k), static_cast<::Eigen::Index>(l)) += bodies[i].mass * dot(bodies[k].axis, bodies[l].axis);
+  for (::Eigen::Index r = 0; r < n; ++r)
+    for (::Eigen::Index c = 0; c < n; ++c) mass_.push_back(mass(r, c));
+  ::Eigen::MatrixXd rows = ::Eigen::MatrixXd::Zero(m, n);
   for (std::size_t r = 0; r < couplings_; ++r) {
     const CouplingRecord& coupling = system.couplings()[r];
     std::vector<std::size_t> records;
@@ -87,28 +88,28 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
       continue;
     }
     for (std::size_t j = 0; j < coupling.bodies.size(); ++j)
-      rows(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(records[j])) += coupling.coefficients[j];
+      rows(static_cast<::Eigen::Index>(r), static_cast<::Eigen::Index>(records[j])) += coupling.coefficients[j];
   }
   linearRows_.assign(static_cast<std::size_t>(m * n), 0.0);
-  for (Eigen::Index r = 0; r < m; ++r)
-    for (Eigen::Index c = 0; c < n; ++c) linearRows_[static_cast<std::size_t>(r * n + c)] = rows(r, c);
+  for (::Eigen::Index r = 0; r < m; ++r)
+    for (::Eigen::Index c = 0; c < n; ++c) linearRows_[static_cast<std::size_t>(r * n + c)] = rows(r, c);
   for (int locked = 0; locked < 2; ++locked) {
     // A locked piston's slider drops out: its acceleration is zero and no force moves it.
-    Eigen::MatrixXd keep = Eigen::MatrixXd::Identity(n, n);
-    if (locked) keep(static_cast<Eigen::Index>(system.pistonIndex()), static_cast<Eigen::Index>(system.pistonIndex())) = 0;
-    const Eigen::MatrixXd reduced = keep * mass * keep + (Eigen::MatrixXd::Identity(n, n) - keep);
-    const Eigen::MatrixXd inverse = keep * reduced.inverse() * keep;
-    for (Eigen::Index r = 0; r < n; ++r)
-      for (Eigen::Index c = 0; c < n; ++c) inverseMassOf_[locked].push_back(inverse(r, c));
+    ::Eigen::MatrixXd keep = ::Eigen::MatrixXd::Identity(n, n);
+    if (locked) keep(static_cast<::Eigen::Index>(system.pistonIndex()), static_cast<::Eigen::Index>(system.pistonIndex())) = 0;
+    const ::Eigen::MatrixXd reduced = keep * mass * keep + (::Eigen::MatrixXd::Identity(n, n) - keep);
+    const ::Eigen::MatrixXd inverse = keep * reduced.inverse() * keep;
+    for (::Eigen::Index r = 0; r < n; ++r)
+      for (::Eigen::Index c = 0; c < n; ++c) inverseMassOf_[locked].push_back(inverse(r, c));
     if (!lines_.empty()) continue;
-    const Eigen::MatrixXd g = rows * keep;
-    const Eigen::MatrixXd schur = g * inverse * g.transpose();
-    const Eigen::MatrixXd multiplier = schur.ldlt().solve(g * inverse);  // λ = S⁻¹·G·M⁻¹·Q
-    const Eigen::MatrixXd acceleration = inverse - inverse * g.transpose() * multiplier;
-    for (Eigen::Index r = 0; r < n; ++r)
-      for (Eigen::Index c = 0; c < n; ++c) accelerationOf_[locked].push_back(acceleration(r, c));
-    for (Eigen::Index r = 0; r < m; ++r)
-      for (Eigen::Index c = 0; c < n; ++c) multiplierOf_[locked].push_back(multiplier(r, c));
+    const ::Eigen::MatrixXd g = rows * keep;
+    const ::Eigen::MatrixXd schur = g * inverse * g.transpose();
+    const ::Eigen::MatrixXd multiplier = schur.ldlt().solve(g * inverse);  // λ = S⁻¹·G·M⁻¹·Q
+    const ::Eigen::MatrixXd acceleration = inverse - inverse * g.transpose() * multiplier;
+    for (::Eigen::Index r = 0; r < n; ++r)
+      for (::Eigen::Index c = 0; c < n; ++c) accelerationOf_[locked].push_back(acceleration(r, c));
+    for (::Eigen::Index r = 0; r < m; ++r)
+      for (::Eigen::Index c = 0; c < n; ++c) multiplierOf_[locked].push_back(multiplier(r, c));
   }
 }
 
@@ -116,7 +117,7 @@ SliderEquations::Workspace::Workspace(const SliderEquations& equations)
     : motion(equations.recordOf_, equations.bodies_), loads(equations.bodies_), forces(equations.bodies_),
       multipliers(equations.couplings_), rows(equations.linearRows_), free(equations.bodies_),
       weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
-      bias(equations.couplings_) {}
+      bias(equations.couplings_), pistonColumn(equations.couplings_) {}
 
 void SliderEquations::fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const {
   const std::vector<BodyRecord>& bodies = system_.bodies();
@@ -186,6 +187,7 @@ void SliderEquations::solveWithLines(bool pistonLocked, Workspace& w) const {
     for (std::size_t j = 0; j < k; ++j) w.rows[line.row * n + line.records[j]] += row[j];
     w.bias[line.row] = line.coupling->violationAcceleration(w.lineQ, w.lineU, w.lineZero);
   }
+  for (std::size_t r = 0; r < m; ++r) w.pistonColumn[r] = w.rows[r * n + system_.pistonIndex()];
   if (pistonLocked)
     for (std::size_t r = 0; r < m; ++r) w.rows[r * n + system_.pistonIndex()] = 0;
   const std::vector<double>& inverse = inverseMassOf_[pistonLocked ? 1 : 0];
@@ -244,6 +246,18 @@ void SliderEquations::completeRow(const Workspace& w, Snapshot& snap) const {
   const std::vector<ColumnSource>& columns = system_.columns();
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (!columns[c].rate) snap.columns[c].value = columns[c].plainValue(w.motion);
+}
+
+double SliderEquations::stopReaction(const Workspace& w) const {
+  const std::size_t p = system_.pistonIndex();
+  double reaction = -w.forces[p];
+  for (std::size_t c = 0; c < bodies_; ++c) reaction += mass_[p * bodies_ + c] * w.motion.udot[c];
+  for (std::size_t r = 0; r < couplings_; ++r) {
+    // G's piston column: the linear rows' own, or a line's at this instant (formed by the solve).
+    const double g = lines_.empty() ? linearRows_[r * bodies_ + p] : w.pistonColumn[r];
+    reaction += g * w.multipliers[r];
+  }
+  return reaction;
 }
 
 void SliderEquations::powers(const Workspace& w, double* power) const {

@@ -10,6 +10,10 @@
 /// output anyway, so a step merely carries it, and the run with a ground and the one past it
 /// take the same steps to the last bit.
 ///
+/// A stiff model (elastic lines, springs) is integrated instead by CPodes' BDF (Simbody's own
+/// SUNDIALS-derived integrator, used directly on the equations: variable order, Newton with a
+/// dense Jacobian by differences of the direct equations, reused over many steps).
+///
 /// State vector: each slider's coordinate (m), then each one's rate (m/s), then each ledger
 /// channel's work (J); a locked piston's coordinate and rate stay where its stop holds them.
 
@@ -27,9 +31,9 @@ namespace prsls::multibody {
 class DirectIntegrator {
 public:
   /// Tolerances of the error control, relative and absolute (SI units of each state); steps at
-  /// most `maxStep` s (0: no cap).
-  DirectIntegrator(const AssembledSystem& system, const Sampler& sampler, const SliderEquations& equations,
-                   double relativeTolerance, double absoluteTolerance, double maxStep);
+  /// most `maxStep` s (0: no cap); `stiff`: BDF instead of Dormand–Prince.
+  DirectIntegrator(const AssembledSystem& system, const SliderEquations& equations, double relativeTolerance,
+                   double absoluteTolerance, double maxStep, bool stiff = false);
   ~DirectIntegrator();
   DirectIntegrator(const DirectIntegrator&) = delete;
   DirectIntegrator& operator=(const DirectIntegrator&) = delete;
@@ -44,28 +48,30 @@ public:
   bool pistonLocked() const { return locked_; }
   /// A state of the system with the piston's lock as it is: states made from snapshots copy it.
   const SimTK::State& pattern() const { return pattern_; }
-  /// The instant as a Simbody State realized through Acceleration (made on demand: the piston's
-  /// bottom-stop reaction reads it).
-  const SimTK::State& state();
+  /// The locked piston's stop reaction at an instant (slider_equations.hpp), N.
+  double stopReaction(const Snapshot& snap);
   /// Completes an interpolated snapshot (Sampler::interpolateInto without `exact`) from the
   /// equations at its instant: the line tension and the declared columns without rates.
   void complete(Snapshot& snap);
 
 private:
   class Stepper;
-  void derivatives(const std::vector<double>& y, std::vector<double>& rate, double t);
+  class Bdf;
+  void derivatives(const double* y, double* rate, double t);
+  void derivatives(const std::vector<double>& y, std::vector<double>& rate, double t) { derivatives(y.data(), rate.data(), t); }
   void snapshotAt(const std::vector<double>& y, double t);
+  /// The equations at a snapshot's instant, into the workspace.
+  void evaluateAt(const Snapshot& snap);
 
   const AssembledSystem& system_;
-  const Sampler& sampler_;
   const SliderEquations& equations_;
   std::unique_ptr<Stepper> stepper_;
+  std::unique_ptr<Bdf> bdf_;
   SliderEquations::Workspace workspace_;
   std::size_t bodies_, channels_;
   bool locked_ = false;
   double initialStep_;
-  SimTK::State pattern_, realized_;
-  bool realizedCurrent_ = false;
+  SimTK::State pattern_;
   Snapshot current_;
   std::vector<double> powers_, interpolated_, completeQ_, completeU_;
 };

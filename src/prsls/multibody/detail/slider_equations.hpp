@@ -51,13 +51,17 @@ public:
     std::vector<double> forces, multipliers;
     /// With a line: G (couplings × n, row-major), M⁻¹·Q, M⁻¹·Gᵀ (n × couplings), S and the bias
     /// Ġ·u, and a line's own coordinates.
-    std::vector<double> rows, free, weighted, schur, bias, lineQ, lineU, lineZero;
+    std::vector<double> rows, free, weighted, schur, bias, lineQ, lineU, lineZero, pistonColumn;
   };
 
   /// The accelerations (m/s² along each slider) at time t, coordinates q and rates u (by body
   /// record; a locked piston's rate is zero), and the multipliers, in `w`; then `w.motion` holds
   /// the whole motion (accelerations included).
   void accelerations(double t, const double* q, const double* u, bool pistonLocked, Workspace& w) const;
+  /// The force a locked piston's stop exerts on it along its travel at the instant in `w` (after
+  /// accelerations() with the piston locked), N, positive pushing it toward retraction: what its
+  /// row of M·u̇ = Q − Gᵀλ + R leaves (piston_stops.hpp's stopReaction, without a realization).
+  double stopReaction(const Workspace& w) const;
   /// Each ledger channel's power (W) at the motion in `w` (after accelerations()).
   void powers(const Workspace& w, double* power) const;
   /// The snapshot of the instant in `w` (after accelerations()), with the works done `works`.
@@ -88,6 +92,7 @@ private:
   /// Per lock (0 free, 1 piston locked), row-major: u̇ = A·Q (n × n), λ = L·Q (couplings × n).
   std::vector<double> accelerationOf_[2], multiplierOf_[2];
   std::vector<double> inverseMassOf_[2];  ///< M⁻¹ per lock (a locked piston's row and column zero)
+  std::vector<double> mass_;              ///< M, row-major
   std::vector<double> linearRows_;        ///< G's constant rows (a line's left zero), row-major
   std::vector<LineRow> lines_;
 };
