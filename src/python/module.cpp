@@ -101,7 +101,7 @@ struct RunOptions {
   std::string engine = "auto";
   SimulationOverrides simulation;
   std::optional<double> accuracy;
-  std::string integrator, outputInterval, targetSpeed;
+  std::string integrator, solver, outputInterval, targetSpeed;
 };
 
 /// The scenario with the options' overrides, the engine they choose and its settings.
@@ -133,6 +133,12 @@ Prepared prepare(const PyScenario& s, const RunOptions& options) {
   p.settings.integrator = options.integrator == "bdf"   ? Choice::CPodesBdf
                           : options.integrator == "rkf" ? Choice::RungeKuttaFehlberg
                                                         : Choice::Automatic;
+  using Solver = SimbodySettings::Solver;
+  if (!options.solver.empty() && options.solver != "auto" && options.solver != "direct" && options.solver != "simbody")
+    throw InputError("", 0, "solver", "expected auto, direct or simbody, got '" + options.solver + "'");
+  p.settings.solver = options.solver == "direct"    ? Solver::Direct
+                      : options.solver == "simbody" ? Solver::Simbody
+                                                    : Solver::Automatic;
   if (!options.outputInterval.empty()) p.settings.outputInterval = parseDuration(options.outputInterval, "output_interval");
   boundHistoryRows(p.engine, p.scenario, p.settings, !options.outputInterval.empty());
   if (!options.targetSpeed.empty()) p.targetSpeed = parseSpeed(options.targetSpeed, "target_speed");
@@ -441,12 +447,14 @@ PYBIND11_MODULE(_core, m) {
   const auto options = [](const std::string& engine, const std::optional<std::string>& formulation,
                           const std::optional<std::string>& scheme, const std::optional<std::string>& pistonStep,
                           const std::optional<double>& accuracy, const std::optional<std::string>& integrator,
-                          const std::optional<std::string>& outputInterval, const std::optional<std::string>& targetSpeed) {
+                          const std::optional<std::string>& solver, const std::optional<std::string>& outputInterval,
+                          const std::optional<std::string>& targetSpeed) {
     RunOptions o;
     o.engine = engine;
     o.simulation = {formulation.value_or(""), scheme.value_or(""), pistonStep.value_or("")};
     o.accuracy = accuracy;
     o.integrator = integrator.value_or("");
+    o.solver = solver.value_or("");
     o.outputInterval = outputInterval.value_or("");
     o.targetSpeed = targetSpeed.value_or("");
     return o;
@@ -456,15 +464,15 @@ PYBIND11_MODULE(_core, m) {
       [options](const PyScenario& s, const std::string& engine, const std::optional<std::string>& formulation,
                 const std::optional<std::string>& scheme, const std::optional<std::string>& pistonStep,
                 const std::optional<double>& accuracy, const std::optional<std::string>& integrator,
-                const std::optional<std::string>& outputInterval, const std::optional<std::string>& targetSpeed,
-                const std::optional<std::string>& out, bool force) {
-        return run(s, options(engine, formulation, scheme, pistonStep, accuracy, integrator, outputInterval, targetSpeed),
+                const std::optional<std::string>& solver, const std::optional<std::string>& outputInterval,
+                const std::optional<std::string>& targetSpeed, const std::optional<std::string>& out, bool force) {
+        return run(s, options(engine, formulation, scheme, pistonStep, accuracy, integrator, solver, outputInterval, targetSpeed),
                    out, force);
       },
       py::arg("scenario"), py::kw_only(), py::arg("engine") = "auto", py::arg("formulation") = py::none(),
       py::arg("scheme") = py::none(), py::arg("piston_step") = py::none(), py::arg("accuracy") = py::none(),
-      py::arg("integrator") = py::none(), py::arg("output_interval") = py::none(), py::arg("target_speed") = py::none(),
-      py::arg("out") = py::none(), py::arg("force") = false,
+      py::arg("integrator") = py::none(), py::arg("solver") = py::none(), py::arg("output_interval") = py::none(),
+      py::arg("target_speed") = py::none(), py::arg("out") = py::none(), py::arg("force") = false,
       "Runs a scenario as `prsls run` does (the GIL released); out= writes the same files");
   m.def(
       "activation",
@@ -472,18 +480,19 @@ PYBIND11_MODULE(_core, m) {
                 const py::object& altimeterError, const py::object& cliffMargin, const py::object& altimeterSd,
                 const std::optional<std::string>& targetSpeed, const std::string& engine,
                 const std::optional<std::string>& formulation, const std::optional<std::string>& scheme,
-                const std::optional<double>& accuracy, const std::optional<std::string>& integrator, long triggerDraws,
-                const std::optional<std::string>& out, bool force) {
+                const std::optional<double>& accuracy, const std::optional<std::string>& integrator,
+                const std::optional<std::string>& solver, long triggerDraws, const std::optional<std::string>& out, bool force) {
         if (triggerDraws < 0 || triggerDraws > 1000000)
           throw InputError("", 0, "trigger_draws", "expected a whole number from 0 to 1000000");
-        return activation(s, options(engine, formulation, scheme, std::nullopt, accuracy, integrator, std::nullopt, targetSpeed),
+        return activation(s,
+                          options(engine, formulation, scheme, std::nullopt, accuracy, integrator, solver, std::nullopt, targetSpeed),
                           from, to, step, altimeterError, cliffMargin, altimeterSd, triggerDraws, out, force);
       },
       py::arg("scenario"), py::kw_only(), py::arg("from_") = py::none(), py::arg("to") = py::none(),
       py::arg("step") = py::none(), py::arg("altimeter_error") = py::none(), py::arg("cliff_margin") = py::none(),
       py::arg("altimeter_sd") = py::none(), py::arg("target_speed") = py::none(), py::arg("engine") = "auto",
       py::arg("formulation") = py::none(), py::arg("scheme") = py::none(), py::arg("accuracy") = py::none(),
-      py::arg("integrator") = py::none(), py::arg("trigger_draws") = 0, py::arg("out") = py::none(),
+      py::arg("integrator") = py::none(), py::arg("solver") = py::none(), py::arg("trigger_draws") = 0, py::arg("out") = py::none(),
       py::arg("force") = false,
       "Impact speed against activation height, as `prsls activation`: activation.json's keys and the grid as arrays");
   m.def("sweep", &sweep, py::arg("file"), py::kw_only(), py::arg("threads") = 1, py::arg("engine") = py::none(),

@@ -63,6 +63,16 @@ def test_a_run_is_the_programs_summary_and_history_on_every_shipped_scenario(pat
     assert result.end_reason == result.summary["end_reason"]
 
 
+def test_the_multibody_solvers_give_one_answer_and_direct_is_the_default():
+    scenario = prsls.Scenario.load(TUSTIN)
+    direct = prsls.run(scenario, engine="simbody")
+    chosen = prsls.run(scenario, engine="simbody", solver="direct")
+    reference = prsls.run(scenario, engine="simbody", solver="simbody")
+    assert direct.summary == chosen.summary
+    for key in ("end_time_s", "gas_work_at_end_inlbf", "payload_speed_at_end_in_s"):
+        assert abs(direct.summary[key] - reference.summary[key]) <= 1e-6 * abs(reference.summary[key])
+
+
 def test_out_writes_the_files_the_program_writes(tmp_path):
     program("run", TUSTIN, "--out", str(tmp_path / "cli"))
     prsls.run(prsls.Scenario.load(TUSTIN), out=str(tmp_path / "py"))
@@ -118,7 +128,8 @@ def test_options_are_the_programs_and_bad_ones_are_refused_by_name(tmp_path):
     with open(tmp_path / "cli" / "summary.json") as f:
         assert mine.summary == json.load(f)
     for keyword, value, key in [("accuracy", 1.0, "accuracy"), ("engine", "fortran", "engine"),
-                                ("scheme", "euler", "--scheme"), ("integrator", "rk4", "integrator")]:
+                                ("scheme", "euler", "--scheme"), ("integrator", "rk4", "integrator"),
+                                ("solver", "fortran", "solver")]:
         with pytest.raises(prsls.InputError) as raised:
             prsls.run(scenario, **{keyword: value})
         assert raised.value.key == key
