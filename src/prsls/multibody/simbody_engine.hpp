@@ -5,8 +5,9 @@
 /// elements for gas and drag, the parachute's apparent mass as its inertia. It computes the
 /// consistent formulation (the piston slides on the cylinder).
 ///
-/// Build once, run many times: the constructor builds and realizes the Simbody system;
-/// run() integrates a fresh state and shares nothing mutable between calls.
+/// Build once, run many times: the constructor builds and realizes the Simbody system (and,
+/// where the model allows, assembles its equations for the direct solver: SimbodySettings::
+/// solver); run() integrates a fresh state and shares nothing mutable between calls.
 
 #include <functional>
 #include <memory>

@@ -12,7 +12,10 @@
 ///
 /// A stiff model (elastic lines, springs) is integrated instead by CPodes' BDF (Simbody's own
 /// SUNDIALS-derived integrator, used directly on the equations: variable order, Newton with a
-/// dense Jacobian by differences of the direct equations, reused over many steps).
+/// dense Jacobian by differences of the direct equations, reused over many steps). Four fifths
+/// of such a run is CPodes' own SimTK::Vector arithmetic; Debian's SUNDIALS CVODE on plain
+/// arrays would not have it, but libSimTKmath exports SUNDIALS 2's N_V* functions under the
+/// names CVODE 6 uses, so the two cannot share a process.
 ///
 /// State vector: each slider's coordinate (m), then each one's rate (m/s), then each ledger
 /// channel's work (J); a locked piston's coordinate and rate stay where its stop holds them.
