@@ -234,9 +234,11 @@ void Integration::chooseIntegrator() {
     direct_ =
         std::make_unique<multibody::DirectIntegrator>(sys_, *equations_, tolerance, 1e-2 * tolerance, cap, stiff);
     forkPending_ = forks_.atGround && forks_.groundHeight;
+    run_.integrator = stiff ? "direct solver, BDF" : "direct solver, Dormand-Prince";
     return;
   }
   implicit_ = settings.integrator == Choice::CPodesBdf || (settings.integrator == Choice::Automatic && sys_.stiff());
+  run_.integrator = implicit_ ? "Simbody's CPodes BDF" : "Simbody's Runge-Kutta-Fehlberg";
   if (implicit_)
     integrator_ = std::make_unique<CPodesIntegrator>(sys_.system(), CPodes::BDF, CPodes::Newton);
   else

@@ -259,7 +259,8 @@ std::string summaryTable(const Summary& s) {
   row("outcome", std::string(toString(s.outcome)) +
                      (s.impact ? " (the goal: " + speedForPeople(s.targetSpeed) + ")"
                                : s.outcome == Outcome::NotLanded ? " (no ground: no activation height)" : ""));
-  row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps");
+  row("end", std::string(toString(s.endReason)) + " after " + std::to_string(s.steps) + " steps" +
+                 (s.integrator.empty() ? "" : " (" + s.integrator + ")"));
   row("energy residual (max)", formatForPeople(inchPounds(s.maxEnergyResidual), 3) + " in-lbf of " +
                                    formatForPeople(inchPounds(s.finalGasWork), 5) + " in-lbf gas work");
   for (const std::string& warning : summaryWarnings(s)) out << "  warning: " << warning << '\n';

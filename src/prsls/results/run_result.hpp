@@ -103,6 +103,9 @@ struct RunResult {
   /// The integrator steps a time-stepping engine took, where its rows are samples of its dense
   /// output rather than steps (the multibody engine); the summary's `steps` reports these.
   std::optional<long> integratorSteps;
+  /// Which integrator took those steps, in words (the multibody engine's: its direct solver's
+  /// or Simbody's); empty for the analytic engines, whose scheme the summary names.
+  std::string integrator;
   std::vector<Station> history;
   EndReason endReason = EndReason::FullStroke;
   /// Set when the physics keeps the piston short of the stroke: the point where it stopped

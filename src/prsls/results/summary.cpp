@@ -60,6 +60,7 @@ Summary summarize(const RunResult& run, double targetSpeed) {
   s.finalPistonDisplacement = last.motion.pistonDisplacement;
   s.finalGasWork = last.gasWork;
   s.steps = static_cast<int>(run.integratorSteps.value_or(last.step));
+  s.integrator = run.integrator;
   if (run.lock)
     s.strokeTime = run.lock->time;
   else if (s.fullStroke)

@@ -42,6 +42,7 @@ struct Summary {
   double energyResidualShare = 0;
   double finalGasWork = 0;
   int steps = 0;
+  std::string integrator;  ///< RunResult::integrator
   std::optional<RunResult::Lock> lock;
   std::optional<RunResult::Impact> impact;
   double peakPayloadDeceleration = 0;  ///< m/s², the payload's largest upward acceleration
