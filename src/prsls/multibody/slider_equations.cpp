@@ -30,7 +30,7 @@ std::string SliderEquations::whyNotDirect(const AssembledSystem& system) {
       return "an element declares a history column read off Simbody states only";
   if (!system.airBodies().empty()) return "the air's phantom bodies keep a nonholonomic constraint";
   if (system.matter().getNumConstraints() != static_cast<int>(system.couplings().size()))
-    return "the model has constraints besides its linear couplings";
+    return "the model has constraints besides its couplings";
   const GeneralForceSubsystem& forces = system.forceSubsystem();
   for (int i = 0; i < forces.getNumForces(); ++i) {
     const Force& force = forces.getForce(ForceIndex(i));
