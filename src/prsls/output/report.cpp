@@ -184,7 +184,8 @@ std::string verdictInWords(const Summary& s) {
 
 Headline runHeadline(const Summary& s) {
   Headline h;
-  h.subject = s.scenario + ": " + s.engine + " engine, " + s.formulation + " formulation, " + s.gasProcess + " gas";
+  h.subject = s.scenario + ": " + s.engine + " engine" + (s.integrator.empty() ? "" : " (" + s.integrator + ")") + ", " +
+              s.formulation + " formulation, " + s.gasProcess + " gas";
   h.verdict = verdictInWords(s);
   // Only an impact is judged against the goal: without a ground the least speed is no landing.
   h.numbers.push_back({"outcome", std::string(toString(s.outcome)) +
