@@ -127,18 +127,12 @@ Prepared prepare(const PyScenario& s, const RunOptions& options) {
       throw InputError("", 0, "accuracy", "expected a number from 1e-12 to 0.01");
     p.settings.accuracy = p.settings.bdfAccuracy = *options.accuracy;
   }
-  using Choice = SimbodySettings::Integrator;
-  if (!options.integrator.empty() && options.integrator != "auto" && options.integrator != "rkf" && options.integrator != "bdf")
-    throw InputError("", 0, "integrator", "expected auto, rkf or bdf, got '" + options.integrator + "'");
-  p.settings.integrator = options.integrator == "bdf"   ? Choice::CPodesBdf
-                          : options.integrator == "rkf" ? Choice::RungeKuttaFehlberg
-                                                        : Choice::Automatic;
-  using Solver = SimbodySettings::Solver;
-  if (!options.solver.empty() && options.solver != "auto" && options.solver != "direct" && options.solver != "simbody")
-    throw InputError("", 0, "solver", "expected auto, direct or simbody, got '" + options.solver + "'");
-  p.settings.solver = options.solver == "direct"    ? Solver::Direct
-                      : options.solver == "simbody" ? Solver::Simbody
-                                                    : Solver::Automatic;
+  const auto integrator = integratorNamed(options.integrator);
+  if (!integrator) throw InputError("", 0, "integrator", "expected auto, rkf or bdf, got '" + options.integrator + "'");
+  p.settings.integrator = *integrator;
+  const auto solver = solverNamed(options.solver);
+  if (!solver) throw InputError("", 0, "solver", "expected auto, direct or simbody, got '" + options.solver + "'");
+  p.settings.solver = *solver;
   if (!options.outputInterval.empty()) p.settings.outputInterval = parseDuration(options.outputInterval, "output_interval");
   boundHistoryRows(p.engine, p.scenario, p.settings, !options.outputInterval.empty());
   if (!options.targetSpeed.empty()) p.targetSpeed = parseSpeed(options.targetSpeed, "target_speed");

@@ -105,10 +105,9 @@ Engine EngineOptions::engineFor(const Scenario& scenario) const {
 SimbodySettings EngineOptions::settings() const {
   SimbodySettings s;
   if (accuracy) s.accuracy = s.bdfAccuracy = *accuracy;
-  using Choice = SimbodySettings::Integrator;
-  s.integrator = integrator == "bdf" ? Choice::CPodesBdf : integrator == "rkf" ? Choice::RungeKuttaFehlberg : Choice::Automatic;
-  using Solver = SimbodySettings::Solver;
-  s.solver = solver == "direct" ? Solver::Direct : solver == "simbody" ? Solver::Simbody : Solver::Automatic;
+  // CLI11 has checked the words.
+  s.integrator = integratorNamed(integrator).value_or(SimbodySettings::Integrator::Automatic);
+  s.solver = solverNamed(solver).value_or(SimbodySettings::Solver::Automatic);
   if (!outputInterval.empty()) s.outputInterval = parseDuration(outputInterval, "--output-interval");
   return s;
 }

@@ -900,6 +900,22 @@ std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDe
   return extensions;
 }
 
+std::optional<SimbodySettings::Integrator> integratorNamed(const std::string& word) {
+  using Choice = SimbodySettings::Integrator;
+  if (word.empty() || word == "auto") return Choice::Automatic;
+  if (word == "rkf") return Choice::RungeKuttaFehlberg;
+  if (word == "bdf") return Choice::CPodesBdf;
+  return std::nullopt;
+}
+
+std::optional<SimbodySettings::Solver> solverNamed(const std::string& word) {
+  using Solver = SimbodySettings::Solver;
+  if (word.empty() || word == "auto") return Solver::Automatic;
+  if (word == "direct") return Solver::Direct;
+  if (word == "simbody") return Solver::Simbody;
+  return std::nullopt;
+}
+
 RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings, const SimbodyForks& forks) {
   return SimbodyEngine(scenario, loadModelDescription(scenario.modelFile), settings).run(forks);
 }

@@ -112,6 +112,11 @@ private:
 /// and drag, a canopy weight, a valve opening time, an orifice valve.
 std::vector<std::string> modelExtensions(const Scenario& scenario, const ModelDescription& model);
 
+/// The integrator and the solver by the words the command line and Python take: "auto" (or
+/// ""), "rkf", "bdf"; "auto" (or ""), "direct", "simbody". Nothing for another word.
+std::optional<SimbodySettings::Integrator> integratorNamed(const std::string& word);
+std::optional<SimbodySettings::Solver> solverNamed(const std::string& word);
+
 /// Loads the scenario's model file and runs it once (forks: as for SimbodyEngine::run).
 RunResult runSimbody(const Scenario& scenario, const SimbodySettings& settings = {}, const SimbodyForks& forks = {});
 
