@@ -19,6 +19,7 @@ add_library(prsls_objects OBJECT
   prsls/physics/landing_pad.cpp
   prsls/results/landing_recorder.cpp
   prsls/numerics/dense_output.cpp
+  prsls/numerics/radau_iia.cpp
   prsls/results/run_result.cpp
   prsls/results/outcome.cpp
   prsls/results/summary.cpp

@@ -10,6 +10,7 @@ add_executable(prsls_tests
   test_analytic_engine.cpp
   test_cli.cpp
   test_dense_output.cpp
+  test_radau_iia.cpp
   test_model_loader.cpp
   test_simbody_engine.cpp
   test_extension_bodies.cpp

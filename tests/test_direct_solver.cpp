@@ -218,17 +218,28 @@ TEST(DirectSolver, AskedForOnAModelItCannotRunItRefusesNamingWhy) {
 }
 
 /// The elastic Tustin (4-segment lines, an elastic riser, 0.1 s opening: stiff) on the direct
-/// solver's BDF: Simbody's BDF run's figures to 1e-6 (each is some 3e-7 from the converged
-/// answer), its ledger closed to 1e-7 of the gas's work.
-TEST(DirectSolver, TheElasticLinesRunOnTheDirectSolversBdfAsOnSimbodys) {
+/// solver's Radau IIA: the instants and speeds the run's steps carry (full stroke, the speed
+/// there, the least speed, the gas's work) are Simbody's BDF run at accuracy 1e-11 to 5e-10, and
+/// nearer it than Simbody's BDF at its default; the ledger closes to 1e-9 of the gas's work.
+/// (Rows' peaks are another matter: the lines' tension jumps as a segment snaps taut, so a peak
+/// read off 1 ms rows moves with where the steps fall, some 3e-7 among all integrators.)
+TEST(DirectSolver, TheElasticLinesOnRadauAreNearerTheConvergedAnswerThanSimbodysBdf) {
   const Scenario elastic = shipped("tustin-1994-04-20-elastic.yaml");
-  const Summary direct = summarize(runSimbody(elastic)), simbody = summarize(runSimbody(elastic, onSimbody()));
-  ASSERT_EQ(direct.endReason, simbody.endReason);
-  EXPECT_LT(relative(*direct.strokeTime, *simbody.strokeTime), 1e-6);
-  EXPECT_LT(relative(direct.payloadSpeedAtEnd, simbody.payloadSpeedAtEnd), 1e-6);
-  EXPECT_LT(relative(direct.finalGasWork, simbody.finalGasWork), 1e-6);
-  EXPECT_LT(relative(direct.peakLineTension, simbody.peakLineTension), 1e-6);
-  EXPECT_LT(direct.maxEnergyResidual, 1e-7 * direct.finalGasWork);
+  SimbodySettings tight = onSimbody();
+  tight.bdfAccuracy = 1e-11;
+  const Summary direct = summarize(runSimbody(elastic)), reference = summarize(runSimbody(elastic, tight)),
+                simbody = summarize(runSimbody(elastic, onSimbody()));
+  ASSERT_EQ(direct.endReason, reference.endReason);
+  ASSERT_EQ(simbody.endReason, reference.endReason);
+  const auto worst = [&](const Summary& run) {
+    return std::max({relative(*run.strokeTime, *reference.strokeTime),
+                     relative(run.payloadSpeedAtEnd, reference.payloadSpeedAtEnd),
+                     relative(run.minPayloadSpeed, reference.minPayloadSpeed),
+                     relative(run.finalGasWork, reference.finalGasWork)});
+  };
+  EXPECT_LT(worst(direct), 5e-10);
+  EXPECT_LT(worst(direct), worst(simbody));
+  EXPECT_LT(direct.maxEnergyResidual, 1e-9 * direct.finalGasWork);
 }
 
 

@@ -2,6 +2,8 @@
 
 #include <boost/numeric/odeint.hpp>
 
+#include "prsls/numerics/detail/radau_iia.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <stdexcept>
@@ -24,64 +26,6 @@ public:
   explicit Stepper(DenseStepper&& stepper) : DenseStepper(std::move(stepper)) {}
 };
 
-/// CPodes on the direct equations: one step at a time, to a stop time, restarted at events.
-class DirectIntegrator::Bdf : public SimTK::CPodesSystem {
-public:
-  Bdf(DirectIntegrator& owner, std::size_t size, double relativeTolerance, double absoluteTolerance, double maxStep)
-      : owner_(owner), cpodes_(SimTK::CPodes::ExplicitODE, SimTK::CPodes::BDF, SimTK::CPodes::Newton),
-        size_(static_cast<int>(size)), relative_(relativeTolerance), absolute_(absoluteTolerance), maxStep_(maxStep),
-        y_(size_), yp_(size_), in_(size), out_(size) {}
-
-  int explicitODE(SimTK::Real t, const SimTK::Vector& y, SimTK::Vector& fout) const override {
-    // CPodes' vectors are contiguous: read and write them whole (an element at a time goes
-    // through SimTK's generic matrix helper).
-    if (y.getContiguousScalarDataLength() == size_ && fout.getContiguousScalarDataLength() == size_) {
-      owner_.derivatives(y.getContiguousScalarData(), fout.updContiguousScalarData(), t);
-      return 0;
-    }
-    for (int i = 0; i < size_; ++i) in_[static_cast<std::size_t>(i)] = y[i];
-    owner_.derivatives(in_.data(), out_.data(), t);
-    for (int i = 0; i < size_; ++i) fout[i] = out_[static_cast<std::size_t>(i)];
-    return 0;
-  }
-
-  void initialize(const Vector& y, double t) {
-    for (int i = 0; i < size_; ++i) y_[i] = y[static_cast<std::size_t>(i)];
-    explicitODE(t, y_, yp_);
-    int flag = started_ ? cpodes_.reInit(*this, t, y_, yp_, SimTK::CPodes::ScalarScalar, relative_, &absolute_)
-                        : cpodes_.init(*this, t, y_, yp_, SimTK::CPodes::ScalarScalar, relative_, &absolute_);
-    if (!started_ && flag == 0) flag = cpodes_.lapackDense(size_);
-    if (!started_ && flag == 0 && maxStep_ > 0) flag = cpodes_.setMaxStep(maxStep_);
-    if (!started_ && flag == 0) flag = cpodes_.setMaxNumSteps(1000000);
-    check(flag, "start");
-    started_ = true;
-  }
-
-  /// One step, not past `endTime`; the state reached into `y`, its time returned.
-  double step(double endTime, Vector& y) {
-    check(cpodes_.setStopTime(endTime), "stop time");
-    SimTK::Real reached = 0;
-    check(cpodes_.step(endTime, &reached, y_, yp_, SimTK::CPodes::OneStepTstop), "step");
-    y.resize(static_cast<std::size_t>(size_));
-    for (int i = 0; i < size_; ++i) y[static_cast<std::size_t>(i)] = y_[i];
-    return reached;
-  }
-
-private:
-  void check(int flag, const char* what) {
-    if (flag < 0)
-      throw std::runtime_error(std::string("the direct solver's BDF failed to ") + what + " (" +
-                               cpodes_.getReturnFlagName(flag) + "): the model is too stiff or too fast for it");
-  }
-  DirectIntegrator& owner_;
-  SimTK::CPodes cpodes_;
-  int size_;
-  double relative_, absolute_, maxStep_;
-  bool started_ = false;
-  SimTK::Vector y_, yp_;
-  mutable Vector in_, out_;
-};
-
 DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEquations& equations,
                                    double relativeTolerance, double absoluteTolerance, double maxStep, bool stiff)
     : system_(system), equations_(equations),
@@ -89,8 +33,16 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
                                                                    odeint::runge_kutta_dopri5<Vector>()))),
       workspace_(equations), bodies_(equations.bodies()), channels_(equations.channels()),
       initialStep_(maxStep > 0 ? std::min(1e-3, maxStep) : 1e-3), powers_(channels_) {
-  if (stiff)
-    bdf_ = std::make_unique<Bdf>(*this, 2 * bodies_ + channels_, relativeTolerance, absoluteTolerance, maxStep);
+  if (stiff) {
+    numerics::RadauIIA::Settings settings;
+    settings.relativeTolerance = relativeTolerance;
+    settings.absoluteTolerance = absoluteTolerance;
+    settings.maxStep = maxStep;
+    // The works are quadratures: no rate depends on them.
+    stiff_ = std::make_unique<numerics::RadauIIA>(
+        2 * bodies_ + channels_, 2 * bodies_, [this](double t, const double* y, double* rate) { derivatives(y, rate, t); },
+        settings);
+  }
 }
 
 DirectIntegrator::~DirectIntegrator() = default;
@@ -123,17 +75,17 @@ void DirectIntegrator::initialize(const SimTK::State& state) {
     y[bodies_ + i] = body.getOneU(state, MobilizerUIndex(0));
   }
   for (std::size_t c = 0; c < channels_; ++c) y[2 * bodies_ + c] = system_.workMeter().work(state, c);
-  if (bdf_)
-    bdf_->initialize(y, state.getTime());
+  if (stiff_)
+    stiff_->initialize(state.getTime(), y.data());
   else
     stepper_->initialize(y, state.getTime(), initialStep_);
   snapshotAt(y, state.getTime());
 }
 
 bool DirectIntegrator::step(double endTime) {
-  if (bdf_) {
-    const double reached = bdf_->step(endTime, interpolated_);
-    snapshotAt(interpolated_, reached);
+  if (stiff_) {
+    const double reached = stiff_->step(endTime);
+    snapshotAt(stiff_->state(), reached);
     return reached >= endTime;
   }
   const auto system = [this](const Vector& y, Vector& rate, double t) { derivatives(y, rate, t); };

@@ -228,13 +228,13 @@ void Integration::chooseIntegrator() {
     // Steps capped as Simbody's are when rows are sampled (the quintic rows' accuracy).
     const double cap = interval_ > 0 ? settings.maxStepWhenSampling : 0.0;
     // An accuracy asked for beyond the direct solver's own tolerance tightens it too. Stiff
-    // models (elastic lines, springs) on BDF at its own accuracy.
+    // models (elastic lines, springs) on Radau IIA.
     const bool stiff = sys_.stiff();
-    const double tolerance = stiff ? settings.bdfAccuracy : std::min(settings.directTolerance, settings.accuracy);
+    const double tolerance = std::min(settings.directTolerance, stiff ? settings.bdfAccuracy : settings.accuracy);
     direct_ =
         std::make_unique<multibody::DirectIntegrator>(sys_, *equations_, tolerance, 1e-2 * tolerance, cap, stiff);
     forkPending_ = forks_.atGround && forks_.groundHeight;
-    run_.integrator = stiff ? "direct solver, BDF" : "direct solver, Dormand-Prince";
+    run_.integrator = stiff ? "direct solver, Radau IIA" : "direct solver, Dormand-Prince";
     return;
   }
   implicit_ = settings.integrator == Choice::CPodesBdf || (settings.integrator == Choice::Automatic && sys_.stiff());
@@ -605,7 +605,7 @@ void Integration::conclude(RunResult& r, std::optional<RunResult::Stall> turned,
 void Integration::reportIterationLimit() {
   const Station& last = run_.history.back();
   std::ostringstream why;
-  why << "the " << (direct_ ? "direct solver's Dormand-Prince" : implicit_ ? "BDF" : "Runge-Kutta-Fehlberg")
+  why << "the " << (direct_ ? "direct solver's" : implicit_ ? "BDF" : "Runge-Kutta-Fehlberg")
       << " integrator reached only t = " << last.time
       << " s of max_time " << maxTime_ << " s: the model is too stiff or too fast for it"
       << (implicit_ ? "" : " (try --integrator bdf)");

@@ -10,12 +10,12 @@
 /// output anyway, so a step merely carries it, and the run with a ground and the one past it
 /// take the same steps to the last bit.
 ///
-/// A stiff model (elastic lines, springs) is integrated instead by CPodes' BDF (Simbody's own
-/// SUNDIALS-derived integrator, used directly on the equations: variable order, Newton with a
-/// dense Jacobian by differences of the direct equations, reused over many steps). Four fifths
-/// of such a run is CPodes' own SimTK::Vector arithmetic; Debian's SUNDIALS CVODE on plain
-/// arrays would not have it, but libSimTKmath exports SUNDIALS 2's N_V* functions under the
-/// names CVODE 6 uses, so the two cannot share a process.
+/// A stiff model (elastic lines, springs) is integrated instead by Radau IIA of order 5
+/// (numerics/detail/radau_iia.hpp) on plain arrays: L-stable, the Jacobian by differences of
+/// the direct equations and reused while Newton contracts fast. It replaced CPodes' BDF driven on
+/// the same equations, four fifths of whose time was its SimTK::Vector arithmetic (Debian's
+/// SUNDIALS CVODE cannot share a process with Simbody: libSimTKmath exports SUNDIALS 2's N_V*
+/// functions under the names CVODE 6 uses).
 ///
 /// State vector: each slider's coordinate (m), then each one's rate (m/s), then each ledger
 /// channel's work (J); a locked piston's coordinate and rate stay where its stop holds them.
@@ -28,13 +28,14 @@
 #include "prsls/multibody/detail/assembled_system.hpp"
 #include "prsls/multibody/detail/sampling.hpp"
 #include "prsls/multibody/detail/slider_equations.hpp"
+#include "prsls/numerics/detail/radau_iia.hpp"
 
 namespace prsls::multibody {
 
 class DirectIntegrator {
 public:
   /// Tolerances of the error control, relative and absolute (SI units of each state); steps at
-  /// most `maxStep` s (0: no cap); `stiff`: BDF instead of Dormand–Prince.
+  /// most `maxStep` s (0: no cap); `stiff`: Radau IIA instead of Dormand–Prince.
   DirectIntegrator(const AssembledSystem& system, const SliderEquations& equations, double relativeTolerance,
                    double absoluteTolerance, double maxStep, bool stiff = false);
   ~DirectIntegrator();
@@ -59,7 +60,6 @@ public:
 
 private:
   class Stepper;
-  class Bdf;
   void derivatives(const double* y, double* rate, double t);
   void derivatives(const std::vector<double>& y, std::vector<double>& rate, double t) { derivatives(y.data(), rate.data(), t); }
   void snapshotAt(const std::vector<double>& y, double t);
@@ -69,7 +69,7 @@ private:
   const AssembledSystem& system_;
   const SliderEquations& equations_;
   std::unique_ptr<Stepper> stepper_;
-  std::unique_ptr<Bdf> bdf_;
+  std::unique_ptr<numerics::RadauIIA> stiff_;
   SliderEquations::Workspace workspace_;
   std::size_t bodies_, channels_;
   bool locked_ = false;

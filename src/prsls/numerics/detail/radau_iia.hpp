@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Radau IIA of order 5 (three stages, L-stable, stiffly accurate): the implicit Runge–Kutta
+/// method of Hairer and Wanner's RADAU5 (Solving Ordinary Differential Equations II, §IV.8),
+/// written again for the direct solver's stiff models on plain arrays. The stage equations are
+/// solved by simplified Newton on the method's eigen-decomposition (one real and one complex
+/// system of the model's size), the Jacobian by differences and reused while Newton converges
+/// fast, the matrices refactored only when the step changes by more than a fifth; the error is
+/// the embedded order-3 estimate filtered through the real system (so stiff components do not
+/// inflate it), and the step follows Gustafsson's predictive controller. What it replaces is
+/// CPodes' BDF, whose per-step vector arithmetic on SimTK::Vector cost four fifths of an
+/// elastic-line run.
+///
+/// `coupled` leading components are those the rates depend on; the rest (work integrals, the
+/// ledger's quadratures) only follow, so the Jacobian has zero columns there and the linear
+/// systems are solved on the coupled block, the rest by substitution.
+
+#include <complex>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace prsls::numerics {
+
+class RadauIIA {
+public:
+  /// rate(t, y, ẏ): the system's rates at time t (arrays of the system's size).
+  using Rate = std::function<void(double t, const double* y, double* rate)>;
+
+  struct Settings {
+    /// Error control per component: |error| ≤ absolute + relative·|y| (the rates' own units).
+    double relativeTolerance = 1e-8, absoluteTolerance = 1e-10;
+    double maxStep = 0;  ///< s; 0: no cap
+    double initialStep = 1e-4;  ///< s
+    std::size_t maxSteps = 5'000'000;  ///< steps (accepted and rejected) before it gives up
+  };
+
+  struct Counts {
+    std::size_t accepted = 0, rejected = 0, evaluations = 0, jacobians = 0, factorizations = 0;
+  };
+
+  /// A system of `size` components of which the first `coupled` are those the rates depend on.
+  RadauIIA(std::size_t size, std::size_t coupled, Rate rate, const Settings& settings);
+
+  /// Starts (again) at time t from y (size() values) with the initial step and a new Jacobian.
+  void initialize(double t, const double* y);
+  /// One accepted step, ending at `endTime` if it would pass it; the time reached. Throws
+  /// std::runtime_error when the step falls below the time's resolution or maxSteps is spent.
+  double step(double endTime);
+
+  double time() const { return time_; }
+  const std::vector<double>& state() const { return y_; }
+  const Counts& counts() const { return counts_; }
+  std::size_t size() const { return n_; }
+
+private:
+  using Matrix = Eigen::MatrixXd;
+  using ComplexMatrix = Eigen::MatrixXcd;
+  void evaluate(double t, const double* y, double* rate);
+  void computeJacobian();
+  void factorize(double h);
+  /// Solves (c·I − J)·x = b in place, c real (x, b real) on the coupled block, the rest by
+  /// substitution.
+  void solveReal(double* b) const;
+  void solveComplex(double* real, double* imaginary) const;
+  double norm(const double* v, std::size_t count) const;
+
+  std::size_t n_, m_;
+  Rate rate_;
+  Settings settings_;
+  double relative_, absolute_, newtonTolerance_;
+
+  double time_ = 0, h_ = 0, hOld_ = 0;  ///< s: now, the next step, the last accepted one
+  double hAccepted_ = 0, errorAccepted_ = 1e-2;  ///< Gustafsson's controller's memory
+  double theta_ = 0, newtonContraction_ = 1;    ///< Newton's last contraction rate, θ/(1 − θ)
+  bool first_ = true, rejected_ = false, haveContinuation_ = false;
+  bool needJacobian_ = true, jacobianFresh_ = false, factored_ = false;
+  double factoredStep_ = 0;  ///< s, the step the matrices were factored for
+  Counts counts_;
+
+  std::vector<double> y_, f0_, scale_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
+  Matrix jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m)
+  Eigen::PartialPivLU<Matrix> real_;
+  Eigen::PartialPivLU<ComplexMatrix> complex_;
+  double realShift_ = 0;
+  std::complex<double> complexShift_;
+};
+
+}  // namespace prsls::numerics

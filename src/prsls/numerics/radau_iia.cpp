@@ -1,0 +1,303 @@
+#include "prsls/numerics/detail/radau_iia.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace prsls::numerics {
+
+namespace {
+// The method's constants (Hairer and Wanner, RADAU5): the nodes c₁, c₂ (c₃ = 1); A⁻¹'s
+// eigenvalues γ (real) and α ± iβ; T and T⁻¹ with T⁻¹·A⁻¹·T = [[γ,0,0],[0,α,−β],[0,β,α]] (a test
+// holds them to it); the error estimate's weights.
+const double kSqrt6 = std::sqrt(6.0);
+const double kC1 = (4.0 - kSqrt6) / 10.0, kC2 = (4.0 + kSqrt6) / 10.0;
+const double kC1m1 = kC1 - 1.0, kC2m1 = kC2 - 1.0, kC1mC2 = kC1 - kC2;
+const double kDd1 = -(13.0 + 7.0 * kSqrt6) / 3.0, kDd2 = (-13.0 + 7.0 * kSqrt6) / 3.0, kDd3 = -1.0 / 3.0;
+const double kCube81 = std::cbrt(81.0), kCube9 = std::cbrt(9.0);
+const double kGammaRaw = (6.0 + kCube81 - kCube9) / 30.0;
+const double kAlphaRaw = (12.0 - kCube81 + kCube9) / 60.0;
+const double kBetaRaw = (kCube81 + kCube9) * std::sqrt(3.0) / 60.0;
+const double kNormSquared = kAlphaRaw * kAlphaRaw + kBetaRaw * kBetaRaw;
+const double kGamma = 1.0 / kGammaRaw, kAlpha = kAlphaRaw / kNormSquared, kBeta = kBetaRaw / kNormSquared;
+constexpr double kT11 = 9.1232394870892942792e-02, kT12 = -0.14125529502095420843, kT13 = -3.0029194105147424492e-02;
+constexpr double kT21 = 0.24171793270710701896, kT22 = 0.20412935229379993199, kT23 = 0.38294211275726193779;
+constexpr double kT31 = 0.96604818261509293619;  // T₃₂ = 1, T₃₃ = 0
+constexpr double kTi11 = 4.3255798900631553510, kTi12 = 0.33919925181580986954, kTi13 = 0.54177053993587487119;
+constexpr double kTi21 = -4.1787185915519047273, kTi22 = -0.32768282076106238708, kTi23 = 0.47662355450055045196;
+constexpr double kTi31 = -0.50287263494578687595, kTi32 = 2.5719269498556054292, kTi33 = -0.59603920482822492497;
+
+// Newton and the step's control, RADAU5's defaults but one: at most 7 iterations; the matrices
+// kept while the step grows by at most a fifth; steps from a fifth to 8 times the last; safety
+// 0.9. The Jacobian is kept while Newton contracts by 30 or more an iteration (RADAU5: 1000;
+// Hairer and Wanner advise more where a Jacobian is dear, as one by differences of m rates is):
+// on the elastic lines' runs a third of the Jacobians of 1e-3 and a third less time at 16 segments.
+constexpr int kNewtonIterations = 7;
+constexpr double kKeepJacobian = 0.03, kKeepStepLow = 1.0, kKeepStepHigh = 1.2;
+constexpr double kSmallest = 0.2, kLargest = 8.0, kSafety = 0.9;
+constexpr double kRound = std::numeric_limits<double>::epsilon();
+}  // namespace
+
+RadauIIA::RadauIIA(std::size_t size, std::size_t coupled, Rate rate, const Settings& settings)
+    : n_(size), m_(std::min(coupled, size)), rate_(std::move(rate)), settings_(settings) {
+  if (!(settings.relativeTolerance > 0) || !(settings.absoluteTolerance > 0))
+    throw std::invalid_argument("Radau IIA: tolerances must be positive");
+  // RADAU5's tolerances: its error estimate is of order 3 for a method of order 5, so the
+  // tolerance asked is mapped to the one its controller needs to deliver it.
+  relative_ = 0.1 * std::pow(settings.relativeTolerance, 2.0 / 3.0);
+  absolute_ = relative_ * settings.absoluteTolerance / settings.relativeTolerance;
+  newtonTolerance_ = std::max(10 * kRound / relative_, std::min(0.03, std::sqrt(relative_)));
+  for (auto* v : {&y_, &f0_, &scale_, &z1_, &z2_, &z3_, &w1_, &w2_, &w3_, &work_, &rate1_, &rate2_, &rate3_}) v->assign(n_, 0.0);
+  continuation_.assign(3 * n_, 0.0);
+  jacobian_ = Matrix::Zero(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(m_));
+}
+
+void RadauIIA::evaluate(double t, const double* y, double* rate) {
+  ++counts_.evaluations;
+  rate_(t, y, rate);
+}
+
+void RadauIIA::initialize(double t, const double* y) {
+  time_ = t;
+  std::copy(y, y + n_, y_.begin());
+  evaluate(time_, y_.data(), f0_.data());
+  for (std::size_t i = 0; i < n_; ++i) scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
+  h_ = settings_.maxStep > 0 ? std::min(settings_.initialStep, settings_.maxStep) : settings_.initialStep;
+  first_ = true, rejected_ = false, haveContinuation_ = false, jacobianFresh_ = false, factored_ = false;
+  needJacobian_ = true;
+  newtonContraction_ = 1.0;
+  theta_ = kKeepJacobian;
+  hAccepted_ = 0, errorAccepted_ = 1e-2;
+}
+
+void RadauIIA::computeJacobian() {
+  ++counts_.jacobians;
+  for (std::size_t j = 0; j < m_; ++j) {
+    const double saved = y_[j];
+    const double delta = std::sqrt(kRound * std::max(1e-5, std::abs(saved)));
+    y_[j] = saved + delta;
+    evaluate(time_, y_.data(), work_.data());
+    y_[j] = saved;
+    for (std::size_t i = 0; i < n_; ++i)
+      jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (work_[i] - f0_[i]) / delta;
+  }
+  jacobianFresh_ = true;
+  needJacobian_ = false;
+}
+
+void RadauIIA::factorize(double h) {
+  ++counts_.factorizations;
+  const auto m = static_cast<Eigen::Index>(m_);
+  realShift_ = kGamma / h;
+  complexShift_ = std::complex<double>(kAlpha / h, kBeta / h);
+  const Matrix block = jacobian_.topRows(m);
+  real_.compute(realShift_ * Matrix::Identity(m, m) - block);
+  complex_.compute(complexShift_ * ComplexMatrix::Identity(m, m) - block.cast<std::complex<double>>());
+  factored_ = true;
+  factoredStep_ = h;
+}
+
+void RadauIIA::solveReal(double* b) const {
+  const auto m = static_cast<Eigen::Index>(m_);
+  Eigen::Map<Eigen::VectorXd> head(b, m);
+  head = real_.solve(head);
+  for (std::size_t i = m_; i < n_; ++i) {
+    double sum = b[i];
+    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * b[j];
+    b[i] = sum / realShift_;
+  }
+}
+
+void RadauIIA::solveComplex(double* real, double* imaginary) const {
+  const auto m = static_cast<Eigen::Index>(m_);
+  Eigen::VectorXcd head(m);
+  for (Eigen::Index i = 0; i < m; ++i) head(i) = {real[i], imaginary[i]};
+  head = complex_.solve(head);
+  for (Eigen::Index i = 0; i < m; ++i) real[i] = head(i).real(), imaginary[i] = head(i).imag();
+  for (std::size_t i = m_; i < n_; ++i) {
+    std::complex<double> sum(real[i], imaginary[i]);
+    for (std::size_t j = 0; j < m_; ++j)
+      sum += jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * std::complex<double>(real[j], imaginary[j]);
+    sum /= complexShift_;
+    real[i] = sum.real(), imaginary[i] = sum.imag();
+  }
+}
+
+double RadauIIA::norm(const double* v, std::size_t count) const {
+  double sum = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double x = v[i] / scale_[i % n_];
+    sum += x * x;
+  }
+  return std::sqrt(sum / static_cast<double>(count));
+}
+
+double RadauIIA::step(double endTime) {
+  if (!(endTime > time_)) throw std::invalid_argument("Radau IIA: the end time must lie ahead");
+  for (;;) {
+    if (counts_.accepted + counts_.rejected >= settings_.maxSteps)
+      throw std::runtime_error("Radau IIA: " + std::to_string(settings_.maxSteps) + " steps without reaching the end");
+    if (needJacobian_) computeJacobian();
+    if (time_ + h_ * 1.0001 >= endTime) h_ = endTime - time_;
+    if (h_ <= 10 * kRound * std::max(1.0, std::abs(time_)))
+      throw std::runtime_error("Radau IIA: the step fell below the time's resolution at t = " + std::to_string(time_) + " s: the model is too stiff or too fast for it");
+    if (!factored_ || factoredStep_ != h_) factorize(h_);
+    const double h = h_;
+
+    // Starting values: the last step's collocation polynomial carried on, else zero.
+    if (first_ || !haveContinuation_) {
+      std::fill(z1_.begin(), z1_.end(), 0.0), std::fill(z2_.begin(), z2_.end(), 0.0), std::fill(z3_.begin(), z3_.end(), 0.0);
+      std::fill(w1_.begin(), w1_.end(), 0.0), std::fill(w2_.begin(), w2_.end(), 0.0), std::fill(w3_.begin(), w3_.end(), 0.0);
+    } else {
+      const double c3q = h / hOld_, c1q = kC1 * c3q, c2q = kC2 * c3q;
+      for (std::size_t i = 0; i < n_; ++i) {
+        const double a1 = continuation_[i], a2 = continuation_[n_ + i], a3 = continuation_[2 * n_ + i];
+        z1_[i] = c1q * (a1 + (c1q - kC2m1) * (a2 + (c1q - kC1m1) * a3));
+        z2_[i] = c2q * (a1 + (c2q - kC2m1) * (a2 + (c2q - kC1m1) * a3));
+        z3_[i] = c3q * (a1 + (c3q - kC2m1) * (a2 + (c3q - kC1m1) * a3));
+        w1_[i] = kTi11 * z1_[i] + kTi12 * z2_[i] + kTi13 * z3_[i];
+        w2_[i] = kTi21 * z1_[i] + kTi22 * z2_[i] + kTi23 * z3_[i];
+        w3_[i] = kTi31 * z1_[i] + kTi32 * z2_[i] + kTi33 * z3_[i];
+      }
+    }
+
+    // Simplified Newton on the transformed stages W = T⁻¹·Z.
+    newtonContraction_ = std::pow(std::max(newtonContraction_, kRound), 0.8);
+    theta_ = kKeepJacobian;
+    double previous = 0, rateOld = 0;
+    int iterations = 0;
+    double retryFactor = 0;  // > 0: Newton failed, the step retried that much shorter
+    for (;;) {
+      if (iterations >= kNewtonIterations) {
+        retryFactor = 0.5;
+        break;
+      }
+      for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + z1_[i];
+      evaluate(time_ + kC1 * h, work_.data(), rate1_.data());
+      for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + z2_[i];
+      evaluate(time_ + kC2 * h, work_.data(), rate2_.data());
+      for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + z3_[i];
+      evaluate(time_ + h, work_.data(), rate3_.data());
+      // The residuals T⁻¹·F − (Λ/h)·W into z (z then holds the corrections).
+      for (std::size_t i = 0; i < n_; ++i) {
+        const double g1 = kTi11 * rate1_[i] + kTi12 * rate2_[i] + kTi13 * rate3_[i];
+        const double g2 = kTi21 * rate1_[i] + kTi22 * rate2_[i] + kTi23 * rate3_[i];
+        const double g3 = kTi31 * rate1_[i] + kTi32 * rate2_[i] + kTi33 * rate3_[i];
+        z1_[i] = g1 - realShift_ * w1_[i];
+        z2_[i] = g2 - complexShift_.real() * w2_[i] + complexShift_.imag() * w3_[i];
+        z3_[i] = g3 - complexShift_.real() * w3_[i] - complexShift_.imag() * w2_[i];
+      }
+      solveReal(z1_.data());
+      solveComplex(z2_.data(), z3_.data());
+      ++iterations;
+      const double size = std::sqrt((std::pow(norm(z1_.data(), n_), 2) + std::pow(norm(z2_.data(), n_), 2) +
+                                     std::pow(norm(z3_.data(), n_), 2)) / 3.0);
+      if (iterations > 1 && iterations < kNewtonIterations) {
+        const double ratio = size / previous;
+        theta_ = iterations == 2 ? ratio : std::sqrt(ratio * rateOld);
+        rateOld = ratio;
+        if (theta_ < 0.99) {
+          newtonContraction_ = theta_ / (1.0 - theta_);
+          const double predicted =
+              newtonContraction_ * size * std::pow(theta_, kNewtonIterations - 1 - iterations) / newtonTolerance_;
+          if (predicted >= 1.0) {  // it will not converge in the iterations left: a shorter step
+            const double q = std::clamp(predicted, 1e-4, 20.0);
+            retryFactor = 0.8 * std::pow(q, -1.0 / (4.0 + kNewtonIterations - 1 - iterations));
+            break;
+          }
+        } else {
+          retryFactor = 0.5;
+          break;
+        }
+      }
+      previous = std::max(size, kRound);
+      for (std::size_t i = 0; i < n_; ++i) {
+        w1_[i] += z1_[i], w2_[i] += z2_[i], w3_[i] += z3_[i];
+        z1_[i] = kT11 * w1_[i] + kT12 * w2_[i] + kT13 * w3_[i];
+        z2_[i] = kT21 * w1_[i] + kT22 * w2_[i] + kT23 * w3_[i];
+        z3_[i] = kT31 * w1_[i] + w2_[i];
+      }
+      if (newtonContraction_ * size <= newtonTolerance_) break;
+    }
+    if (retryFactor > 0) {
+      ++counts_.rejected;
+      h_ = h * retryFactor;
+      rejected_ = true;
+      if (!jacobianFresh_) needJacobian_ = true;
+      continue;
+    }
+
+    // The embedded error, through the real system: (γ/h − J)⁻¹·(f₀ + Σ dᵢ·zᵢ/h).
+    std::vector<double>& error = rate1_;
+    std::vector<double>& combination = rate2_;
+    for (std::size_t i = 0; i < n_; ++i) {
+      combination[i] = (kDd1 * z1_[i] + kDd2 * z2_[i] + kDd3 * z3_[i]) / h;
+      error[i] = combination[i] + f0_[i];
+    }
+    solveReal(error.data());
+    double err = std::max(norm(error.data(), n_), 1e-10);
+    if (err >= 1.0 && (first_ || rejected_)) {  // a second look, through the rates at y + error
+      for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + error[i];
+      evaluate(time_, work_.data(), rate3_.data());
+      for (std::size_t i = 0; i < n_; ++i) error[i] = rate3_[i] + combination[i];
+      solveReal(error.data());
+      err = std::max(norm(error.data(), n_), 1e-10);
+    }
+
+    // The next step: smaller when Newton took many iterations, Gustafsson's prediction.
+    const double safety = std::min(kSafety, kSafety * (1 + 2 * kNewtonIterations) / (iterations + 2 * kNewtonIterations));
+    double quotient = std::clamp(std::pow(err, 0.25) / safety, 1.0 / kLargest, 1.0 / kSmallest);
+    double next = h / quotient;
+    if (err >= 1.0) {
+      ++counts_.rejected;
+      if (first_) {
+        h_ = 0.1 * h;
+      } else {
+        h_ = next;
+      }
+      rejected_ = true;
+      if (!jacobianFresh_) needJacobian_ = true;
+      continue;
+    }
+
+    ++counts_.accepted;
+    if (hAccepted_ > 0) {
+      const double predicted =
+          std::clamp((hAccepted_ / h) * std::pow(err * err / errorAccepted_, 0.25) / kSafety, 1.0 / kLargest, 1.0 / kSmallest);
+      quotient = std::max(quotient, predicted);
+      next = h / quotient;
+    }
+    hAccepted_ = h;
+    errorAccepted_ = std::max(1e-2, err);
+    first_ = false;
+    hOld_ = h;
+    time_ += h;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const double z1 = z1_[i], z2 = z2_[i], z3 = z3_[i];
+      y_[i] += z3;
+      const double slope = (z1 - z2) / kC1mC2;
+      const double d1 = (z2 - z3) / kC2m1;
+      const double d2 = (slope - d1) / kC1m1;
+      const double d3 = d2 - (slope - z1 / kC1) / kC2;
+      continuation_[i] = d1, continuation_[n_ + i] = d2, continuation_[2 * n_ + i] = d3;
+      scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
+    }
+    haveContinuation_ = true;
+    evaluate(time_, y_.data(), f0_.data());
+    if (settings_.maxStep > 0) next = std::min(next, settings_.maxStep);
+    if (rejected_) next = std::min(next, h);
+    rejected_ = false;
+    jacobianFresh_ = false;
+    const double growth = next / h;
+    if (!(theta_ <= kKeepJacobian && growth >= kKeepStepLow && growth <= kKeepStepHigh)) {
+      h_ = next;
+      if (theta_ > kKeepJacobian) needJacobian_ = true;
+    }
+    return time_;
+  }
+}
+
+}  // namespace prsls::numerics

@@ -1,0 +1,138 @@
+// The direct solver's stiff integrator (numerics/detail/radau_iia.hpp) against closed forms:
+// its order, a stiff problem's accuracy and cost, a lightly damped stiff oscillator (the elastic
+// lines' kind), the quadratures beside the coupled components, and its bounds.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "prsls/numerics/detail/radau_iia.hpp"
+
+namespace prsls::numerics {
+namespace {
+
+/// x'' = −x with the work-like quadrature w' = x²: x = cos t, w = t/2 + sin 2t/4.
+void oscillator(double, const double* y, double* rate) {
+  rate[0] = y[1];
+  rate[1] = -y[0];
+  rate[2] = y[0] * y[0];
+}
+
+/// The largest error at t = 2 of the oscillator's coordinate and rate on fixed steps of h (the
+/// quadrature is as accurate as Newton's stopping test, which this loose tolerance leaves wide).
+double fixedStepError(double h) {
+  RadauIIA::Settings settings;
+  settings.relativeTolerance = settings.absoluteTolerance = 1.0;  // the error test never binds
+  settings.initialStep = settings.maxStep = h;
+  RadauIIA radau(3, 2, oscillator, settings);
+  const double start[3] = {1, 0, 0};
+  radau.initialize(0, start);
+  double t = 0;
+  for (int i = 0; i < 1000 && t < 2 - 1e-12; ++i) t = radau.step(2.0);
+  EXPECT_DOUBLE_EQ(t, 2.0);
+  const std::vector<double>& y = radau.state();
+  return std::max(std::abs(y[0] - std::cos(2.0)), std::abs(y[1] + std::sin(2.0)));
+}
+
+TEST(RadauIIA, IsOfOrderFiveAtTheStepsEnds) {
+  // Radau IIA of three stages is of order 2s − 1 = 5: halving the step divides the error by 32.
+  const double coarse = fixedStepError(0.2), fine = fixedStepError(0.1);
+  EXPECT_LT(fine, 1e-8);
+  EXPECT_NEAR(std::log2(coarse / fine), 5.0, 0.25);
+}
+
+TEST(RadauIIA, SolvesAStiffProblemInFewStepsToItsTolerance) {
+  // Prothero and Robinson's problem, y' = λ·(y − cos t) − sin t, λ = −10⁶: y = cos t. An
+  // explicit method would need 10⁷ steps over [0, 10]; with the quadrature w' = y, w = sin t.
+  const double lambda = -1e6;
+  RadauIIA::Settings settings;
+  settings.relativeTolerance = 1e-8;
+  settings.absoluteTolerance = 1e-10;
+  RadauIIA radau(
+      2, 1,
+      [lambda](double t, const double* y, double* rate) {
+        rate[0] = lambda * (y[0] - std::cos(t)) - std::sin(t);
+        rate[1] = y[0];
+      },
+      settings);
+  const double start[2] = {1, 0};
+  radau.initialize(0, start);
+  double worst = 0;
+  for (int i = 0; i < 100000 && radau.time() < 10; ++i) {
+    const double t = radau.step(10.0);
+    worst = std::max({worst, std::abs(radau.state()[0] - std::cos(t)), std::abs(radau.state()[1] - std::sin(t))});
+  }
+  EXPECT_DOUBLE_EQ(radau.time(), 10.0);
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(radau.counts().accepted, 400u);
+}
+
+TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
+  // x'' + 2ζω·x' + ω²·x = 0, ω = 3000 rad/s, ζ = 0.05 (a line segment's ring), from x = 1 mm
+  // at rest, over 20 periods, against the closed form.
+  const double omega = 3000, zeta = 0.05, amplitude = 1e-3;
+  const double damped = omega * std::sqrt(1 - zeta * zeta);
+  const auto exact = [&](double t) {
+    return amplitude * std::exp(-zeta * omega * t) * (std::cos(damped * t) + zeta * omega / damped * std::sin(damped * t));
+  };
+  RadauIIA::Settings settings;
+  settings.relativeTolerance = 1e-10;
+  settings.absoluteTolerance = 1e-12;
+  RadauIIA radau(
+      2, 2,
+      [&](double, const double* y, double* rate) {
+        rate[0] = y[1];
+        rate[1] = -2 * zeta * omega * y[1] - omega * omega * y[0];
+      },
+      settings);
+  const double start[2] = {amplitude, 0};
+  radau.initialize(0, start);
+  const double end = 20 * 2 * M_PI / damped;
+  double worst = 0;
+  for (int i = 0; i < 100000 && radau.time() < end; ++i) {
+    const double t = radau.step(end);
+    worst = std::max(worst, std::abs(radau.state()[0] - exact(t)));
+  }
+  EXPECT_DOUBLE_EQ(radau.time(), end);
+  EXPECT_LT(worst, 1e-8 * amplitude);
+  // About 140 steps a period at this tolerance, few of them failed.
+  EXPECT_LT(radau.counts().accepted, 4000u);
+  EXPECT_LT(radau.counts().rejected, radau.counts().accepted / 20);
+}
+
+TEST(RadauIIA, StepsEndAtTheEndTimeAskedAndIntegrateTheQuadratures) {
+  RadauIIA::Settings settings;
+  RadauIIA radau(3, 2, oscillator, settings);
+  const double start[3] = {1, 0, 0};
+  radau.initialize(0, start);
+  for (double end : {1e-3, 0.25, 0.2500001, 1.0}) {
+    double t = radau.time();
+    for (int i = 0; i < 10000 && t < end; ++i) {
+      t = radau.step(end);
+      EXPECT_LE(t, end);
+    }
+    EXPECT_DOUBLE_EQ(t, end);
+  }
+  EXPECT_NEAR(radau.state()[0], std::cos(1.0), 1e-8);
+  EXPECT_NEAR(radau.state()[2], 0.5 + std::sin(2.0) / 4, 1e-8);
+  EXPECT_THROW(radau.step(0.5), std::invalid_argument);
+}
+
+TEST(RadauIIA, GivesUpAfterItsStepBudget) {
+  RadauIIA::Settings settings;
+  settings.maxStep = 1e-3;
+  settings.maxSteps = 50;
+  RadauIIA radau(3, 2, oscillator, settings);
+  const double start[3] = {1, 0, 0};
+  radau.initialize(0, start);
+  EXPECT_THROW(
+      {
+        for (int i = 0; i < 100; ++i) radau.step(1.0);
+      },
+      std::runtime_error);
+}
+
+}  // namespace
+}  // namespace prsls::numerics
