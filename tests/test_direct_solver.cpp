@@ -243,6 +243,41 @@ TEST(DirectSolver, TheElasticLinesOnRadauAreNearerTheConvergedAnswerThanSimbodys
 }
 
 
+/// After full stroke the elastic lines go slack and snap taut again, time after time (the
+/// tension jumps by c·ṡ as a segment snaps taut): the run past the stroke, which the activation
+/// study reads, turns each line's branch where its switch changes sign. Over a second of it, its
+/// payload speed on every 1 ms row is Simbody's BDF run at accuracy 1e-10 to 2e-8 of the
+/// largest speed, a hundred times nearer it than Simbody's BDF at its default; its ledger closes
+/// to 1e-8 of the gas's work, closer than the reference's.
+TEST(DirectSolver, TheElasticLinesSnappingTautAfterTheStrokeAreTurnedAtEachSwitch) {
+  Scenario elastic = shipped("tustin-1994-04-20-elastic.yaml");
+  elastic.simulation.activationHeight = 1e4;  // on past the stroke, as the study's run
+  elastic.simulation.maxTime = 2.6;            // s: a second of the lines' snapping
+  SimbodySettings tight = onSimbody();
+  tight.bdfAccuracy = 1e-10;
+  const RunResult direct = runSimbody(elastic), reference = runSimbody(elastic, tight), simbody = runSimbody(elastic, onSimbody());
+  ASSERT_EQ(direct.history.size(), reference.history.size());
+  ASSERT_EQ(simbody.history.size(), reference.history.size());
+  ASSERT_GT(direct.history.back().time, 2.59);
+  double largest = 0;
+  for (const Station& row : reference.history) largest = std::max(largest, std::abs(row.motion.payloadVelocity));
+  const auto worst = [&](const RunResult& run) {
+    double difference = 0;
+    for (std::size_t i = 0; i < run.history.size(); ++i)
+      difference = std::max(difference, std::abs(run.history[i].motion.payloadVelocity - reference.history[i].motion.payloadVelocity));
+    return difference / largest;
+  };
+  EXPECT_LT(worst(direct), 2e-8);
+  EXPECT_LT(100 * worst(direct), worst(simbody));  // 9e-9 against 3e-6
+  const auto residual = [](const RunResult& run) {
+    double most = 0;
+    for (const Station& row : run.history) most = std::max(most, std::abs(row.energyResidual));
+    return most / std::abs(run.history.back().gasWork);
+  };
+  EXPECT_LT(residual(direct), 1e-8);
+  EXPECT_LT(residual(direct), residual(reference));
+}
+
 /// The planar model in the shipped 15 kn wind (Dryden turbulence, a gust): the direct run's
 /// impact, drift and swing are Simbody's tight run's (accuracy 1e-12, projected onto the line at
 /// every step) to 1e-7 and nearer it than Simbody's default run; its ledger closes to 1e-8 of the

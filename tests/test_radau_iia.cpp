@@ -102,6 +102,51 @@ TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
   EXPECT_LT(radau.counts().rejected, radau.counts().accepted / 20);
 }
 
+/// A mass in free flight into a unilateral spring-damper and out again: x'' = −ω²·x − c·x' where
+/// x > 0, else 0 (the force jumps by c·x' at both ends of the contact). From x = −0.5 at 1/s:
+/// contact at t = 0.5 s, out at 0.5 + π/ω_d with x' = −exp(−ζωπ/ω_d), free again to t = 1.5 + π/ω_d.
+struct Contact {
+  static constexpr double omega = 100, zeta = 0.1, damping = 2 * zeta * omega;
+  const std::vector<signed char>* branches = nullptr;  ///< held by the integrator, or by sign
+  void rate(const double* y, double* out) const {
+    const bool on = branches ? (*branches)[0] == 1 : y[0] > 0;
+    out[0] = y[1];
+    out[1] = on ? -omega * omega * y[0] - damping * y[1] : 0.0;
+  }
+  static double damped() { return omega * std::sqrt(1 - zeta * zeta); }
+  static double end() { return 1.5 + M_PI / damped(); }
+  static double exitSpeed() { return -std::exp(-zeta * omega * M_PI / damped()); }
+};
+
+RadauIIA::Counts runContact(bool switches, std::vector<double>& end) {
+  Contact contact;
+  RadauIIA::Settings settings;
+  settings.relativeTolerance = 1e-10;
+  settings.absoluteTolerance = 1e-12;
+  RadauIIA radau(2, 2, [&contact](double, const double* y, double* rate) { contact.rate(y, rate); }, settings);
+  if (switches) {
+    radau.setSwitches(1, [](double, const double* y, double* g) { g[0] = y[0]; });
+    contact.branches = &radau.branches();
+  }
+  const double start[2] = {-0.5, 1.0};
+  radau.initialize(0, start);
+  for (int i = 0; i < 100000 && radau.time() < Contact::end(); ++i) radau.step(Contact::end());
+  end = radau.state();
+  return radau.counts();
+}
+
+TEST(RadauIIA, HoldsABranchThroughEachStepAndTurnsItWhereItsSwitchChangesSign) {
+  std::vector<double> held, bySign;
+  const RadauIIA::Counts turning = runContact(true, held), straddling = runContact(false, bySign);
+  EXPECT_NEAR(held[0], Contact::exitSpeed() * 1.0, 1e-9);  // a second of free flight after
+  EXPECT_NEAR(held[1], Contact::exitSpeed(), 1e-9);
+  EXPECT_EQ(turning.turns, 2u);  // into the contact and out of it
+  // Steps across the jumps fail and shrink, again and again: the same answer at a cost.
+  EXPECT_NEAR(bySign[1], Contact::exitSpeed(), 1e-7);
+  EXPECT_LT(3 * turning.rejected, straddling.rejected);
+  EXPECT_LT(turning.evaluations, straddling.evaluations);
+}
+
 TEST(RadauIIA, StepsEndAtTheEndTimeAskedAndIntegrateTheQuadratures) {
   RadauIIA::Settings settings;
   RadauIIA radau(3, 2, oscillator, settings);

@@ -42,14 +42,24 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
     stiff_ = std::make_unique<numerics::RadauIIA>(
         2 * bodies_ + channels_, 2 * bodies_, [this](double t, const double* y, double* rate) { derivatives(y, rate, t); },
         settings);
+    if (equations.switches() > 0)
+      stiff_->setSwitches(equations.switches(), [this](double t, const double* y, double* g) {
+        workspace_.motion.held = nullptr;
+        equations_.switchesAt(t, y, y + bodies_, workspace_, g);
+      });
   }
 }
 
 DirectIntegrator::~DirectIntegrator() = default;
 
+const signed char* DirectIntegrator::heldBranches() const {
+  return stiff_ && equations_.switches() > 0 ? stiff_->branches().data() : nullptr;
+}
+
 void DirectIntegrator::derivatives(const double* y, double* rate, double t) {
   const double* q = y;
   const double* u = y + bodies_;
+  workspace_.motion.held = heldBranches();
   equations_.accelerations(t, q, u, locked_, workspace_);
   const SliderMotion& motion = workspace_.motion;
   for (std::size_t i = 0; i < bodies_; ++i) {
@@ -60,9 +70,10 @@ void DirectIntegrator::derivatives(const double* y, double* rate, double t) {
   equations_.powers(workspace_, rate + 2 * bodies_);
 }
 
-void DirectIntegrator::snapshotAt(const Vector& y, double t) {
+void DirectIntegrator::snapshotAt(const Vector& y, double t, const signed char* held, Snapshot& snap) {
+  workspace_.motion.held = held;
   equations_.accelerations(t, y.data(), y.data() + bodies_, locked_, workspace_);
-  equations_.snapshot(workspace_, y.data() + 2 * bodies_, locked_, current_);
+  equations_.snapshot(workspace_, y.data() + 2 * bodies_, locked_, snap);
 }
 
 void DirectIntegrator::initialize(const SimTK::State& state) {
@@ -79,32 +90,45 @@ void DirectIntegrator::initialize(const SimTK::State& state) {
     stiff_->initialize(state.getTime(), y.data());
   else
     stepper_->initialize(y, state.getTime(), initialStep_);
-  snapshotAt(y, state.getTime());
+  turned_ = false;
+  snapshotAt(y, state.getTime(), heldBranches(), current_);
 }
 
 bool DirectIntegrator::step(double endTime) {
   if (stiff_) {
     const double reached = stiff_->step(endTime);
-    snapshotAt(stiff_->state(), reached);
+    // A step that turned a branch: its end from the left (the step's own law) for the rows
+    // before it, and from the right (the next step's) for those after.
+    turned_ = stiff_->turned();
+    snapshotAt(stiff_->state(), reached, turned_ ? stiff_->stepBranches().data() : heldBranches(), current_);
+    if (turned_) snapshotAt(stiff_->state(), reached, heldBranches(), rightLimit_);
     return reached >= endTime;
   }
   const auto system = [this](const Vector& y, Vector& rate, double t) { derivatives(y, rate, t); };
   const auto [from, to] = stepper_->do_step(system);
   (void)from;
   if (to < endTime) {
-    snapshotAt(stepper_->current_state(), to);
+    snapshotAt(stepper_->current_state(), to, nullptr, current_);
     return false;
   }
   // Past the end: the instant at the end, on the step's own interpolant.
   interpolated_.resize(stepper_->current_state().size());
   stepper_->calc_state(endTime, interpolated_);
-  snapshotAt(interpolated_, endTime);
+  snapshotAt(interpolated_, endTime, nullptr, current_);
   return true;
+}
+
+void DirectIntegrator::continueFrom(Snapshot& snap) const {
+  if (!turned_) return;
+  const double impactWork = snap.impactWork;
+  snap = rightLimit_;
+  snap.impactWork = impactWork;
 }
 
 void DirectIntegrator::evaluateAt(const Snapshot& snap) {
   completeQ_.resize(bodies_), completeU_.resize(bodies_);
   for (std::size_t i = 0; i < bodies_; ++i) completeQ_[i] = snap.coordinates[i].value, completeU_[i] = snap.coordinates[i].rate;
+  workspace_.motion.held = nullptr;  // rows between steps: the laws by their signs
   equations_.accelerations(snap.time, completeQ_.data(), completeU_.data(), locked_, workspace_);
 }
 

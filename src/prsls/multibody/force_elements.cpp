@@ -461,23 +461,64 @@ double TensionLine::damperPowerRate(const SimTK::State& state) const {
   return damperPowerRateAt(span_.length(state), span_.rate(state), span_.acceleration(state));
 }
 
+void TensionLine::switches(const SliderMotion& motion, double* out) const {
+  const double s = properties_.initialStretch + span_.length(motion) - initialLength_;
+  out[0] = s;
+  out[1] = properties_.stiffness * s + properties_.damping * span_.rate(motion);
+}
+
+std::optional<TensionLine::Branches> TensionLine::heldBranches(const SliderMotion& motion) const {
+  const signed char* held = motion.heldBranches(static_cast<const SliderSwitches*>(this));
+  if (!held) return std::nullopt;
+  return Branches{held[0] == 1, held[1] == 1};
+}
+
+// The plain forms on held branches are the laws above with the branch given, not read off the
+// signs: the same numbers wherever the signs agree with the branches, and each branch's law
+// carried smoothly on where they do not (the instants of a step past a switch's root).
 void TensionLine::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
-  const double t = tensionAt(span_.length(motion), span_.rate(motion));
+  const double length = span_.length(motion), rate = span_.rate(motion);
+  const std::optional<Branches> held = heldBranches(motion);
+  const double s = properties_.initialStretch + length - initialLength_;
+  const double t = !held ? tensionAt(length, rate)
+                         : held->stretched && held->pulling ? properties_.stiffness * s + properties_.damping * rate : 0.0;
   if (t == 0) return;
   loads.onBody[motion.record(span_.lower)][2] += t;
   loads.onBody[motion.record(span_.upper)][2] -= t;
 }
 
-double TensionLine::plainSpringPower(const SliderMotion& motion) const { return springPowerAt(span_.length(motion), span_.rate(motion)); }
-
-double TensionLine::plainSpringPowerRate(const SliderMotion& motion) const {
-  return springPowerRateAt(span_.length(motion), span_.rate(motion), span_.acceleration(motion));
+double TensionLine::plainSpringPower(const SliderMotion& motion) const {
+  const double length = span_.length(motion), rate = span_.rate(motion);
+  const std::optional<Branches> held = heldBranches(motion);
+  if (!held) return springPowerAt(length, rate);
+  return held->stretched ? -properties_.stiffness * (properties_.initialStretch + length - initialLength_) * rate : 0.0;
 }
 
-double TensionLine::plainDamperPower(const SliderMotion& motion) const { return damperPowerAt(span_.length(motion), span_.rate(motion)); }
+double TensionLine::plainSpringPowerRate(const SliderMotion& motion) const {
+  const double length = span_.length(motion), rate = span_.rate(motion), acceleration = span_.acceleration(motion);
+  const std::optional<Branches> held = heldBranches(motion);
+  if (!held) return springPowerRateAt(length, rate, acceleration);
+  const double s = properties_.initialStretch + length - initialLength_;
+  return held->stretched ? -properties_.stiffness * (rate * rate + s * acceleration) : 0.0;
+}
+
+double TensionLine::plainDamperPower(const SliderMotion& motion) const {
+  const double length = span_.length(motion), rate = span_.rate(motion);
+  const std::optional<Branches> held = heldBranches(motion);
+  if (!held) return damperPowerAt(length, rate);
+  if (!held->stretched) return 0.0;
+  const double s = properties_.initialStretch + length - initialLength_;
+  return held->pulling ? -properties_.damping * rate * rate : properties_.stiffness * s * rate;
+}
 
 double TensionLine::plainDamperPowerRate(const SliderMotion& motion) const {
-  return damperPowerRateAt(span_.length(motion), span_.rate(motion), span_.acceleration(motion));
+  const double length = span_.length(motion), rate = span_.rate(motion), acceleration = span_.acceleration(motion);
+  const std::optional<Branches> held = heldBranches(motion);
+  if (!held) return damperPowerRateAt(length, rate, acceleration);
+  if (!held->stretched) return 0.0;
+  const double s = properties_.initialStretch + length - initialLength_;
+  return held->pulling ? -2 * properties_.damping * rate * acceleration
+                       : properties_.stiffness * (rate * rate + s * acceleration);
 }
 
 WorkMeter::WorkMeter(SimTK::SubsystemIndex forces, std::vector<const PowerSource*> sources,

@@ -7,6 +7,7 @@
 #include <Simbody.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "prsls/physics/gas_law.hpp"
@@ -358,7 +359,7 @@ struct VerticalSpan {
 /// positive, else 0: a slack line carries nothing, and a taut one never pushes. Its power
 /// −T·ṡ splits into the spring's (−k·s₊·ṡ, the change of its elastic energy ½k·s₊²) and the
 /// damper's (the rest, never positive), which the ledger keeps apart.
-class TensionLine : public SimTK::Force::Custom::Implementation, public SliderForce {
+class TensionLine : public SimTK::Force::Custom::Implementation, public SliderForce, public SliderSwitches {
 public:
   struct Properties {
     double stiffness = 0;        ///< k, N/m
@@ -397,8 +398,17 @@ public:
   PRSLS_INTERNAL double plainSpringPowerRate(const SliderMotion& motion) const;
   PRSLS_INTERNAL double plainDamperPower(const SliderMotion& motion) const;
   PRSLS_INTERNAL double plainDamperPowerRate(const SliderMotion& motion) const;
+  /// Its law's two switches (slider_form.hpp): stretched (s > 0; the spring's energy and the
+  /// powers' split turn there) and pulling (k·s + c·ṡ > 0); the line pulls where both are on.
+  PRSLS_INTERNAL std::size_t switchCount() const override { return 2; }
+  PRSLS_INTERNAL void switches(const SliderMotion& motion, double* out) const override;
 
 private:
+  struct Branches {
+    bool stretched, pulling;
+  };
+  /// The branches the integrator holds at `motion`, if it holds them.
+  PRSLS_INTERNAL std::optional<Branches> heldBranches(const SliderMotion& motion) const;
   /// The powers and their rates from the span's length, its rate and its acceleration.
   PRSLS_INTERNAL double springPowerAt(double length, double rate) const;
   PRSLS_INTERNAL double springPowerRateAt(double length, double rate, double acceleration) const;

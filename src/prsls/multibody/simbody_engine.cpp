@@ -849,6 +849,7 @@ RunResult Integration::run() {
     if ((interval_ <= 0 || last) && advanced.time > run_.history.back().time) add(recording_, advanced);
     if (last) finished = true;
     previous_ = advanced;
+    if (direct_) direct_->continueFrom(previous_);
   }
   run_.integratorSteps = pass_;
   if (!finished) {

@@ -64,6 +64,10 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
   for (int i = 0; i < forces.getNumForces(); ++i) {
     const Force::Custom::Implementation& element = CustomForceImplementation::of(forces.getForce(ForceIndex(i)));
     if (const auto* plain = dynamic_cast<const SliderForce*>(&element)) forces_.push_back(plain);
+    if (const auto* switching = dynamic_cast<const SliderSwitches*>(&element)) {
+      switching_.push_back(switching);
+      for (std::size_t k = 0; k < switching->switchCount(); ++k) switchOwners_.push_back(switching);
+    }
   }
   const WorkMeter& meter = system.workMeter();
   for (std::size_t c = 0; c < channels_; ++c)
@@ -117,7 +121,9 @@ SliderEquations::Workspace::Workspace(const SliderEquations& equations)
     : motion(equations.recordOf_, equations.bodies_), loads(equations.bodies_), forces(equations.bodies_),
       multipliers(equations.couplings_), rows(equations.linearRows_), free(equations.bodies_),
       weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
-      bias(equations.couplings_), pistonColumn(equations.couplings_) {}
+      bias(equations.couplings_), pistonColumn(equations.couplings_) {
+  motion.holdBranchesOf(equations.switchOwners_);
+}
 
 void SliderEquations::fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const {
   const std::vector<BodyRecord>& bodies = system_.bodies();
@@ -133,6 +139,14 @@ void SliderEquations::fillMotion(double t, const double* q, const double* u, Sli
                                                                    bodies[i].startPosition) +
                        slide;
     motion.velocity[i] = (parent < 0 ? Vec3(0) : motion.velocity[static_cast<std::size_t>(parent)]) + rate;
+  }
+}
+
+void SliderEquations::switchesAt(double t, const double* q, const double* u, Workspace& w, double* out) const {
+  fillMotion(t, q, u, w.motion);
+  for (const SliderSwitches* element : switching_) {
+    element->switches(w.motion, out);
+    out += element->switchCount();
   }
 }
 

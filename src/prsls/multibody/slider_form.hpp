@@ -52,8 +52,24 @@ public:
     return static_cast<std::size_t>(recordOf_[static_cast<std::size_t>(static_cast<int>(body.getMobilizedBodyIndex()))]);
   }
 
+  /// The branches of a switching element's force law the integrator holds through a step
+  /// (SliderSwitches), one a switching function (1 on, 0 off), or null where none are held (the
+  /// law then goes by the signs of its switching functions, as its Simbody form always does).
+  /// `element` is the SliderSwitches the law is of.
+  const signed char* heldBranches(const void* element) const {
+    if (!held || !switchOwners_) return nullptr;
+    for (std::size_t i = 0; i < switchOwners_->size(); ++i)
+      if ((*switchOwners_)[i] == element) return held + i;
+    return nullptr;
+  }
+  /// By switching function, the element it is of (SliderSwitches, each once per function), and
+  /// the branches held (null: none).
+  void holdBranchesOf(const std::vector<const void*>& owners) { switchOwners_ = &owners; }
+  const signed char* held = nullptr;
+
 private:
   const std::vector<int>& recordOf_;
+  const std::vector<const void*>* switchOwners_ = nullptr;
 };
 
 /// What a plain force adds: a force on each body's origin, in Ground (N), and a force along each
@@ -72,6 +88,22 @@ public:
   virtual bool hasPlainForm() const { return true; }
   /// Adds the element's forces at `motion` (positions and velocities; no accelerations) to `loads`.
   virtual void addLoads(const SliderMotion& motion, SliderLoads& loads) const = 0;
+};
+
+/// A plain force whose law has branches (a line taut or slack): its force is smooth in the motion
+/// on each branch, and each switching function, continuous, is positive exactly where its branch
+/// is on. The direct solver's stiff integrator holds the branches through a step (its Newton
+/// iterations and its Jacobian see one smooth law), ends a step where a function changes sign
+/// and turns the branch there: no step straddles a kink or a jump of the force, where the error
+/// control would otherwise shrink the step tenfold, again and again. An element with this form
+/// reads the held branches with SliderMotion::heldBranches(this-as-SliderSwitches) in its plain
+/// forms (forces and powers alike), and goes by the signs where none is held.
+class SliderSwitches {
+public:
+  virtual ~SliderSwitches() = default;
+  virtual std::size_t switchCount() const = 0;
+  /// The switching functions at `motion` (positions and velocities), switchCount() of them.
+  virtual void switches(const SliderMotion& motion, double* out) const = 0;
 };
 
 /// A power source's plain form (PowerSource's, force_elements.hpp).

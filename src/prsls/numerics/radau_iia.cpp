@@ -60,9 +60,24 @@ void RadauIIA::evaluate(double t, const double* y, double* rate) {
   rate_(t, y, rate);
 }
 
+void RadauIIA::setSwitches(std::size_t count, Switches switches) {
+  switchCount_ = switches ? count : 0;
+  switches_ = std::move(switches);
+  branches_.assign(switchCount_, 0), stepBranches_.assign(switchCount_, 0);
+  for (auto* v : {&switchesNow_, &switchesEnd_, &switchesAt_, &crossing_}) v->assign(switchCount_, 0.0);
+  polynomial_.assign(3 * n_, 0.0);
+}
+
 void RadauIIA::initialize(double t, const double* y) {
   time_ = t;
   std::copy(y, y + n_, y_.begin());
+  if (switchCount_ > 0) {
+    switches_(time_, y_.data(), switchesNow_.data());
+    for (std::size_t k = 0; k < switchCount_; ++k) branches_[k] = switchesNow_[k] > 0 ? 1 : 0;
+    stepBranches_ = branches_;
+  }
+  toSwitch_ = turned_ = false;
+  turnsAtStart_ = 0;
   evaluate(time_, y_.data(), f0_.data());
   for (std::size_t i = 0; i < n_; ++i) scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
   h_ = settings_.maxStep > 0 ? std::min(settings_.initialStep, settings_.maxStep) : settings_.initialStep;
@@ -86,6 +101,7 @@ void RadauIIA::computeJacobian() {
   }
   jacobianFresh_ = true;
   needJacobian_ = false;
+  factored_ = false;  // the matrices are of the Jacobian
 }
 
 void RadauIIA::factorize(double h) {
@@ -135,8 +151,64 @@ double RadauIIA::norm(const double* v, std::size_t count) const {
   return std::sqrt(sum / static_cast<double>(count));
 }
 
+double RadauIIA::locateSwitches(double h) {
+  for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + z3_[i];
+  switches_(time_ + h, work_.data(), switchesEnd_.data());
+  const auto on = [this](std::size_t k) { return branches_[k] == 1; };
+  bool any = false;
+  for (std::size_t k = 0; k < switchCount_; ++k) any = any || (switchesEnd_[k] > 0) != on(k);
+  std::fill(crossing_.begin(), crossing_.end(), 2.0);
+  if (!any) return 2;
+  // The step's collocation polynomial, y(σ) = y₁ + s·(d₁ + (s − c₂ + 1)·(d₂ + (s − c₁ + 1)·d₃)),
+  // s = σ − 1 (the continuation the step would leave).
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double slope = (z1_[i] - z2_[i]) / kC1mC2;
+    const double d1 = (z2_[i] - z3_[i]) / kC2m1;
+    const double d2 = (slope - d1) / kC1m1;
+    polynomial_[i] = d1, polynomial_[n_ + i] = d2, polynomial_[2 * n_ + i] = d2 - (slope - z1_[i] / kC1) / kC2;
+  }
+  const auto switchAt = [&](double sigma, std::size_t k) {
+    const double s = sigma - 1;
+    for (std::size_t i = 0; i < n_; ++i)
+      work_[i] = y_[i] + z3_[i] +
+                 s * (polynomial_[i] + (s - kC2m1) * (polynomial_[n_ + i] + (s - kC1m1) * polynomial_[2 * n_ + i]));
+    switches_(time_ + sigma * h, work_.data(), switchesAt_.data());
+    return switchesAt_[k];
+  };
+  double earliest = 2;
+  for (std::size_t k = 0; k < switchCount_; ++k) {
+    if ((switchesEnd_[k] > 0) == on(k)) continue;
+    if ((switchesNow_[k] > 0) != on(k)) {  // past it at the start already (a step that ended short of it)
+      crossing_[k] = 0;
+      earliest = 0;
+      continue;
+    }
+    // Illinois' regula falsi on [0, 1], bounded; the bracket's far side is past the change.
+    double a = 0, b = 1, ga = switchesNow_[k], gb = switchesEnd_[k];
+    int kept = 0;
+    for (int iteration = 0; iteration < 60 && b - a > 1e-12; ++iteration) {
+      double x = gb != ga ? (a * gb - b * ga) / (gb - ga) : 0.5 * (a + b);
+      if (!(x > a && x < b)) x = 0.5 * (a + b);
+      const double gx = switchAt(x, k);
+      if ((gx > 0) == on(k)) {
+        a = x, ga = gx;
+        if (kept == -1) gb *= 0.5;
+        kept = -1;
+      } else {
+        b = x, gb = gx;
+        if (kept == 1) ga *= 0.5;
+        kept = 1;
+      }
+    }
+    crossing_[k] = b;
+    earliest = std::min(earliest, b);
+  }
+  return earliest;
+}
+
 double RadauIIA::step(double endTime) {
   if (!(endTime > time_)) throw std::invalid_argument("Radau IIA: the end time must lie ahead");
+  turned_ = false;
   for (;;) {
     if (counts_.accepted + counts_.rejected >= settings_.maxSteps)
       throw std::runtime_error("Radau IIA: " + std::to_string(settings_.maxSteps) + " steps without reaching the end");
@@ -224,6 +296,7 @@ double RadauIIA::step(double endTime) {
     }
     if (retryFactor > 0) {
       ++counts_.rejected;
+      toSwitch_ = false;
       h_ = h * retryFactor;
       rejected_ = true;
       if (!jacobianFresh_) needJacobian_ = true;
@@ -253,6 +326,7 @@ double RadauIIA::step(double endTime) {
     double next = h / quotient;
     if (err >= 1.0) {
       ++counts_.rejected;
+      toSwitch_ = false;
       if (first_) {
         h_ = 0.1 * h;
       } else {
@@ -261,6 +335,32 @@ double RadauIIA::step(double endTime) {
       rejected_ = true;
       if (!jacobianFresh_) needJacobian_ = true;
       continue;
+    }
+
+    // A switching function past its branch: the step is taken again to the change (or, at the
+    // start, the branch turned there and the step taken again on it).
+    bool turning = toSwitch_;
+    if (switchCount_ > 0 && !toSwitch_) {
+      constexpr double kAtEnds = 1e-9;  // of the step
+      const double earliest = locateSwitches(h);
+      if (earliest <= kAtEnds && turnsAtStart_ < 2 * switchCount_) {  // bounded: a graze may turn back
+        for (std::size_t k = 0; k < switchCount_; ++k)
+          if (crossing_[k] <= kAtEnds) branches_[k] = static_cast<signed char>(1 - branches_[k]), ++turnsAtStart_;
+        evaluate(time_, y_.data(), f0_.data());
+        needJacobian_ = true;
+        haveContinuation_ = false;
+        continue;
+      }
+      if (earliest > kAtEnds && earliest <= 1) {
+        for (std::size_t k = 0; k < switchCount_; ++k) crossing_[k] = crossing_[k] <= earliest + kAtEnds ? 1.0 : 2.0;
+        stepAfterSwitch_ = h;
+        if (earliest < 1 - kAtEnds) {
+          toSwitch_ = true;
+          h_ = earliest * h;
+          continue;
+        }
+        turning = true;
+      }
     }
 
     ++counts_.accepted;
@@ -286,7 +386,27 @@ double RadauIIA::step(double endTime) {
       scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
     }
     haveContinuation_ = true;
+    turnsAtStart_ = 0;
+    if (switchCount_ > 0) {
+      stepBranches_ = branches_;
+      if (turning)
+        for (std::size_t k = 0; k < switchCount_; ++k)
+          if (crossing_[k] <= 1) branches_[k] = static_cast<signed char>(1 - branches_[k]);
+      switches_(time_, y_.data(), switchesNow_.data());
+    }
     evaluate(time_, y_.data(), f0_.data());
+    if (turning) {  // past a kink: the Jacobian and the polynomial of the branch left are stale
+      ++counts_.turns;
+      turned_ = true;
+      toSwitch_ = false;
+      rejected_ = false;
+      jacobianFresh_ = false;
+      haveContinuation_ = false;
+      needJacobian_ = true;
+      hAccepted_ = 0;
+      h_ = settings_.maxStep > 0 ? std::min(stepAfterSwitch_, settings_.maxStep) : stepAfterSwitch_;
+      return time_;
+    }
     if (settings_.maxStep > 0) next = std::min(next, settings_.maxStep);
     if (rejected_) next = std::min(next, h);
     rejected_ = false;

@@ -46,8 +46,12 @@ public:
   void initialize(const SimTK::State& state);
   /// One accepted step, ending at `endTime` if it would pass it; true when it ends there.
   bool step(double endTime);
-  /// The instant the last initialize() or step() reached.
+  /// The instant the last initialize() or step() reached (from the left where the step turned a
+  /// branch of a law with switches: the step's own law at its end).
   const Snapshot& snapshot() const { return current_; }
+  /// Makes `snap` (the last step's end) the start of the next step: where that step turned a
+  /// branch, its accelerations and power rates from the right (the impact's work kept).
+  void continueFrom(Snapshot& snap) const;
   double time() const { return current_.time; }
   bool pistonLocked() const { return locked_; }
   /// A state of the system with the piston's lock as it is: states made from snapshots copy it.
@@ -62,7 +66,10 @@ private:
   class Stepper;
   void derivatives(const double* y, double* rate, double t);
   void derivatives(const std::vector<double>& y, std::vector<double>& rate, double t) { derivatives(y.data(), rate.data(), t); }
-  void snapshotAt(const std::vector<double>& y, double t);
+  /// The snapshot of state y at t on the held branches `held` (null: by the signs).
+  void snapshotAt(const std::vector<double>& y, double t, const signed char* held, Snapshot& snap);
+  /// The branches the stiff integrator holds now (null: none).
+  const signed char* heldBranches() const;
   /// The equations at a snapshot's instant, into the workspace.
   void evaluateAt(const Snapshot& snap);
 
@@ -72,10 +79,10 @@ private:
   std::unique_ptr<numerics::RadauIIA> stiff_;
   SliderEquations::Workspace workspace_;
   std::size_t bodies_, channels_;
-  bool locked_ = false;
+  bool locked_ = false, turned_ = false;
   double initialStep_;
   SimTK::State pattern_;
-  Snapshot current_;
+  Snapshot current_, rightLimit_;
   std::vector<double> powers_, interpolated_, completeQ_, completeU_;
 };
 

@@ -42,6 +42,8 @@ public:
 
   std::size_t bodies() const { return bodies_; }
   std::size_t channels() const { return channels_; }
+  /// The elements' switching functions (slider_form.hpp's SliderSwitches), all of them.
+  std::size_t switches() const { return switchOwners_.size(); }
 
   /// Scratch for one run's evaluations (the equations are shared between threads).
   struct Workspace {
@@ -62,6 +64,10 @@ public:
   /// accelerations() with the piston locked), N, positive pushing it toward retraction: what its
   /// row of M·u̇ = Q − Gᵀλ + R leaves (piston_stops.hpp's stopReaction, without a realization).
   double stopReaction(const Workspace& w) const;
+  /// The switching functions at time t, coordinates q and rates u, into `out` (switches() of
+  /// them); `w.motion` then holds the positions and velocities. The branches the laws hold are
+  /// `w.motion.held` (null: by the signs), one a function.
+  void switchesAt(double t, const double* q, const double* u, Workspace& w, double* out) const;
   /// Each ledger channel's power (W) at the motion in `w` (after accelerations()).
   void powers(const Workspace& w, double* power) const;
   /// The snapshot of the instant in `w` (after accelerations()), with the works done `works`.
@@ -88,6 +94,8 @@ private:
   std::vector<int> recordOf_;  ///< MobilizedBodyIndex → body record
   std::vector<std::vector<std::size_t>> chains_;  ///< each body's slider chain, itself first
   std::vector<const SliderForce*> forces_;
+  std::vector<const SliderSwitches*> switching_;
+  std::vector<const void*> switchOwners_;  ///< by switching function, its element (SliderMotion::heldBranch)
   std::vector<const SliderPower*> channelPowers_;  ///< null where a channel is not metered
   /// Per lock (0 free, 1 piston locked), row-major: u̇ = A·Q (n × n), λ = L·Q (couplings × n).
   std::vector<double> accelerationOf_[2], multiplierOf_[2];

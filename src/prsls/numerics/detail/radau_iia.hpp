@@ -37,12 +37,31 @@ public:
     std::size_t maxSteps = 5'000'000;  ///< steps (accepted and rejected) before it gives up
   };
 
+  /// g(t, y, out): switching functions, each continuous, whose signs choose the branches of the
+  /// rates' law (a line taut or slack).
+  using Switches = std::function<void(double t, const double* y, double* g)>;
+
   struct Counts {
     std::size_t accepted = 0, rejected = 0, evaluations = 0, jacobians = 0, factorizations = 0;
+    std::size_t turns = 0;  ///< steps that ended turning a branch
   };
 
   /// A system of `size` components of which the first `coupled` are those the rates depend on.
   RadauIIA(std::size_t size, std::size_t coupled, Rate rate, const Settings& settings);
+
+  /// Holds the branches of a law with switching functions through each step: the rates are
+  /// evaluated on branches() (1 on, 0 off; the caller's rate function reads them), which start
+  /// from the functions' signs (on where positive). A step past a sign change is taken again to
+  /// the change, located on its collocation polynomial, the branch turned there and the next
+  /// step started afresh (a new Jacobian, no stages extrapolated across the kink): no step
+  /// straddles a kink or a jump of the rates, where the error control would shrink the step
+  /// again and again, and Newton and the Jacobian see one smooth law.
+  void setSwitches(std::size_t count, Switches switches);
+  const std::vector<signed char>& branches() const { return branches_; }
+  /// The branches the last step was taken on (those at its end from the left).
+  const std::vector<signed char>& stepBranches() const { return stepBranches_; }
+  /// Whether the last step ended turning a branch (its end's rates then differ from the left).
+  bool turned() const { return turned_; }
 
   /// Starts (again) at time t from y (size() values) with the initial step and a new Jacobian.
   void initialize(double t, const double* y);
@@ -66,6 +85,10 @@ private:
   void solveReal(double* b) const;
   void solveComplex(double* real, double* imaginary) const;
   double norm(const double* v, std::size_t count) const;
+  /// Where each switching function changes sign against its branch over the step of `h` whose
+  /// stages are in z1_..z3_, as a fraction of the step (the bracket's side past the change, 0 if
+  /// it had changed at the start already, 2 if not at all), into crossing_; the earliest returned.
+  double locateSwitches(double h);
 
   std::size_t n_, m_;
   Rate rate_;
@@ -79,6 +102,15 @@ private:
   bool needJacobian_ = true, jacobianFresh_ = false, factored_ = false;
   double factoredStep_ = 0;  ///< s, the step the matrices were factored for
   Counts counts_;
+
+  Switches switches_;
+  std::size_t switchCount_ = 0;
+  std::vector<signed char> branches_, stepBranches_;
+  std::vector<double> switchesNow_, switchesEnd_, switchesAt_, crossing_, polynomial_;
+  bool toSwitch_ = false;        ///< the step being taken ends at the switches located
+  bool turned_ = false;
+  double stepAfterSwitch_ = 0;   ///< s, the step the controller had before the switch
+  std::size_t turnsAtStart_ = 0; ///< branches turned where the step starts (a bound on grazing)
 
   std::vector<double> y_, f0_, scale_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
   Matrix jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m)
