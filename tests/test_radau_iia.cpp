@@ -1,17 +1,53 @@
 // The direct solver's stiff integrator (numerics/detail/radau_iia.hpp) against closed forms:
 // its order, a stiff problem's accuracy and cost, a lightly damped stiff oscillator (the elastic
-// lines' kind), the quadratures beside the coupled components, and its bounds.
+// lines' kind), a law with a jump held and turned at its switch, the quadratures beside the
+// coupled components, and its bounds; and its small dense LU (numerics/detail/dense_lu.hpp).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "prsls/numerics/detail/dense_lu.hpp"
 #include "prsls/numerics/detail/radau_iia.hpp"
 
 namespace prsls::numerics {
 namespace {
+
+TEST(DenseLu, SolvesSeededSystemsToRoundingAndRefusesASingularOne) {
+  std::mt19937 random(20260415);
+  std::uniform_real_distribution<double> entry(-1, 1);
+  for (std::size_t n : {1u, 3u, 16u, 40u}) {
+    std::vector<double> a(n * n), ar(n * n), ai(n * n), x(n), xr(n), xi(n);
+    for (std::size_t k = 0; k < n * n; ++k) a[k] = entry(random), ar[k] = entry(random), ai[k] = entry(random);
+    for (std::size_t k = 0; k < n; ++k) x[k] = entry(random), xr[k] = entry(random), xi[k] = entry(random);
+    std::vector<double> b(n, 0.0), br(n, 0.0), bi(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) {
+        b[i] += a[i * n + j] * x[j];
+        const std::complex<double> product = std::complex<double>(ar[i * n + j], ai[i * n + j]) * std::complex<double>(xr[j], xi[j]);
+        br[i] += product.real(), bi[i] += product.imag();
+      }
+    DenseLu real;
+    ComplexDenseLu complex;
+    ASSERT_TRUE(real.factor(n, a));
+    ASSERT_TRUE(complex.factor(n, ar, ai));
+    real.solve(b.data());
+    complex.solve(br.data(), bi.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      EXPECT_NEAR(b[k], x[k], 1e-11) << n;
+      EXPECT_NEAR(br[k], xr[k], 1e-11) << n;
+      EXPECT_NEAR(bi[k], xi[k], 1e-11) << n;
+    }
+  }
+  DenseLu singular;
+  EXPECT_FALSE(singular.factor(2, {1, 2, 2, 4}));
+  ComplexDenseLu complexSingular;
+  EXPECT_FALSE(complexSingular.factor(2, {1, 2, 2, 4}, {0, 0, 0, 0}));
+}
 
 /// x'' = −x with the work-like quadrature w' = x²: x = cos t, w = t/2 + sin 2t/4.
 void oscillator(double, const double* y, double* rate) {

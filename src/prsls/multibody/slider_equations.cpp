@@ -57,6 +57,7 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
   chains_.resize(bodies_);
   for (std::size_t i = 0; i < bodies_; ++i) {
     recordOf_[static_cast<std::size_t>(static_cast<int>(bodies[i].mobilizedBody.getMobilizedBodyIndex()))] = static_cast<int>(i);
+    implementations_.push_back(&bodies[i].mobilizedBody.getImpl());
     for (int k = static_cast<int>(i); k >= 0; k = bodies[static_cast<std::size_t>(k)].parent)
       chains_[i].push_back(static_cast<std::size_t>(k));
   }
@@ -123,6 +124,7 @@ SliderEquations::Workspace::Workspace(const SliderEquations& equations)
       weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
       bias(equations.couplings_), pistonColumn(equations.couplings_) {
   motion.holdBranchesOf(equations.switchOwners_);
+  motion.findBodiesBy(equations.implementations_);
 }
 
 void SliderEquations::fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const {

@@ -49,8 +49,17 @@ public:
   const SimTK::Vec3& originVelocity(const SimTK::MobilizedBody& body) const { return velocity[record(body)]; }
   const SimTK::Vec3& originAcceleration(const SimTK::MobilizedBody& body) const { return acceleration[record(body)]; }
   std::size_t record(const SimTK::MobilizedBody& body) const {
+    // By the handle's implementation, where the solver gave them: a few compares inline, where
+    // Simbody's index is a call into its library (a tenth of an elastic-line run went there).
+    if (implementations_) {
+      const void* implementation = &body.getImpl();
+      for (std::size_t i = 0; i < implementations_->size(); ++i)
+        if ((*implementations_)[i] == implementation) return i;
+    }
     return static_cast<std::size_t>(recordOf_[static_cast<std::size_t>(static_cast<int>(body.getMobilizedBodyIndex()))]);
   }
+  /// Each body record's handle implementation (&MobilizedBody::getImpl()), for record().
+  void findBodiesBy(const std::vector<const void*>& implementations) { implementations_ = &implementations; }
 
   /// The branches of a switching element's force law the integrator holds through a step
   /// (SliderSwitches), one a switching function (1 on, 0 off), or null where none are held (the
@@ -70,6 +79,7 @@ public:
 private:
   const std::vector<int>& recordOf_;
   const std::vector<const void*>* switchOwners_ = nullptr;
+  const std::vector<const void*>* implementations_ = nullptr;
 };
 
 /// What a plain force adds: a force on each body's origin, in Ground (N), and a force along each

@@ -52,7 +52,7 @@ RadauIIA::RadauIIA(std::size_t size, std::size_t coupled, Rate rate, const Setti
   newtonTolerance_ = std::max(10 * kRound / relative_, std::min(0.03, std::sqrt(relative_)));
   for (auto* v : {&y_, &f0_, &scale_, &z1_, &z2_, &z3_, &w1_, &w2_, &w3_, &work_, &rate1_, &rate2_, &rate3_}) v->assign(n_, 0.0);
   continuation_.assign(3 * n_, 0.0);
-  jacobian_ = Matrix::Zero(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(m_));
+  jacobian_.assign(n_ * m_, 0.0);
 }
 
 void RadauIIA::evaluate(double t, const double* y, double* rate) {
@@ -97,46 +97,44 @@ void RadauIIA::computeJacobian() {
     evaluate(time_, y_.data(), work_.data());
     y_[j] = saved;
     for (std::size_t i = 0; i < n_; ++i)
-      jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (work_[i] - f0_[i]) / delta;
+      jacobian_[i * m_ + j] = (work_[i] - f0_[i]) / delta;
   }
   jacobianFresh_ = true;
   needJacobian_ = false;
   factored_ = false;  // the matrices are of the Jacobian
 }
 
-void RadauIIA::factorize(double h) {
+bool RadauIIA::factorize(double h) {
   ++counts_.factorizations;
-  const auto m = static_cast<Eigen::Index>(m_);
   realShift_ = kGamma / h;
   complexShift_ = std::complex<double>(kAlpha / h, kBeta / h);
-  const Matrix block = jacobian_.topRows(m);
-  real_.compute(realShift_ * Matrix::Identity(m, m) - block);
-  complex_.compute(complexShift_ * ComplexMatrix::Identity(m, m) - block.cast<std::complex<double>>());
-  factored_ = true;
+  realMatrix_.resize(m_ * m_), complexReal_.resize(m_ * m_), complexImaginary_.assign(m_ * m_, 0.0);
+  for (std::size_t i = 0; i < m_; ++i)
+    for (std::size_t j = 0; j < m_; ++j) {
+      const double diagonal = i == j ? 1.0 : 0.0;
+      realMatrix_[i * m_ + j] = realShift_ * diagonal - jacobian_[i * m_ + j];
+      complexReal_[i * m_ + j] = complexShift_.real() * diagonal - jacobian_[i * m_ + j];
+      complexImaginary_[i * m_ + j] = complexShift_.imag() * diagonal;
+    }
+  factored_ = real_.factor(m_, realMatrix_) && complex_.factor(m_, complexReal_, complexImaginary_);
   factoredStep_ = h;
+  return factored_;
 }
 
 void RadauIIA::solveReal(double* b) const {
-  const auto m = static_cast<Eigen::Index>(m_);
-  Eigen::Map<Eigen::VectorXd> head(b, m);
-  head = real_.solve(head);
+  real_.solve(b);
   for (std::size_t i = m_; i < n_; ++i) {
     double sum = b[i];
-    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * b[j];
+    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_[i * m_ + j] * b[j];
     b[i] = sum / realShift_;
   }
 }
 
 void RadauIIA::solveComplex(double* real, double* imaginary) const {
-  const auto m = static_cast<Eigen::Index>(m_);
-  Eigen::VectorXcd head(m);
-  for (Eigen::Index i = 0; i < m; ++i) head(i) = {real[i], imaginary[i]};
-  head = complex_.solve(head);
-  for (Eigen::Index i = 0; i < m; ++i) real[i] = head(i).real(), imaginary[i] = head(i).imag();
+  complex_.solve(real, imaginary);
   for (std::size_t i = m_; i < n_; ++i) {
     std::complex<double> sum(real[i], imaginary[i]);
-    for (std::size_t j = 0; j < m_; ++j)
-      sum += jacobian_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * std::complex<double>(real[j], imaginary[j]);
+    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_[i * m_ + j] * std::complex<double>(real[j], imaginary[j]);
     sum /= complexShift_;
     real[i] = sum.real(), imaginary[i] = sum.imag();
   }
@@ -216,7 +214,12 @@ double RadauIIA::step(double endTime) {
     if (time_ + h_ * 1.0001 >= endTime) h_ = endTime - time_;
     if (h_ <= 10 * kRound * std::max(1.0, std::abs(time_)))
       throw std::runtime_error("Radau IIA: the step fell below the time's resolution at t = " + std::to_string(time_) + " s: the model is too stiff or too fast for it");
-    if (!factored_ || factoredStep_ != h_) factorize(h_);
+    if ((!factored_ || factoredStep_ != h_) && !factorize(h_)) {  // singular: a shorter step
+      ++counts_.rejected;
+      toSwitch_ = false;
+      h_ *= 0.5;
+      continue;
+    }
     const double h = h_;
 
     // Starting values: the last step's collocation polynomial carried on, else zero.

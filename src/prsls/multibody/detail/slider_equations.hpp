@@ -92,6 +92,7 @@ private:
   const AssembledSystem& system_;
   std::size_t bodies_ = 0, couplings_ = 0, channels_ = 0;
   std::vector<int> recordOf_;  ///< MobilizedBodyIndex → body record
+  std::vector<const void*> implementations_;  ///< body record → its handle's implementation
   std::vector<std::vector<std::size_t>> chains_;  ///< each body's slider chain, itself first
   std::vector<const SliderForce*> forces_;
   std::vector<const SliderSwitches*> switching_;

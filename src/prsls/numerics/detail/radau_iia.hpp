@@ -20,7 +20,7 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Dense>
+#include "prsls/numerics/detail/dense_lu.hpp"
 
 namespace prsls::numerics {
 
@@ -75,11 +75,10 @@ public:
   std::size_t size() const { return n_; }
 
 private:
-  using Matrix = Eigen::MatrixXd;
-  using ComplexMatrix = Eigen::MatrixXcd;
   void evaluate(double t, const double* y, double* rate);
   void computeJacobian();
-  void factorize(double h);
+  /// False if an iteration matrix is singular to rounding (the step is then halved).
+  bool factorize(double h);
   /// Solves (c·I − J)·x = b in place, c real (x, b real) on the coupled block, the rest by
   /// substitution.
   void solveReal(double* b) const;
@@ -113,9 +112,10 @@ private:
   std::size_t turnsAtStart_ = 0; ///< branches turned where the step starts (a bound on grazing)
 
   std::vector<double> y_, f0_, scale_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
-  Matrix jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m)
-  Eigen::PartialPivLU<Matrix> real_;
-  Eigen::PartialPivLU<ComplexMatrix> complex_;
+  std::vector<double> jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m, row-major)
+  std::vector<double> realMatrix_, complexReal_, complexImaginary_;  ///< the iteration matrices (m × m)
+  DenseLu real_;
+  ComplexDenseLu complex_;
   double realShift_ = 0;
   std::complex<double> complexShift_;
 };
