@@ -468,7 +468,7 @@ void TensionLine::switches(const SliderMotion& motion, double* out) const {
 }
 
 std::optional<TensionLine::Branches> TensionLine::heldBranches(const SliderMotion& motion) const {
-  const signed char* held = motion.heldBranches(static_cast<const SliderSwitches*>(this));
+  const signed char* held = motion.heldBranches(*this);
   if (!held) return std::nullopt;
   return Branches{held[0] == 1, held[1] == 1};
 }

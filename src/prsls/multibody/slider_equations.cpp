@@ -67,7 +67,8 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
     if (const auto* plain = dynamic_cast<const SliderForce*>(&element)) forces_.push_back(plain);
     if (const auto* switching = dynamic_cast<const SliderSwitches*>(&element)) {
       switching_.push_back(switching);
-      for (std::size_t k = 0; k < switching->switchCount(); ++k) switchOwners_.push_back(switching);
+      switching->placeSwitches(switchCount_);
+      switchCount_ += switching->switchCount();
     }
   }
   const WorkMeter& meter = system.workMeter();
@@ -123,7 +124,6 @@ SliderEquations::Workspace::Workspace(const SliderEquations& equations)
       multipliers(equations.couplings_), rows(equations.linearRows_), free(equations.bodies_),
       weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
       bias(equations.couplings_), pistonColumn(equations.couplings_) {
-  motion.holdBranchesOf(equations.switchOwners_);
   motion.findBodiesBy(equations.implementations_);
 }
 

@@ -24,6 +24,8 @@ PRSLS_PUBLIC_BEGIN
 
 namespace prsls::multibody {
 
+class SliderSwitches;
+
 /// The motion of every body of a slider model at one instant. Bodies are addressed by their
 /// Simbody handles, as the elements hold them; the solver fills the arrays by body record.
 class SliderMotion {
@@ -64,21 +66,13 @@ public:
   /// The branches of a switching element's force law the integrator holds through a step
   /// (SliderSwitches), one a switching function (1 on, 0 off), or null where none are held (the
   /// law then goes by the signs of its switching functions, as its Simbody form always does).
-  /// `element` is the SliderSwitches the law is of.
-  const signed char* heldBranches(const void* element) const {
-    if (!held || !switchOwners_) return nullptr;
-    for (std::size_t i = 0; i < switchOwners_->size(); ++i)
-      if ((*switchOwners_)[i] == element) return held + i;
-    return nullptr;
-  }
-  /// By switching function, the element it is of (SliderSwitches, each once per function), and
-  /// the branches held (null: none).
-  void holdBranchesOf(const std::vector<const void*>& owners) { switchOwners_ = &owners; }
+  inline const signed char* heldBranches(const SliderSwitches& element) const;
+  /// The branches held (null: none), by switching function in the solver's order
+  /// (SliderSwitches::firstSwitch()).
   const signed char* held = nullptr;
 
 private:
   const std::vector<int>& recordOf_;
-  const std::vector<const void*>* switchOwners_ = nullptr;
   const std::vector<const void*>* implementations_ = nullptr;
 };
 
@@ -106,7 +100,7 @@ public:
 /// iterations and its Jacobian see one smooth law), ends a step where a function changes sign
 /// and turns the branch there: no step straddles a kink or a jump of the force, where the error
 /// control would otherwise shrink the step tenfold, again and again. An element with this form
-/// reads the held branches with SliderMotion::heldBranches(this-as-SliderSwitches) in its plain
+/// reads the held branches with SliderMotion::heldBranches(*this) in its plain
 /// forms (forces and powers alike), and goes by the signs where none is held.
 class SliderSwitches {
 public:
@@ -114,7 +108,18 @@ public:
   virtual std::size_t switchCount() const = 0;
   /// The switching functions at `motion` (positions and velocities), switchCount() of them.
   virtual void switches(const SliderMotion& motion, double* out) const = 0;
+  /// Where this element's functions start among all of a model's (set by the direct solver's
+  /// equations, once, as they are assembled).
+  std::size_t firstSwitch() const { return firstSwitch_; }
+  void placeSwitches(std::size_t first) const { firstSwitch_ = first; }
+
+private:
+  mutable std::size_t firstSwitch_ = 0;  // the same for every assembly of one system
 };
+
+const signed char* SliderMotion::heldBranches(const SliderSwitches& element) const {
+  return held ? held + element.firstSwitch() : nullptr;
+}
 
 /// A power source's plain form (PowerSource's, force_elements.hpp).
 class SliderPower {

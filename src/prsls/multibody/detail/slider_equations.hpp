@@ -43,7 +43,7 @@ public:
   std::size_t bodies() const { return bodies_; }
   std::size_t channels() const { return channels_; }
   /// The elements' switching functions (slider_form.hpp's SliderSwitches), all of them.
-  std::size_t switches() const { return switchOwners_.size(); }
+  std::size_t switches() const { return switchCount_; }
 
   /// Scratch for one run's evaluations (the equations are shared between threads).
   struct Workspace {
@@ -96,7 +96,7 @@ private:
   std::vector<std::vector<std::size_t>> chains_;  ///< each body's slider chain, itself first
   std::vector<const SliderForce*> forces_;
   std::vector<const SliderSwitches*> switching_;
-  std::vector<const void*> switchOwners_;  ///< by switching function, its element (SliderMotion::heldBranch)
+  std::size_t switchCount_ = 0;
   std::vector<const SliderPower*> channelPowers_;  ///< null where a channel is not metered
   /// Per lock (0 free, 1 piston locked), row-major: u̇ = A·Q (n × n), λ = L·Q (couplings × n).
   std::vector<double> accelerationOf_[2], multiplierOf_[2];
