@@ -123,30 +123,35 @@ bool RadauIIA::factorize(double h) {
 
 void RadauIIA::solveReal(double* b) const {
   real_.solve(b);
+  const double inverse = 1.0 / realShift_;
   for (std::size_t i = m_; i < n_; ++i) {
     double sum = b[i];
-    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_[i * m_ + j] * b[j];
-    b[i] = sum / realShift_;
+    const double* row = &jacobian_[i * m_];
+    for (std::size_t j = 0; j < m_; ++j) sum += row[j] * b[j];
+    b[i] = sum * inverse;
   }
 }
 
 void RadauIIA::solveComplex(double* real, double* imaginary) const {
   complex_.solve(real, imaginary);
+  // Dividing by the shift a + ib is multiplying by (a − ib)/(a² + b²).
+  const double a = complexShift_.real(), b = complexShift_.imag(), norm = a * a + b * b;
+  const double ir = a / norm, ii = -b / norm;
   for (std::size_t i = m_; i < n_; ++i) {
-    std::complex<double> sum(real[i], imaginary[i]);
-    for (std::size_t j = 0; j < m_; ++j) sum += jacobian_[i * m_ + j] * std::complex<double>(real[j], imaginary[j]);
-    sum /= complexShift_;
-    real[i] = sum.real(), imaginary[i] = sum.imag();
+    double sr = real[i], si = imaginary[i];
+    const double* row = &jacobian_[i * m_];
+    for (std::size_t j = 0; j < m_; ++j) sr += row[j] * real[j], si += row[j] * imaginary[j];
+    real[i] = sr * ir - si * ii, imaginary[i] = sr * ii + si * ir;
   }
 }
 
-double RadauIIA::norm(const double* v, std::size_t count) const {
+double RadauIIA::norm(const double* v) const {
   double sum = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const double x = v[i] / scale_[i % n_];
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double x = v[i] / scale_[i];
     sum += x * x;
   }
-  return std::sqrt(sum / static_cast<double>(count));
+  return std::sqrt(sum / static_cast<double>(n_));
 }
 
 double RadauIIA::locateSwitches(double h) {
@@ -268,8 +273,8 @@ double RadauIIA::step(double endTime) {
       solveReal(z1_.data());
       solveComplex(z2_.data(), z3_.data());
       ++iterations;
-      const double size = std::sqrt((std::pow(norm(z1_.data(), n_), 2) + std::pow(norm(z2_.data(), n_), 2) +
-                                     std::pow(norm(z3_.data(), n_), 2)) / 3.0);
+      const double n1 = norm(z1_.data()), n2 = norm(z2_.data()), n3 = norm(z3_.data());
+      const double size = std::sqrt((n1 * n1 + n2 * n2 + n3 * n3) / 3.0);
       if (iterations > 1 && iterations < kNewtonIterations) {
         const double ratio = size / previous;
         theta_ = iterations == 2 ? ratio : std::sqrt(ratio * rateOld);
@@ -314,13 +319,13 @@ double RadauIIA::step(double endTime) {
       error[i] = combination[i] + f0_[i];
     }
     solveReal(error.data());
-    double err = std::max(norm(error.data(), n_), 1e-10);
+    double err = std::max(norm(error.data()), 1e-10);
     if (err >= 1.0 && (first_ || rejected_)) {  // a second look, through the rates at y + error
       for (std::size_t i = 0; i < n_; ++i) work_[i] = y_[i] + error[i];
       evaluate(time_, work_.data(), rate3_.data());
       for (std::size_t i = 0; i < n_; ++i) error[i] = rate3_[i] + combination[i];
       solveReal(error.data());
-      err = std::max(norm(error.data(), n_), 1e-10);
+      err = std::max(norm(error.data()), 1e-10);
     }
 
     // The next step: smaller when Newton took many iterations, Gustafsson's prediction.

@@ -83,7 +83,8 @@ private:
   /// substitution.
   void solveReal(double* b) const;
   void solveComplex(double* real, double* imaginary) const;
-  double norm(const double* v, std::size_t count) const;
+  /// The root mean square of v (size() values) in units of each component's tolerance.
+  double norm(const double* v) const;
   /// Where each switching function changes sign against its branch over the step of `h` whose
   /// stages are in z1_..z3_, as a fraction of the step (the bracket's side past the change, 0 if
   /// it had changed at the start already, 2 if not at all), into crossing_; the earliest returned.
