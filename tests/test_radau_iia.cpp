@@ -105,9 +105,10 @@ TEST(RadauIIA, SolvesAStiffProblemInFewStepsToItsTolerance) {
   EXPECT_LT(radau.counts().accepted, 400u);
 }
 
-TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
-  // x'' + 2ζω·x' + ω²·x = 0, ω = 3000 rad/s, ζ = 0.05 (a line segment's ring), from x = 1 mm
-  // at rest, over 20 periods, against the closed form.
+/// x'' + 2ζω·x' + ω²·x = 0, ω = 3000 rad/s, ζ = 0.05 (a line segment's ring), from x = 1 mm at
+/// rest, over 20 periods, with the work-like quadrature w' = x²: the largest error of x against
+/// the closed form, and the run's counts.
+double dampedOscillatorError(bool secondOrder, RadauIIA::Counts& counts, double& work) {
   const double omega = 3000, zeta = 0.05, amplitude = 1e-3;
   const double damped = omega * std::sqrt(1 - zeta * zeta);
   const auto exact = [&](double t) {
@@ -116,14 +117,16 @@ TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
   RadauIIA::Settings settings;
   settings.relativeTolerance = 1e-10;
   settings.absoluteTolerance = 1e-12;
+  settings.secondOrder = secondOrder;
   RadauIIA radau(
-      2, 2,
+      3, 2,
       [&](double, const double* y, double* rate) {
         rate[0] = y[1];
         rate[1] = -2 * zeta * omega * y[1] - omega * omega * y[0];
+        rate[2] = y[0] * y[0];
       },
       settings);
-  const double start[2] = {amplitude, 0};
+  const double start[3] = {amplitude, 0, 0};
   radau.initialize(0, start);
   const double end = 20 * 2 * M_PI / damped;
   double worst = 0;
@@ -132,10 +135,32 @@ TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
     worst = std::max(worst, std::abs(radau.state()[0] - exact(t)));
   }
   EXPECT_DOUBLE_EQ(radau.time(), end);
-  EXPECT_LT(worst, 1e-8 * amplitude);
+  counts = radau.counts();
+  work = radau.state()[2];
+  return worst / amplitude;
+}
+
+TEST(RadauIIA, FollowsALightlyDampedStiffOscillator) {
+  RadauIIA::Counts counts;
+  double work = 0;
+  EXPECT_LT(dampedOscillatorError(false, counts, work), 1e-8);
   // About 140 steps a period at this tolerance, few of them failed.
-  EXPECT_LT(radau.counts().accepted, 4000u);
-  EXPECT_LT(radau.counts().rejected, radau.counts().accepted / 20);
+  EXPECT_LT(counts.accepted, 4000u);
+  EXPECT_LT(counts.rejected, counts.accepted / 20);
+}
+
+TEST(RadauIIA, TheSecondOrderFormSolvesTheSameSystems) {
+  // Eliminating the coordinates from the iteration matrices changes rounding only, which the
+  // error control may turn into a step more or less: the answer to the tolerance, as many steps.
+  RadauIIA::Counts full, reduced;
+  double fullWork = 0, reducedWork = 0;
+  dampedOscillatorError(false, full, fullWork);
+  EXPECT_LT(dampedOscillatorError(true, reduced, reducedWork), 1e-8);
+  EXPECT_NEAR(static_cast<double>(reduced.accepted), static_cast<double>(full.accepted), 0.01 * static_cast<double>(full.accepted));
+  EXPECT_NEAR(reducedWork, fullWork, 1e-8 * std::abs(fullWork));
+  RadauIIA::Settings odd;
+  odd.secondOrder = true;
+  EXPECT_THROW(RadauIIA(3, 3, oscillator, odd), std::invalid_argument);
 }
 
 /// A mass in free flight into a unilateral spring-damper and out again: x'' = −ω²·x − c·x' where

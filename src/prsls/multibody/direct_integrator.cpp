@@ -38,6 +38,7 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
     settings.relativeTolerance = relativeTolerance;
     settings.absoluteTolerance = absoluteTolerance;
     settings.maxStep = maxStep;
+    settings.secondOrder = true;  // the coordinates' rates are the state's rates
     // The works are quadratures: no rate depends on them.
     stiff_ = std::make_unique<numerics::RadauIIA>(
         2 * bodies_ + channels_, 2 * bodies_, [this](double t, const double* y, double* rate) { derivatives(y, rate, t); },

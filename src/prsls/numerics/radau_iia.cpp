@@ -45,6 +45,10 @@ RadauIIA::RadauIIA(std::size_t size, std::size_t coupled, Rate rate, const Setti
     : n_(size), m_(std::min(coupled, size)), rate_(std::move(rate)), settings_(settings) {
   if (!(settings.relativeTolerance > 0) || !(settings.absoluteTolerance > 0))
     throw std::invalid_argument("Radau IIA: tolerances must be positive");
+  if (settings.secondOrder) {
+    if (m_ % 2 != 0) throw std::invalid_argument("Radau IIA: a second-order system has as many rates as coordinates");
+    half_ = m_ / 2;
+  }
   // RADAU5's tolerances: its error estimate is of order 3 for a method of order 5, so the
   // tolerance asked is mapped to the one its controller needs to deliver it.
   relative_ = 0.1 * std::pow(settings.relativeTolerance, 2.0 / 3.0);
@@ -108,13 +112,32 @@ bool RadauIIA::factorize(double h) {
   ++counts_.factorizations;
   realShift_ = kGamma / h;
   complexShift_ = std::complex<double>(kAlpha / h, kBeta / h);
+  const double cr = complexShift_.real(), ci = complexShift_.imag(), cn = cr * cr + ci * ci;
+  if (half_ > 0) {
+    // c·I − J with J = [[0, I], [Aq, Av]]: eliminating the coordinates leaves the rates'
+    // S(c) = c·I − Av − Aq/c (complex for the complex shift).
+    const std::size_t k = half_;
+    const double inverse = 1.0 / realShift_, ir = cr / cn, ii = -ci / cn;  // 1/c, real and complex
+    realMatrix_.resize(k * k), complexReal_.resize(k * k), complexImaginary_.resize(k * k);
+    for (std::size_t i = 0; i < k; ++i)
+      for (std::size_t j = 0; j < k; ++j) {
+        const double diagonal = i == j ? 1.0 : 0.0;
+        const double aq = jacobian_[(k + i) * m_ + j], av = jacobian_[(k + i) * m_ + k + j];
+        realMatrix_[i * k + j] = realShift_ * diagonal - av - aq * inverse;
+        complexReal_[i * k + j] = cr * diagonal - av - aq * ir;
+        complexImaginary_[i * k + j] = ci * diagonal - aq * ii;
+      }
+    factored_ = real_.factor(k, realMatrix_) && complex_.factor(k, complexReal_, complexImaginary_);
+    factoredStep_ = h;
+    return factored_;
+  }
   realMatrix_.resize(m_ * m_), complexReal_.resize(m_ * m_), complexImaginary_.assign(m_ * m_, 0.0);
   for (std::size_t i = 0; i < m_; ++i)
     for (std::size_t j = 0; j < m_; ++j) {
       const double diagonal = i == j ? 1.0 : 0.0;
       realMatrix_[i * m_ + j] = realShift_ * diagonal - jacobian_[i * m_ + j];
-      complexReal_[i * m_ + j] = complexShift_.real() * diagonal - jacobian_[i * m_ + j];
-      complexImaginary_[i * m_ + j] = complexShift_.imag() * diagonal;
+      complexReal_[i * m_ + j] = cr * diagonal - jacobian_[i * m_ + j];
+      complexImaginary_[i * m_ + j] = ci * diagonal;
     }
   factored_ = real_.factor(m_, realMatrix_) && complex_.factor(m_, complexReal_, complexImaginary_);
   factoredStep_ = h;
@@ -122,8 +145,21 @@ bool RadauIIA::factorize(double h) {
 }
 
 void RadauIIA::solveReal(double* b) const {
-  real_.solve(b);
   const double inverse = 1.0 / realShift_;
+  if (half_ > 0) {  // S·xv = bv + Aq·bq/c, then xq = (bq + xv)/c
+    const std::size_t k = half_;
+    double* rates = b + k;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double* row = &jacobian_[(k + i) * m_];
+      double sum = 0;
+      for (std::size_t j = 0; j < k; ++j) sum += row[j] * b[j];
+      rates[i] += sum * inverse;
+    }
+    real_.solve(rates);
+    for (std::size_t i = 0; i < k; ++i) b[i] = (b[i] + rates[i]) * inverse;
+  } else {
+    real_.solve(b);
+  }
   for (std::size_t i = m_; i < n_; ++i) {
     double sum = b[i];
     const double* row = &jacobian_[i * m_];
@@ -133,10 +169,26 @@ void RadauIIA::solveReal(double* b) const {
 }
 
 void RadauIIA::solveComplex(double* real, double* imaginary) const {
-  complex_.solve(real, imaginary);
   // Dividing by the shift a + ib is multiplying by (a − ib)/(a² + b²).
   const double a = complexShift_.real(), b = complexShift_.imag(), norm = a * a + b * b;
   const double ir = a / norm, ii = -b / norm;
+  if (half_ > 0) {
+    const std::size_t k = half_;
+    double *re = real + k, *im = imaginary + k;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double* row = &jacobian_[(k + i) * m_];
+      double sr = 0, si = 0;
+      for (std::size_t j = 0; j < k; ++j) sr += row[j] * real[j], si += row[j] * imaginary[j];
+      re[i] += sr * ir - si * ii, im[i] += sr * ii + si * ir;
+    }
+    complex_.solve(re, im);
+    for (std::size_t i = 0; i < k; ++i) {
+      const double sr = real[i] + re[i], si = imaginary[i] + im[i];
+      real[i] = sr * ir - si * ii, imaginary[i] = sr * ii + si * ir;
+    }
+  } else {
+    complex_.solve(real, imaginary);
+  }
   for (std::size_t i = m_; i < n_; ++i) {
     double sr = real[i], si = imaginary[i];
     const double* row = &jacobian_[i * m_];

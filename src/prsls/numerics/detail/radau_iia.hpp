@@ -35,6 +35,10 @@ public:
     double maxStep = 0;  ///< s; 0: no cap
     double initialStep = 1e-4;  ///< s
     std::size_t maxSteps = 5'000'000;  ///< steps (accepted and rejected) before it gives up
+    /// The coupled components are coordinates and then their rates (ẋ = v exactly, as a slider
+    /// model's): the linear systems shrink to the rates' half (RADAU5's second-order form), an
+    /// eighth of the factorization's work and a quarter of each solve's.
+    bool secondOrder = false;
   };
 
   /// g(t, y, out): switching functions, each continuous, whose signs choose the branches of the
@@ -91,6 +95,7 @@ private:
   double locateSwitches(double h);
 
   std::size_t n_, m_;
+  std::size_t half_ = 0;  ///< the coordinates' count with Settings::secondOrder (the systems' size), else 0
   Rate rate_;
   Settings settings_;
   double relative_, absolute_, newtonTolerance_;
@@ -114,7 +119,8 @@ private:
 
   std::vector<double> y_, f0_, scale_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
   std::vector<double> jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m, row-major)
-  std::vector<double> realMatrix_, complexReal_, complexImaginary_;  ///< the iteration matrices (m × m)
+  /// The iteration matrices (m × m, or the second-order form's half × half Schur complements).
+  std::vector<double> realMatrix_, complexReal_, complexImaginary_, reducedRe_, reducedIm_;
   DenseLu real_;
   ComplexDenseLu complex_;
   double realShift_ = 0;
