@@ -86,7 +86,12 @@ void GasPressureForce::addLoads(const SliderMotion& motion, SliderLoads& loads) 
   loads.alongSlider[motion.record(piston_)] += forceOn(motion);
 }
 
-double GasPressureForce::power(const SliderMotion& motion) const { return forceOn(motion) * motion.sliderRate(piston_); }
+double GasPressureForce::power(const SliderMotion& motion) const {
+  // A piston at rest (locked at full stroke, most of a run past it) takes no power: no power of
+  // the gas law taken for it.
+  const double rate = motion.sliderRate(piston_);
+  return rate == 0 ? 0.0 : forceOn(motion) * rate;
+}
 
 double GasPressureForce::powerRate(const SliderMotion& motion) const {
   return forceRateOn(motion) * motion.sliderRate(piston_) + forceOn(motion) * motion.sliderAcceleration(piston_);
