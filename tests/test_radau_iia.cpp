@@ -208,6 +208,37 @@ TEST(RadauIIA, HoldsABranchThroughEachStepAndTurnsItWhereItsSwitchChangesSign) {
   EXPECT_LT(turning.evaluations, straddling.evaluations);
 }
 
+TEST(RadauIIA, QuadraturesTogetherAreHeldToTheirLargestNotEachToItsOwnSize) {
+  // The oscillator x = cos t with two works beside it, a large smooth one (∫1 = t) and a small
+  // one of three times the frequency (∫10⁻⁶·x³): apart, the small one is held to its own size and
+  // holds the steps; together, each is held to the largest work's tolerance (a ledger's terms,
+  // to its largest).
+  const auto run = [](bool together, std::vector<double>& end) {
+    RadauIIA::Settings settings;
+    settings.relativeTolerance = 1e-8;
+    settings.absoluteTolerance = 1e-16;
+    settings.quadraturesTogether = together;
+    RadauIIA radau(
+        4, 2,
+        [](double, const double* y, double* rate) {
+          rate[0] = y[1], rate[1] = -y[0], rate[2] = 1, rate[3] = 1e-6 * y[0] * y[0] * y[0];
+        },
+        settings);
+    const double start[4] = {1, 0, 0, 0};
+    radau.initialize(0, start);
+    for (int i = 0; i < 100000 && radau.time() < 20; ++i) radau.step(20.0);
+    end = radau.state();
+    return radau.counts().accepted;
+  };
+  std::vector<double> apart, together;
+  const std::size_t stepsApart = run(false, apart), stepsTogether = run(true, together);
+  const double small = 1e-6 * (std::sin(20.0) - std::pow(std::sin(20.0), 3) / 3);  // ∫₀²⁰ 10⁻⁶·cos³ t dt
+  EXPECT_NEAR(together[2], 20.0, 1e-12);
+  EXPECT_NEAR(together[3], small, 1e-6 * 20);  // to the largest work's tolerance
+  EXPECT_NEAR(apart[3], small, 1e-6 * std::abs(small));
+  EXPECT_LT(3 * stepsTogether, 2 * stepsApart);
+}
+
 TEST(RadauIIA, StepsEndAtTheEndTimeAskedAndIntegrateTheQuadratures) {
   RadauIIA::Settings settings;
   RadauIIA radau(3, 2, oscillator, settings);

@@ -39,6 +39,7 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
     settings.absoluteTolerance = absoluteTolerance;
     settings.maxStep = maxStep;
     settings.secondOrder = true;  // the coordinates' rates are the state's rates
+    settings.quadraturesTogether = true;  // the ledger's works, to its largest term
     // The works are quadratures: no rate depends on them.
     stiff_ = std::make_unique<numerics::RadauIIA>(
         2 * bodies_ + channels_, 2 * bodies_, [this](double t, const double* y, double* rate) { derivatives(y, rate, t); },

@@ -83,13 +83,21 @@ void RadauIIA::initialize(double t, const double* y) {
   toSwitch_ = turned_ = false;
   turnsAtStart_ = 0;
   evaluate(time_, y_.data(), f0_.data());
-  for (std::size_t i = 0; i < n_; ++i) scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
+  updateScale();
   h_ = settings_.maxStep > 0 ? std::min(settings_.initialStep, settings_.maxStep) : settings_.initialStep;
   first_ = true, rejected_ = false, haveContinuation_ = false, jacobianFresh_ = false, factored_ = false;
   needJacobian_ = true;
   newtonContraction_ = 1.0;
   theta_ = kKeepJacobian;
   hAccepted_ = 0, errorAccepted_ = 1e-2;
+}
+
+void RadauIIA::updateScale() {
+  for (std::size_t i = 0; i < n_; ++i) scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
+  if (!settings_.quadraturesTogether || m_ == n_) return;
+  double largest = 0;
+  for (std::size_t i = m_; i < n_; ++i) largest = std::max(largest, std::abs(y_[i]));
+  for (std::size_t i = m_; i < n_; ++i) scale_[i] = absolute_ + relative_ * largest;
 }
 
 void RadauIIA::computeJacobian() {
@@ -443,8 +451,8 @@ double RadauIIA::step(double endTime) {
       const double d2 = (slope - d1) / kC1m1;
       const double d3 = d2 - (slope - z1 / kC1) / kC2;
       continuation_[i] = d1, continuation_[n_ + i] = d2, continuation_[2 * n_ + i] = d3;
-      scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
     }
+    updateScale();
     haveContinuation_ = true;
     turnsAtStart_ = 0;
     if (switchCount_ > 0) {

@@ -39,6 +39,10 @@ public:
     /// model's): the linear systems shrink to the rates' half (RADAU5's second-order form), an
     /// eighth of the factorization's work and a quarter of each solve's.
     bool secondOrder = false;
+    /// The quadratures are parts of one sum (a ledger's works): each held to the relative
+    /// tolerance of the largest of them, not of its own size (a work still near zero would
+    /// otherwise hold the steps to its absolute tolerance).
+    bool quadraturesTogether = false;
   };
 
   /// g(t, y, out): switching functions, each continuous, whose signs choose the branches of the
@@ -89,6 +93,8 @@ private:
   void solveComplex(double* real, double* imaginary) const;
   /// The root mean square of v (size() values) in units of each component's tolerance.
   double norm(const double* v) const;
+  /// Each component's tolerance at the state now (Settings::quadraturesTogether).
+  void updateScale();
   /// Where each switching function changes sign against its branch over the step of `h` whose
   /// stages are in z1_..z3_, as a fraction of the step (the bracket's side past the change, 0 if
   /// it had changed at the start already, 2 if not at all), into crossing_; the earliest returned.
