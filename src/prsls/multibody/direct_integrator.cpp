@@ -2,8 +2,6 @@
 
 #include <boost/numeric/odeint.hpp>
 
-#include "prsls/numerics/detail/radau_iia.hpp"
-
 #include <algorithm>
 #include <functional>
 #include <stdexcept>

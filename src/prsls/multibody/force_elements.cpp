@@ -405,14 +405,12 @@ TensionLine::TensionLine(VerticalSpan span, Properties properties, double initia
     throw std::invalid_argument("TensionLine: stiffness must be positive, damping not negative");
 }
 
-double TensionLine::stretch(const SimTK::State& state) const {
-  return properties_.initialStretch + span_.length(state) - initialLength_;
-}
+double TensionLine::stretch(const SimTK::State& state) const { return stretchAt(span_.length(state)); }
 
 double TensionLine::tension(const SimTK::State& state) const { return tensionAt(span_.length(state), span_.rate(state)); }
 
 double TensionLine::tensionAt(double length, double lengthRate) const {
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   if (!(s > 0)) return 0;
   return std::max(0.0, properties_.stiffness * s + properties_.damping * lengthRate);
 }
@@ -431,23 +429,23 @@ SimTK::Real TensionLine::calcPotentialEnergy(const SimTK::State& state) const {
 }
 
 double TensionLine::springPowerAt(double length, double rate) const {
-  const double s = std::max(0.0, properties_.initialStretch + length - initialLength_);
+  const double s = std::max(0.0, stretchAt(length));
   return -properties_.stiffness * s * rate;
 }
 
 double TensionLine::springPowerRateAt(double length, double rate, double acceleration) const {
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   if (!(s > 0)) return 0;
   return -properties_.stiffness * (rate * rate + s * acceleration);
 }
 
 double TensionLine::damperPowerAt(double length, double rate) const {
-  const double s = std::max(0.0, properties_.initialStretch + length - initialLength_);
+  const double s = std::max(0.0, stretchAt(length));
   return -(tensionAt(length, rate) - properties_.stiffness * s) * rate;
 }
 
 double TensionLine::damperPowerRateAt(double length, double rate, double acceleration) const {
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   if (!(s > 0)) return 0;
   const Properties& p = properties_;
   if (tensionAt(length, rate) > 0) return -2 * p.damping * rate * acceleration;  // −c·ṡ²
@@ -467,7 +465,7 @@ double TensionLine::damperPowerRate(const SimTK::State& state) const {
 }
 
 void TensionLine::switches(const SliderMotion& motion, double* out) const {
-  const double s = properties_.initialStretch + span_.length(motion) - initialLength_;
+  const double s = stretchAt(span_.length(motion));
   out[0] = s;
   out[1] = properties_.stiffness * s + properties_.damping * span_.rate(motion);
 }
@@ -484,7 +482,7 @@ std::optional<TensionLine::Branches> TensionLine::heldBranches(const SliderMotio
 void TensionLine::addLoads(const SliderMotion& motion, SliderLoads& loads) const {
   const double length = span_.length(motion), rate = span_.rate(motion);
   const std::optional<Branches> held = heldBranches(motion);
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   const double t = !held ? tensionAt(length, rate)
                          : held->stretched && held->pulling ? properties_.stiffness * s + properties_.damping * rate : 0.0;
   if (t == 0) return;
@@ -496,14 +494,14 @@ double TensionLine::plainSpringPower(const SliderMotion& motion) const {
   const double length = span_.length(motion), rate = span_.rate(motion);
   const std::optional<Branches> held = heldBranches(motion);
   if (!held) return springPowerAt(length, rate);
-  return held->stretched ? -properties_.stiffness * (properties_.initialStretch + length - initialLength_) * rate : 0.0;
+  return held->stretched ? -properties_.stiffness * (stretchAt(length)) * rate : 0.0;
 }
 
 double TensionLine::plainSpringPowerRate(const SliderMotion& motion) const {
   const double length = span_.length(motion), rate = span_.rate(motion), acceleration = span_.acceleration(motion);
   const std::optional<Branches> held = heldBranches(motion);
   if (!held) return springPowerRateAt(length, rate, acceleration);
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   return held->stretched ? -properties_.stiffness * (rate * rate + s * acceleration) : 0.0;
 }
 
@@ -512,7 +510,7 @@ double TensionLine::plainDamperPower(const SliderMotion& motion) const {
   const std::optional<Branches> held = heldBranches(motion);
   if (!held) return damperPowerAt(length, rate);
   if (!held->stretched) return 0.0;
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   return held->pulling ? -properties_.damping * rate * rate : properties_.stiffness * s * rate;
 }
 
@@ -521,7 +519,7 @@ double TensionLine::plainDamperPowerRate(const SliderMotion& motion) const {
   const std::optional<Branches> held = heldBranches(motion);
   if (!held) return damperPowerRateAt(length, rate, acceleration);
   if (!held->stretched) return 0.0;
-  const double s = properties_.initialStretch + length - initialLength_;
+  const double s = stretchAt(length);
   return held->pulling ? -2 * properties_.damping * rate * acceleration
                        : properties_.stiffness * (rate * rate + s * acceleration);
 }

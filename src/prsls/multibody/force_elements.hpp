@@ -375,6 +375,8 @@ public:
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
 
   double stretch(const SimTK::State& state) const;
+  /// s = s0 + (length − the length at valve opening), m, of a span `length` m long.
+  double stretchAt(double length) const { return properties_.initialStretch + length - initialLength_; }
   /// T ≥ 0, N; the state at Velocity.
   double tension(const SimTK::State& state) const;
   /// The same for a span of `length` m opening at `lengthRate` m/s (for interpolated instants).
