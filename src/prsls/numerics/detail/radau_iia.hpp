@@ -4,12 +4,14 @@
 /// method of Hairer and Wanner's RADAU5 (Solving Ordinary Differential Equations II, §IV.8),
 /// written again for the direct solver's stiff models on plain arrays. The stage equations are
 /// solved by simplified Newton on the method's eigen-decomposition (one real and one complex
-/// system of the model's size), the Jacobian by differences and reused while Newton converges
-/// fast, the matrices refactored only when the step changes by more than a fifth; the error is
-/// the embedded order-3 estimate filtered through the real system (so stiff components do not
-/// inflate it), and the step follows Gustafsson's predictive controller. What it replaces is
-/// CPodes' BDF, whose per-step vector arithmetic on SimTK::Vector cost four fifths of an
-/// elastic-line run.
+/// system of the coupled components, or of their rates' half in the second-order form), the
+/// Jacobian by differences and reused while Newton converges fast, the matrices refactored only
+/// when the step changes by more than a fifth; the error is the embedded order-3 estimate
+/// filtered through the real system (so stiff components do not inflate it), and the step
+/// follows Gustafsson's predictive controller. A law with branches (setSwitches) is held to one
+/// branch through each step and turned where a switching function changes sign. What it
+/// replaces is CPodes' BDF, whose per-step vector arithmetic on SimTK::Vector cost four fifths
+/// of an elastic-line run.
 ///
 /// `coupled` leading components are those the rates depend on; the rest (work integrals, the
 /// ledger's quadratures) only follow, so the Jacobian has zero columns there and the linear
