@@ -2,6 +2,7 @@
 // for every body.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "prsls/multibody/simbody_engine.hpp"
+#include "prsls/output/run_files.hpp"
 #include "prsls/physics/parachute.hpp"
 #include "prsls/results/summary.hpp"
 #include "prsls/scenario/input_error.hpp"
@@ -250,6 +252,29 @@ TEST(GroundContact, TheGroundReferenceRoleSaysWhoseHeightTheActivationHeightIs) 
   // 6 ft below the pod now: the payload drops the full 6 ft (to the mount's change) as the pod lands.
   EXPECT_NEAR(-run.history.back().motion.payloadDisplacement, 6 * 0.3048, 0.03);
   EXPECT_EQ(run.impact->speed, run.impact->bodySpeed);
+}
+
+TEST(GroundContact, ACanopyPulledPastThePayloadToTheGroundIsWarnedOf) {
+  // N × stroke = 40 ft against the bundled model's 8 m from the payload to the canopy, fired at
+  // 14 ft: the retraction pulls the canopy down past the payload and into the ground first
+  // (6 of 60 seeded designs did so without a word).
+  Scenario s = test::tustin();
+  s.retractor.mechanicalAdvantage = 20;
+  s.retractor.initialGaugePressure = 600 * 6894.757293168;
+  s.simulation.activationHeight = 14 * 0.3048;
+  const Summary summary = summarize(runSimbody(s));
+  ASSERT_TRUE(summary.impact);
+  EXPECT_TRUE(summary.impact->bodyIsCanopy);
+  const std::vector<std::string> warnings = summaryWarnings(summary);
+  EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(),
+                          [](const std::string& w) { return w.find("canopy") != std::string::npos; }));
+  // The report's Tustin lands on its payload, and no such word.
+  Scenario tustin = test::tustin();
+  tustin.simulation.activationHeight = 120 * 0.0254;
+  const Summary landed = summarize(runSimbody(tustin));
+  ASSERT_TRUE(landed.impact);
+  EXPECT_FALSE(landed.impact->bodyIsCanopy);
+  for (const std::string& w : summaryWarnings(landed)) EXPECT_EQ(w.find("canopy"), std::string::npos) << w;
 }
 
 TEST(GroundContact, ThePayloadOfTheReportsModelTouchesAsItAlwaysDid) {

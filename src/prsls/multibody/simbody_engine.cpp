@@ -452,7 +452,8 @@ void Integration::recordImpact(RunResult& r, const Snapshot& event, const Crossi
   const std::size_t body = sys_.indexOfBody(contact.body());
   r.impact = RunResult::Impact{event.time, std::abs(verticalVelocity(event, sys_.groundReferenceIndex())),
                                r.lock ? ImpactPhase::AfterStroke : ImpactPhase::Retracting, contact.bodyName(),
-                               std::abs(verticalVelocity(event, body)), sys_.bodies()[sys_.groundReferenceIndex()].name};
+                               std::abs(verticalVelocity(event, body)), sys_.bodies()[sys_.groundReferenceIndex()].name,
+                               sys_.isCanopy(body)};
   r.endReason = EndReason::Touchdown;
   if (sys_.planar()) r.drift = driftAt(event);
 }

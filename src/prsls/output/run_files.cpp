@@ -197,6 +197,11 @@ std::vector<std::string> summaryWarnings(const Summary& s) {
   if (s.impact && s.impact->phase == ImpactPhase::AfterStroke)
     warnings.push_back("landed after the piston locked at full stroke; fire lower to land during the retraction");
   if (s.endReason == EndReason::MaxTime && !s.fullStroke) warnings.push_back("max_time came before full stroke");
+  if (s.impact && s.impact->bodyIsCanopy)
+    warnings.push_back("the canopy (" + s.impact->body + ") touched the ground before the " + s.impact->reference +
+                       ": the retraction (N times the stroke) pulled it down past the " + s.impact->reference +
+                       ", which no real line allows; check the mechanical advantage, the stroke and the canopy's distance "
+                       "above the " + s.impact->reference);
   if (s.energyResidualShare > kLedgerWarningShare)
     warnings.push_back("the energy ledger does not close: its residual reaches " +
                        formatFixed(100 * s.energyResidualShare, 2) + " % of its largest term (" +

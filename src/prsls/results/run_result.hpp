@@ -168,6 +168,10 @@ struct RunResult {
     std::string body = "payload";  ///< the body that touched first
     double bodySpeed = 0;          ///< its own speed, positive (the payload's: `speed`)
     std::string reference = "payload";  ///< the ground reference, whose speed `speed` is
+    /// The body that touched first is a canopy: hung above the payload, it can reach the ground
+    /// first only where the retraction (N × stroke) outruns its distance above the payload, a
+    /// line shorter than nothing that no real system has.
+    bool bodyIsCanopy = false;
   };
   std::optional<Impact> impact;
 

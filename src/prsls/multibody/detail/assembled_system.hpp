@@ -187,6 +187,8 @@ public:
   const std::vector<bool>& onPayloadSide() const { return onPayloadSide_; }
   /// Springs, lines or an orifice: stiff, for an explicit integrator.
   bool stiff() const { return stiff_; }
+  /// Whether the body of record `body` (bodies() order) is a canopy.
+  bool isCanopy(std::size_t body) const;
   /// The pulleys are a line between the payload and the canopy (a planar model): its lower and
   /// upper bodies; the run then has a drift, a swing and their columns.
   bool planar() const { return couplings_.front().line != nullptr; }
@@ -234,7 +236,6 @@ private:
                                  double startHeight, bool isLink);
   Side sideOf(const ModelDescription& model, const ForceDescription& element, std::size_t end, std::size_t other,
               bool isBelow = true) const;
-  bool isCanopy(std::size_t body) const;
   void checkModel(const ModelDescription& model) const;
   void checkCanopies(const ModelDescription& model) const;
   void addBodies(const ModelDescription& model);
