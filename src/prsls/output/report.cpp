@@ -76,7 +76,7 @@ h1{font-size:1.55em;margin:.2em 0 .6em}h2{font-size:1.15em;margin:1.8em 0 .5em;b
 .headline .subject{color:var(--muted);margin:0 0 .3em}.headline .verdict{font-size:1.2em;font-weight:bold;margin:0 0 .7em}
 .numbers{display:grid;grid-template-columns:repeat(auto-fill,minmax(230px,1fr));gap:.6em 1.2em;margin:0}
 .numbers div{background:#fff;border:1px solid var(--rule);border-radius:4px;padding:.45em .7em}
-.numbers dt{font-size:.8em;color:var(--muted)}.numbers dd{margin:0;font-size:1.05em;font-weight:bold;font-variant-numeric:tabular-nums}
+.numbers dt{font-size:.8em;color:var(--muted)}.numbers dd{margin:0;font-size:1.05em;font-weight:bold;font-variant-numeric:tabular-nums;overflow-wrap:anywhere}
 .warn{background:var(--warnbg);border-left:4px solid #e0a800;color:var(--warn);padding:.45em .8em;margin:.4em 0;border-radius:3px}
 nav.toc{font-size:.9em;margin:.8em 0 0}nav.toc a{color:var(--accent);margin-right:1.1em;text-decoration:none}
 table{border-collapse:collapse;margin:.4em 0 1em;font-size:.9em}
