@@ -11,8 +11,9 @@ namespace prsls::numerics {
 
 namespace {
 // The method's constants (Hairer and Wanner, RADAU5): the nodes c₁, c₂ (c₃ = 1); A⁻¹'s
-// eigenvalues γ (real) and α ± iβ; T and T⁻¹ with T⁻¹·A⁻¹·T = [[γ,0,0],[0,α,−β],[0,β,α]] (a test
-// holds them to it); the error estimate's weights.
+// eigenvalues γ (real) and α ± iβ; T and T⁻¹ with T⁻¹·A⁻¹·T = [[γ,0,0],[0,α,−β],[0,β,α]] (the
+// order test, tests/test_radau_iia.cpp, fails with one of them off in its third digit); the error
+// estimate's weights.
 const double kSqrt6 = std::sqrt(6.0);
 const double kC1 = (4.0 - kSqrt6) / 10.0, kC2 = (4.0 + kSqrt6) / 10.0;
 const double kC1m1 = kC1 - 1.0, kC2m1 = kC2 - 1.0, kC1mC2 = kC1 - kC2;
