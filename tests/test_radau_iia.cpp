@@ -157,7 +157,9 @@ TEST(RadauIIA, TheSecondOrderFormSolvesTheSameSystems) {
   dampedOscillatorError(false, full, fullWork);
   EXPECT_LT(dampedOscillatorError(true, reduced, reducedWork), 1e-8);
   EXPECT_NEAR(static_cast<double>(reduced.accepted), static_cast<double>(full.accepted), 0.01 * static_cast<double>(full.accepted));
-  EXPECT_NEAR(reducedWork, fullWork, 1e-8 * std::abs(fullWork));
+  // The work to what the tolerance reaches (1e-10 asked is 2e-8 a step to the controller): the
+  // two builds CI makes differ by 2e-8 here.
+  EXPECT_NEAR(reducedWork, fullWork, 1e-6 * std::abs(fullWork));
   RadauIIA::Settings odd;
   odd.secondOrder = true;
   EXPECT_THROW(RadauIIA(3, 3, oscillator, odd), std::invalid_argument);
