@@ -49,6 +49,19 @@ TEST(DenseLu, SolvesSeededSystemsToRoundingAndRefusesASingularOne) {
   EXPECT_FALSE(complexSingular.factor(2, {1, 2, 2, 4}, {0, 0, 0, 0}));
 }
 
+/// Settings with these tolerances (relative, absolute).
+RadauIIA::Settings tolerances(double relative, double absolute) {
+  RadauIIA::Settings settings;
+  settings.relativeTolerance = relative;
+  settings.absoluteTolerance = absolute;
+  return settings;
+}
+
+/// Steps to `end` (bounded).
+void runTo(RadauIIA& radau, double end) {
+  for (int i = 0; i < 100000 && radau.time() < end; ++i) radau.step(end);
+}
+
 /// x'' = −x with the work-like quadrature w' = x²: x = cos t, w = t/2 + sin 2t/4.
 void oscillator(double, const double* y, double* rate) {
   rate[0] = y[1];
@@ -83,16 +96,13 @@ TEST(RadauIIA, SolvesAStiffProblemInFewStepsToItsTolerance) {
   // Prothero and Robinson's problem, y' = λ·(y − cos t) − sin t, λ = −10⁶: y = cos t. An
   // explicit method would need 10⁷ steps over [0, 10]; with the quadrature w' = y, w = sin t.
   const double lambda = -1e6;
-  RadauIIA::Settings settings;
-  settings.relativeTolerance = 1e-8;
-  settings.absoluteTolerance = 1e-10;
   RadauIIA radau(
       2, 1,
       [lambda](double t, const double* y, double* rate) {
         rate[0] = lambda * (y[0] - std::cos(t)) - std::sin(t);
         rate[1] = y[0];
       },
-      settings);
+      tolerances(1e-8, 1e-10));
   const double start[2] = {1, 0};
   radau.initialize(0, start);
   double worst = 0;
@@ -114,9 +124,7 @@ double dampedOscillatorError(bool secondOrder, RadauIIA::Counts& counts, double&
   const auto exact = [&](double t) {
     return amplitude * std::exp(-zeta * omega * t) * (std::cos(damped * t) + zeta * omega / damped * std::sin(damped * t));
   };
-  RadauIIA::Settings settings;
-  settings.relativeTolerance = 1e-10;
-  settings.absoluteTolerance = 1e-12;
+  RadauIIA::Settings settings = tolerances(1e-10, 1e-12);
   settings.secondOrder = secondOrder;
   RadauIIA radau(
       3, 2,
@@ -183,17 +191,15 @@ struct Contact {
 
 RadauIIA::Counts runContact(bool switches, std::vector<double>& end) {
   Contact contact;
-  RadauIIA::Settings settings;
-  settings.relativeTolerance = 1e-10;
-  settings.absoluteTolerance = 1e-12;
-  RadauIIA radau(2, 2, [&contact](double, const double* y, double* rate) { contact.rate(y, rate); }, settings);
+  RadauIIA radau(2, 2, [&contact](double, const double* y, double* rate) { contact.rate(y, rate); },
+                 tolerances(1e-10, 1e-12));
   if (switches) {
     radau.setSwitches(1, [](double, const double* y, double* g) { g[0] = y[0]; });
     contact.branches = &radau.branches();
   }
   const double start[2] = {-0.5, 1.0};
   radau.initialize(0, start);
-  for (int i = 0; i < 100000 && radau.time() < Contact::end(); ++i) radau.step(Contact::end());
+  runTo(radau, Contact::end());
   end = radau.state();
   return radau.counts();
 }
@@ -216,9 +222,7 @@ TEST(RadauIIA, QuadraturesTogetherAreHeldToTheirLargestNotEachToItsOwnSize) {
   // holds the steps; together, each is held to the largest work's tolerance (a ledger's terms,
   // to its largest).
   const auto run = [](bool together, std::vector<double>& end) {
-    RadauIIA::Settings settings;
-    settings.relativeTolerance = 1e-8;
-    settings.absoluteTolerance = 1e-16;
+    RadauIIA::Settings settings = tolerances(1e-8, 1e-16);
     settings.quadraturesTogether = together;
     RadauIIA radau(
         4, 2,
@@ -228,7 +232,7 @@ TEST(RadauIIA, QuadraturesTogetherAreHeldToTheirLargestNotEachToItsOwnSize) {
         settings);
     const double start[4] = {1, 0, 0, 0};
     radau.initialize(0, start);
-    for (int i = 0; i < 100000 && radau.time() < 20; ++i) radau.step(20.0);
+    runTo(radau, 20.0);
     end = radau.state();
     return radau.counts().accepted;
   };
