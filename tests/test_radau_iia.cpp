@@ -216,6 +216,53 @@ TEST(RadauIIA, HoldsABranchThroughEachStepAndTurnsItWhereItsSwitchChangesSign) {
   EXPECT_LT(turning.evaluations, straddling.evaluations);
 }
 
+/// Two such masses apart (x₁, x₂, then their rates), into their contacts at 0.5 s and 0.75 s: each
+/// switch's law reads its own mass's columns only.
+RadauIIA::Counts runTwoContacts(bool columns, std::vector<double>& end) {
+  const std::vector<signed char>* branches = nullptr;
+  RadauIIA radau(
+      4, 4,
+      [&branches](double, const double* y, double* rate) {
+        for (std::size_t i = 0; i < 2; ++i) {
+          const bool on = (*branches)[i] == 1;
+          rate[i] = y[2 + i];
+          rate[2 + i] = on ? -Contact::omega * Contact::omega * y[i] - Contact::damping * y[2 + i] : 0.0;
+        }
+      },
+      tolerances(1e-10, 1e-12));
+  radau.setSwitches(2, [](double, const double* y, double* g) { g[0] = y[0], g[1] = y[1]; });
+  branches = &radau.branches();
+  if (columns) radau.setSwitchColumns({{0, 2}, {1, 3}});
+  const double start[4] = {-0.5, -0.75, 1.0, 1.0};
+  radau.initialize(0, start);
+  runTo(radau, Contact::end());
+  end = radau.state();
+  return radau.counts();
+}
+
+TEST(RadauIIA, ATurnReevaluatesOnlyTheColumnsItsSwitchReads) {
+  std::vector<double> targeted, whole;
+  const RadauIIA::Counts partial = runTwoContacts(true, targeted), full = runTwoContacts(false, whole);
+  EXPECT_EQ(partial.turns, 4u);
+  EXPECT_GT(partial.partialJacobians, 0u);
+  EXPECT_EQ(full.partialJacobians, 0u);
+  // The same closed forms: a second and three quarters of one of free flight after the contacts.
+  EXPECT_NEAR(targeted[2], Contact::exitSpeed(), 1e-9);
+  EXPECT_NEAR(targeted[3], Contact::exitSpeed(), 1e-9);
+  EXPECT_NEAR(targeted[0], Contact::exitSpeed() * 1.0, 1e-9);
+  EXPECT_NEAR(targeted[1], Contact::exitSpeed() * 0.75, 1e-9);
+  EXPECT_LT(partial.evaluations, full.evaluations);
+}
+
+TEST(RadauIIA, RefusesSwitchColumnsOutsideTheCoupledComponents) {
+  RadauIIA radau(3, 2, [](double, const double* y, double* rate) { rate[0] = y[1], rate[1] = -y[0], rate[2] = 1; },
+                 tolerances(1e-8, 1e-10));
+  radau.setSwitches(1, [](double, const double* y, double* g) { g[0] = y[0]; });
+  EXPECT_THROW(radau.setSwitchColumns({{2}}), std::invalid_argument);
+  EXPECT_THROW(radau.setSwitchColumns({{0}, {1}}), std::invalid_argument);
+  EXPECT_NO_THROW(radau.setSwitchColumns({{0, 1}}));
+}
+
 TEST(RadauIIA, QuadraturesTogetherAreHeldToTheirLargestNotEachToItsOwnSize) {
   // The oscillator x = cos t with two works beside it, a large smooth one (∫1 = t) and a small
   // one of three times the frequency (∫10⁻⁶·x³): apart, the small one is held to its own size and

@@ -73,6 +73,41 @@ void RadauIIA::setSwitches(std::size_t count, Switches switches) {
   polynomial_.assign(3 * n_, 0.0);
 }
 
+void RadauIIA::setSwitchColumns(std::vector<std::vector<std::size_t>> columns) {
+  if (columns.size() != switchCount_) throw std::invalid_argument("Radau IIA: one column list a switch");
+  for (const auto& list : columns)
+    for (std::size_t column : list)
+      if (column >= m_) throw std::invalid_argument("Radau IIA: a switch's column is not a coupled component");
+  switchColumns_ = std::move(columns);
+}
+
+void RadauIIA::requestJacobian() {
+  needJacobian_ = true;
+  pendingColumns_.clear();
+}
+
+void RadauIIA::requestJacobianAfterTurn(const std::vector<signed char>& before) {
+  // Columns only onto a Jacobian that served: one Newton found wanting, or none yet, is redone.
+  if (needJacobian_ || switchColumns_.empty() || counts_.jacobians == 0 || theta_ > kKeepJacobian) {
+    requestJacobian();
+    return;
+  }
+  pendingMark_.assign(m_, 0);
+  for (std::size_t k = 0; k < switchCount_; ++k) {
+    if (branches_[k] == before[k]) continue;
+    if (switchColumns_[k].empty()) {
+      requestJacobian();
+      return;
+    }
+    for (std::size_t column : switchColumns_[k]) pendingMark_[column] = 1;
+  }
+  needJacobian_ = true;
+  pendingColumns_.clear();
+  for (std::size_t j = 0; j < m_; ++j)
+    if (pendingMark_[j]) pendingColumns_.push_back(j);
+  if (pendingColumns_.empty()) needJacobian_ = false;  // nothing turned that the Jacobian reads
+}
+
 void RadauIIA::initialize(double t, const double* y) {
   time_ = t;
   std::copy(y, y + n_, y_.begin());
@@ -87,23 +122,26 @@ void RadauIIA::initialize(double t, const double* y) {
   updateScale();
   h_ = settings_.maxStep > 0 ? std::min(settings_.initialStep, settings_.maxStep) : settings_.initialStep;
   first_ = true, rejected_ = false, haveContinuation_ = false, jacobianFresh_ = false, factored_ = false;
-  needJacobian_ = true;
+  turnedColumnsFresh_ = false;
   newtonContraction_ = 1.0;
   theta_ = kKeepJacobian;
   hAccepted_ = 0, errorAccepted_ = 1e-2;
+  requestJacobian();
 }
 
 void RadauIIA::updateScale() {
-  for (std::size_t i = 0; i < n_; ++i) scale_[i] = absolute_ + relative_ * std::abs(y_[i]);
+  // Kept as reciprocals: the norm is taken a few times a Newton iteration, a division each.
+  for (std::size_t i = 0; i < n_; ++i) scale_[i] = 1.0 / (absolute_ + relative_ * std::abs(y_[i]));
   if (!settings_.quadraturesTogether || m_ == n_) return;
   double largest = 0;
   for (std::size_t i = m_; i < n_; ++i) largest = std::max(largest, std::abs(y_[i]));
-  for (std::size_t i = m_; i < n_; ++i) scale_[i] = absolute_ + relative_ * largest;
+  for (std::size_t i = m_; i < n_; ++i) scale_[i] = 1.0 / (absolute_ + relative_ * largest);
 }
 
 void RadauIIA::computeJacobian() {
   ++counts_.jacobians;
-  for (std::size_t j = 0; j < m_; ++j) {
+  const bool partial = !pendingColumns_.empty();
+  const auto column = [this](std::size_t j) {
     const double saved = y_[j];
     const double delta = std::sqrt(kRound * std::max(1e-5, std::abs(saved)));
     y_[j] = saved + delta;
@@ -111,8 +149,16 @@ void RadauIIA::computeJacobian() {
     y_[j] = saved;
     for (std::size_t i = 0; i < n_; ++i)
       jacobian_[i * m_ + j] = (work_[i] - f0_[i]) / delta;
+  };
+  if (partial) {
+    ++counts_.partialJacobians;
+    for (std::size_t j : pendingColumns_) column(j);
+  } else {
+    for (std::size_t j = 0; j < m_; ++j) column(j);
   }
-  jacobianFresh_ = true;
+  pendingColumns_.clear();
+  jacobianFresh_ = !partial;  // the columns kept are of an earlier state
+  turnedColumnsFresh_ = partial;
   needJacobian_ = false;
   factored_ = false;  // the matrices are of the Jacobian
 }
@@ -209,7 +255,7 @@ void RadauIIA::solveComplex(double* real, double* imaginary) const {
 double RadauIIA::norm(const double* v) const {
   double sum = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    const double x = v[i] / scale_[i];
+    const double x = v[i] * scale_[i];
     sum += x * x;
   }
   return std::sqrt(sum / static_cast<double>(n_));
@@ -368,7 +414,7 @@ double RadauIIA::step(double endTime) {
       toSwitch_ = false;
       h_ = h * retryFactor;
       rejected_ = true;
-      if (!jacobianFresh_) needJacobian_ = true;
+      if (!jacobianFresh_) requestJacobian();
       continue;
     }
 
@@ -402,7 +448,10 @@ double RadauIIA::step(double endTime) {
         h_ = next;
       }
       rejected_ = true;
-      if (!jacobianFresh_) needJacobian_ = true;
+      // An error too large asks for a new Jacobian unless this one is of the step's start; a
+      // turn's fresh columns are (the rest is of a law that did not change), so the shorter step
+      // is enough, and a Newton that fails on them asks for all of it.
+      if (!jacobianFresh_ && !turnedColumnsFresh_) requestJacobian();
       continue;
     }
 
@@ -413,10 +462,11 @@ double RadauIIA::step(double endTime) {
       constexpr double kAtEnds = 1e-9;  // of the step
       const double earliest = locateSwitches(h);
       if (earliest <= kAtEnds && turnsAtStart_ < 2 * switchCount_) {  // bounded: a graze may turn back
+        const std::vector<signed char> before = branches_;
         for (std::size_t k = 0; k < switchCount_; ++k)
           if (crossing_[k] <= kAtEnds) branches_[k] = static_cast<signed char>(1 - branches_[k]), ++turnsAtStart_;
         evaluate(time_, y_.data(), f0_.data());
-        needJacobian_ = true;
+        requestJacobianAfterTurn(before);
         haveContinuation_ = false;
         continue;
       }
@@ -469,9 +519,9 @@ double RadauIIA::step(double endTime) {
       turned_ = true;
       toSwitch_ = false;
       rejected_ = false;
-      jacobianFresh_ = false;
+      jacobianFresh_ = turnedColumnsFresh_ = false;
       haveContinuation_ = false;
-      needJacobian_ = true;
+      requestJacobianAfterTurn(stepBranches_);
       hAccepted_ = 0;
       h_ = settings_.maxStep > 0 ? std::min(stepAfterSwitch_, settings_.maxStep) : stepAfterSwitch_;
       return time_;
@@ -479,11 +529,11 @@ double RadauIIA::step(double endTime) {
     if (settings_.maxStep > 0) next = std::min(next, settings_.maxStep);
     if (rejected_) next = std::min(next, h);
     rejected_ = false;
-    jacobianFresh_ = false;
+    jacobianFresh_ = turnedColumnsFresh_ = false;
     const double growth = next / h;
     if (!(theta_ <= kKeepJacobian && growth >= kKeepStepLow && growth <= kKeepStepHigh)) {
       h_ = next;
-      if (theta_ > kKeepJacobian) needJacobian_ = true;
+      if (theta_ > kKeepJacobian) requestJacobian();
     }
     return time_;
   }

@@ -54,6 +54,7 @@ public:
   struct Counts {
     std::size_t accepted = 0, rejected = 0, evaluations = 0, jacobians = 0, factorizations = 0;
     std::size_t turns = 0;  ///< steps that ended turning a branch
+    std::size_t partialJacobians = 0;  ///< of the jacobians, those of a turn's columns only
   };
 
   /// A system of `size` components of which the first `coupled` are those the rates depend on.
@@ -67,6 +68,11 @@ public:
   /// straddles a kink or a jump of the rates, where the error control would shrink the step
   /// again and again, and Newton and the Jacobian see one smooth law.
   void setSwitches(std::size_t count, Switches switches);
+  /// Which of the coupled components' columns of the Jacobian each switch's branch changes (an
+  /// empty list: all), so that a turn re-evaluates those columns only and keeps the rest, as a
+  /// step keeps its whole Jacobian while Newton converges fast; a Newton that then fails gets a
+  /// whole new one. Without it every turn costs a whole Jacobian.
+  void setSwitchColumns(std::vector<std::vector<std::size_t>> columns);
   const std::vector<signed char>& branches() const { return branches_; }
   /// The branches the last step was taken on (those at its end from the left).
   const std::vector<signed char>& stepBranches() const { return stepBranches_; }
@@ -87,6 +93,10 @@ public:
 private:
   void evaluate(double t, const double* y, double* rate);
   void computeJacobian();
+  /// A new Jacobian before the next step: all of it, or after a turn (branches_ against
+  /// `before`) only the turned switches' columns where setSwitchColumns says which.
+  void requestJacobian();
+  void requestJacobianAfterTurn(const std::vector<signed char>& before);
   /// False if an iteration matrix is singular to rounding (the step is then halved).
   bool factorize(double h);
   /// Solves (c·I − J)·x = b in place, c real (x, b real) on the coupled block, the rest by
@@ -95,7 +105,7 @@ private:
   void solveComplex(double* real, double* imaginary) const;
   /// The root mean square of v (size() values) in units of each component's tolerance.
   double norm(const double* v) const;
-  /// Each component's tolerance at the state now (Settings::quadraturesTogether).
+  /// Each component's tolerance at the state now (Settings::quadraturesTogether), into scale_.
   void updateScale();
   /// Where each switching function changes sign against its branch over the step of `h` whose
   /// stages are in z1_..z3_, as a fraction of the step (the bracket's side past the change, 0 if
@@ -113,6 +123,7 @@ private:
   double theta_ = 0, newtonContraction_ = 1;    ///< Newton's last contraction rate, θ/(1 − θ)
   bool first_ = true, rejected_ = false, haveContinuation_ = false;
   bool needJacobian_ = true, jacobianFresh_ = false, factored_ = false;
+  bool turnedColumnsFresh_ = false;  ///< the Jacobian's turned columns are of this step's start, the rest kept
   double factoredStep_ = 0;  ///< s, the step the matrices were factored for
   Counts counts_;
 
@@ -124,8 +135,12 @@ private:
   bool turned_ = false;
   double stepAfterSwitch_ = 0;   ///< s, the step the controller had before the switch
   std::size_t turnsAtStart_ = 0; ///< branches turned where the step starts (a bound on grazing)
+  std::vector<std::vector<std::size_t>> switchColumns_;  ///< setSwitchColumns; empty: none given
+  std::vector<std::size_t> pendingColumns_;  ///< the next Jacobian's columns; empty: all
+  std::vector<char> pendingMark_;            ///< pendingColumns_ as marks by column
 
-  std::vector<double> y_, f0_, scale_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
+  std::vector<double> scale_;  ///< 1 over each component's tolerance at the state now
+  std::vector<double> y_, f0_, z1_, z2_, z3_, w1_, w2_, w3_, continuation_, work_, rate1_, rate2_, rate3_;
   std::vector<double> jacobian_;  ///< ∂ẏ/∂y over all rows, the coupled columns (n × m, row-major)
   /// The iteration matrices (m × m, or the second-order form's half × half Schur complements).
   std::vector<double> realMatrix_, complexReal_, complexImaginary_, reducedRe_, reducedIm_;
