@@ -118,6 +118,73 @@ TEST(DirectSolver, TheDirectEquationsAreSimbodysAtSeededStates) {
 }
 
 
+/// The records of a model's bodies by their handles' implementations: each found, at any of a
+/// few hundred seeded layouts of the objects in memory, and an object not among them not found.
+TEST(DirectSolver, TheBodyLookupFindsEveryRecordAndNothingElse) {
+  std::mt19937_64 draw(31);
+  std::vector<double> arena(4096);
+  for (int layout = 0; layout < 300; ++layout) {
+    SCOPED_TRACE(layout);
+    const std::size_t count = 1 + draw() % 40, stride = 1 + draw() % 8;
+    std::vector<const void*> implementations;
+    for (std::size_t r = 0; r < count; ++r) implementations.push_back(&arena[(r * stride) % arena.size()]);
+    const multibody::SliderBodyLookup lookup(implementations);
+    for (std::size_t r = 0; r < count; ++r) {
+      std::size_t found = count;
+      ASSERT_TRUE(lookup.find(implementations[r], found));
+      EXPECT_EQ(found, r);
+    }
+    std::size_t found = 0;
+    EXPECT_FALSE(lookup.find(&arena[arena.size() - 1], found));
+  }
+}
+
+/// Which columns each of the elastic lines' switches reads, as the stiff integrator is told
+/// (so that a turn re-evaluates those columns of its Jacobian only): at seeded states, moving a
+/// coordinate or a rate outside a switch's list leaves its switching function as it was, and
+/// each list holds a column that moves it.
+TEST(DirectSolver, EachLineSwitchReadsTheColumnsItsIntegratorIsTold) {
+  const Scenario scenario = shipped("tustin-1994-04-20-elastic.yaml");
+  const AssembledSystem system(scenario, loadModelDescription(scenario.modelFile), SimbodySettings{});
+  const SliderEquations equations(system);
+  SliderEquations::Workspace workspace(equations);
+  const std::vector<std::vector<std::size_t>> columns = equations.switchColumns();
+  const std::size_t bodies = system.bodies().size(), switches = equations.switches();
+  ASSERT_EQ(switches, 2u * 6u);  // two a segment: four of the lines, two of the riser
+  ASSERT_EQ(columns.size(), switches);
+  std::mt19937_64 draw(37);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<double> y(2 * bodies), before(switches), after(switches);
+  for (int k = 0; k < 20; ++k) {
+    for (double& value : y) value = 0.3 * unit(draw);
+    equations.switchesAt(0.2, y.data(), y.data() + bodies, workspace, before.data());
+    for (std::size_t j = 0; j < y.size(); ++j) {
+      const double saved = y[j];
+      y[j] += 0.01;
+      equations.switchesAt(0.2, y.data(), y.data() + bodies, workspace, after.data());
+      y[j] = saved;
+      for (std::size_t s = 0; s < switches; ++s) {
+        const bool listed = std::find(columns[s].begin(), columns[s].end(), j) != columns[s].end();
+        if (!listed) {
+          EXPECT_EQ(after[s], before[s]) << "switch " << s << ", column " << j;
+        }
+      }
+    }
+  }
+  for (std::size_t s = 0; s < switches; ++s) {
+    ASSERT_FALSE(columns[s].empty());
+    bool moves = false;
+    for (std::size_t j : columns[s]) {
+      y[j] += 0.01;
+      equations.switchesAt(0.2, y.data(), y.data() + bodies, workspace, after.data());
+      y[j] -= 0.01;
+      equations.switchesAt(0.2, y.data(), y.data() + bodies, workspace, before.data());
+      moves = moves || after[s] != before[s];
+    }
+    EXPECT_TRUE(moves) << "switch " << s;
+  }
+}
+
 SimbodySettings onSimbody() {
   SimbodySettings settings;
   settings.solver = SimbodySettings::Solver::Simbody;

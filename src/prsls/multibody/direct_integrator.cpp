@@ -47,6 +47,7 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
         workspace_.motion.held = nullptr;
         equations_.switchesAt(t, y, y + bodies_, workspace_, g);
       });
+    if (equations.switches() > 0) stiff_->setSwitchColumns(equations.switchColumns());
   }
 }
 

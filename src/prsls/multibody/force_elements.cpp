@@ -5,6 +5,7 @@
 #include "prsls/environment/detail/wind_field.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -41,9 +42,25 @@ double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, 
 
 }  // namespace
 
+std::uint64_t GasPressureForce::nextIdentity() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
+double GasPressureForce::netForceAt(double pistonDisplacement) const {
+  // Per thread, so that runs of one system on several threads do not share it.
+  thread_local std::uint64_t owner = 0;
+  thread_local double displacement = 0, force = 0;
+  if (owner != identity_ || displacement != pistonDisplacement) {
+    owner = identity_, displacement = pistonDisplacement;
+    force = gas_.force(pistonDisplacement);
+  }
+  return force;
+}
+
 template <typename Motion>
 double GasPressureForce::forceOn(const Motion& motion) const {
-  const double force = gas_.force(motion.sliderCoordinate(piston_));
+  const double force = netForceAt(motion.sliderCoordinate(piston_));
   return valve_.fraction(motion.getTime()) * (ambient_.air ? force + ambientCorrection(ambient_, gas_, motion) : force);
 }
 
@@ -53,7 +70,7 @@ double GasPressureForce::forceRateOn(const Motion& motion) const {
   const double t = motion.getTime();
   const double q = motion.sliderCoordinate(piston_);
   const double rate =
-      valve_.fractionRate(t) * gas_.force(q) + valve_.fraction(t) * gas_.stiffness(q) * motion.sliderRate(piston_);
+      valve_.fractionRate(t) * netForceAt(q) + valve_.fraction(t) * gas_.stiffness(q) * motion.sliderRate(piston_);
   if (!ambient_.air) return rate;
   return rate + valve_.fractionRate(t) * ambientCorrection(ambient_, gas_, motion) +
          valve_.fraction(t) * ambientCorrectionRate(ambient_, gas_, motion);
@@ -470,6 +487,12 @@ void TensionLine::switches(const SliderMotion& motion, double* out) const {
   out[1] = properties_.stiffness * s + properties_.damping * span_.rate(motion);
 }
 
+bool TensionLine::bodiesRead(std::vector<SimTK::MobilizedBody>& bodies) const {
+  bodies.push_back(span_.lower);
+  bodies.push_back(span_.upper);
+  return true;
+}
+
 std::optional<TensionLine::Branches> TensionLine::heldBranches(const SliderMotion& motion) const {
   const signed char* held = motion.heldBranches(*this);
   if (!held) return std::nullopt;
@@ -486,8 +509,8 @@ void TensionLine::addLoads(const SliderMotion& motion, SliderLoads& loads) const
   const double t = !held ? tensionAt(length, rate)
                          : held->stretched && held->pulling ? properties_.stiffness * s + properties_.damping * rate : 0.0;
   if (t == 0) return;
-  loads.onBody[motion.record(span_.lower)][2] += t;
-  loads.onBody[motion.record(span_.upper)][2] -= t;
+  loads.onBody[span_.lowerRecord(motion)][2] += t;
+  loads.onBody[span_.upperRecord(motion)][2] -= t;
 }
 
 double TensionLine::plainSpringPower(const SliderMotion& motion) const {

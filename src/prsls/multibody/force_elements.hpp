@@ -7,6 +7,7 @@
 #include <Simbody.h>
 
 #include <memory>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -112,7 +113,7 @@ class GasPressureForce : public SimTK::Force::Custom::Implementation,
                          public SliderPower {
 public:
   GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient = {})
-      : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)) {}
+      : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)), identity_(nextIdentity()) {}
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
@@ -135,10 +136,18 @@ private:
   PRSLS_INTERNAL double forceOn(const Motion& motion) const;
   template <typename Motion>
   PRSLS_INTERNAL double forceRateOn(const Motion& motion) const;
+  /// The gas law's net force at a piston displacement (m), N, kept for the last displacement
+  /// asked on each thread: an evaluation's force and power take it at the same displacement,
+  /// and its power of the volume ratio was a twentieth of an elastic-line run.
+  PRSLS_INTERNAL double netForceAt(double pistonDisplacement) const;
+  PRSLS_INTERNAL static std::uint64_t nextIdentity();
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
   AltitudeAmbient ambient_;
+  /// Unique among the elements of a process (an element made where another was freed is not
+  /// mistaken for it by netForceAt's memory).
+  std::uint64_t identity_;
 };
 
 /// The gas on the piston when the valve is an orifice (physics/valve_flow.hpp): the charge
@@ -345,12 +354,28 @@ struct VerticalSpan {
   double acceleration(const SimTK::State& state) const; ///< m/s², state at Acceleration
   /// The same of a plain motion.
   double length(const SliderMotion& motion) const {
-    return motion.originLocation(upper)[2] - motion.originLocation(lower)[2];
+    return motion.origin[upperRecord(motion)][2] - motion.origin[lowerRecord(motion)][2];
   }
-  double rate(const SliderMotion& motion) const { return motion.originVelocity(upper)[2] - motion.originVelocity(lower)[2]; }
+  double rate(const SliderMotion& motion) const {
+    return motion.velocity[upperRecord(motion)][2] - motion.velocity[lowerRecord(motion)][2];
+  }
   double acceleration(const SliderMotion& motion) const {
-    return motion.originAcceleration(upper)[2] - motion.originAcceleration(lower)[2];
+    return motion.acceleration[upperRecord(motion)][2] - motion.acceleration[lowerRecord(motion)][2];
   }
+  /// Keeps the two bodies' records in the solver's motions (SliderForce::placeBodies).
+  void place(const SliderMotion& motion) const {
+    lowerPlaced_ = static_cast<int>(motion.record(lower)), upperPlaced_ = static_cast<int>(motion.record(upper));
+  }
+  std::size_t lowerRecord(const SliderMotion& motion) const {
+    return lowerPlaced_ >= 0 ? static_cast<std::size_t>(lowerPlaced_) : motion.record(lower);
+  }
+  std::size_t upperRecord(const SliderMotion& motion) const {
+    return upperPlaced_ >= 0 ? static_cast<std::size_t>(upperPlaced_) : motion.record(upper);
+  }
+
+  // Written once, as the solver's equations are assembled (before any evaluation); −1: found
+  // at each evaluation instead.
+  mutable int lowerPlaced_ = -1, upperPlaced_ = -1;
 };
 
 /// A suspension line (or a bundle of them, or one segment of a lumped line): a tension-only
@@ -404,6 +429,9 @@ public:
   /// powers' split turn there) and pulling (k·s + c·ṡ > 0); the line pulls where both are on.
   PRSLS_INTERNAL std::size_t switchCount() const override { return 2; }
   PRSLS_INTERNAL void switches(const SliderMotion& motion, double* out) const override;
+  /// The span's two bodies.
+  PRSLS_INTERNAL bool bodiesRead(std::vector<SimTK::MobilizedBody>& bodies) const override;
+  PRSLS_INTERNAL void placeBodies(const SliderMotion& motion) const override { span_.place(motion); }
 
 private:
   struct Branches {

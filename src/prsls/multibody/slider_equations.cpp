@@ -55,16 +55,23 @@ SliderEquations::SliderEquations(const AssembledSystem& system)
   const std::vector<BodyRecord>& bodies = system.bodies();
   recordOf_.assign(static_cast<std::size_t>(system.matter().getNumBodies()), -1);
   chains_.resize(bodies_);
+  std::vector<const void*> implementations;
   for (std::size_t i = 0; i < bodies_; ++i) {
     recordOf_[static_cast<std::size_t>(static_cast<int>(bodies[i].mobilizedBody.getMobilizedBodyIndex()))] = static_cast<int>(i);
-    implementations_.push_back(&bodies[i].mobilizedBody.getImpl());
+    implementations.push_back(&bodies[i].mobilizedBody.getImpl());
     for (int k = static_cast<int>(i); k >= 0; k = bodies[static_cast<std::size_t>(k)].parent)
       chains_[i].push_back(static_cast<std::size_t>(k));
   }
+  lookup_ = SliderBodyLookup(implementations);
+  SliderMotion placing(recordOf_, bodies_);
+  placing.findBodiesBy(lookup_);
   const GeneralForceSubsystem& forces = system.forceSubsystem();
   for (int i = 0; i < forces.getNumForces(); ++i) {
     const Force::Custom::Implementation& element = CustomForceImplementation::of(forces.getForce(ForceIndex(i)));
-    if (const auto* plain = dynamic_cast<const SliderForce*>(&element)) forces_.push_back(plain);
+    if (const auto* plain = dynamic_cast<const SliderForce*>(&element)) {
+      forces_.push_back(plain);
+      plain->placeBodies(placing);
+    }
     if (const auto* switching = dynamic_cast<const SliderSwitches*>(&element)) {
       switching_.push_back(switching);
       switching->placeSwitches(switchCount_);
@@ -124,7 +131,7 @@ SliderEquations::Workspace::Workspace(const SliderEquations& equations)
       multipliers(equations.couplings_), rows(equations.linearRows_), free(equations.bodies_),
       weighted(equations.bodies_ * equations.couplings_), schur(equations.couplings_ * equations.couplings_),
       bias(equations.couplings_), pistonColumn(equations.couplings_) {
-  motion.findBodiesBy(equations.implementations_);
+  motion.findBodiesBy(equations.lookup_);
 }
 
 void SliderEquations::fillMotion(double t, const double* q, const double* u, SliderMotion& motion) const {
@@ -142,6 +149,25 @@ void SliderEquations::fillMotion(double t, const double* q, const double* u, Sli
                        slide;
     motion.velocity[i] = (parent < 0 ? Vec3(0) : motion.velocity[static_cast<std::size_t>(parent)]) + rate;
   }
+}
+
+std::vector<std::vector<std::size_t>> SliderEquations::switchColumns() const {
+  std::vector<std::vector<std::size_t>> columns;
+  for (const SliderSwitches* element : switching_) {
+    std::vector<SimTK::MobilizedBody> read;
+    std::vector<std::size_t> list;
+    if (element->bodiesRead(read)) {
+      std::vector<char> moves(bodies_, 0);
+      for (const SimTK::MobilizedBody& body : read)
+        for (std::size_t k : chains_[system_.indexOfBody(body)]) moves[k] = 1;
+      for (std::size_t k = 0; k < bodies_; ++k)
+        if (moves[k]) list.push_back(k);
+      for (std::size_t k = 0; k < bodies_; ++k)
+        if (moves[k]) list.push_back(bodies_ + k);
+    }
+    columns.insert(columns.end(), element->switchCount(), list);
+  }
+  return columns;
 }
 
 void SliderEquations::switchesAt(double t, const double* q, const double* u, Workspace& w, double* out) const {

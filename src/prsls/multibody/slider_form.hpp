@@ -16,6 +16,7 @@
 #include <Simbody.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "prsls/export.hpp"
@@ -25,6 +26,51 @@ PRSLS_PUBLIC_BEGIN
 namespace prsls::multibody {
 
 class SliderSwitches;
+
+/// Body records by their handles' implementations (&MobilizedBody::getImpl()), a hash without
+/// collisions: an element's look-up of its bodies, done at every evaluation, is one multiply
+/// and one compare (a linear search over the records had been a tenth of an elastic-line run,
+/// and Simbody's own index is a call into its library).
+class SliderBodyLookup {
+public:
+  SliderBodyLookup() = default;
+  /// `implementations[r]`: the implementation of the body with record r.
+  explicit SliderBodyLookup(const std::vector<const void*>& implementations) {
+    // The smallest table of at least twice the records' count in which no two collide; the
+    // bound stops at 2^16 slots, past which the look-up says "not found" for the colliding
+    // ones (the caller then goes by Simbody's index).
+    unsigned bits = 1;
+    while ((std::size_t{1} << bits) < 2 * implementations.size()) ++bits;
+    for (; bits <= 16; ++bits) {
+      shift_ = 64 - bits;
+      keys_.assign(std::size_t{1} << bits, nullptr), records_.assign(keys_.size(), 0);
+      bool collided = false;
+      for (std::size_t r = 0; r < implementations.size() && !collided; ++r) {
+        const std::size_t slot = slotOf(implementations[r]);
+        collided = keys_[slot] != nullptr;
+        keys_[slot] = implementations[r], records_[slot] = r;
+      }
+      if (!collided) return;
+    }
+    keys_.clear(), records_.clear();
+  }
+  /// The record of the body whose handle's implementation this is; false if not among them.
+  bool find(const void* implementation, std::size_t& record) const {
+    if (keys_.empty()) return false;
+    const std::size_t slot = slotOf(implementation);
+    if (keys_[slot] != implementation) return false;
+    record = records_[slot];
+    return true;
+  }
+
+private:
+  std::size_t slotOf(const void* implementation) const {
+    return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(implementation) * std::uint64_t{0x9E3779B97F4A7C15}) >> shift_);
+  }
+  unsigned shift_ = 63;
+  std::vector<const void*> keys_;
+  std::vector<std::size_t> records_;
+};
 
 /// The motion of every body of a slider model at one instant. Bodies are addressed by their
 /// Simbody handles, as the elements hold them; the solver fills the arrays by body record.
@@ -51,17 +97,12 @@ public:
   const SimTK::Vec3& originVelocity(const SimTK::MobilizedBody& body) const { return velocity[record(body)]; }
   const SimTK::Vec3& originAcceleration(const SimTK::MobilizedBody& body) const { return acceleration[record(body)]; }
   std::size_t record(const SimTK::MobilizedBody& body) const {
-    // By the handle's implementation, where the solver gave them: a few compares inline, where
-    // Simbody's index is a call into its library (a tenth of an elastic-line run went there).
-    if (implementations_) {
-      const void* implementation = &body.getImpl();
-      for (std::size_t i = 0; i < implementations_->size(); ++i)
-        if ((*implementations_)[i] == implementation) return i;
-    }
+    std::size_t found = 0;
+    if (lookup_ && lookup_->find(&body.getImpl(), found)) return found;
     return static_cast<std::size_t>(recordOf_[static_cast<std::size_t>(static_cast<int>(body.getMobilizedBodyIndex()))]);
   }
-  /// Each body record's handle implementation (&MobilizedBody::getImpl()), for record().
-  void findBodiesBy(const std::vector<const void*>& implementations) { implementations_ = &implementations; }
+  /// The solver's look-up of the records by the bodies' handles, for record().
+  void findBodiesBy(const SliderBodyLookup& lookup) { lookup_ = &lookup; }
 
   /// The branches of a switching element's force law the integrator holds through a step
   /// (SliderSwitches), one a switching function (1 on, 0 off), or null where none are held (the
@@ -73,7 +114,7 @@ public:
 
 private:
   const std::vector<int>& recordOf_;
-  const std::vector<const void*>* implementations_ = nullptr;
+  const SliderBodyLookup* lookup_ = nullptr;
 };
 
 /// What a plain force adds: a force on each body's origin, in Ground (N), and a force along each
@@ -92,6 +133,11 @@ public:
   virtual bool hasPlainForm() const { return true; }
   /// Adds the element's forces at `motion` (positions and velocities; no accelerations) to `loads`.
   virtual void addLoads(const SliderMotion& motion, SliderLoads& loads) const = 0;
+  /// Called once, as the solver's equations are assembled and before they are evaluated, with a
+  /// motion of the system: a body's record (SliderMotion::record) is the same in every motion
+  /// the solver passes, so an element may keep its bodies' records instead of finding them at
+  /// each evaluation (its forces and its powers alike).
+  virtual void placeBodies(const SliderMotion& /*motion*/) const {}
 };
 
 /// A plain force whose law has branches (a line taut or slack): its force is smooth in the motion
@@ -108,6 +154,10 @@ public:
   virtual std::size_t switchCount() const = 0;
   /// The switching functions at `motion` (positions and velocities), switchCount() of them.
   virtual void switches(const SliderMotion& motion, double* out) const = 0;
+  /// The bodies whose motion the element's law reads (its forces and its powers), where it can
+  /// say (true): when one of its branches turns, the stiff integrator re-evaluates only those
+  /// bodies' columns of its Jacobian (their sliders' and their parents'), not all of them.
+  virtual bool bodiesRead(std::vector<SimTK::MobilizedBody>& /*bodies*/) const { return false; }
   /// Where this element's functions start among all of a model's (set by the direct solver's
   /// equations, once, as they are assembled).
   std::size_t firstSwitch() const { return firstSwitch_; }

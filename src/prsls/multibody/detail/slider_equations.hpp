@@ -44,6 +44,10 @@ public:
   std::size_t channels() const { return channels_; }
   /// The elements' switching functions (slider_form.hpp's SliderSwitches), all of them.
   std::size_t switches() const { return switchCount_; }
+  /// For each switch, the state's columns its branch's law reads (the coordinates, then the
+  /// rates, of its element's bodies and their parents), or an empty list where the element does
+  /// not say (SliderSwitches::bodiesRead).
+  std::vector<std::vector<std::size_t>> switchColumns() const;
 
   /// Scratch for one run's evaluations (the equations are shared between threads).
   struct Workspace {
@@ -92,7 +96,7 @@ private:
   const AssembledSystem& system_;
   std::size_t bodies_ = 0, couplings_ = 0, channels_ = 0;
   std::vector<int> recordOf_;  ///< MobilizedBodyIndex → body record
-  std::vector<const void*> implementations_;  ///< body record → its handle's implementation
+  SliderBodyLookup lookup_;  ///< body record by its handle's implementation
   std::vector<std::vector<std::size_t>> chains_;  ///< each body's slider chain, itself first
   std::vector<const SliderForce*> forces_;
   std::vector<const SliderSwitches*> switching_;
