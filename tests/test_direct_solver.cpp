@@ -185,6 +185,32 @@ TEST(DirectSolver, EachLineSwitchReadsTheColumnsItsIntegratorIsTold) {
   }
 }
 
+/// The gas law's force is kept for the displacement last asked (an evaluation's force and power
+/// share it): two retractors of different pressures evaluated in turn at the same state each
+/// get their own, the forces of each evaluated alone.
+TEST(DirectSolver, TwoRetractorsEvaluatedInTurnKeepEachItsOwnGasForce) {
+  Scenario low = shipped("tustin-1994-04-20.yaml"), high = low;
+  high.retractor.initialGaugePressure *= 1.5;
+  const ModelDescription model = loadModelDescription(low.modelFile);
+  const AssembledSystem lowSystem(low, model, SimbodySettings{}), highSystem(high, model, SimbodySettings{});
+  const SliderEquations lowEquations(lowSystem), highEquations(highSystem);
+  SliderEquations::Workspace lowWork(lowEquations), highWork(highEquations);
+  const std::size_t bodies = lowSystem.bodies().size(), piston = lowSystem.pistonIndex();
+  std::vector<double> q(bodies, 0.0), u(bodies, 1.0);
+  q[piston] = 0.2;
+  lowEquations.accelerations(0.3, q.data(), u.data(), false, lowWork);
+  const double lowAlone = lowWork.forces[piston];
+  highEquations.accelerations(0.3, q.data(), u.data(), false, highWork);
+  const double highAlone = highWork.forces[piston];
+  ASSERT_GT(highAlone, lowAlone);
+  for (int k = 0; k < 3; ++k) {
+    lowEquations.accelerations(0.3, q.data(), u.data(), false, lowWork);
+    highEquations.accelerations(0.3, q.data(), u.data(), false, highWork);
+    EXPECT_EQ(lowWork.forces[piston], lowAlone);
+    EXPECT_EQ(highWork.forces[piston], highAlone);
+  }
+}
+
 SimbodySettings onSimbody() {
   SimbodySettings settings;
   settings.solver = SimbodySettings::Solver::Simbody;
