@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <exception>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -635,10 +636,13 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
     assigned[least].push_back(picture);
     load[least] += picture.cost;
   }
+  // Each script written by the thread that runs it: with several, the writing (formatting every
+  // point) goes side by side too.
   std::vector<fs::path> scriptPaths;
-  for (std::size_t j = 0; j < scripts; ++j) {
-    const fs::path script = fs::path(directory) / (".plots" + suffix + "." + std::to_string(j) + ".gp");
-    scriptPaths.push_back(script);
+  for (std::size_t j = 0; j < scripts; ++j)
+    scriptPaths.push_back(fs::path(directory) / (".plots" + suffix + "." + std::to_string(j) + ".gp"));
+  const auto writeScript = [&](std::size_t j) {
+    const fs::path& script = scriptPaths[j];
     std::ofstream out(script);
     std::vector<char> written(plots.size(), 0);  // a plot's data, once a script
     for (const Picture& picture : assigned[j]) {
@@ -693,15 +697,30 @@ std::optional<std::vector<std::string>> renderPlots(const std::vector<PlotSpec>&
     }
     out.close();
     if (!out) throw std::runtime_error("cannot write the plots' script " + script.string() + " (a full disk?)");
-  }
+  };
   std::vector<int> statuses(scripts, 0);
+  std::vector<std::exception_ptr> failures(scripts);
+  const auto writeAndRun = [&](std::size_t j) {
+    try {
+      writeScript(j);
+      statuses[j] = runGnuplot(scriptPaths[j].string());
+    } catch (...) {
+      failures[j] = std::current_exception();
+    }
+  };
   {
     std::vector<std::thread> running;
-    for (std::size_t j = 1; j < scripts; ++j)
-      running.emplace_back([&, j] { statuses[j] = runGnuplot(scriptPaths[j].string()); });
-    statuses[0] = runGnuplot(scriptPaths[0].string());
+    for (std::size_t j = 1; j < scripts; ++j) running.emplace_back(writeAndRun, j);
+    writeAndRun(0);
     for (auto& thread : running) thread.join();
   }
+  for (const std::exception_ptr& failure : failures)
+    if (failure) {
+      for (const fs::path& script : scriptPaths) fs::remove(script);
+      for (const auto& stem : stems)
+        for (const char* extension : {".png", ".svg"}) fs::remove(fs::path(directory) / ("." + stem + extension + suffix));
+      std::rethrow_exception(failure);
+    }
   for (const fs::path& script : scriptPaths) fs::remove(script);
   int status = 0;
   for (int s : statuses)
