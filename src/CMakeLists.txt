@@ -53,6 +53,7 @@ add_library(prsls_objects OBJECT
   prsls/environment/standard_atmosphere.cpp
   prsls/environment/wind.cpp
   prsls/util/atomic_file.cpp
+  prsls/util/kept_results.cpp
   prsls/output/output_folder.cpp
   prsls/output/run_files.cpp
   prsls/output/comparison_files.cpp

@@ -31,6 +31,7 @@
 #include "prsls/touchdown/detail/ground_dependence.hpp"
 #include "prsls/touchdown/impact_curve.hpp"
 #include "prsls/touchdown/trigger.hpp"
+#include "prsls/util/detail/kept_results.hpp"
 #include "test_support.hpp"
 
 namespace prsls {
@@ -110,6 +111,44 @@ TEST(DrydenTurbulence, InterpolationIsContinuousWithItsSlope) {
     const double verticalSlope = (field.at(t + h, 10).vertical - field.at(t - h, 10).vertical) / (2 * h);
     EXPECT_NEAR(at.verticalByTime, verticalSlope, 1e-5 * (1 + std::abs(verticalSlope)));
   }
+}
+
+/// A field keeps its last answers (a drag element asks five times an evaluation): fields made one
+/// after another in the same place (a loop's), each of another speed, each answer its own.
+TEST(WindProfile, FieldsMadeWhereAnotherWasEachAnswerTheirOwnWind) {
+  WindSpec spec;
+  spec.referenceHeight = 10;
+  spec.profile = environment::WindProfile::PowerLaw;
+  for (int k = 1; k <= 6; ++k) {
+    spec.speed = k;
+    const WindField field(spec, 1, 10, 0, 1);
+    EXPECT_NEAR(field.at(0.5, 40).horizontal, k * std::pow(4.0, 1.0 / 7.0), 1e-12) << k;
+    EXPECT_NEAR(field.at(0.5, 40).horizontalByHeight, k * std::pow(4.0, 1.0 / 7.0) / 7 / 40, 1e-12) << k;
+  }
+}
+
+TEST(KeptResults, AnswersFromMemoryOnlyTheSameObjectAtTheSameArguments) {
+  KeptResults<double, 2> kept;
+  int computed = 0;
+  const auto square = [&](double x) { return [&computed, x] { ++computed; return x * x; }; };
+  const std::uint64_t one = newIdentity(), other = newIdentity();
+  EXPECT_NE(one, other);
+  EXPECT_EQ(kept.get(one, 3, 0, square(3)), 9);
+  EXPECT_EQ(kept.get(one, 3, 0, square(3)), 9);
+  EXPECT_EQ(computed, 1);
+  EXPECT_EQ(kept.get(other, 3, 0, [&] { ++computed; return -1.0; }), -1);  // another object
+  EXPECT_EQ(kept.get(one, 3, 0, square(3)), 9);                           // both kept
+  EXPECT_EQ(computed, 2);
+  EXPECT_EQ(kept.get(one, 3, 1, square(4)), 16);  // the second argument counts too
+  EXPECT_EQ(computed, 3);
+  EXPECT_EQ(kept.get(other, 3, 0, [&] { ++computed; return -1.0; }), -1);  // still kept
+  EXPECT_EQ(computed, 3);
+  EXPECT_EQ(kept.get(one, 3, 0, square(3)), 9);  // the oldest, replaced by (3, 1)
+  EXPECT_EQ(computed, 4);
+  const double nan = std::nan("");
+  kept.get(one, nan, 0, square(1));
+  kept.get(one, nan, 0, square(1));
+  EXPECT_EQ(computed, 6);  // a NaN never matches
 }
 
 TEST(WindProfile, PowerAndLogLawsAndTheGustFollowTheirFormulas) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "prsls/util/detail/kept_results.hpp"
 #include "prsls/util/detail/random_draws.hpp"
 
 namespace prsls::environment {
@@ -42,7 +43,7 @@ DrydenScales drydenScales(double height, double wind20ft) {
 }
 
 WindField::WindField(const WindSpec& spec, double descentSpeed, double turbulenceHeight, double startTime, double endTime)
-    : spec_(spec), start_(startTime) {
+    : spec_(spec), identity_(newIdentity()), start_(startTime) {
   if (spec.turbulence != Turbulence::Dryden || !(spec.turbulenceWind20ft > 0)) return;
   if (!(descentSpeed > 0) || !(endTime > startTime)) throw std::invalid_argument("wind: turbulence needs a descent and a span");
   scales_ = drydenScales(turbulenceHeight, spec.turbulenceWind20ft);
@@ -108,7 +109,9 @@ double WindField::meanHorizontal(double height) const {
   return speed;
 }
 
-double WindField::meanHorizontalSlope(double height) const {
+double WindField::meanHorizontalSlope(double height) const { return slopeOfMean(height, meanHorizontal(height)); }
+
+double WindField::slopeOfMean(double height, double mean) const {
   const double speed = spec_.speed;
   if (speed == 0) return 0;
   switch (spec_.profile) {
@@ -116,7 +119,7 @@ double WindField::meanHorizontalSlope(double height) const {
     case WindProfile::PowerLaw:
       if (height <= 0) return 0;
       if (height < kProfileFloor) return speed * std::pow(kProfileFloor / spec_.referenceHeight, spec_.exponent) / kProfileFloor;
-      return spec_.exponent * meanHorizontal(height) / height;
+      return spec_.exponent * mean / height;
     case WindProfile::LogLaw:
       if (height <= spec_.roughnessLength) return 0;
       return speed / (height * std::log(spec_.referenceHeight / spec_.roughnessLength));
@@ -125,15 +128,25 @@ double WindField::meanHorizontalSlope(double height) const {
 }
 
 double WindField::gust(double time) const {
-  const WindSpec::Gust& g = spec_.gust;
-  if (g.amplitude == 0 || time < g.startTime || time > g.startTime + g.duration) return 0;
-  return 0.5 * g.amplitude * (1 - std::cos(2 * M_PI * (time - g.startTime) / g.duration));
+  double value = 0, rate = 0;
+  gustAt(time, value, rate);
+  return value;
 }
 
 double WindField::gustRate(double time) const {
+  double value = 0, rate = 0;
+  gustAt(time, value, rate);
+  return rate;
+}
+
+void WindField::gustAt(double time, double& value, double& rate) const {
+  // 1 − cos and its rate from one phase: its sine and cosine taken together.
   const WindSpec::Gust& g = spec_.gust;
-  if (g.amplitude == 0 || time < g.startTime || time > g.startTime + g.duration) return 0;
-  return M_PI * g.amplitude / g.duration * std::sin(2 * M_PI * (time - g.startTime) / g.duration);
+  value = rate = 0;
+  if (g.amplitude == 0 || time < g.startTime || time > g.startTime + g.duration) return;
+  const double phase = 2 * M_PI * (time - g.startTime) / g.duration;
+  value = 0.5 * g.amplitude * (1 - std::cos(phase));
+  rate = M_PI * g.amplitude / g.duration * std::sin(phase);
 }
 
 void WindField::interpolate(const std::vector<double>& series, double time, double& value, double& slope) const {
@@ -160,11 +173,20 @@ void WindField::interpolate(const std::vector<double>& series, double time, doub
 }
 
 WindSample WindField::at(double time, double height) const {
+  // A drag element asks for it at the same instant and height five times an evaluation (its
+  // force, its power, the wind's power and their parts), two elements in turn.
+  thread_local KeptResults<WindSample, 2> kept;
+  return kept.get(identity_, time, height, [&] { return computeAt(time, height); });
+}
+
+WindSample WindField::computeAt(double time, double height) const {
   WindSample sample;
+  // The profile's power taken once for the wind and its slope.
   sample.horizontal = meanHorizontal(height);
-  sample.horizontalByHeight = meanHorizontalSlope(height);
+  sample.horizontalByHeight = slopeOfMean(height, sample.horizontal);
   sample.vertical = spec_.vertical;
-  const double gustNow = gust(time), gustSlope = gustRate(time);
+  double gustNow = 0, gustSlope = 0;
+  gustAt(time, gustNow, gustSlope);
   if (spec_.gust.axis == GustAxis::Horizontal) {
     sample.horizontal += gustNow;
     sample.horizontalByTime += gustSlope;

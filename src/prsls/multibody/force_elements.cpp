@@ -3,9 +3,9 @@
 
 #include "prsls/environment/detail/air_column.hpp"
 #include "prsls/environment/detail/wind_field.hpp"
+#include "prsls/util/detail/kept_results.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -42,20 +42,12 @@ double ambientCorrectionRate(const AltitudeAmbient& ambient, const GasLaw& gas, 
 
 }  // namespace
 
-std::uint64_t GasPressureForce::nextIdentity() {
-  static std::atomic<std::uint64_t> next{1};
-  return next.fetch_add(1, std::memory_order_relaxed);
-}
+GasPressureForce::GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient)
+    : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)), identity_(newIdentity()) {}
 
 double GasPressureForce::netForceAt(double pistonDisplacement) const {
-  // Per thread, so that runs of one system on several threads do not share it.
-  thread_local std::uint64_t owner = 0;
-  thread_local double displacement = 0, force = 0;
-  if (owner != identity_ || displacement != pistonDisplacement) {
-    owner = identity_, displacement = pistonDisplacement;
-    force = gas_.force(pistonDisplacement);
-  }
-  return force;
+  thread_local KeptResults<double, 1> kept;
+  return kept.get(identity_, pistonDisplacement, 0.0, [&] { return gas_.force(pistonDisplacement); });
 }
 
 template <typename Motion>

@@ -112,8 +112,7 @@ class GasPressureForce : public SimTK::Force::Custom::Implementation,
                          public SliderForce,
                          public SliderPower {
 public:
-  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient = {})
-      : piston_(piston), gas_(std::move(gas)), valve_(valve), ambient_(std::move(ambient)), identity_(nextIdentity()) {}
+  GasPressureForce(SimTK::MobilizedBody piston, GasLaw gas, ValveOpening valve, AltitudeAmbient ambient = {});
 
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
@@ -140,14 +139,11 @@ private:
   /// asked on each thread: an evaluation's force and power take it at the same displacement,
   /// and its power of the volume ratio was a twentieth of an elastic-line run.
   PRSLS_INTERNAL double netForceAt(double pistonDisplacement) const;
-  PRSLS_INTERNAL static std::uint64_t nextIdentity();
   SimTK::MobilizedBody piston_;
   GasLaw gas_;
   ValveOpening valve_;
   AltitudeAmbient ambient_;
-  /// Unique among the elements of a process (an element made where another was freed is not
-  /// mistaken for it by netForceAt's memory).
-  std::uint64_t identity_;
+  std::uint64_t identity_;  ///< netForceAt's key: unique in the process
 };
 
 /// The gas on the piston when the valve is an orifice (physics/valve_flow.hpp): the charge

@@ -4,6 +4,7 @@
 /// physics and the conventions): internal to the library.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "prsls/environment/wind.hpp"
@@ -79,10 +80,17 @@ public:
   const std::vector<double>& verticalTurbulence() const { return turbulenceW_; }
 
 private:
+  /// The field at `time` and `height`, computed (at() keeps its last answers).
+  WindSample computeAt(double time, double height) const;
+  /// du/dh at `height` from u(h) = `mean` there.
+  double slopeOfMean(double height, double mean) const;
+  /// The gust and its rate at `time`.
+  void gustAt(double time, double& value, double& rate) const;
   /// Catmull–Rom on a grid series at `time`: value and slope.
   void interpolate(const std::vector<double>& series, double time, double& value, double& slope) const;
 
   WindSpec spec_;
+  std::uint64_t identity_;  ///< at()'s key: unique in the process, copied with the field
   DrydenScales scales_;
   double start_ = 0, interval_ = 0;
   std::vector<double> turbulenceU_, turbulenceW_;
