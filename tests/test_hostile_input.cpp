@@ -207,6 +207,35 @@ TEST(FullDisk, APictureCutShortIsAFailureAndNoPlotIsKept) {
   for (const auto& entry : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << entry.path();
 }
 
+// The scripts are written by the threads that run them: one that cannot be written is the
+// failure, named, and no script or picture of any thread is left behind.
+TEST(FullDisk, AScriptThatCannotBeWrittenOnAnyThreadIsAFailureAndNothingIsLeft) {
+  const fs::path dir = scratch();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{256, 256};  // no script fits
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    std::vector<double> x(200), y(200);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i), y[i] = 0.5 * static_cast<double>(i);
+    const PlotSpec first{"First", "x (-)", "y (-)", {{"a", x, y}}}, second{"Second", "x (-)", "y (-)", {{"b", x, y}}};
+    int code = 1;
+    try {
+      std::string problem;
+      renderPlots({first, second}, dir.string(), &problem, 2);
+    } catch (const std::runtime_error& error) {
+      code = std::string(error.what()).find("cannot write the plots' script") != std::string::npos ? 0 : 2;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "renderPlots must throw, naming the script";
+  for (const auto& entry : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << entry.path();
+}
+
 // Item 5: ten lines, each level ten aliases of the last, took longer than anyone waits.
 TEST(YamlAliases, AnAliasBombIsRefusedAtOnceWithItsLine) {
   const fs::path dir = scratch();
