@@ -44,6 +44,7 @@ DirectIntegrator::DirectIntegrator(const AssembledSystem& system, const SliderEq
         settings);
     if (equations.switches() > 0)
       stiff_->setSwitches(equations.switches(), [this](double t, const double* y, double* g) {
+        inWorkspace_.valid = false;  // the motion is overwritten
         workspace_.motion.held = nullptr;
         equations_.switchesAt(t, y, y + bodies_, workspace_, g);
       });
@@ -69,15 +70,36 @@ void DirectIntegrator::derivatives(const double* y, double* rate, double t) {
   }
   if (locked_) rate[system_.pistonIndex()] = rate[bodies_ + system_.pistonIndex()] = 0;
   equations_.powers(workspace_, rate + 2 * bodies_);
+  noteWorkspace(y, t, workspace_.motion.held);
+}
+
+bool DirectIntegrator::Held::matches(const double* y, double t, const signed char* held, bool pistonLocked,
+                                     std::size_t size) const {
+  if (!valid || time != t || locked != pistonLocked || byHeldBranches != (held != nullptr)) return false;
+  if (held && !std::equal(branches.begin(), branches.end(), held)) return false;
+  return motion.size() == size && std::equal(motion.begin(), motion.end(), y);
+}
+
+void DirectIntegrator::noteWorkspace(const double* y, double t, const signed char* held) {
+  inWorkspace_.valid = true;
+  inWorkspace_.time = t;
+  inWorkspace_.locked = locked_;
+  inWorkspace_.byHeldBranches = held != nullptr;
+  inWorkspace_.motion.assign(y, y + 2 * bodies_);
+  if (held) inWorkspace_.branches.assign(held, held + equations_.switches());
 }
 
 void DirectIntegrator::snapshotAt(const Vector& y, double t, const signed char* held, Snapshot& snap) {
-  workspace_.motion.held = held;
-  equations_.accelerations(t, y.data(), y.data() + bodies_, locked_, workspace_);
+  if (!inWorkspace_.matches(y.data(), t, held, locked_, 2 * bodies_)) {
+    workspace_.motion.held = held;
+    equations_.accelerations(t, y.data(), y.data() + bodies_, locked_, workspace_);
+    noteWorkspace(y.data(), t, held);
+  }
   equations_.snapshot(workspace_, y.data() + 2 * bodies_, locked_, snap);
 }
 
 void DirectIntegrator::initialize(const SimTK::State& state) {
+  inWorkspace_.valid = false;
   pattern_ = state;
   locked_ = system_.piston().isLocked(state);
   Vector y(2 * bodies_ + channels_);
@@ -101,8 +123,9 @@ bool DirectIntegrator::step(double endTime) {
     // A step that turned a branch: its end from the left (the step's own law) for the rows
     // before it, and from the right (the next step's) for those after.
     turned_ = stiff_->turned();
-    snapshotAt(stiff_->state(), reached, turned_ ? stiff_->stepBranches().data() : heldBranches(), current_);
+    // The right first: the step's last evaluation, the rates there, is on its branches.
     if (turned_) snapshotAt(stiff_->state(), reached, heldBranches(), rightLimit_);
+    snapshotAt(stiff_->state(), reached, turned_ ? stiff_->stepBranches().data() : heldBranches(), current_);
     return reached >= endTime;
   }
   const auto system = [this](const Vector& y, Vector& rate, double t) { derivatives(y, rate, t); };
@@ -130,6 +153,7 @@ void DirectIntegrator::evaluateAt(const Snapshot& snap) {
   completeQ_.resize(bodies_), completeU_.resize(bodies_);
   for (std::size_t i = 0; i < bodies_; ++i) completeQ_[i] = snap.coordinates[i].value, completeU_[i] = snap.coordinates[i].rate;
   workspace_.motion.held = nullptr;  // rows between steps: the laws by their signs
+  inWorkspace_.valid = false;
   equations_.accelerations(snap.time, completeQ_.data(), completeU_.data(), locked_, workspace_);
 }
 

@@ -78,6 +78,19 @@ private:
   std::unique_ptr<Stepper> stepper_;
   std::unique_ptr<numerics::RadauIIA> stiff_;
   SliderEquations::Workspace workspace_;
+  /// The instant whose equations the workspace holds (its motion, loads and accelerations), if
+  /// it holds one: an integrator's last evaluation is usually at the state its step ends in (a
+  /// Radau step's rates there, Dormand–Prince's last stage), so the step's snapshot need not
+  /// evaluate them again.
+  struct Held {
+    bool valid = false, locked = false, byHeldBranches = false;
+    double time = 0;
+    std::vector<double> motion;          ///< coordinates, then rates
+    std::vector<signed char> branches;   ///< the branches held there, where byHeldBranches
+    bool matches(const double* y, double t, const signed char* held, bool pistonLocked, std::size_t size) const;
+  };
+  void noteWorkspace(const double* y, double t, const signed char* held);
+  Held inWorkspace_;
   std::size_t bodies_, channels_;
   bool locked_ = false, turned_ = false;
   double initialStep_;
