@@ -16,6 +16,7 @@
 #include <fstream>
 #include <regex>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <tuple>
 
@@ -179,31 +180,41 @@ TEST(OutputFolderInputs, AUsersFileNamedLikeTheManifestIsNotAManifest) {
   EXPECT_EQ(slurp(dir / "out" / OutputFolder::kManifest), "my own list\n");
 }
 
-// Item 4: a full disk while drawing gave exit 0, "drew 23 plots" and 45 empty pictures. A
-// file-size limit stands in for the full disk (a write past it fails as one with no room does),
-// set in a child process of the test, which gnuplot inherits.
-TEST(FullDisk, APictureCutShortIsAFailureAndNoPlotIsKept) {
-  const fs::path dir = scratch();
+/// Runs `draw` in a child process under a file-size limit of `bytes` (it stands in for a full
+/// disk: a write past it fails as one with no room does; gnuplot inherits it); the child's exit
+/// code, `draw`'s return.
+int exitUnderFileLimit(rlim_t bytes, const std::function<int()>& draw) {
   const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
+  if (child < 0) return -1;
   if (child == 0) {
     ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{8192, 8192};  // the script fits, a picture does not
+    const rlimit limit{bytes, bytes};
     ::setrlimit(RLIMIT_FSIZE, &limit);
-    PlotSpec plot{"Cut short", "x (-)", "y (-)", {{"a", {0, 1, 2}, {0, 1, 4}}}};
-    int code = 1;
-    try {
-      std::string problem;
-      renderPlots({plot}, dir.string(), &problem);
-    } catch (const std::runtime_error& error) {
-      code = std::string(error.what()).find("gnuplot") != std::string::npos ? 0 : 2;
-    }
-    ::_exit(code);
+    ::_exit(draw());
   }
   int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "renderPlots must throw, naming gnuplot";
+  if (::waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+/// 0 if renderPlots throws a message holding `named`, 2 if another, 1 if it does not throw.
+int renderFailure(const std::vector<PlotSpec>& plots, const fs::path& dir, int jobs, const std::string& named) {
+  try {
+    std::string problem;
+    renderPlots(plots, dir.string(), &problem, jobs);
+  } catch (const std::runtime_error& error) {
+    return std::string(error.what()).find(named) != std::string::npos ? 0 : 2;
+  }
+  return 1;
+}
+
+// Item 4: a full disk while drawing gave exit 0, "drew 23 plots" and 45 empty pictures.
+TEST(FullDisk, APictureCutShortIsAFailureAndNoPlotIsKept) {
+  const fs::path dir = scratch();
+  const PlotSpec plot{"Cut short", "x (-)", "y (-)", {{"a", {0, 1, 2}, {0, 1, 4}}}};
+  // 8 KB: the script fits, a picture does not.
+  EXPECT_EQ(exitUnderFileLimit(8192, [&] { return renderFailure({plot}, dir, 1, "gnuplot"); }), 0)
+      << "renderPlots must throw, naming gnuplot";
   for (const auto& entry : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << entry.path();
 }
 
@@ -211,28 +222,12 @@ TEST(FullDisk, APictureCutShortIsAFailureAndNoPlotIsKept) {
 // failure, named, and no script or picture of any thread is left behind.
 TEST(FullDisk, AScriptThatCannotBeWrittenOnAnyThreadIsAFailureAndNothingIsLeft) {
   const fs::path dir = scratch();
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{256, 256};  // no script fits
-    ::setrlimit(RLIMIT_FSIZE, &limit);
-    std::vector<double> x(200), y(200);
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i), y[i] = 0.5 * static_cast<double>(i);
-    const PlotSpec first{"First", "x (-)", "y (-)", {{"a", x, y}}}, second{"Second", "x (-)", "y (-)", {{"b", x, y}}};
-    int code = 1;
-    try {
-      std::string problem;
-      renderPlots({first, second}, dir.string(), &problem, 2);
-    } catch (const std::runtime_error& error) {
-      code = std::string(error.what()).find("cannot write the plots' script") != std::string::npos ? 0 : 2;
-    }
-    ::_exit(code);
-  }
-  int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "renderPlots must throw, naming the script";
+  std::vector<double> x(200), y(200);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i), y[i] = 0.5 * static_cast<double>(i);
+  const PlotSpec first{"First", "x (-)", "y (-)", {{"a", x, y}}}, second{"Second", "x (-)", "y (-)", {{"b", x, y}}};
+  // 256 bytes: no script fits.
+  EXPECT_EQ(exitUnderFileLimit(256, [&] { return renderFailure({first, second}, dir, 2, "cannot write the plots' script"); }), 0)
+      << "renderPlots must throw, naming the script";
   for (const auto& entry : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << entry.path();
 }
 

@@ -179,10 +179,11 @@ TEST(RadauIIA, TheSecondOrderFormSolvesTheSameSystems) {
 struct Contact {
   static constexpr double omega = 100, zeta = 0.1, damping = 2 * zeta * omega;
   const std::vector<signed char>* branches = nullptr;  ///< held by the integrator, or by sign
+  /// x'' at x, x', in contact or not.
+  static double acceleration(double x, double v, bool on) { return on ? -omega * omega * x - damping * v : 0.0; }
   void rate(const double* y, double* out) const {
-    const bool on = branches ? (*branches)[0] == 1 : y[0] > 0;
     out[0] = y[1];
-    out[1] = on ? -omega * omega * y[0] - damping * y[1] : 0.0;
+    out[1] = acceleration(y[0], y[1], branches ? (*branches)[0] == 1 : y[0] > 0);
   }
   static double damped() { return omega * std::sqrt(1 - zeta * zeta); }
   static double end() { return 1.5 + M_PI / damped(); }
@@ -224,9 +225,8 @@ RadauIIA::Counts runTwoContacts(bool columns, std::vector<double>& end) {
       4, 4,
       [&branches](double, const double* y, double* rate) {
         for (std::size_t i = 0; i < 2; ++i) {
-          const bool on = (*branches)[i] == 1;
           rate[i] = y[2 + i];
-          rate[2 + i] = on ? -Contact::omega * Contact::omega * y[i] - Contact::damping * y[2 + i] : 0.0;
+          rate[2 + i] = Contact::acceleration(y[i], y[2 + i], (*branches)[i] == 1);
         }
       },
       tolerances(1e-10, 1e-12));

@@ -73,8 +73,8 @@ void DirectIntegrator::derivatives(const double* y, double* rate, double t) {
   noteWorkspace(y, t, workspace_.motion.held);
 }
 
-bool DirectIntegrator::Held::matches(const double* y, double t, const signed char* held, bool pistonLocked,
-                                     std::size_t size) const {
+bool DirectIntegrator::WorkspaceInstant::matches(const double* y, double t, const signed char* held, bool pistonLocked,
+                                                 std::size_t size) const {
   if (!valid || time != t || locked != pistonLocked || byHeldBranches != (held != nullptr)) return false;
   if (held && !std::equal(branches.begin(), branches.end(), held)) return false;
   return motion.size() == size && std::equal(motion.begin(), motion.end(), y);

@@ -82,7 +82,7 @@ private:
   /// it holds one: an integrator's last evaluation is usually at the state its step ends in (a
   /// Radau step's rates there, Dormand–Prince's last stage), so the step's snapshot need not
   /// evaluate them again.
-  struct Held {
+  struct WorkspaceInstant {
     bool valid = false, locked = false, byHeldBranches = false;
     double time = 0;
     std::vector<double> motion;          ///< coordinates, then rates
@@ -90,7 +90,7 @@ private:
     bool matches(const double* y, double t, const signed char* held, bool pistonLocked, std::size_t size) const;
   };
   void noteWorkspace(const double* y, double t, const signed char* held);
-  Held inWorkspace_;
+  WorkspaceInstant inWorkspace_;
   std::size_t bodies_, channels_;
   bool locked_ = false, turned_ = false;
   double initialStep_;
